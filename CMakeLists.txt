@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(hil_arm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(HIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(HIL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# All binaries in one folder so that hilctl finds hil-emulator and hil-controller beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(cppzmq REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+# Double precision Bullet: the plain BulletConfig finds the float libraries (BULLET-NOTES).
+find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
+
+# Warnings as errors on our own code only (generated protobuf code is compiled without them).
+add_library(hil_warnings INTERFACE)
+target_compile_options(hil_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                              -Wno-sign-conversion -Werror)
+
+add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+enable_testing()
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(emulator)
+add_subdirectory(controller)
+add_subdirectory(client)
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,413 @@
+// hil-bench: the vertical slice's speed and memory figures, each beside a bare limit
+// measured in the same run, so that overheads are ratios, not absolute numbers.
+//   lockstep: closed loop (daemon and controller in separate processes) over ipc and tcp,
+//             against a ZeroMQ ping-pong of the same message sizes plus the plant step;
+//   plant:    one 1 ms control period of the 5-DOF elastic arm;
+//   realtime: 1 kHz for N s, late periods and command-to-feedback latency, against a
+//             bare clock_nanosleep loop;
+//   memory:   the daemon's peak resident set.
+#include <sys/utsname.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+#include <zmq.hpp>
+
+#include "config/controller_config.h"
+#include "config/emulator_config.h"
+#include "control/semi_closed_loop.h"
+#include "drive/drive_client.h"
+#include "hil/net/session_client.h"
+#include "hil/net/socket_factory.h"
+#include "hil/util/child_process.h"
+#include "model/rigid_body_model.h"
+#include "server/emulator_core.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+const std::string kSrc = HIL_SOURCE_DIR;
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+struct Percentiles {
+  double p50, p90, p99, max;
+};
+
+Percentiles percentiles(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+  };
+  return {at(0.5), at(0.9), at(0.99), v.back()};
+}
+
+int64_t monotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
+
+// ---- bare limits ---------------------------------------------------------------------
+
+// Echo server for the ping-pong: replies with a fixed-size frame to every request.
+int runPong(const std::string& endpoint, size_t reply_bytes) {
+  zmq::context_t ctx(1);
+  zmq::socket_t s = hil::net::makeSocket(ctx, zmq::socket_type::router, hil::net::driveLimits());
+  s.bind(endpoint);
+  const std::string reply(reply_bytes, 'r');
+  for (;;) {
+    zmq::message_t id, body;
+    if (!s.recv(id)) continue;
+    (void)s.recv(body);
+    if (body.size() == 0) return 0;  // empty frame: stop
+    s.send(id, zmq::send_flags::sndmore);
+    s.send(zmq::buffer(reply));
+  }
+}
+
+struct LoopFigures {
+  double cycles_per_s;
+  Percentiles rtt_us;
+};
+
+LoopFigures pingPong(const std::string& endpoint, size_t request_bytes, size_t reply_bytes, int n) {
+  auto pong = hil::ChildProcess::start({hil::executableDir() + "/hil-bench", "pong", "--endpoint",
+                                        endpoint, "--reply-bytes", std::to_string(reply_bytes)});
+  zmq::context_t ctx(1);
+  zmq::socket_t s = hil::net::makeSocket(ctx, zmq::socket_type::dealer, hil::net::driveLimits());
+  s.connect(endpoint);
+  const std::string req(request_bytes, 'q');
+  std::vector<double> rtt;
+  rtt.reserve(static_cast<size_t>(n));
+  zmq::message_t m;
+  for (int i = 0; i < 200; ++i) {  // warm-up (and wait for the bind)
+    s.send(zmq::buffer(req));
+    (void)s.recv(m);
+  }
+  const auto t0 = Clock::now();
+  for (int i = 0; i < n; ++i) {
+    const auto a = Clock::now();
+    s.send(zmq::buffer(req));
+    (void)s.recv(m);
+    rtt.push_back(seconds(Clock::now() - a) * 1e6);
+  }
+  const double total = seconds(Clock::now() - t0);
+  s.send(zmq::message_t(), zmq::send_flags::none);
+  pong.wait(std::chrono::milliseconds(2000));
+  return {n / total, percentiles(rtt)};
+}
+
+// ---- the plant alone -----------------------------------------------------------------
+
+struct PlantFigures {
+  double plant_step_us;   // ArmPlant::step for one 1 ms period (10 substeps)
+  double core_period_us;  // the whole emulator period: drives, plant, sensors, history
+};
+
+PlantFigures plantCost(int n) {
+  hil::emu::EmulatorConfig cfg =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
+  hil::emu::ArmPlant plant(cfg.plant);
+  hil::emu::PlantState s = plant.equilibrium(cfg.home, 2.2);
+  hil::emu::PlantInput in{};
+  for (int i = 0; i < 5; ++i) in.motor_torque_target[static_cast<size_t>(i)] = 0.01 * (i + 1);
+  for (int i = 0; i < 500; ++i) plant.step(in, s);
+  auto t0 = Clock::now();
+  for (int i = 0; i < n; ++i) plant.step(in, s);
+  const double step_us = seconds(Clock::now() - t0) / n * 1e6;
+
+  hil::emu::EmulatorCore core(cfg);
+  hil::DriveCommandFrame c;
+  c.joint_count = 5;
+  c.enable = true;
+  t0 = Clock::now();
+  for (int i = 1; i <= n; ++i) {
+    c.sequence = static_cast<uint64_t>(i);
+    core.latch(c);
+    core.advance();
+  }
+  return {step_us, seconds(Clock::now() - t0) / n * 1e6};
+}
+
+// ---- the closed loop against a real daemon ------------------------------------------
+
+struct Daemon {
+  hil::ChildProcess process;
+  std::string drive, session;
+};
+
+Daemon startDaemon(const std::string& drive, const std::string& session,
+                   const std::string& timing) {
+  Daemon d{hil::ChildProcess::start({hil::executableDir() + "/hil-emulator", "--drive", drive,
+                                     "--session", session, "--timing", timing},
+                                    "/tmp/hil-bench-emulator.log"),
+           drive, session};
+  zmq::context_t ctx(1);
+  hil::net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
+  for (int i = 0; i < 50; ++i) {
+    try {
+      probe.status();
+      return d;
+    } catch (const hil::net::SessionTimeout&) {
+    }
+  }
+  throw std::runtime_error("hil-emulator did not start");
+}
+
+long peakRssKb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+// A controller process of its own: the real drive client and semi-closed loop holding
+// the home pose, timing every exchange. With `realtime`, it measures the time from a
+// command to the first feedback that echoes it.
+struct ClosedLoop {
+  LoopFigures figures;
+  size_t request_bytes = 0, reply_bytes = 0;
+};
+
+ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
+  const hil::ctl::ControllerConfig cfg =
+      hil::ctl::loadControllerConfig(kSrc + "/configs/controller/dobdpf_conventional.yaml");
+  const hil::ctl::RigidBodyModel model(cfg.robot);
+  zmq::context_t ctx(1);
+  hil::ctl::DriveClient drive(ctx, drive_endpoint);
+  const hil::HandshakeInfo hs = drive.connect("hil-bench", std::chrono::milliseconds(2000));
+  std::vector<double> gears;
+  for (const auto& j : hs.joints) gears.push_back(j.gear_ratio);
+  hil::ctl::SemiClosedLoop law(model, cfg.gains, gears, cfg.loop, 1e-3);
+  hil::DriveFeedbackFrame fb;
+  hil::WireError err;
+  if (drive.receive(fb, err, std::chrono::milliseconds(2000)) !=
+      hil::ctl::ReceiveStatus::kFeedback) {
+    throw std::runtime_error("no first feedback");
+  }
+  auto q_of = [&](const hil::DriveFeedbackFrame& f) {
+    hil::ctl::JointVector q(5);
+    for (int i = 0; i < 5; ++i)
+      q(i) = static_cast<double>(f.encoder_counts[static_cast<size_t>(i)]) / 1048576.0 * 2 * M_PI /
+             100.0;
+    return q;
+  };
+  const hil::ctl::JointVector q_ref = q_of(fb), zero = hil::ctl::JointVector::Zero(5);
+  law.reset(q_ref);
+  hil::DriveCommandFrame cmd;
+  cmd.joint_count = 5;
+  cmd.enable = true;
+  std::vector<double> rtt;
+  rtt.reserve(static_cast<size_t>(n));
+  ClosedLoop out;
+  const auto t0 = Clock::now();
+  for (int k = 1; k <= n; ++k) {
+    const hil::ctl::JointVector& tau = law.update({&q_ref, &zero, &zero}, q_of(fb));
+    for (int i = 0; i < 5; ++i) {
+      const auto& j = hs.joints[static_cast<size_t>(i)];
+      cmd.voltage[static_cast<size_t>(i)] =
+          std::clamp(tau(i) / (j.gear_ratio * j.rated_torque_nm) * 10.0, -10.0, 10.0);
+    }
+    cmd.sequence = static_cast<uint64_t>(k);
+    const auto a = Clock::now();
+    drive.send(cmd);
+    // In realtime the feedback of a period comes whether or not we sent: wait for the
+    // one that follows our command.
+    do {
+      if (drive.receive(fb, err, std::chrono::milliseconds(2000)) !=
+          hil::ctl::ReceiveStatus::kFeedback) {
+        throw std::runtime_error("feedback lost: " + err.message);
+      }
+    } while (realtime && fb.sequence < cmd.sequence);
+    rtt.push_back(seconds(Clock::now() - a) * 1e6);
+  }
+  const double total = seconds(Clock::now() - t0);
+  cmd.enable = false;
+  cmd.sequence = static_cast<uint64_t>(n + 1);
+  drive.send(cmd);
+  drive.goodbye();
+  hil::DriveCodec codec;
+  out.request_bytes = codec.encodeCommand(cmd).size();
+  out.reply_bytes = codec.encodeFeedback(fb).size();
+  out.figures = {n / total, percentiles(rtt)};
+  return out;
+}
+
+// ---- realtime baseline -----------------------------------------------------------------
+
+struct SleepFigures {
+  double late_share;  // wake-ups after the next deadline
+  Percentiles wake_us;
+};
+
+SleepFigures bareSleepLoop(int periods) {
+  std::vector<double> wake;
+  wake.reserve(static_cast<size_t>(periods));
+  int64_t deadline = monotonicNs() + 1'000'000;
+  int late = 0;
+  for (int k = 0; k < periods; ++k) {
+    timespec ts{deadline / 1'000'000'000, deadline % 1'000'000'000};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    const int64_t now = monotonicNs();
+    wake.push_back(static_cast<double>(now - deadline) / 1e3);
+    if (now >= deadline + 1'000'000) ++late;
+    deadline += 1'000'000;
+  }
+  return {static_cast<double>(late) / periods, percentiles(wake)};
+}
+
+std::string machine() {
+  utsname u{};
+  uname(&u);
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string line, model = "unknown cpu";
+  while (std::getline(cpu, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores, " +
+         u.sysname + " " + u.release;
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+std::string fmtP(const Percentiles& p) {
+  char b[128];
+  std::snprintf(b, sizeof b, "%.0f / %.0f / %.0f / %.0f", p.p50, p.p90, p.p99, p.max);
+  return b;
+}
+
+int runAll(int cycles, int realtime_s, const std::string& out_path) {
+  std::ostringstream md;
+  char line[512];
+  const std::string pid = std::to_string(getpid());
+  md << "# Benchmark results\n\n"
+     << "Machine: " << machine() << "  \nDate: " << today()
+     << "  \nCommand: `bash bench/run.sh` (build/bin/hil-bench all). Release build "
+        "(RelWithDebInfo, -O2).\n\n";
+
+  const PlantFigures plant = plantCost(20000);
+  std::fprintf(stderr, "plant: %.1f us per period, core %.1f us\n", plant.plant_step_us,
+               plant.core_period_us);
+
+  md << "## Lockstep closed loop\n\n"
+     << "Daemon (`hil-emulator`) and controller (the real drive client and semi-closed loop,\n"
+     << "holding the home pose) in separate processes, " << cycles
+     << " cycles each. The bare limit is one ZeroMQ round trip of the same message sizes\n"
+     << "(a DEALER/ROUTER ping-pong between two processes) plus one emulator period, measured in "
+        "this run.\n\n"
+     << "| transport | closed loop cycles/s | round trip p50 / p90 / p99 / max (us) | ping-pong "
+        "cycles/s | bare limit cycles/s | ratio |\n"
+     << "|---|---|---|---|---|---|\n";
+  long rss_kb = 0;
+  for (const std::string transport : {"ipc", "tcp"}) {
+    const std::string drive =
+        transport == "ipc" ? "ipc:///tmp/hil-bench-" + pid + "-drive" : "tcp://127.0.0.1:47101";
+    const std::string session = "ipc:///tmp/hil-bench-" + pid + "-session";
+    Daemon d = startDaemon(drive, session, "lockstep");
+    const ClosedLoop loop = closedLoop(drive, cycles, false);
+    rss_kb = std::max(rss_kb, peakRssKb(d.process.pid()));
+    d.process.stop();
+    const std::string pp_ep =
+        transport == "ipc" ? "ipc:///tmp/hil-bench-" + pid + "-pp" : "tcp://127.0.0.1:47102";
+    const LoopFigures pp = pingPong(pp_ep, loop.request_bytes, loop.reply_bytes, cycles);
+    const double bare = 1.0 / (1.0 / pp.cycles_per_s + plant.core_period_us * 1e-6);
+    std::snprintf(line, sizeof line, "| %s | %.0f | %s | %.0f | %.0f | %.2f |\n", transport.c_str(),
+                  loop.figures.cycles_per_s, fmtP(loop.figures.rtt_us).c_str(), pp.cycles_per_s,
+                  bare, loop.figures.cycles_per_s / bare);
+    md << line;
+    std::fprintf(stderr, "%s: closed loop %.0f/s, ping-pong %.0f/s (%zu B / %zu B), bare %.0f/s\n",
+                 transport.c_str(), loop.figures.cycles_per_s, pp.cycles_per_s, loop.request_bytes,
+                 loop.reply_bytes, bare);
+  }
+  std::snprintf(
+      line, sizeof line,
+      "\n## Plant\n\n| figure | value |\n|---|---|\n| plant step, one 1 ms period (10 substeps, "
+      "5-DOF elastic arm, 2.2 kg) | %.1f us |\n"
+      "| whole emulator period (drives, plant, encoders, tracker, truth history) | %.1f us |\n",
+      plant.plant_step_us, plant.core_period_us);
+  md << line;
+
+  // Realtime: the bare sleep loop first, then the daemon at 1 kHz.
+  const int periods = realtime_s * 1000;
+  const SleepFigures bare = bareSleepLoop(periods);
+  const std::string drive = "ipc:///tmp/hil-bench-" + pid + "-rt-drive";
+  const std::string session = "ipc:///tmp/hil-bench-" + pid + "-rt-session";
+  Daemon d = startDaemon(drive, session, "realtime");
+  const ClosedLoop rt = closedLoop(drive, periods, true);
+  zmq::context_t ctx(1);
+  hil::net::SessionClient sc(ctx, session);
+  const auto st = sc.status();
+  rss_kb = std::max(rss_kb, peakRssKb(d.process.pid()));
+  d.process.stop();
+  const double late_share = static_cast<double>(st.late_periods()) /
+                            static_cast<double>(std::max<uint64_t>(1, st.step()));
+  md << "\n## Realtime, 1 kHz for " << realtime_s << " s\n\n"
+     << "A period is late when it starts after the next period's deadline. Command-to-feedback\n"
+     << "latency: from sending a command to receiving the first feedback that carries it (the\n"
+     << "emulator latches commands at its period boundary, so up to one period plus wake-up).\n\n"
+     << "| figure | bare clock_nanosleep loop | emulator daemon |\n|---|---|---|\n";
+  std::snprintf(line, sizeof line, "| late periods | %.3f %% | %.3f %% (%llu of %llu) |\n",
+                bare.late_share * 100, late_share * 100,
+                static_cast<unsigned long long>(st.late_periods()),
+                static_cast<unsigned long long>(st.step()));
+  md << line;
+  md << "| wake-up after deadline p50 / p90 / p99 / max (us) | " << fmtP(bare.wake_us)
+     << " | - |\n";
+  md << "| command-to-feedback p50 / p90 / p99 / max (us) | - | " << fmtP(rt.figures.rtt_us)
+     << " |\n";
+  std::snprintf(
+      line, sizeof line,
+      "\n## Memory\n\n| figure | value |\n|---|---|\n| daemon peak RSS (VmHWM) | %.1f MB |\n",
+      static_cast<double>(rss_kb) / 1024.0);
+  md << line;
+  std::ofstream(out_path) << md.str();
+  std::fprintf(stderr, "%s", md.str().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-bench: speed and memory figures of the vertical slice"};
+  app.require_subcommand(1);
+  auto* all = app.add_subcommand("all", "run every benchmark and write the results");
+  int cycles = 50000, realtime_s = 30;
+  std::string out = kSrc + "/bench/RESULTS.md";
+  all->add_option("--cycles", cycles, "lockstep cycles per transport")->capture_default_str();
+  all->add_option("--realtime-s", realtime_s, "realtime run length")->capture_default_str();
+  all->add_option("--out", out, "results file")->capture_default_str();
+  auto* pong = app.add_subcommand("pong", "ping-pong echo server (used by 'all')");
+  std::string endpoint;
+  size_t reply_bytes = 150;
+  pong->add_option("--endpoint", endpoint)->required();
+  pong->add_option("--reply-bytes", reply_bytes);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*pong) return runPong(endpoint, reply_bytes);
+    return runAll(cycles, realtime_s, out);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hil-bench: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,14 @@
+find_package(nlohmann_json REQUIRED)
+add_library(hil_client_core STATIC
+  hilctl/contour_error.cpp
+  hilctl/truth_recorder.cpp
+  hilctl/private_daemon.cpp
+  hilctl/circle_experiment.cpp)
+target_include_directories(hil_client_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_client_core PUBLIC hil_common nlohmann_json::nlohmann_json PRIVATE hil_warnings)
+
+add_executable(hilctl hilctl/main.cpp)
+target_link_libraries(hilctl PRIVATE hil_client_core CLI11::CLI11 hil_warnings)
+# GCC 12 reports false maybe-uninitialized warnings inside nlohmann::json's iterators
+# when they are inlined into main (a known GCC 12 issue); not in our code.
+target_compile_options(hilctl PRIVATE -Wno-maybe-uninitialized)

@@ -1,0 +1,44 @@
+#pragma once
+// `hilctl experiment circle`: the DOB-DPF paper's contouring test. For each case (a
+// controller config and a payload) it resets the emulator, runs hil-controller against
+// it as a separate process, pages the ground truth out as the run goes, and computes
+// the contour error over the circle.
+#include <string>
+#include <vector>
+
+#include "hilctl/contour_error.h"
+
+namespace hil::client {
+
+struct ExperimentOptions {
+  std::string experiment_file;    // YAML: emulator config, controllers, cases, program
+  std::string emulator_endpoint;  // a running daemon's session endpoint; empty: a private one
+  std::string out_dir;            // controller logs and summaries
+  std::string bin_dir;            // where hil-emulator and hil-controller are
+  bool quiet = false;
+};
+
+struct PaperRow {
+  std::string controller;
+  double payload_kg = 0.0;
+  ErrorStats stats;
+};
+
+struct CaseResult {
+  std::string controller;
+  double payload_kg = 0.0;
+  ErrorStats contour_mm;  // from ground truth
+};
+
+struct ExperimentResult {
+  std::vector<CaseResult> cases;
+  std::vector<PaperRow> paper;
+  std::string out_dir;
+};
+
+ExperimentResult runCircleExperiment(const ExperimentOptions& options);
+
+std::string formatTable(const ExperimentResult& r);
+std::string formatJson(const ExperimentResult& r);
+
+}  // namespace hil::client

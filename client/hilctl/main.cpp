@@ -1,0 +1,140 @@
+// hilctl: the command-line client of the emulator daemon's session channel, and the
+// experiment runner. Every failure prints one line and exits non-zero.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <zmq.hpp>
+
+#include "hil/net/session_client.h"
+#include "hil/util/child_process.h"
+#include "hilctl/circle_experiment.h"
+
+namespace {
+
+using nlohmann::json;
+
+const char* modeName(hil::v1::TimingMode m) {
+  return m == hil::v1::TIMING_MODE_REALTIME ? "realtime" : "lockstep";
+}
+
+json statusJson(const hil::v1::StatusReply& s) {
+  return {{"robot", s.robot_name()},
+          {"joints", s.joint_count()},
+          {"timing_mode", modeName(s.timing_mode())},
+          {"control_period_ns", s.control_period_ns()},
+          {"drive_endpoint", s.drive_endpoint()},
+          {"step", s.step()},
+          {"emulator_time_ns", s.emulator_time_ns()},
+          {"controller_connected", s.controller_connected()},
+          {"controller_name", s.controller_name()},
+          {"drives_enabled", s.drives_enabled()},
+          {"payload_kg", s.payload_kg()},
+          {"commands_applied", s.commands_applied()},
+          {"commands_rejected", s.commands_rejected()},
+          {"late_periods", s.late_periods()},
+          {"watchdog_trips", s.watchdog_trips()},
+          {"malformed_messages", s.malformed_messages()}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hilctl: control and script the hil-arm emulator daemon"};
+  app.require_subcommand(1);
+  std::string endpoint = "ipc:///tmp/hil-session";
+  bool as_json = false;
+  int timeout_ms = 3000;
+  app.add_option(
+         "-e,--emulator", endpoint,
+         "the daemon's session endpoint (experiment: without it, a private daemon is started)")
+      ->capture_default_str();
+  app.add_flag("--json", as_json, "print one JSON object");
+  app.add_option("--timeout-ms", timeout_ms, "reply timeout")->capture_default_str();
+
+  auto* status = app.add_subcommand("status", "daemon status and counters");
+  auto* reset = app.add_subcommand("reset", "put the arm at rest at a joint configuration");
+  std::vector<double> reset_q;
+  reset->add_option("--q", reset_q, "joint angles in rad (default: the configured home)")
+      ->delimiter(',');
+  auto* payload =
+      app.add_subcommand("payload", "attach (mass > 0) or detach (0) the flange payload");
+  double mass = 0.0;
+  payload->add_option("mass_kg", mass, "payload mass in kg")->required();
+  auto* truth = app.add_subcommand("truth", "ground truth now (for evaluation only)");
+  auto* experiment = app.add_subcommand("experiment", "run a scripted experiment");
+  std::string name;
+  hil::client::ExperimentOptions eopt;
+  experiment->add_option("name", name, "experiment: circle")
+      ->required()
+      ->check(CLI::IsMember({"circle"}));
+  experiment->add_option("--file", eopt.experiment_file,
+                         "experiment YAML (default: configs/experiments/NAME.yaml)");
+  experiment->add_option("--out", eopt.out_dir,
+                         "folder for controller logs (default: a temp folder)");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*experiment) {
+      if (eopt.experiment_file.empty()) {
+        eopt.experiment_file =
+            std::string(HIL_SOURCE_DIR) + "/configs/experiments/" + name + ".yaml";
+      }
+      // An explicit --emulator means "that daemon"; without it hilctl starts its own.
+      if (app.get_option("--emulator")->count() > 0) eopt.emulator_endpoint = endpoint;
+      eopt.bin_dir = hil::executableDir();
+      eopt.quiet = as_json;
+      const auto r = hil::client::runCircleExperiment(eopt);
+      std::printf("%s\n", as_json ? hil::client::formatJson(r).c_str()
+                                  : hil::client::formatTable(r).c_str());
+      return 0;
+    }
+    zmq::context_t ctx(1);
+    hil::net::SessionClient session(ctx, endpoint, std::chrono::milliseconds(timeout_ms));
+    if (*status) {
+      const auto s = session.status();
+      if (as_json) {
+        std::printf("%s\n", statusJson(s).dump().c_str());
+      } else {
+        for (const auto& [k, v] : statusJson(s).items())
+          std::printf("%-20s %s\n", k.c_str(), v.dump().c_str());
+      }
+    } else if (*reset) {
+      hil::v1::SessionRequest req;
+      for (double q : reset_q) req.mutable_reset()->add_joint_position_rad(q);
+      if (reset_q.empty()) req.mutable_reset();
+      const auto rep = session.call(req).reset();
+      const std::vector<double> q(rep.joint_position_rad().begin(), rep.joint_position_rad().end());
+      std::printf("%s\n", as_json ? json{{"joint_position_rad", q}}.dump().c_str()
+                                  : ("reset to " + json(q).dump() + " rad").c_str());
+    } else if (*payload) {
+      const auto rep = session.setPayload(mass);
+      std::printf("%s\n", as_json ? json{{"payload_kg", rep.mass_kg()}}.dump().c_str()
+                                  : ("payload " + std::to_string(rep.mass_kg()) + " kg").c_str());
+    } else if (*truth) {
+      const auto rep = session.groundTruth(false, 0, 1);
+      if (rep.samples_size() != 1) throw std::runtime_error("the daemon returned no ground truth");
+      const auto& s = rep.samples(0);
+      const json j{
+          {"step", s.step()},
+          {"time_ns", s.time_ns()},
+          {"link_position_rad",
+           std::vector<double>(s.link_position_rad().begin(), s.link_position_rad().end())},
+          {"motor_position_rad",
+           std::vector<double>(s.motor_position_rad().begin(), s.motor_position_rad().end())},
+          {"flange_position_m",
+           {s.flange_position_m().x(), s.flange_position_m().y(), s.flange_position_m().z()}}};
+      if (as_json) {
+        std::printf("%s\n", j.dump().c_str());
+      } else {
+        for (const auto& [k, v] : j.items()) std::printf("%-20s %s\n", k.c_str(), v.dump().c_str());
+      }
+    }
+    return 0;
+  } catch (const hil::net::SessionRefused& e) {
+    std::fprintf(stderr, "hilctl: refused (%s): %s\n", hil::toString(e.code()), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hilctl: %s\n", e.what());
+    return 1;
+  }
+}

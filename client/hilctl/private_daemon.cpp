@@ -1,0 +1,41 @@
+#include "hilctl/private_daemon.h"
+
+#include <unistd.h>
+
+#include <stdexcept>
+#include <thread>
+#include <zmq.hpp>
+
+#include "hil/net/session_client.h"
+
+namespace hil::client {
+
+PrivateDaemon::PrivateDaemon(const std::string& binary, const std::string& config,
+                             const std::string& log_path) {
+  const std::string base = "ipc:///tmp/hilctl-" + std::to_string(getpid());
+  drive_ = base + "-drive";
+  session_ = base + "-session";
+  process_ = ChildProcess::start(
+      {binary, "--config", config, "--drive", drive_, "--session", session_}, log_path);
+  zmq::context_t ctx(1);
+  net::SessionClient probe(ctx, session_, std::chrono::milliseconds(200));
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    if (auto code = process_.wait(std::chrono::milliseconds(0))) {
+      throw std::runtime_error("the private hil-emulator exited at start-up with code " +
+                               std::to_string(*code) + " (see " + log_path + ")");
+    }
+    try {
+      probe.status();
+      return;
+    } catch (const net::SessionTimeout&) {
+    }
+  }
+  throw std::runtime_error("the private hil-emulator did not answer within 10 s (see " + log_path +
+                           ")");
+}
+
+PrivateDaemon::~PrivateDaemon() {
+  process_.stop();
+}
+
+}  // namespace hil::client

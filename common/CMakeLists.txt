@@ -1,0 +1,16 @@
+# The small library that emulator/, controller/ and client/ share: plain frame types and
+# their protobuf convert layer, socket set-up, the session client, the robot description
+# loader and config/YAML helpers. The three never include each other's headers.
+add_library(hil_common STATIC
+  hil/wire/drive_codec.cpp
+  hil/wire/error_code.cpp
+  hil/net/socket_factory.cpp
+  hil/net/session_client.cpp
+  hil/robot/robot_description.cpp
+  hil/util/config_error.cpp
+  hil/util/child_process.cpp
+  hil/util/yaml_reader.cpp)
+target_include_directories(hil_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hil_common
+  PUBLIC hil_proto cppzmq Eigen3::Eigen yaml-cpp
+  PRIVATE hil_warnings urdfdom::urdfdom_model)

@@ -1,0 +1,78 @@
+#include "hil/net/session_client.h"
+
+#include "hil/net/socket_factory.h"
+
+namespace hil::net {
+
+SessionClient::SessionClient(zmq::context_t& ctx, std::string endpoint,
+                             std::chrono::milliseconds timeout)
+    : ctx_(ctx), endpoint_(std::move(endpoint)), timeout_(timeout) {
+  connect();
+}
+
+void SessionClient::connect() {
+  socket_ = makeSocket(ctx_, zmq::socket_type::dealer, sessionLimits());
+  socket_.connect(endpoint_);
+}
+
+v1::SessionReply SessionClient::call(v1::SessionRequest request) {
+  const uint64_t id = next_id_++;
+  request.set_request_id(id);
+  const std::string bytes = request.SerializeAsString();
+  const auto deadline = std::chrono::steady_clock::now() + timeout_;
+  if (!socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) {
+    connect();
+    throw SessionTimeout("session endpoint " + endpoint_ + " is not accepting requests");
+  }
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+    if (left.count() <= 0 || zmq::poll(&item, 1, left) == 0) {
+      connect();
+      throw SessionTimeout("no reply from the emulator at " + endpoint_ + " within " +
+                           std::to_string(timeout_.count()) + " ms (is hil-emulator running?)");
+    }
+    zmq::message_t msg;
+    if (!socket_.recv(msg, zmq::recv_flags::dontwait)) continue;
+    v1::SessionReply reply;
+    if (!reply.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) {
+      throw SessionRefused(ErrorCode::kMalformed, "the emulator's reply did not parse");
+    }
+    if (reply.request_id() != id) continue;  // a late reply to an earlier, timed-out request
+    if (reply.has_error()) {
+      throw SessionRefused(static_cast<ErrorCode>(reply.error().code()), reply.error().message());
+    }
+    return reply;
+  }
+}
+
+v1::StatusReply SessionClient::status() {
+  v1::SessionRequest r;
+  r.mutable_status();
+  return call(r).status();
+}
+
+v1::ResetReply SessionClient::reset() {
+  v1::SessionRequest r;
+  r.mutable_reset();
+  return call(r).reset();
+}
+
+v1::PayloadReply SessionClient::setPayload(double mass_kg) {
+  v1::SessionRequest r;
+  r.mutable_set_payload()->set_mass_kg(mass_kg);
+  return call(r).payload();
+}
+
+v1::GroundTruthReply SessionClient::groundTruth(bool history, uint64_t from_step,
+                                                uint32_t max_samples) {
+  v1::SessionRequest r;
+  auto* g = r.mutable_ground_truth();
+  g->set_history(history);
+  g->set_from_step(from_step);
+  g->set_max_samples(max_samples);
+  return call(r).ground_truth();
+}
+
+}  // namespace hil::net

@@ -1,0 +1,57 @@
+#pragma once
+// Request/reply client for the daemon's session channel. A DEALER with a receive
+// timeout: a dead daemon gives a SessionTimeout, never a hang; after a timeout the
+// socket is rebuilt so that a late reply cannot be taken for the next request's.
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <zmq.hpp>
+
+#include "hil/v1/session.pb.h"
+#include "hil/wire/error_code.h"
+
+namespace hil::net {
+
+class SessionTimeout : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The daemon answered with a typed error.
+class SessionRefused : public std::runtime_error {
+ public:
+  SessionRefused(ErrorCode code, const std::string& message)
+      : std::runtime_error(message), code_(code) {}
+  ErrorCode code() const { return code_; }
+
+ private:
+  ErrorCode code_;
+};
+
+class SessionClient {
+ public:
+  SessionClient(zmq::context_t& ctx, std::string endpoint,
+                std::chrono::milliseconds timeout = std::chrono::milliseconds(3000));
+
+  // Sends the request (request_id is filled in) and returns the reply; throws
+  // SessionTimeout or SessionRefused.
+  v1::SessionReply call(v1::SessionRequest request);
+
+  v1::StatusReply status();
+  v1::ResetReply reset();
+  v1::PayloadReply setPayload(double mass_kg);
+  v1::GroundTruthReply groundTruth(bool history, uint64_t from_step, uint32_t max_samples);
+
+  const std::string& endpoint() const { return endpoint_; }
+
+ private:
+  void connect();
+
+  zmq::context_t& ctx_;
+  std::string endpoint_;
+  std::chrono::milliseconds timeout_;
+  zmq::socket_t socket_;
+  uint64_t next_id_ = 1;
+};
+
+}  // namespace hil::net

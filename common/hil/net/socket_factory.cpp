@@ -1,0 +1,52 @@
+#include "hil/net/socket_factory.h"
+
+#include <stdexcept>
+
+namespace hil::net {
+
+SocketLimits driveLimits() {
+  SocketLimits l;
+  l.max_message_bytes = 64 * 1024;
+  l.high_water_mark = 100;
+  return l;
+}
+
+SocketLimits sessionLimits() {
+  SocketLimits l;
+  l.max_message_bytes = 16 << 20;
+  l.high_water_mark = 100;
+  return l;
+}
+
+zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits) {
+  zmq::socket_t s(ctx, type);
+  s.set(zmq::sockopt::linger, 0);
+  s.set(zmq::sockopt::maxmsgsize, limits.max_message_bytes);
+  s.set(zmq::sockopt::sndhwm, limits.high_water_mark);
+  s.set(zmq::sockopt::rcvhwm, limits.high_water_mark);
+  s.set(zmq::sockopt::heartbeat_ivl, limits.heartbeat_ivl_ms);
+  s.set(zmq::sockopt::heartbeat_timeout, limits.heartbeat_timeout_ms);
+  s.set(zmq::sockopt::heartbeat_ttl, limits.heartbeat_timeout_ms);
+  if (type == zmq::socket_type::router) {
+    // A reply to a peer that has gone is an error we see, not a silent drop.
+    s.set(zmq::sockopt::router_mandatory, 1);
+  }
+  return s;
+}
+
+void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what) {
+  try {
+    socket.bind(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw std::runtime_error(std::string("cannot bind the ") + what + " endpoint '" + endpoint +
+                             "': " + e.what());
+  }
+}
+
+std::string ipcPath(const std::string& endpoint) {
+  const std::string prefix = "ipc://";
+  if (endpoint.rfind(prefix, 0) != 0) return {};
+  return endpoint.substr(prefix.size());
+}
+
+}  // namespace hil::net

@@ -1,0 +1,30 @@
+#pragma once
+// Every socket of the project is made here, so that each endpoint gets an explicit
+// maximum message size, bounded high-water marks, LINGER 0 and heartbeats.
+#include <cstdint>
+#include <string>
+#include <zmq.hpp>
+
+namespace hil::net {
+
+struct SocketLimits {
+  int64_t max_message_bytes = 1 << 20;
+  int high_water_mark = 1000;
+  int heartbeat_ivl_ms = 1000;
+  int heartbeat_timeout_ms = 3000;
+};
+
+// Drive channel: small frames, a short queue (stale commands are worthless).
+SocketLimits driveLimits();
+// Session channel: ground-truth pages can be a few MB.
+SocketLimits sessionLimits();
+
+zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits);
+
+// A throwing bind with a message naming the endpoint.
+void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what);
+
+// Path of an ipc:// endpoint, or empty.
+std::string ipcPath(const std::string& endpoint);
+
+}  // namespace hil::net

@@ -1,0 +1,39 @@
+#pragma once
+// Starting and stopping the project's own processes (daemon, controller) from the
+// client, the integration tests and the benchmarks.
+#include <sys/types.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hil {
+
+class ChildProcess {
+ public:
+  // Starts `argv[0]` (a path) with the arguments; stdout/stderr go to `log_path` when
+  // given, else they are inherited. Throws std::runtime_error if it cannot start.
+  static ChildProcess start(const std::vector<std::string>& argv, const std::string& log_path = {});
+  ChildProcess() = default;
+  ChildProcess(ChildProcess&& o) noexcept;
+  ChildProcess& operator=(ChildProcess&& o) noexcept;
+  ~ChildProcess();  // SIGKILLs a process still running
+
+  bool running();
+  // The exit code (128 + signal if killed), or nothing if still running after `timeout`.
+  std::optional<int> wait(std::chrono::milliseconds timeout);
+  // SIGTERM, then SIGKILL after `grace`. Returns the exit code.
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(3000));
+  void signal(int sig);
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+};
+
+// Folder of the running executable (to find its sibling binaries).
+std::string executableDir();
+
+}  // namespace hil

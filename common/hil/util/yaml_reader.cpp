@@ -1,0 +1,158 @@
+#include "hil/util/yaml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+namespace hil {
+
+YamlReader YamlReader::load(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw ConfigError(path, "", "file not found");
+  try {
+    return YamlReader(YAML::LoadFile(path), path, "");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path, "", std::string("not valid YAML: ") + e.what());
+  }
+}
+
+YamlReader::YamlReader(YAML::Node node, std::string file, std::string key)
+    : node_(std::move(node)), file_(std::move(file)), key_(std::move(key)) {}
+
+std::string YamlReader::keyPath(const std::string& key) const {
+  return key_.empty() ? key : key_ + "." + key;
+}
+
+void YamlReader::fail(const std::string& key, const std::string& what) const {
+  throw ConfigError(file_, keyPath(key), what);
+}
+
+bool YamlReader::has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+YAML::Node YamlReader::get(const std::string& key) const {
+  if (!node_.IsMap()) throw ConfigError(file_, key_, "expected a mapping");
+  YAML::Node n = node_[key];
+  if (!n.IsDefined() || n.IsNull()) fail(key, "required key is missing");
+  return n;
+}
+
+YamlReader YamlReader::child(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsMap()) fail(key, "expected a mapping");
+  return YamlReader(n, file_, keyPath(key));
+}
+
+std::vector<YamlReader> YamlReader::list(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsSequence()) fail(key, "expected a list");
+  std::vector<YamlReader> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    out.emplace_back(n[i], file_, keyPath(key) + "[" + std::to_string(i) + "]");
+  }
+  return out;
+}
+
+namespace {
+double asDouble(const YamlReader& r, const YAML::Node& n, const std::string& key) {
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    r.fail(key, "expected a number, got '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "'");
+  }
+}
+
+std::string range(double lo, double hi) {
+  std::ostringstream s;
+  s << "[" << lo << ", " << hi << "]";
+  return s.str();
+}
+}  // namespace
+
+double YamlReader::number(const std::string& key, double lo, double hi) const {
+  const double v = asDouble(*this, get(key), key);
+  if (!std::isfinite(v)) fail(key, "must be finite");
+  if (v < lo || v > hi) {
+    std::ostringstream s;
+    s << v << " is outside " << range(lo, hi);
+    fail(key, s.str());
+  }
+  return v;
+}
+
+double YamlReader::number(const std::string& key, double lo, double hi, double fallback) const {
+  return has(key) ? number(key, lo, hi) : fallback;
+}
+
+int64_t YamlReader::integer(const std::string& key, int64_t lo, int64_t hi) const {
+  YAML::Node n = get(key);
+  int64_t v = 0;
+  try {
+    v = n.as<int64_t>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected an integer");
+  }
+  if (v < lo || v > hi) {
+    fail(key, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "]");
+  }
+  return v;
+}
+
+int64_t YamlReader::integer(const std::string& key, int64_t lo, int64_t hi,
+                            int64_t fallback) const {
+  return has(key) ? integer(key, lo, hi) : fallback;
+}
+
+bool YamlReader::boolean(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  try {
+    return get(key).as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected true or false");
+  }
+}
+
+std::string YamlReader::text(const std::string& key) const {
+  YAML::Node n = get(key);
+  if (!n.IsScalar()) fail(key, "expected a string");
+  return n.Scalar();
+}
+
+std::string YamlReader::text(const std::string& key, const std::string& fallback) const {
+  return has(key) ? text(key) : fallback;
+}
+
+std::vector<double> YamlReader::numbers(const std::string& key, size_t count, double lo,
+                                        double hi) const {
+  YAML::Node n = get(key);
+  if (!n.IsSequence() || n.size() != count) {
+    fail(key, "expected a list of " + std::to_string(count) + " numbers");
+  }
+  std::vector<double> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    const double v = asDouble(*this, n[i], k);
+    if (!std::isfinite(v) || v < lo || v > hi)
+      fail(k, "must be a finite number in " + range(lo, hi));
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string YamlReader::path(const std::string& key) const {
+  std::filesystem::path p(text(key));
+  if (p.is_relative()) p = std::filesystem::path(file_).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+void YamlReader::onlyKeys(const std::vector<std::string>& known) const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (std::find(known.begin(), known.end(), k) == known.end()) fail(k, "unknown key");
+  }
+}
+
+}  // namespace hil

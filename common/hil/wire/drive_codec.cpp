@@ -1,0 +1,231 @@
+#include "hil/wire/drive_codec.h"
+
+#include <google/protobuf/arena.h>
+
+#include <array>
+#include <vector>
+
+#include "hil/v1/drive.pb.h"
+
+namespace hil {
+namespace {
+
+// Each decode or encode resets its arena and builds the message in the arena's first
+// block, which we own: protobuf then never asks the heap for memory in the cycle.
+constexpr size_t kArenaBytes = 64 * 1024;
+
+class ArenaSlot {
+ public:
+  ArenaSlot() : block_(kArenaBytes), arena_(options()) {}
+  google::protobuf::Arena& fresh() {
+    arena_.Reset();
+    return arena_;
+  }
+
+ private:
+  google::protobuf::ArenaOptions options() {
+    google::protobuf::ArenaOptions o;
+    o.initial_block = block_.data();
+    o.initial_block_size = block_.size();
+    return o;
+  }
+  std::vector<char> block_;
+  google::protobuf::Arena arena_;
+};
+
+v1::TimingMode toWire(TimingMode m) {
+  return m == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME : v1::TIMING_MODE_LOCKSTEP;
+}
+
+}  // namespace
+
+struct DriveCodec::Impl {
+  ArenaSlot decode_arena;
+  ArenaSlot encode_arena;
+  std::array<uint8_t, kMaxFrameBytes> out{};
+  std::string scratch;  // only for the setup-time messages (handshake, error)
+
+  template <typename Msg>
+  std::span<const uint8_t> serialize(const Msg& msg) {
+    const size_t n = msg.ByteSizeLong();
+    if (n > out.size()) return {};
+    msg.SerializeWithCachedSizesToArray(out.data());
+    return {out.data(), n};
+  }
+};
+
+DriveCodec::DriveCodec() : impl_(std::make_unique<Impl>()) {}
+DriveCodec::~DriveCodec() = default;
+
+ControllerMessageKind DriveCodec::decodeControllerMessage(const void* data, size_t size,
+                                                          DriveCommandFrame& command,
+                                                          HelloInfo& hello, WireError& error) {
+  auto* msg =
+      google::protobuf::Arena::CreateMessage<v1::ControllerMessage>(&impl_->decode_arena.fresh());
+  if (size > kMaxFrameBytes || !msg->ParseFromArray(data, static_cast<int>(size))) {
+    error = {ErrorCode::kMalformed, "drive message is not a hil.v1.ControllerMessage"};
+    return ControllerMessageKind::kInvalid;
+  }
+  switch (msg->msg_case()) {
+    case v1::ControllerMessage::kHello:
+      hello.protocol_version = msg->hello().protocol_version();
+      hello.client_name = msg->hello().client_name().substr(0, 64);
+      return ControllerMessageKind::kHello;
+    case v1::ControllerMessage::kCommand: {
+      const auto& c = msg->command();
+      if (c.voltage_size() > kMaxJoints) {
+        error = {ErrorCode::kWrongJointCount,
+                 "command carries more voltages than any robot has joints"};
+        return ControllerMessageKind::kInvalid;
+      }
+      command.sequence = c.sequence();
+      command.controller_time_ns = c.controller_time_ns();
+      command.enable = c.enable();
+      command.joint_count = c.voltage_size();
+      for (int i = 0; i < c.voltage_size(); ++i)
+        command.voltage[static_cast<size_t>(i)] = c.voltage(i);
+      return ControllerMessageKind::kCommand;
+    }
+    case v1::ControllerMessage::kGoodbye:
+      return ControllerMessageKind::kGoodbye;
+    case v1::ControllerMessage::MSG_NOT_SET:
+      break;
+  }
+  error = {ErrorCode::kUnknownMessage, "drive message carries no hello, command or goodbye"};
+  return ControllerMessageKind::kInvalid;
+}
+
+std::span<const uint8_t> DriveCodec::encodeFeedback(const DriveFeedbackFrame& f) {
+  auto* msg =
+      google::protobuf::Arena::CreateMessage<v1::EmulatorMessage>(&impl_->encode_arena.fresh());
+  auto* fb = msg->mutable_feedback();
+  fb->set_sequence(f.sequence);
+  fb->set_emulator_time_ns(f.emulator_time_ns);
+  fb->mutable_encoder_counts()->Reserve(f.joint_count);
+  fb->mutable_status()->Reserve(f.joint_count);
+  for (int i = 0; i < f.joint_count; ++i) {
+    fb->add_encoder_counts(f.encoder_counts[static_cast<size_t>(i)]);
+    fb->add_status(f.status[static_cast<size_t>(i)]);
+  }
+  auto* t = fb->mutable_tracker();
+  t->set_valid(f.tracker.valid);
+  t->set_sample_time_ns(f.tracker.sample_time_ns);
+  t->mutable_position_m()->set_x(f.tracker.position_m[0]);
+  t->mutable_position_m()->set_y(f.tracker.position_m[1]);
+  t->mutable_position_m()->set_z(f.tracker.position_m[2]);
+  t->mutable_orientation()->set_w(f.tracker.orientation_wxyz[0]);
+  t->mutable_orientation()->set_x(f.tracker.orientation_wxyz[1]);
+  t->mutable_orientation()->set_y(f.tracker.orientation_wxyz[2]);
+  t->mutable_orientation()->set_z(f.tracker.orientation_wxyz[3]);
+  return impl_->serialize(*msg);
+}
+
+std::span<const uint8_t> DriveCodec::encodeHandshake(const HandshakeInfo& h) {
+  v1::EmulatorMessage msg;
+  auto* hs = msg.mutable_handshake();
+  hs->set_protocol_version(h.protocol_version);
+  hs->set_robot_name(h.robot_name);
+  hs->set_joint_count(static_cast<uint32_t>(h.joints.size()));
+  for (const auto& j : h.joints) {
+    auto* w = hs->add_joints();
+    w->set_name(j.name);
+    w->set_encoder_counts_per_rev(j.encoder_counts_per_rev);
+    w->set_gear_ratio(j.gear_ratio);
+    w->set_rated_torque_nm(j.rated_torque_nm);
+    w->set_voltage_limit_v(j.voltage_limit_v);
+  }
+  hs->set_control_period_ns(h.control_period_ns);
+  hs->set_timing_mode(toWire(h.timing_mode));
+  hs->set_watchdog_periods(h.watchdog_periods);
+  return impl_->serialize(msg);
+}
+
+std::span<const uint8_t> DriveCodec::encodeError(const WireError& e) {
+  v1::EmulatorMessage msg;
+  msg.mutable_error()->set_code(static_cast<v1::ErrorCode>(e.code));
+  msg.mutable_error()->set_message(e.message.substr(0, 1024));
+  return impl_->serialize(msg);
+}
+
+std::span<const uint8_t> DriveCodec::encodeHello(const HelloInfo& h) {
+  v1::ControllerMessage msg;
+  msg.mutable_hello()->set_protocol_version(h.protocol_version);
+  msg.mutable_hello()->set_client_name(h.client_name);
+  return impl_->serialize(msg);
+}
+
+std::span<const uint8_t> DriveCodec::encodeCommand(const DriveCommandFrame& c) {
+  auto* msg =
+      google::protobuf::Arena::CreateMessage<v1::ControllerMessage>(&impl_->encode_arena.fresh());
+  auto* cmd = msg->mutable_command();
+  cmd->set_sequence(c.sequence);
+  cmd->set_controller_time_ns(c.controller_time_ns);
+  cmd->set_enable(c.enable);
+  cmd->mutable_voltage()->Reserve(c.joint_count);
+  for (int i = 0; i < c.joint_count; ++i) cmd->add_voltage(c.voltage[static_cast<size_t>(i)]);
+  return impl_->serialize(*msg);
+}
+
+std::span<const uint8_t> DriveCodec::encodeGoodbye() {
+  v1::ControllerMessage msg;
+  msg.mutable_goodbye();
+  return impl_->serialize(msg);
+}
+
+EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t size,
+                                                      DriveFeedbackFrame& f,
+                                                      HandshakeInfo& handshake, WireError& error) {
+  auto* msg =
+      google::protobuf::Arena::CreateMessage<v1::EmulatorMessage>(&impl_->decode_arena.fresh());
+  if (size > kMaxFrameBytes || !msg->ParseFromArray(data, static_cast<int>(size))) {
+    error = {ErrorCode::kMalformed, "drive message is not a hil.v1.EmulatorMessage"};
+    return EmulatorMessageKind::kInvalid;
+  }
+  switch (msg->msg_case()) {
+    case v1::EmulatorMessage::kFeedback: {
+      const auto& fb = msg->feedback();
+      if (fb.encoder_counts_size() > kMaxJoints || fb.status_size() != fb.encoder_counts_size()) {
+        error = {ErrorCode::kWrongJointCount, "feedback joint arrays are inconsistent"};
+        return EmulatorMessageKind::kInvalid;
+      }
+      f.sequence = fb.sequence();
+      f.emulator_time_ns = fb.emulator_time_ns();
+      f.joint_count = fb.encoder_counts_size();
+      for (int i = 0; i < f.joint_count; ++i) {
+        f.encoder_counts[static_cast<size_t>(i)] = fb.encoder_counts(i);
+        f.status[static_cast<size_t>(i)] = fb.status(i);
+      }
+      const auto& t = fb.tracker();
+      f.tracker.valid = t.valid();
+      f.tracker.sample_time_ns = t.sample_time_ns();
+      f.tracker.position_m = {t.position_m().x(), t.position_m().y(), t.position_m().z()};
+      f.tracker.orientation_wxyz = {t.orientation().w(), t.orientation().x(), t.orientation().y(),
+                                    t.orientation().z()};
+      return EmulatorMessageKind::kFeedback;
+    }
+    case v1::EmulatorMessage::kHandshake: {
+      const auto& hs = msg->handshake();
+      handshake.protocol_version = hs.protocol_version();
+      handshake.robot_name = hs.robot_name();
+      handshake.joints.clear();
+      for (const auto& j : hs.joints()) {
+        handshake.joints.push_back({j.name(), j.encoder_counts_per_rev(), j.gear_ratio(),
+                                    j.rated_torque_nm(), j.voltage_limit_v()});
+      }
+      handshake.control_period_ns = hs.control_period_ns();
+      handshake.timing_mode = hs.timing_mode() == v1::TIMING_MODE_REALTIME ? TimingMode::kRealtime
+                                                                           : TimingMode::kLockstep;
+      handshake.watchdog_periods = hs.watchdog_periods();
+      return EmulatorMessageKind::kHandshake;
+    }
+    case v1::EmulatorMessage::kError:
+      error = {static_cast<ErrorCode>(msg->error().code()), msg->error().message()};
+      return EmulatorMessageKind::kError;
+    case v1::EmulatorMessage::MSG_NOT_SET:
+      break;
+  }
+  error = {ErrorCode::kUnknownMessage, "drive message carries no known payload"};
+  return EmulatorMessageKind::kInvalid;
+}
+
+}  // namespace hil

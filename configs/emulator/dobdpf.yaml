@@ -1,0 +1,112 @@
+# The emulated DOB-DPF testbed (seeds/000, section 3): a 5-DOF arm with elastic joints
+# behind 1/100 planetary reducers, Yaskawa SGMAV motors with 20-bit encoders, torque-mode
+# drives taking +-10 V, and an HTC Vive tracker on the flange.
+robot:
+  urdf: ../robots/dobdpf_5dof.urdf
+
+timing:
+  mode: lockstep            # or realtime; hil-emulator --timing overrides
+  control_period_s: 0.001   # the paper's dSPACE sampling time (section 4.1)
+  substeps: 10              # 0.1 ms: omega*h <= 0.06 for the stiffest joint (BULLET-NOTES)
+
+# libfranka stops after 20 lost packets in a row; an EtherCAT SM watchdog is similar.
+watchdog_periods: 20
+# Commands up to 12 V are accepted and clipped at the drives' +-10 V input; beyond that
+# a command is a controller bug and is refused.
+command_range_v: 12.0
+history_samples: 65536      # 65 s of ground truth at 1 kHz, paged out by clients
+
+# Rest pose after a reset: the paper's start point (300, 0, 100) mm, tool down
+# (the paper's IK, eqs. 3-9, for this arm's DH table).
+home_rad: [-0.133732, 1.47254, -0.816078, 0.0, -2.22726]
+
+# The paper's 2.2 kg weight: a steel cylinder of 40 mm radius, 56 mm long, hung under
+# the flange; its centre 30 mm below the flange along the tool axis.
+payload:
+  com_in_flange_m: [0.0, 0.0, 0.03]
+  radius_m: 0.04
+  length_m: 0.056
+
+drive:
+  voltage_limit_v: 10.0     # the drives' analog torque input (section 4.1)
+  dac_bits: 16              # a 16-bit analog output, as on dSPACE MicroLabBox
+  current_loop_time_constant_s: 0.0002  # servo-amplifier current loop, ~800 Hz bandwidth
+
+# Per joint, in URDF order. Torques and frictions are joint-side (after the reducer).
+# Rotor inertias: SGMAV data-sheet rotor plus the reducer's input inertia.
+# Stiffness: the paper identifies but does not print it (section 3.3). Its links are
+# aluminium profiles, its reducers small planetary gears; the values below are
+# calibrated against the paper's *baseline* rows only (conventional controller, Table 1:
+# RMS 0.59 -> 2.30 mm, +1.71 mm with 2.2 kg), with joints 1-3 in the ratio of their
+# reducer sizes (PGX90 : PGX62) and the wrist reducers (PGX44) softer still.
+# Spring damping: about 3 % of critical for the link on its spring (structural damping).
+# Friction: reducer no-load torque of the order of 1-2 % of the rated output torque.
+joints:
+  - gear_ratio: 100
+    rated_torque_nm: 2.39             # SGMAV-08A
+    rotor_inertia_kgm2: 2.0e-4        # 1.5e-4 motor + 0.5e-4 PGX90 input
+    stiffness_nm_per_rad: 4900
+    spring_damping_nms_per_rad: 6.0
+    coulomb_friction_nm: 4.0
+    viscous_friction_nms_per_rad: 2.0
+    encoder_counts_per_rev: 1048576   # 20 bit
+    brake: true
+  - gear_ratio: 100
+    rated_torque_nm: 2.39             # SGMAV-08A
+    rotor_inertia_kgm2: 2.0e-4
+    stiffness_nm_per_rad: 4900
+    spring_damping_nms_per_rad: 4.0
+    coulomb_friction_nm: 4.0
+    viscous_friction_nms_per_rad: 2.0
+    encoder_counts_per_rev: 1048576
+    brake: true
+  - gear_ratio: 100
+    rated_torque_nm: 1.27             # SGMAV-04A
+    rotor_inertia_kgm2: 6.0e-5        # 4.5e-5 motor + 1.5e-5 PGX62 input
+    stiffness_nm_per_rad: 3050
+    spring_damping_nms_per_rad: 1.5
+    coulomb_friction_nm: 2.0
+    viscous_friction_nms_per_rad: 1.0
+    encoder_counts_per_rev: 1048576
+    brake: true
+  - gear_ratio: 100
+    rated_torque_nm: 0.159            # SGMAV-A5A class (DESIGN.md: the 0.159 N m figure)
+    rotor_inertia_kgm2: 5.0e-6        # 2.2e-6 motor + 2.8e-6 PGX44 input
+    stiffness_nm_per_rad: 800
+    spring_damping_nms_per_rad: 0.1
+    coulomb_friction_nm: 0.3
+    viscous_friction_nms_per_rad: 0.1
+    encoder_counts_per_rev: 1048576
+    brake: true
+  - gear_ratio: 100
+    rated_torque_nm: 0.159
+    rotor_inertia_kgm2: 5.0e-6
+    stiffness_nm_per_rad: 800
+    spring_damping_nms_per_rad: 0.1
+    coulomb_friction_nm: 0.3
+    viscous_friction_nms_per_rad: 0.1
+    encoder_counts_per_rev: 1048576
+    brake: true
+
+# HTC Vive tracker T1 on the flange (section 4.2): 0.1 mm accuracy in the paper's set-up.
+tracker:
+  rate_hz: 250
+  latency_s: 0.004
+  noise_m: 1.0e-4
+  t1_in_flange_m: [0.0, 0.05, 0.0]   # clamped beside the tool
+  base_station:                       # on a tripod 1.5 m off, looking at the worktable
+    xyz_m: [1.2, -0.9, 1.6]
+    rpy_deg: [0.0, 30.0, 143.0]
+  seed: 11
+
+# The unit as built: deviations from the nominal URDF and data sheets, seeded.
+as_built:
+  seed: 2024
+  mass_rel: 0.03            # machined parts, cables: a few per cent
+  com_m: 0.002
+  inertia_rel: 0.05
+  stiffness_rel: 0.05
+  friction_rel: 0.10
+  encoder_offset_rad: 0.002  # at the motor: 20 urad at the joint after homing
+  drive_gain_rel: 0.01
+  drive_offset_v: 0.002

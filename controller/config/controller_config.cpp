@@ -1,0 +1,115 @@
+#include "config/controller_config.h"
+
+#include <cmath>
+
+#include "hil/util/yaml_reader.h"
+
+namespace hil::ctl {
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, double lim) {
+  const auto v = r.numbers(key, 3, -lim, lim);
+  return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
+}
+}  // namespace
+
+ControllerConfig loadControllerConfig(const std::string& path) {
+  const YamlReader root = YamlReader::load(path);
+  root.onlyKeys({"robot_urdf", "kinematics", "law", "profiler_samples", "feedback_timeout_s",
+                 "velocity_filter_hz", "feedforward", "joints"});
+  ControllerConfig c;
+  c.file = path;
+  c.robot = loadRobotDescription(root.path("robot_urdf"));
+  const size_t n = c.robot.dof();
+
+  const YamlReader kin = root.child("kinematics");
+  kin.onlyKeys({"dh", "tool"});
+  const auto rows = kin.list("dh");
+  if (rows.size() != n) kin.fail("dh", "needs one row per URDF joint (" + std::to_string(n) + ")");
+  for (size_t i = 0; i < rows.size(); ++i) {
+    rows[i].onlyKeys({"d_m", "a_m", "alpha_deg", "theta_offset_deg"});
+    c.dh.push_back({rows[i].number("d_m", -10, 10), rows[i].number("a_m", -10, 10),
+                    rows[i].number("alpha_deg", -360, 360) * kDeg,
+                    rows[i].number("theta_offset_deg", -360, 360, 0.0) * kDeg});
+  }
+  const YamlReader tool = kin.child("tool");
+  tool.onlyKeys({"xyz_m", "rpy_deg"});
+  const Eigen::Vector3d rpy = vec3(tool, "rpy_deg", kDeg, 360);
+  c.tool.translation() = vec3(tool, "xyz_m", 1.0, 10);
+  c.tool.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                        .toRotationMatrix();
+
+  c.law = root.text("law", "conventional");
+  if (c.law != "conventional")
+    root.fail("law", "unknown law '" + c.law + "' (known: conventional)");
+  c.profiler_samples = static_cast<int>(root.integer("profiler_samples", 1, 10000, 100));
+  c.feedback_timeout_s = root.number("feedback_timeout_s", 0.001, 60.0, 1.0);
+  c.loop.velocity_filter_hz = root.number("velocity_filter_hz", 1.0, 1e5, 200.0);
+  if (root.has("feedforward")) {
+    const YamlReader ff = root.child("feedforward");
+    ff.onlyKeys({"dynamics", "deflection_compensation", "velocity"});
+    c.loop.dynamics_feedforward = ff.boolean("dynamics", true);
+    c.loop.deflection_compensation = ff.boolean("deflection_compensation", true);
+    c.loop.velocity_feedforward = ff.boolean("velocity", true);
+  }
+  const auto joints = root.list("joints");
+  if (joints.size() != n)
+    root.fail("joints", "needs one entry per URDF joint (" + std::to_string(n) + ")");
+  for (const YamlReader& j : joints) {
+    j.onlyKeys(
+        {"kp", "kv", "ki", "integrator_limit_nm", "stiffness_nm_per_rad", "rotor_inertia_kgm2"});
+    JointGains g;
+    g.kp = j.number("kp", 0.0, 1e4);
+    g.kv = j.number("kv", 0.0, 1e6);
+    g.ki = j.number("ki", 0.0, 1e8);
+    g.integrator_limit = j.number("integrator_limit_nm", 0.0, 1e5, 50.0);
+    g.stiffness = j.number("stiffness_nm_per_rad", 1.0, 1e9);
+    g.rotor_inertia = j.number("rotor_inertia_kgm2", 0.0, 1.0, 0.0);
+    c.gains.push_back(g);
+  }
+  return c;
+}
+
+PathProgram loadProgram(const std::string& path) {
+  const YamlReader root = YamlReader::load(path);
+  const YamlReader prog = root.child("program");
+  PathProgram p;
+  const Eigen::Vector3d dir = prog.has("tool_direction") ? vec3(prog, "tool_direction", 1.0, 10)
+                                                         : Eigen::Vector3d(0, 0, -1);
+  if (dir.norm() < 1e-6) prog.fail("tool_direction", "must not be zero");
+  for (const YamlReader& s : prog.list("segments")) {
+    Segment seg;
+    seg.tool_dir = dir;
+    const std::string type = s.text("type");
+    seg.tag = s.text("tag", "");
+    if (type == "dwell") {
+      s.onlyKeys({"type", "duration_s", "tag"});
+      seg.type = Segment::Type::kDwell;
+      seg.duration_s = s.number("duration_s", 0.0, 3600.0);
+    } else if (type == "linear") {
+      s.onlyKeys({"type", "to_mm", "feed_mm_s", "tool_direction", "tag"});
+      seg.type = Segment::Type::kLinear;
+      seg.to = vec3(s, "to_mm", 1e-3, 1e4);
+      seg.feed = s.number("feed_mm_s", 0.01, 5000.0) * 1e-3;
+      if (s.has("tool_direction")) seg.tool_dir = vec3(s, "tool_direction", 1.0, 10);
+      if (seg.tool_dir.norm() < 1e-6) s.fail("tool_direction", "must not be zero");
+    } else if (type == "circle") {
+      s.onlyKeys({"type", "center_mm", "radius_mm", "feed_mm_s", "turns", "tag"});
+      seg.type = Segment::Type::kCircle;
+      seg.center = vec3(s, "center_mm", 1e-3, 1e4);
+      seg.radius = s.number("radius_mm", 0.1, 1e4) * 1e-3;
+      seg.feed = s.number("feed_mm_s", 0.01, 5000.0) * 1e-3;
+      seg.turns = s.number("turns", 0.01, 100.0, 1.0);
+    } else {
+      s.fail("type", "unknown segment type '" + type + "' (dwell, linear, circle)");
+    }
+    p.segments.push_back(seg);
+  }
+  if (p.segments.empty()) prog.fail("segments", "the program is empty");
+  return p;
+}
+
+}  // namespace hil::ctl

@@ -1,0 +1,33 @@
+#pragma once
+// The controller's end of the drive channel (ZeroMQ DEALER). Every wait has a timeout:
+// a silent emulator or hardware bridge is reported, never waited for forever.
+#include <chrono>
+#include <string>
+#include <zmq.hpp>
+
+#include "hil/wire/drive_codec.h"
+
+namespace hil::ctl {
+
+enum class ReceiveStatus { kFeedback, kTimeout, kError };
+
+class DriveClient {
+ public:
+  DriveClient(zmq::context_t& ctx, const std::string& endpoint);
+  // Hello -> Handshake; throws std::runtime_error on refusal or timeout.
+  HandshakeInfo connect(const std::string& client_name, std::chrono::milliseconds timeout);
+  ReceiveStatus receive(DriveFeedbackFrame& feedback, WireError& error,
+                        std::chrono::milliseconds timeout);
+  bool send(const DriveCommandFrame& command);
+  // Ends the lease at once (the emulator turns the drives off).
+  void goodbye();
+
+ private:
+  DriveCodec codec_;
+  zmq::socket_t socket_;
+  zmq::message_t msg_;
+  HandshakeInfo scratch_handshake_;
+  DriveFeedbackFrame scratch_feedback_;
+};
+
+}  // namespace hil::ctl

@@ -1,0 +1,27 @@
+// hil-controller: a robot-arm controller that talks to a drive interface only (the
+// emulator or a hardware bridge), over the drive protocol. No Bullet, no ground truth.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "run/control_loop.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-controller: runs a program on a robot arm through its drive interface"};
+  hil::ctl::RunOptions opt;
+  opt.config_path = std::string(HIL_SOURCE_DIR) + "/configs/controller/dobdpf_conventional.yaml";
+  app.add_option("--drive", opt.drive_endpoint, "drive endpoint, e.g. ipc:///tmp/hil-drive")
+      ->required();
+  app.add_option("-c,--config", opt.config_path, "controller YAML (model, law, gains)")
+      ->capture_default_str();
+  app.add_option("-p,--program", opt.program_path, "program YAML (segments)")->required();
+  app.add_option("--log", opt.log_csv, "write a per-cycle CSV log here");
+  app.add_option("--summary", opt.summary_json, "write a JSON summary (tagged windows) here");
+  app.add_option("--name", opt.name, "name shown to the drive interface")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return hil::ctl::runController(opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hil-controller: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,218 @@
+#include "run/control_loop.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <zmq.hpp>
+
+#include "config/controller_config.h"
+#include "control/semi_closed_loop.h"
+#include "drive/drive_client.h"
+#include "model/dh_kinematics.h"
+#include "model/rigid_body_model.h"
+#include "trajectory/path_program.h"
+
+namespace hil::ctl {
+namespace {
+
+struct LogRow {
+  int64_t time_ns;
+  uint64_t sequence;
+  int segment;
+  std::array<double, kMaxJoints> q_ref, q_motor, voltage;
+  std::array<double, 3> cartesian_ref;
+};
+
+JointVector jointAngles(const DriveFeedbackFrame& f, const HandshakeInfo& hs) {
+  JointVector q(f.joint_count);
+  for (int i = 0; i < f.joint_count; ++i) {
+    const auto& j = hs.joints[static_cast<size_t>(i)];
+    q(i) = static_cast<double>(f.encoder_counts[static_cast<size_t>(i)]) /
+           static_cast<double>(j.encoder_counts_per_rev) * 2.0 * M_PI / j.gear_ratio;
+  }
+  return q;
+}
+
+void writeLog(const std::string& path, const std::vector<LogRow>& rows, int n) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write log " + path);
+  out << "time_ns,sequence,segment";
+  for (int i = 1; i <= n; ++i) out << ",q_ref" << i;
+  for (int i = 1; i <= n; ++i) out << ",q_motor" << i;
+  for (int i = 1; i <= n; ++i) out << ",voltage" << i;
+  out << ",x_ref,y_ref,z_ref\n";
+  out.precision(12);
+  for (const LogRow& r : rows) {
+    out << r.time_ns << ',' << r.sequence << ',' << r.segment;
+    for (int i = 0; i < n; ++i) out << ',' << r.q_ref[static_cast<size_t>(i)];
+    for (int i = 0; i < n; ++i) out << ',' << r.q_motor[static_cast<size_t>(i)];
+    for (int i = 0; i < n; ++i) out << ',' << r.voltage[static_cast<size_t>(i)];
+    out << ',' << r.cartesian_ref[0] << ',' << r.cartesian_ref[1] << ',' << r.cartesian_ref[2]
+        << '\n';
+  }
+}
+
+void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
+                  const std::vector<LogRow>& rows, uint64_t saturated) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write summary " + path);
+  out.precision(12);
+  out << "{\"cycles\":" << rows.size() << ",\"saturated_cycles\":" << saturated << ",\"windows\":[";
+  for (size_t w = 0; w < plan.windows.size(); ++w) {
+    const PlannedWindow& win = plan.windows[w];
+    const Segment& s = program.segments[static_cast<size_t>(win.segment)];
+    if (w) out << ',';
+    out << "{\"tag\":\"" << win.tag << "\",\"segment\":" << win.segment
+        << ",\"t_start_ns\":" << rows[win.first_sample].time_ns
+        << ",\"t_end_ns\":" << rows[win.last_sample].time_ns << ",\"type\":\""
+        << (s.type == Segment::Type::kCircle   ? "circle"
+            : s.type == Segment::Type::kLinear ? "linear"
+                                               : "dwell")
+        << "\",\"center_m\":[" << s.center.x() << ',' << s.center.y() << ',' << s.center.z()
+        << "],\"radius_m\":" << s.radius << '}';
+  }
+  out << "]}\n";
+}
+
+class DriveGuard {
+ public:
+  DriveGuard(DriveClient& c, int n) : client_(c), n_(n) {}
+  // Drives off: zero volts, enable false, with the next sequence number.
+  void disable(uint64_t sequence) {
+    DriveCommandFrame off;
+    off.sequence = sequence;
+    off.enable = false;
+    off.joint_count = n_;
+    client_.send(off);
+  }
+  // Drives off, then the lease ends.
+  void release(uint64_t sequence) {
+    disable(sequence);
+    client_.goodbye();
+  }
+
+ private:
+  DriveClient& client_;
+  int n_;
+};
+
+}  // namespace
+
+int runController(const RunOptions& opt) {
+  const ControllerConfig cfg = loadControllerConfig(opt.config_path);
+  const PathProgram program = loadProgram(opt.program_path);
+  const int n = static_cast<int>(cfg.robot.dof());
+  const RigidBodyModel model(cfg.robot);
+  const DhKinematics kin(cfg.dh, cfg.tool);
+  const PaperIk ik(kin);
+
+  zmq::context_t ctx(1);
+  DriveClient drive(ctx, opt.drive_endpoint);
+  const auto timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
+  const HandshakeInfo hs = drive.connect(opt.name, timeout);
+  if (static_cast<int>(hs.joints.size()) != n) {
+    throw std::runtime_error("the drive reports " + std::to_string(hs.joints.size()) +
+                             " joints, the controller's robot has " + std::to_string(n));
+  }
+  const double T = static_cast<double>(hs.control_period_ns) * 1e-9;
+  DriveFeedbackFrame fb;
+  WireError err;
+  if (drive.receive(fb, err, timeout) != ReceiveStatus::kFeedback) {
+    throw std::runtime_error("no first feedback after the handshake: " + err.message);
+  }
+
+  // Where is the arm? The encoders see the motors; under self-weight the links hang
+  // G/k below them (the same estimate the feedforward uses).
+  const JointVector q_motor0 = jointAngles(fb, hs);
+  JointVector q_link0 = q_motor0;
+  if (cfg.loop.deflection_compensation) {
+    for (int it = 0; it < 3; ++it) {
+      const JointVector g = model.gravityTorque(q_link0);
+      for (int i = 0; i < n; ++i)
+        q_link0(i) = q_motor0(i) - g(i) / cfg.gains[static_cast<size_t>(i)].stiffness;
+    }
+  }
+  const Eigen::Isometry3d start = kin.forward(q_link0);
+  const Plan plan = planProgram(program, kin, ik, start.translation(), start.linear().col(2),
+                                cfg.profiler_samples, T);
+
+  std::vector<double> gears;
+  for (const auto& j : hs.joints) gears.push_back(j.gear_ratio);
+  SemiClosedLoop law(model, cfg.gains, gears, cfg.loop, T);
+  law.reset(q_motor0);
+
+  std::vector<LogRow> rows(plan.samples.size());
+  DriveGuard guard(drive, n);
+  uint64_t seq = 0;
+  uint64_t saturated = 0;
+  try {
+    DriveCommandFrame cmd;
+    cmd.joint_count = n;
+    cmd.enable = true;
+    for (size_t k = 0; k < plan.samples.size(); ++k) {
+      const ReferenceSample& ref = plan.samples[k];
+      const JointVector q_m = jointAngles(fb, hs);
+      const JointVector& tau = law.update({&ref.q, &ref.qd, &ref.qdd}, q_m);
+      bool sat = false;
+      for (int i = 0; i < n; ++i) {
+        const auto& j = hs.joints[static_cast<size_t>(i)];
+        double v = tau(i) / (j.gear_ratio * j.rated_torque_nm) * j.voltage_limit_v;
+        if (std::abs(v) > j.voltage_limit_v) {
+          v = std::copysign(j.voltage_limit_v, v);
+          sat = true;
+        }
+        cmd.voltage[static_cast<size_t>(i)] = v;
+      }
+      saturated += sat ? 1 : 0;
+      cmd.sequence = ++seq;
+      cmd.controller_time_ns = static_cast<int64_t>(k) * hs.control_period_ns;
+      LogRow& row = rows[k];
+      row.time_ns = fb.emulator_time_ns;
+      row.sequence = seq;
+      row.segment = ref.segment;
+      for (int i = 0; i < n; ++i) {
+        const auto u = static_cast<size_t>(i);
+        row.q_ref[u] = ref.q(i);
+        row.q_motor[u] = q_m(i);
+        row.voltage[u] = cmd.voltage[u];
+      }
+      row.cartesian_ref = {ref.cartesian.x(), ref.cartesian.y(), ref.cartesian.z()};
+      if (!drive.send(cmd)) throw std::runtime_error("drive endpoint does not accept commands");
+
+      switch (drive.receive(fb, err, timeout)) {
+        case ReceiveStatus::kFeedback:
+          break;
+        case ReceiveStatus::kTimeout:
+          throw std::runtime_error("feedback lost: nothing for " + std::to_string(timeout.count()) +
+                                   " ms after command " + std::to_string(seq));
+        case ReceiveStatus::kError:
+          throw std::runtime_error(std::string("drive error (") + toString(err.code) +
+                                   ") after command " + std::to_string(seq) + ": " + err.message);
+      }
+      for (int i = 0; i < n; ++i) {
+        if (fb.status[static_cast<size_t>(i)] & (status_bit::kWatchdog | status_bit::kFault)) {
+          throw std::runtime_error("drive " + std::to_string(i + 1) +
+                                   " reports a fault (status 0x" +
+                                   std::to_string(fb.status[static_cast<size_t>(i)]) + ")");
+        }
+      }
+    }
+  } catch (...) {
+    guard.release(++seq);
+    throw;
+  }
+  guard.disable(++seq);
+  (void)drive.receive(fb, err, timeout);
+  drive.goodbye();
+
+  if (!opt.log_csv.empty()) writeLog(opt.log_csv, rows, n);
+  if (!opt.summary_json.empty()) writeSummary(opt.summary_json, plan, program, rows, saturated);
+  std::fprintf(stderr, "hil-controller: %zu cycles, %llu saturated\n", rows.size(),
+               static_cast<unsigned long long>(saturated));
+  return 0;
+}
+
+}  // namespace hil::ctl

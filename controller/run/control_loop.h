@@ -1,0 +1,21 @@
+#pragma once
+// hil-controller's cyclic loop: read feedback -> update the law -> write the command,
+// for every sample of the planned program. Any error or exception disables the drives
+// before it propagates (libfranka's ControlLoop).
+#include <string>
+
+namespace hil::ctl {
+
+struct RunOptions {
+  std::string drive_endpoint;
+  std::string config_path;
+  std::string program_path;
+  std::string log_csv;       // per-cycle log, written at the end
+  std::string summary_json;  // windows of tagged segments, cycle counts
+  std::string name = "hil-controller";
+};
+
+// Returns the exit code; prints the reason of a failure on stderr.
+int runController(const RunOptions& options);
+
+}  // namespace hil::ctl

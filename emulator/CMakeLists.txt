@@ -1,0 +1,21 @@
+# BULLET_LIBRARIES names BulletInverseDynamics-float64, which Debian does not ship; we
+# link the three libraries the plant uses.
+# The emulator core is a library so that tests and benchmarks drive it without sockets.
+add_library(hil_emulator_core STATIC
+  config/emulator_config.cpp
+  config/as_built.cpp
+  plant/arm_plant.cpp
+  sensors/tracker.cpp
+  server/emulator_core.cpp
+  server/drive_channel.cpp
+  server/session_channel.cpp
+  server/daemon.cpp)
+target_include_directories(hil_emulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(hil_emulator_core SYSTEM PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
+target_compile_definitions(hil_emulator_core PUBLIC ${BULLET_DEFINITIONS})
+target_link_libraries(hil_emulator_core
+  PUBLIC hil_common BulletDynamics-float64 BulletCollision-float64 LinearMath-float64
+  PRIVATE hil_warnings)
+
+add_executable(hil-emulator main.cpp)
+target_link_libraries(hil-emulator PRIVATE hil_emulator_core CLI11::CLI11 hil_warnings)

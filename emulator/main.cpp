@@ -1,0 +1,63 @@
+// hil-emulator: the plant emulator daemon. It poses as the drive interface of a robot
+// arm and serves a drive channel and a session channel until SIGTERM.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <zmq.hpp>
+
+#include "config/emulator_config.h"
+#include "hil/net/session_client.h"
+#include "server/daemon.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void onSignal(int) {
+  g_stop.store(true);
+}
+
+// Refuses to start over a daemon that is already serving the same session endpoint.
+bool sessionEndpointAnswers(const std::string& endpoint) {
+  try {
+    zmq::context_t ctx(1);
+    hil::net::SessionClient c(ctx, endpoint, std::chrono::milliseconds(300));
+    c.status();
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-emulator: hardware-in-the-loop plant emulator daemon for robot arms"};
+  std::string config_path = std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml";
+  hil::emu::DaemonOptions opt;
+  std::string mode;
+  app.add_option("-c,--config", config_path, "emulator YAML (robot URDF, drives, sensors)")
+      ->capture_default_str();
+  app.add_option("--drive", opt.drive_endpoint, "drive channel endpoint (ZeroMQ ROUTER)")
+      ->capture_default_str();
+  app.add_option("--session", opt.session_endpoint, "session channel endpoint (ZeroMQ ROUTER)")
+      ->capture_default_str();
+  app.add_option("--timing", mode, "override timing.mode of the config")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_flag("--rt-priority", opt.realtime_priority, "realtime: SCHED_FIFO and mlockall");
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGTERM, onSignal);
+  std::signal(SIGINT, onSignal);
+  try {
+    hil::emu::EmulatorConfig config = hil::emu::loadEmulatorConfig(config_path);
+    if (mode == "lockstep") config.timing_mode = hil::TimingMode::kLockstep;
+    if (mode == "realtime") config.timing_mode = hil::TimingMode::kRealtime;
+    if (sessionEndpointAnswers(opt.session_endpoint)) {
+      std::fprintf(stderr, "hil-emulator: a daemon already serves %s\n",
+                   opt.session_endpoint.c_str());
+      return 3;
+    }
+    return hil::emu::runDaemon(config, opt, g_stop);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hil-emulator: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,54 @@
+#pragma once
+// The emulated arm: Bullet btMultiBody on the link side (double precision, fixed base,
+// fixed substeps), motor sides and springs integrated beside it. A PlantModel plus
+// engine scratch; each step reads a PlantState and writes the next one, so the state
+// is separate and a run is reproducible bit for bit.
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "plant/plant_model.h"
+#include "plant/plant_state.h"
+
+class btMultiBody;
+class btMultiBodyDynamicsWorld;
+
+namespace hil::emu {
+
+struct FlangeTruth {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // robot base frame
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+};
+
+class ArmPlant {
+ public:
+  explicit ArmPlant(PlantModel model);
+  ~ArmPlant();
+  ArmPlant(const ArmPlant&) = delete;
+  ArmPlant& operator=(const ArmPlant&) = delete;
+
+  const PlantModel& model() const { return model_; }
+  int dof() const { return model_.dof(); }
+
+  // Advances `state` by one control period (substeps_per_period substeps).
+  void step(const PlantInput& input, PlantState& state);
+
+  // A state at rest in static equilibrium at link angles q: each motor side is wound up
+  // so that its spring holds the arm (and the payload) against gravity.
+  PlantState equilibrium(const JointArray& q, double payload_kg);
+
+  // Torque each joint must carry to hold the arm still at the state's link angles.
+  JointArray gravityTorque(const PlantState& state);
+
+  FlangeTruth flange(const PlantState& state);
+
+ private:
+  void load(const PlantState& state);
+  void setPayload(double mass_kg);
+
+  PlantModel model_;
+  struct Engine;
+  std::unique_ptr<Engine> engine_;
+  double payload_in_engine_ = -1.0;
+};
+
+}  // namespace hil::emu

@@ -1,0 +1,33 @@
+#pragma once
+// Everything about the emulated arm that changes with time, as plain fixed-size data:
+// copyable, comparable, and enough to restart the plant bit for bit.
+#include <array>
+#include <cstdint>
+
+#include "hil/wire/frames.h"
+
+namespace hil::emu {
+
+using JointArray = std::array<double, kMaxJoints>;
+
+struct PlantState {
+  JointArray q{};             // link angle, rad
+  JointArray qd{};            // link velocity, rad/s
+  JointArray phi{};           // motor angle / gear ratio, rad
+  JointArray phid{};          // its velocity
+  JointArray motor_torque{};  // actual motor shaft torque after the current loop, N m
+  double payload_kg = 0.0;
+  int64_t time_ns = 0;
+  uint64_t step = 0;
+
+  bool operator==(const PlantState&) const = default;
+};
+
+// What the drives and the outside world apply during one control period.
+struct PlantInput {
+  JointArray motor_torque_target{};  // N m at the motor shaft
+  std::array<bool, kMaxJoints> brake{};
+  std::array<double, 3> flange_force{};  // N, world frame, at the flange (external wrench)
+};
+
+}  // namespace hil::emu

@@ -1,0 +1,48 @@
+#include "sensors/tracker.h"
+
+#include <stdexcept>
+
+namespace hil::emu {
+
+Tracker::Tracker(const TrackerParams& p) : p_(p), station_inv_(p.base_station.inverse()) {
+  if (p_.period_ns <= 0) throw std::invalid_argument("tracker period must be > 0");
+  if (p_.latency_ns < 0 || p_.latency_ns / p_.period_ns + 2 > kQueue) {
+    throw std::invalid_argument("tracker latency must be within 62 sample periods");
+  }
+  reset();
+}
+
+void Tracker::reset() {
+  rng_.reseed(p_.seed);
+  next_sample_ns_ = 0;
+  head_ = count_ = 0;
+  latest_ = TrackerFrame{};
+}
+
+void Tracker::update(int64_t t, const Eigen::Vector3d& flange_pos,
+                     const Eigen::Quaterniond& flange_rot) {
+  if (!p_.enabled) return;
+  if (t >= next_sample_ns_ && count_ < kQueue) {
+    const Eigen::Vector3d world = flange_pos + flange_rot * p_.t1_in_flange;
+    Eigen::Vector3d meas = station_inv_ * world;
+    for (int i = 0; i < 3; ++i) meas[i] += p_.noise_m * rng_.normal();
+    const Eigen::Quaterniond rot(station_inv_.linear() * flange_rot.toRotationMatrix());
+    TrackerFrame& f = pending_[static_cast<size_t>((head_ + count_) % kQueue)];
+    f.valid = true;
+    f.sample_time_ns = t;
+    f.position_m = {meas.x(), meas.y(), meas.z()};
+    f.orientation_wxyz = {rot.w(), rot.x(), rot.y(), rot.z()};
+    ++count_;
+    next_sample_ns_ += p_.period_ns;
+    if (next_sample_ns_ <= t) next_sample_ns_ = t + p_.period_ns;
+  }
+  while (count_ > 0) {
+    const TrackerFrame& f = pending_[static_cast<size_t>(head_)];
+    if (f.sample_time_ns + p_.latency_ns > t) break;
+    latest_ = f;
+    head_ = (head_ + 1) % kQueue;
+    --count_;
+  }
+}
+
+}  // namespace hil::emu

@@ -1,0 +1,145 @@
+#include "server/drive_channel.h"
+
+#include <cstring>
+
+#include "hil/net/socket_factory.h"
+
+namespace hil::emu {
+namespace {
+constexpr auto kLeaseIdle = std::chrono::seconds(1);
+}
+
+DriveChannel::DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core)
+    : core_(core),
+      socket_(net::makeSocket(ctx, zmq::socket_type::router, net::driveLimits())),
+      endpoint_(endpoint) {
+  net::bindOrThrow(socket_, endpoint, "drive");
+}
+
+bool DriveChannel::isLeaseHolder(const zmq::message_t& id) const {
+  return lease_size_ > 0 && id.size() == lease_size_ &&
+         std::memcmp(id.data(), lease_id_.data(), lease_size_) == 0;
+}
+
+void DriveChannel::dropLease() {
+  lease_size_ = 0;
+  lease_name_.clear();
+}
+
+void DriveChannel::reply(const zmq::message_t& id, std::span<const uint8_t> bytes,
+                         bool req_envelope) {
+  try {
+    zmq::message_t to(id.data(), id.size());
+    socket_.send(to, zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+    if (req_envelope)
+      socket_.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+    socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait);
+  } catch (const zmq::error_t&) {
+    // The peer has gone (ROUTER_MANDATORY): its lease ends.
+    if (isLeaseHolder(id)) dropLease();
+  }
+}
+
+void DriveChannel::replyError(const zmq::message_t& id, const WireError& e, bool req_envelope) {
+  reply(id, codec_.encodeError(e), req_envelope);
+}
+
+void DriveChannel::drain() {
+  for (;;) {
+    zmq::message_t id;
+    if (!socket_.recv(id, zmq::recv_flags::dontwait)) return;
+    zmq::message_t body;
+    bool req_envelope = false;
+    bool more = id.more();
+    for (int part_no = 0; more; ++part_no) {
+      zmq::message_t part;
+      // The rest of a multipart message has arrived with its first frame.
+      if (!socket_.recv(part, zmq::recv_flags::none)) break;
+      more = part.more();
+      // A REQ peer puts an empty delimiter before its message.
+      if (part_no == 0 && part.size() == 0 && more) {
+        req_envelope = true;
+        continue;
+      }
+      body = std::move(part);
+    }
+    handle(id, body, req_envelope);
+  }
+}
+
+void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, bool req_envelope) {
+  const ControllerMessageKind kind =
+      codec_.decodeControllerMessage(body.data(), body.size(), command_, hello_, error_);
+  const auto now = std::chrono::steady_clock::now();
+  switch (kind) {
+    case ControllerMessageKind::kInvalid:
+      ++malformed_;
+      replyError(id, error_, req_envelope);
+      return;
+    case ControllerMessageKind::kHello: {
+      if (hello_.protocol_version != kProtocolVersion) {
+        replyError(id,
+                   {ErrorCode::kProtocolMismatch,
+                    "emulator speaks drive protocol " + std::to_string(kProtocolVersion) +
+                        ", client " + std::to_string(hello_.protocol_version)},
+                   req_envelope);
+        return;
+      }
+      if (lease_size_ > 0 && !isLeaseHolder(id) && now - lease_seen_ < kLeaseIdle) {
+        replyError(id,
+                   {ErrorCode::kLeaseHeld,
+                    "the drive channel is leased to controller '" + lease_name_ + "'"},
+                   req_envelope);
+        return;
+      }
+      if (id.size() > lease_id_.size()) {
+        replyError(id, {ErrorCode::kInvalidArgument, "peer identity too long"}, req_envelope);
+        return;
+      }
+      std::memcpy(lease_id_.data(), id.data(), id.size());
+      lease_size_ = id.size();
+      lease_req_envelope_ = req_envelope;
+      lease_name_ = hello_.client_name.empty() ? "unnamed" : hello_.client_name;
+      lease_seen_ = now;
+      core_.beginSession();
+      reply(id, codec_.encodeHandshake(core_.handshake()), req_envelope);
+      // The first feedback (sequence 0) lets every controller loop start with a read.
+      if (!req_envelope) reply(id, codec_.encodeFeedback(core_.feedback()), req_envelope);
+      return;
+    }
+    case ControllerMessageKind::kGoodbye:
+      if (isLeaseHolder(id)) {
+        core_.beginSession();  // drives off
+        dropLease();
+      }
+      return;
+    case ControllerMessageKind::kCommand:
+      break;
+  }
+  if (!isLeaseHolder(id)) {
+    replyError(id,
+               {lease_size_ > 0 ? ErrorCode::kLeaseHeld : ErrorCode::kNotConnected,
+                lease_size_ > 0 ? "the drive channel is leased to controller '" + lease_name_ + "'"
+                                : "send a Hello before drive commands"},
+               req_envelope);
+    return;
+  }
+  lease_seen_ = now;
+  if (!core_.validate(command_, error_)) {
+    core_.countRejected();
+    replyError(id, error_, req_envelope);
+    return;
+  }
+  core_.latch(command_);
+  if (core_.config().timing_mode == TimingMode::kLockstep) {
+    reply(id, codec_.encodeFeedback(core_.advance()), req_envelope);
+  }
+}
+
+void DriveChannel::publishFeedback() {
+  if (lease_size_ == 0) return;
+  zmq::message_t id(lease_id_.data(), lease_size_);
+  reply(id, codec_.encodeFeedback(core_.feedback()), lease_req_envelope_);
+}
+
+}  // namespace hil::emu

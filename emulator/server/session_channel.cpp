@@ -1,0 +1,158 @@
+#include "server/session_channel.h"
+
+#include <algorithm>
+
+#include "hil/net/socket_factory.h"
+#include "hil/v1/session.pb.h"
+
+namespace hil::emu {
+namespace {
+
+constexpr uint32_t kMaxSamplesPerReply = 20000;
+
+void setError(v1::SessionReply& r, ErrorCode code, const std::string& message) {
+  r.mutable_error()->set_code(static_cast<v1::ErrorCode>(code));
+  r.mutable_error()->set_message(message);
+}
+
+void fill(v1::GroundTruthSample& out, const TruthSample& t, int dof) {
+  out.set_step(t.step);
+  out.set_time_ns(t.time_ns);
+  for (int i = 0; i < dof; ++i) {
+    out.add_link_position_rad(t.q[static_cast<size_t>(i)]);
+    out.add_motor_position_rad(t.phi[static_cast<size_t>(i)]);
+  }
+  out.mutable_flange_position_m()->set_x(t.flange[0]);
+  out.mutable_flange_position_m()->set_y(t.flange[1]);
+  out.mutable_flange_position_m()->set_z(t.flange[2]);
+}
+
+}  // namespace
+
+SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
+                               const DriveChannel& drive, const DaemonStats& stats)
+    : core_(core),
+      drive_(drive),
+      stats_(stats),
+      socket_(net::makeSocket(ctx, zmq::socket_type::router, net::sessionLimits())) {
+  net::bindOrThrow(socket_, endpoint, "session");
+}
+
+void SessionChannel::drain() {
+  for (;;) {
+    zmq::message_t id;
+    if (!socket_.recv(id, zmq::recv_flags::dontwait)) return;
+    zmq::message_t body;
+    bool req_envelope = false;
+    bool more = id.more();
+    for (int part_no = 0; more; ++part_no) {
+      zmq::message_t part;
+      if (!socket_.recv(part, zmq::recv_flags::none)) break;
+      more = part.more();
+      if (part_no == 0 && part.size() == 0 && more) {
+        req_envelope = true;
+        continue;
+      }
+      body = std::move(part);
+    }
+    const std::string out = handle(body);
+    try {
+      socket_.send(id, zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+      if (req_envelope)
+        socket_.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+      socket_.send(zmq::buffer(out), zmq::send_flags::dontwait);
+    } catch (const zmq::error_t&) {
+      // The client went away before its reply; nothing to deliver it to.
+    }
+  }
+}
+
+std::string SessionChannel::handle(const zmq::message_t& body) {
+  v1::SessionRequest req;
+  v1::SessionReply rep;
+  if (!req.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
+    ++malformed_;
+    setError(rep, ErrorCode::kMalformed, "session message is not a hil.v1.SessionRequest");
+    return rep.SerializeAsString();
+  }
+  rep.set_request_id(req.request_id());
+  const int dof = core_.dof();
+  switch (req.request_case()) {
+    case v1::SessionRequest::kStatus: {
+      auto* s = rep.mutable_status();
+      const auto& cfg = core_.config();
+      s->set_protocol_version(kProtocolVersion);
+      s->set_robot_name(cfg.plant.robot.name);
+      s->set_joint_count(static_cast<uint32_t>(dof));
+      s->set_timing_mode(cfg.timing_mode == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME
+                                                                  : v1::TIMING_MODE_LOCKSTEP);
+      s->set_control_period_ns(cfg.control_period_ns);
+      s->set_drive_endpoint(drive_.endpoint());
+      s->set_step(core_.state().step);
+      s->set_emulator_time_ns(core_.state().time_ns);
+      s->set_controller_connected(drive_.connected());
+      s->set_controller_name(drive_.controllerName());
+      s->set_drives_enabled(core_.drivesEnabled());
+      s->set_payload_kg(core_.payload());
+      s->set_commands_applied(core_.counters().commands_applied);
+      s->set_commands_rejected(core_.counters().commands_rejected);
+      s->set_watchdog_trips(core_.counters().watchdog_trips);
+      s->set_late_periods(stats_.late_periods);
+      s->set_malformed_messages(malformed_ + drive_.malformed());
+      break;
+    }
+    case v1::SessionRequest::kReset: {
+      std::vector<double> q(req.reset().joint_position_rad().begin(),
+                            req.reset().joint_position_rad().end());
+      WireError e;
+      if (!core_.validateJointPositions(q, e)) {
+        setError(rep, e.code, e.message);
+        break;
+      }
+      for (double v : core_.reset(q)) rep.mutable_reset()->add_joint_position_rad(v);
+      break;
+    }
+    case v1::SessionRequest::kSetPayload: {
+      const double m = req.set_payload().mass_kg();
+      if (!std::isfinite(m) || m < 0.0 || m > 50.0) {
+        setError(rep, ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg");
+        break;
+      }
+      core_.setPayload(m);
+      rep.mutable_payload()->set_mass_kg(m);
+      break;
+    }
+    case v1::SessionRequest::kGroundTruth: {
+      const auto& g = req.ground_truth();
+      const TruthHistory& h = core_.history();
+      auto* out = rep.mutable_ground_truth();
+      out->set_oldest_available(h.oldest());
+      if (!g.history()) {
+        fill(*out->add_samples(), h.at(h.newest()), dof);
+        out->set_next_step(h.newest() + 1);
+        break;
+      }
+      if (!h.empty() && g.from_step() < h.oldest()) {
+        setError(rep, ErrorCode::kHistoryLost,
+                 "ground truth from step " + std::to_string(g.from_step()) +
+                     " was overwritten; the oldest stored step is " + std::to_string(h.oldest()));
+        break;
+      }
+      const uint32_t limit = std::min(g.max_samples() == 0 ? kMaxSamplesPerReply : g.max_samples(),
+                                      kMaxSamplesPerReply);
+      uint64_t step = g.from_step();
+      for (uint32_t k = 0; k < limit && !h.empty() && step <= h.newest(); ++k, ++step) {
+        fill(*out->add_samples(), h.at(step), dof);
+      }
+      out->set_next_step(step);
+      break;
+    }
+    case v1::SessionRequest::REQUEST_NOT_SET:
+      ++malformed_;
+      setError(rep, ErrorCode::kUnknownMessage, "session request carries no known request");
+      break;
+  }
+  return rep.SerializeAsString();
+}
+
+}  // namespace hil::emu

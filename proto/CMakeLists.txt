@@ -1,0 +1,14 @@
+# Generated protocol code stays in the build tree; only common/hil/wire includes it.
+add_library(hil_proto STATIC hil/v1/common.proto hil/v1/drive.proto hil/v1/session.proto)
+protobuf_generate(TARGET hil_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(hil_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(hil_proto PUBLIC protobuf::libprotobuf)
+set_target_properties(hil_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The descriptor set lets Python clients and recordings carry the schema.
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc
+  COMMAND protobuf::protoc --include_imports -I ${CMAKE_CURRENT_SOURCE_DIR}
+          --descriptor_set_out=${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc
+          hil/v1/common.proto hil/v1/drive.proto hil/v1/session.proto
+  DEPENDS hil/v1/common.proto hil/v1/drive.proto hil/v1/session.proto)
+add_custom_target(hil_proto_descriptor ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc)

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs the Debian packages hil-arm needs (when any is missing) and builds it.
+#   scripts/setup.sh [--sanitize]   build/ (or build-asan/ with ASan + UBSan)
+# Idempotent: quick when everything is installed and built.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(build-essential cmake pkg-config
+  libbullet-dev libeigen3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
+  libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev libgtest-dev libgmock-dev libcli11-dev
+  nlohmann-json3-dev clang-format)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "setup: missing packages (${missing[*]}); run as root to install them" >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+build=build
+options=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
+if [[ "${1:-}" == "--sanitize" ]]; then
+  build=build-asan
+  options=(-DCMAKE_BUILD_TYPE=Debug -DHIL_SANITIZE=ON)
+fi
+if [[ ! -f "$build/CMakeCache.txt" ]]; then
+  cmake -S . -B "$build" "${options[@]}" >/dev/null
+fi
+log="$build/build.log"
+if ! cmake --build "$build" -j "$(nproc)" >"$log" 2>&1; then
+  grep -E "error|Error" "$log" | head -40 >&2 || tail -40 "$log" >&2
+  echo "setup: build failed, full log in $log" >&2
+  exit 1
+fi

@@ -1,0 +1,36 @@
+include(GoogleTest)
+
+# Unit tests: components without sockets.
+add_executable(hil_unit_tests
+  unit/test_kinematics.cpp
+  unit/test_rigid_body_model.cpp
+  unit/test_velocity_profiler.cpp
+  unit/test_path_program.cpp
+  unit/test_drive_and_encoder.cpp
+  unit/test_tracker.cpp
+  unit/test_plant_physics.cpp
+  unit/test_emulator_core.cpp
+  unit/test_config_errors.cpp
+  unit/test_contour_error.cpp
+  unit/test_drive_codec.cpp)
+target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
+                                             GTest::gtest_main hil_warnings)
+target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(hil_unit_tests DISCOVERY_TIMEOUT 60)
+
+# The cyclic path must not allocate: its own binary, because it replaces operator new.
+add_executable(hil_allocation_tests unit/test_no_allocation.cpp)
+target_link_libraries(hil_allocation_tests PRIVATE hil_emulator_core hil_controller_core
+                                                   GTest::gtest_main hil_warnings)
+gtest_discover_tests(hil_allocation_tests DISCOVERY_TIMEOUT 60)
+
+# Integration tests: the real daemon, controller and hilctl as processes over sockets.
+add_executable(hil_integration_tests
+  integration/test_daemon_bad_input.cpp
+  integration/test_circle_experiment.cpp)
+target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
+target_compile_definitions(hil_integration_tests PRIVATE
+  HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(hil_integration_tests hil-emulator hil-controller hilctl)
+gtest_discover_tests(hil_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,50 @@
+#pragma once
+// Starts a real hil-emulator process on private ipc endpoints for one test.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <string>
+#include <zmq.hpp>
+
+#include "hil/net/session_client.h"
+#include "hil/util/child_process.h"
+
+namespace hil::test {
+
+inline std::string uniqueEndpoint(const std::string& what) {
+  static int counter = 0;
+  return "ipc:///tmp/hil-test-" + std::to_string(getpid()) + "-" + std::to_string(++counter) + "-" +
+         what;
+}
+
+class DaemonFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    drive_ = uniqueEndpoint("drive");
+    session_ = uniqueEndpoint("session");
+    log_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-emulator.log";
+    daemon_ = ChildProcess::start(
+        {std::string(HIL_BIN_DIR) + "/hil-emulator", "--drive", drive_, "--session", session_},
+        log_);
+    net::SessionClient probe(ctx_, session_, std::chrono::milliseconds(200));
+    for (int i = 0; i < 50; ++i) {
+      try {
+        probe.status();
+        return;
+      } catch (const net::SessionTimeout&) {
+      }
+    }
+    FAIL() << "hil-emulator did not come up (log: " << log_ << ")";
+  }
+  void TearDown() override {
+    if (daemon_.pid() > 0) {
+      EXPECT_EQ(daemon_.stop(), 0) << "the daemon did not shut down cleanly";
+    }
+  }
+
+  zmq::context_t ctx_{1};
+  std::string drive_, session_, log_;
+  ChildProcess daemon_;
+};
+
+}  // namespace hil::test

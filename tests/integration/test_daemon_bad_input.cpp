@@ -1,0 +1,193 @@
+// Bad input on the real daemon's sockets gets a typed error reply, and the daemon keeps
+// serving: malformed bytes, unknown messages, commands before the handshake, wrong joint
+// count, NaN, out-of-range and stale commands, a second controller, oversized frames.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <csignal>
+#include <fstream>
+
+#include "daemon_fixture.h"
+#include "hil/net/socket_factory.h"
+#include "hil/wire/drive_codec.h"
+
+namespace hil::test {
+namespace {
+
+class RawDrivePeer {
+ public:
+  RawDrivePeer(zmq::context_t& ctx, const std::string& endpoint)
+      : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits())) {
+    socket_.connect(endpoint);
+  }
+  void send(std::span<const uint8_t> bytes) {
+    socket_.send(zmq::buffer(bytes.data(), bytes.size()));
+  }
+  void sendRaw(const std::string& bytes) { socket_.send(zmq::buffer(bytes)); }
+  // The next message from the emulator, decoded; fails the test on a timeout.
+  EmulatorMessageKind receive(DriveFeedbackFrame& f, WireError& e, HandshakeInfo& h) {
+    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+    if (zmq::poll(&item, 1, std::chrono::milliseconds(3000)) == 0) {
+      ADD_FAILURE() << "no reply within 3 s";
+      return EmulatorMessageKind::kInvalid;
+    }
+    zmq::message_t m;
+    (void)socket_.recv(m);
+    return codec_.decodeEmulatorMessage(m.data(), m.size(), f, h, e);
+  }
+  ErrorCode expectError() {
+    DriveFeedbackFrame f;
+    WireError e;
+    HandshakeInfo h;
+    EXPECT_EQ(receive(f, e, h), EmulatorMessageKind::kError);
+    return e.code;
+  }
+  DriveCodec codec_;
+
+ private:
+  zmq::socket_t socket_;
+};
+
+DriveCommandFrame cmd(uint64_t seq, int joints = 5) {
+  DriveCommandFrame c;
+  c.sequence = seq;
+  c.enable = false;
+  c.joint_count = joints;
+  return c;
+}
+
+TEST_F(DaemonFixture, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
+  RawDrivePeer peer(ctx_, drive_);
+  DriveFeedbackFrame f;
+  WireError e;
+  HandshakeInfo h;
+
+  peer.sendRaw(std::string("\xff\xff\xff\xff garbage", 13));
+  EXPECT_EQ(peer.expectError(), ErrorCode::kMalformed);
+  peer.sendRaw("");  // parses as an empty ControllerMessage: nothing set
+  EXPECT_EQ(peer.expectError(), ErrorCode::kUnknownMessage);
+  peer.send(peer.codec_.encodeCommand(cmd(1)));
+  EXPECT_EQ(peer.expectError(), ErrorCode::kNotConnected);
+
+  HelloInfo hello;
+  hello.client_name = "first";
+  peer.send(peer.codec_.encodeHello(hello));
+  ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kHandshake);
+  EXPECT_EQ(h.joints.size(), 5u);
+  EXPECT_EQ(h.joints[0].encoder_counts_per_rev, 1u << 20);
+  EXPECT_EQ(h.joints[0].gear_ratio, 100.0);
+  ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
+  EXPECT_EQ(f.sequence, 0u);
+
+  peer.send(peer.codec_.encodeCommand(cmd(1, 4)));
+  EXPECT_EQ(peer.expectError(), ErrorCode::kWrongJointCount);
+  DriveCommandFrame nan = cmd(1);
+  nan.voltage[3] = std::nan("");
+  peer.send(peer.codec_.encodeCommand(nan));
+  EXPECT_EQ(peer.expectError(), ErrorCode::kNotFinite);
+  DriveCommandFrame big = cmd(1);
+  big.voltage[0] = 1e6;
+  peer.send(peer.codec_.encodeCommand(big));
+  EXPECT_EQ(peer.expectError(), ErrorCode::kOutOfRange);
+
+  peer.send(peer.codec_.encodeCommand(cmd(1)));
+  ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
+  EXPECT_EQ(f.sequence, 1u);
+  EXPECT_EQ(f.emulator_time_ns, 1'000'000);
+  peer.send(peer.codec_.encodeCommand(cmd(1)));
+  EXPECT_EQ(peer.expectError(), ErrorCode::kStaleSequence);
+
+  // A second controller is refused, and told who holds the lease.
+  RawDrivePeer second(ctx_, drive_);
+  hello.client_name = "second";
+  second.send(second.codec_.encodeHello(hello));
+  DriveFeedbackFrame f2;
+  WireError e2;
+  HandshakeInfo h2;
+  ASSERT_EQ(second.receive(f2, e2, h2), EmulatorMessageKind::kError);
+  EXPECT_EQ(e2.code, ErrorCode::kLeaseHeld);
+  EXPECT_NE(e2.message.find("first"), std::string::npos) << e2.message;
+
+  // An oversized frame is dropped by ZeroMQ (ZMQ_MAXMSGSIZE) with the connection...
+  RawDrivePeer huge(ctx_, drive_);
+  huge.sendRaw(std::string(200 * 1024, 'x'));
+
+  // ...and the first controller is still served.
+  peer.send(peer.codec_.encodeCommand(cmd(2)));
+  ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
+  EXPECT_EQ(f.sequence, 2u);
+
+  net::SessionClient session(ctx_, session_);
+  const auto s = session.status();
+  EXPECT_EQ(s.commands_applied(), 2u);
+  EXPECT_EQ(s.commands_rejected(), 4u);
+  EXPECT_EQ(s.malformed_messages(), 2u);
+  EXPECT_TRUE(s.controller_connected());
+  EXPECT_EQ(s.controller_name(), "first");
+  EXPECT_EQ(s.step(), 2u);
+}
+
+TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
+  net::SessionClient session(ctx_, session_);
+  v1::SessionRequest empty;
+  try {
+    session.call(empty);
+    FAIL() << "an empty request was answered as if valid";
+  } catch (const net::SessionRefused& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kUnknownMessage);
+  }
+  EXPECT_THROW(session.setPayload(std::nan("")), net::SessionRefused);
+  EXPECT_THROW(session.setPayload(-1.0), net::SessionRefused);
+  v1::SessionRequest bad_reset;
+  bad_reset.mutable_reset()->add_joint_position_rad(0.0);
+  EXPECT_THROW(session.call(bad_reset), net::SessionRefused);
+  // Raw garbage on the session socket.
+  zmq::socket_t raw = net::makeSocket(ctx_, zmq::socket_type::dealer, net::sessionLimits());
+  raw.connect(session_);
+  raw.send(zmq::buffer(std::string("\x0a\xff\xff\xff\xff", 5)));
+  zmq::pollitem_t item{raw.handle(), 0, ZMQ_POLLIN, 0};
+  ASSERT_EQ(zmq::poll(&item, 1, std::chrono::milliseconds(3000)), 1);
+  zmq::message_t m;
+  (void)raw.recv(m);
+  v1::SessionReply r;
+  ASSERT_TRUE(r.ParseFromArray(m.data(), static_cast<int>(m.size())));
+  EXPECT_EQ(r.error().code(), v1::ERROR_CODE_MALFORMED);
+  // Still serving, with the payload unchanged.
+  EXPECT_EQ(session.status().payload_kg(), 0.0);
+  EXPECT_EQ(session.setPayload(2.2).mass_kg(), 2.2);
+  EXPECT_EQ(session.status().payload_kg(), 2.2);
+}
+
+TEST_F(DaemonFixture, HilctlAnswersAgainstADaemonItDidNotStart) {
+  const std::string hilctl = std::string(HIL_BIN_DIR) + "/hilctl";
+  const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-hilctl.txt";
+  auto run = [&](const std::vector<std::string>& args) {
+    std::vector<std::string> argv{hilctl, "--emulator", session_, "--json"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    auto p = ChildProcess::start(argv, out);
+    return p.wait(std::chrono::milliseconds(10000)).value_or(-1);
+  };
+  EXPECT_EQ(run({"payload", "2.2"}), 0);
+  EXPECT_EQ(run({"reset"}), 0);
+  EXPECT_EQ(run({"truth"}), 0);
+  EXPECT_EQ(run({"status"}), 0);
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"payload_kg\":2.2"), std::string::npos) << text;
+  EXPECT_NE(run({"payload", "-3"}), 0);
+  // No daemon there: a one-line reason and a non-zero exit, not a hang.
+  auto p = ChildProcess::start(
+      {hilctl, "--emulator", "ipc:///tmp/hil-test-nobody", "--timeout-ms", "300", "status"}, out);
+  EXPECT_EQ(p.wait(std::chrono::milliseconds(5000)).value_or(-1), 1);
+}
+
+TEST_F(DaemonFixture, ShutsDownCleanlyOnSigterm) {
+  daemon_.signal(SIGTERM);
+  EXPECT_EQ(daemon_.wait(std::chrono::milliseconds(3000)).value_or(-1), 0);
+  std::ifstream in(log_);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("stopped"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hil::test

@@ -1,0 +1,77 @@
+// Setup errors name the file and the key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "config/controller_config.h"
+#include "config/emulator_config.h"
+#include "hil/util/config_error.h"
+
+namespace hil {
+namespace {
+
+const std::string kSrc = HIL_SOURCE_DIR;
+
+// Writes the shipped emulator config with one line replaced, into a temp folder that
+// also holds the URDF (the config names it relatively).
+std::string brokenEmulatorConfig(const std::string& pattern, const std::string& replacement) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hil-config-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "emulator");
+  std::filesystem::create_directories(dir / "robots");
+  std::filesystem::copy_file(kSrc + "/configs/robots/dobdpf_5dof.urdf",
+                             dir / "robots/dobdpf_5dof.urdf",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ifstream in(kSrc + "/configs/emulator/dobdpf.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = std::regex_replace(ss.str(), std::regex(pattern), replacement,
+                                              std::regex_constants::format_first_only);
+  EXPECT_NE(text, ss.str()) << "pattern " << pattern << " did not match";
+  const auto path = dir / "emulator/broken.yaml";
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+void expectConfigError(const std::string& path, const std::string& key) {
+  try {
+    emu::loadEmulatorConfig(path);
+    FAIL() << "loaded a broken config";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+}
+
+TEST(ConfigErrors, NameTheFileAndTheKey) {
+  expectConfigError(brokenEmulatorConfig("stiffness_nm_per_rad: 4900", "stiffness_nm_per_rad: -3"),
+                    "joints[0].stiffness_nm_per_rad");
+  expectConfigError(brokenEmulatorConfig("mode: lockstep", "mode: sometimes"), "timing.mode");
+  expectConfigError(brokenEmulatorConfig("rate_hz: 250", "rate_hz: .nan"), "tracker.rate_hz");
+  expectConfigError(
+      brokenEmulatorConfig("watchdog_periods: 20", "watchdog_periods: 20\nwatchdgo: 3"),
+      "watchdgo");
+  expectConfigError(brokenEmulatorConfig("home_rad: \\[-0.133732", "home_rad: [-9.0"),
+                    "home_rad[0]");
+}
+
+TEST(ConfigErrors, AMissingFileIsNamed) {
+  EXPECT_THROW(emu::loadEmulatorConfig("/nonexistent/emulator.yaml"), ConfigError);
+  try {
+    ctl::loadControllerConfig("/nonexistent/controller.yaml");
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/controller.yaml");
+  }
+}
+
+TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
+  expectConfigError(
+      brokenEmulatorConfig("stiffness_nm_per_rad: 800", "stiffness_nm_per_rad: 5.0e6"),
+      "joints[3].stiffness_nm_per_rad");
+}
+
+}  // namespace
+}  // namespace hil

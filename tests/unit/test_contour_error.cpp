@@ -1,0 +1,28 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hilctl/contour_error.h"
+
+namespace hil::client {
+namespace {
+
+TEST(ContourError, DistanceToTheCircleInItsPlaneAndAcross) {
+  const Circle c{Eigen::Vector3d(0.4, 0.0, 0.2), 0.1};
+  EXPECT_NEAR(distanceToCircle(c, {0.5, 0.0, 0.2}), 0.0, 1e-15);
+  EXPECT_NEAR(distanceToCircle(c, {0.4, 0.103, 0.2}), 0.003, 1e-12);  // radial
+  EXPECT_NEAR(distanceToCircle(c, {0.3, 0.0, 0.198}), 0.002, 1e-12);  // sag below the plane
+  EXPECT_NEAR(distanceToCircle(c, {0.4 + 0.103 / std::sqrt(2.0), 0.103 / std::sqrt(2.0), 0.204}),
+              0.005, 1e-12);
+}
+
+TEST(ContourError, PeakRmsAndStd) {
+  const ErrorStats s = statistics({1.0, 2.0, 3.0, 4.0});
+  EXPECT_DOUBLE_EQ(s.peak, 4.0);
+  EXPECT_DOUBLE_EQ(s.rms, std::sqrt(7.5));
+  EXPECT_DOUBLE_EQ(s.std, std::sqrt(1.25));
+  EXPECT_EQ(s.samples, 4u);
+}
+
+}  // namespace
+}  // namespace hil::client

@@ -1,0 +1,132 @@
+// The cyclic path allocates nothing: command decode and validation, one emulator
+// period (drives, Bullet plant, sensors, truth history), feedback encode, and the
+// controller's decode, law update and command encode. operator new is counted.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "config/controller_config.h"
+#include "config/emulator_config.h"
+#include "control/semi_closed_loop.h"
+#include "hil/wire/drive_codec.h"
+#include "model/rigid_body_model.h"
+#include "server/emulator_core.h"
+
+// The replaced operators pair malloc with free; GCC cannot see that they replace the
+// global ones and warns about the pairing.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p =
+          std::aligned_alloc(static_cast<std::size_t>(a), (n + static_cast<std::size_t>(a) - 1) &
+                                                              ~(static_cast<std::size_t>(a) - 1)))
+    return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+
+namespace hil {
+namespace {
+
+TEST(NoAllocation, TheCounterCountsAnAllocation) {
+  g_allocations = 0;
+  g_counting = true;
+  auto* p = new std::vector<int>(100);
+  g_counting = false;
+  delete p;
+  EXPECT_GE(g_allocations.load(), 1);
+}
+
+TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
+  const std::string src = HIL_SOURCE_DIR;
+  emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
+  core.setPayload(2.2);
+  core.reset({});
+  const ctl::ControllerConfig cfg =
+      ctl::loadControllerConfig(src + "/configs/controller/dobdpf_conventional.yaml");
+  const ctl::RigidBodyModel model(cfg.robot);
+  ctl::SemiClosedLoop law(model, cfg.gains, {100, 100, 100, 100, 100}, cfg.loop, 1e-3);
+  DriveCodec emulator_codec, controller_codec;
+  ctl::JointVector q_ref(5), qd(5), qdd(5);
+  for (int i = 0; i < 5; ++i) q_ref(i) = core.config().home[static_cast<size_t>(i)];
+  qd.setZero();
+  qdd.setZero();
+  DriveCommandFrame cmd, decoded;
+  cmd.joint_count = 5;
+  cmd.enable = true;
+  DriveFeedbackFrame fb;
+  HandshakeInfo hs;
+  HelloInfo hello;
+  WireError err;
+
+  auto cycle = [&](uint64_t k) {
+    // controller: decode feedback, update, encode the command
+    const auto fb_bytes = emulator_codec.encodeFeedback(core.feedback());
+    if (controller_codec.decodeEmulatorMessage(fb_bytes.data(), fb_bytes.size(), fb, hs, err) !=
+        EmulatorMessageKind::kFeedback)
+      return false;
+    ctl::JointVector q_m(5);
+    for (int i = 0; i < 5; ++i) {
+      q_m(i) = static_cast<double>(fb.encoder_counts[static_cast<size_t>(i)]) / 1048576.0 * 2 *
+               M_PI / 100.0;
+    }
+    const ctl::JointVector& tau = law.update({&q_ref, &qd, &qdd}, q_m);
+    for (int i = 0; i < 5; ++i)
+      cmd.voltage[static_cast<size_t>(i)] = std::clamp(tau(i) / 239.0 * 10.0, -10.0, 10.0);
+    cmd.sequence = k;
+    const auto cmd_bytes = controller_codec.encodeCommand(cmd);
+    // emulator: decode, validate, latch, one period
+    if (emulator_codec.decodeControllerMessage(cmd_bytes.data(), cmd_bytes.size(), decoded, hello,
+                                               err) != ControllerMessageKind::kCommand)
+      return false;
+    if (!core.validate(decoded, err)) return false;
+    core.latch(decoded);
+    core.advance();
+    return true;
+  };
+  for (uint64_t k = 1; k <= 50; ++k) ASSERT_TRUE(cycle(k));  // warm-up: first-use buffers
+  g_allocations = 0;
+  g_counting = true;
+  bool ok = true;
+  for (uint64_t k = 51; k <= 2050; ++k) ok = ok && cycle(k);
+  g_counting = false;
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(g_allocations.load(), 0) << "allocations in 2000 cycles";
+  EXPECT_TRUE(core.drivesEnabled());
+}
+
+}  // namespace
+}  // namespace hil

@@ -1,0 +1,66 @@
+// The NC kernel's plan: interpolator + IK + profiler, checked with forward kinematics.
+#include <gtest/gtest.h>
+
+#include "config/controller_config.h"
+#include "trajectory/path_program.h"
+
+namespace hil::ctl {
+namespace {
+
+const std::string kSrc = HIL_SOURCE_DIR;
+
+class Plan_ : public ::testing::Test {
+ protected:
+  ControllerConfig cfg =
+      loadControllerConfig(kSrc + "/configs/controller/dobdpf_conventional.yaml");
+  DhKinematics kin{cfg.dh, cfg.tool};
+  PaperIk ik{kin};
+  const Eigen::Vector3d start{0.3, 0.0, 0.1};
+  const Eigen::Vector3d down{0, 0, -1};
+};
+
+TEST_F(Plan_, TheCircleWindowLiesOnTheCircleAndTakesCircumferenceOverFeed) {
+  const PathProgram prog = loadProgram(kSrc + "/configs/experiments/circle.yaml");
+  const int m = 100;
+  const Plan plan = planProgram(prog, kin, ik, start, down, m, 1e-3);
+  ASSERT_EQ(plan.windows.size(), 1u);
+  const PlannedWindow& w = plan.windows[0];
+  const Segment& c = prog.segments[static_cast<size_t>(w.segment)];
+  // Window = circle duration minus the profiler's ramp.
+  const double circle_samples = 2 * M_PI * c.radius / c.feed / 1e-3;
+  EXPECT_NEAR(static_cast<double>(w.last_sample - w.first_sample + 1), circle_samples - m, 2.0);
+  double worst = 0.0;
+  for (size_t k = w.first_sample; k <= w.last_sample; ++k) {
+    const Eigen::Vector3d p = kin.forward(plan.samples[k].q).translation() - c.center;
+    worst = std::max(worst, std::hypot(std::hypot(p.x(), p.y()) - c.radius, p.z()));
+  }
+  // Averaging m points of the arc pulls the path inwards by about r (m T v / r)^2 / 24.
+  const double chord = c.radius * std::pow(m * 1e-3 * c.feed / c.radius, 2) / 24.0;
+  EXPECT_LT(worst, chord * 1.5 + 1e-7);
+  // The plan ends at rest.
+  EXPECT_LT(plan.samples.back().qd.norm(), 1e-9);
+}
+
+TEST_F(Plan_, UnreachableTargetsAndOffCircleStartsAreRefusedWithTheSegment) {
+  PathProgram far;
+  Segment s;
+  s.type = Segment::Type::kLinear;
+  s.to = Eigen::Vector3d(1.5, 0, 0.2);
+  far.segments.push_back(s);
+  try {
+    planProgram(far, kin, ik, start, down, 10, 1e-3);
+    FAIL() << "planned an unreachable move";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("segment 1"), std::string::npos) << e.what();
+  }
+  PathProgram circle;
+  Segment c;
+  c.type = Segment::Type::kCircle;
+  c.center = Eigen::Vector3d(0.4, 0, 0.2);
+  c.radius = 0.1;
+  circle.segments.push_back(c);
+  EXPECT_THROW(planProgram(circle, kin, ik, start, down, 10, 1e-3), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace hil::ctl

@@ -1,0 +1,100 @@
+// The controller's Newton-Euler model against analytic identities, and against the
+// emulator's (independent, Bullet-based) gravity torque for the same nominal robot.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "config/emulator_config.h"
+#include "hil/robot/robot_description.h"
+#include "hil/util/rng.h"
+#include "model/rigid_body_model.h"
+#include "plant/arm_plant.h"
+
+namespace hil {
+namespace {
+
+const std::string kUrdf = std::string(HIL_SOURCE_DIR) + "/configs/robots/dobdpf_5dof.urdf";
+
+double potentialEnergy(const RobotDescription& d, const ctl::JointVector& q) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  double v = 0.0;
+  for (size_t i = 0; i < d.dof(); ++i) {
+    t = t * d.joints[i].origin *
+        Eigen::AngleAxisd(q(static_cast<Eigen::Index>(i)), d.joints[i].axis);
+    v += d.links[i].mass * 9.81 * (t * d.links[i].com).z();
+  }
+  return v;
+}
+
+ctl::JointVector randomQ(Rng& rng) {
+  ctl::JointVector q(5);
+  for (int i = 0; i < 5; ++i) q(i) = -1.5 + 3.0 * rng.uniform();
+  return q;
+}
+
+TEST(RigidBodyModel, GravityTorqueIsTheGradientOfPotentialEnergy) {
+  const RobotDescription d = loadRobotDescription(kUrdf);
+  const ctl::RigidBodyModel m(d);
+  Rng rng(1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const ctl::JointVector q = randomQ(rng);
+    const ctl::JointVector g = m.gravityTorque(q);
+    for (int i = 0; i < 5; ++i) {
+      ctl::JointVector a = q, b = q;
+      a(i) += 1e-6;
+      b(i) -= 1e-6;
+      EXPECT_NEAR(g(i), (potentialEnergy(d, a) - potentialEnergy(d, b)) / 2e-6, 1e-6);
+    }
+  }
+}
+
+TEST(RigidBodyModel, MassMatrixIsSymmetricPositiveDefiniteAndCoriolisIsPassive) {
+  const RobotDescription d = loadRobotDescription(kUrdf);
+  const ctl::RigidBodyModel m(d);
+  Rng rng(2);
+  auto massMatrix = [&](const ctl::JointVector& q) {
+    Eigen::MatrixXd M(5, 5);
+    const ctl::JointVector zero = ctl::JointVector::Zero(5);
+    const ctl::JointVector g = m.gravityTorque(q);
+    for (int i = 0; i < 5; ++i) {
+      ctl::JointVector e = zero;
+      e(i) = 1.0;
+      M.col(i) = m.inverseDynamics(q, zero, e) - g;
+    }
+    return M;
+  };
+  for (int trial = 0; trial < 50; ++trial) {
+    const ctl::JointVector q = randomQ(rng);
+    ctl::JointVector qd(5);
+    for (int i = 0; i < 5; ++i) qd(i) = -1.0 + 2.0 * rng.uniform();
+    const Eigen::MatrixXd M = massMatrix(q);
+    EXPECT_LT((M - M.transpose()).norm(), 1e-12);
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 0.0);
+    // Power balance of the velocity terms: qd' c(q, qd) = 1/2 qd' dM/dt qd.
+    const ctl::JointVector c =
+        m.inverseDynamics(q, qd, ctl::JointVector::Zero(5)) - m.gravityTorque(q);
+    const double h = 1e-6;
+    const Eigen::MatrixXd Mdot = (massMatrix(q + h * qd) - massMatrix(q - h * qd)) / (2 * h);
+    EXPECT_NEAR(qd.dot(c), 0.5 * qd.dot(Mdot * qd), 1e-6);
+  }
+}
+
+TEST(RigidBodyModel, AgreesWithTheEmulatorPlantOnGravityAndFlangePose) {
+  emu::EmulatorConfig cfg =
+      emu::loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml");
+  emu::ArmPlant plant(cfg.plant);  // nominal: no as-built deviations
+  const ctl::RigidBodyModel m(cfg.plant.robot);
+  Rng rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    const ctl::JointVector q = randomQ(rng);
+    emu::PlantState s;
+    for (int i = 0; i < 5; ++i) s.q[static_cast<size_t>(i)] = q(i);
+    const emu::JointArray g = plant.gravityTorque(s);
+    const ctl::JointVector gm = m.gravityTorque(q);
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(g[static_cast<size_t>(i)], gm(i), 1e-9);
+    EXPECT_LT((plant.flange(s).position - m.flangePose(q).translation()).norm(), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace hil

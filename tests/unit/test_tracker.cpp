@@ -1,0 +1,62 @@
+// Tracker: rate, latency, noise level, base-station frame, reproducible noise.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sensors/tracker.h"
+
+namespace hil::emu {
+namespace {
+
+TEST(Tracker, SamplesAtItsRateAndDeliversAfterItsLatency) {
+  TrackerParams p;
+  p.period_ns = 4'000'000;
+  p.latency_ns = 6'000'000;
+  p.noise_m = 0.0;
+  Tracker t(p);
+  for (int64_t k = 0; k <= 20; ++k) {
+    const int64_t now = k * 1'000'000;
+    t.update(now, Eigen::Vector3d(static_cast<double>(k), 0, 0), Eigen::Quaterniond::Identity());
+    const TrackerFrame& f = t.latest();
+    if (now < 6'000'000) {
+      EXPECT_FALSE(f.valid) << now;
+      continue;
+    }
+    ASSERT_TRUE(f.valid);
+    // The newest sample older than the latency, on the 4 ms grid.
+    const int64_t expect = ((now - 6'000'000) / 4'000'000) * 4'000'000;
+    EXPECT_EQ(f.sample_time_ns, expect);
+    EXPECT_DOUBLE_EQ(f.position_m[0], static_cast<double>(expect / 1'000'000));
+  }
+}
+
+TEST(Tracker, ReportsInTheBaseStationFrameWithTheConfiguredNoise) {
+  TrackerParams p;
+  p.period_ns = 1'000'000;
+  p.latency_ns = 0;
+  p.noise_m = 1e-4;
+  p.base_station.translation() = Eigen::Vector3d(1, 2, 3);
+  p.base_station.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Tracker t(p);
+  const Eigen::Vector3d world(0.4, 0.1, 0.2);
+  const Eigen::Vector3d expect = p.base_station.inverse() * world;
+  double sum2 = 0.0;
+  const int64_t n = 20000;
+  for (int64_t k = 0; k < n; ++k) {
+    t.update(k * 1'000'000, world, Eigen::Quaterniond::Identity());
+    const auto& f = t.latest();
+    sum2 += std::pow(f.position_m[0] - expect.x(), 2);
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / static_cast<double>(n)), 1e-4, 3e-6);
+  // Same seed, same noise.
+  Tracker a(p), b(p);
+  for (int64_t k = 0; k < 100; ++k) {
+    a.update(k * 1'000'000, world, Eigen::Quaterniond::Identity());
+    b.update(k * 1'000'000, world, Eigen::Quaterniond::Identity());
+    ASSERT_EQ(a.latest().position_m, b.latest().position_m);
+  }
+}
+
+}  // namespace
+}  // namespace hil::emu
