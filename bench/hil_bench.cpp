@@ -313,32 +313,47 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   md << "## Lockstep closed loop\n\n"
      << "Daemon (`hil-emulator`) and controller (the real drive client and semi-closed loop,\n"
      << "holding the home pose) in separate processes, " << cycles
-     << " cycles each. The bare limit is one ZeroMQ round trip of the same message sizes\n"
-     << "(a DEALER/ROUTER ping-pong between two processes) plus one emulator period, measured in "
-        "this run.\n\n"
+     << " cycles in all, in 5 rounds\n"
+     << "alternating with the bare limit: one ZeroMQ round trip of the same message sizes (a\n"
+     << "DEALER/ROUTER ping-pong between two processes) plus one emulator period. Rates are the\n"
+     << "medians of the rounds; round-trip percentiles are from the last round.\n\n"
      << "| transport | closed loop cycles/s | round trip p50 / p90 / p99 / max (us) | ping-pong "
         "cycles/s | bare limit cycles/s | ratio |\n"
      << "|---|---|---|---|---|---|\n";
   long rss_kb = 0;
+  // The machines are shared: closed loop and ping-pong alternate over several rounds and
+  // the medians are compared, so that a burst of load hits both alike.
+  constexpr int kRounds = 5;
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   for (const std::string transport : {"ipc", "tcp"}) {
     const std::string drive =
         transport == "ipc" ? "ipc:///tmp/hil-bench-" + pid + "-drive" : "tcp://127.0.0.1:47101";
     const std::string session = "ipc:///tmp/hil-bench-" + pid + "-session";
-    Daemon d = startDaemon(drive, session, "lockstep");
-    const ClosedLoop loop = closedLoop(drive, cycles, false);
-    rss_kb = std::max(rss_kb, peakRssKb(d.process.pid()));
-    d.process.stop();
     const std::string pp_ep =
         transport == "ipc" ? "ipc:///tmp/hil-bench-" + pid + "-pp" : "tcp://127.0.0.1:47102";
-    const LoopFigures pp = pingPong(pp_ep, loop.request_bytes, loop.reply_bytes, cycles);
-    const double bare = 1.0 / (1.0 / pp.cycles_per_s + plant.core_period_us * 1e-6);
+    std::vector<double> loop_rates, pp_rates, bare_rates;
+    ClosedLoop loop;
+    for (int round = 0; round < kRounds; ++round) {
+      Daemon d = startDaemon(drive, session, "lockstep");
+      loop = closedLoop(drive, cycles / kRounds, false);
+      rss_kb = std::max(rss_kb, peakRssKb(d.process.pid()));
+      d.process.stop();
+      const LoopFigures pp =
+          pingPong(pp_ep, loop.request_bytes, loop.reply_bytes, cycles / kRounds);
+      const double core_us = plantCost(2000).core_period_us;
+      loop_rates.push_back(loop.figures.cycles_per_s);
+      pp_rates.push_back(pp.cycles_per_s);
+      bare_rates.push_back(1.0 / (1.0 / pp.cycles_per_s + core_us * 1e-6));
+    }
+    const double rate = median(loop_rates), pp = median(pp_rates), bare = median(bare_rates);
     std::snprintf(line, sizeof line, "| %s | %.0f | %s | %.0f | %.0f | %.2f |\n", transport.c_str(),
-                  loop.figures.cycles_per_s, fmtP(loop.figures.rtt_us).c_str(), pp.cycles_per_s,
-                  bare, loop.figures.cycles_per_s / bare);
+                  rate, fmtP(loop.figures.rtt_us).c_str(), pp, bare, rate / bare);
     md << line;
     std::fprintf(stderr, "%s: closed loop %.0f/s, ping-pong %.0f/s (%zu B / %zu B), bare %.0f/s\n",
-                 transport.c_str(), loop.figures.cycles_per_s, pp.cycles_per_s, loop.request_bytes,
-                 loop.reply_bytes, bare);
+                 transport.c_str(), rate, pp, loop.request_bytes, loop.reply_bytes, bare);
   }
   std::snprintf(
       line, sizeof line,

@@ -43,8 +43,12 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
 
 ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& error,
                                    std::chrono::milliseconds timeout) {
-  zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-  if (zmq::poll(&item, 1, timeout) == 0) return ReceiveStatus::kTimeout;
+  // A blocking receive with a timeout costs fewer system calls per cycle than a poll
+  // followed by a receive.
+  if (timeout != receive_timeout_) {
+    socket_.set(zmq::sockopt::rcvtimeo, static_cast<int>(timeout.count()));
+    receive_timeout_ = timeout;
+  }
   if (!socket_.recv(msg_, zmq::recv_flags::none)) return ReceiveStatus::kTimeout;
   switch (
       codec_.decodeEmulatorMessage(msg_.data(), msg_.size(), feedback, scratch_handshake_, error)) {

@@ -26,6 +26,7 @@ class DriveClient {
   DriveCodec codec_;
   zmq::socket_t socket_;
   zmq::message_t msg_;
+  std::chrono::milliseconds receive_timeout_{-1};
   HandshakeInfo scratch_handshake_;
   DriveFeedbackFrame scratch_feedback_;
 };

@@ -31,17 +31,16 @@ btVector3 cylinderInertia(double m, double r, double len) {
 
 }  // namespace
 
+// The multibody is stepped directly, as btMultiBodyDynamicsWorld does for a body with
+// no contacts and no constraints (gravity as link forces, articulated-body accelerations
+// applied to the velocities, then the positions), without the world's collision and
+// island machinery, which costs more than the dynamics here.
 struct ArmPlant::Engine {
-  btDefaultCollisionConfiguration collision_config;
-  btCollisionDispatcher dispatcher{&collision_config};
-  btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   std::unique_ptr<btMultiBody> body;
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
   int payload_link = 0;
-  ~Engine() {
-    if (body) world.removeMultiBody(body.get());
-  }
 };
 
 ArmPlant::ArmPlant(PlantModel model)
@@ -81,8 +80,15 @@ ArmPlant::ArmPlant(PlantModel model)
   mb.setUseGyroTerm(true);
   mb.setCanSleep(false);
   mb.setHasSelfCollision(false);
-  engine_->world.setGravity(bt(model_.gravity));
-  engine_->world.addMultiBody(&mb);
+  for (int i = 0; i < n; ++i) {
+    const double tau = model_.joints[static_cast<size_t>(i)].current_loop_time_constant;
+    current_loop_gain_[static_cast<size_t>(i)] =
+        tau > 0.0 ? 1.0 - std::exp(-model_.substep / tau) : 1.0;
+  }
+  const int links = n + 1;
+  engine_->scratch_r.resize(links + 1);
+  engine_->scratch_v.resize(links + 1);
+  engine_->scratch_m.resize(links + 1);
   setPayload(0.0);
 }
 
@@ -106,7 +112,7 @@ void ArmPlant::load(const PlantState& s) {
   }
 }
 
-void ArmPlant::step(const PlantInput& in, PlantState& s) {
+FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) {
   load(s);
   btMultiBody& mb = *engine_->body;
   const double h = model_.substep;
@@ -118,15 +124,9 @@ void ArmPlant::step(const PlantInput& in, PlantState& s) {
       const auto k = static_cast<size_t>(i);
       const JointDriveTrain& j = model_.joints[k];
       // Current loop: first-order lag from the commanded to the actual motor torque.
-      if (j.current_loop_time_constant > 0.0) {
-        s.motor_torque[k] += (in.motor_torque_target[k] - s.motor_torque[k]) *
-                             (1.0 - std::exp(-h / j.current_loop_time_constant));
-      } else {
-        s.motor_torque[k] = in.motor_torque_target[k];
-      }
+      s.motor_torque[k] += (in.motor_torque_target[k] - s.motor_torque[k]) * current_loop_gain_[k];
       const double q = mb.getJointPos(i), qd = mb.getJointVel(i);
       const double spring = j.stiffness * (s.phi[k] - q) + j.spring_damping * (s.phid[k] - qd);
-      // Torques added here hold for this stepSimulation call only (BULLET-NOTES 5).
       mb.addJointTorque(i, spring);
       const MotorSideResult m =
           stepMotorSide(j, s.phi[k], s.phid[k], s.motor_torque[k], spring, in.brake[k], h);
@@ -144,8 +144,14 @@ void ArmPlant::step(const PlantInput& in, PlantState& s) {
       mb.addLinkForce(last, flange_force);
       mb.addLinkTorque(last, (at - com).cross(flange_force));
     }
-    // maxSubSteps = 0: exactly one internal step of length h (BULLET-NOTES 4).
-    engine_->world.stepSimulation(h, 0, h);
+    // Fixed substep h (BULLET-NOTES 4: never stepSimulation's default 1/60 s steps).
+    const btVector3 g = bt(model_.gravity);
+    for (int l = 0; l <= n; ++l) mb.addLinkForce(l, g * mb.getLinkMass(l));
+    mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(
+        h, engine_->scratch_r, engine_->scratch_v, engine_->scratch_m, false, false, false);
+    mb.stepPositionsMultiDof(h);
+    // Forces and torques added above hold for this substep only (BULLET-NOTES 5).
+    mb.clearForcesAndTorques();
   }
   for (int i = 0; i < n; ++i) {
     s.q[static_cast<size_t>(i)] = mb.getJointPos(i);
@@ -153,6 +159,7 @@ void ArmPlant::step(const PlantInput& in, PlantState& s) {
   }
   s.step += 1;
   s.time_ns += static_cast<int64_t>(std::llround(h * 1e9)) * model_.substeps_per_period;
+  return flangeOfLoaded();
 }
 
 JointArray ArmPlant::gravityTorque(const PlantState& s) {
@@ -193,6 +200,10 @@ PlantState ArmPlant::equilibrium(const JointArray& q, double payload_kg) {
 
 FlangeTruth ArmPlant::flange(const PlantState& s) {
   load(s);
+  return flangeOfLoaded();
+}
+
+FlangeTruth ArmPlant::flangeOfLoaded() {
   btMultiBody& mb = *engine_->body;
   const int last = dof() - 1;
   const auto& robot = model_.robot;

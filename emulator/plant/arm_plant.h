@@ -29,8 +29,9 @@ class ArmPlant {
   const PlantModel& model() const { return model_; }
   int dof() const { return model_.dof(); }
 
-  // Advances `state` by one control period (substeps_per_period substeps).
-  void step(const PlantInput& input, PlantState& state);
+  // Advances `state` by one control period (substeps_per_period substeps) and returns
+  // the flange pose at its end.
+  FlangeTruth step(const PlantInput& input, PlantState& state);
 
   // A state at rest in static equilibrium at link angles q: each motor side is wound up
   // so that its spring holds the arm (and the payload) against gravity.
@@ -43,9 +44,11 @@ class ArmPlant {
 
  private:
   void load(const PlantState& state);
+  FlangeTruth flangeOfLoaded();
   void setPayload(double mass_kg);
 
   PlantModel model_;
+  JointArray current_loop_gain_{};  // per substep: 1 - exp(-h / tau), 1 without a lag
   struct Engine;
   std::unique_ptr<Engine> engine_;
   double payload_in_engine_ = -1.0;

@@ -64,17 +64,17 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
                opt.drive_endpoint.c_str(), opt.session_endpoint.c_str());
 
   if (config.timing_mode == TimingMode::kLockstep) {
-    zmq::pollitem_t items[] = {{drive.socket().handle(), 0, ZMQ_POLLIN, 0},
-                               {session.socket().handle(), 0, ZMQ_POLLIN, 0}};
+    // Block on the drive socket (a poll over both sockets costs more system calls per
+    // cycle); session requests are served between drive messages, or within 10 ms when
+    // no controller runs.
+    drive.socket().set(zmq::sockopt::rcvtimeo, 10);
     while (!stop.load(std::memory_order_relaxed)) {
       try {
-        zmq::poll(items, 2, std::chrono::milliseconds(100));
+        drive.drain(true);
       } catch (const zmq::error_t& e) {
-        if (e.num() == EINTR) continue;
-        throw;
+        if (e.num() != EINTR) throw;
       }
-      if (items[0].revents & ZMQ_POLLIN) drive.drain();
-      if (items[1].revents & ZMQ_POLLIN) session.drain();
+      session.drain();
     }
   } else {
     if (opt.realtime_priority) raisePriority();

@@ -44,10 +44,11 @@ void DriveChannel::replyError(const zmq::message_t& id, const WireError& e, bool
   reply(id, codec_.encodeError(e), req_envelope);
 }
 
-void DriveChannel::drain() {
-  for (;;) {
+void DriveChannel::drain(bool block) {
+  for (bool first = true;; first = false) {
     zmq::message_t id;
-    if (!socket_.recv(id, zmq::recv_flags::dontwait)) return;
+    if (!socket_.recv(id, first && block ? zmq::recv_flags::none : zmq::recv_flags::dontwait))
+      return;
     zmq::message_t body;
     bool req_envelope = false;
     bool more = id.more();

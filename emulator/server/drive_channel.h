@@ -19,8 +19,9 @@ class DriveChannel {
   zmq::socket_t& socket() { return socket_; }
   const std::string& endpoint() const { return endpoint_; }
   // Handles every message waiting. In lockstep a valid command advances the emulator
-  // by one period and its feedback goes straight back.
-  void drain();
+  // by one period and its feedback goes straight back. With `block`, waits up to the
+  // socket's receive timeout for the first message.
+  void drain(bool block = false);
   // Realtime: the feedback of the period just run, to the lease holder.
   void publishFeedback();
 

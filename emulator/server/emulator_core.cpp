@@ -131,8 +131,7 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
     drive_status_[k] = out.status | (watchdog_tripped_ ? status_bit::kWatchdog : 0u) |
                        (input_.brake[k] ? status_bit::kBrake : 0u);
   }
-  plant_.step(input_, state_);
-  recordTruthAndFeedback(plant_.flange(state_));
+  recordTruthAndFeedback(plant_.step(input_, state_));
   feedback_.sequence = command_.sequence;
   return feedback_;
 }
