@@ -6,6 +6,7 @@ add_library(hil_common STATIC
   hil/wire/error_code.cpp
   hil/net/socket_factory.cpp
   hil/net/session_client.cpp
+  hil/net/router_peer.cpp
   hil/robot/robot_description.cpp
   hil/util/config_error.cpp
   hil/util/child_process.cpp

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "hil/net/router_peer.h"
 #include "hil/net/socket_factory.h"
 
 namespace hil::emu {
@@ -28,15 +29,10 @@ void DriveChannel::dropLease() {
 
 void DriveChannel::reply(const zmq::message_t& id, std::span<const uint8_t> bytes,
                          bool req_envelope) {
-  try {
-    zmq::message_t to(id.data(), id.size());
-    socket_.send(to, zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-    if (req_envelope)
-      socket_.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-    socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait);
-  } catch (const zmq::error_t&) {
-    // The peer has gone (ROUTER_MANDATORY): its lease ends.
-    if (isLeaseHolder(id)) dropLease();
+  // A reply that cannot be delivered means the peer has gone: its lease ends.
+  if (!net::replyToPeer(socket_, id, req_envelope, bytes.data(), bytes.size()) &&
+      isLeaseHolder(id)) {
+    dropLease();
   }
 }
 
@@ -46,25 +42,9 @@ void DriveChannel::replyError(const zmq::message_t& id, const WireError& e, bool
 
 void DriveChannel::drain(bool block) {
   for (bool first = true;; first = false) {
-    zmq::message_t id;
-    if (!socket_.recv(id, first && block ? zmq::recv_flags::none : zmq::recv_flags::dontwait))
-      return;
-    zmq::message_t body;
-    bool req_envelope = false;
-    bool more = id.more();
-    for (int part_no = 0; more; ++part_no) {
-      zmq::message_t part;
-      // The rest of a multipart message has arrived with its first frame.
-      if (!socket_.recv(part, zmq::recv_flags::none)) break;
-      more = part.more();
-      // A REQ peer puts an empty delimiter before its message.
-      if (part_no == 0 && part.size() == 0 && more) {
-        req_envelope = true;
-        continue;
-      }
-      body = std::move(part);
-    }
-    handle(id, body, req_envelope);
+    const auto flags = first && block ? zmq::recv_flags::none : zmq::recv_flags::dontwait;
+    if (!net::receiveFromPeer(socket_, incoming_, flags)) return;
+    handle(incoming_.id, incoming_.body, incoming_.req_envelope);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "hil/net/router_peer.h"
 #include "hil/wire/drive_codec.h"
 #include "server/emulator_core.h"
 
@@ -47,6 +48,7 @@ class DriveChannel {
   std::chrono::steady_clock::time_point lease_seen_{};
   uint64_t malformed_ = 0;
   // Scratch frames, reused so that the cycle does not allocate.
+  net::PeerMessage incoming_;
   DriveCommandFrame command_;
   HelloInfo hello_;
   WireError error_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "hil/net/router_peer.h"
 #include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
 
@@ -39,31 +40,11 @@ SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint,
 }
 
 void SessionChannel::drain() {
-  for (;;) {
-    zmq::message_t id;
-    if (!socket_.recv(id, zmq::recv_flags::dontwait)) return;
-    zmq::message_t body;
-    bool req_envelope = false;
-    bool more = id.more();
-    for (int part_no = 0; more; ++part_no) {
-      zmq::message_t part;
-      if (!socket_.recv(part, zmq::recv_flags::none)) break;
-      more = part.more();
-      if (part_no == 0 && part.size() == 0 && more) {
-        req_envelope = true;
-        continue;
-      }
-      body = std::move(part);
-    }
-    const std::string out = handle(body);
-    try {
-      socket_.send(id, zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-      if (req_envelope)
-        socket_.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-      socket_.send(zmq::buffer(out), zmq::send_flags::dontwait);
-    } catch (const zmq::error_t&) {
-      // The client went away before its reply; nothing to deliver it to.
-    }
+  net::PeerMessage m;
+  while (net::receiveFromPeer(socket_, m, zmq::recv_flags::dontwait)) {
+    const std::string out = handle(m.body);
+    // A client that went away before its reply has nothing to deliver it to.
+    (void)net::replyToPeer(socket_, m.id, m.req_envelope, out.data(), out.size());
   }
 }
 

@@ -1,0 +1,38 @@
+#include "hil/net/router_peer.h"
+
+namespace hil::net {
+
+bool receiveFromPeer(zmq::socket_t& router, PeerMessage& m, zmq::recv_flags flags) {
+  if (!router.recv(m.id, flags)) return false;
+  m.body.rebuild();
+  m.req_envelope = false;
+  bool more = m.id.more();
+  for (int part_no = 0; more; ++part_no) {
+    zmq::message_t part;
+    // The rest of a multipart message has arrived with its first frame.
+    if (!router.recv(part, zmq::recv_flags::none)) break;
+    more = part.more();
+    if (part_no == 0 && part.size() == 0 && more) {
+      m.req_envelope = true;
+      continue;
+    }
+    m.body = std::move(part);
+  }
+  return true;
+}
+
+bool replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
+                 const void* data, size_t size) {
+  try {
+    zmq::message_t to(id.data(), id.size());
+    if (!router.send(to, zmq::send_flags::sndmore | zmq::send_flags::dontwait)) return false;
+    if (req_envelope) {
+      router.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+    }
+    return router.send(zmq::buffer(data, size), zmq::send_flags::dontwait).has_value();
+  } catch (const zmq::error_t&) {
+    return false;  // EHOSTUNREACH: the peer is gone
+  }
+}
+
+}  // namespace hil::net

@@ -1,0 +1,23 @@
+#pragma once
+// One whole message from, and one reply to, a peer of a ZeroMQ ROUTER socket. DEALER
+// peers send [identity][body]; REQ peers put an empty delimiter before the body, which
+// the reply must carry back.
+#include <cstddef>
+#include <zmq.hpp>
+
+namespace hil::net {
+
+struct PeerMessage {
+  zmq::message_t id;
+  zmq::message_t body;
+  bool req_envelope = false;
+};
+
+// False when nothing arrived (no message waiting, or the socket's receive timeout passed).
+bool receiveFromPeer(zmq::socket_t& router, PeerMessage& m, zmq::recv_flags flags);
+
+// False when the peer has gone (the sockets are ROUTER_MANDATORY) or its queue is full.
+bool replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
+                 const void* data, size_t size);
+
+}  // namespace hil::net
