@@ -27,7 +27,8 @@ gtest_discover_tests(hil_allocation_tests DISCOVERY_TIMEOUT 60)
 # Integration tests: the real daemon, controller and hilctl as processes over sockets.
 add_executable(hil_integration_tests
   integration/test_daemon_bad_input.cpp
-  integration/test_circle_experiment.cpp)
+  integration/test_circle_experiment.cpp
+  integration/test_realtime_and_failures.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

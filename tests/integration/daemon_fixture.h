@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <string>
+#include <thread>
+#include <vector>
 #include <zmq.hpp>
 
 #include "hil/net/session_client.h"
@@ -23,9 +25,10 @@ class DaemonFixture : public ::testing::Test {
     drive_ = uniqueEndpoint("drive");
     session_ = uniqueEndpoint("session");
     log_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-emulator.log";
-    daemon_ = ChildProcess::start(
-        {std::string(HIL_BIN_DIR) + "/hil-emulator", "--drive", drive_, "--session", session_},
-        log_);
+    std::vector<std::string> argv{std::string(HIL_BIN_DIR) + "/hil-emulator", "--drive", drive_,
+                                  "--session", session_};
+    for (const auto& a : extraArgs()) argv.push_back(a);
+    daemon_ = ChildProcess::start(argv, log_);
     net::SessionClient probe(ctx_, session_, std::chrono::milliseconds(200));
     for (int i = 0; i < 50; ++i) {
       try {
@@ -36,6 +39,7 @@ class DaemonFixture : public ::testing::Test {
     }
     FAIL() << "hil-emulator did not come up (log: " << log_ << ")";
   }
+  virtual std::vector<std::string> extraArgs() const { return {}; }
   void TearDown() override {
     if (daemon_.pid() > 0) {
       EXPECT_EQ(daemon_.stop(), 0) << "the daemon did not shut down cleanly";
