@@ -5,6 +5,7 @@ add_library(hil_controller_core STATIC
   trajectory/velocity_profiler.cpp
   trajectory/path_program.cpp
   control/semi_closed_loop.cpp
+  control/disturbance_observer.cpp
   config/controller_config.cpp
   drive/drive_client.cpp
   run/control_loop.cpp)

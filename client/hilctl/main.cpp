@@ -64,9 +64,9 @@ int main(int argc, char** argv) {
   auto* experiment = app.add_subcommand("experiment", "run a scripted experiment");
   std::string name;
   hil::client::ExperimentOptions eopt;
-  experiment->add_option("name", name, "experiment: circle")
+  experiment->add_option("name", name, "experiment: circle | table1")
       ->required()
-      ->check(CLI::IsMember({"circle"}));
+      ->check(CLI::IsMember({"circle", "table1"}));
   experiment->add_option("--file", eopt.experiment_file,
                          "experiment YAML (default: configs/experiments/NAME.yaml)");
   experiment->add_option("--out", eopt.out_dir,

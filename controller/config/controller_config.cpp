@@ -16,7 +16,7 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, 
 
 ControllerConfig loadControllerConfig(const std::string& path) {
   const YamlReader root = YamlReader::load(path);
-  root.onlyKeys({"robot_urdf", "kinematics", "law", "profiler_samples", "feedback_timeout_s",
+  root.onlyKeys({"robot_urdf", "kinematics", "law", "dob", "profiler_samples", "feedback_timeout_s",
                  "velocity_filter_hz", "feedforward", "joints"});
   ControllerConfig c;
   c.file = path;
@@ -42,9 +42,20 @@ ControllerConfig loadControllerConfig(const std::string& path) {
                      Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
                         .toRotationMatrix();
 
-  c.law = root.text("law", "conventional");
-  if (c.law != "conventional")
-    root.fail("law", "unknown law '" + c.law + "' (known: conventional)");
+  const std::string law = root.text("law", "conventional");
+  if (law == "conventional") {
+    c.law = ControllerConfig::Law::kConventional;
+  } else if (law == "dob-dpf") {
+    c.law = ControllerConfig::Law::kDobDpf;
+  } else {
+    root.fail("law", "unknown law '" + law + "' (known: conventional, dob-dpf)");
+  }
+  if (root.has("dob")) {
+    const YamlReader dob = root.child("dob");
+    dob.onlyKeys({"q_cutoff_hz", "dpf_tau_s"});
+    c.dob_cutoff_hz = dob.number("q_cutoff_hz", 0.1, 400.0, c.dob_cutoff_hz);
+    c.dpf_tau_s = dob.number("dpf_tau_s", 1e-4, 1e3, c.dpf_tau_s);
+  }
   c.profiler_samples = static_cast<int>(root.integer("profiler_samples", 1, 10000, 100));
   c.feedback_timeout_s = root.number("feedback_timeout_s", 0.001, 60.0, 1.0);
   c.loop.velocity_filter_hz = root.number("velocity_filter_hz", 1.0, 1e5, 200.0);

@@ -17,7 +17,9 @@ struct ControllerConfig {
   RobotDescription robot;  // nominal, from the URDF
   std::vector<DhRow> dh;
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
-  std::string law = "conventional";
+  enum class Law { kConventional, kDobDpf } law = Law::kConventional;
+  double dob_cutoff_hz = 20.0;  // Q filter of the DOB
+  double dpf_tau_s = 0.05;      // the paper's choice (section 4.1)
   int profiler_samples = 100;
   double feedback_timeout_s = 1.0;
   SemiClosedLoopOptions loop;

@@ -29,7 +29,8 @@ void SemiClosedLoop::reset(const JointVector& q_motor) {
   torque_.setZero(q_motor.size());
 }
 
-const JointVector& SemiClosedLoop::update(const JointReference& ref, const JointVector& q_m) {
+const JointVector& SemiClosedLoop::update(const JointReference& ref, const JointVector& q_m,
+                                          const JointVector* position_correction) {
   const int n = model_.dof();
   const JointVector raw_velocity = (q_m - q_prev_) / period_;
   q_prev_ = q_m;
@@ -45,8 +46,8 @@ const JointVector& SemiClosedLoop::update(const JointReference& ref, const Joint
     // own weight, ends at the reference.
     const double q_target =
         (*ref.q)(i) + (opt_.deflection_compensation ? gravity(i) / g.stiffness : 0.0);
-    const double w_cmd =
-        g.kp * (q_target - q_m(i)) + (opt_.velocity_feedforward ? (*ref.qd)(i) : 0.0);
+    const double x_in = q_target - q_m(i) + (position_correction ? (*position_correction)(i) : 0.0);
+    const double w_cmd = g.kp * x_in + (opt_.velocity_feedforward ? (*ref.qd)(i) : 0.0);
     const double e_v = w_cmd - velocity_(i);
     integrator_(i) =
         std::clamp(integrator_(i) + g.ki * e_v * period_, -g.integrator_limit, g.integrator_limit);

@@ -39,8 +39,10 @@ class SemiClosedLoop {
   SemiClosedLoop(const RigidBodyModel& model, std::vector<JointGains> gains,
                  std::vector<double> gear_ratios, SemiClosedLoopOptions options, double period_s);
   void reset(const JointVector& q_motor);
-  // Joint torque command (joint side, N m) for this period.
-  const JointVector& update(const JointReference& ref, const JointVector& q_motor);
+  // Joint torque command (joint side, N m) for this period. `position_correction`, when
+  // given, is added to the position loop's input (the DPF law's filtered gap).
+  const JointVector& update(const JointReference& ref, const JointVector& q_motor,
+                            const JointVector* position_correction = nullptr);
   const JointVector& velocity() const { return velocity_; }
 
  private:

@@ -8,6 +8,8 @@
 #include <zmq.hpp>
 
 #include "config/controller_config.h"
+#include "control/disturbance_observer.h"
+#include "control/dual_position_feedback.h"
 #include "control/semi_closed_loop.h"
 #include "drive/drive_client.h"
 #include "model/dh_kinematics.h"
@@ -143,6 +145,18 @@ int runController(const RunOptions& opt) {
   for (const auto& j : hs.joints) gears.push_back(j.gear_ratio);
   SemiClosedLoop law(model, cfg.gains, gears, cfg.loop, T);
   law.reset(q_motor0);
+  // DOB-DPF: the DOB's disturbance torque over the joint stiffness is the deflection the
+  // encoders cannot see (x_int - x_ext of eq. 2); the DPF filter feeds it to the loop.
+  const bool dob_dpf = cfg.law == ControllerConfig::Law::kDobDpf;
+  std::vector<double> rotor;
+  for (int i = 0; i < n; ++i) {
+    rotor.push_back(cfg.gains[static_cast<size_t>(i)].rotor_inertia *
+                    gears[static_cast<size_t>(i)] * gears[static_cast<size_t>(i)]);
+  }
+  DisturbanceObserver dob(model, rotor, cfg.dob_cutoff_hz, T);
+  dob.reset(q_motor0);
+  DualPositionFeedback dpf(n, cfg.dpf_tau_s, T);
+  JointVector torque_command = JointVector::Zero(n), deflection = JointVector::Zero(n);
 
   std::vector<LogRow> rows(plan.samples.size());
   DriveGuard guard(drive, n);
@@ -155,7 +169,14 @@ int runController(const RunOptions& opt) {
     for (size_t k = 0; k < plan.samples.size(); ++k) {
       const ReferenceSample& ref = plan.samples[k];
       const JointVector q_m = jointAngles(fb, hs);
-      const JointVector& tau = law.update({&ref.q, &ref.qd, &ref.qdd}, q_m);
+      const JointVector* correction = nullptr;
+      if (dob_dpf) {
+        const JointVector& t_d = dob.update(torque_command, q_m);
+        for (int i = 0; i < n; ++i)
+          deflection(i) = t_d(i) / cfg.gains[static_cast<size_t>(i)].stiffness;
+        correction = &dpf.update(deflection);
+      }
+      const JointVector& tau = law.update({&ref.q, &ref.qd, &ref.qdd}, q_m, correction);
       bool sat = false;
       for (int i = 0; i < n; ++i) {
         const auto& j = hs.joints[static_cast<size_t>(i)];
@@ -165,6 +186,8 @@ int runController(const RunOptions& opt) {
           sat = true;
         }
         cmd.voltage[static_cast<size_t>(i)] = v;
+        // T_com of eq. 1: the torque this voltage commands, as the drive will take it.
+        torque_command(i) = v / j.voltage_limit_v * j.rated_torque_nm * j.gear_ratio;
       }
       saturated += sat ? 1 : 0;
       cmd.sequence = ++seq;

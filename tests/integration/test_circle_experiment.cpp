@@ -17,13 +17,13 @@ struct ExperimentRun {
   std::string dir;
 };
 
-ExperimentRun runExperiment(const std::string& tag) {
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + tag;
+ExperimentRun runExperiment(const std::string& name) {
+  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + name;
   std::filesystem::create_directories(dir);
   auto p = ChildProcess::start(
-      {std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", "circle", "--out", dir},
+      {std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", name, "--out", dir},
       dir + "/hilctl.out");
-  const int code = p.wait(std::chrono::minutes(5)).value_or(-1);
+  const int code = p.wait(std::chrono::minutes(10)).value_or(-1);
   std::ifstream in(dir + "/hilctl.out");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(code, 0) << text;
@@ -40,28 +40,39 @@ std::string slurp(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-TEST(CircleExperiment, ConventionalControllerSagsUnderThePayloadAsCalibrated) {
-  const ExperimentRun run = runExperiment("a");
-  const auto& cases = run.result.at("cases");
-  ASSERT_EQ(cases.size(), 2u);
-  const double rms0 = cases[0].at("contour_error_mm").at("rms");
-  const double rms1 = cases[1].at("contour_error_mm").at("rms");
-  EXPECT_EQ(cases[0].at("payload_kg"), 0.0);
-  EXPECT_EQ(cases[1].at("payload_kg"), 2.2);
-  // Stated bounds: unloaded within the paper's 0.59 mm class (below 1 mm); the 2.2 kg
-  // sag the paper's +1.71 mm within 25 %.
-  EXPECT_LT(rms0, 1.0);
-  EXPECT_GT(rms1 - rms0, 1.71 * 0.75);
-  EXPECT_LT(rms1 - rms0, 1.71 * 1.25);
-  EXPECT_GT(cases[0].at("samples").get<int>(), 10000);  // the whole circle at 1 kHz
+double rms(const nlohmann::json& c) {
+  return c.at("contour_error_mm").at("rms");
+}
 
-  // Lockstep across processes: a second run gives bit-identical feedback (the
-  // controller logs every encoder reading) and the same contour errors.
-  const ExperimentRun again = runExperiment("b");
-  EXPECT_EQ(again.result.at("cases"), run.result.at("cases"));
-  const std::string log_a = slurp(run.dir + "/case2-conventional.csv");
-  EXPECT_GT(log_a.size(), 1000u);
-  EXPECT_EQ(log_a, slurp(again.dir + "/case2-conventional.csv"));
+TEST(CircleExperiment, Table1ConventionalAsCalibratedAndDobDpfAsPredicted) {
+  const ExperimentRun table1 = runExperiment("table1");
+  const auto& cases = table1.result.at("cases");
+  ASSERT_EQ(cases.size(), 4u);
+  EXPECT_EQ(cases[0].at("controller"), "conventional");
+  EXPECT_EQ(cases[1].at("payload_kg"), 2.2);
+  EXPECT_EQ(cases[3].at("controller"), "dob-dpf");
+  const double conventional = rms(cases[1]) - rms(cases[0]);
+  const double dob_dpf = rms(cases[3]) - rms(cases[2]);
+  // Stated bounds: unloaded below 1 mm RMS (the paper's class, 0.59 mm); the calibrated
+  // 2.2 kg sag of the conventional controller the paper's +1.71 mm within 25 %.
+  EXPECT_LT(rms(cases[0]), 1.0);
+  EXPECT_GT(conventional, 1.71 * 0.75);
+  EXPECT_LT(conventional, 1.71 * 1.25);
+  EXPECT_GT(cases[0].at("samples").get<int>(), 10000);  // the whole circle at 1 kHz
+  // The prediction (issue 3): DOB-DPF removes most of the sag.
+  EXPECT_LT(dob_dpf, conventional / 3.0);
+  EXPECT_LT(rms(cases[3]), 1.0);
+
+  // Lockstep across processes: the circle experiment runs the same program on the same
+  // emulator configuration in another daemon; its cases are bit-identical (the
+  // controller logs every encoder reading it got).
+  const ExperimentRun circle = runExperiment("circle");
+  ASSERT_EQ(circle.result.at("cases").size(), 2u);
+  EXPECT_EQ(circle.result.at("cases")[0], cases[0]);
+  EXPECT_EQ(circle.result.at("cases")[1], cases[1]);
+  const std::string log = slurp(table1.dir + "/case2-conventional.csv");
+  EXPECT_GT(log.size(), 1000u);
+  EXPECT_EQ(log, slurp(circle.dir + "/case2-conventional.csv"));
 }
 
 }  // namespace

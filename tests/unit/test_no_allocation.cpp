@@ -1,6 +1,6 @@
 // The cyclic path allocates nothing: command decode and validation, one emulator
 // period (drives, Bullet plant, sensors, truth history), feedback encode, and the
-// controller's decode, law update and command encode. operator new is counted.
+// controller's decode, DOB, DPF, law update and command encode. operator new is counted.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,6 +9,8 @@
 
 #include "config/controller_config.h"
 #include "config/emulator_config.h"
+#include "control/disturbance_observer.h"
+#include "control/dual_position_feedback.h"
 #include "control/semi_closed_loop.h"
 #include "hil/wire/drive_codec.h"
 #include "model/rigid_body_model.h"
@@ -79,6 +81,9 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
       ctl::loadControllerConfig(src + "/configs/controller/dobdpf_conventional.yaml");
   const ctl::RigidBodyModel model(cfg.robot);
   ctl::SemiClosedLoop law(model, cfg.gains, {100, 100, 100, 100, 100}, cfg.loop, 1e-3);
+  ctl::DisturbanceObserver dob(model, {2.0, 2.0, 0.6, 0.05, 0.05}, 20.0, 1e-3);
+  ctl::DualPositionFeedback dpf(5, 0.05, 1e-3);
+  ctl::JointVector torque = ctl::JointVector::Zero(5);
   DriveCodec emulator_codec, controller_codec;
   ctl::JointVector q_ref(5), qd(5), qdd(5);
   for (int i = 0; i < 5; ++i) q_ref(i) = core.config().home[static_cast<size_t>(i)];
@@ -103,7 +108,9 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
       q_m(i) = static_cast<double>(fb.encoder_counts[static_cast<size_t>(i)]) / 1048576.0 * 2 *
                M_PI / 100.0;
     }
-    const ctl::JointVector& tau = law.update({&q_ref, &qd, &qdd}, q_m);
+    const ctl::JointVector& gap = dpf.update(dob.update(torque, q_m) / 4900.0);
+    const ctl::JointVector& tau = law.update({&q_ref, &qd, &qdd}, q_m, &gap);
+    torque = tau;
     for (int i = 0; i < 5; ++i)
       cmd.voltage[static_cast<size_t>(i)] = std::clamp(tau(i) / 239.0 * 10.0, -10.0, 10.0);
     cmd.sequence = k;

@@ -1,0 +1,26 @@
+description: >
+  DOB-DPF paper, Table 1: the circle of experiments/circle.yaml with the conventional and
+  the DOB-DPF controller, each without and with the 2.2 kg weight. The conventional rows
+  are the baseline the joint stiffness was calibrated on; the DOB-DPF rows are the
+  prediction: no emulator parameter is tuned on them.
+emulator_config: ../emulator/dobdpf.yaml
+controllers:
+  conventional: ../controller/dobdpf_conventional.yaml
+  dob-dpf: ../controller/dobdpf_dob_dpf.yaml
+cases:
+  - {controller: conventional, payload_kg: 0.0}
+  - {controller: conventional, payload_kg: 2.2}
+  - {controller: dob-dpf, payload_kg: 0.0}
+  - {controller: dob-dpf, payload_kg: 2.2}
+paper:   # Table 1; the paper gives 0.59 mm RMS for both controllers without the weight
+  - {controller: conventional, payload_kg: 0.0, peak: 1.80, rms: 0.59, std: 0.31}
+  - {controller: conventional, payload_kg: 2.2, peak: 3.60, rms: 2.30, std: 0.55}
+  - {controller: dob-dpf, payload_kg: 2.2, peak: 1.08, rms: 0.71, std: 0.32}
+program:
+  tool_direction: [0, 0, -1]
+  segments:
+    - {type: dwell, duration_s: 0.3}
+    - {type: linear, to_mm: [500, 0, 200], feed_mm_s: 50}
+    - {type: dwell, duration_s: 0.5}
+    - {type: circle, center_mm: [400, 0, 200], radius_mm: 100, feed_mm_s: 50, turns: 1, tag: contour}
+    - {type: dwell, duration_s: 0.3}

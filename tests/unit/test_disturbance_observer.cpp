@@ -1,0 +1,104 @@
+// The DOB (eq. 1) against a known disturbance on the emulated plant; the Q filter's
+// design; the DPF law's limits (eq. 2).
+#include <gtest/gtest.h>
+
+#include "config/controller_config.h"
+#include "config/emulator_config.h"
+#include "control/biquad.h"
+#include "control/disturbance_observer.h"
+#include "control/dual_position_feedback.h"
+#include "control/semi_closed_loop.h"
+#include "plant/arm_plant.h"
+#include "server/emulator_core.h"
+
+namespace hil {
+namespace {
+
+const std::string kSrc = HIL_SOURCE_DIR;
+
+TEST(ButterworthLowPass, MatchesTheAbdobPapersDigitalFilter) {
+  // ABDOB paper eq. 16: 2 Hz cut-off at 100 Hz sampling.
+  const ctl::ButterworthLowPass f(1, 2.0, 0.01);
+  EXPECT_NEAR(f.b0(), 0.0036, 5e-5);
+  EXPECT_NEAR(f.a1(), 1.8227, 5e-5);
+  EXPECT_NEAR(f.a2(), -0.8372, 5e-5);
+}
+
+TEST(DualPositionFeedback, LargeTauIsTheSemiClosedLoopSmallTauTheFullyClosedLoop) {
+  ctl::JointVector gap = ctl::JointVector::Constant(2, 1e-3);
+  ctl::DualPositionFeedback slow(2, 1e3, 1e-3), fast(2, 1e-4, 1e-3), paper(2, 0.05, 1e-3);
+  ctl::JointVector s, f, p;
+  for (int k = 0; k < 1000; ++k) {
+    s = slow.update(gap);
+    f = fast.update(gap);
+    p = paper.update(gap);
+  }
+  EXPECT_LT(s(0), 1e-3 * 1e-3 * 1.01);  // after 1 s of a 1000 s lag: 0.1 % of the gap
+  EXPECT_NEAR(f(0), 1e-3, 1e-12);       // passes the external position at once
+  EXPECT_NEAR(p(0), 1e-3 * (1 - std::exp(-1.0 / 0.05)), 1e-9);
+}
+
+// The conventional loop holds the arm at home on the emulated plant (no friction, no
+// as-built deviations, so that the only unknown torque is the payload's); the DOB must
+// find the 2.2 kg payload's gravity torque, which the emulator's plant computes.
+TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
+  emu::EmulatorConfig ecfg = emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
+  ecfg.as_built = emu::AsBuiltSpread{};
+  for (auto& j : ecfg.plant.joints) {
+    j.coulomb_friction = 0.0;
+    j.viscous_friction = 0.0;
+  }
+  for (auto& d : ecfg.drives) d.dac_bits = 0;
+  emu::EmulatorCore core(ecfg);
+  core.setPayload(2.2);
+  core.reset({});
+  // The payload's torque at each joint: the plant's gravity torque with minus without.
+  emu::ArmPlant plant(ecfg.plant);
+  const emu::JointArray with = plant.gravityTorque(plant.equilibrium(ecfg.home, 2.2));
+  const emu::JointArray without = plant.gravityTorque(plant.equilibrium(ecfg.home, 0.0));
+
+  const ctl::ControllerConfig cfg =
+      ctl::loadControllerConfig(kSrc + "/configs/controller/dobdpf_dob_dpf.yaml");
+  const ctl::RigidBodyModel model(cfg.robot);
+  std::vector<double> rotor;
+  for (const auto& g : cfg.gains) rotor.push_back(g.rotor_inertia * 1e4);
+  ctl::DisturbanceObserver dob(model, rotor, cfg.dob_cutoff_hz, 1e-3);
+  ctl::SemiClosedLoop law(model, cfg.gains, {100, 100, 100, 100, 100}, cfg.loop, 1e-3);
+  auto encoders = [&] {
+    ctl::JointVector q(5);
+    for (int i = 0; i < 5; ++i) {
+      q(i) = static_cast<double>(core.feedback().encoder_counts[static_cast<size_t>(i)]) /
+             1048576.0 * 2 * M_PI / 100.0;
+    }
+    return q;
+  };
+  ctl::JointVector q_ref(5), zero = ctl::JointVector::Zero(5), torque = zero;
+  for (int i = 0; i < 5; ++i) q_ref(i) = ecfg.home[static_cast<size_t>(i)];
+  law.reset(encoders());
+  dob.reset(encoders());
+  DriveCommandFrame cmd;
+  cmd.joint_count = 5;
+  cmd.enable = true;
+  for (uint64_t k = 1; k <= 3000; ++k) {
+    const ctl::JointVector q = encoders();
+    dob.update(torque, q);
+    const ctl::JointVector& tau = law.update({&q_ref, &zero, &zero}, q);
+    for (int i = 0; i < 5; ++i) {
+      const double rated = ecfg.drives[static_cast<size_t>(i)].rated_torque;
+      cmd.voltage[static_cast<size_t>(i)] =
+          std::clamp(tau(i) / (100.0 * rated) * 10.0, -10.0, 10.0);
+      torque(i) = cmd.voltage[static_cast<size_t>(i)] / 10.0 * rated * 100.0;
+    }
+    cmd.sequence = k;
+    core.latch(cmd);
+    core.advance();
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double expected = with[static_cast<size_t>(i)] - without[static_cast<size_t>(i)];
+    EXPECT_NEAR(dob.estimate()(i), expected, 0.01 * std::abs(expected) + 0.02) << "joint " << i + 1;
+  }
+  EXPECT_GT(std::abs(with[1] - without[1]), 5.0);  // a real load on the shoulder
+}
+
+}  // namespace
+}  // namespace hil
