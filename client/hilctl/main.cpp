@@ -61,6 +61,19 @@ int main(int argc, char** argv) {
   double mass = 0.0;
   payload->add_option("mass_kg", mass, "payload mass in kg")->required();
   auto* truth = app.add_subcommand("truth", "ground truth now (for evaluation only)");
+  auto* wrench =
+      app.add_subcommand("wrench", "apply an external force at the flange (a reset removes it)");
+  std::string shape = "constant";
+  std::vector<double> force{0.0, 0.0, 0.0};
+  double frequency = 0.0, duration = 0.0;
+  wrench->add_option("--shape", shape, "none | constant | sinusoid | square")
+      ->check(CLI::IsMember({"none", "constant", "sinusoid", "square"}))
+      ->capture_default_str();
+  wrench->add_option("--force", force, "amplitude in N, robot base frame: fx,fy,fz")
+      ->delimiter(',')
+      ->expected(3);
+  wrench->add_option("--frequency", frequency, "Hz, for sinusoid and square");
+  wrench->add_option("--duration", duration, "s, 0 = until replaced");
   auto* experiment = app.add_subcommand("experiment", "run a scripted experiment");
   std::string name;
   hil::client::ExperimentOptions eopt;
@@ -110,6 +123,24 @@ int main(int argc, char** argv) {
       const auto rep = session.setPayload(mass);
       std::printf("%s\n", as_json ? json{{"payload_kg", rep.mass_kg()}}.dump().c_str()
                                   : ("payload " + std::to_string(rep.mass_kg()) + " kg").c_str());
+    } else if (*wrench) {
+      hil::v1::WrenchProfile p;
+      p.set_shape(shape == "none"       ? hil::v1::WrenchProfile::SHAPE_NONE
+                  : shape == "constant" ? hil::v1::WrenchProfile::SHAPE_CONSTANT
+                  : shape == "sinusoid" ? hil::v1::WrenchProfile::SHAPE_SINUSOID
+                                        : hil::v1::WrenchProfile::SHAPE_SQUARE);
+      p.mutable_force_n()->set_x(force[0]);
+      p.mutable_force_n()->set_y(force[1]);
+      p.mutable_force_n()->set_z(force[2]);
+      p.set_frequency_hz(frequency);
+      p.set_duration_s(duration);
+      const auto rep = session.setWrench(p);
+      const json j{{"shape", shape},
+                   {"force_n", force},
+                   {"frequency_hz", frequency},
+                   {"start_time_ns", rep.profile().start_time_ns()},
+                   {"duration_s", duration}};
+      std::printf("%s\n", as_json ? j.dump().c_str() : ("wrench " + j.dump()).c_str());
     } else if (*truth) {
       const auto rep = session.groundTruth(false, 0, 1);
       if (rep.samples_size() != 1) throw std::runtime_error("the daemon returned no ground truth");

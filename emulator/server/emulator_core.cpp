@@ -131,6 +131,8 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
     drive_status_[k] = out.status | (watchdog_tripped_ ? status_bit::kWatchdog : 0u) |
                        (input_.brake[k] ? status_bit::kBrake : 0u);
   }
+  // The force over this period: its value at the period's start (zero-order hold).
+  input_.flange_force = wrench_.at(state_.time_ns);
   recordTruthAndFeedback(plant_.step(input_, state_));
   feedback_.sequence = command_.sequence;
   return feedback_;
@@ -164,6 +166,7 @@ std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
   }
   const double payload = state_.payload_kg;
   state_ = plant_.equilibrium(target, payload);
+  wrench_ = WrenchProfile{};  // a reset starts undisturbed; the payload stays attached
   tracker_.reset();
   history_.clear();
   beginSession();

@@ -7,6 +7,7 @@
 
 #include "config/as_built.h"
 #include "config/emulator_config.h"
+#include "disturbances/wrench_profile.h"
 #include "drives/drive.h"
 #include "hil/wire/error_code.h"
 #include "hil/wire/frames.h"
@@ -46,9 +47,13 @@ class EmulatorCore {
   // fault cleared (re-enabling needs a new handshake, as on a real drive).
   void beginSession();
   bool validateJointPositions(const std::vector<double>& q, WireError& error) const;
-  // Back to rest at `q` (the configured home if empty) in static equilibrium.
+  // Back to rest at `q` (the configured home if empty) in static equilibrium, with no
+  // external force (the payload stays attached).
   std::vector<double> reset(const std::vector<double>& q);
   void setPayload(double mass_kg) { state_.payload_kg = mass_kg; }
+  // From the profile's start time on (now, if that has passed), until replaced.
+  void setWrench(const WrenchProfile& profile) { wrench_ = profile; }
+  const WrenchProfile& wrench() const { return wrench_; }
   double payload() const { return state_.payload_kg; }
   bool drivesEnabled() const { return enabled_; }
 
@@ -69,6 +74,7 @@ class EmulatorCore {
   Tracker tracker_;
   PlantState state_;
   PlantInput input_;
+  WrenchProfile wrench_;
   DriveCommandFrame command_;
   bool fresh_command_ = false;
   bool enabled_ = false;

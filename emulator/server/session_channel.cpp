@@ -28,6 +28,50 @@ void fill(v1::GroundTruthSample& out, const TruthSample& t, int dof) {
   out.mutable_flange_position_m()->set_z(t.flange[2]);
 }
 
+// Checks a wrench request before it can reach the physics.
+bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, WrenchProfile& w, WireError& e) {
+  switch (p.shape()) {
+    case v1::WrenchProfile::SHAPE_NONE:
+      w.shape = WrenchProfile::Shape::kNone;
+      break;
+    case v1::WrenchProfile::SHAPE_CONSTANT:
+      w.shape = WrenchProfile::Shape::kConstant;
+      break;
+    case v1::WrenchProfile::SHAPE_SINUSOID:
+      w.shape = WrenchProfile::Shape::kSinusoid;
+      break;
+    case v1::WrenchProfile::SHAPE_SQUARE:
+      w.shape = WrenchProfile::Shape::kSquare;
+      break;
+    default:
+      e = {ErrorCode::kInvalidArgument, "wrench shape must be none, constant, sinusoid or square"};
+      return false;
+  }
+  w.force_n = {p.force_n().x(), p.force_n().y(), p.force_n().z()};
+  for (double f : w.force_n) {
+    if (!std::isfinite(f) || std::abs(f) > 1000.0) {
+      e = {ErrorCode::kOutOfRange, "wrench force components must be finite and within +-1000 N"};
+      return false;
+    }
+  }
+  const bool periodic =
+      w.shape == WrenchProfile::Shape::kSinusoid || w.shape == WrenchProfile::Shape::kSquare;
+  if (!std::isfinite(p.frequency_hz()) || p.frequency_hz() < 0.0 || p.frequency_hz() > 1000.0 ||
+      (periodic && p.frequency_hz() == 0.0)) {
+    e = {ErrorCode::kOutOfRange,
+         "wrench frequency must be within (0, 1000] Hz for a periodic shape"};
+    return false;
+  }
+  if (!std::isfinite(p.duration_s()) || p.duration_s() < 0.0 || p.duration_s() > 1e6) {
+    e = {ErrorCode::kOutOfRange, "wrench duration must be finite and >= 0 s"};
+    return false;
+  }
+  w.frequency_hz = p.frequency_hz();
+  w.start_ns = std::max(p.start_time_ns(), now_ns);
+  w.duration_ns = std::llround(p.duration_s() * 1e9);
+  return true;
+}
+
 }  // namespace
 
 SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
@@ -126,6 +170,20 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
         fill(*out->add_samples(), h.at(step), dof);
       }
       out->set_next_step(step);
+      break;
+    }
+    case v1::SessionRequest::kSetWrench: {
+      const auto& p = req.set_wrench().profile();
+      WireError e;
+      WrenchProfile w;
+      if (!toWrench(p, core_.state().time_ns, w, e)) {
+        setError(rep, e.code, e.message);
+        break;
+      }
+      core_.setWrench(w);
+      auto* out = rep.mutable_wrench()->mutable_profile();
+      *out = p;
+      out->set_start_time_ns(w.start_ns);
       break;
     }
     case v1::SessionRequest::REQUEST_NOT_SET:

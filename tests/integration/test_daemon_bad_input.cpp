@@ -152,6 +152,15 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   v1::SessionReply r;
   ASSERT_TRUE(r.ParseFromArray(m.data(), static_cast<int>(m.size())));
   EXPECT_EQ(r.error().code(), v1::ERROR_CODE_MALFORMED);
+  v1::WrenchProfile w;
+  w.set_shape(v1::WrenchProfile::SHAPE_SINUSOID);
+  w.mutable_force_n()->set_z(-20.0);
+  EXPECT_THROW(session.setWrench(w), net::SessionRefused);  // a sinusoid of 0 Hz
+  w.set_frequency_hz(2.0);
+  w.mutable_force_n()->set_x(std::nan(""));
+  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  w.mutable_force_n()->set_x(0.0);
+  EXPECT_EQ(session.setWrench(w).profile().frequency_hz(), 2.0);
   // Still serving, with the payload unchanged.
   EXPECT_EQ(session.status().payload_kg(), 0.0);
   EXPECT_EQ(session.setPayload(2.2).mass_kg(), 2.2);
@@ -170,6 +179,7 @@ TEST_F(DaemonFixture, HilctlAnswersAgainstADaemonItDidNotStart) {
   EXPECT_EQ(run({"payload", "2.2"}), 0);
   EXPECT_EQ(run({"reset"}), 0);
   EXPECT_EQ(run({"truth"}), 0);
+  EXPECT_EQ(run({"wrench", "--shape", "square", "--force", "0,0,-20", "--frequency", "1"}), 0);
   EXPECT_EQ(run({"status"}), 0);
   std::ifstream in(out);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -65,6 +65,12 @@ v1::PayloadReply SessionClient::setPayload(double mass_kg) {
   return call(r).payload();
 }
 
+v1::WrenchReply SessionClient::setWrench(const v1::WrenchProfile& profile) {
+  v1::SessionRequest r;
+  *r.mutable_set_wrench()->mutable_profile() = profile;
+  return call(r).wrench();
+}
+
 v1::GroundTruthReply SessionClient::groundTruth(bool history, uint64_t from_step,
                                                 uint32_t max_samples) {
   v1::SessionRequest r;

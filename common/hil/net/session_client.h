@@ -40,6 +40,7 @@ class SessionClient {
   v1::StatusReply status();
   v1::ResetReply reset();
   v1::PayloadReply setPayload(double mass_kg);
+  v1::WrenchReply setWrench(const v1::WrenchProfile& profile);
   v1::GroundTruthReply groundTruth(bool history, uint64_t from_step, uint32_t max_samples);
 
   const std::string& endpoint() const { return endpoint_; }

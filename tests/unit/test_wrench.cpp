@@ -1,0 +1,55 @@
+// External force at the flange: the profile shapes, and what the plant does with it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "config/emulator_config.h"
+#include "disturbances/wrench_profile.h"
+#include "server/emulator_core.h"
+
+namespace hil::emu {
+namespace {
+
+TEST(WrenchProfile, ConstantSinusoidAndSquareFromTheirStartForTheirDuration) {
+  WrenchProfile w;
+  w.force_n = {0.0, 0.0, -20.0};
+  w.frequency_hz = 2.0;
+  w.start_ns = 1'000'000'000;
+  w.duration_ns = 1'000'000'000;
+  w.shape = WrenchProfile::Shape::kConstant;
+  EXPECT_EQ(w.at(999'999'999)[2], 0.0);
+  EXPECT_EQ(w.at(1'000'000'000)[2], -20.0);
+  EXPECT_EQ(w.at(2'000'000'000)[2], 0.0);  // the duration has passed
+  w.shape = WrenchProfile::Shape::kSinusoid;
+  EXPECT_NEAR(w.at(1'125'000'000)[2], -20.0, 1e-9);  // a quarter period of 2 Hz
+  EXPECT_NEAR(w.at(1'250'000'000)[2], 0.0, 1e-9);
+  w.shape = WrenchProfile::Shape::kSquare;
+  EXPECT_EQ(w.at(1'100'000'000)[2], -20.0);
+  EXPECT_EQ(w.at(1'300'000'000)[2], 20.0);
+}
+
+TEST(WrenchProfile, AForceOnTheBrakedArmDeflectsItAndAResetRemovesIt) {
+  EmulatorCore core(
+      loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml"));
+  const double z0 = core.flange().position.z();
+  WrenchProfile w;
+  w.shape = WrenchProfile::Shape::kConstant;
+  w.force_n = {0.0, 0.0, -20.0};
+  core.setWrench(w);
+  DriveCommandFrame off;  // drives disabled: the brakes hold the motors, the springs give
+  off.joint_count = 5;
+  for (uint64_t k = 1; k <= 2000; ++k) {
+    off.sequence = k;
+    core.latch(off);
+    core.advance();
+  }
+  const double sag = z0 - core.flange().position.z();
+  // 20 N through joint stiffness of a few thousand N m/rad at ~0.4 m: a few tenths of a mm.
+  EXPECT_GT(sag, 1e-4);
+  EXPECT_LT(sag, 2e-3);
+  core.reset({});
+  EXPECT_EQ(core.wrench().shape, WrenchProfile::Shape::kNone);
+}
+
+}  // namespace
+}  // namespace hil::emu
