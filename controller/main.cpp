@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--log", opt.log_csv, "write a per-cycle CSV log here");
   app.add_option("--summary", opt.summary_json, "write a JSON summary (tagged windows) here");
   app.add_option("--name", opt.name, "name shown to the drive interface")->capture_default_str();
+  app.add_option("--dpf-tau", opt.dpf_tau_s,
+                 "override the DPF time constant (s) of a dob-dpf config")
+      ->check(CLI::Range(1e-4, 1e3));
   CLI11_PARSE(app, argc, argv);
   try {
     return hil::ctl::runController(opt);

@@ -29,11 +29,19 @@ gtest_discover_tests(hil_allocation_tests DISCOVERY_TIMEOUT 60)
 # Integration tests: the real daemon, controller and hilctl as processes over sockets.
 add_executable(hil_integration_tests
   integration/test_daemon_bad_input.cpp
-  integration/test_circle_experiment.cpp
-  integration/test_realtime_and_failures.cpp)
+  integration/test_circle_experiment.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE
   HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(hil_integration_tests hil-emulator hil-controller hilctl)
-gtest_discover_tests(hil_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(hil_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# Realtime runs on the wall clock: alone, so that other tests do not starve them.
+add_executable(hil_realtime_tests integration/test_realtime_and_failures.cpp)
+target_link_libraries(hil_realtime_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
+target_include_directories(hil_realtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+target_compile_definitions(hil_realtime_tests PRIVATE
+  HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(hil_realtime_tests hil-emulator hil-controller hilctl)
+gtest_discover_tests(hil_realtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)

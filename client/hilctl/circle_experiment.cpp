@@ -16,8 +16,7 @@
 #include "hil/net/session_client.h"
 #include "hil/util/child_process.h"
 #include "hil/util/yaml_reader.h"
-#include "hilctl/private_daemon.h"
-#include "hilctl/truth_recorder.h"
+#include "hilctl/experiment_session.h"
 
 namespace hil::client {
 namespace {
@@ -92,60 +91,27 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     }
   }
 
-  result.out_dir =
-      opt.out_dir.empty()
-          ? (std::filesystem::temp_directory_path() / ("hilctl-" + std::to_string(getpid())))
-                .string()
-          : opt.out_dir;
-  std::filesystem::create_directories(result.out_dir);
-
-  std::unique_ptr<PrivateDaemon> daemon;
-  std::string endpoint = opt.emulator_endpoint;
-  if (endpoint.empty()) {
-    daemon =
-        std::make_unique<PrivateDaemon>(opt.bin_dir + "/hil-emulator", exp.path("emulator_config"),
-                                        result.out_dir + "/emulator.log");
-    endpoint = daemon->sessionEndpoint();
-  }
-  zmq::context_t ctx(1);
-  net::SessionClient session(ctx, endpoint, std::chrono::milliseconds(5000));
-  const v1::StatusReply status = session.status();
-  if (status.timing_mode() != v1::TIMING_MODE_LOCKSTEP && !opt.quiet) {
-    std::fprintf(stderr, "hilctl: the emulator runs in realtime; the experiment takes real time\n");
-  }
-
+  ExperimentSession run(opt.emulator_endpoint, exp.path("emulator_config"), opt.bin_dir,
+                        opt.out_dir, opt.quiet);
+  result.out_dir = run.outDir();
   int index = 0;
   for (const CaseSpec& c : cases) {
     ++index;
     const std::string stem = result.out_dir + "/case" + std::to_string(index) + "-" + c.controller;
-    session.setPayload(c.payload_kg);
-    const v1::ResetReply reset = session.reset();
-    (void)reset;
-    TruthRecorder truth(session);
-    ChildProcess controller = ChildProcess::start(
-        {opt.bin_dir + "/hil-controller", "--drive", status.drive_endpoint(), "--config",
-         controllers.at(c.controller), "--program", opt.experiment_file, "--log", stem + ".csv",
-         "--summary", stem + ".json", "--name", "hilctl-" + c.controller},
-        stem + ".log");
-    std::optional<int> code;
-    while (!(code = controller.wait(std::chrono::milliseconds(50)))) truth.poll();
-    truth.poll();
-    if (*code != 0) {
-      std::ifstream log(stem + ".log");
-      std::string last, line;
-      while (std::getline(log, line)) last = line;
-      throw std::runtime_error("hil-controller failed (exit " + std::to_string(*code) +
-                               "): " + last);
-    }
+    run.session().setPayload(c.payload_kg);
+    run.session().reset();
+    const std::vector<TruthPoint> truth = run.runController(
+        stem, {"--config", controllers.at(c.controller), "--program", opt.experiment_file, "--log",
+               stem + ".csv", "--summary", stem + ".json", "--name", "hilctl-" + c.controller});
     const Window w = readContourWindow(stem + ".json");
-    result.cases.push_back({c.controller, c.payload_kg, contourError(truth.points(), w)});
+    result.cases.push_back({c.controller, c.payload_kg, contourError(truth, w)});
     if (!opt.quiet) {
       std::fprintf(stderr, "hilctl: case %d (%s, %.1f kg): RMS %.3f mm over %zu samples\n", index,
                    c.controller.c_str(), c.payload_kg, result.cases.back().contour_mm.rms,
                    result.cases.back().contour_mm.samples);
     }
   }
-  session.setPayload(0.0);
+  run.session().setPayload(0.0);
   return result;
 }
 

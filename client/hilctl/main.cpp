@@ -8,6 +8,7 @@
 #include "hil/net/session_client.h"
 #include "hil/util/child_process.h"
 #include "hilctl/circle_experiment.h"
+#include "hilctl/tau_sweep_experiment.h"
 
 namespace {
 
@@ -33,7 +34,8 @@ json statusJson(const hil::v1::StatusReply& s) {
           {"commands_rejected", s.commands_rejected()},
           {"late_periods", s.late_periods()},
           {"watchdog_trips", s.watchdog_trips()},
-          {"malformed_messages", s.malformed_messages()}};
+          {"malformed_messages", s.malformed_messages()},
+          {"dropped_feedback", s.dropped_feedback()}};
 }
 
 }  // namespace
@@ -77,9 +79,9 @@ int main(int argc, char** argv) {
   auto* experiment = app.add_subcommand("experiment", "run a scripted experiment");
   std::string name;
   hil::client::ExperimentOptions eopt;
-  experiment->add_option("name", name, "experiment: circle | table1")
+  experiment->add_option("name", name, "experiment: circle | table1 | tau-sweep")
       ->required()
-      ->check(CLI::IsMember({"circle", "table1"}));
+      ->check(CLI::IsMember({"circle", "table1", "tau-sweep"}));
   experiment->add_option("--file", eopt.experiment_file,
                          "experiment YAML (default: configs/experiments/NAME.yaml)");
   experiment->add_option("--out", eopt.out_dir,
@@ -96,6 +98,12 @@ int main(int argc, char** argv) {
       if (app.get_option("--emulator")->count() > 0) eopt.emulator_endpoint = endpoint;
       eopt.bin_dir = hil::executableDir();
       eopt.quiet = as_json;
+      if (name == "tau-sweep") {
+        const auto r = hil::client::runTauSweep(eopt);
+        std::printf("%s\n", as_json ? hil::client::formatTauSweepJson(r).c_str()
+                                    : hil::client::formatTauSweepTable(r).c_str());
+        return 0;
+      }
       const auto r = hil::client::runCircleExperiment(eopt);
       std::printf("%s\n", as_json ? hil::client::formatJson(r).c_str()
                                   : hil::client::formatTable(r).c_str());

@@ -50,6 +50,15 @@ ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& erro
     receive_timeout_ = timeout;
   }
   if (!socket_.recv(msg_, zmq::recv_flags::none)) return ReceiveStatus::kTimeout;
+  for (;;) {
+    const ReceiveStatus s = decode(feedback, error);
+    if (s != ReceiveStatus::kFeedback) return s;
+    if (!socket_.recv(msg_, zmq::recv_flags::dontwait)) return s;  // this one is the newest
+    ++skipped_;
+  }
+}
+
+ReceiveStatus DriveClient::decode(DriveFeedbackFrame& feedback, WireError& error) {
   switch (
       codec_.decodeEmulatorMessage(msg_.data(), msg_.size(), feedback, scratch_handshake_, error)) {
     case EmulatorMessageKind::kFeedback:

@@ -16,17 +16,23 @@ class DriveClient {
   DriveClient(zmq::context_t& ctx, const std::string& endpoint);
   // Hello -> Handshake; throws std::runtime_error on refusal or timeout.
   HandshakeInfo connect(const std::string& client_name, std::chrono::milliseconds timeout);
+  // Waits for feedback, then takes any newer frames already queued: a controller that
+  // fell behind (realtime) works on the newest state, not on a backlog.
   ReceiveStatus receive(DriveFeedbackFrame& feedback, WireError& error,
                         std::chrono::milliseconds timeout);
+  uint64_t skippedFeedback() const { return skipped_; }
   bool send(const DriveCommandFrame& command);
   // Ends the lease at once (the emulator turns the drives off).
   void goodbye();
 
  private:
+  ReceiveStatus decode(DriveFeedbackFrame& feedback, WireError& error);
+
   DriveCodec codec_;
   zmq::socket_t socket_;
   zmq::message_t msg_;
   std::chrono::milliseconds receive_timeout_{-1};
+  uint64_t skipped_ = 0;
   HandshakeInfo scratch_handshake_;
   DriveFeedbackFrame scratch_feedback_;
 };

@@ -103,7 +103,8 @@ class DriveGuard {
 }  // namespace
 
 int runController(const RunOptions& opt) {
-  const ControllerConfig cfg = loadControllerConfig(opt.config_path);
+  ControllerConfig cfg = loadControllerConfig(opt.config_path);
+  if (opt.dpf_tau_s > 0.0) cfg.dpf_tau_s = opt.dpf_tau_s;
   const PathProgram program = loadProgram(opt.program_path);
   const int n = static_cast<int>(cfg.robot.dof());
   const RigidBodyModel model(cfg.robot);

@@ -13,6 +13,7 @@ struct RunOptions {
   std::string log_csv;       // per-cycle log, written at the end
   std::string summary_json;  // windows of tagged segments, cycle counts
   std::string name = "hil-controller";
+  double dpf_tau_s = 0.0;  // > 0: overrides the config's dob.dpf_tau_s (for tau sweeps)
 };
 
 // Returns the exit code; prints the reason of a failure on stderr.

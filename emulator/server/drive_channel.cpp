@@ -29,10 +29,17 @@ void DriveChannel::dropLease() {
 
 void DriveChannel::reply(const zmq::message_t& id, std::span<const uint8_t> bytes,
                          bool req_envelope) {
-  // A reply that cannot be delivered means the peer has gone: its lease ends.
-  if (!net::replyToPeer(socket_, id, req_envelope, bytes.data(), bytes.size()) &&
-      isLeaseHolder(id)) {
-    dropLease();
+  switch (net::replyToPeer(socket_, id, req_envelope, bytes.data(), bytes.size())) {
+    case net::ReplyStatus::kSent:
+      break;
+    case net::ReplyStatus::kQueueFull:
+      // A controller that does not read its feedback loses frames, not its lease (the
+      // watchdog judges it by its commands).
+      ++dropped_replies_;
+      break;
+    case net::ReplyStatus::kPeerGone:
+      if (isLeaseHolder(id)) dropLease();
+      break;
   }
 }
 

@@ -29,6 +29,7 @@ class DriveChannel {
   bool connected() const { return lease_size_ > 0; }
   const std::string& controllerName() const { return lease_name_; }
   uint64_t malformed() const { return malformed_; }
+  uint64_t droppedReplies() const { return dropped_replies_; }
 
  private:
   void handle(const zmq::message_t& id, const zmq::message_t& body, bool req_envelope);
@@ -47,6 +48,7 @@ class DriveChannel {
   std::string lease_name_;
   std::chrono::steady_clock::time_point lease_seen_{};
   uint64_t malformed_ = 0;
+  uint64_t dropped_replies_ = 0;
   // Scratch frames, reused so that the cycle does not allocate.
   net::PeerMessage incoming_;
   DriveCommandFrame command_;

@@ -124,6 +124,7 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
       s->set_watchdog_trips(core_.counters().watchdog_trips);
       s->set_late_periods(stats_.late_periods);
       s->set_malformed_messages(malformed_ + drive_.malformed());
+      s->set_dropped_feedback(drive_.droppedReplies());
       break;
     }
     case v1::SessionRequest::kReset: {

@@ -17,12 +17,16 @@ struct ExperimentRun {
   std::string dir;
 };
 
-ExperimentRun runExperiment(const std::string& name) {
+ExperimentRun runExperiment(const std::string& name, const std::string& file = {}) {
   const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + name;
   std::filesystem::create_directories(dir);
-  auto p = ChildProcess::start(
-      {std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", name, "--out", dir},
-      dir + "/hilctl.out");
+  std::vector<std::string> argv{
+      std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", name, "--out", dir};
+  if (!file.empty()) {
+    argv.push_back("--file");
+    argv.push_back(file);
+  }
+  auto p = ChildProcess::start(argv, dir + "/hilctl.out");
   const int code = p.wait(std::chrono::minutes(10)).value_or(-1);
   std::ifstream in(dir + "/hilctl.out");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -73,6 +77,25 @@ TEST(CircleExperiment, Table1ConventionalAsCalibratedAndDobDpfAsPredicted) {
   const std::string log = slurp(table1.dir + "/case2-conventional.csv");
   EXPECT_GT(log.size(), 1000u);
   EXPECT_EQ(log, slurp(circle.dir + "/case2-conventional.csv"));
+}
+
+// The sweep runs end to end and measures what a 20 N force does to the held arm. (The
+// paper's trend is not asserted: with the DPF fed by the DOB, friction reversals shape
+// the result; see the issue note.)
+TEST(TauSweep, MeasuresTheHeldArmUnderA20NForceForEachTimeConstant) {
+  const ExperimentRun run =
+      runExperiment("tau-sweep", std::string(HIL_TEST_DATA) + "/tau_sweep_short.yaml");
+  const auto& series = run.result.at("series");
+  ASSERT_EQ(series.size(), 1u);
+  const auto& pts = series[0].at("points");
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_EQ(pts[0].at("tau_s"), 0.005);
+  EXPECT_EQ(pts[1].at("tau_s"), 0.5);
+  for (const auto& p : pts) EXPECT_GT(p.at("peak_error_mm").get<double>(), 0.1);
+  // 20 N through joints of a few thousand N m/rad: about a millimetre, not zero.
+  EXPECT_GT(series[0].at("reference").at("peak_error_mm").get<double>(), 0.3);
+  EXPECT_LT(series[0].at("reference").at("peak_error_mm").get<double>(), 5.0);
+  EXPECT_GT(slurp(run.dir + "/sinusoid-tauref-truth.csv").size(), 3000u * 20u);
 }
 
 }  // namespace

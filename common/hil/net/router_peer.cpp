@@ -21,17 +21,21 @@ bool receiveFromPeer(zmq::socket_t& router, PeerMessage& m, zmq::recv_flags flag
   return true;
 }
 
-bool replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
-                 const void* data, size_t size) {
+ReplyStatus replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
+                        const void* data, size_t size) {
   try {
     zmq::message_t to(id.data(), id.size());
-    if (!router.send(to, zmq::send_flags::sndmore | zmq::send_flags::dontwait)) return false;
+    if (!router.send(to, zmq::send_flags::sndmore | zmq::send_flags::dontwait)) {
+      return ReplyStatus::kQueueFull;
+    }
     if (req_envelope) {
       router.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
     }
-    return router.send(zmq::buffer(data, size), zmq::send_flags::dontwait).has_value();
+    return router.send(zmq::buffer(data, size), zmq::send_flags::dontwait)
+               ? ReplyStatus::kSent
+               : ReplyStatus::kQueueFull;
   } catch (const zmq::error_t&) {
-    return false;  // EHOSTUNREACH: the peer is gone
+    return ReplyStatus::kPeerGone;
   }
 }
 

@@ -16,8 +16,13 @@ struct PeerMessage {
 // False when nothing arrived (no message waiting, or the socket's receive timeout passed).
 bool receiveFromPeer(zmq::socket_t& router, PeerMessage& m, zmq::recv_flags flags);
 
-// False when the peer has gone (the sockets are ROUTER_MANDATORY) or its queue is full.
-bool replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
-                 const void* data, size_t size);
+enum class ReplyStatus {
+  kSent,
+  kQueueFull,  // the peer is not reading: its high-water mark is reached
+  kPeerGone,   // EHOSTUNREACH (the sockets are ROUTER_MANDATORY)
+};
+
+ReplyStatus replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
+                        const void* data, size_t size);
 
 }  // namespace hil::net

@@ -1,0 +1,64 @@
+#include "hilctl/experiment_session.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "hil/util/child_process.h"
+
+namespace hil::client {
+
+ExperimentSession::ExperimentSession(const std::string& emulator_endpoint,
+                                     const std::string& emulator_config, std::string bin_dir,
+                                     std::string out_dir, bool quiet)
+    : bin_dir_(std::move(bin_dir)), out_dir_(std::move(out_dir)), quiet_(quiet) {
+  if (out_dir_.empty()) {
+    out_dir_ =
+        (std::filesystem::temp_directory_path() / ("hilctl-" + std::to_string(getpid()))).string();
+  }
+  std::filesystem::create_directories(out_dir_);
+  std::string endpoint = emulator_endpoint;
+  if (endpoint.empty()) {
+    daemon_ = std::make_unique<PrivateDaemon>(bin_dir_ + "/hil-emulator", emulator_config,
+                                              out_dir_ + "/emulator.log");
+    endpoint = daemon_->sessionEndpoint();
+  }
+  session_ = std::make_unique<net::SessionClient>(ctx_, endpoint, std::chrono::milliseconds(5000));
+  const v1::StatusReply status = session_->status();
+  drive_endpoint_ = status.drive_endpoint();
+  if (status.timing_mode() != v1::TIMING_MODE_LOCKSTEP && !quiet_) {
+    std::fprintf(stderr, "hilctl: the emulator runs in realtime; the experiment takes real time\n");
+  }
+}
+
+std::vector<TruthPoint> ExperimentSession::runController(const std::string& stem,
+                                                         const std::vector<std::string>& args) {
+  TruthRecorder truth(*session_);
+  std::vector<std::string> argv{bin_dir_ + "/hil-controller", "--drive", drive_endpoint_};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess controller = ChildProcess::start(argv, stem + ".log");
+  std::optional<int> code;
+  while (!(code = controller.wait(std::chrono::milliseconds(50)))) truth.poll();
+  truth.poll();
+  if (*code != 0) {
+    std::ifstream log(stem + ".log");
+    std::string last, line;
+    while (std::getline(log, line)) last = line;
+    throw std::runtime_error("hil-controller failed (exit " + std::to_string(*code) + "): " + last);
+  }
+  // The ground truth beside the controller's own log, for plots and checks.
+  std::ofstream csv(stem + "-truth.csv");
+  csv << "step,time_ns,flange_x_m,flange_y_m,flange_z_m\n";
+  csv.precision(12);
+  for (const TruthPoint& p : truth.points()) {
+    csv << p.step << ',' << p.time_ns << ',' << p.flange.x() << ',' << p.flange.y() << ','
+        << p.flange.z() << '\n';
+  }
+  if (!csv) throw std::runtime_error("cannot write " + stem + "-truth.csv");
+  return truth.points();
+}
+
+}  // namespace hil::client

@@ -1,0 +1,41 @@
+#pragma once
+// What every experiment needs: an output folder, a daemon (the one named, or a private
+// one that lives as long as this object), a session to it, and a way to run
+// hil-controller for one case while paging the ground truth out of the daemon.
+#include <memory>
+#include <string>
+#include <vector>
+#include <zmq.hpp>
+
+#include "hil/net/session_client.h"
+#include "hilctl/private_daemon.h"
+#include "hilctl/truth_recorder.h"
+
+namespace hil::client {
+
+class ExperimentSession {
+ public:
+  // `emulator_endpoint` empty: start a private daemon with `emulator_config`.
+  ExperimentSession(const std::string& emulator_endpoint, const std::string& emulator_config,
+                    std::string bin_dir, std::string out_dir, bool quiet);
+
+  net::SessionClient& session() { return *session_; }
+  const std::string& outDir() const { return out_dir_; }
+  bool quiet() const { return quiet_; }
+
+  // Runs hil-controller against the daemon's drive endpoint with `args`, its output in
+  // `stem`.log. Returns the ground truth recorded from the start of the run (also written
+  // to `stem`-truth.csv); throws with the controller's last words if it fails.
+  std::vector<TruthPoint> runController(const std::string& stem,
+                                        const std::vector<std::string>& args);
+
+ private:
+  std::string bin_dir_, out_dir_;
+  bool quiet_;
+  std::unique_ptr<PrivateDaemon> daemon_;
+  zmq::context_t ctx_{1};
+  std::unique_ptr<net::SessionClient> session_;
+  std::string drive_endpoint_;
+};
+
+}  // namespace hil::client

@@ -1,0 +1,158 @@
+#include "hilctl/tau_sweep_experiment.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "hil/util/yaml_reader.h"
+#include "hilctl/experiment_session.h"
+
+namespace hil::client {
+namespace {
+
+struct Disturbance {
+  std::string name;
+  v1::WrenchProfile profile;
+};
+
+// Peak displacement from the position held when the force starts, and peak acceleration
+// (second differences of the 1 kHz ground truth) after it starts.
+TauPoint measure(const std::vector<TruthPoint>& truth, int64_t start_ns, double tau) {
+  TauPoint p;
+  p.tau_s = tau;
+  const TruthPoint* held = nullptr;
+  for (const TruthPoint& t : truth) {
+    if (t.time_ns <= start_ns) held = &t;
+  }
+  if (!held) throw std::runtime_error("no ground truth before the force starts");
+  for (size_t k = 1; k + 1 < truth.size(); ++k) {
+    if (truth[k].time_ns < start_ns) continue;
+    p.peak_error_mm = std::max(p.peak_error_mm, (truth[k].flange - held->flange).norm() * 1e3);
+    const double dt = static_cast<double>(truth[k + 1].time_ns - truth[k].time_ns) * 1e-9;
+    const Eigen::Vector3d a =
+        (truth[k + 1].flange - 2.0 * truth[k].flange + truth[k - 1].flange) / (dt * dt);
+    p.peak_accel_m_s2 = std::max(p.peak_accel_m_s2, a.norm());
+  }
+  return p;
+}
+
+}  // namespace
+
+TauSweepResult runTauSweep(const ExperimentOptions& opt) {
+  const YamlReader exp = YamlReader::load(opt.experiment_file);
+  exp.onlyKeys({"description", "emulator_config", "controller", "reference_controller", "taus_s",
+                "disturbances", "settle_s", "program"});
+  const YAML::Node tau_nodes = exp.node()["taus_s"];
+  if (!tau_nodes.IsSequence() || tau_nodes.size() == 0)
+    exp.fail("taus_s", "expected a list of time constants");
+  const std::vector<double> taus = exp.numbers("taus_s", tau_nodes.size(), 1e-4, 1e3);
+  const double settle = exp.number("settle_s", 0.0, 60.0, 0.5);
+  std::vector<Disturbance> disturbances;
+  for (const YamlReader& d : exp.list("disturbances")) {
+    d.onlyKeys({"name", "shape", "force_n", "frequency_hz"});
+    Disturbance dist;
+    dist.name = d.text("name");
+    const std::string shape = d.text("shape");
+    if (shape == "sinusoid") {
+      dist.profile.set_shape(v1::WrenchProfile::SHAPE_SINUSOID);
+    } else if (shape == "square") {
+      dist.profile.set_shape(v1::WrenchProfile::SHAPE_SQUARE);
+    } else if (shape == "constant") {
+      dist.profile.set_shape(v1::WrenchProfile::SHAPE_CONSTANT);
+    } else {
+      d.fail("shape", "must be sinusoid, square or constant");
+    }
+    const auto f = d.numbers("force_n", 3, -1000.0, 1000.0);
+    dist.profile.mutable_force_n()->set_x(f[0]);
+    dist.profile.mutable_force_n()->set_y(f[1]);
+    dist.profile.mutable_force_n()->set_z(f[2]);
+    dist.profile.set_frequency_hz(d.number("frequency_hz", 0.0, 1000.0, 0.0));
+    dist.profile.set_start_time_ns(std::llround(settle * 1e9));
+    disturbances.push_back(dist);
+  }
+
+  ExperimentSession run(opt.emulator_endpoint, exp.path("emulator_config"), opt.bin_dir,
+                        opt.out_dir, opt.quiet);
+  TauSweepResult result;
+  result.out_dir = run.outDir();
+  auto one = [&](const Disturbance& d, const std::string& config, double tau) {
+    run.session().setPayload(0.0);
+    run.session().reset();  // at rest, time 0, no force
+    run.session().setWrench(d.profile);
+    const std::string stem =
+        result.out_dir + "/" + d.name + "-tau" + (tau > 0 ? std::to_string(tau) : "ref");
+    std::vector<std::string> args{"--config",          config,  "--program",
+                                  opt.experiment_file, "--log", stem + ".csv"};
+    if (tau > 0) {
+      args.push_back("--dpf-tau");
+      args.push_back(std::to_string(tau));
+    }
+    const TauPoint p = measure(run.runController(stem, args), d.profile.start_time_ns(), tau);
+    if (!opt.quiet) {
+      std::fprintf(stderr, "hilctl: %s, tau %s: peak error %.3f mm, peak acceleration %.3f m/s^2\n",
+                   d.name.c_str(), tau > 0 ? std::to_string(tau).c_str() : "-", p.peak_error_mm,
+                   p.peak_accel_m_s2);
+    }
+    return p;
+  };
+  for (const Disturbance& d : disturbances) {
+    TauSeries s;
+    s.disturbance = d.name;
+    for (double tau : taus) s.points.push_back(one(d, exp.path("controller"), tau));
+    if (exp.has("reference_controller"))
+      s.reference = one(d, exp.path("reference_controller"), 0.0);
+    result.series.push_back(s);
+  }
+  run.session().setWrench([] {
+    v1::WrenchProfile none;
+    none.set_shape(v1::WrenchProfile::SHAPE_NONE);
+    return none;
+  }());
+  return result;
+}
+
+std::string formatTauSweepTable(const TauSweepResult& r) {
+  std::ostringstream s;
+  char line[160];
+  s << "DPF time constant sweep (DOB-DPF), 20 N at the flange, holding the home pose\n";
+  for (const TauSeries& series : r.series) {
+    s << series.disturbance << ":\n";
+    std::snprintf(line, sizeof line, "  %10s %16s %22s\n", "tau (s)", "peak error (mm)",
+                  "peak accel (m/s^2)");
+    s << line;
+    for (const TauPoint& p : series.points) {
+      std::snprintf(line, sizeof line, "  %10.3f %16.4f %22.4f\n", p.tau_s, p.peak_error_mm,
+                    p.peak_accel_m_s2);
+      s << line;
+    }
+    std::snprintf(line, sizeof line, "  %10s %16.4f %22.4f\n", "no DPF",
+                  series.reference.peak_error_mm, series.reference.peak_accel_m_s2);
+    s << line;
+  }
+  s << "logs: " << r.out_dir << "\n";
+  return s.str();
+}
+
+std::string formatTauSweepJson(const TauSweepResult& r) {
+  nlohmann::json j;
+  j["series"] = nlohmann::json::array();
+  for (const TauSeries& series : r.series) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const TauPoint& p : series.points) {
+      pts.push_back({{"tau_s", p.tau_s},
+                     {"peak_error_mm", p.peak_error_mm},
+                     {"peak_accel_m_s2", p.peak_accel_m_s2}});
+    }
+    j["series"].push_back({{"disturbance", series.disturbance},
+                           {"points", pts},
+                           {"reference",
+                            {{"peak_error_mm", series.reference.peak_error_mm},
+                             {"peak_accel_m_s2", series.reference.peak_accel_m_s2}}}});
+  }
+  j["out_dir"] = r.out_dir;
+  return j.dump();
+}
+
+}  // namespace hil::client
