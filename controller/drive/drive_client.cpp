@@ -28,6 +28,7 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
   switch (codec_.decodeEmulatorMessage(msg_.data(), msg_.size(), scratch_feedback_,
                                        scratch_handshake_, error)) {
     case EmulatorMessageKind::kHandshake:
+      drain_backlog_ = scratch_handshake_.timing_mode == TimingMode::kRealtime;
       if (scratch_handshake_.protocol_version != kProtocolVersion) {
         throw std::runtime_error("drive endpoint speaks protocol " +
                                  std::to_string(scratch_handshake_.protocol_version));
@@ -53,7 +54,8 @@ ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& erro
   for (;;) {
     const ReceiveStatus s = decode(feedback, error);
     if (s != ReceiveStatus::kFeedback) return s;
-    if (!socket_.recv(msg_, zmq::recv_flags::dontwait)) return s;  // this one is the newest
+    // Lockstep never queues more than one frame; skip the extra look there.
+    if (!drain_backlog_ || !socket_.recv(msg_, zmq::recv_flags::dontwait)) return s;
     ++skipped_;
   }
 }

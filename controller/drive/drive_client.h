@@ -16,8 +16,8 @@ class DriveClient {
   DriveClient(zmq::context_t& ctx, const std::string& endpoint);
   // Hello -> Handshake; throws std::runtime_error on refusal or timeout.
   HandshakeInfo connect(const std::string& client_name, std::chrono::milliseconds timeout);
-  // Waits for feedback, then takes any newer frames already queued: a controller that
-  // fell behind (realtime) works on the newest state, not on a backlog.
+  // Waits for feedback; in realtime, then takes any newer frames already queued, so that
+  // a controller that fell behind works on the newest state, not on a backlog.
   ReceiveStatus receive(DriveFeedbackFrame& feedback, WireError& error,
                         std::chrono::milliseconds timeout);
   uint64_t skippedFeedback() const { return skipped_; }
@@ -33,6 +33,7 @@ class DriveClient {
   zmq::message_t msg_;
   std::chrono::milliseconds receive_timeout_{-1};
   uint64_t skipped_ = 0;
+  bool drain_backlog_ = false;
   HandshakeInfo scratch_handshake_;
   DriveFeedbackFrame scratch_feedback_;
 };
