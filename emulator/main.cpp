@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--timing", mode, "override timing.mode of the config")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_flag("--rt-priority", opt.realtime_priority, "realtime: SCHED_FIFO and mlockall");
+  uint32_t watchdog = 0;
+  app.add_option("--watchdog-periods", watchdog, "override watchdog_periods of the config")
+      ->check(CLI::Range(1, 100000));
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGTERM, onSignal);
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
     hil::emu::EmulatorConfig config = hil::emu::loadEmulatorConfig(config_path);
     if (mode == "lockstep") config.timing_mode = hil::TimingMode::kLockstep;
     if (mode == "realtime") config.timing_mode = hil::TimingMode::kRealtime;
+    if (watchdog > 0) config.watchdog_periods = watchdog;
     if (sessionEndpointAnswers(opt.session_endpoint)) {
       std::fprintf(stderr, "hil-emulator: a daemon already serves %s\n",
                    opt.session_endpoint.c_str());
