@@ -25,6 +25,7 @@
 #include "config/emulator_config.h"
 #include "control/semi_closed_loop.h"
 #include "drive/drive_client.h"
+#include "drive/joint_angles.h"
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/util/child_process.h"
@@ -198,14 +199,8 @@ ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
       hil::ctl::ReceiveStatus::kFeedback) {
     throw std::runtime_error("no first feedback");
   }
-  auto q_of = [&](const hil::DriveFeedbackFrame& f) {
-    hil::ctl::JointVector q(5);
-    for (int i = 0; i < 5; ++i)
-      q(i) = static_cast<double>(f.encoder_counts[static_cast<size_t>(i)]) / 1048576.0 * 2 * M_PI /
-             100.0;
-    return q;
-  };
-  const hil::ctl::JointVector q_ref = q_of(fb), zero = hil::ctl::JointVector::Zero(5);
+  const hil::ctl::JointVector q_ref = hil::ctl::jointAngles(fb, hs),
+                              zero = hil::ctl::JointVector::Zero(5);
   law.reset(q_ref);
   hil::DriveCommandFrame cmd;
   cmd.joint_count = 5;
@@ -215,7 +210,8 @@ ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
   ClosedLoop out;
   const auto t0 = Clock::now();
   for (int k = 1; k <= n; ++k) {
-    const hil::ctl::JointVector& tau = law.update({&q_ref, &zero, &zero}, q_of(fb));
+    const hil::ctl::JointVector& tau =
+        law.update({&q_ref, &zero, &zero}, hil::ctl::jointAngles(fb, hs));
     for (int i = 0; i < 5; ++i) {
       const auto& j = hs.joints[static_cast<size_t>(i)];
       cmd.voltage[static_cast<size_t>(i)] =

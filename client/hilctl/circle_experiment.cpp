@@ -1,20 +1,13 @@
 #include "hilctl/circle_experiment.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-#include <zmq.hpp>
 
-#include "hil/net/session_client.h"
-#include "hil/util/child_process.h"
 #include "hil/util/yaml_reader.h"
 #include "hilctl/experiment_session.h"
 

@@ -7,16 +7,9 @@
 #include <vector>
 
 #include "hilctl/contour_error.h"
+#include "hilctl/experiment_session.h"
 
 namespace hil::client {
-
-struct ExperimentOptions {
-  std::string experiment_file;    // YAML: emulator config, controllers, cases, program
-  std::string emulator_endpoint;  // a running daemon's session endpoint; empty: a private one
-  std::string out_dir;            // controller logs and summaries
-  std::string bin_dir;            // where hil-emulator and hil-controller are
-  bool quiet = false;
-};
 
 struct PaperRow {
   std::string controller;

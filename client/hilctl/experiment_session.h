@@ -13,6 +13,15 @@
 
 namespace hil::client {
 
+// What `hilctl experiment NAME` is given.
+struct ExperimentOptions {
+  std::string experiment_file;    // YAML: emulator config, controllers, cases, program
+  std::string emulator_endpoint;  // a running daemon's session endpoint; empty: a private one
+  std::string out_dir;            // controller logs, ground truth, summaries
+  std::string bin_dir;            // where hil-emulator and hil-controller are
+  bool quiet = false;
+};
+
 class ExperimentSession {
  public:
   // `emulator_endpoint` empty: start a private daemon with `emulator_config`.

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hilctl/circle_experiment.h"
+#include "hilctl/experiment_session.h"
 
 namespace hil::client {
 

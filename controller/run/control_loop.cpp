@@ -12,6 +12,7 @@
 #include "control/dual_position_feedback.h"
 #include "control/semi_closed_loop.h"
 #include "drive/drive_client.h"
+#include "drive/joint_angles.h"
 #include "model/dh_kinematics.h"
 #include "model/rigid_body_model.h"
 #include "trajectory/path_program.h"
@@ -26,16 +27,6 @@ struct LogRow {
   std::array<double, kMaxJoints> q_ref, q_motor, voltage;
   std::array<double, 3> cartesian_ref;
 };
-
-JointVector jointAngles(const DriveFeedbackFrame& f, const HandshakeInfo& hs) {
-  JointVector q(f.joint_count);
-  for (int i = 0; i < f.joint_count; ++i) {
-    const auto& j = hs.joints[static_cast<size_t>(i)];
-    q(i) = static_cast<double>(f.encoder_counts[static_cast<size_t>(i)]) /
-           static_cast<double>(j.encoder_counts_per_rev) * 2.0 * M_PI / j.gear_ratio;
-  }
-  return q;
-}
 
 void writeLog(const std::string& path, const std::vector<LogRow>& rows, int n) {
   std::ofstream out(path);
