@@ -1,6 +1,10 @@
 find_package(nlohmann_json REQUIRED)
 add_library(hil_client_core STATIC
   hilctl/contour_error.cpp
+  hilctl/controller_log.cpp
+  hilctl/tracker_frame_fit.cpp
+  hilctl/tracker_calibration_run.cpp
+  hilctl/stiffness_experiment.cpp
   hilctl/truth_recorder.cpp
   hilctl/private_daemon.cpp
   hilctl/experiment_session.cpp

@@ -8,6 +8,7 @@ add_library(hil_common STATIC
   hil/net/session_client.cpp
   hil/net/router_peer.cpp
   hil/robot/robot_description.cpp
+  hil/robot/tracker_calibration.cpp
   hil/util/config_error.cpp
   hil/util/child_process.cpp
   hil/util/yaml_reader.cpp)

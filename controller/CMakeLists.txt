@@ -6,6 +6,7 @@ add_library(hil_controller_core STATIC
   trajectory/path_program.cpp
   control/semi_closed_loop.cpp
   control/disturbance_observer.cpp
+  sensing/tracker_joint_sensor.cpp
   config/controller_config.cpp
   drive/drive_client.cpp
   run/control_loop.cpp)

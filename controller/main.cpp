@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
   app.add_option("--dpf-tau", opt.dpf_tau_s,
                  "override the DPF time constant (s) of a dob-dpf config")
       ->check(CLI::Range(1e-4, 1e3));
+  app.add_option("--tracker-calibration", opt.tracker_calibration,
+                 "tracker HTMs (from `hilctl experiment calibrate`) for the tracker-fed laws")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
     return hil::ctl::runController(opt);

@@ -5,11 +5,15 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "hil/util/yaml_reader.h"
+#include "hilctl/controller_log.h"
 #include "hilctl/experiment_session.h"
+#include "hilctl/tracker_calibration_run.h"
+#include "hilctl/tracker_frame_fit.h"
 
 namespace hil::client {
 namespace {
@@ -25,39 +29,83 @@ struct Window {
 };
 
 Window readContourWindow(const std::string& summary_path) {
-  std::ifstream in(summary_path);
-  if (!in) throw std::runtime_error("hil-controller wrote no summary " + summary_path);
-  const nlohmann::json j = nlohmann::json::parse(in);
-  for (const auto& w : j.at("windows")) {
-    if (w.at("tag") != "contour") continue;
-    if (w.at("type") != "circle")
-      throw std::runtime_error("the 'contour' segment must be a circle");
-    Window win;
-    win.t_start_ns = w.at("t_start_ns");
-    win.t_end_ns = w.at("t_end_ns");
-    const auto& c = w.at("center_m");
-    win.circle.center = Eigen::Vector3d(c[0], c[1], c[2]);
-    win.circle.radius = w.at("radius_m");
-    return win;
-  }
-  throw std::runtime_error("the program has no segment tagged 'contour'");
+  const SummaryWindow w = findWindow(readSummaryWindows(summary_path), "contour", summary_path);
+  if (w.type != "circle") throw std::runtime_error("the 'contour' segment must be a circle");
+  return {w.t_start_ns, w.t_end_ns, Circle{w.center, w.radius}};
 }
 
-ErrorStats contourError(const std::vector<TruthPoint>& truth, const Window& w) {
+// One evaluated point of the path: where, and how far from the circle.
+struct ContourPoint {
+  int64_t time_ns;
+  Eigen::Vector3d p;  // robot frame, m
+  double error_mm;
+};
+
+void writeContour(const std::string& path, const std::vector<ContourPoint>& pts) {
+  std::ofstream out(path);
+  out << "time_s,x_mm,y_mm,z_mm,contour_error_mm\n";
+  out.precision(9);
+  for (const ContourPoint& c : pts) {
+    out << static_cast<double>(c.time_ns) * 1e-9 << ',' << c.p.x() * 1e3 << ',' << c.p.y() * 1e3
+        << ',' << c.p.z() * 1e3 << ',' << c.error_mm << '\n';
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+ErrorStats stats(const std::vector<ContourPoint>& pts) {
   std::vector<double> e;
+  for (const ContourPoint& c : pts) e.push_back(c.error_mm);
+  return statistics(e);
+}
+
+std::vector<ContourPoint> truthContour(const std::vector<TruthPoint>& truth, const Window& w) {
+  std::vector<ContourPoint> out;
   for (const TruthPoint& p : truth) {
     if (p.time_ns < w.t_start_ns || p.time_ns > w.t_end_ns) continue;
-    e.push_back(distanceToCircle(w.circle, p.flange) * 1e3);
+    out.push_back({p.time_ns, p.flange, distanceToCircle(w.circle, p.flange) * 1e3});
   }
-  if (e.empty()) throw std::runtime_error("no ground truth inside the contour window");
-  return statistics(e);
+  if (out.empty()) throw std::runtime_error("no ground truth inside the contour window");
+  return out;
+}
+
+// The paper's measurement (section 4.2): T1 gives the flange in the base-station frame;
+// the target circle is taken into the worktable frame through the calibrated HTMs, and
+// so is the flange. The tracker's 0.1 mm noise would add about 0.14 mm in quadrature to
+// every figure; a centred average over 5 samples (20 ms, 1 mm of path at 50 mm/s, where
+// the circle's sagitta is 1 um) brings that below 0.07 mm without lag.
+constexpr int kTrackerAverage = 5;
+
+std::vector<ContourPoint> trackerContour(const ControllerLog& log, const Window& w,
+                                         const TrackerCalibration& cal,
+                                         const Eigen::Vector3d& t1_in_flange) {
+  std::vector<int64_t> times;
+  std::vector<Eigen::Vector3d> station;
+  for (const TrackerPoint& p : log.t1) {
+    if (p.time_ns < w.t_start_ns || p.time_ns > w.t_end_ns) continue;
+    times.push_back(p.time_ns);
+    station.push_back(flangeInStation(p, t1_in_flange));
+  }
+  if (station.empty()) throw std::runtime_error("no tracker samples inside the contour window");
+  station = centredAverage(station, kTrackerAverage);
+  const Eigen::Isometry3d table_from_station = cal.worktable_in_station.inverse();
+  const Eigen::Isometry3d table_from_robot = table_from_station * cal.robot_in_station;
+  const Circle c{table_from_robot * w.circle.center, w.circle.radius,
+                 table_from_robot.linear() * w.circle.normal};
+  const Eigen::Isometry3d robot_from_station = cal.robot_in_station.inverse();
+  std::vector<ContourPoint> out;
+  for (size_t i = 0; i < station.size(); ++i) {
+    out.push_back({times[i], robot_from_station * station[i],
+                   distanceToCircle(c, table_from_station * station[i]) * 1e3});
+  }
+  return out;
 }
 
 }  // namespace
 
 ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
   const YamlReader exp = YamlReader::load(opt.experiment_file);
-  exp.onlyKeys({"emulator_config", "controllers", "cases", "paper", "program", "description"});
+  exp.onlyKeys({"emulator_config", "controllers", "cases", "paper", "program", "description",
+                "tracker_calibration"});
   std::map<std::string, std::string> controllers;
   const YamlReader ctl = exp.child("controllers");
   for (const auto& kv : ctl.node()) {
@@ -87,17 +135,42 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
   ExperimentSession run(opt.emulator_endpoint, exp.path("emulator_config"), opt.bin_dir,
                         opt.out_dir, opt.quiet);
   result.out_dir = run.outDir();
+  // With the tracker: its HTMs first, from the calibration moves on this same emulator.
+  std::optional<CalibrationSpec> cal_spec;
+  std::optional<CalibrationResult> cal;
+  if (exp.has("tracker_calibration")) {
+    cal_spec = loadCalibrationSpec(exp.path("tracker_calibration"));
+    cal = calibrateTracker(run, *cal_spec, result.out_dir + "/tracker-calibration");
+    result.calibration_rest_error_mm = cal->rest_error_rms_mm;
+    if (!opt.quiet) {
+      std::fprintf(stderr, "hilctl: tracker calibrated (%.3f mm RMS at rest against truth)\n",
+                   cal->rest_error_rms_mm);
+    }
+  }
   int index = 0;
   for (const CaseSpec& c : cases) {
     ++index;
     const std::string stem = result.out_dir + "/case" + std::to_string(index) + "-" + c.controller;
     run.session().setPayload(c.payload_kg);
     run.session().reset();
-    const std::vector<TruthPoint> truth = run.runController(
-        stem, {"--config", controllers.at(c.controller), "--program", opt.experiment_file, "--log",
-               stem + ".csv", "--summary", stem + ".json", "--name", "hilctl-" + c.controller});
+    std::vector<std::string> args{"--config",  controllers.at(c.controller),
+                                  "--program", opt.experiment_file,
+                                  "--log",     stem + ".csv",
+                                  "--summary", stem + ".json",
+                                  "--name",    "hilctl-" + c.controller};
+    if (cal) args.insert(args.end(), {"--tracker-calibration", cal->file});
+    const std::vector<TruthPoint> truth = run.runController(stem, args);
     const Window w = readContourWindow(stem + ".json");
-    result.cases.push_back({c.controller, c.payload_kg, contourError(truth, w)});
+    const std::vector<ContourPoint> from_truth = truthContour(truth, w);
+    writeContour(stem + "-contour.csv", from_truth);
+    CaseResult cr{c.controller, c.payload_kg, stats(from_truth), {}, stem};
+    if (cal) {
+      const std::vector<ContourPoint> from_tracker = trackerContour(
+          readControllerLog(stem + ".csv"), w, cal->calibration, cal_spec->t1_in_flange);
+      writeContour(stem + "-tracker-contour.csv", from_tracker);
+      cr.tracker_mm = stats(from_tracker);
+    }
+    result.cases.push_back(cr);
     if (!opt.quiet) {
       std::fprintf(stderr, "hilctl: case %d (%s, %.1f kg): RMS %.3f mm over %zu samples\n", index,
                    c.controller.c_str(), c.payload_kg, result.cases.back().contour_mm.rms,
@@ -111,9 +184,12 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
 std::string formatTable(const ExperimentResult& r) {
   std::ostringstream s;
   char line[256];
-  s << "Circle r = 100 mm in the xy plane: contour error from ground truth (mm)\n";
-  std::snprintf(line, sizeof line, "%-14s %8s %7s %7s %7s   %-22s\n", "controller", "payload",
-                "peak", "RMS", "STD", "paper peak / RMS / STD");
+  const bool tracker = r.calibration_rest_error_mm >= 0.0;
+  s << "Circle r = 100 mm in the xy plane: contour error (mm), from ground truth"
+    << (tracker ? " | from the tracker" : "") << "\n";
+  std::snprintf(line, sizeof line, "%-14s %8s %7s %7s %7s %s  %-22s\n", "controller", "payload",
+                "peak", "RMS", "STD", tracker ? "|  peak     RMS     STD " : "",
+                "paper peak / RMS / STD");
   s << line;
   for (const CaseResult& c : r.cases) {
     std::string paper = "-";
@@ -125,9 +201,14 @@ std::string formatTable(const ExperimentResult& r) {
         paper = buf;
       }
     }
-    std::snprintf(line, sizeof line, "%-14s %5.1f kg %7.3f %7.3f %7.3f   %-22s\n",
+    char trk[64] = "";
+    if (tracker) {
+      std::snprintf(trk, sizeof trk, "| %6.3f %7.3f %7.3f ", c.tracker_mm.peak, c.tracker_mm.rms,
+                    c.tracker_mm.std);
+    }
+    std::snprintf(line, sizeof line, "%-14s %5.1f kg %7.3f %7.3f %7.3f %s  %-22s\n",
                   c.controller.c_str(), c.payload_kg, c.contour_mm.peak, c.contour_mm.rms,
-                  c.contour_mm.std, paper.c_str());
+                  c.contour_mm.std, trk, paper.c_str());
     s << line;
   }
   // RMS increase under payload, per controller, against its own unloaded case.
@@ -135,27 +216,55 @@ std::string formatTable(const ExperimentResult& r) {
     if (loaded.payload_kg == 0.0) continue;
     for (const CaseResult& base : r.cases) {
       if (base.controller != loaded.controller || base.payload_kg != 0.0) continue;
-      std::snprintf(line, sizeof line, "RMS increase with %.1f kg, %s: %.3f mm\n",
-                    loaded.payload_kg, loaded.controller.c_str(),
-                    loaded.contour_mm.rms - base.contour_mm.rms);
+      std::snprintf(line, sizeof line, "RMS increase with %.1f kg, %s: %.3f mm", loaded.payload_kg,
+                    loaded.controller.c_str(), loaded.contour_mm.rms - base.contour_mm.rms);
       s << line;
+      for (const PaperRow& pl : r.paper) {
+        if (pl.controller != loaded.controller || pl.payload_kg != loaded.payload_kg) continue;
+        // The paper's unloaded figure is 0.59 mm for both controllers (its Table 1 note).
+        for (const PaperRow& pb : r.paper) {
+          if (pb.payload_kg != 0.0) continue;
+          std::snprintf(line, sizeof line, " (paper %.2f mm)", pl.stats.rms - pb.stats.rms);
+          s << line;
+          break;
+        }
+      }
+      s << "\n";
     }
+  }
+  if (tracker) {
+    std::snprintf(line, sizeof line,
+                  "tracker calibrated from T1-T4 (section 4.2): %.3f mm RMS from ground truth at "
+                  "rest\n",
+                  r.calibration_rest_error_mm);
+    s << line;
   }
   s << "logs: " << r.out_dir << "\n";
   return s.str();
 }
 
 std::string formatJson(const ExperimentResult& r) {
+  auto stats = [](const ErrorStats& e) {
+    return nlohmann::json{{"peak", e.peak}, {"rms", e.rms}, {"std", e.std}, {"samples", e.samples}};
+  };
   nlohmann::json j;
   j["cases"] = nlohmann::json::array();
   for (const CaseResult& c : r.cases) {
-    j["cases"].push_back(
-        {{"controller", c.controller},
-         {"payload_kg", c.payload_kg},
-         {"contour_error_mm",
-          {{"peak", c.contour_mm.peak}, {"rms", c.contour_mm.rms}, {"std", c.contour_mm.std}}},
-         {"samples", c.contour_mm.samples}});
+    nlohmann::json cj{{"controller", c.controller},
+                      {"payload_kg", c.payload_kg},
+                      {"contour_error_mm", stats(c.contour_mm)},
+                      {"files", c.stem}};
+    if (c.tracker_mm.samples > 0) cj["tracker_contour_error_mm"] = stats(c.tracker_mm);
+    j["cases"].push_back(cj);
   }
+  j["paper"] = nlohmann::json::array();
+  for (const PaperRow& p : r.paper) {
+    j["paper"].push_back({{"controller", p.controller},
+                          {"payload_kg", p.payload_kg},
+                          {"contour_error_mm", stats(p.stats)}});
+  }
+  if (r.calibration_rest_error_mm >= 0.0)
+    j["calibration_rest_error_mm"] = r.calibration_rest_error_mm;
   j["out_dir"] = r.out_dir;
   return j.dump();
 }

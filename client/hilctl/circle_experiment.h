@@ -21,12 +21,15 @@ struct CaseResult {
   std::string controller;
   double payload_kg = 0.0;
   ErrorStats contour_mm;  // from ground truth
+  ErrorStats tracker_mm;  // from the tracker (samples == 0: not measured)
+  std::string stem;       // its files: stem.csv (controller log), stem-contour.csv, ...
 };
 
 struct ExperimentResult {
   std::vector<CaseResult> cases;
   std::vector<PaperRow> paper;
   std::string out_dir;
+  double calibration_rest_error_mm = -1.0;  // < 0: no tracker calibration
 };
 
 ExperimentResult runCircleExperiment(const ExperimentOptions& options);

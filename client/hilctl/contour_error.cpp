@@ -7,7 +7,9 @@ namespace hil::client {
 
 double distanceToCircle(const Circle& c, const Eigen::Vector3d& p) {
   const Eigen::Vector3d d = p - c.center;
-  return std::hypot(std::hypot(d.x(), d.y()) - c.radius, d.z());
+  const double axial = d.dot(c.normal);
+  const double radial = (d - axial * c.normal).norm();
+  return std::hypot(radial - c.radius, axial);
 }
 
 ErrorStats statistics(const std::vector<double>& e) {

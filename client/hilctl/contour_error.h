@@ -7,8 +7,9 @@
 namespace hil::client {
 
 struct Circle {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // the circle lies in z = center.z
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0.0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // of the circle's plane, unit length
 };
 
 struct ErrorStats {

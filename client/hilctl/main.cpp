@@ -2,13 +2,17 @@
 // experiment runner. Every failure prints one line and exits non-zero.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <zmq.hpp>
 
 #include "hil/net/session_client.h"
 #include "hil/util/child_process.h"
 #include "hilctl/circle_experiment.h"
+#include "hilctl/stiffness_experiment.h"
 #include "hilctl/tau_sweep_experiment.h"
+#include "hilctl/tracker_calibration_run.h"
 
 namespace {
 
@@ -79,13 +83,16 @@ int main(int argc, char** argv) {
   auto* experiment = app.add_subcommand("experiment", "run a scripted experiment");
   std::string name;
   hil::client::ExperimentOptions eopt;
-  experiment->add_option("name", name, "experiment: circle | table1 | tau-sweep")
+  experiment
+      ->add_option("name", name, "experiment: circle | table1 | tau-sweep | calibrate | stiffness")
       ->required()
-      ->check(CLI::IsMember({"circle", "table1", "tau-sweep"}));
+      ->check(CLI::IsMember({"circle", "table1", "tau-sweep", "calibrate", "stiffness"}));
   experiment->add_option("--file", eopt.experiment_file,
                          "experiment YAML (default: configs/experiments/NAME.yaml)");
   experiment->add_option("--out", eopt.out_dir,
                          "folder for controller logs (default: a temp folder)");
+  bool no_plot = false;
+  experiment->add_flag("--no-plot", no_plot, "skip the PNG plot (it needs python3-matplotlib)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -98,15 +105,50 @@ int main(int argc, char** argv) {
       if (app.get_option("--emulator")->count() > 0) eopt.emulator_endpoint = endpoint;
       eopt.bin_dir = hil::executableDir();
       eopt.quiet = as_json;
-      if (name == "tau-sweep") {
+      std::string text, json_text, out_dir;
+      if (name == "calibrate") {
+        const auto r = hil::client::runCalibrateExperiment(eopt);
+        text = hil::client::formatCalibration(r);
+        json_text = hil::client::formatCalibrationJson(r);
+        out_dir = std::filesystem::path(r.file).parent_path().string();
+      } else if (name == "stiffness") {
+        const auto r = hil::client::runStiffnessExperiment(eopt);
+        text = hil::client::formatStiffnessTable(r);
+        json_text = hil::client::formatStiffnessJson(r);
+        out_dir = r.out_dir;
+      } else if (name == "tau-sweep") {
         const auto r = hil::client::runTauSweep(eopt);
-        std::printf("%s\n", as_json ? hil::client::formatTauSweepJson(r).c_str()
-                                    : hil::client::formatTauSweepTable(r).c_str());
-        return 0;
+        text = hil::client::formatTauSweepTable(r);
+        json_text = hil::client::formatTauSweepJson(r);
+        out_dir = r.out_dir;
+      } else {
+        const auto r = hil::client::runCircleExperiment(eopt);
+        text = hil::client::formatTable(r);
+        json_text = hil::client::formatJson(r);
+        out_dir = r.out_dir;
       }
-      const auto r = hil::client::runCircleExperiment(eopt);
-      std::printf("%s\n", as_json ? hil::client::formatJson(r).c_str()
-                                  : hil::client::formatTable(r).c_str());
+      // The result beside its logs, and its plot from it (matplotlib, Debian's python3).
+      const std::string result = out_dir + "/result.json";
+      std::ofstream(result) << json_text << "\n";
+      std::string plot;
+      if (!no_plot && name != "calibrate") {
+        plot = out_dir + "/" + name + ".png";
+        hil::ChildProcess p = hil::ChildProcess::start(
+            {"/usr/bin/python3", std::string(HIL_SOURCE_DIR) + "/client/python/plot_experiment.py",
+             name, result, plot},
+            out_dir + "/plot.log");
+        const int code = p.wait(std::chrono::minutes(2)).value_or(-1);
+        if (code != 0) {
+          std::printf("%s\n", as_json ? json_text.c_str() : text.c_str());
+          throw std::runtime_error("plotting failed (exit " + std::to_string(code) + "), see " +
+                                   out_dir + "/plot.log; the results are in " + result);
+        }
+      }
+      if (as_json) {
+        std::printf("%s\n", json_text.c_str());
+      } else {
+        std::printf("%s%s", text.c_str(), plot.empty() ? "" : ("plot: " + plot + "\n").c_str());
+      }
       return 0;
     }
     zmq::context_t ctx(1);

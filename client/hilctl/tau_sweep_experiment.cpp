@@ -6,8 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hil/util/butterworth.h"
 #include "hil/util/yaml_reader.h"
 #include "hilctl/experiment_session.h"
+#include "hilctl/tracker_calibration_run.h"
 
 namespace hil::client {
 namespace {
@@ -16,6 +18,18 @@ struct Disturbance {
   std::string name;
   v1::WrenchProfile profile;
 };
+
+// Forward and backward through the low-pass: no phase shift, so no lag in the peaks.
+std::vector<Eigen::Vector3d> zeroPhaseLowPass(const std::vector<TruthPoint>& truth, double hz,
+                                              double period_s) {
+  std::vector<Eigen::Vector3d> y(truth.size());
+  if (truth.empty()) return y;
+  ButterworthLowPass<Eigen::Vector3d> f(truth.front().flange, hz, period_s);
+  for (size_t k = 0; k < truth.size(); ++k) y[k] = f.step(truth[k].flange);
+  f.reset(y.back());
+  for (size_t k = truth.size(); k-- > 0;) y[k] = f.step(y[k]);
+  return y;
+}
 
 // Peak displacement from the position held when the force starts, and peak acceleration
 // (second differences of the 1 kHz ground truth) after it starts.
@@ -27,6 +41,9 @@ TauPoint measure(const std::vector<TruthPoint>& truth, int64_t start_ns, double 
     if (t.time_ns <= start_ns) held = &t;
   }
   if (!held) throw std::runtime_error("no ground truth before the force starts");
+  if (truth.size() < 3) throw std::runtime_error("too little ground truth");
+  const double period = static_cast<double>(truth[1].time_ns - truth[0].time_ns) * 1e-9;
+  const std::vector<Eigen::Vector3d> band = zeroPhaseLowPass(truth, kAccelBandHz, period);
   for (size_t k = 1; k + 1 < truth.size(); ++k) {
     if (truth[k].time_ns < start_ns) continue;
     p.peak_error_mm = std::max(p.peak_error_mm, (truth[k].flange - held->flange).norm() * 1e3);
@@ -34,7 +51,18 @@ TauPoint measure(const std::vector<TruthPoint>& truth, int64_t start_ns, double 
     const Eigen::Vector3d a =
         (truth[k + 1].flange - 2.0 * truth[k].flange + truth[k - 1].flange) / (dt * dt);
     p.peak_accel_m_s2 = std::max(p.peak_accel_m_s2, a.norm());
+    const Eigen::Vector3d ab = (band[k + 1] - 2.0 * band[k] + band[k - 1]) / (dt * dt);
+    p.peak_accel_band_m_s2 = std::max(p.peak_accel_band_m_s2, ab.norm());
   }
+  const int64_t end_from = truth.back().time_ns - std::llround(kEndWindowS * 1e9);
+  double sum = 0.0;
+  int count = 0;
+  for (const TruthPoint& t : truth) {
+    if (t.time_ns < end_from || t.time_ns < start_ns) continue;
+    sum += (t.flange - held->flange).norm() * 1e3;
+    ++count;
+  }
+  p.end_error_mm = count ? sum / count : 0.0;
   return p;
 }
 
@@ -43,7 +71,7 @@ TauPoint measure(const std::vector<TruthPoint>& truth, int64_t start_ns, double 
 TauSweepResult runTauSweep(const ExperimentOptions& opt) {
   const YamlReader exp = YamlReader::load(opt.experiment_file);
   exp.onlyKeys({"description", "emulator_config", "controller", "reference_controller", "taus_s",
-                "disturbances", "settle_s", "program"});
+                "disturbances", "settle_s", "program", "tracker_calibration"});
   const YAML::Node tau_nodes = exp.node()["taus_s"];
   if (!tau_nodes.IsSequence() || tau_nodes.size() == 0)
     exp.fail("taus_s", "expected a list of time constants");
@@ -77,6 +105,12 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
                         opt.out_dir, opt.quiet);
   TauSweepResult result;
   result.out_dir = run.outDir();
+  std::string calibration;  // the tracker-fed DPF needs the tracker's HTMs
+  if (exp.has("tracker_calibration")) {
+    calibration = calibrateTracker(run, loadCalibrationSpec(exp.path("tracker_calibration")),
+                                   result.out_dir + "/tracker-calibration")
+                      .file;
+  }
   auto one = [&](const Disturbance& d, const std::string& config, double tau) {
     run.session().setPayload(0.0);
     run.session().reset();  // at rest, time 0, no force
@@ -85,10 +119,8 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
         result.out_dir + "/" + d.name + "-tau" + (tau > 0 ? std::to_string(tau) : "ref");
     std::vector<std::string> args{"--config",          config,  "--program",
                                   opt.experiment_file, "--log", stem + ".csv"};
-    if (tau > 0) {
-      args.push_back("--dpf-tau");
-      args.push_back(std::to_string(tau));
-    }
+    if (tau > 0) args.insert(args.end(), {"--dpf-tau", std::to_string(tau)});
+    if (!calibration.empty()) args.insert(args.end(), {"--tracker-calibration", calibration});
     const TauPoint p = measure(run.runController(stem, args), d.profile.start_time_ns(), tau);
     if (!opt.quiet) {
       std::fprintf(stderr, "hilctl: %s, tau %s: peak error %.3f mm, peak acceleration %.3f m/s^2\n",
@@ -115,21 +147,20 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
 
 std::string formatTauSweepTable(const TauSweepResult& r) {
   std::ostringstream s;
-  char line[160];
-  s << "DPF time constant sweep (DOB-DPF), 20 N at the flange, holding the home pose\n";
+  char line[200];
+  s << "DPF time constant sweep, 20 N at the flange, holding the home pose (ground truth)\n";
   for (const TauSeries& series : r.series) {
     s << series.disturbance << ":\n";
-    std::snprintf(line, sizeof line, "  %10s %16s %22s\n", "tau (s)", "peak error (mm)",
-                  "peak accel (m/s^2)");
+    std::snprintf(line, sizeof line, "  %10s %16s %15s %20s %21s\n", "tau (s)", "peak error (mm)",
+                  "at end (mm)", "peak accel (m/s^2)", "below 20 Hz (m/s^2)");
     s << line;
-    for (const TauPoint& p : series.points) {
-      std::snprintf(line, sizeof line, "  %10.3f %16.4f %22.4f\n", p.tau_s, p.peak_error_mm,
-                    p.peak_accel_m_s2);
+    auto row = [&](const char* label, const TauPoint& p) {
+      std::snprintf(line, sizeof line, "  %10s %16.4f %15.4f %20.4f %21.4f\n", label,
+                    p.peak_error_mm, p.end_error_mm, p.peak_accel_m_s2, p.peak_accel_band_m_s2);
       s << line;
-    }
-    std::snprintf(line, sizeof line, "  %10s %16.4f %22.4f\n", "no DPF",
-                  series.reference.peak_error_mm, series.reference.peak_accel_m_s2);
-    s << line;
+    };
+    for (const TauPoint& p : series.points) row(std::to_string(p.tau_s).substr(0, 6).c_str(), p);
+    row("no DPF", series.reference);
   }
   s << "logs: " << r.out_dir << "\n";
   return s.str();
@@ -140,17 +171,19 @@ std::string formatTauSweepJson(const TauSweepResult& r) {
   j["series"] = nlohmann::json::array();
   for (const TauSeries& series : r.series) {
     nlohmann::json pts = nlohmann::json::array();
-    for (const TauPoint& p : series.points) {
-      pts.push_back({{"tau_s", p.tau_s},
-                     {"peak_error_mm", p.peak_error_mm},
-                     {"peak_accel_m_s2", p.peak_accel_m_s2}});
-    }
+    auto point = [](const TauPoint& p) {
+      return nlohmann::json{{"tau_s", p.tau_s},
+                            {"peak_error_mm", p.peak_error_mm},
+                            {"end_error_mm", p.end_error_mm},
+                            {"peak_accel_m_s2", p.peak_accel_m_s2},
+                            {"peak_accel_band_m_s2", p.peak_accel_band_m_s2}};
+    };
+    for (const TauPoint& p : series.points) pts.push_back(point(p));
     j["series"].push_back({{"disturbance", series.disturbance},
                            {"points", pts},
-                           {"reference",
-                            {{"peak_error_mm", series.reference.peak_error_mm},
-                             {"peak_accel_m_s2", series.reference.peak_accel_m_s2}}}});
+                           {"reference", point(series.reference)}});
   }
+  j["accel_band_hz"] = kAccelBandHz;
   j["out_dir"] = r.out_dir;
   return j.dump();
 }

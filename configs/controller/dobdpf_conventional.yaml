@@ -22,6 +22,10 @@ feedforward:
   deflection_compensation: true  # motor target + G(q)/k: the self-weight's predictable wind-up
   velocity: true
 
+# The joint stiffness the section 3.3 measurement found (`hilctl experiment stiffness`);
+# it replaces the data-sheet figures below.
+identified_stiffness: ../calibration/stiffness.yaml
+
 # Gains: velocity loop at about 15 Hz on the reflected rotor inertia plus a typical link
 # inertia, integral corner a quarter of that, position loop at 25 /s. Stiffness and rotor
 # inertia are the data-sheet / identification figures the controller knows (nominal).

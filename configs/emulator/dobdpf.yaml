@@ -88,7 +88,8 @@ joints:
     encoder_counts_per_rev: 1048576
     brake: true
 
-# HTC Vive tracker T1 on the flange (section 4.2): 0.1 mm accuracy in the paper's set-up.
+# HTC Vive trackers (section 4.2, Fig. 8): T1 on the flange, T2-T4 on the worktable, all
+# seen from one base station; 0.1 mm accuracy in the paper's set-up.
 tracker:
   rate_hz: 250
   latency_s: 0.004
@@ -97,6 +98,12 @@ tracker:
   base_station:                       # on a tripod 1.5 m off, looking at the worktable
     xyz_m: [1.2, -0.9, 1.6]
     rpy_deg: [0.0, 30.0, 143.0]
+  # The worktable in front of the robot, not quite square to it (set up by hand): T2 is
+  # its origin, T3 on its x axis, T4 in its plane. Robot base frame.
+  worktable_m:
+    t2: [0.25, -0.25, 0.02]
+    t3: [0.65, -0.243, 0.021]
+    t4: [0.243, 0.25, 0.019]
   seed: 11
 
 # The unit as built: deviations from the nominal URDF and data sheets, seeded.

@@ -4,14 +4,27 @@ description: >
   are the baseline the joint stiffness was calibrated on; the DOB-DPF rows are the
   prediction: no emulator parameter is tuned on them.
 emulator_config: ../emulator/dobdpf.yaml
+# Measured as the paper does (section 4.2) as well as from ground truth: the tracker's
+# HTMs are found first, by the moves of calibrate.yaml.
+tracker_calibration: calibrate.yaml
 controllers:
   conventional: ../controller/dobdpf_conventional.yaml
   dob-dpf: ../controller/dobdpf_dob_dpf.yaml
+  tracker-dpf: ../controller/dobdpf_tracker_dpf.yaml
+  fully-closed: ../controller/dobdpf_fully_closed.yaml
 cases:
   - {controller: conventional, payload_kg: 0.0}
   - {controller: conventional, payload_kg: 2.2}
   - {controller: dob-dpf, payload_kg: 0.0}
   - {controller: dob-dpf, payload_kg: 2.2}
+  # For reference, not in the paper's table: the DPF fed by the tracker (Fig. 1c) and
+  # the fully closed loop on the tracker (Fig. 1b). With the weight the fully closed loop
+  # falls into a 4 Hz limit cycle: its position loop is closed through the elastic joints
+  # on a sensor 4-8 ms late (the instability of the paper's section 2 that DPF avoids).
+  - {controller: tracker-dpf, payload_kg: 0.0}
+  - {controller: tracker-dpf, payload_kg: 2.2}
+  - {controller: fully-closed, payload_kg: 0.0}
+  - {controller: fully-closed, payload_kg: 2.2}
 paper:   # Table 1; the paper gives 0.59 mm RMS for both controllers without the weight
   - {controller: conventional, payload_kg: 0.0, peak: 1.80, rms: 0.59, std: 0.31}
   - {controller: conventional, payload_kg: 2.2, peak: 3.60, rms: 2.30, std: 0.55}

@@ -14,10 +14,11 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, 
 }
 }  // namespace
 
-ControllerConfig loadControllerConfig(const std::string& path) {
+ControllerConfig loadControllerConfig(const std::string& path,
+                                      const std::string& tracker_calibration) {
   const YamlReader root = YamlReader::load(path);
   root.onlyKeys({"robot_urdf", "kinematics", "law", "dob", "profiler_samples", "feedback_timeout_s",
-                 "velocity_filter_hz", "feedforward", "joints"});
+                 "velocity_filter_hz", "feedforward", "joints", "tracker", "identified_stiffness"});
   ControllerConfig c;
   c.file = path;
   c.robot = loadRobotDescription(root.path("robot_urdf"));
@@ -47,9 +48,24 @@ ControllerConfig loadControllerConfig(const std::string& path) {
     c.law = ControllerConfig::Law::kConventional;
   } else if (law == "dob-dpf") {
     c.law = ControllerConfig::Law::kDobDpf;
+  } else if (law == "tracker-dpf") {
+    c.law = ControllerConfig::Law::kTrackerDpf;
+  } else if (law == "fully-closed") {
+    c.law = ControllerConfig::Law::kFullyClosed;
   } else {
-    root.fail("law", "unknown law '" + law + "' (known: conventional, dob-dpf)");
+    root.fail("law", "unknown law '" + law +
+                         "' (known: conventional, dob-dpf, tracker-dpf, fully-closed)");
   }
+  if (root.has("tracker")) {
+    const YamlReader t = root.child("tracker");
+    t.onlyKeys({"calibration", "t1_in_flange_m"});
+    c.tracker_calibration_file =
+        tracker_calibration.empty() ? t.path("calibration") : tracker_calibration;
+    c.t1_in_flange = vec3(t, "t1_in_flange_m", 1.0, 1.0);
+  } else if (c.usesTracker()) {
+    root.fail("tracker", "law '" + law + "' needs the tracker's calibration and T1's mounting");
+  }
+  if (c.usesTracker()) c.tracker_calibration = loadTrackerCalibration(c.tracker_calibration_file);
   if (root.has("dob")) {
     const YamlReader dob = root.child("dob");
     dob.onlyKeys({"q_cutoff_hz", "dpf_tau_s"});
@@ -66,6 +82,12 @@ ControllerConfig loadControllerConfig(const std::string& path) {
     c.loop.deflection_compensation = ff.boolean("deflection_compensation", true);
     c.loop.velocity_feedforward = ff.boolean("velocity", true);
   }
+  if (c.usesTracker() && c.loop.deflection_compensation) {
+    root.fail(
+        "feedforward",
+        "deflection_compensation must be false with law '" + law +
+            "': the tracker sees the self-weight deflection, adding G/k would count it twice");
+  }
   const auto joints = root.list("joints");
   if (joints.size() != n)
     root.fail("joints", "needs one entry per URDF joint (" + std::to_string(n) + ")");
@@ -80,6 +102,25 @@ ControllerConfig loadControllerConfig(const std::string& path) {
     g.stiffness = j.number("stiffness_nm_per_rad", 1.0, 1e9);
     g.rotor_inertia = j.number("rotor_inertia_kgm2", 0.0, 1.0, 0.0);
     c.gains.push_back(g);
+  }
+  // The stiffness identified by `hilctl experiment stiffness` replaces the joints' figures.
+  if (root.has("identified_stiffness")) {
+    const std::string file = root.path("identified_stiffness");
+    const YamlReader id = YamlReader::load(file);
+    id.onlyKeys({"stiffness_nm_per_rad", "configured_nm_per_rad", "identified_by"});
+    const YAML::Node k = id.node()["stiffness_nm_per_rad"];
+    if (!k.IsSequence() || k.size() != n) {
+      id.fail("stiffness_nm_per_rad", "needs one entry per joint (" + std::to_string(n) + ")");
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (k[i].IsNull()) continue;  // not identified: the joint keeps its figure above
+      const double v = k[i].as<double>(0.0);
+      if (!std::isfinite(v) || v < 1.0 || v > 1e9) {
+        id.fail("stiffness_nm_per_rad", "entry " + std::to_string(i + 1) +
+                                            " must be a stiffness in [1, 1e9] N m/rad or null");
+      }
+      c.gains[i].stiffness = v;
+    }
   }
   return c;
 }
@@ -97,9 +138,19 @@ PathProgram loadProgram(const std::string& path) {
     const std::string type = s.text("type");
     seg.tag = s.text("tag", "");
     if (type == "dwell") {
-      s.onlyKeys({"type", "duration_s", "tag"});
+      s.onlyKeys({"type", "duration_s", "tag", "dither_rad", "dither_hz"});
       seg.type = Segment::Type::kDwell;
       seg.duration_s = s.number("duration_s", 0.0, 3600.0);
+      if (s.has("dither_rad")) {
+        const YAML::Node d = s.node()["dither_rad"];
+        if (!d.IsSequence()) s.fail("dither_rad", "expected one amplitude per joint");
+        seg.dither_rad = s.numbers("dither_rad", d.size(), 0.0, 0.05);
+        seg.dither_hz = s.number("dither_hz", 0.01, 100.0);
+        const double periods = seg.duration_s * seg.dither_hz;
+        if (std::abs(periods - std::round(periods)) > 1e-6) {
+          s.fail("duration_s", "a dithered dwell must last a whole number of dither periods");
+        }
+      }
     } else if (type == "linear") {
       s.onlyKeys({"type", "to_mm", "feed_mm_s", "tool_direction", "tag"});
       seg.type = Segment::Type::kLinear;

@@ -7,6 +7,7 @@
 
 #include "control/semi_closed_loop.h"
 #include "hil/robot/robot_description.h"
+#include "hil/robot/tracker_calibration.h"
 #include "model/dh_kinematics.h"
 #include "trajectory/path_program.h"
 
@@ -17,16 +18,25 @@ struct ControllerConfig {
   RobotDescription robot;  // nominal, from the URDF
   std::vector<DhRow> dh;
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
-  enum class Law { kConventional, kDobDpf } law = Law::kConventional;
-  double dob_cutoff_hz = 20.0;  // Q filter of the DOB
-  double dpf_tau_s = 0.05;      // the paper's choice (section 4.1)
+  // conventional: the semi-closed loop with feedforward (Fig. 1a). dob-dpf: DPF fed by
+  // the DOB (Fig. 2). tracker-dpf: DPF fed by the tracker (Fig. 1c). fully-closed: the
+  // position loop on the tracker, the velocity loop on the encoders (Fig. 1b).
+  enum class Law { kConventional, kDobDpf, kTrackerDpf, kFullyClosed } law = Law::kConventional;
+  bool usesTracker() const { return law == Law::kTrackerDpf || law == Law::kFullyClosed; }
+  std::string tracker_calibration_file;  // tracker: calibration
+  TrackerCalibration tracker_calibration;
+  Eigen::Vector3d t1_in_flange = Eigen::Vector3d::Zero();  // tracker: t1_in_flange_m
+  double dob_cutoff_hz = 20.0;                             // Q filter of the DOB
+  double dpf_tau_s = 0.05;                                 // the paper's choice (section 4.1)
   int profiler_samples = 100;
   double feedback_timeout_s = 1.0;
   SemiClosedLoopOptions loop;
   std::vector<JointGains> gains;
 };
 
-ControllerConfig loadControllerConfig(const std::string& path);
+// `tracker_calibration`, when given, replaces the file named under tracker: calibration.
+ControllerConfig loadControllerConfig(const std::string& path,
+                                      const std::string& tracker_calibration = "");
 
 // A program file: `program: {tool_direction: [x, y, z], segments: [...]}`.
 PathProgram loadProgram(const std::string& path);

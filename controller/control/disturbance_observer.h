@@ -6,7 +6,7 @@
 // central differences of the encoder angles, and Q a second-order Butterworth low-pass.
 #include <vector>
 
-#include "control/biquad.h"
+#include "hil/util/butterworth.h"
 #include "model/joint_vector.h"
 #include "model/rigid_body_model.h"
 
@@ -26,7 +26,7 @@ class DisturbanceObserver {
   const RigidBodyModel& model_;
   std::vector<double> rotor_;
   double period_;
-  ButterworthLowPass q_filter_;
+  ButterworthLowPass<JointVector> q_filter_;
   JointVector q1_, q2_, previous_command_, estimate_;
 };
 

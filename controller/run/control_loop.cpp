@@ -15,6 +15,7 @@
 #include "drive/joint_angles.h"
 #include "model/dh_kinematics.h"
 #include "model/rigid_body_model.h"
+#include "sensing/tracker_joint_sensor.h"
 #include "trajectory/path_program.h"
 
 namespace hil::ctl {
@@ -24,9 +25,18 @@ struct LogRow {
   int64_t time_ns;
   uint64_t sequence;
   int segment;
-  std::array<double, kMaxJoints> q_ref, q_motor, voltage;
+  std::array<double, kMaxJoints> q_ref, q_motor, voltage, torque;
   std::array<double, 3> cartesian_ref;
+  TrackerFrame t1;  // as the drive interface delivered it this period
+  std::array<TrackerFrame, kMaxWorktableTrackers> worktable;
+  ProbeFrame probe;
 };
+
+void writeTracker(std::ostream& out, const TrackerFrame& t) {
+  out << ',' << (t.valid ? 1 : 0) << ',' << t.sample_time_ns;
+  for (double v : t.position_m) out << ',' << v;
+  for (double v : t.orientation_wxyz) out << ',' << v;
+}
 
 void writeLog(const std::string& path, const std::vector<LogRow>& rows, int n) {
   std::ofstream out(path);
@@ -35,15 +45,26 @@ void writeLog(const std::string& path, const std::vector<LogRow>& rows, int n) {
   for (int i = 1; i <= n; ++i) out << ",q_ref" << i;
   for (int i = 1; i <= n; ++i) out << ",q_motor" << i;
   for (int i = 1; i <= n; ++i) out << ",voltage" << i;
-  out << ",x_ref,y_ref,z_ref\n";
+  for (int i = 1; i <= n; ++i) out << ",tau_cmd" << i;  // joint side, N m (T_com)
+  out << ",x_ref,y_ref,z_ref";
+  // Tracker columns: T1 (flange) and T2-T4 (worktable), base-station frame.
+  for (const char* t : {"t1", "t2", "t3", "t4"}) {
+    for (const char* c : {"_valid", "_time_ns", "_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"}) {
+      out << ',' << t << c;
+    }
+  }
+  out << ",probe_valid,probe_gap_m\n";
   out.precision(12);
   for (const LogRow& r : rows) {
     out << r.time_ns << ',' << r.sequence << ',' << r.segment;
     for (int i = 0; i < n; ++i) out << ',' << r.q_ref[static_cast<size_t>(i)];
     for (int i = 0; i < n; ++i) out << ',' << r.q_motor[static_cast<size_t>(i)];
     for (int i = 0; i < n; ++i) out << ',' << r.voltage[static_cast<size_t>(i)];
-    out << ',' << r.cartesian_ref[0] << ',' << r.cartesian_ref[1] << ',' << r.cartesian_ref[2]
-        << '\n';
+    for (int i = 0; i < n; ++i) out << ',' << r.torque[static_cast<size_t>(i)];
+    out << ',' << r.cartesian_ref[0] << ',' << r.cartesian_ref[1] << ',' << r.cartesian_ref[2];
+    writeTracker(out, r.t1);
+    for (const TrackerFrame& t : r.worktable) writeTracker(out, t);
+    out << ',' << (r.probe.valid ? 1 : 0) << ',' << r.probe.gap_m << '\n';
   }
 }
 
@@ -94,7 +115,7 @@ class DriveGuard {
 }  // namespace
 
 int runController(const RunOptions& opt) {
-  ControllerConfig cfg = loadControllerConfig(opt.config_path);
+  ControllerConfig cfg = loadControllerConfig(opt.config_path, opt.tracker_calibration);
   if (opt.dpf_tau_s > 0.0) cfg.dpf_tau_s = opt.dpf_tau_s;
   const PathProgram program = loadProgram(opt.program_path);
   const int n = static_cast<int>(cfg.robot.dof());
@@ -118,20 +139,41 @@ int runController(const RunOptions& opt) {
     throw std::runtime_error("no first feedback after the handshake: " + err.message);
   }
 
+  DriveGuard guard(drive, n);
+  uint64_t seq = 0;
+  // The tracker-fed laws need a first tracker sample before anything moves: wait for it
+  // with the drives disabled (its latency plus one sample period, normally).
+  TrackerJointSensor tracker(cfg.tracker_calibration, cfg.t1_in_flange, ik, n);
+  if (cfg.usesTracker()) {
+    const int max_wait = 200;
+    int waited = 0;
+    while (tracker.update(fb.emulator_time_ns, fb.tracker, jointAngles(fb, hs)) !=
+           TrackerGapStatus::kNewSample) {
+      if (++waited > max_wait) {
+        throw std::runtime_error("no usable tracker sample within " + std::to_string(max_wait) +
+                                 " periods (is T1 tracked, and the calibration right?)");
+      }
+      guard.disable(++seq);
+      if (drive.receive(fb, err, timeout) != ReceiveStatus::kFeedback) {
+        throw std::runtime_error("feedback lost while waiting for the tracker: " + err.message);
+      }
+    }
+  }
+
   // Where is the arm? The encoders see the motors; under self-weight the links hang
-  // G/k below them (the same estimate the feedforward uses).
+  // G/k below them (the same estimate the feedforward uses), or the tracker says.
   const JointVector q_motor0 = jointAngles(fb, hs);
   JointVector q_link0 = q_motor0;
-  if (cfg.loop.deflection_compensation) {
+  if (cfg.usesTracker()) {
+    q_link0 = tracker.jointAngles();
+  } else if (cfg.loop.deflection_compensation) {
     for (int it = 0; it < 3; ++it) {
       const JointVector g = model.gravityTorque(q_link0);
       for (int i = 0; i < n; ++i)
         q_link0(i) = q_motor0(i) - g(i) / cfg.gains[static_cast<size_t>(i)].stiffness;
     }
   }
-  const Eigen::Isometry3d start = kin.forward(q_link0);
-  const Plan plan = planProgram(program, kin, ik, start.translation(), start.linear().col(2),
-                                cfg.profiler_samples, T);
+  const Plan plan = planProgram(program, kin, ik, q_link0, cfg.profiler_samples, T);
 
   std::vector<double> gears;
   for (const auto& j : hs.joints) gears.push_back(j.gear_ratio);
@@ -139,7 +181,7 @@ int runController(const RunOptions& opt) {
   law.reset(q_motor0);
   // DOB-DPF: the DOB's disturbance torque over the joint stiffness is the deflection the
   // encoders cannot see (x_int - x_ext of eq. 2); the DPF filter feeds it to the loop.
-  const bool dob_dpf = cfg.law == ControllerConfig::Law::kDobDpf;
+  const ControllerConfig::Law law_kind = cfg.law;
   std::vector<double> rotor;
   for (int i = 0; i < n; ++i) {
     rotor.push_back(cfg.gains[static_cast<size_t>(i)].rotor_inertia *
@@ -148,11 +190,10 @@ int runController(const RunOptions& opt) {
   DisturbanceObserver dob(model, rotor, cfg.dob_cutoff_hz, T);
   dob.reset(q_motor0);
   DualPositionFeedback dpf(n, cfg.dpf_tau_s, T);
+  if (cfg.usesTracker()) dpf.reset(tracker.gap());
   JointVector torque_command = JointVector::Zero(n), deflection = JointVector::Zero(n);
 
   std::vector<LogRow> rows(plan.samples.size());
-  DriveGuard guard(drive, n);
-  uint64_t seq = 0;
   uint64_t saturated = 0;
   try {
     DriveCommandFrame cmd;
@@ -162,11 +203,24 @@ int runController(const RunOptions& opt) {
       const ReferenceSample& ref = plan.samples[k];
       const JointVector q_m = jointAngles(fb, hs);
       const JointVector* correction = nullptr;
-      if (dob_dpf) {
-        const JointVector& t_d = dob.update(torque_command, q_m);
-        for (int i = 0; i < n; ++i)
-          deflection(i) = t_d(i) / cfg.gains[static_cast<size_t>(i)].stiffness;
-        correction = &dpf.update(deflection);
+      switch (law_kind) {
+        case ControllerConfig::Law::kConventional:
+          break;
+        case ControllerConfig::Law::kDobDpf: {
+          const JointVector& t_d = dob.update(torque_command, q_m);
+          for (int i = 0; i < n; ++i)
+            deflection(i) = t_d(i) / cfg.gains[static_cast<size_t>(i)].stiffness;
+          correction = &dpf.update(deflection);
+          break;
+        }
+        case ControllerConfig::Law::kTrackerDpf:
+        case ControllerConfig::Law::kFullyClosed:
+          // A missing or unusable sample holds the last gap (the fault issue adds the
+          // fallback to the semi-closed loop when the tracker goes stale).
+          (void)tracker.update(fb.emulator_time_ns, fb.tracker, q_m);
+          correction = law_kind == ControllerConfig::Law::kFullyClosed ? &tracker.gap()
+                                                                       : &dpf.update(tracker.gap());
+          break;
       }
       const JointVector& tau = law.update({&ref.q, &ref.qd, &ref.qdd}, q_m, correction);
       bool sat = false;
@@ -193,8 +247,12 @@ int runController(const RunOptions& opt) {
         row.q_ref[u] = ref.q(i);
         row.q_motor[u] = q_m(i);
         row.voltage[u] = cmd.voltage[u];
+        row.torque[u] = torque_command(i);
       }
       row.cartesian_ref = {ref.cartesian.x(), ref.cartesian.y(), ref.cartesian.z()};
+      row.t1 = fb.tracker;
+      row.worktable = fb.worktable;
+      row.probe = fb.probe;
       if (!drive.send(cmd)) throw std::runtime_error("drive endpoint does not accept commands");
 
       switch (drive.receive(fb, err, timeout)) {

@@ -13,7 +13,8 @@ struct RunOptions {
   std::string log_csv;       // per-cycle log, written at the end
   std::string summary_json;  // windows of tagged segments, cycle counts
   std::string name = "hil-controller";
-  double dpf_tau_s = 0.0;  // > 0: overrides the config's dob.dpf_tau_s (for tau sweeps)
+  double dpf_tau_s = 0.0;           // > 0: overrides the config's dob.dpf_tau_s (for tau sweeps)
+  std::string tracker_calibration;  // non-empty: overrides the config's tracker: calibration
 };
 
 // Returns the exit code; prints the reason of a failure on stderr.

@@ -1,5 +1,8 @@
 #include "trajectory/path_program.h"
 
+#include <algorithm>
+#include <limits>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -23,12 +26,18 @@ std::string where(size_t i) {
 }  // namespace
 
 Plan planProgram(const PathProgram& program, const DhKinematics& kin, const PaperIk& ik,
-                 const Eigen::Vector3d& start, const Eigen::Vector3d& start_dir,
-                 int profiler_samples, double T) {
+                 const JointVector& q_start, int profiler_samples, double T) {
+  const Eigen::Isometry3d start_pose = kin.forward(q_start);
+  const Eigen::Vector3d start = start_pose.translation();
+  const Eigen::Vector3d start_dir = start_pose.linear().col(2);
+  const bool hold_only =
+      std::all_of(program.segments.begin(), program.segments.end(),
+                  [](const Segment& s) { return s.type == Segment::Type::kDwell; });
   // Interpolator: Cartesian position and tool direction for every period.
   struct Pose {
     Eigen::Vector3d p, v;
     int segment;
+    double t = 0.0;  // since the segment began
   };
   std::vector<Pose> poses;
   std::vector<std::pair<size_t, size_t>> ranges;
@@ -40,7 +49,7 @@ Plan planProgram(const PathProgram& program, const DhKinematics& kin, const Pape
     switch (s.type) {
       case Segment::Type::kDwell: {
         const auto n = static_cast<size_t>(std::llround(s.duration_s / T));
-        for (size_t k = 0; k < n; ++k) poses.push_back({p, v, seg});
+        for (size_t k = 0; k < n; ++k) poses.push_back({p, v, seg, static_cast<double>(k) * T});
         break;
       }
       case Segment::Type::kLinear: {
@@ -81,21 +90,28 @@ Plan planProgram(const PathProgram& program, const DhKinematics& kin, const Pape
   }
   // Let the profiler's ramp finish at the end.
   for (int k = 0; k < profiler_samples + 1; ++k)
-    poses.push_back({p, v, static_cast<int>(program.segments.size()) - 1});
+    poses.push_back({p, v, static_cast<int>(program.segments.size()) - 1,
+                     std::numeric_limits<double>::infinity()});
 
   // IK for every sample, then the velocity profiler.
   Plan plan;
   plan.samples.reserve(poses.size());
   JointVector q0;
-  if (ik.solve(start, start_dir, q0) != IkStatus::kOk) {
+  if (hold_only) {
+    q0 = q_start;  // holding a pose needs no IK (and works on any of its branches)
+  } else if (ik.solve(start, start_dir, q0) != IkStatus::kOk) {
     throw std::runtime_error("the start pose is outside the workspace of the paper's IK");
+  } else if ((q0 - q_start).cwiseAbs().maxCoeff() > 0.01) {
+    throw std::runtime_error(
+        "the arm stands on another branch of the paper's IK than the program would move it "
+        "on (reset it to a pose the IK reaches, e.g. the home pose)");
   }
   VelocityProfiler profiler(kin.dof(), profiler_samples, T);
   profiler.reset(q0);
   JointVector prev_qd = JointVector::Zero(kin.dof());
   for (const Pose& pose : poses) {
-    JointVector q;
-    if (ik.solve(pose.p, pose.v, q) != IkStatus::kOk) {
+    JointVector q = q0;
+    if (!hold_only && ik.solve(pose.p, pose.v, q) != IkStatus::kOk) {
       throw std::runtime_error(where(static_cast<size_t>(pose.segment)) + ": target (" +
                                std::to_string(pose.p.x() * 1e3) + ", " +
                                std::to_string(pose.p.y() * 1e3) + ", " +
@@ -106,6 +122,17 @@ Plan planProgram(const PathProgram& program, const DhKinematics& kin, const Pape
     r.qd = profiler.velocity();
     r.qdd = (r.qd - prev_qd) / T;
     prev_qd = r.qd;
+    const Segment& s = program.segments[static_cast<size_t>(
+        std::min<int>(pose.segment, static_cast<int>(program.segments.size()) - 1))];
+    if (s.type == Segment::Type::kDwell && !s.dither_rad.empty() && pose.t < s.duration_s) {
+      const double w = 2.0 * M_PI * s.dither_hz;
+      for (size_t j = 0; j < s.dither_rad.size() && j < static_cast<size_t>(r.q.size()); ++j) {
+        const auto i = static_cast<Eigen::Index>(j);
+        r.q(i) += s.dither_rad[j] * std::sin(w * pose.t);
+        r.qd(i) += s.dither_rad[j] * w * std::cos(w * pose.t);
+        r.qdd(i) -= s.dither_rad[j] * w * w * std::sin(w * pose.t);
+      }
+    }
     r.cartesian = pose.p;
     r.segment = pose.segment;
     plan.samples.push_back(r);

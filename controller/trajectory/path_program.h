@@ -15,7 +15,11 @@ namespace hil::ctl {
 
 struct Segment {
   enum class Type { kDwell, kLinear, kCircle } type = Type::kDwell;
-  double duration_s = 0.0;                       // dwell
+  double duration_s = 0.0;  // dwell
+  // dwell: a joint-space sinusoid about the held pose (rad per joint, Hz), so that the
+  // motors keep moving and the reducers' static friction averages out of the torques.
+  std::vector<double> dither_rad;
+  double dither_hz = 0.0;
   Eigen::Vector3d to = Eigen::Vector3d::Zero();  // linear, m
   Eigen::Vector3d tool_dir = Eigen::Vector3d(0, 0, -1);
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // circle (in a plane z = const), m
@@ -48,10 +52,11 @@ struct Plan {
   std::vector<PlannedWindow> windows;  // one per tagged segment
 };
 
-// Plans from the current flange pose. Throws std::runtime_error naming the segment when
-// a target is out of reach or a circle does not start on its circle.
+// Plans from the current joint angles `q_start` (flange pose: their forward kinematics).
+// A program of dwells only holds q_start, whatever the pose; any other must start on the
+// paper's IK branch. Throws std::runtime_error naming the segment when a target is out of
+// reach or a circle does not start on its circle.
 Plan planProgram(const PathProgram& program, const DhKinematics& kinematics, const PaperIk& ik,
-                 const Eigen::Vector3d& start, const Eigen::Vector3d& start_tool_dir,
-                 int profiler_samples, double period_s);
+                 const JointVector& q_start, int profiler_samples, double period_s);
 
 }  // namespace hil::ctl

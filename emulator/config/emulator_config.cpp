@@ -127,8 +127,8 @@ EmulatorConfig loadEmulatorConfig(const std::string& path) {
 
   if (root.has("tracker")) {
     const YamlReader t = root.child("tracker");
-    t.onlyKeys(
-        {"enabled", "rate_hz", "latency_s", "noise_m", "t1_in_flange_m", "base_station", "seed"});
+    t.onlyKeys({"enabled", "rate_hz", "latency_s", "noise_m", "t1_in_flange_m", "base_station",
+                "seed", "worktable_m"});
     c.tracker.enabled = t.boolean("enabled", true);
     const double rate = t.number("rate_hz", 1.0, 1e5, 250.0);
     c.tracker.period_ns = std::llround(1e9 / rate);
@@ -136,6 +136,13 @@ EmulatorConfig loadEmulatorConfig(const std::string& path) {
     c.tracker.noise_m = t.number("noise_m", 0.0, 0.1, 1e-4);
     if (t.has("t1_in_flange_m")) c.tracker.t1_in_flange = vec3(t, "t1_in_flange_m", 1.0);
     if (t.has("base_station")) c.tracker.base_station = pose(t.child("base_station"));
+    if (t.has("worktable_m")) {
+      // T2 the worktable's origin, T3 on its x axis, T4 in its xy plane (Fig. 8).
+      const YamlReader w = t.child("worktable_m");
+      w.onlyKeys({"t2", "t3", "t4"});
+      c.tracker.worktable_count = kMaxWorktableTrackers;
+      c.tracker.worktable = {vec3(w, "t2", 5.0), vec3(w, "t3", 5.0), vec3(w, "t4", 5.0)};
+    }
     c.tracker.seed = static_cast<uint64_t>(t.integer("seed", 0, INT64_MAX, 1));
   } else {
     c.tracker.enabled = false;

@@ -134,15 +134,18 @@ FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) {
       s.phid[k] = m.phid;
     }
     if (has_force) {
-      // The force acts at the flange point; Bullet applies link forces at the COM, so
-      // the moment of the offset is added as a torque.
-      const int last = n - 1;
+      // The force acts at its point (the flange by default); Bullet applies link forces
+      // at the COM, so the moment of the offset is added as a torque.
+      const int link = in.force_link < 0 ? n - 1 : in.force_link;
+      const Eigen::Vector3d point =
+          in.force_link < 0
+              ? Eigen::Vector3d(model_.robot.flange.translation())
+              : Eigen::Vector3d(in.force_point[0], in.force_point[1], in.force_point[2]);
       const btVector3 at = mb.localPosToWorld(
-          last,
-          bt(Eigen::Vector3d(model_.robot.flange.translation() - model_.robot.links.back().com)));
-      const btVector3 com = mb.localPosToWorld(last, btVector3(0, 0, 0));
-      mb.addLinkForce(last, flange_force);
-      mb.addLinkTorque(last, (at - com).cross(flange_force));
+          link, bt(Eigen::Vector3d(point - model_.robot.links[static_cast<size_t>(link)].com)));
+      const btVector3 com = mb.localPosToWorld(link, btVector3(0, 0, 0));
+      mb.addLinkForce(link, flange_force);
+      mb.addLinkTorque(link, (at - com).cross(flange_force));
     }
     // Fixed substep h (BULLET-NOTES 4: never stepSimulation's default 1/60 s steps).
     const btVector3 g = bt(model_.gravity);
@@ -201,6 +204,12 @@ PlantState ArmPlant::equilibrium(const JointArray& q, double payload_kg) {
 FlangeTruth ArmPlant::flange(const PlantState& s) {
   load(s);
   return flangeOfLoaded();
+}
+
+Eigen::Vector3d ArmPlant::pointOnLink(int link, const Eigen::Vector3d& point_in_link) const {
+  return eig(engine_->body->localPosToWorld(
+      link,
+      bt(Eigen::Vector3d(point_in_link - model_.robot.links[static_cast<size_t>(link)].com))));
 }
 
 FlangeTruth ArmPlant::flangeOfLoaded() {

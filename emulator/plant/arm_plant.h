@@ -41,6 +41,9 @@ class ArmPlant {
   JointArray gravityTorque(const PlantState& state);
 
   FlangeTruth flange(const PlantState& state);
+  // A point given in link `link`'s URDF frame, in the robot base frame, for the state the
+  // last step() or flange() left in the engine.
+  Eigen::Vector3d pointOnLink(int link, const Eigen::Vector3d& point_in_link) const;
 
  private:
   void load(const PlantState& state);

@@ -27,7 +27,11 @@ struct PlantState {
 struct PlantInput {
   JointArray motor_torque_target{};  // N m at the motor shaft
   std::array<bool, kMaxJoints> brake{};
-  std::array<double, 3> flange_force{};  // N, world frame, at the flange (external wrench)
+  std::array<double, 3> flange_force{};  // N, world frame (external wrench)
+  // Where it acts: -1 at the flange; else at `force_point` (m, that link's URDF frame)
+  // on link `force_link` (0-based): a weight hung on a link, a pull over a pulley.
+  int force_link = -1;
+  std::array<double, 3> force_point{};
 };
 
 }  // namespace hil::emu

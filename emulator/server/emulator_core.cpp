@@ -133,6 +133,8 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
   }
   // The force over this period: its value at the period's start (zero-order hold).
   input_.flange_force = wrench_.at(state_.time_ns);
+  input_.force_link = wrench_.link;
+  input_.force_point = wrench_.point_in_link;
   recordTruthAndFeedback(plant_.step(input_, state_));
   feedback_.sequence = command_.sequence;
   return feedback_;
@@ -157,6 +159,22 @@ void EmulatorCore::recordTruthAndFeedback(const FlangeTruth& f) {
     feedback_.status[k] = drive_status_[k];
   }
   feedback_.tracker = tracker_.latest();
+  if (probe_.setting().enabled) {
+    probe_.update(plant_.pointOnLink(probe_.setting().link, probe_.setting().point_in_link));
+  }
+  feedback_.probe = probe_.reading();
+  feedback_.worktable_count = tracker_.params().worktable_count;
+  for (int i = 0; i < feedback_.worktable_count; ++i) {
+    feedback_.worktable[static_cast<size_t>(i)] = tracker_.latestWorktable(i);
+  }
+}
+
+Eigen::Vector3d EmulatorCore::setProbe(const ProbeSetting& s) {
+  (void)plant_.flange(state_);  // the engine at the current state
+  const Eigen::Vector3d target = plant_.pointOnLink(s.link, s.point_in_link);
+  probe_.set(s, target);
+  feedback_.probe = probe_.reading();
+  return target;
 }
 
 std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
@@ -167,6 +185,7 @@ std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
   const double payload = state_.payload_kg;
   state_ = plant_.equilibrium(target, payload);
   wrench_ = WrenchProfile{};  // a reset starts undisturbed; the payload stays attached
+  probe_.remove();
   tracker_.reset();
   history_.clear();
   beginSession();

@@ -12,6 +12,7 @@
 #include "hil/wire/error_code.h"
 #include "hil/wire/frames.h"
 #include "plant/arm_plant.h"
+#include "sensors/displacement_probe.h"
 #include "sensors/encoder.h"
 #include "sensors/tracker.h"
 #include "server/truth_history.h"
@@ -29,6 +30,8 @@ class EmulatorCore {
   explicit EmulatorCore(const EmulatorConfig& config);
 
   const EmulatorConfig& config() const { return config_; }
+  // The unit as built (the configuration with its seeded deviations): for evaluation.
+  const PlantModel& plantModel() const { return plant_.model(); }
   HandshakeInfo handshake() const;
   int dof() const { return plant_.dof(); }
 
@@ -54,6 +57,9 @@ class EmulatorCore {
   // From the profile's start time on (now, if that has passed), until replaced.
   void setWrench(const WrenchProfile& profile) { wrench_ = profile; }
   const WrenchProfile& wrench() const { return wrench_; }
+  // Mounts the probe with its zero where the link point is now; returns that point.
+  Eigen::Vector3d setProbe(const ProbeSetting& s);
+  void removeProbe() { probe_.remove(); }
   double payload() const { return state_.payload_kg; }
   bool drivesEnabled() const { return enabled_; }
 
@@ -75,6 +81,7 @@ class EmulatorCore {
   PlantState state_;
   PlantInput input_;
   WrenchProfile wrench_;
+  DisplacementProbe probe_;
   DriveCommandFrame command_;
   bool fresh_command_ = false;
   bool enabled_ = false;

@@ -28,8 +28,15 @@ void fill(v1::GroundTruthSample& out, const TruthSample& t, int dof) {
   out.mutable_flange_position_m()->set_z(t.flange[2]);
 }
 
+bool finitePoint(const v1::Vector3& v, double limit) {
+  for (double c : {v.x(), v.y(), v.z()}) {
+    if (!std::isfinite(c) || std::abs(c) > limit) return false;
+  }
+  return true;
+}
+
 // Checks a wrench request before it can reach the physics.
-bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, WrenchProfile& w, WireError& e) {
+bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, int dof, WrenchProfile& w, WireError& e) {
   switch (p.shape()) {
     case v1::WrenchProfile::SHAPE_NONE:
       w.shape = WrenchProfile::Shape::kNone;
@@ -43,10 +50,31 @@ bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, WrenchProfile& w, Wire
     case v1::WrenchProfile::SHAPE_SQUARE:
       w.shape = WrenchProfile::Shape::kSquare;
       break;
+    case v1::WrenchProfile::SHAPE_STEPS:
+      w.shape = WrenchProfile::Shape::kSteps;
+      if (p.step_count() < 1 || p.step_count() > 1000 || !std::isfinite(p.step_duration_s()) ||
+          p.step_duration_s() <= 0.0 || p.step_duration_s() > 3600.0) {
+        e = {ErrorCode::kOutOfRange, "a steps wrench needs 1-1000 steps of (0, 3600] s"};
+        return false;
+      }
+      w.steps = static_cast<int>(p.step_count());
+      w.step_ns = std::llround(p.step_duration_s() * 1e9);
+      break;
     default:
-      e = {ErrorCode::kInvalidArgument, "wrench shape must be none, constant, sinusoid or square"};
+      e = {ErrorCode::kInvalidArgument,
+           "wrench shape must be none, constant, sinusoid, square or steps"};
       return false;
   }
+  if (p.link() > static_cast<uint32_t>(dof)) {
+    e = {ErrorCode::kOutOfRange, "wrench link must be 0 (flange) or 1-" + std::to_string(dof)};
+    return false;
+  }
+  if (!finitePoint(p.point_in_link_m(), 3.0)) {
+    e = {ErrorCode::kOutOfRange, "wrench point_in_link_m must be finite and within 3 m"};
+    return false;
+  }
+  w.link = static_cast<int>(p.link()) - 1;
+  w.point_in_link = {p.point_in_link_m().x(), p.point_in_link_m().y(), p.point_in_link_m().z()};
   w.force_n = {p.force_n().x(), p.force_n().y(), p.force_n().z()};
   for (double f : w.force_n) {
     if (!std::isfinite(f) || std::abs(f) > 1000.0) {
@@ -153,6 +181,10 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
       const TruthHistory& h = core_.history();
       auto* out = rep.mutable_ground_truth();
       out->set_oldest_available(h.oldest());
+      for (int i = 0; i < dof; ++i) {
+        out->add_joint_stiffness_nm_per_rad(
+            core_.plantModel().joints[static_cast<size_t>(i)].stiffness);
+      }
       if (!g.history()) {
         fill(*out->add_samples(), h.at(h.newest()), dof);
         out->set_next_step(h.newest() + 1);
@@ -177,7 +209,7 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
       const auto& p = req.set_wrench().profile();
       WireError e;
       WrenchProfile w;
-      if (!toWrench(p, core_.state().time_ns, w, e)) {
+      if (!toWrench(p, core_.state().time_ns, dof, w, e)) {
         setError(rep, e.code, e.message);
         break;
       }
@@ -185,6 +217,42 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
       auto* out = rep.mutable_wrench()->mutable_profile();
       *out = p;
       out->set_start_time_ns(w.start_ns);
+      break;
+    }
+    case v1::SessionRequest::kSetProbe: {
+      const auto& p = req.set_probe();
+      if (!p.enabled()) {
+        core_.removeProbe();
+        rep.mutable_probe()->set_enabled(false);
+        break;
+      }
+      const Eigen::Vector3d axis(p.axis().x(), p.axis().y(), p.axis().z());
+      const double range = p.range_m() == 0.0 ? 1.25e-3 : p.range_m();
+      const double noise = p.noise_set() ? p.noise_m() : 2e-8;
+      if (p.link() < 1 || p.link() > static_cast<uint32_t>(dof) ||
+          !finitePoint(p.point_in_link_m(), 3.0) || !finitePoint(p.axis(), 10.0) ||
+          axis.norm() < 0.5 || !std::isfinite(range) || range <= 0.0 || range > 0.1 ||
+          !std::isfinite(noise) || noise < 0.0 || noise > 1e-3) {
+        setError(rep, ErrorCode::kOutOfRange,
+                 "probe needs link 1-" + std::to_string(dof) +
+                     ", a finite point within 3 m, a non-zero axis, range (0, 0.1] m and noise "
+                     "[0, 1e-3] m");
+        break;
+      }
+      ProbeSetting s;
+      s.enabled = true;
+      s.link = static_cast<int>(p.link()) - 1;
+      s.point_in_link = {p.point_in_link_m().x(), p.point_in_link_m().y(), p.point_in_link_m().z()};
+      s.axis = axis.normalized();
+      s.range_m = range;
+      s.noise_m = noise;
+      s.seed = p.seed();
+      const Eigen::Vector3d at = core_.setProbe(s);
+      auto* out = rep.mutable_probe();
+      out->set_enabled(true);
+      out->mutable_target_m()->set_x(at.x());
+      out->mutable_target_m()->set_y(at.y());
+      out->mutable_target_m()->set_z(at.z());
       break;
     }
     case v1::SessionRequest::REQUEST_NOT_SET:

@@ -1,6 +1,7 @@
-# The tau sweep at its two ends only, for the integration test.
+# The tau sweep at its two ends only, for the integration test: the DPF fed by the tracker.
 emulator_config: ../../configs/emulator/dobdpf.yaml
-controller: ../../configs/controller/dobdpf_dob_dpf.yaml
+tracker_calibration: ../../configs/experiments/calibrate.yaml
+controller: ../../configs/controller/dobdpf_tracker_dpf.yaml
 reference_controller: ../../configs/controller/dobdpf_conventional.yaml
 taus_s: [0.005, 0.5]
 disturbances:

@@ -3,6 +3,8 @@
 // count, NaN, out-of-range and stale commands, a second controller, oversized frames.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <csignal>
 #include <fstream>
@@ -161,6 +163,27 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   EXPECT_THROW(session.setWrench(w), net::SessionRefused);
   w.mutable_force_n()->set_x(0.0);
   EXPECT_EQ(session.setWrench(w).profile().frequency_hz(), 2.0);
+  w.set_link(6);  // the arm has 5 links
+  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  w.set_link(2);
+  w.mutable_point_in_link_m()->set_y(std::numeric_limits<double>::infinity());
+  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  w.mutable_point_in_link_m()->set_y(0.0);
+  w.set_shape(v1::WrenchProfile::SHAPE_STEPS);  // no step count, no step duration
+  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  w.set_step_count(5);
+  w.set_step_duration_s(1.5);
+  EXPECT_EQ(session.setWrench(w).profile().step_count(), 5u);
+  v1::SetProbeRequest probe;
+  probe.set_enabled(true);
+  probe.set_link(2);
+  probe.mutable_axis()->set_z(std::nan(""));
+  EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
+  probe.mutable_axis()->set_z(-1.0);
+  probe.set_link(0);
+  EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
+  probe.set_link(2);
+  EXPECT_TRUE(session.setProbe(probe).enabled());
   // Still serving, with the payload unchanged.
   EXPECT_EQ(session.status().payload_kg(), 0.0);
   EXPECT_EQ(session.setPayload(2.2).mass_kg(), 2.2);

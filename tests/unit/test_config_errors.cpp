@@ -67,6 +67,38 @@ TEST(ConfigErrors, AMissingFileIsNamed) {
   }
 }
 
+// The tracker-fed laws: without the tracker's calibration, or with the self-weight
+// compensation that the tracker would count twice, the config is refused by key.
+TEST(ConfigErrors, TrackerLawsNeedTheTrackerAndNoDeflectionCompensation) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("hil-config-test-ctl-" + std::to_string(::getpid())) / "controller";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kSrc + "/configs/controller/dobdpf_tracker_dpf.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = std::regex_replace(ss.str(), std::regex("\\.\\./"), kSrc + "/configs/");
+  auto expectKey = [&](const std::string& body, const std::string& key) {
+    const std::string path = (dir / "broken.yaml").string();
+    std::ofstream(path) << body;
+    try {
+      ctl::loadControllerConfig(path);
+      FAIL() << "loaded a broken config";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.key(), key) << e.what();
+    }
+  };
+  expectKey(std::regex_replace(text, std::regex("deflection_compensation: false"),
+                               "deflection_compensation: true"),
+            "feedforward");
+  expectKey(std::regex_replace(text, std::regex("\\ntracker:"), "\nunused_tracker:"),
+            "unused_tracker");
+  const std::string no_tracker = std::regex_replace(
+      text, std::regex("tracker:\\n  calibration: .*\\n  t1_in_flange_m: .*\\n"), "");
+  EXPECT_NE(no_tracker, text);
+  expectKey(no_tracker, "tracker");
+}
+
 TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
   expectConfigError(
       brokenEmulatorConfig("stiffness_nm_per_rad: 800", "stiffness_nm_per_rad: 5.0e6"),

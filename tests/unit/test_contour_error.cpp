@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "hilctl/contour_error.h"
@@ -22,6 +23,18 @@ TEST(ContourError, PeakRmsAndStd) {
   EXPECT_DOUBLE_EQ(s.rms, std::sqrt(7.5));
   EXPECT_DOUBLE_EQ(s.std, std::sqrt(1.25));
   EXPECT_EQ(s.samples, 4u);
+}
+
+TEST(ContourError, ACircleInAnyPlaneGivesTheSameDistancesAsInItsOwnFrame) {
+  const Circle flat{{0.4, 0.0, 0.2}, 0.1};
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(1.0, -0.5, 0.3);
+  const Circle moved{t * flat.center, flat.radius, t.linear() * flat.normal};
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.5, 0.0, 0.2), Eigen::Vector3d(0.4, 0.103, 0.2),
+                                   Eigen::Vector3d(0.3, 0.01, 0.198)}) {
+    EXPECT_NEAR(distanceToCircle(moved, t * p), distanceToCircle(flat, p), 1e-12);
+  }
 }
 
 }  // namespace

@@ -4,10 +4,10 @@
 
 #include "config/controller_config.h"
 #include "config/emulator_config.h"
-#include "control/biquad.h"
 #include "control/disturbance_observer.h"
 #include "control/dual_position_feedback.h"
 #include "control/semi_closed_loop.h"
+#include "hil/util/butterworth.h"
 #include "plant/arm_plant.h"
 #include "server/emulator_core.h"
 
@@ -18,7 +18,7 @@ const std::string kSrc = HIL_SOURCE_DIR;
 
 TEST(ButterworthLowPass, MatchesTheAbdobPapersDigitalFilter) {
   // ABDOB paper eq. 16: 2 Hz cut-off at 100 Hz sampling.
-  const ctl::ButterworthLowPass f(1, 2.0, 0.01);
+  const ButterworthLowPass<ctl::JointVector> f(ctl::JointVector::Zero(1), 2.0, 0.01);
   EXPECT_NEAR(f.b0(), 0.0036, 5e-5);
   EXPECT_NEAR(f.a1(), 1.8227, 5e-5);
   EXPECT_NEAR(f.a2(), -0.8372, 5e-5);

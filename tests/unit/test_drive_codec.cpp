@@ -33,6 +33,11 @@ TEST(DriveCodec, CommandAndFeedbackRoundTrip) {
   f.tracker.valid = true;
   f.tracker.sample_time_ns = 4'000'000;
   f.tracker.position_m = {0.1, 0.2, 0.3};
+  f.worktable_count = 3;
+  for (int i = 0; i < 3; ++i) {
+    f.worktable[static_cast<size_t>(i)].valid = true;
+    f.worktable[static_cast<size_t>(i)].position_m = {1.0 + i, 2.0, -0.5 * i};
+  }
   const auto fb_bytes = emulator.encodeFeedback(f);
   DriveFeedbackFrame f2;
   HandshakeInfo hs;
@@ -42,6 +47,11 @@ TEST(DriveCodec, CommandAndFeedbackRoundTrip) {
   EXPECT_EQ(f2.status, f.status);
   EXPECT_EQ(f2.tracker.position_m, f.tracker.position_m);
   EXPECT_TRUE(f2.tracker.valid);
+  ASSERT_EQ(f2.worktable_count, 3);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(f2.worktable[i].position_m, f.worktable[i].position_m);
+    EXPECT_TRUE(f2.worktable[i].valid);
+  }
 }
 
 TEST(DriveCodec, GarbageAndEmptyMessagesAreTypedErrors) {

@@ -14,6 +14,7 @@
 #include "control/semi_closed_loop.h"
 #include "hil/wire/drive_codec.h"
 #include "model/rigid_body_model.h"
+#include "sensing/tracker_joint_sensor.h"
 #include "server/emulator_core.h"
 
 // The replaced operators pair malloc with free; GCC cannot see that they replace the
@@ -82,7 +83,12 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
   const ctl::RigidBodyModel model(cfg.robot);
   ctl::SemiClosedLoop law(model, cfg.gains, {100, 100, 100, 100, 100}, cfg.loop, 1e-3);
   ctl::DisturbanceObserver dob(model, {2.0, 2.0, 0.6, 0.05, 0.05}, 20.0, 1e-3);
-  ctl::DualPositionFeedback dpf(5, 0.05, 1e-3);
+  ctl::DualPositionFeedback dpf(5, 0.05, 1e-3), tracker_dpf(5, 0.05, 1e-3);
+  const ctl::DhKinematics kin(cfg.dh, cfg.tool);
+  const ctl::PaperIk ik(kin);
+  ctl::TrackerJointSensor tracker(loadTrackerCalibration(src + "/configs/calibration/tracker.yaml"),
+                                  Eigen::Vector3d(0.0, 0.05, 0.0), ik, 5);
+  int tracker_samples = 0;
   ctl::JointVector torque = ctl::JointVector::Zero(5);
   DriveCodec emulator_codec, controller_codec;
   ctl::JointVector q_ref(5), qd(5), qdd(5);
@@ -109,6 +115,10 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
                M_PI / 100.0;
     }
     const ctl::JointVector& gap = dpf.update(dob.update(torque, q_m) / 4900.0);
+    // The tracker-fed laws' sensor and filter, on the emulator's own T1 samples.
+    if (tracker.update(fb.emulator_time_ns, fb.tracker, q_m) == ctl::TrackerGapStatus::kNewSample)
+      ++tracker_samples;
+    (void)tracker_dpf.update(tracker.gap());
     const ctl::JointVector& tau = law.update({&q_ref, &qd, &qdd}, q_m, &gap);
     torque = tau;
     for (int i = 0; i < 5; ++i)
@@ -132,6 +142,7 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
   g_counting = false;
   ASSERT_TRUE(ok);
   EXPECT_EQ(g_allocations.load(), 0) << "allocations in 2000 cycles";
+  EXPECT_GT(tracker_samples, 400);  // 250 Hz: the IK path ran
   EXPECT_TRUE(core.drivesEnabled());
 }
 

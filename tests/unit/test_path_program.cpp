@@ -15,14 +15,18 @@ class Plan_ : public ::testing::Test {
       loadControllerConfig(kSrc + "/configs/controller/dobdpf_conventional.yaml");
   DhKinematics kin{cfg.dh, cfg.tool};
   PaperIk ik{kin};
-  const Eigen::Vector3d start{0.3, 0.0, 0.1};
-  const Eigen::Vector3d down{0, 0, -1};
+  // The home pose: the paper's start point (300, 0, 100) mm, tool down.
+  const JointVector start = [this] {
+    JointVector q;
+    EXPECT_EQ(ik.solve({0.3, 0.0, 0.1}, {0, 0, -1}, q), IkStatus::kOk);
+    return q;
+  }();
 };
 
 TEST_F(Plan_, TheCircleWindowLiesOnTheCircleAndTakesCircumferenceOverFeed) {
   const PathProgram prog = loadProgram(kSrc + "/configs/experiments/circle.yaml");
   const int m = 100;
-  const Plan plan = planProgram(prog, kin, ik, start, down, m, 1e-3);
+  const Plan plan = planProgram(prog, kin, ik, start, m, 1e-3);
   ASSERT_EQ(plan.windows.size(), 1u);
   const PlannedWindow& w = plan.windows[0];
   const Segment& c = prog.segments[static_cast<size_t>(w.segment)];
@@ -48,7 +52,7 @@ TEST_F(Plan_, UnreachableTargetsAndOffCircleStartsAreRefusedWithTheSegment) {
   s.to = Eigen::Vector3d(1.5, 0, 0.2);
   far.segments.push_back(s);
   try {
-    planProgram(far, kin, ik, start, down, 10, 1e-3);
+    planProgram(far, kin, ik, start, 10, 1e-3);
     FAIL() << "planned an unreachable move";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("segment 1"), std::string::npos) << e.what();
@@ -59,7 +63,30 @@ TEST_F(Plan_, UnreachableTargetsAndOffCircleStartsAreRefusedWithTheSegment) {
   c.center = Eigen::Vector3d(0.4, 0, 0.2);
   c.radius = 0.1;
   circle.segments.push_back(c);
-  EXPECT_THROW(planProgram(circle, kin, ik, start, down, 10, 1e-3), std::runtime_error);
+  EXPECT_THROW(planProgram(circle, kin, ik, start, 10, 1e-3), std::runtime_error);
+}
+
+TEST_F(Plan_, AHoldKeepsAnyPoseAndAMoveRefusesAnotherIkBranch) {
+  PathProgram hold;
+  Segment d;
+  d.type = Segment::Type::kDwell;
+  d.duration_s = 0.2;
+  hold.segments.push_back(d);
+  JointVector up(5);
+  up << 0.0, 1.5708, 1.5708, 0.0, 0.0;  // forearm up, tool forward: off the IK's branch
+  const Plan plan = planProgram(hold, kin, ik, up, 10, 1e-3);
+  for (const ReferenceSample& r : plan.samples) EXPECT_LT((r.q - up).norm(), 1e-12);
+  PathProgram move = hold;
+  Segment l;
+  l.type = Segment::Type::kLinear;
+  l.to = kin.forward(up).translation() + Eigen::Vector3d(0.01, 0, 0);
+  l.tool_dir = kin.forward(up).linear().col(2);
+  move.segments.push_back(l);
+  JointVector q_ik;
+  ASSERT_EQ(ik.solve(kin.forward(up).translation(), l.tool_dir, q_ik), IkStatus::kOk);
+  if ((q_ik - up).cwiseAbs().maxCoeff() > 0.01) {
+    EXPECT_THROW(planProgram(move, kin, ik, up, 10, 1e-3), std::runtime_error);
+  }
 }
 
 }  // namespace

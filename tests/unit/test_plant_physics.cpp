@@ -1,5 +1,6 @@
 // The plant against analytic results: pendulum period and energy, static deflection
-// tau/k under gravity and under a flange force, equilibrium at rest, Coulomb sticking.
+// tau/k under gravity and under a force at the flange or at a link point, equilibrium at rest,
+// Coulomb sticking.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -102,6 +103,26 @@ TEST(PlantPhysics, StaticDeflectionUnderAFlangeForceIsTorqueOverStiffness) {
   // about the COM must be applied too.
   const double lever = 1.0 * std::cos(s.q[0]);
   EXPECT_NEAR(s.phi[0] - s.q[0], 20.0 * lever / k, 1e-6);
+}
+
+TEST(PlantPhysics, StaticDeflectionUnderAForceAtALinkPointIsTorqueOverStiffness) {
+  const double k = 5e3;
+  PlantModel m = pendulum(k, 0.01, 10.0);
+  m.gravity.setZero();
+  ArmPlant plant(m);
+  PlantState s;
+  PlantInput in{};
+  in.brake[0] = true;
+  in.flange_force = {20.0, 0.0, 0.0};
+  in.force_link = 0;
+  in.force_point = {0.0, 0.0, -0.3};  // 0.3 m down the pendulum (its URDF frame)
+  for (int i = 0; i < 5000; ++i) plant.step(in, s);
+  EXPECT_NEAR(s.phi[0] - s.q[0], 20.0 * 0.3 * std::cos(s.q[0]) / k, 1e-6);
+  // The point swung with the link: 0.3 m from the axis (1 m up), at the link's angle.
+  const Eigen::Vector3d at = plant.pointOnLink(0, Eigen::Vector3d(0.0, 0.0, -0.3));
+  const Eigen::Vector3d arm = at - Eigen::Vector3d(0.0, 0.0, 1.0);
+  EXPECT_NEAR(arm.norm(), 0.3, 1e-9);
+  EXPECT_NEAR(std::atan2(-arm.x(), -arm.z()), s.q[0], 1e-9);
 }
 
 TEST(PlantPhysics, ArmAtEquilibriumStaysAtRest) {

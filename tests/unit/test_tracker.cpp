@@ -58,5 +58,30 @@ TEST(Tracker, ReportsInTheBaseStationFrameWithTheConfiguredNoise) {
   }
 }
 
+TEST(Tracker, WorktableTrackersComeWithEachSampleInTheStationFrame) {
+  TrackerParams p;
+  p.period_ns = 4'000'000;
+  p.latency_ns = 4'000'000;
+  p.noise_m = 0.0;
+  p.base_station.translation() = Eigen::Vector3d(1, -1, 2);
+  p.base_station.linear() =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  p.worktable_count = 3;
+  p.worktable = {Eigen::Vector3d(0.2, 0, 0), Eigen::Vector3d(0.6, 0, 0),
+                 Eigen::Vector3d(0.2, 0.4, 0)};
+  Tracker t(p);
+  for (int64_t k = 0; k <= 8; ++k) {
+    t.update(k * 1'000'000, Eigen::Vector3d(0.3, 0.1, 0.2), Eigen::Quaterniond::Identity());
+  }
+  for (int i = 0; i < 3; ++i) {
+    const TrackerFrame& f = t.latestWorktable(i);
+    ASSERT_TRUE(f.valid);
+    EXPECT_EQ(f.sample_time_ns, t.latest().sample_time_ns);
+    const Eigen::Vector3d back =
+        p.base_station * Eigen::Vector3d(f.position_m[0], f.position_m[1], f.position_m[2]);
+    EXPECT_NEAR((back - p.worktable[static_cast<size_t>(i)]).norm(), 0.0, 1e-12) << i;
+  }
+}
+
 }  // namespace
 }  // namespace hil::emu

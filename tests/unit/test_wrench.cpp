@@ -5,6 +5,7 @@
 
 #include "config/emulator_config.h"
 #include "disturbances/wrench_profile.h"
+#include "sensors/displacement_probe.h"
 #include "server/emulator_core.h"
 
 namespace hil::emu {
@@ -26,6 +27,39 @@ TEST(WrenchProfile, ConstantSinusoidAndSquareFromTheirStartForTheirDuration) {
   w.shape = WrenchProfile::Shape::kSquare;
   EXPECT_EQ(w.at(1'100'000'000)[2], -20.0);
   EXPECT_EQ(w.at(1'300'000'000)[2], 20.0);
+}
+
+TEST(WrenchProfile, StepsClimbOneStepPerStepDurationAndHoldTheLast) {
+  WrenchProfile w;
+  w.shape = WrenchProfile::Shape::kSteps;
+  w.force_n = {0.0, 0.0, -9.80665};
+  w.start_ns = 1'000'000'000;
+  w.steps = 5;
+  w.step_ns = 1'500'000'000;
+  EXPECT_EQ(w.at(999'999'999)[2], 0.0);
+  EXPECT_DOUBLE_EQ(w.at(1'000'000'000)[2], -9.80665);
+  EXPECT_DOUBLE_EQ(w.at(2'499'999'999)[2], -9.80665);
+  EXPECT_DOUBLE_EQ(w.at(2'500'000'000)[2], -2 * 9.80665);
+  EXPECT_DOUBLE_EQ(w.at(7'000'000'000)[2], -5 * 9.80665);
+  EXPECT_DOUBLE_EQ(w.at(70'000'000'000)[2], -5 * 9.80665);
+}
+
+TEST(DisplacementProbe, ReadsTheGapChangeAlongItsAxisQuantizedAndWithinItsRange) {
+  DisplacementProbe p;
+  ProbeSetting s;
+  s.enabled = true;
+  s.axis = Eigen::Vector3d(0, 0, -1);
+  s.range_m = 1e-3;
+  s.noise_m = 0.0;
+  p.set(s, Eigen::Vector3d(0.3, 0.0, 0.25));
+  p.update(Eigen::Vector3d(0.3, 0.001, 0.25 - 4e-4));  // 0.4 mm down, sideways ignored
+  ASSERT_TRUE(p.reading().valid);
+  EXPECT_NEAR(p.reading().gap_m, 4e-4, 2e-3 / 65536.0);
+  p.update(Eigen::Vector3d(0.3, 0.0, 0.25 - 1.5e-3));  // beyond the range
+  EXPECT_FALSE(p.reading().valid);
+  EXPECT_DOUBLE_EQ(p.reading().gap_m, 1e-3);
+  p.remove();
+  EXPECT_FALSE(p.reading().valid);
 }
 
 TEST(WrenchProfile, AForceOnTheBrakedArmDeflectsItAndAResetRemovesIt) {

@@ -65,6 +65,19 @@ v1::PayloadReply SessionClient::setPayload(double mass_kg) {
   return call(r).payload();
 }
 
+v1::ResetReply SessionClient::reset(const std::vector<double>& q) {
+  v1::SessionRequest r;
+  auto* reset = r.mutable_reset();
+  for (double v : q) reset->add_joint_position_rad(v);
+  return call(r).reset();
+}
+
+v1::ProbeReply SessionClient::setProbe(const v1::SetProbeRequest& probe) {
+  v1::SessionRequest r;
+  *r.mutable_set_probe() = probe;
+  return call(r).probe();
+}
+
 v1::WrenchReply SessionClient::setWrench(const v1::WrenchProfile& profile) {
   v1::SessionRequest r;
   *r.mutable_set_wrench()->mutable_profile() = profile;

@@ -39,6 +39,8 @@ class SessionClient {
 
   v1::StatusReply status();
   v1::ResetReply reset();
+  v1::ResetReply reset(const std::vector<double>& joint_position_rad);
+  v1::ProbeReply setProbe(const v1::SetProbeRequest& probe);
   v1::PayloadReply setPayload(double mass_kg);
   v1::WrenchReply setWrench(const v1::WrenchProfile& profile);
   v1::GroundTruthReply groundTruth(bool history, uint64_t from_step, uint32_t max_samples);

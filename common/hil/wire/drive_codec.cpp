@@ -37,6 +37,26 @@ v1::TimingMode toWire(TimingMode m) {
   return m == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME : v1::TIMING_MODE_LOCKSTEP;
 }
 
+void writeTracker(const TrackerFrame& f, v1::TrackerSample* t) {
+  t->set_valid(f.valid);
+  t->set_sample_time_ns(f.sample_time_ns);
+  t->mutable_position_m()->set_x(f.position_m[0]);
+  t->mutable_position_m()->set_y(f.position_m[1]);
+  t->mutable_position_m()->set_z(f.position_m[2]);
+  t->mutable_orientation()->set_w(f.orientation_wxyz[0]);
+  t->mutable_orientation()->set_x(f.orientation_wxyz[1]);
+  t->mutable_orientation()->set_y(f.orientation_wxyz[2]);
+  t->mutable_orientation()->set_z(f.orientation_wxyz[3]);
+}
+
+void readTracker(const v1::TrackerSample& t, TrackerFrame& f) {
+  f.valid = t.valid();
+  f.sample_time_ns = t.sample_time_ns();
+  f.position_m = {t.position_m().x(), t.position_m().y(), t.position_m().z()};
+  f.orientation_wxyz = {t.orientation().w(), t.orientation().x(), t.orientation().y(),
+                        t.orientation().z()};
+}
+
 }  // namespace
 
 struct DriveCodec::Impl {
@@ -107,16 +127,15 @@ std::span<const uint8_t> DriveCodec::encodeFeedback(const DriveFeedbackFrame& f)
     fb->add_encoder_counts(f.encoder_counts[static_cast<size_t>(i)]);
     fb->add_status(f.status[static_cast<size_t>(i)]);
   }
-  auto* t = fb->mutable_tracker();
-  t->set_valid(f.tracker.valid);
-  t->set_sample_time_ns(f.tracker.sample_time_ns);
-  t->mutable_position_m()->set_x(f.tracker.position_m[0]);
-  t->mutable_position_m()->set_y(f.tracker.position_m[1]);
-  t->mutable_position_m()->set_z(f.tracker.position_m[2]);
-  t->mutable_orientation()->set_w(f.tracker.orientation_wxyz[0]);
-  t->mutable_orientation()->set_x(f.tracker.orientation_wxyz[1]);
-  t->mutable_orientation()->set_y(f.tracker.orientation_wxyz[2]);
-  t->mutable_orientation()->set_z(f.tracker.orientation_wxyz[3]);
+  writeTracker(f.tracker, fb->mutable_tracker());
+  fb->mutable_worktable()->Reserve(f.worktable_count);
+  for (int i = 0; i < f.worktable_count; ++i) {
+    writeTracker(f.worktable[static_cast<size_t>(i)], fb->add_worktable());
+  }
+  if (f.probe.valid || f.probe.gap_m != 0.0) {
+    fb->mutable_probe()->set_valid(f.probe.valid);
+    fb->mutable_probe()->set_gap_m(f.probe.gap_m);
+  }
   return impl_->serialize(*msg);
 }
 
@@ -195,12 +214,18 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
         f.encoder_counts[static_cast<size_t>(i)] = fb.encoder_counts(i);
         f.status[static_cast<size_t>(i)] = fb.status(i);
       }
-      const auto& t = fb.tracker();
-      f.tracker.valid = t.valid();
-      f.tracker.sample_time_ns = t.sample_time_ns();
-      f.tracker.position_m = {t.position_m().x(), t.position_m().y(), t.position_m().z()};
-      f.tracker.orientation_wxyz = {t.orientation().w(), t.orientation().x(), t.orientation().y(),
-                                    t.orientation().z()};
+      if (fb.worktable_size() > kMaxWorktableTrackers) {
+        error = {ErrorCode::kWrongJointCount, "feedback carries more worktable trackers than " +
+                                                  std::to_string(kMaxWorktableTrackers)};
+        return EmulatorMessageKind::kInvalid;
+      }
+      readTracker(fb.tracker(), f.tracker);
+      f.worktable_count = fb.worktable_size();
+      for (int i = 0; i < f.worktable_count; ++i) {
+        readTracker(fb.worktable(i), f.worktable[static_cast<size_t>(i)]);
+      }
+      f.probe.valid = fb.probe().valid();
+      f.probe.gap_m = fb.probe().gap_m();
       return EmulatorMessageKind::kFeedback;
     }
     case v1::EmulatorMessage::kHandshake: {

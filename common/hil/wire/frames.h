@@ -9,6 +9,8 @@
 namespace hil {
 
 inline constexpr int kMaxJoints = 8;
+// Trackers fixed to the worktable (T2-T4 of the DOB-DPF paper's Fig. 8).
+inline constexpr int kMaxWorktableTrackers = 3;
 inline constexpr uint32_t kProtocolVersion = 1;
 
 enum class TimingMode { kLockstep, kRealtime };
@@ -37,13 +39,22 @@ struct TrackerFrame {
   std::array<double, 4> orientation_wxyz{1.0, 0.0, 0.0, 0.0};
 };
 
+// A displacement probe's reading (the DOB-DPF paper's capacitance sensor).
+struct ProbeFrame {
+  bool valid = false;  // false without a probe, or beyond its range
+  double gap_m = 0.0;  // change of the gap since the probe was set
+};
+
 struct DriveFeedbackFrame {
   uint64_t sequence = 0;
   int64_t emulator_time_ns = 0;
   int joint_count = 0;
   std::array<int64_t, kMaxJoints> encoder_counts{};
   std::array<uint32_t, kMaxJoints> status{};
-  TrackerFrame tracker;
+  TrackerFrame tracker;  // T1, on the flange
+  int worktable_count = 0;
+  std::array<TrackerFrame, kMaxWorktableTrackers> worktable{};
+  ProbeFrame probe;
 };
 
 struct HelloInfo {

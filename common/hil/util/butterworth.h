@@ -1,15 +1,16 @@
 #pragma once
-// A second-order Butterworth low-pass per joint, discretized by the bilinear transform
-// with pre-warping (the same design as the ABDOB paper's eq. 16).
+// A second-order Butterworth low-pass, discretized by the bilinear transform with
+// pre-warping (the same design as the ABDOB paper's eq. 16), on any Eigen vector: the
+// controller's joint vectors in the cycle, the client's positions offline.
 #include <cmath>
 
-#include "model/joint_vector.h"
+namespace hil {
 
-namespace hil::ctl {
-
+template <class Vector>
 class ButterworthLowPass {
  public:
-  ButterworthLowPass(int joints, double cutoff_hz, double period_s) {
+  // Starts in steady state at `initial`, which also fixes the vector's size.
+  ButterworthLowPass(const Vector& initial, double cutoff_hz, double period_s) {
     const double k = std::tan(M_PI * cutoff_hz * period_s);
     const double norm = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
     b0_ = k * k * norm;
@@ -17,11 +18,10 @@ class ButterworthLowPass {
     b2_ = b0_;
     a1_ = 2.0 * (1.0 - k * k) * norm;  // y[n] = b x + a1 y[n-1] + a2 y[n-2]
     a2_ = -(1.0 - std::sqrt(2.0) * k + k * k) * norm;
-    reset(JointVector::Zero(joints));
+    reset(initial);
   }
-  // Starts in steady state at x.
-  void reset(const JointVector& x) { x1_ = x2_ = y1_ = y2_ = x; }
-  const JointVector& step(const JointVector& x) {
+  void reset(const Vector& x) { x1_ = x2_ = y1_ = y2_ = y_ = x; }
+  const Vector& step(const Vector& x) {
     y_ = b0_ * x + b1_ * x1_ + b2_ * x2_ + a1_ * y1_ + a2_ * y2_;
     x2_ = x1_;
     x1_ = x;
@@ -35,7 +35,7 @@ class ButterworthLowPass {
 
  private:
   double b0_, b1_, b2_, a1_, a2_;
-  JointVector x1_, x2_, y1_, y2_, y_;
+  Vector x1_, x2_, y1_, y2_, y_;
 };
 
-}  // namespace hil::ctl
+}  // namespace hil

@@ -1,0 +1,170 @@
+#include "hilctl/tracker_calibration_run.h"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "hil/util/yaml_reader.h"
+#include "hilctl/controller_log.h"
+#include "hilctl/tracker_frame_fit.h"
+
+namespace hil::client {
+namespace {
+
+// Samples of a window that lie in its last `keep` fraction (the arm has settled there).
+template <class F>
+void forTail(const SummaryWindow& w, double keep, F&& f, int64_t t) {
+  const auto start =
+      w.t_end_ns - static_cast<int64_t>(keep * static_cast<double>(w.t_end_ns - w.t_start_ns));
+  if (t >= start && t <= w.t_end_ns) f();
+}
+
+}  // namespace
+
+CalibrationSpec loadCalibrationSpec(const std::string& path) {
+  const YamlReader r = YamlReader::load(path);
+  r.onlyKeys({"description", "emulator_config", "controller", "t1_in_flange_m", "program"});
+  CalibrationSpec s;
+  s.file = path;
+  s.emulator_config = r.path("emulator_config");
+  s.controller = r.path("controller");
+  const auto o = r.numbers("t1_in_flange_m", 3, -1.0, 1.0);
+  s.t1_in_flange = Eigen::Vector3d(o[0], o[1], o[2]);
+  return s;
+}
+
+CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec& spec,
+                                   const std::string& stem) {
+  run.session().setPayload(0.0);
+  run.session().reset();
+  const std::vector<TruthPoint> truth = run.runController(
+      stem, {"--config", spec.controller, "--program", spec.file, "--log", stem + ".csv",
+             "--summary", stem + ".json", "--name", "hilctl-calibrate"});
+  const ControllerLog log = readControllerLog(stem + ".csv");
+  const std::vector<SummaryWindow> windows = readSummaryWindows(stem + ".json");
+
+  // Worktable: the mean of each fixed tracker over the whole run.
+  std::array<Eigen::Vector3d, kMaxWorktableTrackers> table{};
+  for (size_t i = 0; i < table.size(); ++i) {
+    if (log.worktable[i].empty()) {
+      throw std::runtime_error(stem + ".csv: no samples of worktable tracker T" +
+                               std::to_string(i + 2));
+    }
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    for (const TrackerPoint& p : log.worktable[i]) s += p.position;
+    table[i] = s / static_cast<double>(log.worktable[i].size());
+  }
+  if (log.t1.empty()) throw std::runtime_error(stem + ".csv: no samples of tracker T1");
+
+  std::array<Eigen::Vector3d, 3> axes;
+  const char* names[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const SummaryWindow w = findWindow(windows, names[a], spec.file);
+    std::vector<Eigen::Vector3d> pts;
+    for (const TrackerPoint& p : log.t1) {
+      if (p.time_ns >= w.t_start_ns && p.time_ns <= w.t_end_ns)
+        pts.push_back(flangeInStation(p, spec.t1_in_flange));
+    }
+    axes[static_cast<size_t>(a)] = lineDirection(pts);
+  }
+  // Rest points: the settled second half of every window tagged "rest".
+  std::vector<RestPoint> rests;
+  std::vector<std::pair<const SummaryWindow*, Eigen::Vector3d>> rest_truth;
+  for (const SummaryWindow& w : windows) {
+    if (w.tag != "rest") continue;
+    RestPoint rp{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    int ns = 0, nr = 0;
+    for (const TrackerPoint& p : log.t1) {
+      forTail(
+          w, 0.5, [&] { rp.station += flangeInStation(p, spec.t1_in_flange), ++ns; }, p.time_ns);
+    }
+    for (size_t k = 0; k < log.time_ns.size(); ++k) {
+      forTail(
+          w, 0.5, [&] { rp.robot += log.cartesian_ref[k], ++nr; }, log.time_ns[k]);
+    }
+    if (ns == 0 || nr == 0) throw std::runtime_error(spec.file + ": a rest window has no samples");
+    rp.station /= ns;
+    rp.robot /= nr;
+    rests.push_back(rp);
+    Eigen::Vector3d tr = Eigen::Vector3d::Zero();
+    int nt = 0;
+    for (const TruthPoint& p : truth)
+      forTail(
+          w, 0.5, [&] { tr += p.flange, ++nt; }, p.time_ns);
+    rest_truth.emplace_back(&w, nt ? Eigen::Vector3d(tr / nt) : Eigen::Vector3d::Constant(NAN));
+  }
+
+  CalibrationResult out;
+  out.calibration.worktable_in_station = worktableFrame(table[0], table[1], table[2]);
+  out.calibration.robot_in_station = robotFrame(axes, rests);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      const double deg =
+          std::acos(std::clamp(axes[static_cast<size_t>(i)].dot(axes[static_cast<size_t>(j)]), -1.0,
+                               1.0)) *
+          180.0 / M_PI;
+      out.axes_nonorthogonality_deg = std::max(out.axes_nonorthogonality_deg, std::abs(deg - 90));
+    }
+  }
+  double sum2 = 0.0;
+  for (size_t i = 0; i < rests.size(); ++i) {
+    const Eigen::Vector3d mapped = out.calibration.robot_in_station.inverse() * rests[i].station;
+    sum2 += (mapped - rest_truth[i].second).squaredNorm();
+  }
+  out.rest_error_rms_mm = std::sqrt(sum2 / static_cast<double>(rests.size())) * 1e3;
+  out.file = stem + ".yaml";
+  saveTrackerCalibration(out.file, out.calibration,
+                         "written by hilctl experiment calibrate from " + spec.file);
+  return out;
+}
+
+CalibrationResult runCalibrateExperiment(const ExperimentOptions& opt) {
+  const CalibrationSpec spec = loadCalibrationSpec(opt.experiment_file);
+  ExperimentSession run(opt.emulator_endpoint, spec.emulator_config, opt.bin_dir, opt.out_dir,
+                        opt.quiet);
+  return calibrateTracker(run, spec, run.outDir() + "/tracker-calibration");
+}
+
+std::string formatCalibration(const CalibrationResult& r) {
+  std::ostringstream s;
+  s.precision(6);
+  auto pose = [&](const char* name, const Eigen::Isometry3d& p) {
+    const Eigen::Vector3d t = p.translation();
+    const Eigen::AngleAxisd aa(p.linear());
+    s << name << ": origin (" << t.x() << ", " << t.y() << ", " << t.z() << ") m, rotation "
+      << aa.angle() * 180.0 / M_PI << " deg about (" << aa.axis().x() << ", " << aa.axis().y()
+      << ", " << aa.axis().z() << ")\n";
+  };
+  s << "Tracker calibration (base-station frame)\n";
+  pose("robot", r.calibration.robot_in_station);
+  pose("worktable", r.calibration.worktable_in_station);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "fitted robot axes within %.4f deg of orthogonal; at the rest points the "
+                "calibrated tracker is %.3f mm RMS from ground truth\n",
+                r.axes_nonorthogonality_deg, r.rest_error_rms_mm);
+  s << line << "written: " << r.file << "\n";
+  return s.str();
+}
+
+std::string formatCalibrationJson(const CalibrationResult& r) {
+  auto pose = [](const Eigen::Isometry3d& p) {
+    nlohmann::json j;
+    j["xyz_m"] = {p.translation().x(), p.translation().y(), p.translation().z()};
+    std::vector<double> m;
+    for (int i = 0; i < 9; ++i) m.push_back(p.linear()(i / 3, i % 3));
+    j["rotation"] = m;
+    return j;
+  };
+  nlohmann::json j;
+  j["robot_in_station"] = pose(r.calibration.robot_in_station);
+  j["worktable_in_station"] = pose(r.calibration.worktable_in_station);
+  j["rest_error_rms_mm"] = r.rest_error_rms_mm;
+  j["axes_nonorthogonality_deg"] = r.axes_nonorthogonality_deg;
+  j["file"] = r.file;
+  return j.dump();
+}
+
+}  // namespace hil::client

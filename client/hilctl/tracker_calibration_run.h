@@ -1,0 +1,37 @@
+#pragma once
+// `hilctl experiment calibrate`, and the first step of every experiment that evaluates
+// with the tracker: run the calibration program with a controller on the emulator, read
+// the tracker samples back from the controller's log and fit the paper's HTMs.
+#include <string>
+
+#include "hil/robot/tracker_calibration.h"
+#include "hilctl/experiment_session.h"
+
+namespace hil::client {
+
+struct CalibrationSpec {
+  std::string file;  // the calibration experiment YAML (it is also the program)
+  std::string emulator_config;
+  std::string controller;  // controller config that runs the moves
+  Eigen::Vector3d t1_in_flange = Eigen::Vector3d::Zero();
+};
+
+CalibrationSpec loadCalibrationSpec(const std::string& path);
+
+struct CalibrationResult {
+  TrackerCalibration calibration;
+  std::string file;  // where it was written
+  // Evaluation only: the calibrated tracker against ground truth where the arm rests.
+  double rest_error_rms_mm = 0.0;
+  double axes_nonorthogonality_deg = 0.0;  // the largest |angle - 90 deg| between fitted axes
+};
+
+// Resets the arm (no payload), runs the program, writes `stem`.yaml.
+CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec& spec,
+                                   const std::string& stem);
+
+CalibrationResult runCalibrateExperiment(const ExperimentOptions& options);
+std::string formatCalibration(const CalibrationResult& r);
+std::string formatCalibrationJson(const CalibrationResult& r);
+
+}  // namespace hil::client

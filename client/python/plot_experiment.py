@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""Plots of hilctl's experiments, from the result.json it writes beside its logs.
+
+Usage: plot_experiment.py NAME RESULT_JSON OUT_PNG   (NAME: circle, table1, tau-sweep,
+stiffness). Runs on Debian's python3 with python3-matplotlib and python3-numpy.
+"""
+import csv
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display on a build machine
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise SystemExit(f"plot_experiment: {path} has no rows")
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def label(case):
+    return f"{case['controller']}, {case['payload_kg']:.1f} kg"
+
+
+def plot_circle(result, out):
+    """Like the DOB-DPF paper's Fig. 9: 3-D path, XZ path, contour error against time."""
+    fig = plt.figure(figsize=(15, 4.8))
+    ax3 = fig.add_subplot(1, 3, 1, projection="3d")
+    axz = fig.add_subplot(1, 3, 2)
+    axe = fig.add_subplot(1, 3, 3)
+    # The controllers the paper compares (its Fig. 9); the reference rows stay in the table.
+    shown = {p["controller"] for p in result.get("paper", [])}
+    cases = [c for c in result["cases"] if not shown or c["controller"] in shown]
+    for case in cases:
+        truth = read_csv(case["files"] + "-contour.csv")
+        lab = label(case)
+        line = ax3.plot(truth["x_mm"], truth["y_mm"], truth["z_mm"], lw=0.8, label=lab)[0]
+        axz.plot(truth["x_mm"], truth["z_mm"], lw=0.8, color=line.get_color(), label=lab)
+        t0 = truth["time_s"][0]
+        axe.plot([t - t0 for t in truth["time_s"]], truth["contour_error_mm"], lw=0.8,
+                 color=line.get_color(), label=lab + " (truth)")
+        if "tracker_contour_error_mm" in case:
+            trk = read_csv(case["files"] + "-tracker-contour.csv")
+            axe.plot([t - t0 for t in trk["time_s"]], trk["contour_error_mm"], lw=0.5, ls=":",
+                     color=line.get_color())
+    ax3.set_xlabel("x (mm)")
+    ax3.set_ylabel("y (mm)")
+    ax3.set_zlabel("z (mm)")
+    ax3.set_title("flange path (ground truth)")
+    axz.set_xlabel("x (mm)")
+    axz.set_ylabel("z (mm)")
+    axz.set_title("XZ path: the sag under the weight")
+    axz.grid(True)
+    axe.set_xlabel("time on the circle (s)")
+    axe.set_ylabel("contour error (mm)")
+    axe.set_title("contour error (solid: ground truth, dotted: tracker)")
+    axe.grid(True)
+    axe.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+def plot_tau_sweep(result, out):
+    """Like the paper's Figs. 6c and 7c: peak error and peak acceleration against tau."""
+    series = result["series"]
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    for s in series:
+        taus = [p["tau_s"] for p in s["points"]]
+        axes[0].semilogx(taus, [p["peak_error_mm"] for p in s["points"]], "o-",
+                         label=s["disturbance"])
+        axes[0].axhline(s["reference"]["peak_error_mm"], ls=":", lw=0.8)
+        axes[1].semilogx(taus, [p["peak_accel_band_m_s2"] for p in s["points"]], "o-",
+                         label=f"{s['disturbance']}, below {result['accel_band_hz']:.0f} Hz")
+    axes[0].set_xlabel("DPF time constant tau (s)")
+    axes[0].set_ylabel("peak position error (mm)")
+    axes[0].set_title("peak error (dotted: semi-closed loop)")
+    axes[1].set_xlabel("DPF time constant tau (s)")
+    axes[1].set_ylabel("peak end-effector acceleration (m/s^2)")
+    axes[1].set_title("peak acceleration of the compensating motion")
+    for a in axes:
+        a.grid(True, which="both")
+        a.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+def plot_stiffness(result, out):
+    joints = result["joints"]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    x = range(len(joints))
+    ax.bar([i - 0.2 for i in x], [j["identified_nm_per_rad"] for j in joints], 0.4,
+           yerr=[j["std_nm_per_rad"] for j in joints], label="identified (mean, std)")
+    ax.bar([i + 0.2 for i in x], [j["as_built_nm_per_rad"] for j in joints], 0.4,
+           label="emulator, as built")
+    ax.set_xticks(list(x))
+    ax.set_xticklabels([f"joint {j['joint']}" for j in joints])
+    ax.set_ylabel("stiffness (N m/rad)")
+    ax.set_title("joint stiffness, section 3.3: loads "
+                 f"{result['loads_kg'][0]:.0f}-{result['loads_kg'][-1]:.0f} kg")
+    ax.legend()
+    ax.grid(True, axis="y")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+
+
+def main(argv):
+    if len(argv) != 4:
+        raise SystemExit(__doc__)
+    name, result_path, out = argv[1:]
+    with open(result_path) as f:
+        result = json.load(f)
+    plots = {"circle": plot_circle, "table1": plot_circle, "tau-sweep": plot_tau_sweep,
+             "stiffness": plot_stiffness}
+    if name not in plots:
+        raise SystemExit(f"plot_experiment: no plot for '{name}'")
+    plots[name](result, out)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
