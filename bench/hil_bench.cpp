@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -29,6 +30,7 @@
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/util/child_process.h"
+#include "hil/v1/telemetry.pb.h"
 #include "model/rigid_body_model.h"
 #include "server/emulator_core.h"
 
@@ -148,12 +150,18 @@ struct Daemon {
   std::string drive, session;
 };
 
-Daemon startDaemon(const std::string& drive, const std::string& session,
-                   const std::string& timing) {
-  Daemon d{hil::ChildProcess::start({hil::executableDir() + "/hil-emulator", "--drive", drive,
-                                     "--session", session, "--timing", timing},
-                                    "/tmp/hil-bench-emulator.log"),
-           drive, session};
+Daemon startDaemon(const std::string& drive, const std::string& session, const std::string& timing,
+                   const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> argv{hil::executableDir() + "/hil-emulator",
+                                "--drive",
+                                drive,
+                                "--session",
+                                session,
+                                "--timing",
+                                timing};
+  if (extra.empty()) argv.insert(argv.end(), {"--telemetry", session + "-telemetry"});
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  Daemon d{hil::ChildProcess::start(argv, "/tmp/hil-bench-emulator.log"), drive, session};
   zmq::context_t ctx(1);
   hil::net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
   for (int i = 0; i < 50; ++i) {
@@ -293,6 +301,116 @@ std::string fmtP(const Percentiles& p) {
   return b;
 }
 
+// A telemetry observer of its own: counts PeriodRecords until the stream has been quiet
+// for a second after its first frame, then prints the count and the sequence gaps.
+int runObserver(const std::string& endpoint) {
+  zmq::context_t ctx(1);
+  zmq::socket_t sub = hil::net::makeSocket(ctx, zmq::socket_type::sub, hil::net::telemetryLimits());
+  sub.set(zmq::sockopt::subscribe, "");
+  sub.connect(endpoint);
+  uint64_t frames = 0, last = 0, lost = 0;
+  zmq::message_t m;
+  hil::v1::TelemetryBatch batch;
+  auto idle_since = Clock::now();
+  while (frames == 0 || Clock::now() - idle_since < std::chrono::seconds(1)) {
+    zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
+    if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) != 1) {
+      if (frames == 0 && Clock::now() - idle_since > std::chrono::seconds(60)) break;
+      continue;
+    }
+    while (sub.recv(m, zmq::recv_flags::dontwait)) {
+      if (!batch.ParseFromArray(m.data(), static_cast<int>(m.size()))) continue;
+      for (const hil::v1::PeriodRecord& r : batch.records()) {
+        if (last && r.sequence() > last + 1) lost += r.sequence() - last - 1;
+        last = r.sequence();
+        ++frames;
+      }
+    }
+    idle_since = Clock::now();
+  }
+  std::printf("%llu %llu\n", static_cast<unsigned long long>(frames),
+              static_cast<unsigned long long>(lost));
+  return 0;
+}
+
+// Telemetry and recording against the plain lockstep loop (ipc), in alternating rounds.
+struct OutputFigures {
+  double plain, observed, recorded;  // closed-loop cycles/s, medians of the rounds
+  uint64_t observer_frames = 0, observer_lost = 0, cycles_per_round = 0;
+};
+
+OutputFigures outputCost(int cycles) {
+  const std::string pid = std::to_string(getpid());
+  const std::string drive = "ipc:///tmp/hil-bench-" + pid + "-out-drive";
+  const std::string session = "ipc:///tmp/hil-bench-" + pid + "-out-session";
+  const std::string telemetry = "ipc:///tmp/hil-bench-" + pid + "-out-telemetry";
+  const std::string rec = "/tmp/hil-bench-" + pid + ".hilrec";
+  constexpr int kRounds = 5;
+  const int n = cycles / kRounds;
+  std::vector<double> plain, observed, recorded;
+  OutputFigures f{};
+  f.cycles_per_round = static_cast<uint64_t>(n);
+  for (int round = 0; round < kRounds; ++round) {
+    {
+      Daemon d = startDaemon(drive, session, "lockstep", {"--telemetry", ""});
+      plain.push_back(closedLoop(drive, n, false).figures.cycles_per_s);
+      d.process.stop();
+    }
+    {
+      Daemon d = startDaemon(drive, session, "lockstep", {"--telemetry", telemetry});
+      std::vector<hil::ChildProcess> obs;
+      for (int i = 0; i < 3; ++i) {
+        obs.push_back(hil::ChildProcess::start(
+            {hil::executableDir() + "/hil-bench", "observe", "--endpoint", telemetry},
+            "/tmp/hil-bench-" + pid + "-observer" + std::to_string(i) + ".log"));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));  // subscriptions settle
+      observed.push_back(closedLoop(drive, n, false).figures.cycles_per_s);
+      for (size_t i = 0; i < obs.size(); ++i) {
+        (void)obs[i].wait(std::chrono::seconds(30));
+        std::ifstream in("/tmp/hil-bench-" + pid + "-observer" + std::to_string(i) + ".log");
+        uint64_t frames = 0, lost = 0;
+        in >> frames >> lost;
+        f.observer_frames += frames;
+        f.observer_lost += lost;
+      }
+      d.process.stop();
+    }
+    {
+      Daemon d = startDaemon(drive, session, "lockstep", {"--telemetry", "", "--record", rec});
+      recorded.push_back(closedLoop(drive, n, false).figures.cycles_per_s);
+      d.process.stop();
+      std::filesystem::remove(rec);
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  f.plain = median(plain);
+  f.observed = median(observed);
+  f.recorded = median(recorded);
+  return f;
+}
+
+std::string formatOutputs(const OutputFigures& f) {
+  char line[900];
+  std::snprintf(line, sizeof line,
+                "\n## Telemetry and recording\n\n"
+                "Lockstep closed loop over ipc as above, in 5 rounds of %llu cycles alternating "
+                "three daemons: telemetry off; telemetry on with three observer processes "
+                "subscribed; recording on (telemetry off). Medians of the rounds.\n\n"
+                "| daemon | closed loop cycles/s | ratio to plain |\n|---|---|---|\n"
+                "| plain | %.0f | 1.00 |\n| 3 telemetry observers | %.0f | %.2f |\n"
+                "| recording | %.0f | %.2f |\n\n"
+                "The observers received %llu frames in all (%llu lost to their queues).\n",
+                static_cast<unsigned long long>(f.cycles_per_round), f.plain, f.observed,
+                f.observed / f.plain, f.recorded, f.recorded / f.plain,
+                static_cast<unsigned long long>(f.observer_frames),
+                static_cast<unsigned long long>(f.observer_lost));
+  return line;
+}
+
 int runAll(int cycles, int realtime_s, const std::string& out_path) {
   std::ostringstream md;
   char line[512];
@@ -351,6 +469,8 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
     std::fprintf(stderr, "%s: closed loop %.0f/s, ping-pong %.0f/s (%zu B / %zu B), bare %.0f/s\n",
                  transport.c_str(), rate, pp, loop.request_bytes, loop.reply_bytes, bare);
   }
+  const OutputFigures outputs = outputCost(cycles);
+  md << formatOutputs(outputs);
   std::snprintf(
       line, sizeof line,
       "\n## Plant\n\n| figure | value |\n|---|---|\n| plant step, one 1 ms period (10 substeps, "
@@ -408,6 +528,11 @@ int main(int argc, char** argv) {
   all->add_option("--cycles", cycles, "lockstep cycles per transport")->capture_default_str();
   all->add_option("--realtime-s", realtime_s, "realtime run length")->capture_default_str();
   all->add_option("--out", out, "results file")->capture_default_str();
+  auto* outputs = app.add_subcommand("outputs", "telemetry and recording cost only");
+  outputs->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
+  auto* observe = app.add_subcommand("observe", "telemetry observer (used by 'all')");
+  std::string observe_ep;
+  observe->add_option("--endpoint", observe_ep)->required();
   auto* pong = app.add_subcommand("pong", "ping-pong echo server (used by 'all')");
   std::string endpoint;
   size_t reply_bytes = 150;
@@ -416,6 +541,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*pong) return runPong(endpoint, reply_bytes);
+    if (*observe) return runObserver(observe_ep);
+    if (*outputs) {
+      std::fprintf(stderr, "%s", formatOutputs(outputCost(cycles)).c_str());
+      return 0;
+    }
     return runAll(cycles, realtime_s, out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-bench: %s\n", e.what());

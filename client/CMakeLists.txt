@@ -5,6 +5,8 @@ add_library(hil_client_core STATIC
   hilctl/tracker_frame_fit.cpp
   hilctl/tracker_calibration_run.cpp
   hilctl/stiffness_experiment.cpp
+  hilctl/recording_reader.cpp
+  hilctl/recording_tools.cpp
   hilctl/truth_recorder.cpp
   hilctl/private_daemon.cpp
   hilctl/experiment_session.cpp

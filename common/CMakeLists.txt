@@ -3,6 +3,7 @@
 # loader and config/YAML helpers. The three never include each other's headers.
 add_library(hil_common STATIC
   hil/wire/drive_codec.cpp
+  hil/wire/drive_convert.cpp
   hil/wire/error_code.cpp
   hil/net/socket_factory.cpp
   hil/net/session_client.cpp

@@ -39,6 +39,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--session", opt.session_endpoint, "session channel endpoint (ZeroMQ ROUTER)")
       ->capture_default_str();
+  app.add_option("--telemetry", opt.telemetry_endpoint,
+                 "telemetry endpoint (ZeroMQ PUB, one PeriodRecord per period; '' for none)")
+      ->capture_default_str();
+  app.add_option("--telemetry-batch", opt.telemetry_batch,
+                 "periods per telemetry message (fewer wake-ups for observers)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--record", opt.record_path, "record from the start to this file");
   app.add_option("--timing", mode, "override timing.mode of the config")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_flag("--rt-priority", opt.realtime_priority, "realtime: SCHED_FIFO and mlockall");
@@ -51,6 +59,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   try {
     hil::emu::EmulatorConfig config = hil::emu::loadEmulatorConfig(config_path);
+    opt.config_path = config_path;
     if (mode == "lockstep") config.timing_mode = hil::TimingMode::kLockstep;
     if (mode == "realtime") config.timing_mode = hil::TimingMode::kRealtime;
     if (watchdog > 0) config.watchdog_periods = watchdog;

@@ -1,5 +1,5 @@
 # Generated protocol code stays in the build tree; only common/hil/wire includes it.
-add_library(hil_proto STATIC hil/v1/common.proto hil/v1/drive.proto hil/v1/session.proto)
+add_library(hil_proto STATIC hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto)
 protobuf_generate(TARGET hil_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(hil_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
@@ -9,6 +9,20 @@ set_target_properties(hil_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc
   COMMAND protobuf::protoc --include_imports -I ${CMAKE_CURRENT_SOURCE_DIR}
           --descriptor_set_out=${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc
-          hil/v1/common.proto hil/v1/drive.proto hil/v1/session.proto
-  DEPENDS hil/v1/common.proto hil/v1/drive.proto hil/v1/session.proto)
+          hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto
+  DEPENDS hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto)
 add_custom_target(hil_proto_descriptor ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc)
+# Python modules for client/python (hil_arm), in build/python/hil/v1.
+set(HIL_PROTOS hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto)
+set(HIL_PY_OUT ${CMAKE_BINARY_DIR}/python)
+set(HIL_PY_FILES)
+foreach(p ${HIL_PROTOS})
+  string(REGEX REPLACE "\\.proto$" "_pb2.py" py ${p})
+  list(APPEND HIL_PY_FILES ${HIL_PY_OUT}/${py})
+endforeach()
+add_custom_command(OUTPUT ${HIL_PY_FILES}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${HIL_PY_OUT}
+  COMMAND protobuf::protoc -I ${CMAKE_CURRENT_SOURCE_DIR} --python_out=${HIL_PY_OUT} ${HIL_PROTOS}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DEPENDS ${HIL_PROTOS})
+add_custom_target(hil_proto_python ALL DEPENDS ${HIL_PY_FILES})

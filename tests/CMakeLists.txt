@@ -30,7 +30,8 @@ gtest_discover_tests(hil_allocation_tests DISCOVERY_TIMEOUT 60)
 # Integration tests: the real daemon, controller and hilctl as processes over sockets.
 add_executable(hil_integration_tests
   integration/test_daemon_bad_input.cpp
-  integration/test_circle_experiment.cpp)
+  integration/test_circle_experiment.cpp
+  integration/test_recording_and_telemetry.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE
@@ -46,3 +47,8 @@ target_compile_definitions(hil_realtime_tests PRIVATE
   HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(hil_realtime_tests hil-emulator hil-controller hilctl)
 gtest_discover_tests(hil_realtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+
+# The Python client (client/python/hil_arm) against a real daemon, on Debian's python3.
+add_test(NAME python.ClientEndToEnd COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_client.py)
+set_tests_properties(python.ClientEndToEnd PROPERTIES TIMEOUT 900
+  ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")

@@ -1,5 +1,7 @@
 // hilctl: the command-line client of the emulator daemon's session channel, and the
 // experiment runner. Every failure prints one line and exits non-zero.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +12,7 @@
 #include "hil/net/session_client.h"
 #include "hil/util/child_process.h"
 #include "hilctl/circle_experiment.h"
+#include "hilctl/recording_tools.h"
 #include "hilctl/stiffness_experiment.h"
 #include "hilctl/tau_sweep_experiment.h"
 #include "hilctl/tracker_calibration_run.h"
@@ -39,7 +42,10 @@ json statusJson(const hil::v1::StatusReply& s) {
           {"late_periods", s.late_periods()},
           {"watchdog_trips", s.watchdog_trips()},
           {"malformed_messages", s.malformed_messages()},
-          {"dropped_feedback", s.dropped_feedback()}};
+          {"dropped_feedback", s.dropped_feedback()},
+          {"telemetry_endpoint", s.telemetry_endpoint()},
+          {"recording", s.recording()},
+          {"recording_path", s.recording_path()}};
 }
 
 }  // namespace
@@ -80,6 +86,26 @@ int main(int argc, char** argv) {
       ->expected(3);
   wrench->add_option("--frequency", frequency, "Hz, for sinusoid and square");
   wrench->add_option("--duration", duration, "s, 0 = until replaced");
+  auto* record = app.add_subcommand("record", "recordings: start, stop, export");
+  record->require_subcommand(1);
+  auto* record_start = record->add_subcommand("start", "record everything from now to a file");
+  std::string record_path, csv_path;
+  record_start->add_option("path", record_path, "file on the daemon's machine")->required();
+  auto* record_stop = record->add_subcommand("stop", "stop and close the recording");
+  auto* record_export = record->add_subcommand("export", "a recording's periods as CSV");
+  record_export->add_option("recording", record_path, "recording file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  record_export->add_option("--csv", csv_path, "CSV file to write")->required();
+  auto* replay = app.add_subcommand(
+      "replay",
+      "feed a lockstep recording's commands to a fresh daemon; exit 1 unless every "
+      "feedback frame is bit-identical");
+  replay->add_option("recording", record_path, "recording file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  std::string replay_dir;
+  replay->add_option("--out", replay_dir, "folder for the replay daemon's log");
   auto* experiment = app.add_subcommand("experiment", "run a scripted experiment");
   std::string name;
   hil::client::ExperimentOptions eopt;
@@ -151,8 +177,70 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (*record_export) {
+      const auto r = hil::client::exportCsv(record_path, csv_path);
+      const json j{{"periods", r.periods},
+                   {"drive_events", r.drive_events},
+                   {"session_events", r.session_events},
+                   {"truncated", r.truncated},
+                   {"csv", csv_path}};
+      std::printf("%s\n", as_json
+                              ? j.dump().c_str()
+                              : ("exported " + std::to_string(r.periods) + " periods to " +
+                                 csv_path + (r.truncated ? " (the recording's tail was cut)" : ""))
+                                    .c_str());
+      return 0;
+    }
+    if (*replay) {
+      if (replay_dir.empty()) {
+        replay_dir = (std::filesystem::temp_directory_path() /
+                      ("hilctl-replay-" + std::to_string(::getpid())))
+                         .string();
+      }
+      const auto r = hil::client::replay(record_path, hil::executableDir(), replay_dir);
+      const json j{{"periods", r.periods},
+                   {"identical", r.identical},
+                   {"bit_identical", r.ok()},
+                   {"first_mismatch", r.first_mismatch},
+                   {"first_mismatch_sequence", r.first_mismatch_sequence},
+                   {"skipped_before_reset", r.skipped_before_reset},
+                   {"truncated", r.truncated}};
+      if (as_json) {
+        std::printf("%s\n", j.dump().c_str());
+      } else if (r.ok()) {
+        std::printf("replay: %llu of %llu feedback frames bit-identical\n",
+                    static_cast<unsigned long long>(r.identical),
+                    static_cast<unsigned long long>(r.periods));
+      } else {
+        std::printf(
+            "replay: %llu of %llu feedback frames bit-identical; first difference at "
+            "period %llu: %s\n",
+            static_cast<unsigned long long>(r.identical),
+            static_cast<unsigned long long>(r.periods),
+            static_cast<unsigned long long>(r.first_mismatch_sequence),
+            r.periods == 0 ? "no reset before the drive traffic (start recording, then "
+                             "reset: a replay starts from the state a reset defines)"
+                           : r.first_mismatch.c_str());
+      }
+      return r.ok() ? 0 : 1;
+    }
     zmq::context_t ctx(1);
     hil::net::SessionClient session(ctx, endpoint, std::chrono::milliseconds(timeout_ms));
+    if (*record_start || *record_stop) {
+      hil::v1::SessionRequest req;
+      if (*record_start) {
+        req.mutable_start_recording()->set_path(std::filesystem::absolute(record_path).string());
+      } else {
+        req.mutable_stop_recording();
+      }
+      const auto rep = session.call(req).recording();
+      const json j{{"recording", rep.recording()},
+                   {"path", rep.path()},
+                   {"entries", rep.entries()},
+                   {"bytes", rep.bytes()}};
+      std::printf("%s\n", as_json ? j.dump().c_str() : ("recording " + j.dump()).c_str());
+      return 0;
+    }
     if (*status) {
       const auto s = session.status();
       if (as_json) {

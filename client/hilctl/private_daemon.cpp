@@ -11,12 +11,18 @@
 namespace hil::client {
 
 PrivateDaemon::PrivateDaemon(const std::string& binary, const std::string& config,
-                             const std::string& log_path) {
-  const std::string base = "ipc:///tmp/hilctl-" + std::to_string(getpid());
+                             const std::string& log_path,
+                             const std::vector<std::string>& extra_args) {
+  static int count = 0;  // a process may run more than one, one after the other
+  const std::string base =
+      "ipc:///tmp/hilctl-" + std::to_string(getpid()) + "-" + std::to_string(++count);
   drive_ = base + "-drive";
   session_ = base + "-session";
-  process_ = ChildProcess::start(
-      {binary, "--config", config, "--drive", drive_, "--session", session_}, log_path);
+  telemetry_ = base + "-telemetry";
+  std::vector<std::string> argv{binary,      "--config", config,        "--drive", drive_,
+                                "--session", session_,   "--telemetry", telemetry_};
+  argv.insert(argv.end(), extra_args.begin(), extra_args.end());
+  process_ = ChildProcess::start(argv, log_path);
   zmq::context_t ctx(1);
   net::SessionClient probe(ctx, session_, std::chrono::milliseconds(200));
   for (int attempt = 0; attempt < 50; ++attempt) {

@@ -55,13 +55,18 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
   zmq::context_t ctx(1);
   removeStaleIpc(opt.drive_endpoint);
   removeStaleIpc(opt.session_endpoint);
+  removeStaleIpc(opt.telemetry_endpoint);
   DaemonStats stats;
-  DriveChannel drive(ctx, opt.drive_endpoint, core);
-  SessionChannel session(ctx, opt.session_endpoint, core, drive, stats);
-  std::fprintf(stderr, "hil-emulator: %s, %d joints, %s, drive %s, session %s\n",
+  Telemetry telemetry(ctx, opt.telemetry_endpoint, core, opt.config_path, config.watchdog_periods,
+                      opt.telemetry_batch);
+  if (!opt.record_path.empty()) telemetry.startRecording(opt.record_path);
+  DriveChannel drive(ctx, opt.drive_endpoint, core, telemetry);
+  SessionChannel session(ctx, opt.session_endpoint, core, drive, stats, telemetry);
+  std::fprintf(stderr, "hil-emulator: %s, %d joints, %s, drive %s, session %s, telemetry %s\n",
                config.plant.robot.name.c_str(), core.dof(),
                config.timing_mode == TimingMode::kLockstep ? "lockstep" : "realtime",
-               opt.drive_endpoint.c_str(), opt.session_endpoint.c_str());
+               opt.drive_endpoint.c_str(), opt.session_endpoint.c_str(),
+               opt.telemetry_endpoint.empty() ? "off" : opt.telemetry_endpoint.c_str());
 
   if (config.timing_mode == TimingMode::kLockstep) {
     // Block on the drive socket (a poll over both sockets costs more system calls per
@@ -69,12 +74,14 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
     // no controller runs.
     drive.socket().set(zmq::sockopt::rcvtimeo, 10);
     while (!stop.load(std::memory_order_relaxed)) {
+      size_t handled = 0;
       try {
-        drive.drain(true);
+        handled = drive.drain(true);
       } catch (const zmq::error_t& e) {
         if (e.num() != EINTR) throw;
       }
       session.drain();
+      if (handled == 0) telemetry.flush();  // 10 ms without a command: hold nothing back
     }
   } else {
     if (opt.realtime_priority) raisePriority();
@@ -88,13 +95,17 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
       session.drain();
       core.advance();
       drive.publishFeedback();
+      telemetry.onPeriod();
       deadline += period;
       // After a long stall, start the clock again rather than run a burst of periods.
       if (now > deadline + 100 * period) deadline = now + period;
     }
   }
+  telemetry.flush();
+  telemetry.stopRecording();  // SIGTERM: everything recorded is on disk
   removeStaleIpc(opt.drive_endpoint);
   removeStaleIpc(opt.session_endpoint);
+  removeStaleIpc(opt.telemetry_endpoint);
   std::fprintf(stderr, "hil-emulator: stopped after %llu steps\n",
                static_cast<unsigned long long>(core.state().step));
   return 0;

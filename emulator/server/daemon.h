@@ -1,5 +1,5 @@
 #pragma once
-// The daemon's clock loop: binds the drive and session endpoints and serves until
+// The daemon's clock loop: binds the drive, session and telemetry endpoints, serves until
 // `stop` is set. Lockstep: a period passes when a valid command arrives. Realtime:
 // a period passes every control period on the emulator's own clock, with the command
 // latched last; periods that start after the next deadline are counted as late.
@@ -13,6 +13,10 @@ namespace hil::emu {
 struct DaemonOptions {
   std::string drive_endpoint = "ipc:///tmp/hil-drive";
   std::string session_endpoint = "ipc:///tmp/hil-session";
+  std::string telemetry_endpoint = "ipc:///tmp/hil-telemetry";  // empty: no stream
+  int telemetry_batch = 50;        // periods per telemetry message: 50 ms at 1 kHz
+  std::string config_path;         // for recordings' headers
+  std::string record_path;         // non-empty: record from the start
   bool realtime_priority = false;  // SCHED_FIFO + mlockall when allowed
 };
 

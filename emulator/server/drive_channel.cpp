@@ -10,8 +10,10 @@ namespace {
 constexpr auto kLeaseIdle = std::chrono::seconds(1);
 }
 
-DriveChannel::DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core)
+DriveChannel::DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
+                           Telemetry& telemetry)
     : core_(core),
+      telemetry_(telemetry),
       socket_(net::makeSocket(ctx, zmq::socket_type::router, net::driveLimits())),
       endpoint_(endpoint) {
   net::bindOrThrow(socket_, endpoint, "drive");
@@ -47,10 +49,10 @@ void DriveChannel::replyError(const zmq::message_t& id, const WireError& e, bool
   reply(id, codec_.encodeError(e), req_envelope);
 }
 
-void DriveChannel::drain(bool block) {
-  for (bool first = true;; first = false) {
-    const auto flags = first && block ? zmq::recv_flags::none : zmq::recv_flags::dontwait;
-    if (!net::receiveFromPeer(socket_, incoming_, flags)) return;
+size_t DriveChannel::drain(bool block) {
+  for (size_t handled = 0;; ++handled) {
+    const auto flags = handled == 0 && block ? zmq::recv_flags::none : zmq::recv_flags::dontwait;
+    if (!net::receiveFromPeer(socket_, incoming_, flags)) return handled;
     handle(incoming_.id, incoming_.body, incoming_.req_envelope);
   }
 }
@@ -90,6 +92,7 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
       lease_name_ = hello_.client_name.empty() ? "unnamed" : hello_.client_name;
       lease_seen_ = now;
       core_.beginSession();
+      telemetry_.onDrive(DriveEventKind::kHello, lease_name_, nullptr, {});
       reply(id, codec_.encodeHandshake(core_.handshake()), req_envelope);
       // The first feedback (sequence 0) lets every controller loop start with a read.
       if (!req_envelope) reply(id, codec_.encodeFeedback(core_.feedback()), req_envelope);
@@ -98,6 +101,7 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
     case ControllerMessageKind::kGoodbye:
       if (isLeaseHolder(id)) {
         core_.beginSession();  // drives off
+        telemetry_.onDrive(DriveEventKind::kGoodbye, lease_name_, nullptr, {});
         dropLease();
       }
       return;
@@ -115,12 +119,15 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
   lease_seen_ = now;
   if (!core_.validate(command_, error_)) {
     core_.countRejected();
+    telemetry_.onDrive(DriveEventKind::kRejected, lease_name_, &error_,
+                       {static_cast<const uint8_t*>(body.data()), body.size()});
     replyError(id, error_, req_envelope);
     return;
   }
   core_.latch(command_);
   if (core_.config().timing_mode == TimingMode::kLockstep) {
     reply(id, codec_.encodeFeedback(core_.advance()), req_envelope);
+    telemetry_.onPeriod();  // after the reply: observers never delay the controller
   }
 }
 

@@ -10,19 +10,21 @@
 #include "hil/net/router_peer.h"
 #include "hil/wire/drive_codec.h"
 #include "server/emulator_core.h"
+#include "server/telemetry.h"
 
 namespace hil::emu {
 
 class DriveChannel {
  public:
-  DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core);
+  DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
+               Telemetry& telemetry);
 
   zmq::socket_t& socket() { return socket_; }
   const std::string& endpoint() const { return endpoint_; }
   // Handles every message waiting. In lockstep a valid command advances the emulator
   // by one period and its feedback goes straight back. With `block`, waits up to the
-  // socket's receive timeout for the first message.
-  void drain(bool block = false);
+  // socket's receive timeout for the first message. Returns how many it handled.
+  size_t drain(bool block = false);
   // Realtime: the feedback of the period just run, to the lease holder.
   void publishFeedback();
 
@@ -39,6 +41,7 @@ class DriveChannel {
   void dropLease();
 
   EmulatorCore& core_;
+  Telemetry& telemetry_;
   DriveCodec codec_;
   zmq::socket_t socket_;
   std::string endpoint_;

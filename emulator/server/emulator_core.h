@@ -45,6 +45,8 @@ class EmulatorCore {
   // One control period. Returns the feedback frame for it.
   const DriveFeedbackFrame& advance();
   const DriveFeedbackFrame& feedback() const { return feedback_; }
+  // The command the drives follow (the last one latched).
+  const DriveCommandFrame& appliedCommand() const { return command_; }
 
   // A new controller session: drives off, sequence numbering starts again, watchdog
   // fault cleared (re-enabling needs a new handshake, as on a real drive).

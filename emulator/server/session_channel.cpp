@@ -103,10 +103,12 @@ bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, int dof, WrenchProfile
 }  // namespace
 
 SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
-                               const DriveChannel& drive, const DaemonStats& stats)
+                               const DriveChannel& drive, const DaemonStats& stats,
+                               Telemetry& telemetry)
     : core_(core),
       drive_(drive),
       stats_(stats),
+      telemetry_(telemetry),
       socket_(net::makeSocket(ctx, zmq::socket_type::router, net::sessionLimits())) {
   net::bindOrThrow(socket_, endpoint, "session");
 }
@@ -129,6 +131,23 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
     return rep.SerializeAsString();
   }
   rep.set_request_id(req.request_id());
+  serve(req, rep);
+  // What changes the emulator goes into a running recording, with its outcome.
+  switch (req.request_case()) {
+    case v1::SessionRequest::kReset:
+    case v1::SessionRequest::kSetPayload:
+    case v1::SessionRequest::kSetWrench:
+    case v1::SessionRequest::kSetProbe:
+      telemetry_.onSession({static_cast<const uint8_t*>(body.data()), body.size()},
+                           !rep.has_error(), rep.has_error() ? rep.error().message() : "");
+      break;
+    default:
+      break;
+  }
+  return rep.SerializeAsString();
+}
+
+void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep) {
   const int dof = core_.dof();
   switch (req.request_case()) {
     case v1::SessionRequest::kStatus: {
@@ -153,6 +172,9 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
       s->set_late_periods(stats_.late_periods);
       s->set_malformed_messages(malformed_ + drive_.malformed());
       s->set_dropped_feedback(drive_.droppedReplies());
+      s->set_telemetry_endpoint(telemetry_.endpoint());
+      s->set_recording(telemetry_.recorder().active());
+      s->set_recording_path(telemetry_.recorder().path());
       break;
     }
     case v1::SessionRequest::kReset: {
@@ -255,12 +277,53 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
       out->mutable_target_m()->set_z(at.z());
       break;
     }
+    case v1::SessionRequest::kStartRecording: {
+      const std::string& path = req.start_recording().path();
+      if (path.empty() || path.size() > 4096) {
+        setError(rep, ErrorCode::kInvalidArgument, "recording needs a file path");
+        break;
+      }
+      if (telemetry_.recorder().active()) {
+        setError(rep, ErrorCode::kInvalidArgument,
+                 "already recording to " + telemetry_.recorder().path());
+        break;
+      }
+      try {
+        telemetry_.startRecording(path);
+      } catch (const std::exception& e) {
+        setError(rep, ErrorCode::kInvalidArgument, e.what());
+        break;
+      }
+      fillRecording(*rep.mutable_recording());
+      break;
+    }
+    case v1::SessionRequest::kStopRecording:
+      telemetry_.stopRecording();
+      fillRecording(*rep.mutable_recording());
+      break;
+    case v1::SessionRequest::kTelemetrySnapshot: {
+      auto* out = rep.mutable_telemetry_snapshot();
+      out->set_telemetry_endpoint(telemetry_.endpoint());
+      const auto bytes = telemetry_.latest();
+      if (!bytes.empty() &&
+          !out->mutable_latest()->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+        setError(rep, ErrorCode::kInternal, "the latest period record does not parse");
+      }
+      break;
+    }
     case v1::SessionRequest::REQUEST_NOT_SET:
       ++malformed_;
       setError(rep, ErrorCode::kUnknownMessage, "session request carries no known request");
       break;
   }
-  return rep.SerializeAsString();
+}
+
+void SessionChannel::fillRecording(v1::RecordingReply& r) const {
+  const Recorder& rec = telemetry_.recorder();
+  r.set_recording(rec.active());
+  r.set_path(rec.path());
+  r.set_entries(rec.entries());
+  r.set_bytes(rec.bytes());
 }
 
 }  // namespace hil::emu

@@ -24,9 +24,15 @@ class DaemonFixture : public ::testing::Test {
   void SetUp() override {
     drive_ = uniqueEndpoint("drive");
     session_ = uniqueEndpoint("session");
+    telemetry_ = uniqueEndpoint("telemetry");
     log_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-emulator.log";
-    std::vector<std::string> argv{std::string(HIL_BIN_DIR) + "/hil-emulator", "--drive", drive_,
-                                  "--session", session_};
+    std::vector<std::string> argv{std::string(HIL_BIN_DIR) + "/hil-emulator",
+                                  "--drive",
+                                  drive_,
+                                  "--session",
+                                  session_,
+                                  "--telemetry",
+                                  telemetry_};
     for (const auto& a : extraArgs()) argv.push_back(a);
     daemon_ = ChildProcess::start(argv, log_);
     net::SessionClient probe(ctx_, session_, std::chrono::milliseconds(200));
@@ -47,7 +53,7 @@ class DaemonFixture : public ::testing::Test {
   }
 
   zmq::context_t ctx_{1};
-  std::string drive_, session_, log_;
+  std::string drive_, session_, telemetry_, log_;
   ChildProcess daemon_;
 };
 

@@ -18,6 +18,13 @@ SocketLimits sessionLimits() {
   return l;
 }
 
+SocketLimits telemetryLimits() {
+  SocketLimits l;
+  l.max_message_bytes = 1 << 20;
+  l.high_water_mark = 200;  // batches of 50 periods: 10 s of them at 1 kHz
+  return l;
+}
+
 zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits) {
   zmq::socket_t s(ctx, type);
   s.set(zmq::sockopt::linger, 0);

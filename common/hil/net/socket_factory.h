@@ -18,6 +18,9 @@ struct SocketLimits {
 SocketLimits driveLimits();
 // Session channel: ground-truth pages can be a few MB.
 SocketLimits sessionLimits();
+// Telemetry: batches of periods (50 by default); a bounded queue per observer, beyond which a slow
+// observer loses batches (PUB never blocks the loop).
+SocketLimits telemetryLimits();
 
 zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits);
 

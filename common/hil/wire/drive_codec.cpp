@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hil/v1/drive.pb.h"
+#include "hil/wire/drive_convert.h"
 
 namespace hil {
 namespace {
@@ -35,26 +36,6 @@ class ArenaSlot {
 
 v1::TimingMode toWire(TimingMode m) {
   return m == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME : v1::TIMING_MODE_LOCKSTEP;
-}
-
-void writeTracker(const TrackerFrame& f, v1::TrackerSample* t) {
-  t->set_valid(f.valid);
-  t->set_sample_time_ns(f.sample_time_ns);
-  t->mutable_position_m()->set_x(f.position_m[0]);
-  t->mutable_position_m()->set_y(f.position_m[1]);
-  t->mutable_position_m()->set_z(f.position_m[2]);
-  t->mutable_orientation()->set_w(f.orientation_wxyz[0]);
-  t->mutable_orientation()->set_x(f.orientation_wxyz[1]);
-  t->mutable_orientation()->set_y(f.orientation_wxyz[2]);
-  t->mutable_orientation()->set_z(f.orientation_wxyz[3]);
-}
-
-void readTracker(const v1::TrackerSample& t, TrackerFrame& f) {
-  f.valid = t.valid();
-  f.sample_time_ns = t.sample_time_ns();
-  f.position_m = {t.position_m().x(), t.position_m().y(), t.position_m().z()};
-  f.orientation_wxyz = {t.orientation().w(), t.orientation().x(), t.orientation().y(),
-                        t.orientation().z()};
 }
 
 }  // namespace
@@ -92,18 +73,7 @@ ControllerMessageKind DriveCodec::decodeControllerMessage(const void* data, size
       hello.client_name = msg->hello().client_name().substr(0, 64);
       return ControllerMessageKind::kHello;
     case v1::ControllerMessage::kCommand: {
-      const auto& c = msg->command();
-      if (c.voltage_size() > kMaxJoints) {
-        error = {ErrorCode::kWrongJointCount,
-                 "command carries more voltages than any robot has joints"};
-        return ControllerMessageKind::kInvalid;
-      }
-      command.sequence = c.sequence();
-      command.controller_time_ns = c.controller_time_ns();
-      command.enable = c.enable();
-      command.joint_count = c.voltage_size();
-      for (int i = 0; i < c.voltage_size(); ++i)
-        command.voltage[static_cast<size_t>(i)] = c.voltage(i);
+      if (!fromProto(msg->command(), command, error)) return ControllerMessageKind::kInvalid;
       return ControllerMessageKind::kCommand;
     }
     case v1::ControllerMessage::kGoodbye:
@@ -118,24 +88,7 @@ ControllerMessageKind DriveCodec::decodeControllerMessage(const void* data, size
 std::span<const uint8_t> DriveCodec::encodeFeedback(const DriveFeedbackFrame& f) {
   auto* msg =
       google::protobuf::Arena::CreateMessage<v1::EmulatorMessage>(&impl_->encode_arena.fresh());
-  auto* fb = msg->mutable_feedback();
-  fb->set_sequence(f.sequence);
-  fb->set_emulator_time_ns(f.emulator_time_ns);
-  fb->mutable_encoder_counts()->Reserve(f.joint_count);
-  fb->mutable_status()->Reserve(f.joint_count);
-  for (int i = 0; i < f.joint_count; ++i) {
-    fb->add_encoder_counts(f.encoder_counts[static_cast<size_t>(i)]);
-    fb->add_status(f.status[static_cast<size_t>(i)]);
-  }
-  writeTracker(f.tracker, fb->mutable_tracker());
-  fb->mutable_worktable()->Reserve(f.worktable_count);
-  for (int i = 0; i < f.worktable_count; ++i) {
-    writeTracker(f.worktable[static_cast<size_t>(i)], fb->add_worktable());
-  }
-  if (f.probe.valid || f.probe.gap_m != 0.0) {
-    fb->mutable_probe()->set_valid(f.probe.valid);
-    fb->mutable_probe()->set_gap_m(f.probe.gap_m);
-  }
+  toProto(f, msg->mutable_feedback());
   return impl_->serialize(*msg);
 }
 
@@ -176,12 +129,7 @@ std::span<const uint8_t> DriveCodec::encodeHello(const HelloInfo& h) {
 std::span<const uint8_t> DriveCodec::encodeCommand(const DriveCommandFrame& c) {
   auto* msg =
       google::protobuf::Arena::CreateMessage<v1::ControllerMessage>(&impl_->encode_arena.fresh());
-  auto* cmd = msg->mutable_command();
-  cmd->set_sequence(c.sequence);
-  cmd->set_controller_time_ns(c.controller_time_ns);
-  cmd->set_enable(c.enable);
-  cmd->mutable_voltage()->Reserve(c.joint_count);
-  for (int i = 0; i < c.joint_count; ++i) cmd->add_voltage(c.voltage[static_cast<size_t>(i)]);
+  toProto(c, msg->mutable_command());
   return impl_->serialize(*msg);
 }
 
@@ -202,30 +150,7 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
   }
   switch (msg->msg_case()) {
     case v1::EmulatorMessage::kFeedback: {
-      const auto& fb = msg->feedback();
-      if (fb.encoder_counts_size() > kMaxJoints || fb.status_size() != fb.encoder_counts_size()) {
-        error = {ErrorCode::kWrongJointCount, "feedback joint arrays are inconsistent"};
-        return EmulatorMessageKind::kInvalid;
-      }
-      f.sequence = fb.sequence();
-      f.emulator_time_ns = fb.emulator_time_ns();
-      f.joint_count = fb.encoder_counts_size();
-      for (int i = 0; i < f.joint_count; ++i) {
-        f.encoder_counts[static_cast<size_t>(i)] = fb.encoder_counts(i);
-        f.status[static_cast<size_t>(i)] = fb.status(i);
-      }
-      if (fb.worktable_size() > kMaxWorktableTrackers) {
-        error = {ErrorCode::kWrongJointCount, "feedback carries more worktable trackers than " +
-                                                  std::to_string(kMaxWorktableTrackers)};
-        return EmulatorMessageKind::kInvalid;
-      }
-      readTracker(fb.tracker(), f.tracker);
-      f.worktable_count = fb.worktable_size();
-      for (int i = 0; i < f.worktable_count; ++i) {
-        readTracker(fb.worktable(i), f.worktable[static_cast<size_t>(i)]);
-      }
-      f.probe.valid = fb.probe().valid();
-      f.probe.gap_m = fb.probe().gap_m();
+      if (!fromProto(msg->feedback(), f, error)) return EmulatorMessageKind::kInvalid;
       return EmulatorMessageKind::kFeedback;
     }
     case v1::EmulatorMessage::kHandshake: {

@@ -1,0 +1,26 @@
+"""Runs hil-controller against a daemon's drive endpoint, as a separate process."""
+import os
+import subprocess
+
+from hil_arm import BUILD_DIR
+
+
+class ControllerFailed(RuntimeError):
+    pass
+
+
+def run_controller(drive_endpoint, config, program, log_csv=None, name="hil_arm",
+                   extra_args=(), timeout_s=600, binary=None):
+    """Blocks until the controller is done; raises ControllerFailed with its last words."""
+    binary = binary or os.path.join(BUILD_DIR, "bin", "hil-controller")
+    argv = [binary, "--drive", drive_endpoint, "--config", config, "--program", program,
+            "--name", name]
+    if log_csv:
+        argv += ["--log", log_csv]
+    argv += list(extra_args)
+    p = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                       timeout=timeout_s)
+    if p.returncode != 0:
+        last = p.stdout.strip().splitlines()[-1:] or ["(no output)"]
+        raise ControllerFailed(f"hil-controller exited {p.returncode}: {last[0]}")
+    return p.stdout

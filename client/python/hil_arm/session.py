@@ -1,0 +1,140 @@
+"""The session channel: one typed reply (or a typed error) per request, with timeouts.
+
+A DEALER socket, never REQ: a lost reply cannot wedge the client; on a timeout the
+socket is replaced and late replies to earlier requests are recognised by request_id.
+"""
+import itertools
+
+import zmq
+
+from hil.v1 import session_pb2, telemetry_pb2  # noqa: F401  (telemetry: snapshot replies)
+
+
+class SessionError(RuntimeError):
+    """The daemon refused a request; `code` is the hil.v1.ErrorCode name."""
+
+    def __init__(self, code, message):
+        super().__init__(f"{code}: {message}")
+        self.code = code
+        self.message = message
+
+
+class SessionTimeout(RuntimeError):
+    pass
+
+
+class SessionClient:
+    def __init__(self, endpoint="ipc:///tmp/hil-session", timeout_s=5.0, context=None):
+        self.endpoint = endpoint
+        self.timeout_ms = int(timeout_s * 1000)
+        self._ctx = context or zmq.Context.instance()
+        self._ids = itertools.count(1)
+        self._socket = None
+        self._connect()
+
+    def _connect(self):
+        if self._socket is not None:
+            self._socket.close(linger=0)
+        s = self._ctx.socket(zmq.DEALER)
+        s.setsockopt(zmq.LINGER, 0)
+        s.setsockopt(zmq.MAXMSGSIZE, 16 << 20)
+        s.setsockopt(zmq.RCVHWM, 100)
+        s.setsockopt(zmq.SNDHWM, 100)
+        s.connect(self.endpoint)
+        self._socket = s
+
+    def close(self):
+        if self._socket is not None:
+            self._socket.close(linger=0)
+            self._socket = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def call(self, request):
+        """Sends a hil.v1.SessionRequest; returns the SessionReply or raises."""
+        rid = next(self._ids)
+        request.request_id = rid
+        try:
+            self._socket.send(request.SerializeToString(), zmq.NOBLOCK)
+        except zmq.Again:
+            self._connect()
+            raise SessionTimeout(f"session endpoint {self.endpoint} is not accepting requests")
+        poller = zmq.Poller()
+        poller.register(self._socket, zmq.POLLIN)
+        while True:
+            if not poller.poll(self.timeout_ms):
+                self._connect()
+                raise SessionTimeout(f"no reply from the emulator at {self.endpoint} within "
+                                     f"{self.timeout_ms} ms (is hil-emulator running?)")
+            reply = session_pb2.SessionReply()
+            reply.ParseFromString(self._socket.recv())
+            if reply.request_id != rid:
+                continue  # a late reply to an earlier, timed-out request
+            if reply.HasField("error"):
+                from hil.v1 import common_pb2
+                raise SessionError(common_pb2.ErrorCode.Name(reply.error.code),
+                                   reply.error.message)
+            return reply
+
+    # --- the requests, typed ---
+    def status(self):
+        r = session_pb2.SessionRequest()
+        r.status.SetInParent()
+        return self.call(r).status
+
+    def reset(self, joint_position_rad=None):
+        r = session_pb2.SessionRequest()
+        r.reset.SetInParent()
+        if joint_position_rad is not None:
+            r.reset.joint_position_rad.extend(joint_position_rad)
+        return list(self.call(r).reset.joint_position_rad)
+
+    def set_payload(self, mass_kg):
+        r = session_pb2.SessionRequest()
+        r.set_payload.mass_kg = mass_kg
+        return self.call(r).payload.mass_kg
+
+    def set_wrench(self, shape="constant", force_n=(0.0, 0.0, 0.0), frequency_hz=0.0,
+                   duration_s=0.0, start_time_ns=0):
+        r = session_pb2.SessionRequest()
+        p = r.set_wrench.profile
+        p.shape = session_pb2.WrenchProfile.Shape.Value("SHAPE_" + shape.upper())
+        p.force_n.x, p.force_n.y, p.force_n.z = force_n
+        p.frequency_hz = frequency_hz
+        p.duration_s = duration_s
+        p.start_time_ns = start_time_ns
+        return self.call(r).wrench.profile
+
+    def start_recording(self, path):
+        r = session_pb2.SessionRequest()
+        r.start_recording.path = path
+        return self.call(r).recording
+
+    def stop_recording(self):
+        r = session_pb2.SessionRequest()
+        r.stop_recording.SetInParent()
+        return self.call(r).recording
+
+    def telemetry_snapshot(self):
+        r = session_pb2.SessionRequest()
+        r.telemetry_snapshot.SetInParent()
+        return self.call(r).telemetry_snapshot
+
+    def ground_truth_history(self, from_step=0, max_samples=20000):
+        """Pages the daemon's ground truth from `from_step` on; raises if it was lost."""
+        samples = []
+        step = from_step
+        while True:
+            r = session_pb2.SessionRequest()
+            r.ground_truth.history = True
+            r.ground_truth.from_step = step
+            r.ground_truth.max_samples = max_samples
+            page = self.call(r).ground_truth
+            samples.extend(page.samples)
+            if page.next_step == step or len(page.samples) == 0:
+                return samples
+            step = page.next_step

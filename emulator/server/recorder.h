@@ -1,0 +1,43 @@
+#pragma once
+// A recording file (hil.v1.RecordingEntry, length-delimited, after the "HILREC1\n" magic):
+// a header with the schema and the emulator config, then every period, drive event and
+// session event. Buffered; flushed at least once a second of wall time (a SIGKILL loses
+// at most the last second) and on close (SIGTERM loses nothing).
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <span>
+#include <string>
+
+namespace hil::emu {
+
+inline constexpr char kRecordingMagic[] = "HILREC1\n";  // 8 bytes
+
+class Recorder {
+ public:
+  Recorder() = default;
+  ~Recorder() { close(); }
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  // Throws std::runtime_error naming the path if it cannot be created.
+  void open(const std::string& path, std::span<const uint8_t> header_entry);
+  // Appends one serialized RecordingEntry. False if the disk refused it (the recording
+  // is then closed, and the error kept for status).
+  bool write(std::span<const uint8_t> entry);
+  void close();
+
+  bool active() const { return file_ != nullptr; }
+  const std::string& path() const { return path_; }
+  uint64_t entries() const { return entries_; }
+  uint64_t bytes() const { return bytes_; }
+  const std::string& lastError() const { return error_; }
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string path_, error_;
+  uint64_t entries_ = 0, bytes_ = 0;
+  std::chrono::steady_clock::time_point last_flush_{};
+};
+
+}  // namespace hil::emu

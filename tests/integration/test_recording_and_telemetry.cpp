@@ -1,0 +1,195 @@
+// Recording, replay and telemetry on the real daemon: a run recorded and replayed bit
+// for bit (and a tampered recording caught), its CSV export, a recording intact after
+// SIGTERM in the middle of a run, and two telemetry observers beside a controller.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "daemon_fixture.h"
+#include "hil/net/socket_factory.h"
+#include "hil/v1/telemetry.pb.h"
+#include "hilctl/recording_reader.h"
+
+namespace hil::test {
+namespace {
+
+const std::string kBin = HIL_BIN_DIR;
+const std::string kSrc = HIL_SOURCE_DIR;
+
+class Recording : public DaemonFixture {
+ protected:
+  std::string dir() const {
+    const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-recording";
+    std::filesystem::create_directories(d);
+    return d;
+  }
+  int hilctl(const std::vector<std::string>& args, const std::string& out) {
+    std::vector<std::string> argv{kBin + "/hilctl", "--emulator", session_, "--json"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return ChildProcess::start(argv, out).wait(std::chrono::minutes(2)).value_or(-1);
+  }
+  ChildProcess controller(const std::string& log) {
+    return ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
+                                kSrc + "/tests/data/short_move.yaml", "--name", "recorded"},
+                               log);
+  }
+  static nlohmann::json lastJson(const std::string& path) {
+    std::ifstream in(path);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      if (!line.empty() && line[0] == '{') last = line;
+    }
+    return last.empty() ? nlohmann::json::object() : nlohmann::json::parse(last);
+  }
+};
+
+// Rewrites a recording with the encoder count of joint 2 changed in one period.
+void tamper(const std::string& in, const std::string& out, uint64_t at_sequence) {
+  client::RecordingReader r(in);
+  std::ofstream o(out, std::ios::binary);
+  o.write("HILREC1\n", 8);
+  auto put = [&](const v1::RecordingEntry& e) {
+    const std::string bytes = e.SerializeAsString();
+    uint64_t v = bytes.size();
+    do {
+      const char c = static_cast<char>((v & 0x7f) | (v > 0x7f ? 0x80 : 0));
+      o.put(c);
+      v >>= 7;
+    } while (v);
+    o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  };
+  v1::RecordingEntry h;
+  *h.mutable_header() = r.header();
+  put(h);
+  v1::RecordingEntry e;
+  while (r.next(e)) {
+    if (e.has_period() && e.period().sequence() == at_sequence) {
+      auto* f = e.mutable_period()->mutable_feedback();
+      f->set_encoder_counts(1, f->encoder_counts(1) + 1);
+    }
+    put(e);
+  }
+}
+
+TEST_F(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOneDoesNot) {
+  const std::string d = dir(), rec = d + "/run.hilrec", out = d + "/hilctl.out";
+  ASSERT_EQ(hilctl({"record", "start", rec}, out), 0);
+  ASSERT_EQ(hilctl({"payload", "2.2"}, out), 0);
+  ASSERT_EQ(hilctl({"reset"}, out), 0);
+  ASSERT_EQ(
+      hilctl({"wrench", "--shape", "sinusoid", "--force", "0,0,-20", "--frequency", "2"}, out), 0);
+  ChildProcess c = controller(d + "/controller.log");
+  ASSERT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 0);
+  ASSERT_EQ(hilctl({"record", "stop"}, out), 0);
+  EXPECT_GT(lastJson(out).at("entries").get<int>(), 500);
+
+  ASSERT_EQ(hilctl({"replay", rec, "--out", d + "/replay"}, out), 0) << lastJson(out).dump();
+  const auto r = lastJson(out);
+  EXPECT_TRUE(r.at("bit_identical").get<bool>());
+  EXPECT_GT(r.at("periods").get<int>(), 500);
+  EXPECT_EQ(r.at("periods"), r.at("identical"));
+
+  tamper(rec, d + "/tampered.hilrec", 300);
+  EXPECT_EQ(hilctl({"replay", d + "/tampered.hilrec", "--out", d + "/replay2"}, out), 1);
+  const auto t = lastJson(out);
+  EXPECT_EQ(t.at("first_mismatch"), "encoder 2") << t.dump();
+  EXPECT_EQ(t.at("first_mismatch_sequence").get<int>(), 300);
+
+  ASSERT_EQ(hilctl({"record", "export", rec, "--csv", d + "/run.csv"}, out), 0);
+  const auto x = lastJson(out);
+  EXPECT_EQ(x.at("periods"), r.at("periods"));
+  std::ifstream csv(d + "/run.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("encoder5"), std::string::npos) << header;
+  EXPECT_NE(header.find("flange_z"), std::string::npos) << header;
+}
+
+TEST_F(Recording, SurvivesSigtermInTheMiddleOfARun) {
+  const std::string d = dir(), rec = d + "/sigterm.hilrec", out = d + "/hilctl.out";
+  ASSERT_EQ(hilctl({"record", "start", rec}, out), 0);
+  ASSERT_EQ(hilctl({"reset"}, out), 0);
+  ChildProcess c = controller(d + "/controller-sigterm.log");
+  // Stop the daemon as soon as the run is under way.
+  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+  for (int i = 0; i < 500 && s.status().commands_applied() < 100; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  daemon_.signal(SIGTERM);
+  ASSERT_EQ(daemon_.wait(std::chrono::seconds(5)).value_or(-1), 0);
+  EXPECT_NE(c.wait(std::chrono::seconds(10)).value_or(0), 0);  // its feedback stopped
+  client::RecordingReader r(rec);
+  v1::RecordingEntry e;
+  uint64_t periods = 0, last = 0;
+  bool gap = false;
+  while (r.next(e)) {
+    if (!e.has_period()) continue;
+    gap = gap || (last != 0 && e.period().sequence() != last + 1);
+    last = e.period().sequence();
+    ++periods;
+  }
+  EXPECT_FALSE(r.truncated());
+  EXPECT_FALSE(gap);
+  EXPECT_GE(periods, 100u);
+}
+
+TEST_F(Recording, TwoTelemetryObserversFollowAControllerRun) {
+  std::atomic<bool> done{false};
+  struct Seen {
+    uint64_t frames = 0, last = 0;
+    bool ordered = true;
+  };
+  Seen seen[2];
+  std::atomic<int> ready{0};
+  auto observe = [&](Seen& out) {
+    zmq::socket_t sub = net::makeSocket(ctx_, zmq::socket_type::sub, net::telemetryLimits());
+    sub.set(zmq::sockopt::subscribe, "");
+    sub.connect(telemetry_);
+    ++ready;
+    zmq::message_t m;
+    v1::TelemetryBatch batch;
+    while (!done.load()) {
+      zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
+      if (zmq::poll(&item, 1, std::chrono::milliseconds(50)) != 1) continue;
+      while (sub.recv(m, zmq::recv_flags::dontwait)) {
+        if (!batch.ParseFromArray(m.data(), static_cast<int>(m.size()))) continue;
+        for (const v1::PeriodRecord& p : batch.records()) {
+          out.ordered = out.ordered && p.sequence() > out.last;
+          out.last = p.sequence();
+          ++out.frames;
+        }
+      }
+    }
+  };
+  std::thread a(observe, std::ref(seen[0])), b(observe, std::ref(seen[1]));
+  while (ready.load() < 2) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // subscriptions settle
+  const std::string d = dir();
+  ChildProcess c = controller(d + "/controller-observed.log");
+  ASSERT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  done = true;
+  a.join();
+  b.join();
+  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+  v1::SessionRequest req;
+  req.mutable_telemetry_snapshot();
+  const auto snap = s.call(req).telemetry_snapshot();
+  const uint64_t periods = s.status().commands_applied();
+  ASSERT_GT(periods, 500u);
+  EXPECT_EQ(snap.latest().sequence(), periods);  // a late joiner learns where the stream is
+  for (const Seen& o : seen) {
+    EXPECT_TRUE(o.ordered);
+    EXPECT_EQ(o.last, periods);
+    // PUB drops for a slow reader; these two keep up with most of it.
+    EXPECT_GT(o.frames, periods / 2) << o.frames << " of " << periods;
+  }
+}
+
+}  // namespace
+}  // namespace hil::test
