@@ -58,11 +58,12 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, onSignal);
   std::signal(SIGINT, onSignal);
   try {
-    hil::emu::EmulatorConfig config = hil::emu::loadEmulatorConfig(config_path);
+    if (mode == "lockstep") opt.timing_override = hil::TimingMode::kLockstep;
+    if (mode == "realtime") opt.timing_override = hil::TimingMode::kRealtime;
+    opt.watchdog_override = watchdog;
     opt.config_path = config_path;
-    if (mode == "lockstep") config.timing_mode = hil::TimingMode::kLockstep;
-    if (mode == "realtime") config.timing_mode = hil::TimingMode::kRealtime;
-    if (watchdog > 0) config.watchdog_periods = watchdog;
+    const hil::emu::EmulatorConfig config =
+        hil::emu::applyOverrides(hil::emu::loadEmulatorConfig(config_path), opt);
     if (sessionEndpointAnswers(opt.session_endpoint)) {
       std::fprintf(stderr, "hil-emulator: a daemon already serves %s\n",
                    opt.session_endpoint.c_str());

@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -45,7 +47,8 @@ json statusJson(const hil::v1::StatusReply& s) {
           {"dropped_feedback", s.dropped_feedback()},
           {"telemetry_endpoint", s.telemetry_endpoint()},
           {"recording", s.recording()},
-          {"recording_path", s.recording_path()}};
+          {"recording_path", s.recording_path()},
+          {"emulator_config_path", s.emulator_config_path()}};
 }
 
 }  // namespace
@@ -78,14 +81,24 @@ int main(int argc, char** argv) {
   std::string shape = "constant";
   std::vector<double> force{0.0, 0.0, 0.0};
   double frequency = 0.0, duration = 0.0;
-  wrench->add_option("--shape", shape, "none | constant | sinusoid | square")
+  wrench->add_option("--shape", shape, "none | constant | sinusoid | square (--csv: table)")
       ->check(CLI::IsMember({"none", "constant", "sinusoid", "square"}))
       ->capture_default_str();
+  std::string wrench_csv;
+  wrench
+      ->add_option("--csv", wrench_csv,
+                   "force against time from a CSV file: t_s,fx_n,fy_n,fz_n per line (a "
+                   "header line allowed); linear between samples, the last one held")
+      ->check(CLI::ExistingFile);
   wrench->add_option("--force", force, "amplitude in N, robot base frame: fx,fy,fz")
       ->delimiter(',')
       ->expected(3);
   wrench->add_option("--frequency", frequency, "Hz, for sinusoid and square");
   wrench->add_option("--duration", duration, "s, 0 = until replaced");
+  auto* scenario = app.add_subcommand(
+      "scenario", "load another emulated unit (an emulator config on the daemon's machine)");
+  std::string scenario_path;
+  scenario->add_option("emulator_config", scenario_path, "emulator YAML")->required();
   auto* record = app.add_subcommand("record", "recordings: start, stop, export");
   record->require_subcommand(1);
   auto* record_start = record->add_subcommand("start", "record everything from now to a file");
@@ -226,6 +239,17 @@ int main(int argc, char** argv) {
     }
     zmq::context_t ctx(1);
     hil::net::SessionClient session(ctx, endpoint, std::chrono::milliseconds(timeout_ms));
+    if (*scenario) {
+      hil::v1::SessionRequest req;
+      req.mutable_load_scenario()->set_emulator_config_path(
+          std::filesystem::absolute(scenario_path).string());
+      const auto rep = session.call(req).scenario();
+      const json j{{"emulator_config_path", rep.emulator_config_path()},
+                   {"robot", rep.robot_name()},
+                   {"joints", rep.joint_count()}};
+      std::printf("%s\n", as_json ? j.dump().c_str() : ("scenario " + j.dump()).c_str());
+      return 0;
+    }
     if (*record_start || *record_stop) {
       hil::v1::SessionRequest req;
       if (*record_start) {
@@ -272,6 +296,33 @@ int main(int argc, char** argv) {
       p.mutable_force_n()->set_z(force[2]);
       p.set_frequency_hz(frequency);
       p.set_duration_s(duration);
+      if (!wrench_csv.empty()) {
+        p.set_shape(hil::v1::WrenchProfile::SHAPE_TABLE);
+        shape = "table";
+        std::ifstream in(wrench_csv);
+        std::string line;
+        for (int n = 1; std::getline(in, line); ++n) {
+          if (line.empty() || line[0] == '#') continue;
+          std::array<double, 4> v{};
+          char* end = line.data();
+          bool ok = true;
+          for (size_t i = 0; i < 4 && ok; ++i) {
+            char* start = end + (i > 0 && *end == ',' ? 1 : 0);
+            v[i] = std::strtod(start, &end);
+            ok = end != start;
+          }
+          if (!ok) {
+            if (n == 1) continue;  // a header
+            throw std::runtime_error(wrench_csv + ":" + std::to_string(n) +
+                                     ": expected t_s,fx_n,fy_n,fz_n");
+          }
+          auto* s = p.add_table();
+          s->set_t_s(v[0]);
+          s->mutable_force_n()->set_x(v[1]);
+          s->mutable_force_n()->set_y(v[2]);
+          s->mutable_force_n()->set_z(v[3]);
+        }
+      }
       const auto rep = session.setWrench(p);
       const json j{{"shape", shape},
                    {"force_n", force},

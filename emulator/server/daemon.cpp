@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 
 #include "hil/net/socket_factory.h"
 #include "server/daemon_stats.h"
@@ -48,66 +49,123 @@ void removeStaleIpc(const std::string& endpoint) {
   if (!path.empty()) std::filesystem::remove(path);
 }
 
+// What a scenario consists of while it is served: the core and the channels bound to it.
+struct Scenario {
+  std::unique_ptr<EmulatorCore> core;
+  std::unique_ptr<Telemetry> telemetry;
+  std::unique_ptr<DriveChannel> drive;
+  std::string config_path;
+};
+
+Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
+                       const std::string& config_path, const DaemonOptions& opt) {
+  Scenario s;
+  s.config_path = config_path;
+  s.core = std::make_unique<EmulatorCore>(config);
+  removeStaleIpc(opt.drive_endpoint);
+  removeStaleIpc(opt.telemetry_endpoint);
+  s.telemetry = std::make_unique<Telemetry>(ctx, opt.telemetry_endpoint, *s.core, config_path,
+                                            config.watchdog_periods, opt.telemetry_batch);
+  s.drive = std::make_unique<DriveChannel>(ctx, opt.drive_endpoint, *s.core, *s.telemetry);
+  // Block on the drive socket in lockstep (a poll over both sockets costs more system
+  // calls per cycle); session requests are then served between drive messages, or
+  // within 10 ms when no controller runs.
+  s.drive->socket().set(zmq::sockopt::rcvtimeo, 10);
+  std::fprintf(stderr, "hil-emulator: %s (%s), %d joints, %s, drive %s, telemetry %s\n",
+               config.plant.robot.name.c_str(), config_path.c_str(), s.core->dof(),
+               config.timing_mode == TimingMode::kLockstep ? "lockstep" : "realtime",
+               opt.drive_endpoint.c_str(),
+               opt.telemetry_endpoint.empty() ? "off" : opt.telemetry_endpoint.c_str());
+  return s;
+}
+
 }  // namespace
 
-int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop) {
-  EmulatorCore core(config);
-  zmq::context_t ctx(1);
-  removeStaleIpc(opt.drive_endpoint);
-  removeStaleIpc(opt.session_endpoint);
-  removeStaleIpc(opt.telemetry_endpoint);
-  DaemonStats stats;
-  Telemetry telemetry(ctx, opt.telemetry_endpoint, core, opt.config_path, config.watchdog_periods,
-                      opt.telemetry_batch);
-  if (!opt.record_path.empty()) telemetry.startRecording(opt.record_path);
-  DriveChannel drive(ctx, opt.drive_endpoint, core, telemetry);
-  SessionChannel session(ctx, opt.session_endpoint, core, drive, stats, telemetry);
-  std::fprintf(stderr, "hil-emulator: %s, %d joints, %s, drive %s, session %s, telemetry %s\n",
-               config.plant.robot.name.c_str(), core.dof(),
-               config.timing_mode == TimingMode::kLockstep ? "lockstep" : "realtime",
-               opt.drive_endpoint.c_str(), opt.session_endpoint.c_str(),
-               opt.telemetry_endpoint.empty() ? "off" : opt.telemetry_endpoint.c_str());
+EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& opt) {
+  if (opt.timing_override) config.timing_mode = *opt.timing_override;
+  if (opt.watchdog_override > 0) config.watchdog_periods = opt.watchdog_override;
+  return config;
+}
 
-  if (config.timing_mode == TimingMode::kLockstep) {
-    // Block on the drive socket (a poll over both sockets costs more system calls per
-    // cycle); session requests are served between drive messages, or within 10 ms when
-    // no controller runs.
-    drive.socket().set(zmq::sockopt::rcvtimeo, 10);
-    while (!stop.load(std::memory_order_relaxed)) {
-      size_t handled = 0;
-      try {
-        handled = drive.drain(true);
-      } catch (const zmq::error_t& e) {
-        if (e.num() != EINTR) throw;
-      }
-      session.drain();
-      if (handled == 0) telemetry.flush();  // 10 ms without a command: hold nothing back
+int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop) {
+  zmq::context_t ctx(1);
+  removeStaleIpc(opt.session_endpoint);
+  DaemonStats stats;
+  Scenario scenario = serveScenario(ctx, config, opt.config_path, opt);
+  if (!opt.record_path.empty()) scenario.telemetry->startRecording(opt.record_path);
+  SessionChannel session(ctx, opt.session_endpoint, *scenario.core, *scenario.drive, stats,
+                         *scenario.telemetry);
+  std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
+  // A new scenario: checked completely before anything of the old one is let go, so that
+  // a broken config leaves the daemon serving the old one. Only without a controller.
+  bool reloaded = false;
+  session.setScenarioLoader([&](const std::string& path) {
+    if (scenario.drive->connected()) {
+      throw ScenarioRefused(ErrorCode::kLeaseHeld,
+                            "controller '" + scenario.drive->controllerName() +
+                                "' holds the drive channel; a scenario loads only without one");
     }
-  } else {
-    if (opt.realtime_priority) raisePriority();
-    const int64_t period = config.control_period_ns;
-    int64_t deadline = monotonicNs() + period;
-    while (!stop.load(std::memory_order_relaxed)) {
-      sleepUntil(deadline);
-      const int64_t now = monotonicNs();
-      if (now >= deadline + period) ++stats.late_periods;
-      drive.drain();
-      session.drain();
-      core.advance();
-      drive.publishFeedback();
-      telemetry.onPeriod();
-      deadline += period;
-      // After a long stall, start the clock again rather than run a burst of periods.
-      if (now > deadline + 100 * period) deadline = now + period;
+    EmulatorConfig next;
+    try {
+      next = applyOverrides(loadEmulatorConfig(path), opt);
+      EmulatorCore probe(next);  // the plant builds from it
+    } catch (const std::exception& e) {
+      throw ScenarioRefused(ErrorCode::kInvalidArgument, e.what());
+    }
+    scenario.telemetry->flush();
+    scenario.telemetry->stopRecording();
+    scenario.drive.reset();  // unbinds the endpoints before the new scenario binds them
+    scenario.telemetry.reset();
+    scenario = serveScenario(ctx, next, path, opt);
+    session.rebind(*scenario.core, *scenario.drive, *scenario.telemetry);
+    reloaded = true;
+  });
+
+  while (!stop.load(std::memory_order_relaxed)) {
+    reloaded = false;
+    const EmulatorConfig& cfg = scenario.core->config();
+    if (cfg.timing_mode == TimingMode::kLockstep) {
+      while (!stop.load(std::memory_order_relaxed) && !reloaded) {
+        size_t handled = 0;
+        try {
+          handled = scenario.drive->drain(true);
+        } catch (const zmq::error_t& e) {
+          if (e.num() != EINTR) throw;
+        }
+        session.drain();
+        // 10 ms without a command: hold nothing back.
+        if (handled == 0 && !reloaded) scenario.telemetry->flush();
+      }
+    } else {
+      if (opt.realtime_priority) raisePriority();
+      const int64_t period = cfg.control_period_ns;
+      int64_t deadline = monotonicNs() + period;
+      while (!stop.load(std::memory_order_relaxed) && !reloaded) {
+        sleepUntil(deadline);
+        const int64_t now = monotonicNs();
+        if (now >= deadline + period) ++stats.late_periods;
+        scenario.drive->drain();
+        session.drain();
+        if (reloaded) break;
+        scenario.core->advance();
+        scenario.drive->publishFeedback();
+        scenario.telemetry->onPeriod();
+        deadline += period;
+        // After a long stall, start the clock again rather than run a burst of periods.
+        if (now > deadline + 100 * period) deadline = now + period;
+      }
     }
   }
-  telemetry.flush();
-  telemetry.stopRecording();  // SIGTERM: everything recorded is on disk
+  scenario.telemetry->flush();
+  scenario.telemetry->stopRecording();  // SIGTERM: everything recorded is on disk
+  const uint64_t steps = scenario.core->state().step;
+  scenario.drive.reset();
+  scenario.telemetry.reset();
   removeStaleIpc(opt.drive_endpoint);
   removeStaleIpc(opt.session_endpoint);
   removeStaleIpc(opt.telemetry_endpoint);
   std::fprintf(stderr, "hil-emulator: stopped after %llu steps\n",
-               static_cast<unsigned long long>(core.state().step));
+               static_cast<unsigned long long>(steps));
   return 0;
 }
 

@@ -4,6 +4,8 @@
 // a period passes every control period on the emulator's own clock, with the command
 // latched last; periods that start after the next deadline are counted as late.
 #include <atomic>
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include "config/emulator_config.h"
@@ -18,7 +20,12 @@ struct DaemonOptions {
   std::string config_path;         // for recordings' headers
   std::string record_path;         // non-empty: record from the start
   bool realtime_priority = false;  // SCHED_FIFO + mlockall when allowed
+  // Command-line overrides, applied to every scenario the daemon loads.
+  std::optional<TimingMode> timing_override;
+  uint32_t watchdog_override = 0;
 };
+
+EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& options);
 
 // Returns the process exit code.
 int runDaemon(const EmulatorConfig& config, const DaemonOptions& options, std::atomic<bool>& stop);

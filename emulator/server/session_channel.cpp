@@ -60,9 +60,31 @@ bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, int dof, WrenchProfile
       w.steps = static_cast<int>(p.step_count());
       w.step_ns = std::llround(p.step_duration_s() * 1e9);
       break;
+    case v1::WrenchProfile::SHAPE_TABLE: {
+      w.shape = WrenchProfile::Shape::kTable;
+      if (p.table_size() < 1 || p.table_size() > 100'000) {
+        e = {ErrorCode::kOutOfRange, "a table wrench needs 1 to 100000 samples"};
+        return false;
+      }
+      w.table.reserve(static_cast<size_t>(p.table_size()));
+      for (const auto& s : p.table()) {
+        const int64_t t = std::isfinite(s.t_s()) && s.t_s() >= 0.0 && s.t_s() < 1e6
+                              ? std::llround(s.t_s() * 1e9)
+                              : -1;
+        if (t < 0 || (!w.table.empty() && t <= w.table.back().t_ns) ||
+            !finitePoint(s.force_n(), 1000.0)) {
+          e = {ErrorCode::kOutOfRange,
+               "table wrench sample " + std::to_string(w.table.size() + 1) +
+                   ": times must be finite, >= 0 and increasing, forces finite within +-1000 N"};
+          return false;
+        }
+        w.table.push_back({t, {s.force_n().x(), s.force_n().y(), s.force_n().z()}});
+      }
+      break;
+    }
     default:
       e = {ErrorCode::kInvalidArgument,
-           "wrench shape must be none, constant, sinusoid, square or steps"};
+           "wrench shape must be none, constant, sinusoid, square, steps or table"};
       return false;
   }
   if (p.link() > static_cast<uint32_t>(dof)) {
@@ -105,10 +127,10 @@ bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, int dof, WrenchProfile
 SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
                                const DriveChannel& drive, const DaemonStats& stats,
                                Telemetry& telemetry)
-    : core_(core),
-      drive_(drive),
+    : core_(&core),
+      drive_(&drive),
       stats_(stats),
-      telemetry_(telemetry),
+      telemetry_(&telemetry),
       socket_(net::makeSocket(ctx, zmq::socket_type::router, net::sessionLimits())) {
   net::bindOrThrow(socket_, endpoint, "session");
 }
@@ -138,8 +160,8 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
     case v1::SessionRequest::kSetPayload:
     case v1::SessionRequest::kSetWrench:
     case v1::SessionRequest::kSetProbe:
-      telemetry_.onSession({static_cast<const uint8_t*>(body.data()), body.size()},
-                           !rep.has_error(), rep.has_error() ? rep.error().message() : "");
+      telemetry_->onSession({static_cast<const uint8_t*>(body.data()), body.size()},
+                            !rep.has_error(), rep.has_error() ? rep.error().message() : "");
       break;
     default:
       break;
@@ -148,44 +170,45 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
 }
 
 void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep) {
-  const int dof = core_.dof();
+  const int dof = core_->dof();
   switch (req.request_case()) {
     case v1::SessionRequest::kStatus: {
       auto* s = rep.mutable_status();
-      const auto& cfg = core_.config();
+      const auto& cfg = core_->config();
       s->set_protocol_version(kProtocolVersion);
       s->set_robot_name(cfg.plant.robot.name);
       s->set_joint_count(static_cast<uint32_t>(dof));
       s->set_timing_mode(cfg.timing_mode == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME
                                                                   : v1::TIMING_MODE_LOCKSTEP);
       s->set_control_period_ns(cfg.control_period_ns);
-      s->set_drive_endpoint(drive_.endpoint());
-      s->set_step(core_.state().step);
-      s->set_emulator_time_ns(core_.state().time_ns);
-      s->set_controller_connected(drive_.connected());
-      s->set_controller_name(drive_.controllerName());
-      s->set_drives_enabled(core_.drivesEnabled());
-      s->set_payload_kg(core_.payload());
-      s->set_commands_applied(core_.counters().commands_applied);
-      s->set_commands_rejected(core_.counters().commands_rejected);
-      s->set_watchdog_trips(core_.counters().watchdog_trips);
+      s->set_drive_endpoint(drive_->endpoint());
+      s->set_step(core_->state().step);
+      s->set_emulator_time_ns(core_->state().time_ns);
+      s->set_controller_connected(drive_->connected());
+      s->set_controller_name(drive_->controllerName());
+      s->set_drives_enabled(core_->drivesEnabled());
+      s->set_payload_kg(core_->payload());
+      s->set_commands_applied(core_->counters().commands_applied);
+      s->set_commands_rejected(core_->counters().commands_rejected);
+      s->set_watchdog_trips(core_->counters().watchdog_trips);
       s->set_late_periods(stats_.late_periods);
-      s->set_malformed_messages(malformed_ + drive_.malformed());
-      s->set_dropped_feedback(drive_.droppedReplies());
-      s->set_telemetry_endpoint(telemetry_.endpoint());
-      s->set_recording(telemetry_.recorder().active());
-      s->set_recording_path(telemetry_.recorder().path());
+      s->set_malformed_messages(malformed_ + drive_->malformed());
+      s->set_dropped_feedback(drive_->droppedReplies());
+      s->set_telemetry_endpoint(telemetry_->endpoint());
+      s->set_recording(telemetry_->recorder().active());
+      s->set_recording_path(telemetry_->recorder().path());
+      s->set_emulator_config_path(telemetry_->configPath());
       break;
     }
     case v1::SessionRequest::kReset: {
       std::vector<double> q(req.reset().joint_position_rad().begin(),
                             req.reset().joint_position_rad().end());
       WireError e;
-      if (!core_.validateJointPositions(q, e)) {
+      if (!core_->validateJointPositions(q, e)) {
         setError(rep, e.code, e.message);
         break;
       }
-      for (double v : core_.reset(q)) rep.mutable_reset()->add_joint_position_rad(v);
+      for (double v : core_->reset(q)) rep.mutable_reset()->add_joint_position_rad(v);
       break;
     }
     case v1::SessionRequest::kSetPayload: {
@@ -194,18 +217,18 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
         setError(rep, ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg");
         break;
       }
-      core_.setPayload(m);
+      core_->setPayload(m);
       rep.mutable_payload()->set_mass_kg(m);
       break;
     }
     case v1::SessionRequest::kGroundTruth: {
       const auto& g = req.ground_truth();
-      const TruthHistory& h = core_.history();
+      const TruthHistory& h = core_->history();
       auto* out = rep.mutable_ground_truth();
       out->set_oldest_available(h.oldest());
       for (int i = 0; i < dof; ++i) {
         out->add_joint_stiffness_nm_per_rad(
-            core_.plantModel().joints[static_cast<size_t>(i)].stiffness);
+            core_->plantModel().joints[static_cast<size_t>(i)].stiffness);
       }
       if (!g.history()) {
         fill(*out->add_samples(), h.at(h.newest()), dof);
@@ -231,20 +254,22 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       const auto& p = req.set_wrench().profile();
       WireError e;
       WrenchProfile w;
-      if (!toWrench(p, core_.state().time_ns, dof, w, e)) {
+      if (!toWrench(p, core_->state().time_ns, dof, w, e)) {
         setError(rep, e.code, e.message);
         break;
       }
-      core_.setWrench(w);
+      core_->setWrench(w);
       auto* out = rep.mutable_wrench()->mutable_profile();
       *out = p;
+      out->clear_table();  // the client has it; the reply says how many were taken
       out->set_start_time_ns(w.start_ns);
+      rep.mutable_wrench()->set_table_samples(static_cast<uint32_t>(w.table.size()));
       break;
     }
     case v1::SessionRequest::kSetProbe: {
       const auto& p = req.set_probe();
       if (!p.enabled()) {
-        core_.removeProbe();
+        core_->removeProbe();
         rep.mutable_probe()->set_enabled(false);
         break;
       }
@@ -269,7 +294,7 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       s.range_m = range;
       s.noise_m = noise;
       s.seed = p.seed();
-      const Eigen::Vector3d at = core_.setProbe(s);
+      const Eigen::Vector3d at = core_->setProbe(s);
       auto* out = rep.mutable_probe();
       out->set_enabled(true);
       out->mutable_target_m()->set_x(at.x());
@@ -283,13 +308,13 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
         setError(rep, ErrorCode::kInvalidArgument, "recording needs a file path");
         break;
       }
-      if (telemetry_.recorder().active()) {
+      if (telemetry_->recorder().active()) {
         setError(rep, ErrorCode::kInvalidArgument,
-                 "already recording to " + telemetry_.recorder().path());
+                 "already recording to " + telemetry_->recorder().path());
         break;
       }
       try {
-        telemetry_.startRecording(path);
+        telemetry_->startRecording(path);
       } catch (const std::exception& e) {
         setError(rep, ErrorCode::kInvalidArgument, e.what());
         break;
@@ -298,13 +323,42 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       break;
     }
     case v1::SessionRequest::kStopRecording:
-      telemetry_.stopRecording();
+      telemetry_->stopRecording();
       fillRecording(*rep.mutable_recording());
       break;
+    case v1::SessionRequest::kSetFaultSchedule: {
+      const auto& f = req.set_fault_schedule();
+      if (f.faults_size() > 0) {
+        setError(rep, ErrorCode::kUnimplemented,
+                 "fault kind '" + f.faults(0).kind().substr(0, 64) +
+                     "' is not in this emulator's catalogue (it has no fault kinds yet)");
+        break;
+      }
+      rep.mutable_fault_schedule()->set_scheduled(0);
+      break;
+    }
+    case v1::SessionRequest::kLoadScenario: {
+      const std::string& path = req.load_scenario().emulator_config_path();
+      if (path.empty() || !loader_) {
+        setError(rep, ErrorCode::kInvalidArgument, "load_scenario needs an emulator config path");
+        break;
+      }
+      try {
+        loader_(path);
+      } catch (const ScenarioRefused& e) {
+        setError(rep, e.code(), e.what());
+        break;
+      }
+      auto* out = rep.mutable_scenario();
+      out->set_emulator_config_path(path);
+      out->set_robot_name(core_->config().plant.robot.name);
+      out->set_joint_count(static_cast<uint32_t>(core_->dof()));
+      break;
+    }
     case v1::SessionRequest::kTelemetrySnapshot: {
       auto* out = rep.mutable_telemetry_snapshot();
-      out->set_telemetry_endpoint(telemetry_.endpoint());
-      const auto bytes = telemetry_.latest();
+      out->set_telemetry_endpoint(telemetry_->endpoint());
+      const auto bytes = telemetry_->latest();
       if (!bytes.empty() &&
           !out->mutable_latest()->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
         setError(rep, ErrorCode::kInternal, "the latest period record does not parse");
@@ -319,7 +373,7 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
 }
 
 void SessionChannel::fillRecording(v1::RecordingReply& r) const {
-  const Recorder& rec = telemetry_.recorder();
+  const Recorder& rec = telemetry_->recorder();
   r.set_recording(rec.active());
   r.set_path(rec.path());
   r.set_entries(rec.entries());

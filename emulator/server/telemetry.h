@@ -41,6 +41,7 @@ class Telemetry {
   const Recorder& recorder() const { return recorder_; }
 
   const std::string& endpoint() const { return endpoint_; }
+  const std::string& configPath() const { return config_path_; }
   uint64_t sequence() const { return sequence_; }
   // The latest period as a serialized PeriodRecord (empty before the first period).
   std::span<const uint8_t> latest() const { return {latest_.data(), latest_size_}; }

@@ -3,7 +3,10 @@
 // count, NaN, out-of-range and stale commands, a second controller, oversized frames.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <limits>
+#include <regex>
+#include <sstream>
 
 #include <cmath>
 #include <csignal>
@@ -184,10 +187,62 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
   probe.set_link(2);
   EXPECT_TRUE(session.setProbe(probe).enabled());
+  v1::SessionRequest faults;
+  faults.mutable_set_fault_schedule()->add_faults()->set_kind("drive.command_loss");
+  try {
+    session.call(faults);
+    FAIL() << "a fault was scheduled without a catalogue";
+  } catch (const net::SessionRefused& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kUnimplemented);
+    EXPECT_NE(std::string(e.what()).find("drive.command_loss"), std::string::npos);
+  }
+  faults.mutable_set_fault_schedule()->clear_faults();
+  EXPECT_EQ(session.call(faults).fault_schedule().scheduled(), 0u);  // clearing works
   // Still serving, with the payload unchanged.
   EXPECT_EQ(session.status().payload_kg(), 0.0);
   EXPECT_EQ(session.setPayload(2.2).mass_kg(), 2.2);
   EXPECT_EQ(session.status().payload_kg(), 2.2);
+}
+
+// A broken scenario is refused with the file and the key, and the daemon goes on
+// serving the old one; a good one replaces it.
+TEST_F(DaemonFixture, ABrokenScenarioIsRefusedAndTheOldOneServed) {
+  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
+  const std::string before = session.status().emulator_config_path();
+  EXPECT_NE(before.find("dobdpf.yaml"), std::string::npos) << before;
+  const std::string src = HIL_SOURCE_DIR;
+  std::ifstream in(src + "/configs/emulator/dobdpf.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string good_text = std::regex_replace(text.str(), std::regex("urdf: \\.\\./robots/"),
+                                                   "urdf: " + src + "/configs/robots/");
+  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-scenario";
+  std::filesystem::create_directories(dir);
+  const std::string broken = dir + "/broken.yaml", good = dir + "/reloaded.yaml";
+  std::ofstream(broken) << std::regex_replace(good_text, std::regex("watchdog_periods: 20"),
+                                              "watchdog_periods: 20\nwatchdgo: 3");
+  std::ofstream(good) << std::regex_replace(good_text, std::regex("payload:"),
+                                            "# the same unit, loaded again\npayload:");
+  v1::SessionRequest load;
+  load.mutable_load_scenario()->set_emulator_config_path(broken);
+  try {
+    session.call(load);
+    FAIL() << "a broken scenario was loaded";
+  } catch (const net::SessionRefused& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find(broken), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("watchdgo"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(session.status().emulator_config_path(), before);
+  load.mutable_load_scenario()->set_emulator_config_path(good);
+  EXPECT_EQ(session.call(load).scenario().joint_count(), 5u);
+  EXPECT_EQ(session.status().emulator_config_path(), good);
+  EXPECT_EQ(session.status().step(), 0u);
+  // The new unit serves a controller on the same drive endpoint.
+  auto c = ChildProcess::start({std::string(HIL_BIN_DIR) + "/hil-controller", "--drive", drive_,
+                                "--program", src + "/tests/data/short_move.yaml"},
+                               dir + "/controller.log");
+  EXPECT_EQ(c.wait(std::chrono::minutes(1)).value_or(-1), 0);
 }
 
 TEST_F(DaemonFixture, HilctlAnswersAgainstADaemonItDidNotStart) {
@@ -208,6 +263,14 @@ TEST_F(DaemonFixture, HilctlAnswersAgainstADaemonItDidNotStart) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"payload_kg\":2.2"), std::string::npos) << text;
   EXPECT_NE(run({"payload", "-3"}), 0);
+  // A force profile from a CSV file (a header line, then t_s,fx,fy,fz).
+  const std::string csv = out + ".wrench.csv";
+  std::ofstream(csv) << "t_s,fx_n,fy_n,fz_n\n0,0,0,0\n0.5,0,0,-20\n1.0,0,0,0\n";
+  EXPECT_EQ(run({"wrench", "--csv", csv}), 0);
+  std::ofstream(csv) << "t_s,fx_n,fy_n,fz_n\n0,0,0,0\n0.5,0,0,-20\n0.2,0,0,0\n";
+  EXPECT_NE(run({"wrench", "--csv", csv}), 0);  // times going back
+  std::ofstream(csv) << "t_s,fx_n,fy_n,fz_n\n0,0,0,0\n0.5,zero\n";
+  EXPECT_NE(run({"wrench", "--csv", csv}), 0);  // not numbers
   // No daemon there: a one-line reason and a non-zero exit, not a hang.
   auto p = ChildProcess::start(
       {hilctl, "--emulator", "ipc:///tmp/hil-test-nobody", "--timeout-ms", "300", "status"}, out);

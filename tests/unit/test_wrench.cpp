@@ -44,6 +44,19 @@ TEST(WrenchProfile, StepsClimbOneStepPerStepDurationAndHoldTheLast) {
   EXPECT_DOUBLE_EQ(w.at(70'000'000'000)[2], -5 * 9.80665);
 }
 
+TEST(WrenchProfile, ATableIsInterpolatedLinearlyAndItsLastSampleHeld) {
+  WrenchProfile w;
+  w.shape = WrenchProfile::Shape::kTable;
+  w.start_ns = 1'000'000'000;
+  w.table = {{0, {0.0, 0.0, 0.0}}, {500'000'000, {0.0, 0.0, -10.0}}, {1'000'000'000, {4.0, 0, 0}}};
+  EXPECT_EQ(w.at(999'999'999)[2], 0.0);  // before the start
+  EXPECT_DOUBLE_EQ(w.at(1'250'000'000)[2], -5.0);
+  EXPECT_DOUBLE_EQ(w.at(1'500'000'000)[2], -10.0);
+  EXPECT_DOUBLE_EQ(w.at(1'750'000'000)[0], 2.0);
+  EXPECT_DOUBLE_EQ(w.at(1'750'000'000)[2], -5.0);
+  EXPECT_DOUBLE_EQ(w.at(9'000'000'000)[0], 4.0);  // held
+}
+
 TEST(DisplacementProbe, ReadsTheGapChangeAlongItsAxisQuantizedAndWithinItsRange) {
   DisplacementProbe p;
   ProbeSetting s;

@@ -99,15 +99,40 @@ class SessionClient:
         return self.call(r).payload.mass_kg
 
     def set_wrench(self, shape="constant", force_n=(0.0, 0.0, 0.0), frequency_hz=0.0,
-                   duration_s=0.0, start_time_ns=0):
+                   duration_s=0.0, start_time_ns=0, table=None):
+        """A force at the flange. `table`: [(t_s, (fx, fy, fz)), ...] for shape "table"."""
         r = session_pb2.SessionRequest()
         p = r.set_wrench.profile
         p.shape = session_pb2.WrenchProfile.Shape.Value("SHAPE_" + shape.upper())
+        for t_s, f in table or []:
+            s = p.table.add()
+            s.t_s = t_s
+            s.force_n.x, s.force_n.y, s.force_n.z = f
         p.force_n.x, p.force_n.y, p.force_n.z = force_n
         p.frequency_hz = frequency_hz
         p.duration_s = duration_s
         p.start_time_ns = start_time_ns
         return self.call(r).wrench.profile
+
+    def load_scenario(self, emulator_config_path):
+        """Another emulated unit; refused (SessionError) with the file and key if broken."""
+        r = session_pb2.SessionRequest()
+        r.load_scenario.emulator_config_path = emulator_config_path
+        return self.call(r).scenario
+
+    def set_fault_schedule(self, faults=(), seed=0):
+        """`faults`: dicts of FaultSpec fields. The catalogue is empty for now: any fault is
+        refused with ERROR_CODE_UNIMPLEMENTED; an empty schedule clears it."""
+        r = session_pb2.SessionRequest()
+        r.set_fault_schedule.seed = seed
+        for f in faults:
+            spec = r.set_fault_schedule.faults.add()
+            for k, v in f.items():
+                if k == "parameters":
+                    spec.parameters.update(v)
+                else:
+                    setattr(spec, k, v)
+        return self.call(r).fault_schedule.scheduled
 
     def start_recording(self, path):
         r = session_pb2.SessionRequest()

@@ -30,6 +30,8 @@ const char* toString(ErrorCode code) {
       return "internal";
     case ErrorCode::kHistoryLost:
       return "history-lost";
+    case ErrorCode::kUnimplemented:
+      return "unimplemented";
   }
   return "unknown";
 }

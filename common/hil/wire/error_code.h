@@ -18,6 +18,7 @@ enum class ErrorCode : int {
   kInvalidArgument = 10,
   kInternal = 11,
   kHistoryLost = 12,
+  kUnimplemented = 13,
 };
 
 const char* toString(ErrorCode code);
