@@ -48,7 +48,8 @@ json statusJson(const hil::v1::StatusReply& s) {
           {"telemetry_endpoint", s.telemetry_endpoint()},
           {"recording", s.recording()},
           {"recording_path", s.recording_path()},
-          {"emulator_config_path", s.emulator_config_path()}};
+          {"emulator_config_path", s.emulator_config_path()},
+          {"missed_periods", s.missed_periods()}};
 }
 
 }  // namespace

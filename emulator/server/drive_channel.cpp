@@ -122,12 +122,14 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
     telemetry_.onDrive(DriveEventKind::kRejected, lease_name_, &error_,
                        {static_cast<const uint8_t*>(body.data()), body.size()});
     replyError(id, error_, req_envelope);
+    endLeaseIfTripped();  // lockstep: rejected commands are what the watchdog counts
     return;
   }
   core_.latch(command_);
   if (core_.config().timing_mode == TimingMode::kLockstep) {
     reply(id, codec_.encodeFeedback(core_.advance()), req_envelope);
     telemetry_.onPeriod();  // after the reply: observers never delay the controller
+    endLeaseIfTripped();
   }
 }
 
@@ -135,6 +137,15 @@ void DriveChannel::publishFeedback() {
   if (lease_size_ == 0) return;
   zmq::message_t id(lease_id_.data(), lease_size_);
   reply(id, codec_.encodeFeedback(core_.feedback()), lease_req_envelope_);
+  endLeaseIfTripped();
+}
+
+// A tripped watchdog ends the lease once the controller has had the feedback that says
+// so: the drives stay off until a controller says Hello again (the explicit reset).
+void DriveChannel::endLeaseIfTripped() {
+  if (lease_size_ == 0 || !core_.watchdogTripped()) return;
+  telemetry_.onDrive(DriveEventKind::kWatchdog, lease_name_, nullptr, {});
+  dropLease();
 }
 
 }  // namespace hil::emu

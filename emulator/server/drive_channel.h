@@ -39,6 +39,7 @@ class DriveChannel {
   void replyError(const zmq::message_t& id, const WireError& e, bool req_envelope);
   bool isLeaseHolder(const zmq::message_t& id) const;
   void dropLease();
+  void endLeaseIfTripped();
 
   EmulatorCore& core_;
   Telemetry& telemetry_;

@@ -92,6 +92,7 @@ void EmulatorCore::countRejected() {
   ++counters_.commands_rejected;
   if (config_.timing_mode == TimingMode::kLockstep) {
     ++missed_periods_;
+    ++counters_.missed_periods;
     tripWatchdogIfDue();
   }
 }
@@ -118,6 +119,7 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
     missed_periods_ = 0;
   } else {
     ++missed_periods_;
+    if (enabled_) ++counters_.missed_periods;  // idle periods without a controller are not missed
     tripWatchdogIfDue();
   }
   fresh_command_ = false;

@@ -23,6 +23,7 @@ struct CoreCounters {
   uint64_t commands_applied = 0;
   uint64_t commands_rejected = 0;
   uint64_t watchdog_trips = 0;
+  uint64_t missed_periods = 0;  // periods without a valid command while a controller ran
 };
 
 class EmulatorCore {
@@ -64,6 +65,7 @@ class EmulatorCore {
   void removeProbe() { probe_.remove(); }
   double payload() const { return state_.payload_kg; }
   bool drivesEnabled() const { return enabled_; }
+  bool watchdogTripped() const { return watchdog_tripped_; }
 
   const PlantState& state() const { return state_; }
   FlangeTruth flange() { return plant_.flange(state_); }

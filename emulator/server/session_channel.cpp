@@ -198,6 +198,7 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       s->set_recording(telemetry_->recorder().active());
       s->set_recording_path(telemetry_->recorder().path());
       s->set_emulator_config_path(telemetry_->configPath());
+      s->set_missed_periods(core_->counters().missed_periods);
       break;
     }
     case v1::SessionRequest::kReset: {

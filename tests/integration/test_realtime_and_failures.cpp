@@ -113,6 +113,7 @@ TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
     EXPECT_LE(tripped_step - applied_step, 21u);
     net::SessionClient session(ctx_, session_);
     EXPECT_GE(session.status().watchdog_trips(), 1u);
+    EXPECT_FALSE(session.status().controller_connected()) << "a tripped watchdog ends the lease";
     return;
   }
   FAIL() << "the test peer stalled for 20 ms in every attempt";
