@@ -6,6 +6,7 @@
 //   realtime: 1 kHz for N s, late periods and command-to-feedback latency, against a
 //             bare clock_nanosleep loop;
 //   memory:   the daemon's peak resident set.
+#include <sys/resource.h>
 #include <sys/utsname.h>
 #include <time.h>
 #include <unistd.h>
@@ -302,8 +303,12 @@ std::string fmtP(const Percentiles& p) {
 }
 
 // A telemetry observer of its own: counts PeriodRecords until the stream has been quiet
-// for a second after its first frame, then prints the count and the sequence gaps.
+// for a second after its first frame, then prints the count and the sequence gaps. It
+// runs at nice 10, as a monitoring client on the emulator's own host should: on this
+// 2-core machine three observers parsing 6000 records a second each otherwise take CPU
+// time from the two processes of the loop (observers on another machine take none).
 int runObserver(const std::string& endpoint) {
+  (void)setpriority(PRIO_PROCESS, 0, 10);
   zmq::context_t ctx(1);
   zmq::socket_t sub = hil::net::makeSocket(ctx, zmq::socket_type::sub, hil::net::telemetryLimits());
   sub.set(zmq::sockopt::subscribe, "");
@@ -399,7 +404,8 @@ std::string formatOutputs(const OutputFigures& f) {
                 "\n## Telemetry and recording\n\n"
                 "Lockstep closed loop over ipc as above, in 5 rounds of %llu cycles alternating "
                 "three daemons: telemetry off; telemetry on with three observer processes "
-                "subscribed; recording on (telemetry off). Medians of the rounds.\n\n"
+                "subscribed (at nice 10; each parses every record); recording on (telemetry "
+                "off). Medians of the rounds.\n\n"
                 "| daemon | closed loop cycles/s | ratio to plain |\n|---|---|---|\n"
                 "| plain | %.0f | 1.00 |\n| 3 telemetry observers | %.0f | %.2f |\n"
                 "| recording | %.0f | %.2f |\n\n"
@@ -484,7 +490,10 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   const SleepFigures bare = bareSleepLoop(periods);
   const std::string drive = "ipc:///tmp/hil-bench-" + pid + "-rt-drive";
   const std::string session = "ipc:///tmp/hil-bench-" + pid + "-rt-session";
-  Daemon d = startDaemon(drive, session, "realtime");
+  // A lenient watchdog: this shared machine stalls a process for 20 ms now and then, and
+  // a tripped watchdog ends the lease (the measurement, not the watchdog, is the point).
+  Daemon d = startDaemon(drive, session, "realtime",
+                         {"--telemetry", session + "-telemetry", "--watchdog-periods", "2000"});
   const ClosedLoop rt = closedLoop(drive, periods, true);
   zmq::context_t ctx(1);
   hil::net::SessionClient sc(ctx, session);

@@ -57,6 +57,7 @@ json statusJson(const hil::v1::StatusReply& s) {
 int main(int argc, char** argv) {
   CLI::App app{"hilctl: control and script the hil-arm emulator daemon"};
   app.require_subcommand(1);
+  app.fallthrough();  // --json, --emulator, --timeout-ms also after the verb
   std::string endpoint = "ipc:///tmp/hil-session";
   bool as_json = false;
   int timeout_ms = 3000;

@@ -44,12 +44,18 @@ bool Recorder::write(std::span<const uint8_t> entry) {
   }
   ++entries_;
   bytes_ += n + entry.size();
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_flush_ >= std::chrono::milliseconds(500)) {
-    std::fflush(file_);
-    last_flush_ = now;
-  }
+  dirty_ = true;
+  flushIfDue();
   return true;
+}
+
+void Recorder::flushIfDue() {
+  if (!file_ || !dirty_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_flush_ < std::chrono::milliseconds(500)) return;
+  std::fflush(file_);
+  last_flush_ = now;
+  dirty_ = false;
 }
 
 void Recorder::close() {

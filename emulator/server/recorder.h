@@ -25,6 +25,9 @@ class Recorder {
   // Appends one serialized RecordingEntry. False if the disk refused it (the recording
   // is then closed, and the error kept for status).
   bool write(std::span<const uint8_t> entry);
+  // Flushes what is buffered if the last flush is 0.5 s old (the daemon calls this when
+  // idle, so that a quiet recording is on disk too).
+  void flushIfDue();
   void close();
 
   bool active() const { return file_ != nullptr; }
@@ -38,6 +41,7 @@ class Recorder {
   std::string path_, error_;
   uint64_t entries_ = 0, bytes_ = 0;
   std::chrono::steady_clock::time_point last_flush_{};
+  bool dirty_ = false;
 };
 
 }  // namespace hil::emu

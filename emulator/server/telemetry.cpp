@@ -126,6 +126,7 @@ void Telemetry::onPeriod() {
 }
 
 void Telemetry::flush() {
+  recorder_.flushIfDue();
   if (!pub_ || batched_ == 0) return;
   // PUB never blocks: an observer whose queue is full misses this batch, and sees the
   // gap in the sequence numbers.

@@ -138,6 +138,28 @@ TEST_F(Recording, SurvivesSigtermInTheMiddleOfARun) {
   EXPECT_GE(periods, 100u);
 }
 
+// SIGKILL gives the daemon no chance to close the file: what was flushed (every 0.5 s)
+// is there, and the reader stops cleanly before a partial last entry.
+TEST_F(Recording, AfterSigkillTheRecordingReadsUpToItsLastFlush) {
+  const std::string d = dir(), rec = d + "/sigkill.hilrec", out = d + "/hilctl.out";
+  ASSERT_EQ(hilctl({"record", "start", rec}, out), 0);
+  ASSERT_EQ(hilctl({"reset"}, out), 0);
+  ChildProcess c = controller(d + "/controller-sigkill.log");
+  ASSERT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));  // > one flush interval
+  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+  const uint64_t periods_run = s.status().commands_applied();
+  daemon_.signal(SIGKILL);
+  (void)daemon_.wait(std::chrono::seconds(5));
+  client::RecordingReader r(rec);
+  v1::RecordingEntry e;
+  uint64_t periods = 0;
+  while (r.next(e)) periods += e.has_period() ? 1 : 0;
+  // The run ended more than a flush interval before the kill, so all of it is on disk.
+  EXPECT_EQ(periods, periods_run);
+  daemon_ = ChildProcess();  // nothing left to stop
+}
+
 TEST_F(Recording, TwoTelemetryObserversFollowAControllerRun) {
   std::atomic<bool> done{false};
   struct Seen {
