@@ -58,7 +58,8 @@ ControllerConfig loadControllerConfig(const std::string& path,
   }
   if (root.has("tracker")) {
     const YamlReader t = root.child("tracker");
-    t.onlyKeys({"calibration", "t1_in_flange_m"});
+    t.onlyKeys({"calibration", "t1_in_flange_m", "stale_after_s"});
+    c.tracker_stale_s = t.number("stale_after_s", 0.001, 10.0, c.tracker_stale_s);
     c.tracker_calibration_file =
         tracker_calibration.empty() ? t.path("calibration") : tracker_calibration;
     c.t1_in_flange = vec3(t, "t1_in_flange_m", 1.0, 1.0);

@@ -26,8 +26,9 @@ struct ControllerConfig {
   std::string tracker_calibration_file;  // tracker: calibration
   TrackerCalibration tracker_calibration;
   Eigen::Vector3d t1_in_flange = Eigen::Vector3d::Zero();  // tracker: t1_in_flange_m
-  double dob_cutoff_hz = 20.0;                             // Q filter of the DOB
-  double dpf_tau_s = 0.05;                                 // the paper's choice (section 4.1)
+  double tracker_stale_s = 0.05;  // tracker: stale_after_s (12 samples at 250 Hz)
+  double dob_cutoff_hz = 20.0;    // Q filter of the DOB
+  double dpf_tau_s = 0.05;        // the paper's choice (section 4.1)
   int profiler_samples = 100;
   double feedback_timeout_s = 1.0;
   SemiClosedLoopOptions loop;

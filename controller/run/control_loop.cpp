@@ -69,11 +69,12 @@ void writeLog(const std::string& path, const std::vector<LogRow>& rows, int n) {
 }
 
 void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
-                  const std::vector<LogRow>& rows, uint64_t saturated) {
+                  const std::vector<LogRow>& rows, uint64_t saturated, uint64_t stale) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write summary " + path);
   out.precision(12);
-  out << "{\"cycles\":" << rows.size() << ",\"saturated_cycles\":" << saturated << ",\"windows\":[";
+  out << "{\"cycles\":" << rows.size() << ",\"saturated_cycles\":" << saturated
+      << ",\"tracker_stale_cycles\":" << stale << ",\"windows\":[";
   for (size_t w = 0; w < plan.windows.size(); ++w) {
     const PlannedWindow& win = plan.windows[w];
     const Segment& s = program.segments[static_cast<size_t>(win.segment)];
@@ -192,6 +193,11 @@ int runController(const RunOptions& opt) {
   DualPositionFeedback dpf(n, cfg.dpf_tau_s, T);
   if (cfg.usesTracker()) dpf.reset(tracker.gap());
   JointVector torque_command = JointVector::Zero(n), deflection = JointVector::Zero(n);
+  JointVector held_correction =
+      cfg.usesTracker() ? JointVector(tracker.gap()) : JointVector::Zero(n);
+  const auto stale_ns = static_cast<int64_t>(cfg.tracker_stale_s * 1e9);
+  bool tracker_stale = false;
+  uint64_t stale_periods = 0;
 
   std::vector<LogRow> rows(plan.samples.size());
   uint64_t saturated = 0;
@@ -214,13 +220,30 @@ int runController(const RunOptions& opt) {
           break;
         }
         case ControllerConfig::Law::kTrackerDpf:
-        case ControllerConfig::Law::kFullyClosed:
-          // A missing or unusable sample holds the last gap (the fault issue adds the
-          // fallback to the semi-closed loop when the tracker goes stale).
+        case ControllerConfig::Law::kFullyClosed: {
           (void)tracker.update(fb.emulator_time_ns, fb.tracker, q_m);
-          correction = law_kind == ControllerConfig::Law::kFullyClosed ? &tracker.gap()
-                                                                       : &dpf.update(tracker.gap());
+          const bool stale = tracker.stale(fb.emulator_time_ns, stale_ns);
+          if (stale != tracker_stale) {
+            // Said once per episode: the cycle does not print otherwise.
+            std::fprintf(
+                stderr,
+                stale ? "hil-controller: tracker stale at %.3f s: semi-closed loop, "
+                        "holding the last correction\n"
+                      : "hil-controller: tracker back at %.3f s: %s again\n",
+                static_cast<double>(fb.emulator_time_ns) * 1e-9,
+                law_kind == ControllerConfig::Law::kFullyClosed ? "fully closed loop" : "DPF");
+            tracker_stale = stale;
+          }
+          if (stale) {
+            ++stale_periods;  // the semi-closed loop, with the correction it last had
+          } else {
+            held_correction = law_kind == ControllerConfig::Law::kFullyClosed
+                                  ? tracker.gap()
+                                  : dpf.update(tracker.gap());
+          }
+          correction = &held_correction;
           break;
+        }
       }
       const JointVector& tau = law.update({&ref.q, &ref.qd, &ref.qdd}, q_m, correction);
       bool sat = false;
@@ -282,9 +305,12 @@ int runController(const RunOptions& opt) {
   drive.goodbye();
 
   if (!opt.log_csv.empty()) writeLog(opt.log_csv, rows, n);
-  if (!opt.summary_json.empty()) writeSummary(opt.summary_json, plan, program, rows, saturated);
-  std::fprintf(stderr, "hil-controller: %zu cycles, %llu saturated\n", rows.size(),
-               static_cast<unsigned long long>(saturated));
+  if (!opt.summary_json.empty()) {
+    writeSummary(opt.summary_json, plan, program, rows, saturated, stale_periods);
+  }
+  std::fprintf(stderr, "hil-controller: %zu cycles, %llu saturated, %llu with a stale tracker\n",
+               rows.size(), static_cast<unsigned long long>(saturated),
+               static_cast<unsigned long long>(stale_periods));
   return 0;
 }
 

@@ -24,6 +24,11 @@ class TrackerJointSensor {
   // Once per period with the feedback's time, T1's latest sample and the encoder angles.
   TrackerGapStatus update(int64_t now_ns, const TrackerFrame& t1, const JointVector& q_motor);
   bool valid() const { return valid_; }
+  // No usable sample, or the last one older than `limit_ns` at `now_ns` (occluded or
+  // lost tracker): the laws then fall back to the semi-closed loop.
+  bool stale(int64_t now_ns, int64_t limit_ns) const {
+    return !valid_ || now_ns - sample_time_ns_ > limit_ns;
+  }
   const JointVector& gap() const { return gap_; }            // x_int - x_ext, held
   const JointVector& jointAngles() const { return q_ext_; }  // at the last sample
   int64_t sampleTimeNs() const { return sample_time_ns_; }

@@ -68,6 +68,19 @@ TEST(TrackerJointSensor, GapIsTheDeflectionAtTheSampleTimeNotAtTheNewestEncoderR
   // The same sample again is held, not re-solved.
   EXPECT_EQ(sensor.update(9 * ms, s, motor(9)), ctl::TrackerGapStatus::kHeld);
   EXPECT_LT((sensor.gap() - deflection).norm(), 1e-9);
+  // No newer sample for longer than the limit: stale (the laws fall back).
+  EXPECT_FALSE(sensor.stale(9 * ms, 50 * ms));
+  EXPECT_FALSE(sensor.stale(54 * ms, 50 * ms));
+  EXPECT_TRUE(sensor.stale(55 * ms, 50 * ms));
+}
+
+TEST(TrackerJointSensor, StaleUntilTheFirstSample) {
+  const ctl::ControllerConfig cfg = ctl::loadControllerConfig(
+      std::string(HIL_SOURCE_DIR) + "/configs/controller/dobdpf_conventional.yaml");
+  const ctl::DhKinematics kin(cfg.dh, cfg.tool);
+  const ctl::PaperIk ik(kin);
+  ctl::TrackerJointSensor sensor(TrackerCalibration{}, Eigen::Vector3d::Zero(), ik, 5);
+  EXPECT_TRUE(sensor.stale(0, 50'000'000));
 }
 
 TEST(TrackerFrameFit, WorktableFromThreeTrackers) {
