@@ -38,10 +38,8 @@ ControllerLog readControllerLog(const std::string& path) {
     ++log.joints;
   }
   const size_t c_time = need("time_ns"), c_seg = need("segment"), c_x = need("x_ref");
-  std::array<size_t, kMaxJoints> c_q{}, c_v{}, c_t{};
+  std::array<size_t, kMaxJoints> c_t{};
   for (int j = 0; j < log.joints; ++j) {
-    c_q[static_cast<size_t>(j)] = need("q_motor" + std::to_string(j + 1));
-    c_v[static_cast<size_t>(j)] = need("voltage" + std::to_string(j + 1));
     c_t[static_cast<size_t>(j)] = need("tau_cmd" + std::to_string(j + 1));
   }
   const bool has_tracker = col.count("t1_valid") > 0;
@@ -72,14 +70,10 @@ ControllerLog readControllerLog(const std::string& path) {
     log.time_ns.push_back(std::stoll(cells[c_time]));
     log.segment.push_back(static_cast<int>(v[c_seg]));
     log.cartesian_ref.emplace_back(v[c_x], v[c_x + 1], v[c_x + 2]);
-    std::array<double, kMaxJoints> q{}, volt{}, tau{};
+    std::array<double, kMaxJoints> tau{};
     for (int j = 0; j < log.joints; ++j) {
-      q[static_cast<size_t>(j)] = v[c_q[static_cast<size_t>(j)]];
-      volt[static_cast<size_t>(j)] = v[c_v[static_cast<size_t>(j)]];
       tau[static_cast<size_t>(j)] = v[c_t[static_cast<size_t>(j)]];
     }
-    log.q_motor.push_back(q);
-    log.voltage.push_back(volt);
     log.torque_command.push_back(tau);
     if (has_probe) log.probe_gap_m.push_back(v[c_probe] != 0.0 ? v[c_probe + 1] : NAN);
     if (!has_tracker) continue;

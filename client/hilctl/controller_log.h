@@ -1,6 +1,6 @@
 #pragma once
 // What hil-controller writes about a run, read back for evaluation: the per-cycle CSV
-// log (references, encoder angles, voltages, the tracker samples as delivered) and the
+// log (references, torque commands, the tracker and probe samples as delivered) and the
 // JSON summary's windows of tagged segments.
 #include <Eigen/Geometry>
 #include <array>
@@ -22,8 +22,7 @@ struct ControllerLog {
   int joints = 0;
   std::vector<int64_t> time_ns;
   std::vector<int> segment;
-  std::vector<Eigen::Vector3d> cartesian_ref;  // interpolator output, robot frame
-  std::vector<std::array<double, kMaxJoints>> q_motor, voltage;
+  std::vector<Eigen::Vector3d> cartesian_ref;                  // interpolator output, robot frame
   std::vector<std::array<double, kMaxJoints>> torque_command;  // joint side, N m
   // Each tracker sample once, in time order (the log repeats a sample until the next).
   std::vector<TrackerPoint> t1;

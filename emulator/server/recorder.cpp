@@ -29,12 +29,7 @@ void Recorder::open(const std::string& path, std::span<const uint8_t> header) {
 bool Recorder::write(std::span<const uint8_t> entry) {
   if (!file_) return false;
   uint8_t varint[10];
-  size_t n = 0;
-  uint64_t v = entry.size();
-  do {
-    varint[n++] = static_cast<uint8_t>((v & 0x7f) | (v > 0x7f ? 0x80 : 0));
-    v >>= 7;
-  } while (v);
+  const size_t n = putVarint(entry.size(), varint);
   if (std::fwrite(varint, 1, n, file_) != n ||
       std::fwrite(entry.data(), 1, entry.size(), file_) != entry.size()) {
     error_ = std::string("write failed: ") + std::strerror(errno);

@@ -13,6 +13,17 @@ namespace hil::emu {
 
 inline constexpr char kRecordingMagic[] = "HILREC1\n";  // 8 bytes
 
+// Protobuf's base-128 varint (the length prefix of a length-delimited stream) into
+// `out`, which has room for 10 bytes; returns the bytes written.
+inline size_t putVarint(uint64_t v, uint8_t* out) {
+  size_t n = 0;
+  do {
+    out[n++] = static_cast<uint8_t>((v & 0x7f) | (v > 0x7f ? 0x80 : 0));
+    v >>= 7;
+  } while (v);
+  return n;
+}
+
 class Recorder {
  public:
   Recorder() = default;

@@ -31,15 +31,6 @@ void addFile(const google::protobuf::FileDescriptor* f, std::set<std::string>& s
   f->CopyTo(out.add_file());
 }
 
-size_t putVarint(uint64_t v, uint8_t* out) {
-  size_t n = 0;
-  do {
-    out[n++] = static_cast<uint8_t>((v & 0x7f) | (v > 0x7f ? 0x80 : 0));
-    v >>= 7;
-  } while (v);
-  return n;
-}
-
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
   std::stringstream s;
