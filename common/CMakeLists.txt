@@ -5,6 +5,9 @@ add_library(hil_common STATIC
   hil/wire/drive_codec.cpp
   hil/wire/drive_convert.cpp
   hil/wire/error_code.cpp
+  hil/wire/fault_convert.cpp
+  hil/faults/fault_catalogue.cpp
+  hil/faults/fault_schedule_file.cpp
   hil/net/socket_factory.cpp
   hil/net/session_client.cpp
   hil/net/router_peer.cpp

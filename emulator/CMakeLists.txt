@@ -6,6 +6,7 @@ add_library(hil_emulator_core STATIC
   config/as_built.cpp
   plant/arm_plant.cpp
   sensors/tracker.cpp
+  faults/fault_injector.cpp
   server/emulator_core.cpp
   server/drive_channel.cpp
   server/session_channel.cpp

@@ -44,6 +44,7 @@ std::string difference(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b)
       return "tracker T" + std::to_string(i + 2);
   }
   if (a.probe.valid != b.probe.valid || !sameBits(a.probe.gap_m, b.probe.gap_m)) return "probe";
+  if (a.fault_word != b.fault_word) return "fault word";
   return {};
 }
 
@@ -211,7 +212,9 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
       continue;
     }
     const v1::PeriodRecord& p = e.period();
-    if (!fromProto(p.command(), cmd, err) || !fromProto(p.feedback(), want, err)) {
+    // What the controller sent; the drive channel's faults act on it again, the same way.
+    const v1::DriveCommand& sent = p.command_received() ? p.received() : p.command();
+    if (!fromProto(sent, cmd, err) || !fromProto(p.feedback(), want, err)) {
       throw std::runtime_error(recording + ": period " + std::to_string(p.sequence()) + ": " +
                                err.message);
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "hil/faults/fault_schedule_file.h"
 #include "hil/robot/robot_description.h"
 #include "hil/util/yaml_reader.h"
 
@@ -32,7 +33,8 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double lim) {
 
 EmulatorConfig loadEmulatorConfig(const std::string& path) {
   const YamlReader root = YamlReader::load(path);
-  root.onlyKeys({"robot", "timing", "watchdog_periods", "command_range_v", "history_samples",
+  root.onlyKeys({"robot", "timing", "watchdog_periods", "watchdog_reaction", "quick_stop_s",
+                 "latency", "faults", "command_range_v", "history_samples",
                  "home_rad", "payload", "joints", "drive", "tracker", "as_built"});
   EmulatorConfig c;
   c.file = path;
@@ -60,6 +62,31 @@ EmulatorConfig loadEmulatorConfig(const std::string& path) {
   c.plant.substep = period / c.plant.substeps_per_period;
 
   c.watchdog_periods = static_cast<uint32_t>(root.integer("watchdog_periods", 1, 100000, 20));
+  const std::string reaction = root.text("watchdog_reaction", "torque_off");
+  if (reaction == "torque_off") {
+    c.watchdog_reaction = WatchdogReaction::kTorqueOff;
+  } else if (reaction == "quick_stop") {
+    c.watchdog_reaction = WatchdogReaction::kQuickStop;
+  } else if (reaction == "hold_last") {
+    c.watchdog_reaction = WatchdogReaction::kHoldLast;
+  } else {
+    root.fail("watchdog_reaction",
+              "must be torque_off, quick_stop or hold_last, not '" + reaction + "'");
+  }
+  c.quick_stop_s = root.number("quick_stop_s", 0.001, 10.0, 0.2);
+  if (root.has("latency")) {
+    const YamlReader lat = root.child("latency");
+    lat.onlyKeys({"command_periods", "command_jitter_periods", "feedback_periods",
+                  "feedback_jitter_periods", "seed"});
+    c.latency.command_periods = static_cast<int>(lat.integer("command_periods", 0, 50, 0));
+    c.latency.command_jitter_periods =
+        static_cast<int>(lat.integer("command_jitter_periods", 0, 50, 0));
+    c.latency.feedback_periods = static_cast<int>(lat.integer("feedback_periods", 0, 50, 0));
+    c.latency.feedback_jitter_periods =
+        static_cast<int>(lat.integer("feedback_jitter_periods", 0, 50, 0));
+    c.latency.seed = static_cast<uint64_t>(lat.integer("seed", 0, INT64_MAX, 1));
+  }
+  if (root.has("faults")) c.faults = readFaultSchedule(root.child("faults"));
   c.command_range_v = root.number("command_range_v", 0.0, 1000.0, 12.0);
   c.history_samples = static_cast<size_t>(root.integer("history_samples", 16, 1 << 22, 65536));
 

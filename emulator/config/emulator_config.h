@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "drives/drive.h"
+#include "faults/fault_injector.h"
+#include "hil/faults/fault_catalogue.h"
 #include "hil/wire/frames.h"
 #include "plant/plant_model.h"
 #include "plant/plant_state.h"
@@ -27,6 +29,13 @@ struct AsBuiltSpread {
   double drive_offset_v = 0.0;
 };
 
+// What the drives do when the watchdog trips.
+enum class WatchdogReaction {
+  kTorqueOff,  // torque off and brakes on at once (the default; an STO)
+  kQuickStop,  // brake the motors to standstill over quick_stop_s, then torque off
+  kHoldLast,   // keep the last command's output (an EtherCAT "keep outputs" setting)
+};
+
 struct EmulatorConfig {
   std::string file;
   PlantModel plant;  // nominal
@@ -37,6 +46,10 @@ struct EmulatorConfig {
   TimingMode timing_mode = TimingMode::kLockstep;
   int64_t control_period_ns = 1'000'000;
   uint32_t watchdog_periods = 20;
+  WatchdogReaction watchdog_reaction = WatchdogReaction::kTorqueOff;
+  double quick_stop_s = 0.2;
+  ChannelLatency latency;
+  FaultScheduleText faults;  // armed at start and at every reset
   double command_range_v = 12.0;
   size_t history_samples = 65536;
   JointArray home{};

@@ -46,6 +46,8 @@ void DriveChannel::reply(const zmq::message_t& id, std::span<const uint8_t> byte
 }
 
 void DriveChannel::replyError(const zmq::message_t& id, const WireError& e, bool req_envelope) {
+  const auto code = static_cast<size_t>(e.code);
+  ++errors_sent_[code < kErrorCodeCount ? code : 0];
   reply(id, codec_.encodeError(e), req_envelope);
 }
 
@@ -127,17 +129,37 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
   }
   core_.latch(command_);
   if (core_.config().timing_mode == TimingMode::kLockstep) {
-    reply(id, codec_.encodeFeedback(core_.advance()), req_envelope);
+    const DriveFeedbackFrame& fb = core_.advance();
+    if (!endLeaseIfRestarted(id, req_envelope)) {
+      reply(id, codec_.encodeFeedback(fb), req_envelope);
+    }
     telemetry_.onPeriod();  // after the reply: observers never delay the controller
     endLeaseIfTripped();
   }
 }
 
 void DriveChannel::publishFeedback() {
-  if (lease_size_ == 0) return;
+  if (lease_size_ == 0) {
+    (void)core_.takeRestart();
+    return;
+  }
   zmq::message_t id(lease_id_.data(), lease_size_);
+  if (endLeaseIfRestarted(id, lease_req_envelope_)) return;
   reply(id, codec_.encodeFeedback(core_.feedback()), lease_req_envelope_);
   endLeaseIfTripped();
+}
+
+// After an emulator.restart fault the drive interface has forgotten the controller: it
+// answers with NOT_CONNECTED instead of feedback, and only a new Hello is served.
+bool DriveChannel::endLeaseIfRestarted(const zmq::message_t& id, bool req_envelope) {
+  if (!core_.takeRestart() || lease_size_ == 0) return false;
+  telemetry_.onDrive(DriveEventKind::kRestart, lease_name_, nullptr, {});
+  replyError(id,
+             {ErrorCode::kNotConnected,
+              "the drive interface restarted (emulator.restart): drives off, send Hello"},
+             req_envelope);
+  dropLease();
+  return true;
 }
 
 // A tripped watchdog ends the lease once the controller has had the feedback that says

@@ -32,6 +32,7 @@ class DriveChannel {
   const std::string& controllerName() const { return lease_name_; }
   uint64_t malformed() const { return malformed_; }
   uint64_t droppedReplies() const { return dropped_replies_; }
+  const std::array<uint64_t, kErrorCodeCount>& errorsSent() const { return errors_sent_; }
 
  private:
   void handle(const zmq::message_t& id, const zmq::message_t& body, bool req_envelope);
@@ -40,6 +41,7 @@ class DriveChannel {
   bool isLeaseHolder(const zmq::message_t& id) const;
   void dropLease();
   void endLeaseIfTripped();
+  bool endLeaseIfRestarted(const zmq::message_t& id, bool req_envelope);
 
   EmulatorCore& core_;
   Telemetry& telemetry_;
@@ -53,6 +55,7 @@ class DriveChannel {
   std::chrono::steady_clock::time_point lease_seen_{};
   uint64_t malformed_ = 0;
   uint64_t dropped_replies_ = 0;
+  std::array<uint64_t, kErrorCodeCount> errors_sent_{};
   // Scratch frames, reused so that the cycle does not allocate.
   net::PeerMessage incoming_;
   DriveCommandFrame command_;

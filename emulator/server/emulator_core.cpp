@@ -4,6 +4,7 @@
 #include <string>
 
 #include "config/as_built.h"
+#include "hil/util/config_error.h"
 
 namespace hil::emu {
 EmulatorCore::EmulatorCore(const EmulatorConfig& config)
@@ -14,7 +15,29 @@ EmulatorCore::EmulatorCore(const EmulatorConfig& config)
       history_(config.history_samples) {
   for (const auto& d : as_built_.drives) drives_.emplace_back(d);
   for (const auto& e : as_built_.encoders) encoders_.emplace_back(e);
+  faults_.setLatency(config.latency);
+  FaultSchedule schedule;
+  WireError e;
+  if (!makeFaultSchedule(config.faults, schedule, e) || !setFaultSchedule(schedule, e)) {
+    throw ConfigError(config.file, "faults", e.message);
+  }
   reset({});
+}
+
+bool EmulatorCore::setFaultSchedule(const FaultSchedule& schedule, WireError& error) {
+  if (!faults_.setSchedule(schedule, dof(), 1 + tracker_.params().worktable_count, error)) {
+    return false;
+  }
+  // Triggers by time count from the last reset: those already passed start now.
+  return true;
+}
+
+uint32_t EmulatorCore::faultWord() const {
+  uint32_t w = watchdog_tripped_ ? fault_bit::kWatchdog : 0u;
+  for (int i = 0; i < dof(); ++i) {
+    if (drive_fault_[static_cast<size_t>(i)]) w |= fault_bit::kDriveFault;
+  }
+  return w | (estop_ ? fault_bit::kEstop : 0u);
 }
 
 bool EmulatorCore::validateJointPositions(const std::vector<double>& q, WireError& error) const {
@@ -82,10 +105,76 @@ bool EmulatorCore::validate(const DriveCommandFrame& c, WireError& error) const 
 }
 
 void EmulatorCore::latch(const DriveCommandFrame& c) {
-  command_ = c;
   last_sequence_ = c.sequence;
-  fresh_command_ = true;
-  ++counters_.commands_applied;
+  received_ = c;
+  received_this_period_ = true;
+  const CommandFate fate = faults_.onCommand(c.sequence, state_.time_ns);
+  if (fate.lost) {
+    ++counters_.commands_lost;
+    return;
+  }
+  const uint64_t due = 2 * (state_.step + static_cast<uint64_t>(fate.delay_periods)) +
+                       (fate.held_back ? 1u : 0u);
+  for (int copies = fate.duplicated ? 2 : 1; copies > 0; --copies) {
+    InFlight* slot = nullptr;
+    for (auto& f : in_flight_) {
+      if (!f.used) {
+        slot = &f;
+        break;
+      }
+    }
+    if (slot == nullptr) {  // more in flight than the channel holds: the oldest is lost
+      ++counters_.commands_lost;
+      return;
+    }
+    *slot = {true, due, arrivals_++, c};
+  }
+}
+
+// The commands due in this period reach the drives in order; one older than the newest
+// the drives have (reordered, duplicated) is ignored, as a drive ignores a repeated
+// sequence number.
+void EmulatorCore::deliverDueCommands() {
+  const uint64_t now = 2 * state_.step + 1;
+  for (;;) {
+    InFlight* next = nullptr;
+    for (auto& f : in_flight_) {
+      if (f.used && f.due <= now &&
+          (next == nullptr || f.due < next->due || (f.due == next->due && f.order < next->order))) {
+        next = &f;
+      }
+    }
+    if (next == nullptr) return;
+    next->used = false;
+    if (next->command.sequence <= last_delivered_sequence_) {
+      ++counters_.stale_deliveries;
+      continue;
+    }
+    last_delivered_sequence_ = next->command.sequence;
+    command_ = next->command;
+    fresh_command_ = true;
+    ++counters_.commands_applied;
+    if (command_.fault_reset) applyFaultReset();
+  }
+}
+
+// An explicit reset clears what no longer has a cause: a tripped watchdog, a drive fault
+// whose window has passed, a released e-stop.
+void EmulatorCore::applyFaultReset() {
+  const FaultEffects& fx = faults_.effects();
+  if (watchdog_tripped_) {
+    watchdog_tripped_ = false;
+    missed_periods_ = 0;
+  }
+  for (size_t k = 0; k < drive_fault_.size(); ++k) {
+    if (!fx.drive_fault_active[k]) drive_fault_[k] = false;
+  }
+  if (!fx.estop) estop_ = false;
+}
+
+void EmulatorCore::clearChannel() {
+  for (auto& f : in_flight_) f.used = false;
+  last_delivered_sequence_ = 0;
 }
 
 void EmulatorCore::countRejected() {
@@ -100,6 +189,7 @@ void EmulatorCore::countRejected() {
 void EmulatorCore::tripWatchdogIfDue() {
   if (enabled_ && !watchdog_tripped_ && missed_periods_ >= config_.watchdog_periods) {
     watchdog_tripped_ = true;
+    watchdog_trip_ns_ = state_.time_ns;
     ++counters_.watchdog_trips;
   }
 }
@@ -110,11 +200,28 @@ void EmulatorCore::beginSession() {
   missed_periods_ = 0;
   fresh_command_ = false;
   command_ = DriveCommandFrame{};
+  received_this_period_ = false;
   enabled_ = false;
+  clearChannel();
+  success_.clear();
   feedback_.sequence = 0;
+  for (auto& m : measured_) m.sequence = 0;
 }
 
 const DriveFeedbackFrame& EmulatorCore::advance() {
+  const FaultEffects& fx = faults_.beginPeriod(state_.time_ns, config_.control_period_ns);
+  if (fx.restart) {
+    // The drive interface comes back up: drives off, nothing in flight, the lease ends
+    // (the channel sees takeRestart), latched faults gone as after a power cycle.
+    ++counters_.restarts;
+    beginSession();
+    drive_fault_.fill(false);
+    estop_ = false;
+    restart_pending_ = true;
+  }
+  if (fx.payload_drop) state_.payload_kg = 0.0;
+  deliverDueCommands();
+  success_.push(fresh_command_);
   if (fresh_command_) {
     missed_periods_ = 0;
   } else {
@@ -123,23 +230,53 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
     tripWatchdogIfDue();
   }
   fresh_command_ = false;
-  enabled_ = command_.enable && !watchdog_tripped_;
-  const int n = dof();
-  for (int i = 0; i < n; ++i) {
-    const auto k = static_cast<size_t>(i);
-    const DriveOutput out = drives_[k].torque(command_.voltage[k], enabled_);
-    input_.motor_torque_target[k] = out.torque;
-    input_.brake[k] = !enabled_ && config_.plant.joints[k].brake;
-    drive_status_[k] = out.status | (watchdog_tripped_ ? status_bit::kWatchdog : 0u) |
-                       (input_.brake[k] ? status_bit::kBrake : 0u);
-  }
+  driveOutputs(fx);
   // The force over this period: its value at the period's start (zero-order hold).
   input_.flange_force = wrench_.at(state_.time_ns);
   input_.force_link = wrench_.link;
   input_.force_point = wrench_.point_in_link;
   recordTruthAndFeedback(plant_.step(input_, state_));
-  feedback_.sequence = command_.sequence;
-  return feedback_;
+  received_this_period_ = false;
+  return *delivered_;
+}
+
+void EmulatorCore::driveOutputs(const FaultEffects& fx) {
+  const int n = dof();
+  if (fx.estop) estop_ = true;
+  const bool hold_last =
+      watchdog_tripped_ && config_.watchdog_reaction == WatchdogReaction::kHoldLast;
+  const bool quick_stop = watchdog_tripped_ &&
+                          config_.watchdog_reaction == WatchdogReaction::kQuickStop &&
+                          state_.time_ns - watchdog_trip_ns_ <
+                              static_cast<int64_t>(config_.quick_stop_s * 1e9);
+  const bool was_enabled = enabled_;
+  enabled_ = command_.enable && !estop_ && (!watchdog_tripped_ || hold_last || quick_stop);
+  if (quick_stop) enabled_ = was_enabled;  // stays on for the ramp if it was on
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (fx.drive_fault_onset[k]) drive_fault_[k] = true;
+    if (fx.drive_stuck_onset[k]) stuck_voltage_[k] = command_.voltage[k];
+    const bool on = enabled_ && !drive_fault_[k];
+    const double v = (fx.drive_stuck[k] ? stuck_voltage_[k] : command_.voltage[k]) +
+                     fx.voltage_offset[k];
+    DriveOutput out = drives_[k].torque(v, on);
+    if (quick_stop && on) {
+      // The drive's own speed loop brings the motor to rest (B phi'' = N tau_m), on top
+      // of the last torque, which held the load.
+      const auto& j = as_built_.plant.joints[k];
+      const double t_decay = config_.quick_stop_s / 4.0;
+      const double rated = drives_[k].params().rated_torque;
+      const double tau =
+          out.torque - j.reflectedInertia() * state_.phid[k] / (j.gear_ratio * t_decay);
+      out.torque = std::fmax(-rated, std::fmin(rated, tau));
+    }
+    input_.motor_torque_target[k] = out.torque;
+    input_.brake[k] = !on && config_.plant.joints[k].brake;
+    drive_status_[k] = out.status | (watchdog_tripped_ ? status_bit::kWatchdog : 0u) |
+                       (drive_fault_[k] ? status_bit::kFault : 0u) |
+                       (estop_ ? status_bit::kEstop : 0u) |
+                       (input_.brake[k] ? status_bit::kBrake : 0u);
+  }
 }
 
 void EmulatorCore::recordTruthAndFeedback(const FlangeTruth& f) {
@@ -153,6 +290,7 @@ void EmulatorCore::recordTruthAndFeedback(const FlangeTruth& f) {
   history_.push(t);
 
   tracker_.update(state_.time_ns, f.position, f.orientation);
+  feedback_.sequence = command_.sequence;
   feedback_.emulator_time_ns = state_.time_ns;
   feedback_.joint_count = n;
   for (int i = 0; i < n; ++i) {
@@ -168,6 +306,61 @@ void EmulatorCore::recordTruthAndFeedback(const FlangeTruth& f) {
   feedback_.worktable_count = tracker_.params().worktable_count;
   for (int i = 0; i < feedback_.worktable_count; ++i) {
     feedback_.worktable[static_cast<size_t>(i)] = tracker_.latestWorktable(i);
+  }
+  feedback_.fault_word = faultWord();
+  applySensorFaults(faults_.effects(), feedback_);
+
+  // Sensor latency: the frame of `delay` periods ago, never older than the one sent
+  // before (a late frame does not overtake an earlier one).
+  measured_[measured_count_ % kFeedbackDepth] = feedback_;
+  ++measured_count_;
+  const uint64_t newest = measured_count_ - 1;
+  const uint64_t delay = std::min<uint64_t>(static_cast<uint64_t>(faults_.effects().feedback_delay),
+                                            std::min<uint64_t>(newest, kFeedbackDepth - 1));
+  delivered_index_ = std::max(delivered_index_, newest - delay);
+  delivered_ = delay == 0 && delivered_index_ == newest ? &feedback_
+                                                         : &measured_[delivered_index_ % kFeedbackDepth];
+}
+
+void EmulatorCore::applySensorFaults(const FaultEffects& fx, DriveFeedbackFrame& fb) {
+  for (int i = 0; i < fb.joint_count; ++i) {
+    const auto k = static_cast<size_t>(i);
+    const int64_t truth = fb.encoder_counts[k];
+    const int64_t step = truth - last_true_count_[k];
+    last_true_count_[k] = truth;
+    count_offset_[k] += fx.encoder_jump[k];
+    if (fx.encoder_stuck[k]) {
+      count_offset_[k] -= step;  // the reported count stays where it was
+    } else if (fx.encoder_missed_fraction[k] > 0.0) {
+      // A share of the increments never reaches the counter (a dirty disk, a noisy line).
+      missed_fraction_acc_[k] += fx.encoder_missed_fraction[k] * static_cast<double>(step);
+      const double whole = std::trunc(missed_fraction_acc_[k]);
+      count_offset_[k] -= static_cast<int64_t>(whole);
+      missed_fraction_acc_[k] -= whole;
+    }
+    fb.encoder_counts[k] = truth + count_offset_[k];
+    last_reported_count_[k] = fb.encoder_counts[k];
+  }
+  for (int t = 0; t < 1 + fb.worktable_count; ++t) {
+    const auto u = static_cast<size_t>(t);
+    TrackerFrame& s = t == 0 ? fb.tracker : fb.worktable[u - 1];
+    if (fx.tracker_stale[u]) {
+      if (!stale_held_[u]) stale_frame_[u] = s;
+      stale_held_[u] = true;
+      s = stale_frame_[u];
+      continue;
+    }
+    stale_held_[u] = false;
+    if (fx.tracker_occluded[u]) s.valid = false;
+    if (!s.valid) continue;
+    if (fx.tracker_noise_m > 0.0) {
+      if (noise_sample_time_[u] != s.sample_time_ns) {  // one draw per sample, not per period
+        noise_sample_time_[u] = s.sample_time_ns;
+        for (auto& o : noise_offset_[u]) o = fx.tracker_noise_m * faults_.normal();
+      }
+      for (size_t a = 0; a < 3; ++a) s.position_m[a] += noise_offset_[u][a];
+    }
+    for (size_t a = 0; a < 3; ++a) s.position_m[a] += fx.tracker_offset_m[a];
   }
 }
 
@@ -191,6 +384,17 @@ std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
   tracker_.reset();
   history_.clear();
   beginSession();
+  faults_.arm();
+  drive_fault_.fill(false);
+  estop_ = false;
+  restart_pending_ = false;
+  count_offset_.fill(0);
+  missed_fraction_acc_.fill(0.0);
+  stale_held_.fill(false);
+  noise_sample_time_.fill(-1);
+  measured_count_ = 0;
+  delivered_index_ = 0;
+  delivered_ = &feedback_;
   for (int i = 0; i < dof(); ++i) {
     drive_status_[static_cast<size_t>(i)] =
         config_.plant.joints[static_cast<size_t>(i)].brake ? status_bit::kBrake : 0u;

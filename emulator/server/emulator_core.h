@@ -9,6 +9,7 @@
 #include "config/emulator_config.h"
 #include "disturbances/wrench_profile.h"
 #include "drives/drive.h"
+#include "faults/fault_injector.h"
 #include "hil/wire/error_code.h"
 #include "hil/wire/frames.h"
 #include "plant/arm_plant.h"
@@ -24,6 +25,29 @@ struct CoreCounters {
   uint64_t commands_rejected = 0;
   uint64_t watchdog_trips = 0;
   uint64_t missed_periods = 0;  // periods without a valid command while a controller ran
+  uint64_t commands_lost = 0;   // by the drive channel's faults
+  uint64_t stale_deliveries = 0;  // reordered or duplicated commands the drives ignored
+  uint64_t restarts = 0;
+};
+
+// The commands whose fate was decided over the last 100 periods.
+class SuccessWindow {
+ public:
+  static constexpr int kPeriods = 100;
+  void push(bool ok) {
+    if (count_ == kPeriods) ok_count_ -= bits_[static_cast<size_t>(head_)] ? 1 : 0;
+    bits_[static_cast<size_t>(head_)] = ok;
+    ok_count_ += ok ? 1 : 0;
+    head_ = (head_ + 1) % kPeriods;
+    count_ = count_ < kPeriods ? count_ + 1 : count_;
+  }
+  void clear() { *this = SuccessWindow{}; }
+  // The share of periods with a fresh command (1 before any period has run).
+  double rate() const { return count_ == 0 ? 1.0 : static_cast<double>(ok_count_) / count_; }
+
+ private:
+  std::array<bool, kPeriods> bits_{};
+  int head_ = 0, count_ = 0, ok_count_ = 0;
 };
 
 class EmulatorCore {
@@ -39,15 +63,33 @@ class EmulatorCore {
   // Checks a command before anything of it reaches the physics: joint count, finite
   // voltages within the accepted range, a sequence number newer than the last one.
   bool validate(const DriveCommandFrame& command, WireError& error) const;
-  // Takes a validated command as the one the drives follow from the next period on.
+  // Takes a validated command into the drive channel: it reaches the drives in the
+  // coming period, or later, or never, as the channel's latency and faults decide.
   void latch(const DriveCommandFrame& command);
   // A rejected command in lockstep: a period without a valid command, for the watchdog.
   void countRejected();
   // One control period. Returns the feedback frame for it.
   const DriveFeedbackFrame& advance();
-  const DriveFeedbackFrame& feedback() const { return feedback_; }
-  // The command the drives follow (the last one latched).
+  // What the controller gets for the last period (after any feedback latency).
+  const DriveFeedbackFrame& feedback() const { return *delivered_; }
+  // The command the drives follow (the last one delivered).
   const DriveCommandFrame& appliedCommand() const { return command_; }
+  // The command that arrived for the last period, if one did.
+  const DriveCommandFrame& receivedCommand() const { return received_; }
+  bool commandReceived() const { return received_this_period_; }
+
+  // Replaces the fault schedule (re-armed: it runs from the current time's triggers).
+  bool setFaultSchedule(const FaultSchedule& schedule, WireError& error);
+  size_t faultCount() const { return faults_.size(); }
+  // True once after a period in which an emulator.restart fault struck: the channel
+  // ends the lease.
+  bool takeRestart() {
+    const bool r = restart_pending_;
+    restart_pending_ = false;
+    return r;
+  }
+  uint32_t faultWord() const;
+  double commandSuccessRate() const { return success_.rate(); }
 
   // A new controller session: drives off, sequence numbering starts again, watchdog
   // fault cleared (re-enabling needs a new handshake, as on a real drive).
@@ -75,6 +117,11 @@ class EmulatorCore {
  private:
   void recordTruthAndFeedback(const FlangeTruth& flange);
   void tripWatchdogIfDue();
+  void deliverDueCommands();
+  void applyFaultReset();
+  void driveOutputs(const FaultEffects& fx);
+  void applySensorFaults(const FaultEffects& fx, DriveFeedbackFrame& f);
+  void clearChannel();
 
   EmulatorConfig config_;
   AsBuilt as_built_;
@@ -94,7 +141,44 @@ class EmulatorCore {
   uint64_t last_sequence_ = 0;
   std::array<uint32_t, kMaxJoints> drive_status_{};
   TruthHistory history_;
-  DriveFeedbackFrame feedback_;
+  // The drive channel between the controller and the drives.
+  static constexpr int kChannelDepth = 64;
+  struct InFlight {
+    bool used = false;
+    uint64_t due = 0;    // 2 x the period's step (+1: held back behind that period's own)
+    uint64_t order = 0;  // arrival order among equal `due`
+    DriveCommandFrame command;
+  };
+  std::array<InFlight, kChannelDepth> in_flight_{};
+  uint64_t arrivals_ = 0;
+  uint64_t last_delivered_sequence_ = 0;
+  DriveCommandFrame received_;
+  bool received_this_period_ = false;
+  FaultInjector faults_;
+  // Faults latched at the drives.
+  std::array<bool, kMaxJoints> drive_fault_{};
+  bool estop_ = false;
+  std::array<double, kMaxJoints> stuck_voltage_{};
+  int64_t watchdog_trip_ns_ = 0;
+  bool restart_pending_ = false;
+  // Encoder faults: what the encoder reports differs from the true count by this.
+  std::array<int64_t, kMaxJoints> count_offset_{};
+  std::array<int64_t, kMaxJoints> last_true_count_{};
+  std::array<double, kMaxJoints> missed_fraction_acc_{};
+  std::array<int64_t, kMaxJoints> last_reported_count_{};
+  // Tracker faults: the sample a stale tracker repeats; extra noise per sample.
+  std::array<TrackerFrame, kMaxTrackers> stale_frame_{};
+  std::array<bool, kMaxTrackers> stale_held_{};
+  std::array<int64_t, kMaxTrackers> noise_sample_time_{};
+  std::array<std::array<double, 3>, kMaxTrackers> noise_offset_{};
+  SuccessWindow success_;
+  // Feedback measured in past periods: sensor latency picks an older one.
+  static constexpr int kFeedbackDepth = 64;
+  std::array<DriveFeedbackFrame, kFeedbackDepth> measured_{};
+  uint64_t measured_count_ = 0;
+  uint64_t delivered_index_ = 0;
+  DriveFeedbackFrame feedback_;  // the period just measured, before latency
+  const DriveFeedbackFrame* delivered_ = &feedback_;
   CoreCounters counters_;
 };
 

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 
+#include "hil/faults/fault_catalogue.h"
 #include "hil/net/router_peer.h"
 #include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
+#include "hil/wire/fault_convert.h"
 
 namespace hil::emu {
 namespace {
@@ -149,17 +151,23 @@ std::string SessionChannel::handle(const zmq::message_t& body) {
   v1::SessionReply rep;
   if (!req.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
     ++malformed_;
+    ++errors_[static_cast<size_t>(ErrorCode::kMalformed)];
     setError(rep, ErrorCode::kMalformed, "session message is not a hil.v1.SessionRequest");
     return rep.SerializeAsString();
   }
   rep.set_request_id(req.request_id());
   serve(req, rep);
+  if (rep.has_error()) {
+    const auto code = static_cast<size_t>(rep.error().code());
+    ++errors_[code < kErrorCodeCount ? code : 0];
+  }
   // What changes the emulator goes into a running recording, with its outcome.
   switch (req.request_case()) {
     case v1::SessionRequest::kReset:
     case v1::SessionRequest::kSetPayload:
     case v1::SessionRequest::kSetWrench:
     case v1::SessionRequest::kSetProbe:
+    case v1::SessionRequest::kSetFaultSchedule:
       telemetry_->onSession({static_cast<const uint8_t*>(body.data()), body.size()},
                             !rep.has_error(), rep.has_error() ? rep.error().message() : "");
       break;
@@ -199,6 +207,20 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       s->set_recording_path(telemetry_->recorder().path());
       s->set_emulator_config_path(telemetry_->configPath());
       s->set_missed_periods(core_->counters().missed_periods);
+      s->set_commands_lost(core_->counters().commands_lost);
+      s->set_stale_deliveries(core_->counters().stale_deliveries);
+      s->set_command_success_rate(core_->commandSuccessRate());
+      s->set_fault_word(core_->faultWord());
+      s->set_faults_scheduled(static_cast<uint32_t>(core_->faultCount()));
+      s->set_restarts(core_->counters().restarts);
+      for (size_t code = 0; code < kErrorCodeCount; ++code) {
+        const uint64_t count = errors_[code] + drive_->errorsSent()[code];
+        if (count == 0) continue;
+        auto* e = s->add_errors();
+        e->set_code(static_cast<v1::ErrorCode>(code));
+        e->set_count(count);
+      }
+      s->set_auth_refused(stats_.auth_refused.load(std::memory_order_relaxed));
       break;
     }
     case v1::SessionRequest::kReset: {
@@ -328,14 +350,19 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       fillRecording(*rep.mutable_recording());
       break;
     case v1::SessionRequest::kSetFaultSchedule: {
-      const auto& f = req.set_fault_schedule();
-      if (f.faults_size() > 0) {
-        setError(rep, ErrorCode::kUnimplemented,
-                 "fault kind '" + f.faults(0).kind().substr(0, 64) +
-                     "' is not in this emulator's catalogue (it has no fault kinds yet)");
+      FaultSchedule schedule;
+      WireError e;
+      if (req.set_fault_schedule().faults_size() > static_cast<int>(kMaxFaults)) {
+        setError(rep, ErrorCode::kInvalidArgument,
+                 "a schedule holds at most " + std::to_string(kMaxFaults) + " faults");
         break;
       }
-      rep.mutable_fault_schedule()->set_scheduled(0);
+      if (!makeFaultSchedule(fromProto(req.set_fault_schedule()), schedule, e) ||
+          !core_->setFaultSchedule(schedule, e)) {
+        setError(rep, e.code, e.message);
+        break;
+      }
+      rep.mutable_fault_schedule()->set_scheduled(static_cast<uint32_t>(core_->faultCount()));
       break;
     }
     case v1::SessionRequest::kLoadScenario: {

@@ -59,6 +59,7 @@ class SessionChannel {
   std::function<void(const std::string&)> loader_;
   zmq::socket_t socket_;
   uint64_t malformed_ = 0;
+  std::array<uint64_t, kErrorCodeCount> errors_{};
 };
 
 }  // namespace hil::emu

@@ -80,6 +80,10 @@ void Telemetry::onPeriod() {
   r->set_step(s.step);
   toProto(core_.appliedCommand(), r->mutable_command());
   toProto(core_.feedback(), r->mutable_feedback());
+  if (core_.commandReceived()) {
+    toProto(core_.receivedCommand(), r->mutable_received());
+    r->set_command_received(true);
+  }
   const int n = core_.dof();
   r->mutable_link_position_rad()->Reserve(n);
   r->mutable_motor_position_rad()->Reserve(n);

@@ -17,7 +17,7 @@
 
 namespace hil::emu {
 
-enum class DriveEventKind { kHello = 1, kGoodbye = 2, kRejected = 3, kWatchdog = 4 };
+enum class DriveEventKind { kHello = 1, kGoodbye = 2, kRejected = 3, kWatchdog = 4, kRestart = 5 };
 
 class Telemetry {
  public:

@@ -31,6 +31,7 @@ void toProto(const DriveCommandFrame& c, v1::DriveCommand* cmd) {
   cmd->set_sequence(c.sequence);
   cmd->set_controller_time_ns(c.controller_time_ns);
   cmd->set_enable(c.enable);
+  cmd->set_fault_reset(c.fault_reset);
   cmd->mutable_voltage()->Reserve(c.joint_count);
   for (int i = 0; i < c.joint_count; ++i) cmd->add_voltage(c.voltage[static_cast<size_t>(i)]);
 }
@@ -53,6 +54,7 @@ void toProto(const DriveFeedbackFrame& f, v1::DriveFeedback* fb) {
     fb->mutable_probe()->set_valid(f.probe.valid);
     fb->mutable_probe()->set_gap_m(f.probe.gap_m);
   }
+  fb->set_fault_word(f.fault_word);
 }
 
 bool fromProto(const v1::DriveCommand& c, DriveCommandFrame& command, WireError& error) {
@@ -64,6 +66,7 @@ bool fromProto(const v1::DriveCommand& c, DriveCommandFrame& command, WireError&
   command.sequence = c.sequence();
   command.controller_time_ns = c.controller_time_ns();
   command.enable = c.enable();
+  command.fault_reset = c.fault_reset();
   command.joint_count = c.voltage_size();
   for (int i = 0; i < c.voltage_size(); ++i) command.voltage[static_cast<size_t>(i)] = c.voltage(i);
   return true;
@@ -93,6 +96,7 @@ bool fromProto(const v1::DriveFeedback& fb, DriveFeedbackFrame& f, WireError& er
   }
   f.probe.valid = fb.probe().valid();
   f.probe.gap_m = fb.probe().gap_m();
+  f.fault_word = fb.fault_word();
   return true;
 }
 

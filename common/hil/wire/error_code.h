@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 #include <string>
 
 namespace hil {
@@ -20,6 +21,7 @@ enum class ErrorCode : int {
   kHistoryLost = 12,
   kUnimplemented = 13,
 };
+inline constexpr size_t kErrorCodeCount = 14;
 
 const char* toString(ErrorCode code);
 

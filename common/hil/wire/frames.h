@@ -22,12 +22,21 @@ inline constexpr uint32_t kSaturated = 2;
 inline constexpr uint32_t kWatchdog = 4;
 inline constexpr uint32_t kFault = 8;
 inline constexpr uint32_t kBrake = 16;
+inline constexpr uint32_t kEstop = 32;
 }  // namespace status_bit
+
+// Latched faults of the drive interface (mirror hil.v1.FaultWordBit).
+namespace fault_bit {
+inline constexpr uint32_t kWatchdog = 1;
+inline constexpr uint32_t kDriveFault = 2;
+inline constexpr uint32_t kEstop = 4;
+}  // namespace fault_bit
 
 struct DriveCommandFrame {
   uint64_t sequence = 0;
   int64_t controller_time_ns = 0;
   bool enable = false;
+  bool fault_reset = false;  // clears latched faults whose cause is gone
   int joint_count = 0;
   std::array<double, kMaxJoints> voltage{};
 };
@@ -55,6 +64,7 @@ struct DriveFeedbackFrame {
   int worktable_count = 0;
   std::array<TrackerFrame, kMaxWorktableTrackers> worktable{};
   ProbeFrame probe;
+  uint32_t fault_word = 0;  // fault_bit
 };
 
 struct HelloInfo {
