@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <zmq.hpp>
 
+#include "hil/faults/fault_schedule_file.h"
 #include "hil/net/session_client.h"
+#include "hil/wire/fault_convert.h"
 #include "hil/util/child_process.h"
 #include "hilctl/circle_experiment.h"
 #include "hilctl/recording_tools.h"
@@ -25,6 +27,14 @@ using nlohmann::json;
 
 const char* modeName(hil::v1::TimingMode m) {
   return m == hil::v1::TIMING_MODE_REALTIME ? "realtime" : "lockstep";
+}
+
+json errorsJson(const hil::v1::StatusReply& s) {
+  json j = json::object();
+  for (const auto& e : s.errors()) {
+    j[hil::toString(static_cast<hil::ErrorCode>(e.code()))] = e.count();
+  }
+  return j;
 }
 
 json statusJson(const hil::v1::StatusReply& s) {
@@ -49,7 +59,15 @@ json statusJson(const hil::v1::StatusReply& s) {
           {"recording", s.recording()},
           {"recording_path", s.recording_path()},
           {"emulator_config_path", s.emulator_config_path()},
-          {"missed_periods", s.missed_periods()}};
+          {"missed_periods", s.missed_periods()},
+          {"commands_lost", s.commands_lost()},
+          {"stale_deliveries", s.stale_deliveries()},
+          {"command_success_rate", s.command_success_rate()},
+          {"fault_word", s.fault_word()},
+          {"faults_scheduled", s.faults_scheduled()},
+          {"restarts", s.restarts()},
+          {"errors", errorsJson(s)},
+          {"auth_refused", s.auth_refused()}};
 }
 
 }  // namespace
@@ -101,6 +119,13 @@ int main(int argc, char** argv) {
       "scenario", "load another emulated unit (an emulator config on the daemon's machine)");
   std::string scenario_path;
   scenario->add_option("emulator_config", scenario_path, "emulator YAML")->required();
+  auto* faults = app.add_subcommand(
+      "faults", "arm a fault schedule (YAML) from the next period on; --clear, --list");
+  std::string faults_path;
+  bool faults_clear = false, faults_list = false;
+  faults->add_option("schedule", faults_path, "fault schedule YAML")->check(CLI::ExistingFile);
+  faults->add_flag("--clear", faults_clear, "remove every scheduled fault");
+  faults->add_flag("--list", faults_list, "print the fault catalogue and exit");
   auto* record = app.add_subcommand("record", "recordings: start, stop, export");
   record->require_subcommand(1);
   auto* record_start = record->add_subcommand("start", "record everything from now to a file");
@@ -137,6 +162,17 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (*faults && faults_list) {
+      for (const auto& k : hil::faultCatalogue()) {
+        std::printf("%-24s %s", k.name, k.what);
+        for (int i = 0; i < k.param_count; ++i) {
+          const auto& p = k.params[static_cast<size_t>(i)];
+          std::printf("%s %s=%g [%g..%g]", i == 0 ? ";" : ",", p.name, p.fallback, p.lo, p.hi);
+        }
+        std::printf("\n");
+      }
+      return 0;
+    }
     if (*experiment) {
       if (eopt.experiment_file.empty()) {
         eopt.experiment_file =
@@ -283,6 +319,17 @@ int main(int argc, char** argv) {
       const std::vector<double> q(rep.joint_position_rad().begin(), rep.joint_position_rad().end());
       std::printf("%s\n", as_json ? json{{"joint_position_rad", q}}.dump().c_str()
                                   : ("reset to " + json(q).dump() + " rad").c_str());
+    } else if (*faults) {
+      if (faults_path.empty() == !faults_clear) {
+        throw std::runtime_error("faults: give a schedule file or --clear (or --list)");
+      }
+      const hil::FaultScheduleText text =
+          faults_clear ? hil::FaultScheduleText{} : hil::loadFaultSchedule(faults_path);
+      hil::v1::SessionRequest req;
+      hil::toProto(text, req.mutable_set_fault_schedule());
+      const auto rep = session.call(req).fault_schedule();
+      std::printf("%s\n", as_json ? json{{"scheduled", rep.scheduled()}}.dump().c_str()
+                                  : (std::to_string(rep.scheduled()) + " faults scheduled").c_str());
     } else if (*payload) {
       const auto rep = session.setPayload(mass);
       std::printf("%s\n", as_json ? json{{"payload_kg", rep.mass_kg()}}.dump().c_str()

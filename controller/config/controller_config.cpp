@@ -17,7 +17,7 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, 
 ControllerConfig loadControllerConfig(const std::string& path,
                                       const std::string& tracker_calibration) {
   const YamlReader root = YamlReader::load(path);
-  root.onlyKeys({"robot_urdf", "kinematics", "law", "dob", "profiler_samples", "feedback_timeout_s",
+  root.onlyKeys({"robot_urdf", "kinematics", "law", "dob", "profiler_samples", "feedback_timeout_s", "limits",
                  "velocity_filter_hz", "feedforward", "joints", "tracker", "identified_stiffness"});
   ControllerConfig c;
   c.file = path;
@@ -75,6 +75,12 @@ ControllerConfig loadControllerConfig(const std::string& path,
   }
   c.profiler_samples = static_cast<int>(root.integer("profiler_samples", 1, 10000, 100));
   c.feedback_timeout_s = root.number("feedback_timeout_s", 0.001, 60.0, 1.0);
+  if (root.has("limits")) {
+    const YamlReader l = root.child("limits");
+    l.onlyKeys({"max_joint_speed_rad_s", "max_following_error_rad"});
+    c.max_joint_speed_rad_s = l.number("max_joint_speed_rad_s", 0.01, 1000.0, 10.0);
+    c.max_following_error_rad = l.number("max_following_error_rad", 1e-5, 10.0, 0.2);
+  }
   c.loop.velocity_filter_hz = root.number("velocity_filter_hz", 1.0, 1e5, 200.0);
   if (root.has("feedforward")) {
     const YamlReader ff = root.child("feedforward");

@@ -31,6 +31,10 @@ struct ControllerConfig {
   double dpf_tau_s = 0.05;        // the paper's choice (section 4.1)
   int profiler_samples = 100;
   double feedback_timeout_s = 1.0;
+  // Supervision (a real controller's safety layer): a joint that the encoders say moved
+  // faster than this, or a following error beyond this, stops the run.
+  double max_joint_speed_rad_s = 10.0;
+  double max_following_error_rad = 0.2;  // gross: it includes the self-weight wind-up G/k
   SemiClosedLoopOptions loop;
   std::vector<JointGains> gains;
 };

@@ -3,7 +3,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <zmq.hpp>
 
@@ -68,13 +70,28 @@ void writeLog(const std::string& path, const std::vector<LogRow>& rows, int n) {
   }
 }
 
+// How far the feedback trails the commands (sequence sent - sequence the feedback
+// follows): 0 in lockstep on a clean channel, the channel's latency otherwise.
+struct LagFigures {
+  uint64_t sum = 0, max = 0, cycles = 0;
+  void add(uint64_t sent, uint64_t followed) {
+    const uint64_t lag = sent > followed ? sent - followed : 0;
+    sum += lag;
+    max = std::max(max, lag);
+    ++cycles;
+  }
+  double mean() const { return cycles ? static_cast<double>(sum) / static_cast<double>(cycles) : 0.0; }
+};
+
 void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
-                  const std::vector<LogRow>& rows, uint64_t saturated, uint64_t stale) {
+                  const std::vector<LogRow>& rows, uint64_t saturated, uint64_t stale,
+                  const LagFigures& lag) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write summary " + path);
   out.precision(12);
   out << "{\"cycles\":" << rows.size() << ",\"saturated_cycles\":" << saturated
-      << ",\"tracker_stale_cycles\":" << stale << ",\"windows\":[";
+      << ",\"tracker_stale_cycles\":" << stale << ",\"feedback_lag_periods\":{\"mean\":"
+      << lag.mean() << ",\"max\":" << lag.max << "},\"windows\":[";
   for (size_t w = 0; w < plan.windows.size(); ++w) {
     const PlannedWindow& win = plan.windows[w];
     const Segment& s = program.segments[static_cast<size_t>(win.segment)];
@@ -89,6 +106,32 @@ void writeSummary(const std::string& path, const Plan& plan, const PathProgram& 
         << "],\"radius_m\":" << s.radius << '}';
   }
   out << "]}\n";
+}
+
+std::string faultWordText(uint32_t w) {
+  std::string s;
+  if (w & fault_bit::kWatchdog) s += "watchdog, ";
+  if (w & fault_bit::kDriveFault) s += "drive fault, ";
+  if (w & fault_bit::kEstop) s += "emergency stop, ";
+  return "fault word " + std::to_string(w) + " (" + (s.empty() ? "?" : s.substr(0, s.size() - 2)) +
+         ")";
+}
+
+// What the operator needs after a stop: where the arm was and what was last commanded.
+std::string lastStates(const DriveFeedbackFrame& fb, const DriveCommandFrame& cmd,
+                       const HandshakeInfo& hs, int n) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "  last feedback: sequence " << fb.sequence << " at " << static_cast<double>(fb.emulator_time_ns) * 1e-9
+    << " s, fault word " << fb.fault_word << "\n  joint angles (encoders, rad):";
+  const JointVector q = jointAngles(fb, hs);
+  for (int i = 0; i < n; ++i) s << ' ' << q(i);
+  s << "\n  status:";
+  for (int i = 0; i < n; ++i) s << ' ' << fb.status[static_cast<size_t>(i)];
+  s << "\n  last command: sequence " << cmd.sequence << ", volts:";
+  for (int i = 0; i < n; ++i) s << ' ' << cmd.voltage[static_cast<size_t>(i)];
+  s << '\n';
+  return s.str();
 }
 
 class DriveGuard {
@@ -201,13 +244,30 @@ int runController(const RunOptions& opt) {
 
   std::vector<LogRow> rows(plan.samples.size());
   uint64_t saturated = 0;
+  LagFigures lag;
+  size_t done = 0;  // cycles with their feedback
+  DriveCommandFrame cmd;
   try {
-    DriveCommandFrame cmd;
     cmd.joint_count = n;
     cmd.enable = true;
+    JointVector q_prev = q_motor0;
     for (size_t k = 0; k < plan.samples.size(); ++k) {
       const ReferenceSample& ref = plan.samples[k];
       const JointVector q_m = jointAngles(fb, hs);
+      for (int i = 0; i < n; ++i) {
+        if (std::abs(q_m(i) - q_prev(i)) > cfg.max_joint_speed_rad_s * T) {
+          throw std::runtime_error("joint " + std::to_string(i + 1) + " encoder moved " +
+                                   std::to_string(q_m(i) - q_prev(i)) +
+                                   " rad in one period, beyond limits.max_joint_speed_rad_s "
+                                   "(an encoder jump?)");
+        }
+        if (std::abs(ref.q(i) - q_m(i)) > cfg.max_following_error_rad) {
+          throw std::runtime_error("joint " + std::to_string(i + 1) + " following error " +
+                                   std::to_string(ref.q(i) - q_m(i)) +
+                                   " rad beyond limits.max_following_error_rad");
+        }
+      }
+      q_prev = q_m;
       const JointVector* correction = nullptr;
       switch (law_kind) {
         case ControllerConfig::Law::kConventional:
@@ -288,16 +348,26 @@ int runController(const RunOptions& opt) {
           throw std::runtime_error(std::string("drive error (") + toString(err.code) +
                                    ") after command " + std::to_string(seq) + ": " + err.message);
       }
+      done = k + 1;
+      lag.add(seq, fb.sequence);
+      if (fb.fault_word != 0) {
+        throw std::runtime_error("the drive interface reports " + faultWordText(fb.fault_word));
+      }
       for (int i = 0; i < n; ++i) {
-        if (fb.status[static_cast<size_t>(i)] & (status_bit::kWatchdog | status_bit::kFault)) {
-          throw std::runtime_error("drive " + std::to_string(i + 1) +
-                                   " reports a fault (status 0x" +
+        if (fb.status[static_cast<size_t>(i)] &
+            (status_bit::kWatchdog | status_bit::kFault | status_bit::kEstop)) {
+          throw std::runtime_error("drive " + std::to_string(i + 1) + " reports a fault (status " +
                                    std::to_string(fb.status[static_cast<size_t>(i)]) + ")");
         }
       }
     }
-  } catch (...) {
-    guard.release(++seq);
+  } catch (const std::exception& e) {
+    guard.release(++seq);  // drives off before anything else
+    // Nothing recorded is lost: the cycles run so far, and the last states.
+    std::fprintf(stderr, "hil-controller: drives disabled: %s\n%s", e.what(),
+                 lastStates(fb, cmd, hs, n).c_str());
+    rows.resize(done);
+    if (!opt.log_csv.empty()) writeLog(opt.log_csv, rows, n);
     throw;
   }
   guard.disable(++seq);
@@ -306,11 +376,14 @@ int runController(const RunOptions& opt) {
 
   if (!opt.log_csv.empty()) writeLog(opt.log_csv, rows, n);
   if (!opt.summary_json.empty()) {
-    writeSummary(opt.summary_json, plan, program, rows, saturated, stale_periods);
+    writeSummary(opt.summary_json, plan, program, rows, saturated, stale_periods, lag);
   }
-  std::fprintf(stderr, "hil-controller: %zu cycles, %llu saturated, %llu with a stale tracker\n",
+  std::fprintf(stderr,
+               "hil-controller: %zu cycles, %llu saturated, %llu with a stale tracker, feedback "
+               "lag %.2f periods mean, %llu max\n",
                rows.size(), static_cast<unsigned long long>(saturated),
-               static_cast<unsigned long long>(stale_periods));
+               static_cast<unsigned long long>(stale_periods), lag.mean(),
+               static_cast<unsigned long long>(lag.max));
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "hil/faults/fault_schedule_file.h"
 #include "hil/net/socket_factory.h"
 #include "server/daemon_stats.h"
 #include "server/drive_channel.h"
@@ -84,6 +85,7 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
 EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& opt) {
   if (opt.timing_override) config.timing_mode = *opt.timing_override;
   if (opt.watchdog_override > 0) config.watchdog_periods = opt.watchdog_override;
+  if (!opt.faults_path.empty()) config.faults = loadFaultSchedule(opt.faults_path);
   return config;
 }
 

@@ -23,6 +23,7 @@ struct DaemonOptions {
   // Command-line overrides, applied to every scenario the daemon loads.
   std::optional<TimingMode> timing_override;
   uint32_t watchdog_override = 0;
+  std::string faults_path;  // a fault schedule (YAML) armed in every scenario
 };
 
 EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& options);

@@ -63,6 +63,33 @@ class ClientTest(unittest.TestCase):
         self.assertEqual(self.session.set_payload(0.0), 0.0)
         self.assertEqual(self.session.status().joint_count, 5)
 
+    def test_every_fault_category_can_be_scheduled_from_python(self):
+        kinds = ["channel.loss", "channel.burst_loss", "channel.delay", "channel.jitter",
+                 "channel.reorder", "channel.duplicate", "channel.feedback_delay",
+                 "encoder.stuck", "encoder.jump", "encoder.missed_counts",
+                 "tracker.occlusion", "tracker.noise", "tracker.stale", "tracker.offset",
+                 "drive.fault", "drive.voltage_offset", "drive.stuck_output", "drive.estop",
+                 "plant.payload_drop", "emulator.restart"]
+        # Far in the future, so that the other tests' runs are not disturbed.
+        faults = [{"kind": k, "at_s": 1e5, "duration_s": 0.01} for k in kinds]
+        faults.append({"kind": "encoder.jump", "at_sequence": 10**9, "joint": 5, "counts": -7})
+        faults.append({"kind": "channel.loss", "at_s": 1e5, "duration_s": 0.01,
+                       "period_s": 0.1, "probability": 0.25})
+        try:
+            self.assertEqual(self.session.set_fault_schedule(faults, seed=11), len(faults))
+            self.assertEqual(self.session.status().faults_scheduled, len(faults))
+            with self.assertRaises(hil_arm.SessionError) as e:
+                self.session.set_fault_schedule([{"kind": "encoder.stuck", "joint": 6}])
+            self.assertEqual(e.exception.code, "ERROR_CODE_OUT_OF_RANGE")
+            self.assertIn("joint", str(e.exception))
+            with self.assertRaises(hil_arm.SessionError) as e:
+                self.session.set_fault_schedule([{"kind": "drive.melt"}])
+            self.assertEqual(e.exception.code, "ERROR_CODE_UNIMPLEMENTED")
+            # A refused schedule leaves the one before it armed.
+            self.assertEqual(self.session.status().faults_scheduled, len(faults))
+        finally:
+            self.assertEqual(self.session.set_fault_schedule([]), 0)
+
     def test_no_daemon_is_a_timeout_not_a_hang(self):
         c = hil_arm.SessionClient(f"ipc://{self.tmp}/nobody", timeout_s=0.3)
         t0 = time.monotonic()

@@ -120,18 +120,28 @@ class SessionClient:
         r.load_scenario.emulator_config_path = emulator_config_path
         return self.call(r).scenario
 
-    def set_fault_schedule(self, faults=(), seed=0):
-        """`faults`: dicts of FaultSpec fields. The catalogue is empty for now: any fault is
-        refused with ERROR_CODE_UNIMPLEMENTED; an empty schedule clears it."""
+    _FAULT_TIMING = ("kind", "at_s", "at_sequence", "duration_s", "period_s")
+
+    def set_fault_schedule(self, faults=(), seed=1):
+        """Arms a fault schedule; an empty one clears it. Each fault is a dict written as
+        in the YAML files: {"kind": "channel.loss", "at_s": 1.0, "duration_s": 0.05,
+        "probability": 1.0} (or "at_sequence": N; "period_s" repeats it); any other key is
+        one of the kind's parameters (hilctl faults --list). The daemon checks everything
+        and refuses with a SessionError naming the fault and the key. Returns the number
+        of faults scheduled."""
         r = session_pb2.SessionRequest()
         r.set_fault_schedule.seed = seed
         for f in faults:
             spec = r.set_fault_schedule.faults.add()
+            spec.kind = f["kind"]
+            if "at_s" in f:
+                spec.at_time_ns = int(round(f["at_s"] * 1e9))
+            spec.at_sequence = int(f.get("at_sequence", 0))
+            spec.duration_s = float(f.get("duration_s", 0.0))
+            spec.period_s = float(f.get("period_s", 0.0))
             for k, v in f.items():
-                if k == "parameters":
-                    spec.parameters.update(v)
-                else:
-                    setattr(spec, k, v)
+                if k not in self._FAULT_TIMING:
+                    spec.parameters[k] = float(v)
         return self.call(r).fault_schedule.scheduled
 
     def start_recording(self, path):
