@@ -107,7 +107,8 @@ bool EmulatorCore::validate(const DriveCommandFrame& c, WireError& error) const 
 void EmulatorCore::latch(const DriveCommandFrame& c) {
   last_sequence_ = c.sequence;
   received_ = c;
-  received_this_period_ = true;
+  received_valid_ = true;
+  received_for_step_ = state_.step;
   const CommandFate fate = faults_.onCommand(c.sequence, state_.time_ns);
   if (fate.lost) {
     ++counters_.commands_lost;
@@ -200,7 +201,7 @@ void EmulatorCore::beginSession() {
   missed_periods_ = 0;
   fresh_command_ = false;
   command_ = DriveCommandFrame{};
-  received_this_period_ = false;
+  received_valid_ = false;
   enabled_ = false;
   clearChannel();
   success_.clear();
@@ -236,7 +237,6 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
   input_.force_link = wrench_.link;
   input_.force_point = wrench_.point_in_link;
   recordTruthAndFeedback(plant_.step(input_, state_));
-  received_this_period_ = false;
   return *delivered_;
 }
 

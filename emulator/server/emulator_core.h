@@ -76,7 +76,7 @@ class EmulatorCore {
   const DriveCommandFrame& appliedCommand() const { return command_; }
   // The command that arrived for the last period, if one did.
   const DriveCommandFrame& receivedCommand() const { return received_; }
-  bool commandReceived() const { return received_this_period_; }
+  bool commandReceived() const { return received_valid_ && received_for_step_ + 1 == state_.step; }
 
   // Replaces the fault schedule (re-armed: it runs from the current time's triggers).
   bool setFaultSchedule(const FaultSchedule& schedule, WireError& error);
@@ -153,7 +153,8 @@ class EmulatorCore {
   uint64_t arrivals_ = 0;
   uint64_t last_delivered_sequence_ = 0;
   DriveCommandFrame received_;
-  bool received_this_period_ = false;
+  bool received_valid_ = false;
+  uint64_t received_for_step_ = 0;  // the step of the period it arrived for
   FaultInjector faults_;
   // Faults latched at the drives.
   std::array<bool, kMaxJoints> drive_fault_{};

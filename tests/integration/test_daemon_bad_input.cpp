@@ -13,45 +13,12 @@
 #include <fstream>
 
 #include "daemon_fixture.h"
+#include "raw_drive_peer.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil::test {
 namespace {
-
-class RawDrivePeer {
- public:
-  RawDrivePeer(zmq::context_t& ctx, const std::string& endpoint)
-      : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits())) {
-    socket_.connect(endpoint);
-  }
-  void send(std::span<const uint8_t> bytes) {
-    socket_.send(zmq::buffer(bytes.data(), bytes.size()));
-  }
-  void sendRaw(const std::string& bytes) { socket_.send(zmq::buffer(bytes)); }
-  // The next message from the emulator, decoded; fails the test on a timeout.
-  EmulatorMessageKind receive(DriveFeedbackFrame& f, WireError& e, HandshakeInfo& h) {
-    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-    if (zmq::poll(&item, 1, std::chrono::milliseconds(3000)) == 0) {
-      ADD_FAILURE() << "no reply within 3 s";
-      return EmulatorMessageKind::kInvalid;
-    }
-    zmq::message_t m;
-    (void)socket_.recv(m);
-    return codec_.decodeEmulatorMessage(m.data(), m.size(), f, h, e);
-  }
-  ErrorCode expectError() {
-    DriveFeedbackFrame f;
-    WireError e;
-    HandshakeInfo h;
-    EXPECT_EQ(receive(f, e, h), EmulatorMessageKind::kError);
-    return e.code;
-  }
-  DriveCodec codec_;
-
- private:
-  zmq::socket_t socket_;
-};
 
 DriveCommandFrame cmd(uint64_t seq, int joints = 5) {
   DriveCommandFrame c;

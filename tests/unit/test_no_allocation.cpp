@@ -12,6 +12,7 @@
 #include "control/disturbance_observer.h"
 #include "control/dual_position_feedback.h"
 #include "control/semi_closed_loop.h"
+#include "hil/faults/fault_catalogue.h"
 #include "hil/wire/drive_codec.h"
 #include "model/rigid_body_model.h"
 #include "sensing/tracker_joint_sensor.h"
@@ -78,6 +79,26 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
   emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
   core.setPayload(2.2);
   core.reset({});
+  // With the faults that leave the drives on active in the counted cycles: their draws
+  // and delivery queues are fixed-size too.
+  {
+    std::vector<FaultSpecText> f;
+    for (const char* kind : {"channel.jitter", "channel.reorder", "channel.duplicate",
+                             "channel.feedback_delay", "tracker.noise", "tracker.offset",
+                             "tracker.stale", "encoder.missed_counts", "drive.voltage_offset",
+                             "drive.stuck_output", "encoder.jump"}) {
+      FaultSpecText s;
+      s.kind = kind;
+      s.at_time_ns = 60'000'000;
+      s.duration_s = 0.02;
+      s.period_s = 0.1;
+      f.push_back(s);
+    }
+    FaultSchedule schedule;
+    WireError e;
+    ASSERT_TRUE(makeFaultSchedule({3, f}, schedule, e)) << e.message;
+    ASSERT_TRUE(core.setFaultSchedule(schedule, e)) << e.message;
+  }
   const ctl::ControllerConfig cfg =
       ctl::loadControllerConfig(src + "/configs/controller/dobdpf_conventional.yaml");
   const ctl::RigidBodyModel model(cfg.robot);

@@ -1,0 +1,65 @@
+#pragma once
+// A drive-channel peer for tests: sends raw bytes or encoded frames, decodes replies.
+#include <gtest/gtest.h>
+
+#include <span>
+#include <string>
+#include <zmq.hpp>
+
+#include "hil/net/socket_factory.h"
+#include "hil/wire/drive_codec.h"
+
+namespace hil::test {
+
+class RawDrivePeer {
+ public:
+  RawDrivePeer(zmq::context_t& ctx, const std::string& endpoint)
+      : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits())) {
+    socket_.connect(endpoint);
+  }
+  void send(std::span<const uint8_t> bytes) {
+    socket_.send(zmq::buffer(bytes.data(), bytes.size()));
+  }
+  void sendRaw(const std::string& bytes) { socket_.send(zmq::buffer(bytes)); }
+  // The next message from the emulator, decoded; fails the test on a timeout.
+  EmulatorMessageKind receive(DriveFeedbackFrame& f, WireError& e, HandshakeInfo& h) {
+    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+    if (zmq::poll(&item, 1, std::chrono::milliseconds(3000)) == 0) {
+      ADD_FAILURE() << "no reply within 3 s";
+      return EmulatorMessageKind::kInvalid;
+    }
+    zmq::message_t m;
+    (void)socket_.recv(m);
+    return codec_.decodeEmulatorMessage(m.data(), m.size(), f, h, e);
+  }
+  ErrorCode expectError() {
+    DriveFeedbackFrame f;
+    WireError e;
+    HandshakeInfo h;
+    EXPECT_EQ(receive(f, e, h), EmulatorMessageKind::kError);
+    return e.code;
+  }
+  // Hello, the handshake and the first feedback.
+  bool hello(const std::string& name) {
+    HelloInfo hello;
+    hello.client_name = name;
+    send(codec_.encodeHello(hello));
+    DriveFeedbackFrame f;
+    WireError e;
+    HandshakeInfo h;
+    return receive(f, e, h) == EmulatorMessageKind::kHandshake &&
+           receive(f, e, h) == EmulatorMessageKind::kFeedback;
+  }
+  // One lockstep period: the command out, its feedback (or error) back.
+  EmulatorMessageKind step(const DriveCommandFrame& c, DriveFeedbackFrame& f, WireError& e) {
+    HandshakeInfo h;
+    send(codec_.encodeCommand(c));
+    return receive(f, e, h);
+  }
+  DriveCodec codec_;
+
+ private:
+  zmq::socket_t socket_;
+};
+
+}  // namespace hil::test

@@ -1,0 +1,253 @@
+// Fault injection on the real daemon, one test per fault category, each with the
+// reaction it defines and a recording that misses no period: drive channel (the
+// controller rides through; the run replays bit for bit under the same seed),
+// encoders (a jump stops the controller), tracker (the DPF falls back to the
+// semi-closed loop), drives (a drive fault stops the controller and stays latched until
+// an explicit reset), plant (payload drop, restart), and the watchdog's reaction time.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "daemon_fixture.h"
+#include "hil/v1/session.pb.h"
+#include "hilctl/recording_reader.h"
+#include "raw_drive_peer.h"
+
+namespace hil::test {
+namespace {
+
+const std::string kBin = HIL_BIN_DIR;
+const std::string kSrc = HIL_SOURCE_DIR;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Faults : public DaemonFixture {
+ protected:
+  std::string dir() const {
+    const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-faults";
+    std::filesystem::create_directories(d);
+    return d;
+  }
+  std::vector<std::string> extraArgs() const override {
+    return {"--record", dir() + "/" + name() + ".hilrec"};
+  }
+  static std::string name() {
+    return ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  }
+  std::string recording() const { return dir() + "/" + name() + ".hilrec"; }
+  // The schedule goes in as YAML through hilctl, as a user would.
+  void schedule(const std::string& yaml) {
+    const std::string file = dir() + "/" + name() + ".yaml";
+    std::ofstream(file) << yaml;
+    const std::string out = dir() + "/" + name() + "-hilctl.out";
+    ASSERT_EQ(hilctl({"faults", file}, out), 0) << slurp(out);
+  }
+  int hilctl(const std::vector<std::string>& args, const std::string& out) {
+    std::vector<std::string> argv{kBin + "/hilctl", "--emulator", session_, "--json"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return ChildProcess::start(argv, out).wait(std::chrono::minutes(2)).value_or(-1);
+  }
+  // hil-controller on the short test move; returns its exit code.
+  int controller(const std::string& log, std::vector<std::string> extra = {}) {
+    std::vector<std::string> argv{kBin + "/hil-controller", "--drive", drive_,       "--program",
+                                  kSrc + "/tests/data/short_move.yaml", "--summary",
+                                  dir() + "/" + name() + ".json"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return ChildProcess::start(argv, log).wait(std::chrono::minutes(2)).value_or(-1);
+  }
+  nlohmann::json summary() const {
+    return nlohmann::json::parse(slurp(dir() + "/" + name() + ".json"));
+  }
+  // Every period the daemon ran is in the recording, in order, none twice.
+  void expectRecordingComplete(net::SessionClient& s, uint64_t at_least = 500) {
+    v1::SessionRequest snap;
+    snap.mutable_telemetry_snapshot();
+    const uint64_t periods = s.call(snap).telemetry_snapshot().latest().sequence();
+    v1::SessionRequest stop;
+    stop.mutable_stop_recording();
+    s.call(stop);
+    client::RecordingReader r(recording());
+    v1::RecordingEntry e;
+    uint64_t last = 0, count = 0;
+    bool gap = false;
+    while (r.next(e)) {
+      if (!e.has_period()) continue;
+      gap = gap || e.period().sequence() != last + 1;
+      last = e.period().sequence();
+      ++count;
+    }
+    EXPECT_FALSE(gap);
+    EXPECT_FALSE(r.truncated());
+    EXPECT_GE(periods, at_least);
+    EXPECT_EQ(count, periods) << "frames missing from the recording";
+  }
+};
+
+TEST_F(Faults, DriveChannelFaultsTheControllerRidesThroughAndTheRunReplaysBitIdentical) {
+  net::SessionClient s(ctx_, session_);
+  s.reset();
+  schedule(R"(seed: 42
+faults:
+  - {kind: channel.loss, at_s: 0.2, duration_s: 0.2, probability: 0.3}
+  - {kind: channel.burst_loss, at_s: 0.4, duration_s: 0.2, p_good_to_bad: 0.05, p_bad_to_good: 0.3}
+  - {kind: channel.delay, at_s: 0.6, duration_s: 0.1, periods: 2}
+  - {kind: channel.jitter, at_s: 0.7, duration_s: 0.1, max_periods: 3}
+  - {kind: channel.reorder, at_s: 0.8, duration_s: 0.1, probability: 0.3}
+  - {kind: channel.duplicate, at_s: 0.9, duration_s: 0.1, probability: 0.5}
+  - {kind: channel.feedback_delay, at_s: 0.3, duration_s: 0.02, period_s: 0.2, periods: 3, jitter_periods: 2}
+)");
+  const std::string log = dir() + "/" + name() + "-controller.log";
+  ASSERT_EQ(controller(log), 0) << slurp(log);
+  const auto st = s.status();
+  EXPECT_GT(st.commands_lost(), 30u);
+  EXPECT_GT(st.stale_deliveries(), 10u);
+  EXPECT_EQ(st.watchdog_trips(), 0u);
+  EXPECT_GE(summary()["feedback_lag_periods"]["max"].get<int>(), 3) << "latency is visible";
+  expectRecordingComplete(s);
+  // Same seed, same commands: the same faults, bit for bit.
+  const std::string out = dir() + "/" + name() + "-replay.out";
+  ASSERT_EQ(hilctl({"replay", recording(), "--out", dir() + "/replay-" + name()}, out), 0)
+      << slurp(out);
+  EXPECT_NE(slurp(out).find("\"bit_identical\":true"), std::string::npos) << slurp(out);
+}
+
+TEST_F(Faults, AnEncoderJumpStopsTheControllerWithItsDrivesDisabled) {
+  net::SessionClient s(ctx_, session_);
+  s.reset();
+  // 5e6 counts: 0.3 rad at joint 2 in one period, far beyond any motion of the arm.
+  schedule(R"(seed: 1
+faults:
+  - {kind: encoder.missed_counts, at_s: 0.1, duration_s: 0.2, joint: 3, fraction: 0.2}
+  - {kind: encoder.stuck, at_s: 0.3, duration_s: 0.05, joint: 4}
+  - {kind: encoder.jump, at_sequence: 600, joint: 2, counts: 5000000}
+)");
+  const std::string log = dir() + "/" + name() + "-controller.log";
+  EXPECT_EQ(controller(log), 1);
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("joint 2 encoder moved"), std::string::npos) << text;
+  EXPECT_NE(text.find("drives disabled"), std::string::npos) << text;
+  EXPECT_NE(text.find("last feedback: sequence 600"), std::string::npos) << text;
+  EXPECT_FALSE(s.status().drives_enabled());
+  expectRecordingComplete(s);
+}
+
+TEST_F(Faults, TrackerOcclusionAndStaleSamplesSendTheDpfToTheSemiClosedLoop) {
+  net::SessionClient s(ctx_, session_);
+  s.reset();
+  schedule(R"(faults:
+  - {kind: tracker.occlusion, at_s: 0.3, duration_s: 0.15, tracker: 1}
+  - {kind: tracker.stale, at_s: 0.7, duration_s: 0.1, tracker: 1}
+  - {kind: tracker.noise, at_s: 0.9, duration_s: 0.1, std_m: 0.0002}
+)");
+  const std::string log = dir() + "/" + name() + "-controller.log";
+  ASSERT_EQ(controller(log, {"-c", kSrc + "/configs/controller/dobdpf_tracker_dpf.yaml"}), 0)
+      << slurp(log);
+  // Stale 50 ms after the last good sample: about 100 + 50 cycles.
+  const int stale = summary()["tracker_stale_cycles"].get<int>();
+  EXPECT_GT(stale, 120);
+  EXPECT_LT(stale, 200);
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("tracker stale at"), std::string::npos) << text;
+  EXPECT_NE(text.find("tracker back at"), std::string::npos) << text;
+  expectRecordingComplete(s);
+}
+
+TEST_F(Faults, ADriveFaultStopsTheControllerAndStaysLatchedUntilAnExplicitReset) {
+  net::SessionClient s(ctx_, session_);
+  s.reset();
+  schedule(R"(faults:
+  - {kind: drive.voltage_offset, at_s: 0.1, duration_s: 0.2, joint: 1, volts: 0.2}
+  - {kind: drive.fault, at_sequence: 500, duration_s: 0.01, joint: 3}
+)");
+  const std::string log = dir() + "/" + name() + "-controller.log";
+  EXPECT_EQ(controller(log), 1);
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("fault word 2 (drive fault)"), std::string::npos) << text;
+  EXPECT_EQ(s.status().fault_word(), 2u) << "latched after the fault's window";
+  // A new controller session does not clear it; the fault-reset bit does.
+  RawDrivePeer peer(ctx_, drive_);
+  ASSERT_TRUE(peer.hello("resetter"));
+  DriveFeedbackFrame f;
+  WireError e;
+  DriveCommandFrame c;
+  c.joint_count = 5;
+  // Past the fault's 10 ms window (a reset while the cause lasts does not clear it).
+  for (c.sequence = 1; c.sequence <= 20; ++c.sequence) {
+    ASSERT_EQ(peer.step(c, f, e), EmulatorMessageKind::kFeedback);
+    EXPECT_EQ(f.fault_word, fault_bit::kDriveFault);
+  }
+  c.fault_reset = true;
+  ASSERT_EQ(peer.step(c, f, e), EmulatorMessageKind::kFeedback);
+  EXPECT_EQ(f.fault_word, 0u);
+  EXPECT_EQ(f.status[2] & status_bit::kFault, 0u);
+  expectRecordingComplete(s);
+}
+
+TEST_F(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
+  net::SessionClient s(ctx_, session_);
+  s.setPayload(2.2);
+  s.reset();
+  schedule(R"(faults:
+  - {kind: plant.payload_drop, at_s: 0.3}
+  - {kind: emulator.restart, at_sequence: 800}
+)");
+  const std::string log = dir() + "/" + name() + "-controller.log";
+  EXPECT_EQ(controller(log), 1);
+  const std::string text = slurp(log);
+  EXPECT_NE(text.find("not-connected"), std::string::npos) << text;
+  EXPECT_NE(text.find("restarted"), std::string::npos) << text;
+  const auto st = s.status();
+  EXPECT_EQ(st.restarts(), 1u);
+  EXPECT_EQ(st.payload_kg(), 0.0);
+  EXPECT_FALSE(st.controller_connected());
+  EXPECT_FALSE(st.drives_enabled());
+  expectRecordingComplete(s);
+  client::RecordingReader r(recording());
+  v1::RecordingEntry e;
+  int restarts = 0;
+  while (r.next(e)) restarts += e.has_drive() && e.drive().kind() == v1::DriveEvent::KIND_RESTART;
+  EXPECT_EQ(restarts, 1);
+}
+
+TEST_F(Faults, WatchdogReactsWithinItsLimitInLockstep) {
+  net::SessionClient s(ctx_, session_);
+  s.reset();
+  schedule(R"(faults:
+  - {kind: channel.loss, at_sequence: 100, duration_s: 0.05, probability: 1.0}
+)");
+  RawDrivePeer peer(ctx_, drive_);
+  ASSERT_TRUE(peer.hello("watchdog-test"));
+  DriveFeedbackFrame f;
+  WireError e;
+  DriveCommandFrame c;
+  c.joint_count = 5;
+  c.enable = true;
+  int first_lost = -1, reaction = -1;
+  for (int k = 1; k <= 200 && reaction < 0; ++k) {
+    c.sequence = static_cast<uint64_t>(k);
+    ASSERT_EQ(peer.step(c, f, e), EmulatorMessageKind::kFeedback) << e.message;
+    if (first_lost < 0 && f.sequence != c.sequence) first_lost = k;
+    if (f.fault_word & fault_bit::kWatchdog) reaction = k - first_lost + 1;
+  }
+  ASSERT_EQ(first_lost, 100);
+  const auto st = s.status();
+  // watchdog_periods: 20 in the default config; the figure the note quotes.
+  std::fprintf(stderr, "watchdog reaction: %d periods (limit 20)\n", reaction);
+  EXPECT_GE(reaction, 1);
+  EXPECT_LE(reaction, 21);
+  EXPECT_EQ(st.watchdog_trips(), 1u);
+  EXPECT_LT(st.command_success_rate(), 0.85);
+  EXPECT_FALSE(st.controller_connected()) << "a tripped watchdog ends the lease";
+  expectRecordingComplete(s, 100);
+}
+
+}  // namespace
+}  // namespace hil::test
