@@ -36,6 +36,21 @@ target_compile_options(hil_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 
 add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# The libFuzzer build (scripts/fuzz.sh): clang, coverage on everything it compiles, only
+# the protocol, the shared library and the fuzz target.
+option(HIL_FUZZ "Build only the libFuzzer target of the decode-and-validate path (clang)" OFF)
+if(HIL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HIL_FUZZ needs clang: cmake -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(proto)
+  add_subdirectory(common)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 enable_testing()
 add_subdirectory(proto)
 add_subdirectory(common)

@@ -2,6 +2,7 @@
 # their protobuf convert layer, socket set-up, the session client, the robot description
 # loader and config/YAML helpers. The three never include each other's headers.
 add_library(hil_common STATIC
+  hil/wire/command_check.cpp
   hil/wire/drive_codec.cpp
   hil/wire/drive_convert.cpp
   hil/wire/error_code.cpp

@@ -5,6 +5,7 @@
 
 #include "config/as_built.h"
 #include "hil/util/config_error.h"
+#include "hil/wire/command_check.h"
 
 namespace hil::emu {
 EmulatorCore::EmulatorCore(const EmulatorConfig& config)
@@ -76,32 +77,7 @@ HandshakeInfo EmulatorCore::handshake() const {
 }
 
 bool EmulatorCore::validate(const DriveCommandFrame& c, WireError& error) const {
-  if (c.joint_count != dof()) {
-    error = {ErrorCode::kWrongJointCount, "command has " + std::to_string(c.joint_count) +
-                                              " voltages, the robot has " + std::to_string(dof()) +
-                                              " joints"};
-    return false;
-  }
-  for (int i = 0; i < c.joint_count; ++i) {
-    const double v = c.voltage[static_cast<size_t>(i)];
-    if (!std::isfinite(v)) {
-      error = {ErrorCode::kNotFinite,
-               "voltage of joint " + std::to_string(i + 1) + " is not finite"};
-      return false;
-    }
-    if (std::abs(v) > config_.command_range_v) {
-      error = {ErrorCode::kOutOfRange, "voltage of joint " + std::to_string(i + 1) + " is " +
-                                           std::to_string(v) + " V, outside +-" +
-                                           std::to_string(config_.command_range_v) + " V"};
-      return false;
-    }
-  }
-  if (c.sequence <= last_sequence_) {
-    error = {ErrorCode::kStaleSequence, "sequence " + std::to_string(c.sequence) +
-                                            " is not newer than " + std::to_string(last_sequence_)};
-    return false;
-  }
-  return true;
+  return checkCommand(c, dof(), config_.command_range_v, last_sequence_, error);
 }
 
 void EmulatorCore::latch(const DriveCommandFrame& c) {
