@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
   app.add_option("--tracker-calibration", opt.tracker_calibration,
                  "tracker HTMs (from `hilctl experiment calibrate`) for the tracker-fed laws")
       ->check(CLI::ExistingFile);
+  app.add_option("--curve-key", opt.curve_key, "this controller's CURVE key pair (hilctl keygen)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--server-key", opt.server_key, "the drive interface's public key (NAME.pub)")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
     return hil::ctl::runController(opt);

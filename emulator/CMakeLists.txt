@@ -12,7 +12,8 @@ add_library(hil_emulator_core STATIC
   server/session_channel.cpp
   server/daemon.cpp
   server/recorder.cpp
-  server/telemetry.cpp)
+  server/telemetry.cpp
+  server/zap_handler.cpp)
 target_include_directories(hil_emulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hil_emulator_core SYSTEM PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_compile_definitions(hil_emulator_core PUBLIC ${BULLET_DEFINITIONS})

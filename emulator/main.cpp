@@ -56,6 +56,12 @@ int main(int argc, char** argv) {
   app.add_option("--faults", opt.faults_path,
                  "a fault schedule (YAML, see hilctl faults --list) armed at every reset")
       ->check(CLI::ExistingFile);
+  app.add_option("--curve-key", opt.curve_key_path,
+                 "this daemon's CURVE key pair (hilctl keygen); required off loopback")
+      ->check(CLI::ExistingFile);
+  app.add_option("--allow", opt.allow_path,
+                 "allow-list of client public keys (one per line); others are refused")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGTERM, onSignal);
@@ -65,6 +71,7 @@ int main(int argc, char** argv) {
     if (mode == "realtime") opt.timing_override = hil::TimingMode::kRealtime;
     opt.watchdog_override = watchdog;
     opt.config_path = config_path;
+    hil::emu::checkAccessControl(opt);
     const hil::emu::EmulatorConfig config =
         hil::emu::applyOverrides(hil::emu::loadEmulatorConfig(config_path), opt);
     if (sessionEndpointAnswers(opt.session_endpoint)) {

@@ -33,7 +33,8 @@ add_executable(hil_integration_tests
   integration/test_daemon_bad_input.cpp
   integration/test_circle_experiment.cpp
   integration/test_recording_and_telemetry.cpp
-  integration/test_fault_injection.cpp)
+  integration/test_fault_injection.cpp
+  integration/test_access_control.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

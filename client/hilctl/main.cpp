@@ -12,6 +12,7 @@
 #include <zmq.hpp>
 
 #include "hil/faults/fault_schedule_file.h"
+#include "hil/net/curve_keys.h"
 #include "hil/net/session_client.h"
 #include "hil/wire/fault_convert.h"
 #include "hil/util/child_process.h"
@@ -85,6 +86,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--json", as_json, "print one JSON object");
   app.add_option("--timeout-ms", timeout_ms, "reply timeout")->capture_default_str();
+  std::string curve_key, server_key;
+  app.add_option("--curve-key", curve_key, "CURVE: your key pair (from hilctl keygen)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--server-key", server_key, "CURVE: the daemon's public key (NAME.pub)")
+      ->check(CLI::ExistingFile);
 
   auto* status = app.add_subcommand("status", "daemon status and counters");
   auto* reset = app.add_subcommand("reset", "put the arm at rest at a joint configuration");
@@ -137,6 +143,10 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   record_export->add_option("--csv", csv_path, "CSV file to write")->required();
+  auto* keygen = app.add_subcommand(
+      "keygen", "make a CURVE key pair: NAME.key (keep it) and NAME.pub (give it away)");
+  std::string keygen_name;
+  keygen->add_option("name", keygen_name, "file name without extension")->required();
   auto* replay = app.add_subcommand(
       "replay",
       "feed a lockstep recording's commands to a fresh daemon; exit 1 unless every "
@@ -275,8 +285,22 @@ int main(int argc, char** argv) {
       }
       return r.ok() ? 0 : 1;
     }
+    if (*keygen) {
+      hil::net::writeCurveKeyFiles(keygen_name, hil::net::generateCurveKeyPair());
+      const auto k = hil::net::loadCurveKeyFile(keygen_name + ".key");
+      std::printf("%s\n", as_json ? json{{"key_file", keygen_name + ".key"},
+                                          {"public_file", keygen_name + ".pub"},
+                                          {"public", k.public_z85}}
+                                         .dump()
+                                         .c_str()
+                                  : ("wrote " + keygen_name + ".key (secret, 0600) and " +
+                                     keygen_name + ".pub (public: " + k.public_z85 + ")")
+                                        .c_str());
+      return 0;
+    }
     zmq::context_t ctx(1);
-    hil::net::SessionClient session(ctx, endpoint, std::chrono::milliseconds(timeout_ms));
+    hil::net::SessionClient session(ctx, endpoint, std::chrono::milliseconds(timeout_ms),
+                                    hil::net::curveClient(curve_key, server_key));
     if (*scenario) {
       hil::v1::SessionRequest req;
       req.mutable_load_scenario()->set_emulator_config_path(
@@ -308,7 +332,8 @@ int main(int argc, char** argv) {
       if (as_json) {
         std::printf("%s\n", statusJson(s).dump().c_str());
       } else {
-        for (const auto& [k, v] : statusJson(s).items())
+        const json j = statusJson(s);  // items() does not keep a temporary alive
+        for (const auto& [k, v] : j.items())
           std::printf("%-20s %s\n", k.c_str(), v.dump().c_str());
       }
     } else if (*reset) {

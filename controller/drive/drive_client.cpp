@@ -6,8 +6,9 @@
 
 namespace hil::ctl {
 
-DriveClient::DriveClient(zmq::context_t& ctx, const std::string& endpoint)
-    : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits())) {
+DriveClient::DriveClient(zmq::context_t& ctx, const std::string& endpoint,
+                         const net::Security& security)
+    : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)) {
   socket_.connect(endpoint);
 }
 

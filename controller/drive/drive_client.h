@@ -5,6 +5,7 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil::ctl {
@@ -13,7 +14,7 @@ enum class ReceiveStatus { kFeedback, kTimeout, kError };
 
 class DriveClient {
  public:
-  DriveClient(zmq::context_t& ctx, const std::string& endpoint);
+  DriveClient(zmq::context_t& ctx, const std::string& endpoint, const net::Security& security = {});
   // Hello -> Handshake; throws std::runtime_error on refusal or timeout.
   HandshakeInfo connect(const std::string& client_name, std::chrono::milliseconds timeout);
   // Waits for feedback; in realtime, then takes any newer frames already queued, so that

@@ -14,6 +14,7 @@
 #include "control/dual_position_feedback.h"
 #include "control/semi_closed_loop.h"
 #include "drive/drive_client.h"
+#include "hil/net/curve_keys.h"
 #include "drive/joint_angles.h"
 #include "model/dh_kinematics.h"
 #include "model/rigid_body_model.h"
@@ -168,7 +169,7 @@ int runController(const RunOptions& opt) {
   const PaperIk ik(kin);
 
   zmq::context_t ctx(1);
-  DriveClient drive(ctx, opt.drive_endpoint);
+  DriveClient drive(ctx, opt.drive_endpoint, net::curveClient(opt.curve_key, opt.server_key));
   const auto timeout =
       std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
   const HandshakeInfo hs = drive.connect(opt.name, timeout);

@@ -15,6 +15,8 @@ struct RunOptions {
   std::string name = "hil-controller";
   double dpf_tau_s = 0.0;           // > 0: overrides the config's dob.dpf_tau_s (for tau sweeps)
   std::string tracker_calibration;  // non-empty: overrides the config's tracker: calibration
+  std::string curve_key;            // CURVE: this controller's key pair and
+  std::string server_key;           // the drive interface's public key (off loopback)
 };
 
 // Returns the exit code; prints the reason of a failure on stderr.

@@ -9,11 +9,13 @@
 #include <memory>
 
 #include "hil/faults/fault_schedule_file.h"
+#include "hil/net/curve_keys.h"
 #include "hil/net/socket_factory.h"
 #include "server/daemon_stats.h"
 #include "server/drive_channel.h"
 #include "server/emulator_core.h"
 #include "server/session_channel.h"
+#include "server/zap_handler.h"
 
 namespace hil::emu {
 namespace {
@@ -59,15 +61,18 @@ struct Scenario {
 };
 
 Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
-                       const std::string& config_path, const DaemonOptions& opt) {
+                       const std::string& config_path, const DaemonOptions& opt,
+                       const net::Security& security) {
   Scenario s;
   s.config_path = config_path;
   s.core = std::make_unique<EmulatorCore>(config);
   removeStaleIpc(opt.drive_endpoint);
   removeStaleIpc(opt.telemetry_endpoint);
   s.telemetry = std::make_unique<Telemetry>(ctx, opt.telemetry_endpoint, *s.core, config_path,
-                                            config.watchdog_periods, opt.telemetry_batch);
-  s.drive = std::make_unique<DriveChannel>(ctx, opt.drive_endpoint, *s.core, *s.telemetry);
+                                            config.watchdog_periods, opt.telemetry_batch,
+                                            security);
+  s.drive =
+      std::make_unique<DriveChannel>(ctx, opt.drive_endpoint, *s.core, *s.telemetry, security);
   // Block on the drive socket in lockstep (a poll over both sockets costs more system
   // calls per cycle); session requests are then served between drive messages, or
   // within 10 ms when no controller runs.
@@ -82,6 +87,23 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
 
 }  // namespace
 
+void checkAccessControl(const DaemonOptions& opt) {
+  if (!opt.curve_key_path.empty() && opt.allow_path.empty()) {
+    throw std::runtime_error("--curve-key needs --allow (the clients' public keys)");
+  }
+  if (opt.curve_key_path.empty() && !opt.allow_path.empty()) {
+    throw std::runtime_error("--allow needs --curve-key (the daemon's own key pair)");
+  }
+  if (!opt.curve_key_path.empty()) return;
+  for (const auto* e : {&opt.drive_endpoint, &opt.session_endpoint, &opt.telemetry_endpoint}) {
+    if (!e->empty() && !net::isLoopback(*e)) {
+      throw std::runtime_error("endpoint " + *e +
+                               " is not on loopback: strangers could reach the drives. Give "
+                               "--curve-key and --allow (hilctl keygen makes the keys)");
+    }
+  }
+}
+
 EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& opt) {
   if (opt.timing_override) config.timing_mode = *opt.timing_override;
   if (opt.watchdog_override > 0) config.watchdog_periods = opt.watchdog_override;
@@ -93,10 +115,21 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
   zmq::context_t ctx(1);
   removeStaleIpc(opt.session_endpoint);
   DaemonStats stats;
-  Scenario scenario = serveScenario(ctx, config, opt.config_path, opt);
+  // Access control: CURVE with an allow-list, or open on loopback only.
+  net::Security security;
+  std::unique_ptr<ZapHandler> zap;
+  if (!opt.curve_key_path.empty()) {
+    const net::CurveKeyPair keys = net::loadCurveKeyFile(opt.curve_key_path);
+    zap = std::make_unique<ZapHandler>(ctx, net::loadCurveAllowList(opt.allow_path),
+                                       stats.auth_refused);
+    security.server = net::CurveServer{keys.secret_z85};
+    std::fprintf(stderr, "hil-emulator: CURVE on every endpoint, server key %s\n",
+                 keys.public_z85.c_str());
+  }
+  Scenario scenario = serveScenario(ctx, config, opt.config_path, opt, security);
   if (!opt.record_path.empty()) scenario.telemetry->startRecording(opt.record_path);
   SessionChannel session(ctx, opt.session_endpoint, *scenario.core, *scenario.drive, stats,
-                         *scenario.telemetry);
+                         *scenario.telemetry, security);
   std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
   // A new scenario: checked completely before anything of the old one is let go, so that
   // a broken config leaves the daemon serving the old one. Only without a controller.
@@ -118,7 +151,7 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
     scenario.telemetry->stopRecording();
     scenario.drive.reset();  // unbinds the endpoints before the new scenario binds them
     scenario.telemetry.reset();
-    scenario = serveScenario(ctx, next, path, opt);
+    scenario = serveScenario(ctx, next, path, opt, security);
     session.rebind(*scenario.core, *scenario.drive, *scenario.telemetry);
     reloaded = true;
   });

@@ -24,9 +24,15 @@ struct DaemonOptions {
   std::optional<TimingMode> timing_override;
   uint32_t watchdog_override = 0;
   std::string faults_path;  // a fault schedule (YAML) armed in every scenario
+  // CURVE: the daemon's key pair and the clients' public keys. Required when an endpoint
+  // is not on loopback; with them every endpoint is encrypted and authenticated.
+  std::string curve_key_path;
+  std::string allow_path;
 };
 
 EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& options);
+// Refuses an endpoint off loopback without CURVE keys, and half a key configuration.
+void checkAccessControl(const DaemonOptions& options);
 
 // Returns the process exit code.
 int runDaemon(const EmulatorConfig& config, const DaemonOptions& options, std::atomic<bool>& stop);

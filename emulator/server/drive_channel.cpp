@@ -11,10 +11,10 @@ constexpr auto kLeaseIdle = std::chrono::seconds(1);
 }
 
 DriveChannel::DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
-                           Telemetry& telemetry)
+                           Telemetry& telemetry, const net::Security& security)
     : core_(core),
       telemetry_(telemetry),
-      socket_(net::makeSocket(ctx, zmq::socket_type::router, net::driveLimits())),
+      socket_(net::makeSocket(ctx, zmq::socket_type::router, net::driveLimits(), security)),
       endpoint_(endpoint) {
   net::bindOrThrow(socket_, endpoint, "drive");
 }

@@ -8,6 +8,7 @@
 #include <zmq.hpp>
 
 #include "hil/net/router_peer.h"
+#include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 #include "server/emulator_core.h"
 #include "server/telemetry.h"
@@ -17,7 +18,7 @@ namespace hil::emu {
 class DriveChannel {
  public:
   DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
-               Telemetry& telemetry);
+               Telemetry& telemetry, const net::Security& security = {});
 
   zmq::socket_t& socket() { return socket_; }
   const std::string& endpoint() const { return endpoint_; }

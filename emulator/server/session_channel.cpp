@@ -128,12 +128,12 @@ bool toWrench(const v1::WrenchProfile& p, int64_t now_ns, int dof, WrenchProfile
 
 SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
                                const DriveChannel& drive, const DaemonStats& stats,
-                               Telemetry& telemetry)
+                               Telemetry& telemetry, const net::Security& security)
     : core_(&core),
       drive_(&drive),
       stats_(stats),
       telemetry_(&telemetry),
-      socket_(net::makeSocket(ctx, zmq::socket_type::router, net::sessionLimits())) {
+      socket_(net::makeSocket(ctx, zmq::socket_type::router, net::sessionLimits(), security)) {
   net::bindOrThrow(socket_, endpoint, "session");
 }
 

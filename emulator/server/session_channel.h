@@ -34,7 +34,8 @@ class ScenarioRefused : public std::runtime_error {
 class SessionChannel {
  public:
   SessionChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
-                 const DriveChannel& drive, const DaemonStats& stats, Telemetry& telemetry);
+                 const DriveChannel& drive, const DaemonStats& stats, Telemetry& telemetry,
+                 const net::Security& security = {});
   zmq::socket_t& socket() { return socket_; }
   // Loads the scenario at a path or throws ScenarioRefused; the daemon provides it.
   void setScenarioLoader(std::function<void(const std::string&)> loader) {

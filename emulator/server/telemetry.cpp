@@ -54,7 +54,8 @@ struct Telemetry::Impl {
 };
 
 Telemetry::Telemetry(zmq::context_t& ctx, const std::string& endpoint, const EmulatorCore& core,
-                     std::string config_path, uint32_t watchdog_periods, int batch)
+                     std::string config_path, uint32_t watchdog_periods, int batch,
+                     const net::Security& security)
     : impl_(std::make_unique<Impl>()),
       core_(core),
       endpoint_(endpoint),
@@ -64,7 +65,7 @@ Telemetry::Telemetry(zmq::context_t& ctx, const std::string& endpoint, const Emu
       batch_bytes_(static_cast<size_t>(std::max(1, batch)) * (8192 + 16)) {
   if (!endpoint_.empty()) {
     pub_ = std::make_unique<zmq::socket_t>(
-        net::makeSocket(ctx, zmq::socket_type::pub, net::telemetryLimits()));
+        net::makeSocket(ctx, zmq::socket_type::pub, net::telemetryLimits(), security));
     net::bindOrThrow(*pub_, endpoint_, "telemetry");
   }
 }

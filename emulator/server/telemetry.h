@@ -11,6 +11,8 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "hil/net/socket_factory.h"
+
 #include "hil/wire/error_code.h"
 #include "server/emulator_core.h"
 #include "server/recorder.h"
@@ -23,7 +25,8 @@ class Telemetry {
  public:
   // `endpoint` empty: no stream (recording and snapshots still work).
   Telemetry(zmq::context_t& ctx, const std::string& endpoint, const EmulatorCore& core,
-            std::string config_path, uint32_t watchdog_periods, int batch = 50);
+            std::string config_path, uint32_t watchdog_periods, int batch = 50,
+            const net::Security& security = {});
   ~Telemetry();
 
   // After every period (lockstep and realtime alike).

@@ -23,10 +23,34 @@ class SessionTimeout(RuntimeError):
     pass
 
 
+def read_curve_key_file(path):
+    """(public, secret) Z85 keys of a `hilctl keygen` file (secret None for a .pub)."""
+    keys = {}
+    with open(path) as f:
+        for line in f:
+            name, _, value = line.strip().partition(":")
+            if name in ("public", "secret"):
+                keys[name] = value.strip().encode()
+    if len(keys.get("public", b"")) != 40:
+        raise ValueError(f"{path}: no 40-character Z85 public key")
+    return keys["public"], keys.get("secret")
+
+
 class SessionClient:
-    def __init__(self, endpoint="ipc:///tmp/hil-session", timeout_s=5.0, context=None):
+    def __init__(self, endpoint="ipc:///tmp/hil-session", timeout_s=5.0, context=None,
+                 curve_key_file=None, server_key_file=None):
+        """`curve_key_file` (yours, from hilctl keygen) and `server_key_file` (the daemon's
+        .pub): CURVE, for a daemon off loopback; a key it does not allow times out."""
         self.endpoint = endpoint
         self.timeout_ms = int(timeout_s * 1000)
+        self._curve = None
+        if curve_key_file or server_key_file:
+            if not (curve_key_file and server_key_file):
+                raise ValueError("CURVE needs both curve_key_file and server_key_file")
+            public, secret = read_curve_key_file(curve_key_file)
+            if secret is None:
+                raise ValueError(f"{curve_key_file}: no secret key (a .pub file?)")
+            self._curve = (read_curve_key_file(server_key_file)[0], public, secret)
         self._ctx = context or zmq.Context.instance()
         self._ids = itertools.count(1)
         self._socket = None
@@ -40,6 +64,8 @@ class SessionClient:
         s.setsockopt(zmq.MAXMSGSIZE, 16 << 20)
         s.setsockopt(zmq.RCVHWM, 100)
         s.setsockopt(zmq.SNDHWM, 100)
+        if self._curve:
+            s.curve_serverkey, s.curve_publickey, s.curve_secretkey = self._curve
         s.connect(self.endpoint)
         self._socket = s
 

@@ -1,17 +1,18 @@
 #include "hil/net/session_client.h"
 
+#include "hil/net/curve_keys.h"
 #include "hil/net/socket_factory.h"
 
 namespace hil::net {
 
 SessionClient::SessionClient(zmq::context_t& ctx, std::string endpoint,
-                             std::chrono::milliseconds timeout)
-    : ctx_(ctx), endpoint_(std::move(endpoint)), timeout_(timeout) {
+                             std::chrono::milliseconds timeout, Security security)
+    : ctx_(ctx), endpoint_(std::move(endpoint)), timeout_(timeout), security_(std::move(security)) {
   connect();
 }
 
 void SessionClient::connect() {
-  socket_ = makeSocket(ctx_, zmq::socket_type::dealer, sessionLimits());
+  socket_ = makeSocket(ctx_, zmq::socket_type::dealer, sessionLimits(), security_);
   socket_.connect(endpoint_);
 }
 
@@ -31,7 +32,9 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
     if (left.count() <= 0 || zmq::poll(&item, 1, left) == 0) {
       connect();
       throw SessionTimeout("no reply from the emulator at " + endpoint_ + " within " +
-                           std::to_string(timeout_.count()) + " ms (is hil-emulator running?)");
+                           std::to_string(timeout_.count()) + " ms (is hil-emulator running" +
+                           (isLoopback(endpoint_) ? std::string("?)")
+                                                          : ", and does it allow your CURVE key?)"));
     }
     zmq::message_t msg;
     if (!socket_.recv(msg, zmq::recv_flags::dontwait)) continue;

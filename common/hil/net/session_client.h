@@ -7,6 +7,7 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
 #include "hil/wire/error_code.h"
 
@@ -31,7 +32,8 @@ class SessionRefused : public std::runtime_error {
 class SessionClient {
  public:
   SessionClient(zmq::context_t& ctx, std::string endpoint,
-                std::chrono::milliseconds timeout = std::chrono::milliseconds(3000));
+                std::chrono::milliseconds timeout = std::chrono::milliseconds(3000),
+                Security security = {});
 
   // Sends the request (request_id is filled in) and returns the reply; throws
   // SessionTimeout or SessionRefused.
@@ -53,6 +55,7 @@ class SessionClient {
   zmq::context_t& ctx_;
   std::string endpoint_;
   std::chrono::milliseconds timeout_;
+  Security security_;
   zmq::socket_t socket_;
   uint64_t next_id_ = 1;
 };

@@ -25,8 +25,18 @@ SocketLimits telemetryLimits() {
   return l;
 }
 
-zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits) {
+zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits,
+                         const Security& security) {
   zmq::socket_t s(ctx, type);
+  if (security.server) {
+    s.set(zmq::sockopt::curve_server, 1);
+    s.set(zmq::sockopt::curve_secretkey, security.server->secret_z85);
+    s.set(zmq::sockopt::zap_domain, kZapDomain);
+  } else if (security.client) {
+    s.set(zmq::sockopt::curve_serverkey, security.client->server_public_z85);
+    s.set(zmq::sockopt::curve_publickey, security.client->public_z85);
+    s.set(zmq::sockopt::curve_secretkey, security.client->secret_z85);
+  }
   s.set(zmq::sockopt::linger, 0);
   s.set(zmq::sockopt::maxmsgsize, limits.max_message_bytes);
   s.set(zmq::sockopt::sndhwm, limits.high_water_mark);

@@ -2,6 +2,7 @@
 // Every socket of the project is made here, so that each endpoint gets an explicit
 // maximum message size, bounded high-water marks, LINGER 0 and heartbeats.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <zmq.hpp>
 
@@ -22,7 +23,23 @@ SocketLimits sessionLimits();
 // observer loses batches (PUB never blocks the loop).
 SocketLimits telemetryLimits();
 
-zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits);
+// CURVE: encryption, and the server's ZAP handler authenticates each client key.
+struct CurveServer {
+  std::string secret_z85;
+};
+struct CurveClient {
+  std::string server_public_z85;
+  std::string public_z85;
+  std::string secret_z85;
+};
+struct Security {
+  std::optional<CurveServer> server;  // on bound sockets
+  std::optional<CurveClient> client;  // on connecting sockets
+};
+inline constexpr const char* kZapDomain = "hil";
+
+zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits,
+                         const Security& security = {});
 
 // A throwing bind with a message naming the endpoint.
 void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what);

@@ -1,0 +1,104 @@
+// Access control on the real daemon: an endpoint off loopback without CURVE keys is
+// refused at start; with keys, a client on the allow-list is served (session and a
+// whole controller run over tcp), a client with an unknown key or without CURVE is
+// refused and the refusal counted and logged, and the daemon keeps serving.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hil/net/curve_keys.h"
+#include "hil/net/session_client.h"
+#include "hil/util/child_process.h"
+
+namespace hil::test {
+namespace {
+
+const std::string kBin = HIL_BIN_DIR;
+const std::string kSrc = HIL_SOURCE_DIR;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class AccessControl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-curve";
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    for (const char* who : {"server", "alice", "mallory"}) {
+      const auto code =
+          ChildProcess::start({kBin + "/hilctl", "keygen", dir_ + "/" + who}, dir_ + "/keygen.log")
+              .wait(std::chrono::seconds(10));
+      ASSERT_EQ(code.value_or(-1), 0) << slurp(dir_ + "/keygen.log");
+    }
+    std::filesystem::copy_file(dir_ + "/alice.pub", dir_ + "/allow.txt");
+    const int port = 30000 + static_cast<int>(getpid() % 15000) * 2;
+    session_ = "tcp://127.0.0.1:" + std::to_string(port);
+    drive_ = "tcp://127.0.0.1:" + std::to_string(port + 1);
+  }
+  net::Security as(const std::string& who) {
+    return net::curveClient(dir_ + "/" + who + ".key", dir_ + "/server.pub");
+  }
+  zmq::context_t ctx_{1};
+  std::string dir_, session_, drive_;
+};
+
+TEST_F(AccessControl, AnEndpointOffLoopbackNeedsKeys) {
+  const std::string log = dir_ + "/open.log";
+  auto d = ChildProcess::start({kBin + "/hil-emulator", "--session", "tcp://0.0.0.0:1", "--drive",
+                                "ipc://" + dir_ + "/d", "--telemetry", ""},
+                               log);
+  EXPECT_EQ(d.wait(std::chrono::seconds(10)).value_or(-1), 2);
+  EXPECT_NE(slurp(log).find("is not on loopback"), std::string::npos) << slurp(log);
+  EXPECT_TRUE(net::isLoopback("ipc:///tmp/x"));
+  EXPECT_TRUE(net::isLoopback("tcp://127.0.0.1:5555"));
+  EXPECT_FALSE(net::isLoopback("tcp://*:5555"));
+  EXPECT_FALSE(net::isLoopback("tcp://192.168.1.20:5555"));
+}
+
+TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
+  const std::string log = dir_ + "/emulator.log";
+  auto daemon = ChildProcess::start(
+      {kBin + "/hil-emulator", "--session", session_, "--drive", drive_, "--telemetry",
+       "ipc://" + dir_ + "/telemetry", "--curve-key", dir_ + "/server.key", "--allow",
+       dir_ + "/allow.txt"},
+      log);
+  net::SessionClient alice(ctx_, session_, std::chrono::milliseconds(500), as("alice"));
+  bool up = false;
+  for (int i = 0; i < 20 && !up; ++i) {
+    try {
+      up = alice.status().joint_count() == 5;
+    } catch (const net::SessionTimeout&) {
+    }
+  }
+  ASSERT_TRUE(up) << slurp(log);
+
+  net::SessionClient mallory(ctx_, session_, std::chrono::milliseconds(500), as("mallory"));
+  EXPECT_THROW(mallory.status(), net::SessionTimeout);
+  net::SessionClient stranger(ctx_, session_, std::chrono::milliseconds(500));
+  EXPECT_THROW(stranger.status(), net::SessionTimeout);
+
+  // The allowed client still gets everything, a whole controller run included.
+  alice.reset();
+  const std::string clog = dir_ + "/controller.log";
+  auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
+                                kSrc + "/tests/data/short_move.yaml", "--curve-key",
+                                dir_ + "/alice.key", "--server-key", dir_ + "/server.pub"},
+                               clog);
+  EXPECT_EQ(c.wait(std::chrono::minutes(1)).value_or(-1), 0) << slurp(clog);
+  const auto s = alice.status();
+  EXPECT_GT(s.commands_applied(), 500u);
+  EXPECT_GE(s.auth_refused(), 1u);
+  EXPECT_EQ(daemon.stop(), 0);
+  EXPECT_NE(slurp(log).find("is not allowed"), std::string::npos) << slurp(log);
+}
+
+}  // namespace
+}  // namespace hil::test
