@@ -252,15 +252,19 @@ int runController(const RunOptions& opt) {
     cmd.joint_count = n;
     cmd.enable = true;
     JointVector q_prev = q_motor0;
+    int64_t t_prev = fb.emulator_time_ns;
     for (size_t k = 0; k < plan.samples.size(); ++k) {
       const ReferenceSample& ref = plan.samples[k];
       const JointVector q_m = jointAngles(fb, hs);
+      // Over the time between the frames: in realtime a late controller skips frames.
+      const double dt = std::max(T, static_cast<double>(fb.emulator_time_ns - t_prev) * 1e-9);
+      t_prev = fb.emulator_time_ns;
       for (int i = 0; i < n; ++i) {
-        if (std::abs(q_m(i) - q_prev(i)) > cfg.max_joint_speed_rad_s * T) {
+        if (std::abs(q_m(i) - q_prev(i)) > cfg.max_joint_speed_rad_s * dt) {
           throw std::runtime_error("joint " + std::to_string(i + 1) + " encoder moved " +
-                                   std::to_string(q_m(i) - q_prev(i)) +
-                                   " rad in one period, beyond limits.max_joint_speed_rad_s "
-                                   "(an encoder jump?)");
+                                   std::to_string(q_m(i) - q_prev(i)) + " rad in " +
+                                   std::to_string(dt * 1e3) +
+                                   " ms, beyond limits.max_joint_speed_rad_s (an encoder jump?)");
         }
         if (std::abs(ref.q(i) - q_m(i)) > cfg.max_following_error_rad) {
           throw std::runtime_error("joint " + std::to_string(i + 1) + " following error " +

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -94,6 +95,17 @@ TEST_F(DaemonFixture, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   EXPECT_EQ(s.commands_applied(), 2u);
   EXPECT_EQ(s.commands_rejected(), 4u);
   EXPECT_EQ(s.malformed_messages(), 2u);
+  // Every typed error sent is counted by its code.
+  std::map<int, uint64_t> errors;
+  for (const auto& c : s.errors()) errors[c.code()] = c.count();
+  EXPECT_EQ(errors[v1::ERROR_CODE_MALFORMED], 1u);
+  EXPECT_EQ(errors[v1::ERROR_CODE_UNKNOWN_MESSAGE], 1u);
+  EXPECT_EQ(errors[v1::ERROR_CODE_NOT_CONNECTED], 1u);
+  EXPECT_EQ(errors[v1::ERROR_CODE_WRONG_JOINT_COUNT], 1u);
+  EXPECT_EQ(errors[v1::ERROR_CODE_NOT_FINITE], 1u);
+  EXPECT_EQ(errors[v1::ERROR_CODE_OUT_OF_RANGE], 1u);
+  EXPECT_EQ(errors[v1::ERROR_CODE_STALE_SEQUENCE], 1u);
+  EXPECT_EQ(errors[v1::ERROR_CODE_LEASE_HELD], 1u);
   EXPECT_TRUE(s.controller_connected());
   EXPECT_EQ(s.controller_name(), "first");
   EXPECT_EQ(s.step(), 2u);

@@ -4,9 +4,12 @@
 
 #include <csignal>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 
 #include "daemon_fixture.h"
 #include "hil/net/socket_factory.h"
+#include "hil/v1/session.pb.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil::test {
@@ -50,6 +53,40 @@ TEST_F(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtime
   EXPECT_GE(s.step(), s.commands_applied());
   EXPECT_EQ(s.commands_rejected(), 0u);
   EXPECT_FALSE(s.controller_connected()) << "the lease ends with the controller's goodbye";
+}
+
+// Realtime latency emulation: 5 periods of sensor latency and 2 of command latency with
+// 1 of jitter show in the controller's own loop figure (feedback lag in sequence numbers).
+TEST_F(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFigures) {
+  const std::string base = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-latency";
+  auto lag = [&](const std::string& tag) {
+    auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
+                                  kData + "/short_move.yaml", "--summary", base + tag + ".json"},
+                                 base + tag + ".log");
+    EXPECT_EQ(c.wait(std::chrono::seconds(30)).value_or(-1), 0) << slurp(base + tag + ".log");
+    return nlohmann::json::parse(slurp(base + tag + ".json"))["feedback_lag_periods"];
+  };
+  net::SessionClient session(ctx_, session_);
+  const auto clean = lag("-clean");
+  v1::SessionRequest req;
+  auto* s = req.mutable_set_fault_schedule();
+  for (const auto& [kind, params] :
+       std::vector<std::pair<std::string, std::map<std::string, double>>>{
+           {"channel.feedback_delay", {{"periods", 5}}},
+           {"channel.delay", {{"periods", 2}}},
+           {"channel.jitter", {{"max_periods", 1}}}}) {
+    auto* f = s->add_faults();
+    f->set_kind(kind);
+    f->set_duration_s(1e5);  // from now on
+    for (const auto& [k, v] : params) (*f->mutable_parameters())[k] = v;
+  }
+  session.call(req);
+  const auto late = lag("-late");
+  const double added = late["mean"].get<double>() - clean["mean"].get<double>();
+  std::fprintf(stderr, "feedback lag: %.2f periods clean, %.2f with 7.5 periods emulated\n",
+               clean["mean"].get<double>(), late["mean"].get<double>());
+  EXPECT_NEAR(added, 7.5, 1.0);
+  EXPECT_GE(late["max"].get<int>(), 8);
 }
 
 TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
