@@ -28,6 +28,7 @@
 #include "control/semi_closed_loop.h"
 #include "drive/drive_client.h"
 #include "drive/joint_angles.h"
+#include "hil/faults/fault_catalogue.h"
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/util/child_process.h"
@@ -142,6 +143,59 @@ PlantFigures plantCost(int n) {
     core.advance();
   }
   return {step_us, seconds(Clock::now() - t0) / n * 1e6};
+}
+
+// The emulator period with eleven faults active in every period (the channel's draws and
+// delivery queue, feedback latency, sensor and drive faults) against the same core without
+// a schedule, in alternating rounds: the cost of fault injection as a ratio.
+std::string faultCost(int n) {
+  hil::emu::EmulatorConfig cfg =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
+  cfg.watchdog_periods = 1u << 30;
+  std::vector<hil::FaultSpecText> faults;
+  for (const char* kind : {"channel.jitter", "channel.reorder", "channel.duplicate",
+                           "channel.feedback_delay", "channel.loss", "tracker.noise",
+                           "tracker.offset", "encoder.missed_counts", "drive.voltage_offset",
+                           "encoder.stuck", "drive.stuck_output"}) {
+    hil::FaultSpecText f;
+    f.kind = kind;
+    f.duration_s = 1e5;
+    if (std::string(kind) == "channel.loss") f.parameters["probability"] = 0.01;
+    faults.push_back(f);
+  }
+  hil::FaultSchedule schedule;
+  hil::WireError e;
+  if (!hil::makeFaultSchedule({5, faults}, schedule, e)) throw std::runtime_error(e.message);
+  auto period_us = [&](bool with_faults) {
+    hil::emu::EmulatorCore core(cfg);
+    if (with_faults && !core.setFaultSchedule(schedule, e)) throw std::runtime_error(e.message);
+    hil::DriveCommandFrame c;
+    c.joint_count = 5;
+    c.enable = true;
+    const auto t0 = Clock::now();
+    for (int i = 1; i <= n; ++i) {
+      c.sequence = static_cast<uint64_t>(i);
+      core.latch(c);
+      core.advance();
+    }
+    return seconds(Clock::now() - t0) / n * 1e6;
+  };
+  std::vector<double> clean, faulted;
+  for (int round = 0; round < 5; ++round) {
+    clean.push_back(period_us(false));
+    faulted.push_back(period_us(true));
+  }
+  std::sort(clean.begin(), clean.end());
+  std::sort(faulted.begin(), faulted.end());
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "\n## Fault injection\n\nOne emulator period (lockstep core, no sockets), "
+                "%d periods per round, 5 rounds alternating; medians:\n\n"
+                "| core | period (us) | ratio |\n|---|---|---|\n"
+                "| no schedule | %.1f | 1.00 |\n"
+                "| 11 faults active in every period | %.1f | %.2f |\n",
+                n, clean[2], faulted[2], faulted[2] / clean[2]);
+  return line;
 }
 
 // ---- the closed loop against a real daemon ------------------------------------------
@@ -477,6 +531,7 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   }
   const OutputFigures outputs = outputCost(cycles);
   md << formatOutputs(outputs);
+  md << faultCost(4000);
   std::snprintf(
       line, sizeof line,
       "\n## Plant\n\n| figure | value |\n|---|---|\n| plant step, one 1 ms period (10 substeps, "
@@ -539,6 +594,7 @@ int main(int argc, char** argv) {
   all->add_option("--out", out, "results file")->capture_default_str();
   auto* outputs = app.add_subcommand("outputs", "telemetry and recording cost only");
   outputs->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
+  auto* faults = app.add_subcommand("faults", "the cost of fault injection only");
   auto* observe = app.add_subcommand("observe", "telemetry observer (used by 'all')");
   std::string observe_ep;
   observe->add_option("--endpoint", observe_ep)->required();
@@ -551,6 +607,10 @@ int main(int argc, char** argv) {
   try {
     if (*pong) return runPong(endpoint, reply_bytes);
     if (*observe) return runObserver(observe_ep);
+    if (*faults) {
+      std::fprintf(stderr, "%s", faultCost(4000).c_str());
+      return 0;
+    }
     if (*outputs) {
       std::fprintf(stderr, "%s", formatOutputs(outputCost(cycles)).c_str());
       return 0;

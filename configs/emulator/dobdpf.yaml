@@ -11,6 +11,14 @@ timing:
 
 # libfranka stops after 20 lost packets in a row; an EtherCAT SM watchdog is similar.
 watchdog_periods: 20
+# What the drives do then: torque_off (STO, brakes on at once), quick_stop (the drives'
+# own speed loop brakes the motors over quick_stop_s, then torque off), or hold_last (an
+# EtherCAT "keep outputs" setting). Re-enabling needs a command with fault_reset.
+watchdog_reaction: torque_off
+quick_stop_s: 0.2
+# The drive network's latency in control periods (command and sensor paths, each with a
+# uniform jitter). The paper's dSPACE board has none; a fieldbus adds one or two periods.
+latency: {command_periods: 0, command_jitter_periods: 0, feedback_periods: 0, feedback_jitter_periods: 0}
 # Commands up to 12 V are accepted and clipped at the drives' +-10 V input; beyond that
 # a command is a controller bug and is refused.
 command_range_v: 12.0
