@@ -153,10 +153,10 @@ std::string faultCost(int n) {
       hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
   cfg.watchdog_periods = 1u << 30;
   std::vector<hil::FaultSpecText> faults;
-  for (const char* kind : {"channel.jitter", "channel.reorder", "channel.duplicate",
-                           "channel.feedback_delay", "channel.loss", "tracker.noise",
-                           "tracker.offset", "encoder.missed_counts", "drive.voltage_offset",
-                           "encoder.stuck", "drive.stuck_output"}) {
+  for (const char* kind :
+       {"channel.jitter", "channel.reorder", "channel.duplicate", "channel.feedback_delay",
+        "channel.loss", "tracker.noise", "tracker.offset", "encoder.missed_counts",
+        "drive.voltage_offset", "encoder.stuck", "drive.stuck_output"}) {
     hil::FaultSpecText f;
     f.kind = kind;
     f.duration_s = 1e5;

@@ -14,8 +14,8 @@
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/net/curve_keys.h"
 #include "hil/net/session_client.h"
-#include "hil/wire/fault_convert.h"
 #include "hil/util/child_process.h"
+#include "hil/wire/fault_convert.h"
 #include "hilctl/circle_experiment.h"
 #include "hilctl/recording_tools.h"
 #include "hilctl/stiffness_experiment.h"
@@ -289,10 +289,10 @@ int main(int argc, char** argv) {
       hil::net::writeCurveKeyFiles(keygen_name, hil::net::generateCurveKeyPair());
       const auto k = hil::net::loadCurveKeyFile(keygen_name + ".key");
       std::printf("%s\n", as_json ? json{{"key_file", keygen_name + ".key"},
-                                          {"public_file", keygen_name + ".pub"},
-                                          {"public", k.public_z85}}
-                                         .dump()
-                                         .c_str()
+                                         {"public_file", keygen_name + ".pub"},
+                                         {"public", k.public_z85}}
+                                        .dump()
+                                        .c_str()
                                   : ("wrote " + keygen_name + ".key (secret, 0600) and " +
                                      keygen_name + ".pub (public: " + k.public_z85 + ")")
                                         .c_str());
@@ -333,8 +333,7 @@ int main(int argc, char** argv) {
         std::printf("%s\n", statusJson(s).dump().c_str());
       } else {
         const json j = statusJson(s);  // items() does not keep a temporary alive
-        for (const auto& [k, v] : j.items())
-          std::printf("%-20s %s\n", k.c_str(), v.dump().c_str());
+        for (const auto& [k, v] : j.items()) std::printf("%-20s %s\n", k.c_str(), v.dump().c_str());
       }
     } else if (*reset) {
       hil::v1::SessionRequest req;
@@ -353,8 +352,9 @@ int main(int argc, char** argv) {
       hil::v1::SessionRequest req;
       hil::toProto(text, req.mutable_set_fault_schedule());
       const auto rep = session.call(req).fault_schedule();
-      std::printf("%s\n", as_json ? json{{"scheduled", rep.scheduled()}}.dump().c_str()
-                                  : (std::to_string(rep.scheduled()) + " faults scheduled").c_str());
+      std::printf("%s\n", as_json
+                              ? json{{"scheduled", rep.scheduled()}}.dump().c_str()
+                              : (std::to_string(rep.scheduled()) + " faults scheduled").c_str());
     } else if (*payload) {
       const auto rep = session.setPayload(mass);
       std::printf("%s\n", as_json ? json{{"payload_kg", rep.mass_kg()}}.dump().c_str()

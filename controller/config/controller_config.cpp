@@ -17,8 +17,9 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, 
 ControllerConfig loadControllerConfig(const std::string& path,
                                       const std::string& tracker_calibration) {
   const YamlReader root = YamlReader::load(path);
-  root.onlyKeys({"robot_urdf", "kinematics", "law", "dob", "profiler_samples", "feedback_timeout_s", "limits",
-                 "velocity_filter_hz", "feedforward", "joints", "tracker", "identified_stiffness"});
+  root.onlyKeys({"robot_urdf", "kinematics", "law", "dob", "profiler_samples", "feedback_timeout_s",
+                 "limits", "velocity_filter_hz", "feedforward", "joints", "tracker",
+                 "identified_stiffness"});
   ControllerConfig c;
   c.file = path;
   c.robot = loadRobotDescription(root.path("robot_urdf"));

@@ -1,9 +1,9 @@
 #include "run/control_loop.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -14,8 +14,8 @@
 #include "control/dual_position_feedback.h"
 #include "control/semi_closed_loop.h"
 #include "drive/drive_client.h"
-#include "hil/net/curve_keys.h"
 #include "drive/joint_angles.h"
+#include "hil/net/curve_keys.h"
 #include "model/dh_kinematics.h"
 #include "model/rigid_body_model.h"
 #include "sensing/tracker_joint_sensor.h"
@@ -81,7 +81,9 @@ struct LagFigures {
     max = std::max(max, lag);
     ++cycles;
   }
-  double mean() const { return cycles ? static_cast<double>(sum) / static_cast<double>(cycles) : 0.0; }
+  double mean() const {
+    return cycles ? static_cast<double>(sum) / static_cast<double>(cycles) : 0.0;
+  }
 };
 
 void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
@@ -91,8 +93,9 @@ void writeSummary(const std::string& path, const Plan& plan, const PathProgram& 
   if (!out) throw std::runtime_error("cannot write summary " + path);
   out.precision(12);
   out << "{\"cycles\":" << rows.size() << ",\"saturated_cycles\":" << saturated
-      << ",\"tracker_stale_cycles\":" << stale << ",\"feedback_lag_periods\":{\"mean\":"
-      << lag.mean() << ",\"max\":" << lag.max << "},\"windows\":[";
+      << ",\"tracker_stale_cycles\":" << stale
+      << ",\"feedback_lag_periods\":{\"mean\":" << lag.mean() << ",\"max\":" << lag.max
+      << "},\"windows\":[";
   for (size_t w = 0; w < plan.windows.size(); ++w) {
     const PlannedWindow& win = plan.windows[w];
     const Segment& s = program.segments[static_cast<size_t>(win.segment)];
@@ -123,8 +126,9 @@ std::string lastStates(const DriveFeedbackFrame& fb, const DriveCommandFrame& cm
                        const HandshakeInfo& hs, int n) {
   std::ostringstream s;
   s.precision(6);
-  s << "  last feedback: sequence " << fb.sequence << " at " << static_cast<double>(fb.emulator_time_ns) * 1e-9
-    << " s, fault word " << fb.fault_word << "\n  joint angles (encoders, rad):";
+  s << "  last feedback: sequence " << fb.sequence << " at "
+    << static_cast<double>(fb.emulator_time_ns) * 1e-9 << " s, fault word " << fb.fault_word
+    << "\n  joint angles (encoders, rad):";
   const JointVector q = jointAngles(fb, hs);
   for (int i = 0; i < n; ++i) s << ' ' << q(i);
   s << "\n  status:";

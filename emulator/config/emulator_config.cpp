@@ -34,8 +34,8 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double lim) {
 EmulatorConfig loadEmulatorConfig(const std::string& path) {
   const YamlReader root = YamlReader::load(path);
   root.onlyKeys({"robot", "timing", "watchdog_periods", "watchdog_reaction", "quick_stop_s",
-                 "latency", "faults", "command_range_v", "history_samples",
-                 "home_rad", "payload", "joints", "drive", "tracker", "as_built"});
+                 "latency", "faults", "command_range_v", "history_samples", "home_rad", "payload",
+                 "joints", "drive", "tracker", "as_built"});
   EmulatorConfig c;
   c.file = path;
 

@@ -12,7 +12,9 @@ int uniformUpTo(Rng& rng, int n) {
   return std::min(n, static_cast<int>(rng.uniform() * (n + 1)));
 }
 
-size_t index(double one_based) { return static_cast<size_t>(one_based) - 1; }
+size_t index(double one_based) {
+  return static_cast<size_t>(one_based) - 1;
+}
 
 }  // namespace
 
@@ -31,8 +33,8 @@ bool FaultInjector::setSchedule(const FaultSchedule& s, int dof, int tracker_cou
       const int limit = name == "joint" ? dof : name == "tracker" ? tracker_count : 0;
       if (limit > 0 && v > limit) {
         error = {ErrorCode::kOutOfRange,
-                 "faults[" + std::to_string(i) + "]." + name + " (" + info.name + "): " +
-                     std::to_string(static_cast<int>(v)) + " is outside 1.." +
+                 "faults[" + std::to_string(i) + "]." + name + " (" + info.name +
+                     "): " + std::to_string(static_cast<int>(v)) + " is outside 1.." +
                      std::to_string(limit) + " on this robot"};
         return false;
       }

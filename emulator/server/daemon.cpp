@@ -69,8 +69,7 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
   removeStaleIpc(opt.drive_endpoint);
   removeStaleIpc(opt.telemetry_endpoint);
   s.telemetry = std::make_unique<Telemetry>(ctx, opt.telemetry_endpoint, *s.core, config_path,
-                                            config.watchdog_periods, opt.telemetry_batch,
-                                            security);
+                                            config.watchdog_periods, opt.telemetry_batch, security);
   s.drive =
       std::make_unique<DriveChannel>(ctx, opt.drive_endpoint, *s.core, *s.telemetry, security);
   // Block on the drive socket in lockstep (a poll over both sockets costs more system

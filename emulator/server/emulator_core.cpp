@@ -17,12 +17,18 @@ EmulatorCore::EmulatorCore(const EmulatorConfig& config)
   for (const auto& d : as_built_.drives) drives_.emplace_back(d);
   for (const auto& e : as_built_.encoders) encoders_.emplace_back(e);
   faults_.setLatency(config.latency);
-  FaultSchedule schedule;
   WireError e;
-  if (!makeFaultSchedule(config.faults, schedule, e) || !setFaultSchedule(schedule, e)) {
-    throw ConfigError(config.file, "faults", e.message);
-  }
+  if (!setFaultSchedule(config.faults, e)) throw ConfigError(config.file, "faults", e.message);
   reset({});
+}
+
+bool EmulatorCore::setFaultSchedule(const FaultScheduleText& text, WireError& error) {
+  FaultSchedule schedule;
+  if (!makeFaultSchedule(text, schedule, error) || !setFaultSchedule(schedule, error)) {
+    return false;
+  }
+  schedule_text_ = text;
+  return true;
 }
 
 bool EmulatorCore::setFaultSchedule(const FaultSchedule& schedule, WireError& error) {
@@ -90,8 +96,8 @@ void EmulatorCore::latch(const DriveCommandFrame& c) {
     ++counters_.commands_lost;
     return;
   }
-  const uint64_t due = 2 * (state_.step + static_cast<uint64_t>(fate.delay_periods)) +
-                       (fate.held_back ? 1u : 0u);
+  const uint64_t due =
+      2 * (state_.step + static_cast<uint64_t>(fate.delay_periods)) + (fate.held_back ? 1u : 0u);
   for (int copies = fate.duplicated ? 2 : 1; copies > 0; --copies) {
     InFlight* slot = nullptr;
     for (auto& f : in_flight_) {
@@ -221,10 +227,9 @@ void EmulatorCore::driveOutputs(const FaultEffects& fx) {
   if (fx.estop) estop_ = true;
   const bool hold_last =
       watchdog_tripped_ && config_.watchdog_reaction == WatchdogReaction::kHoldLast;
-  const bool quick_stop = watchdog_tripped_ &&
-                          config_.watchdog_reaction == WatchdogReaction::kQuickStop &&
-                          state_.time_ns - watchdog_trip_ns_ <
-                              static_cast<int64_t>(config_.quick_stop_s * 1e9);
+  const bool quick_stop =
+      watchdog_tripped_ && config_.watchdog_reaction == WatchdogReaction::kQuickStop &&
+      state_.time_ns - watchdog_trip_ns_ < static_cast<int64_t>(config_.quick_stop_s * 1e9);
   const bool was_enabled = enabled_;
   enabled_ = command_.enable && !estop_ && (!watchdog_tripped_ || hold_last || quick_stop);
   if (quick_stop) enabled_ = was_enabled;  // stays on for the ramp if it was on
@@ -233,8 +238,8 @@ void EmulatorCore::driveOutputs(const FaultEffects& fx) {
     if (fx.drive_fault_onset[k]) drive_fault_[k] = true;
     if (fx.drive_stuck_onset[k]) stuck_voltage_[k] = command_.voltage[k];
     const bool on = enabled_ && !drive_fault_[k];
-    const double v = (fx.drive_stuck[k] ? stuck_voltage_[k] : command_.voltage[k]) +
-                     fx.voltage_offset[k];
+    const double v =
+        (fx.drive_stuck[k] ? stuck_voltage_[k] : command_.voltage[k]) + fx.voltage_offset[k];
     DriveOutput out = drives_[k].torque(v, on);
     if (quick_stop && on) {
       // The drive's own speed loop brings the motor to rest (B phi'' = N tau_m), on top
@@ -294,8 +299,9 @@ void EmulatorCore::recordTruthAndFeedback(const FlangeTruth& f) {
   const uint64_t delay = std::min<uint64_t>(static_cast<uint64_t>(faults_.effects().feedback_delay),
                                             std::min<uint64_t>(newest, kFeedbackDepth - 1));
   delivered_index_ = std::max(delivered_index_, newest - delay);
-  delivered_ = delay == 0 && delivered_index_ == newest ? &feedback_
-                                                         : &measured_[delivered_index_ % kFeedbackDepth];
+  delivered_ = delay == 0 && delivered_index_ == newest
+                   ? &feedback_
+                   : &measured_[delivered_index_ % kFeedbackDepth];
 }
 
 void EmulatorCore::applySensorFaults(const FaultEffects& fx, DriveFeedbackFrame& fb) {

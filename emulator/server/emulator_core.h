@@ -24,8 +24,8 @@ struct CoreCounters {
   uint64_t commands_applied = 0;
   uint64_t commands_rejected = 0;
   uint64_t watchdog_trips = 0;
-  uint64_t missed_periods = 0;  // periods without a valid command while a controller ran
-  uint64_t commands_lost = 0;   // by the drive channel's faults
+  uint64_t missed_periods = 0;    // periods without a valid command while a controller ran
+  uint64_t commands_lost = 0;     // by the drive channel's faults
   uint64_t stale_deliveries = 0;  // reordered or duplicated commands the drives ignored
   uint64_t restarts = 0;
 };
@@ -80,6 +80,9 @@ class EmulatorCore {
 
   // Replaces the fault schedule (re-armed: it runs from the current time's triggers).
   bool setFaultSchedule(const FaultSchedule& schedule, WireError& error);
+  // The same from its written form, which the core keeps (recordings start with it).
+  bool setFaultSchedule(const FaultScheduleText& schedule, WireError& error);
+  const FaultScheduleText& faultScheduleText() const { return schedule_text_; }
   size_t faultCount() const { return faults_.size(); }
   // True once after a period in which an emulator.restart fault struck: the channel
   // ends the lease.
@@ -156,6 +159,7 @@ class EmulatorCore {
   bool received_valid_ = false;
   uint64_t received_for_step_ = 0;  // the step of the period it arrived for
   FaultInjector faults_;
+  FaultScheduleText schedule_text_;
   // Faults latched at the drives.
   std::array<bool, kMaxJoints> drive_fault_{};
   bool estop_ = false;

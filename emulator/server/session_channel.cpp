@@ -350,15 +350,13 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       fillRecording(*rep.mutable_recording());
       break;
     case v1::SessionRequest::kSetFaultSchedule: {
-      FaultSchedule schedule;
       WireError e;
       if (req.set_fault_schedule().faults_size() > static_cast<int>(kMaxFaults)) {
         setError(rep, ErrorCode::kInvalidArgument,
                  "a schedule holds at most " + std::to_string(kMaxFaults) + " faults");
         break;
       }
-      if (!makeFaultSchedule(fromProto(req.set_fault_schedule()), schedule, e) ||
-          !core_->setFaultSchedule(schedule, e)) {
+      if (!core_->setFaultSchedule(fromProto(req.set_fault_schedule()), e)) {
         setError(rep, e.code, e.message);
         break;
       }

@@ -16,6 +16,7 @@
 #include "hil/v1/session.pb.h"
 #include "hil/v1/telemetry.pb.h"
 #include "hil/wire/drive_convert.h"
+#include "hil/wire/fault_convert.h"
 
 namespace hil::emu {
 namespace {
@@ -180,6 +181,14 @@ void Telemetry::startRecording(const std::string& path) {
   h->set_watchdog_periods(watchdog_periods_);
   const std::string bytes = e.SerializeAsString();
   recorder_.open(path, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+  // The schedule armed now (from --faults, the config or a session) as the first session
+  // event, so that a replay arms the same faults.
+  if (!core_.faultScheduleText().faults.empty()) {
+    v1::SessionRequest req;
+    toProto(core_.faultScheduleText(), req.mutable_set_fault_schedule());
+    const std::string r = req.SerializeAsString();
+    onSession({reinterpret_cast<const uint8_t*>(r.data()), r.size()}, true, "");
+  }
 }
 
 }  // namespace hil::emu

@@ -11,7 +11,8 @@ namespace hil::emu {
 
 ZapHandler::ZapHandler(zmq::context_t& ctx, const std::vector<std::string>& allowed_z85,
                        std::atomic<uint64_t>& refused)
-    : socket_(ctx, zmq::socket_type::rep), allowed_(allowed_z85.begin(), allowed_z85.end()),
+    : socket_(ctx, zmq::socket_type::rep),
+      allowed_(allowed_z85.begin(), allowed_z85.end()),
       refused_(refused) {
   socket_.set(zmq::sockopt::linger, 0);
   socket_.set(zmq::sockopt::rcvtimeo, 100);
@@ -56,8 +57,8 @@ void ZapHandler::serve() {
       zmq_z85_encode(z85, static_cast<const uint8_t*>(f[6].data()), 32);
       key = z85;
     }
-    const bool ok = version == "1.0" && domain == net::kZapDomain && !key.empty() &&
-                    allowed_.count(key) > 0;
+    const bool ok =
+        version == "1.0" && domain == net::kZapDomain && !key.empty() && allowed_.count(key) > 0;
     if (!ok) {
       refused_.fetch_add(1);
       std::fprintf(stderr, "hil-emulator: refused a %s client from %s: %s\n",

@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
     t.duration_s = 0.01;
     t.period_s = 0.1;
     for (int i = 0; i < k.param_count; ++i) {
-      t.parameters[k.params[static_cast<size_t>(i)].name] = k.params[static_cast<size_t>(i)].fallback;
+      t.parameters[k.params[static_cast<size_t>(i)].name] =
+          k.params[static_cast<size_t>(i)].fallback;
     }
     s.faults.push_back(t);
   }

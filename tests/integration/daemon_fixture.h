@@ -46,6 +46,13 @@ class DaemonFixture : public ::testing::Test {
     FAIL() << "hil-emulator did not come up (log: " << log_ << ")";
   }
   virtual std::vector<std::string> extraArgs() const { return {}; }
+  // hilctl against this daemon, --json, its output to `out`; the exit code.
+  int hilctl(const std::vector<std::string>& args, const std::string& out) {
+    std::vector<std::string> argv{std::string(HIL_BIN_DIR) + "/hilctl", "--emulator", session_,
+                                  "--json"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return ChildProcess::start(argv, out).wait(std::chrono::minutes(2)).value_or(-1);
+  }
   void TearDown() override {
     if (daemon_.pid() > 0) {
       EXPECT_EQ(daemon_.stop(), 0) << "the daemon did not shut down cleanly";

@@ -12,19 +12,13 @@
 #include "hil/net/curve_keys.h"
 #include "hil/net/session_client.h"
 #include "hil/util/child_process.h"
+#include "slurp.h"
 
 namespace hil::test {
 namespace {
 
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class AccessControl : public ::testing::Test {
  protected:
@@ -65,11 +59,11 @@ TEST_F(AccessControl, AnEndpointOffLoopbackNeedsKeys) {
 
 TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
   const std::string log = dir_ + "/emulator.log";
-  auto daemon = ChildProcess::start(
-      {kBin + "/hil-emulator", "--session", session_, "--drive", drive_, "--telemetry",
-       "ipc://" + dir_ + "/telemetry", "--curve-key", dir_ + "/server.key", "--allow",
-       dir_ + "/allow.txt"},
-      log);
+  auto daemon =
+      ChildProcess::start({kBin + "/hil-emulator", "--session", session_, "--drive", drive_,
+                           "--telemetry", "ipc://" + dir_ + "/telemetry", "--curve-key",
+                           dir_ + "/server.key", "--allow", dir_ + "/allow.txt"},
+                          log);
   net::SessionClient alice(ctx_, session_, std::chrono::milliseconds(500), as("alice"));
   bool up = false;
   for (int i = 0; i < 20 && !up; ++i) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hil/util/child_process.h"
+#include "slurp.h"
 
 namespace hil::test {
 namespace {
@@ -37,11 +38,6 @@ ExperimentRun runExperiment(const std::string& name, const std::string& file = {
     return {nlohmann::json::object(), dir};
   }
   return {nlohmann::json::parse(text.substr(brace)), dir};
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 double rms(const nlohmann::json& c) {

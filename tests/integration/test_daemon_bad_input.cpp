@@ -14,9 +14,9 @@
 #include <fstream>
 
 #include "daemon_fixture.h"
-#include "raw_drive_peer.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
+#include "raw_drive_peer.h"
 
 namespace hil::test {
 namespace {

@@ -15,19 +15,13 @@
 #include "hil/v1/session.pb.h"
 #include "hilctl/recording_reader.h"
 #include "raw_drive_peer.h"
+#include "slurp.h"
 
 namespace hil::test {
 namespace {
 
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class Faults : public DaemonFixture {
  protected:
@@ -50,15 +44,14 @@ class Faults : public DaemonFixture {
     const std::string out = dir() + "/" + name() + "-hilctl.out";
     ASSERT_EQ(hilctl({"faults", file}, out), 0) << slurp(out);
   }
-  int hilctl(const std::vector<std::string>& args, const std::string& out) {
-    std::vector<std::string> argv{kBin + "/hilctl", "--emulator", session_, "--json"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    return ChildProcess::start(argv, out).wait(std::chrono::minutes(2)).value_or(-1);
-  }
   // hil-controller on the short test move; returns its exit code.
   int controller(const std::string& log, std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv{kBin + "/hil-controller", "--drive", drive_,       "--program",
-                                  kSrc + "/tests/data/short_move.yaml", "--summary",
+    std::vector<std::string> argv{kBin + "/hil-controller",
+                                  "--drive",
+                                  drive_,
+                                  "--program",
+                                  kSrc + "/tests/data/short_move.yaml",
+                                  "--summary",
                                   dir() + "/" + name() + ".json"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return ChildProcess::start(argv, log).wait(std::chrono::minutes(2)).value_or(-1);
@@ -117,6 +110,29 @@ faults:
   ASSERT_EQ(hilctl({"replay", recording(), "--out", dir() + "/replay-" + name()}, out), 0)
       << slurp(out);
   EXPECT_NE(slurp(out).find("\"bit_identical\":true"), std::string::npos) << slurp(out);
+}
+
+// A schedule given at start (hil-emulator --faults) goes into the recording too.
+class FaultsFromTheCommandLine : public Faults {
+ protected:
+  std::vector<std::string> extraArgs() const override {
+    auto a = Faults::extraArgs();
+    a.insert(a.end(), {"--faults", kSrc + "/tests/data/faults_lossy.yaml"});
+    return a;
+  }
+};
+
+TEST_F(FaultsFromTheCommandLine, AScheduleFromStartReplaysBitIdentical) {
+  net::SessionClient s(ctx_, session_);
+  EXPECT_EQ(s.status().faults_scheduled(), 2u);
+  s.reset();
+  const std::string log = dir() + "/" + name() + "-controller.log";
+  ASSERT_EQ(controller(log), 0) << slurp(log);
+  EXPECT_GT(s.status().commands_lost(), 50u);
+  expectRecordingComplete(s);
+  const std::string out = dir() + "/" + name() + "-replay.out";
+  ASSERT_EQ(hilctl({"replay", recording(), "--out", dir() + "/replay-" + name()}, out), 0)
+      << slurp(out);
 }
 
 TEST_F(Faults, AnEncoderJumpStopsTheControllerWithItsDrivesDisabled) {

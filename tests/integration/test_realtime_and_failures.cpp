@@ -11,17 +11,13 @@
 #include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
 #include "hil/wire/drive_codec.h"
+#include "slurp.h"
 
 namespace hil::test {
 namespace {
 
 const std::string kBin = HIL_BIN_DIR;
 const std::string kData = HIL_TEST_DATA;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 class RealtimeDaemon : public DaemonFixture {
  protected:

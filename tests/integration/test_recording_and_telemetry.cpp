@@ -28,11 +28,6 @@ class Recording : public DaemonFixture {
     std::filesystem::create_directories(d);
     return d;
   }
-  int hilctl(const std::vector<std::string>& args, const std::string& out) {
-    std::vector<std::string> argv{kBin + "/hilctl", "--emulator", session_, "--json"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    return ChildProcess::start(argv, out).wait(std::chrono::minutes(2)).value_or(-1);
-  }
   ChildProcess controller(const std::string& log) {
     return ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 kSrc + "/tests/data/short_move.yaml", "--name", "recorded"},

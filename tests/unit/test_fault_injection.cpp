@@ -6,8 +6,13 @@
 #include <cmath>
 #include <map>
 
+#include <filesystem>
+#include <fstream>
 #include "config/emulator_config.h"
+
 #include "hil/faults/fault_catalogue.h"
+#include "hil/faults/fault_schedule_file.h"
+#include "hil/util/config_error.h"
 #include "server/emulator_core.h"
 
 namespace hil::emu {
@@ -92,6 +97,26 @@ TEST(FaultCatalogue, ChecksKindsParametersAndTiming) {
   ASSERT_TRUE(makeFaultSchedule({1, {fault("drive.fault", 0, 0, {{"joint", 6}})}}, sched, e));
   EXPECT_FALSE(core.setFaultSchedule(sched, e));
   EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
+}
+
+TEST(FaultCatalogue, TheExampleSchedulesLoadAndABrokenOneNamesFileAndKey) {
+  for (const auto& f :
+       std::filesystem::directory_iterator(std::string(HIL_SOURCE_DIR) + "/configs/faults")) {
+    const FaultScheduleText t = loadFaultSchedule(f.path().string());
+    FaultSchedule s;
+    WireError e;
+    EXPECT_TRUE(makeFaultSchedule(t, s, e)) << f.path() << ": " << e.message;
+    EXPECT_FALSE(s.faults.empty());
+  }
+  const std::string broken = "/tmp/hil-unit-broken-faults.yaml";
+  std::ofstream(broken) << "faults:\n  - {kind: channel.delay, at_s: 1, periods: 500}\n";
+  try {
+    (void)loadFaultSchedule(broken);
+    ADD_FAILURE() << "accepted 500 periods of delay";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(broken), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("faults[0].periods"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FaultInjection, WatchdogReactsAtItsLimitWhenTheChannelLosesEveryCommand) {
@@ -181,8 +206,8 @@ TEST(FaultInjection, BurstLossComesInLongerRunsThanRandomLossOfTheSameRate) {
     return std::pair<double, double>{lost / 20000.0, runs ? double(lost) / runs : 0.0};
   };
   // Gilbert-Elliott: 1/6 of the time in the bad state, 4 commands per bad spell.
-  const auto ge = mean_run(fault("channel.burst_loss", 0, 100,
-                                 {{"p_good_to_bad", 0.05}, {"p_bad_to_good", 0.25}}));
+  const auto ge = mean_run(
+      fault("channel.burst_loss", 0, 100, {{"p_good_to_bad", 0.05}, {"p_bad_to_good", 0.25}}));
   const auto bern = mean_run(fault("channel.loss", 0, 100, {{"probability", 1.0 / 6.0}}));
   EXPECT_NEAR(ge.first, 1.0 / 6.0, 0.02);
   EXPECT_NEAR(bern.first, 1.0 / 6.0, 0.02);
@@ -279,11 +304,11 @@ TEST(FaultInjection, TrackerOcclusionStaleNoiseAndOffset) {
   // Stale: T2 repeats the sample it had at the onset (old time stamp, still valid).
   EXPECT_TRUE(b[240].worktable[0].valid);
   EXPECT_EQ(b[240].worktable[0].sample_time_ns, b[200].worktable[0].sample_time_ns);
-  EXPECT_LT(b[240].worktable[0].sample_time_ns, a[240].worktable[0].sample_time_ns - 30 * kPeriodNs);
+  EXPECT_LT(b[240].worktable[0].sample_time_ns,
+            a[240].worktable[0].sample_time_ns - 30 * kPeriodNs);
   // Offset: every tracker, exactly.
   EXPECT_NEAR(b[320].tracker.position_m[0] - a[320].tracker.position_m[0], 0.01, 1e-12);
-  EXPECT_NEAR(b[320].worktable[2].position_m[2] - a[320].worktable[2].position_m[2], -0.002,
-              1e-12);
+  EXPECT_NEAR(b[320].worktable[2].position_m[2] - a[320].worktable[2].position_m[2], -0.002, 1e-12);
   // Noise: one draw per tracker sample, about the configured deviation.
   double sum2 = 0.0;
   int samples = 0;

@@ -83,10 +83,10 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
   // and delivery queues are fixed-size too.
   {
     std::vector<FaultSpecText> f;
-    for (const char* kind : {"channel.jitter", "channel.reorder", "channel.duplicate",
-                             "channel.feedback_delay", "tracker.noise", "tracker.offset",
-                             "tracker.stale", "encoder.missed_counts", "drive.voltage_offset",
-                             "drive.stuck_output", "encoder.jump"}) {
+    for (const char* kind :
+         {"channel.jitter", "channel.reorder", "channel.duplicate", "channel.feedback_delay",
+          "tracker.noise", "tracker.offset", "tracker.stale", "encoder.missed_counts",
+          "drive.voltage_offset", "drive.stuck_output", "encoder.jump"}) {
       FaultSpecText s;
       s.kind = kind;
       s.at_time_ns = 60'000'000;

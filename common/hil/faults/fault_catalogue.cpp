@@ -66,11 +66,7 @@ std::vector<FaultKindInfo> buildCatalogue() {
        "extra noise on every tracker position",
        1,
        {FaultParamInfo{"std_m", 1e-3, 0, 0.1, false}}},
-      {K::kTrackerStale,
-       "tracker.stale",
-       "a tracker repeats its last sample",
-       1,
-       {kTracker}},
+      {K::kTrackerStale, "tracker.stale", "a tracker repeats its last sample", 1, {kTracker}},
       {K::kTrackerOffset,
        "tracker.offset",
        "the base station moved: every position offset",
@@ -136,13 +132,11 @@ bool makeFaultSpec(const FaultSpecText& t, const std::string& where, FaultSpec& 
   const FaultKindInfo* info = findFaultKind(t.kind);
   if (info == nullptr) {
     error = {ErrorCode::kUnimplemented, where + ": fault kind '" + t.kind.substr(0, 64) +
-                                            "' is not in the catalogue (" + faultKindNames() +
-                                            ")"};
+                                            "' is not in the catalogue (" + faultKindNames() + ")"};
     return false;
   }
   auto fail = [&](const std::string& key, const std::string& what) {
-    error = {ErrorCode::kInvalidArgument,
-             where + "." + key + " (" + info->name + "): " + what};
+    error = {ErrorCode::kInvalidArgument, where + "." + key + " (" + info->name + "): " + what};
     return false;
   };
   spec = FaultSpec{};
@@ -172,9 +166,9 @@ bool makeFaultSpec(const FaultSpecText& t, const std::string& where, FaultSpec& 
       for (int i = 0; i < info->param_count; ++i) {
         names += (i ? ", " : "") + std::string(info->params[static_cast<size_t>(i)].name);
       }
-      return fail(name.substr(0, 64),
-                  "unknown parameter (" + (names.empty() ? std::string("it takes none") : names) +
-                      ")");
+      return fail(
+          name.substr(0, 64),
+          "unknown parameter (" + (names.empty() ? std::string("it takes none") : names) + ")");
     }
   }
   for (int i = 0; i < info->param_count; ++i) {
@@ -192,9 +186,8 @@ bool makeFaultSpec(const FaultSpecText& t, const std::string& where, FaultSpec& 
 
 bool makeFaultSchedule(const FaultScheduleText& text, FaultSchedule& schedule, WireError& error) {
   if (text.faults.size() > kMaxFaults) {
-    error = {ErrorCode::kInvalidArgument, "a schedule holds at most " +
-                                              std::to_string(kMaxFaults) + " faults, not " +
-                                              std::to_string(text.faults.size())};
+    error = {ErrorCode::kInvalidArgument, "a schedule holds at most " + std::to_string(kMaxFaults) +
+                                              " faults, not " + std::to_string(text.faults.size())};
     return false;
   }
   FaultSchedule s;

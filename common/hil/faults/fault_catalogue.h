@@ -16,26 +16,26 @@
 namespace hil {
 
 enum class FaultKind : uint8_t {
-  kChannelLoss,       // drive commands lost at random (Bernoulli)
-  kChannelBurstLoss,  // lost in bursts (Gilbert-Elliott two-state channel)
-  kChannelDelay,      // commands reach the drives `periods` late
-  kChannelJitter,     // ... 0..max_periods late, drawn per command
-  kChannelReorder,    // a command is held back behind the next one
-  kChannelDuplicate,  // a command arrives twice
-  kFeedbackDelay,     // feedback leaves `periods` (+ jitter) late: sensor latency
-  kEncoderStuck,      // the count stops changing
-  kEncoderJump,       // the count jumps by `counts` (once, at the onset)
+  kChannelLoss,          // drive commands lost at random (Bernoulli)
+  kChannelBurstLoss,     // lost in bursts (Gilbert-Elliott two-state channel)
+  kChannelDelay,         // commands reach the drives `periods` late
+  kChannelJitter,        // ... 0..max_periods late, drawn per command
+  kChannelReorder,       // a command is held back behind the next one
+  kChannelDuplicate,     // a command arrives twice
+  kFeedbackDelay,        // feedback leaves `periods` (+ jitter) late: sensor latency
+  kEncoderStuck,         // the count stops changing
+  kEncoderJump,          // the count jumps by `counts` (once, at the onset)
   kEncoderMissedCounts,  // a fraction of the increments is lost
-  kTrackerOcclusion,  // a tracker's samples are invalid
-  kTrackerNoise,      // extra Gaussian noise on every tracker position
-  kTrackerStale,      // a tracker repeats its last sample (old time stamp, still valid)
-  kTrackerOffset,     // the base station moved: every position is offset
-  kDriveFault,        // a drive faults: no torque, latched until a fault reset
-  kDriveVoltageOffset,  // an analog offset on a drive's input
-  kDriveStuckOutput,  // a drive keeps the output it had at the onset
-  kDriveEstop,        // emergency stop: all torque off, brakes on, latched
-  kPayloadDrop,       // the payload falls off (once, at the onset)
-  kEmulatorRestart,   // the drive interface restarts: drives off, the lease ends
+  kTrackerOcclusion,     // a tracker's samples are invalid
+  kTrackerNoise,         // extra Gaussian noise on every tracker position
+  kTrackerStale,         // a tracker repeats its last sample (old time stamp, still valid)
+  kTrackerOffset,        // the base station moved: every position is offset
+  kDriveFault,           // a drive faults: no torque, latched until a fault reset
+  kDriveVoltageOffset,   // an analog offset on a drive's input
+  kDriveStuckOutput,     // a drive keeps the output it had at the onset
+  kDriveEstop,           // emergency stop: all torque off, brakes on, latched
+  kPayloadDrop,          // the payload falls off (once, at the onset)
+  kEmulatorRestart,      // the drive interface restarts: drives off, the lease ends
   kCount
 };
 

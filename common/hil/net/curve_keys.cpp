@@ -92,7 +92,8 @@ std::vector<std::string> loadCurveAllowList(const std::string& path) {
 Security curveClient(const std::string& key_path, const std::string& server_key_path) {
   if (key_path.empty() && server_key_path.empty()) return {};
   if (key_path.empty() || server_key_path.empty()) {
-    throw std::runtime_error("CURVE needs both --curve-key (yours) and --server-key (the daemon's)");
+    throw std::runtime_error(
+        "CURVE needs both --curve-key (yours) and --server-key (the daemon's)");
   }
   const CurveKeyPair own = loadCurveKeyFile(key_path);
   const CurveKeyPair server = loadCurveKeyFile(server_key_path, false);
