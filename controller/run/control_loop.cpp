@@ -378,6 +378,9 @@ int runController(const RunOptions& opt) {
     rows.resize(done);
     if (!opt.log_csv.empty()) writeLog(opt.log_csv, rows, n);
     throw;
+  } catch (...) {
+    guard.release(++seq);  // whatever it was: drives off first
+    throw;
   }
   guard.disable(++seq);
   (void)drive.receive(fb, err, timeout);
