@@ -132,8 +132,7 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     }
   }
 
-  ExperimentSession run(opt.emulator_endpoint, exp.path("emulator_config"), opt.bin_dir,
-                        opt.out_dir, opt.quiet);
+  ExperimentSession run(opt, exp.path("emulator_config"));
   result.out_dir = run.outDir();
   // With the tracker: its HTMs first, from the calibration moves on this same emulator.
   std::optional<CalibrationSpec> cal_spec;

@@ -7,26 +7,33 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "hil/net/curve_keys.h"
 #include "hil/util/child_process.h"
 
 namespace hil::client {
 
-ExperimentSession::ExperimentSession(const std::string& emulator_endpoint,
-                                     const std::string& emulator_config, std::string bin_dir,
-                                     std::string out_dir, bool quiet)
-    : bin_dir_(std::move(bin_dir)), out_dir_(std::move(out_dir)), quiet_(quiet) {
+ExperimentSession::ExperimentSession(const ExperimentOptions& opt,
+                                     const std::string& emulator_config)
+    : bin_dir_(opt.bin_dir), out_dir_(opt.out_dir), quiet_(opt.quiet) {
+  if (!opt.curve_key.empty()) {
+    curve_args_ = {"--curve-key", opt.curve_key, "--server-key", opt.server_key};
+  }
   if (out_dir_.empty()) {
     out_dir_ =
         (std::filesystem::temp_directory_path() / ("hilctl-" + std::to_string(getpid()))).string();
   }
   std::filesystem::create_directories(out_dir_);
-  std::string endpoint = emulator_endpoint;
+  std::string endpoint = opt.emulator_endpoint;
   if (endpoint.empty()) {
     daemon_ = std::make_unique<PrivateDaemon>(bin_dir_ + "/hil-emulator", emulator_config,
                                               out_dir_ + "/emulator.log");
     endpoint = daemon_->sessionEndpoint();
   }
-  session_ = std::make_unique<net::SessionClient>(ctx_, endpoint, std::chrono::milliseconds(5000));
+  // A private daemon is on ipc: open; a named one may need the keys.
+  session_ = std::make_unique<net::SessionClient>(
+      ctx_, endpoint, std::chrono::milliseconds(5000),
+      daemon_ ? net::Security{} : net::curveClient(opt.curve_key, opt.server_key));
+  if (daemon_) curve_args_.clear();
   const v1::StatusReply status = session_->status();
   drive_endpoint_ = status.drive_endpoint();
   if (status.timing_mode() != v1::TIMING_MODE_LOCKSTEP && !quiet_) {
@@ -38,6 +45,7 @@ std::vector<TruthPoint> ExperimentSession::runController(const std::string& stem
                                                          const std::vector<std::string>& args) {
   TruthRecorder truth(*session_);
   std::vector<std::string> argv{bin_dir_ + "/hil-controller", "--drive", drive_endpoint_};
+  argv.insert(argv.end(), curve_args_.begin(), curve_args_.end());
   argv.insert(argv.end(), args.begin(), args.end());
   ChildProcess controller = ChildProcess::start(argv, stem + ".log");
   std::optional<int> code;

@@ -20,13 +20,14 @@ struct ExperimentOptions {
   std::string out_dir;            // controller logs, ground truth, summaries
   std::string bin_dir;            // where hil-emulator and hil-controller are
   bool quiet = false;
+  std::string curve_key;   // CURVE (a daemon off loopback): for the session and the
+  std::string server_key;  // controllers the experiment runs
 };
 
 class ExperimentSession {
  public:
-  // `emulator_endpoint` empty: start a private daemon with `emulator_config`.
-  ExperimentSession(const std::string& emulator_endpoint, const std::string& emulator_config,
-                    std::string bin_dir, std::string out_dir, bool quiet);
+  // `opt.emulator_endpoint` empty: start a private daemon with `emulator_config`.
+  ExperimentSession(const ExperimentOptions& opt, const std::string& emulator_config);
 
   net::SessionClient& session() { return *session_; }
   const std::string& outDir() const { return out_dir_; }
@@ -45,6 +46,7 @@ class ExperimentSession {
   zmq::context_t ctx_{1};
   std::unique_ptr<net::SessionClient> session_;
   std::string drive_endpoint_;
+  std::vector<std::string> curve_args_;  // passed on to every hil-controller
 };
 
 }  // namespace hil::client

@@ -191,6 +191,8 @@ int main(int argc, char** argv) {
       // An explicit --emulator means "that daemon"; without it hilctl starts its own.
       if (app.get_option("--emulator")->count() > 0) eopt.emulator_endpoint = endpoint;
       eopt.bin_dir = hil::executableDir();
+      eopt.curve_key = curve_key;
+      eopt.server_key = server_key;
       eopt.quiet = as_json;
       std::string text, json_text, out_dir;
       if (name == "calibrate") {

@@ -85,8 +85,7 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
     tests.push_back(s);
   }
 
-  ExperimentSession run(opt.emulator_endpoint, exp.path("emulator_config"), opt.bin_dir,
-                        opt.out_dir, opt.quiet);
+  ExperimentSession run(opt, exp.path("emulator_config"));
   StiffnessResult result;
   result.out_dir = run.outDir();
   result.repeats = repeats;

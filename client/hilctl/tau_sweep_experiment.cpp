@@ -101,8 +101,7 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
     disturbances.push_back(dist);
   }
 
-  ExperimentSession run(opt.emulator_endpoint, exp.path("emulator_config"), opt.bin_dir,
-                        opt.out_dir, opt.quiet);
+  ExperimentSession run(opt, exp.path("emulator_config"));
   TauSweepResult result;
   result.out_dir = run.outDir();
   std::string calibration;  // the tracker-fed DPF needs the tracker's HTMs

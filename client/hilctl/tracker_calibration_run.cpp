@@ -122,8 +122,7 @@ CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec
 
 CalibrationResult runCalibrateExperiment(const ExperimentOptions& opt) {
   const CalibrationSpec spec = loadCalibrationSpec(opt.experiment_file);
-  ExperimentSession run(opt.emulator_endpoint, spec.emulator_config, opt.bin_dir, opt.out_dir,
-                        opt.quiet);
+  ExperimentSession run(opt, spec.emulator_config);
   return calibrateTracker(run, spec, run.outDir() + "/tracker-calibration");
 }
 

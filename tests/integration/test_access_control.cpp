@@ -87,6 +87,19 @@ TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
                                 dir_ + "/alice.key", "--server-key", dir_ + "/server.pub"},
                                clog);
   EXPECT_EQ(c.wait(std::chrono::minutes(1)).value_or(-1), 0) << slurp(clog);
+  // hilctl with the keys.
+  const auto hilctl = [&](const std::string& who) {
+    return ChildProcess::start(
+               {kBin + "/hilctl", "--emulator", session_, "--timeout-ms", "1000", "--curve-key",
+                dir_ + "/" + who + ".key", "--server-key", dir_ + "/server.pub", "status"},
+               dir_ + "/hilctl-" + who + ".log")
+        .wait(std::chrono::seconds(20))
+        .value_or(-1);
+  };
+  EXPECT_EQ(hilctl("alice"), 0) << slurp(dir_ + "/hilctl-alice.log");
+  EXPECT_EQ(hilctl("mallory"), 1);
+  EXPECT_NE(slurp(dir_ + "/hilctl-mallory.log").find("does it allow your CURVE key"),
+            std::string::npos);
   const auto s = alice.status();
   EXPECT_GT(s.commands_applied(), 500u);
   EXPECT_GE(s.auth_refused(), 1u);

@@ -10,11 +10,15 @@ class ControllerFailed(RuntimeError):
 
 
 def run_controller(drive_endpoint, config, program, log_csv=None, name="hil_arm",
-                   extra_args=(), timeout_s=600, binary=None):
-    """Blocks until the controller is done; raises ControllerFailed with its last words."""
+                   extra_args=(), timeout_s=600, binary=None, curve_key_file=None,
+                   server_key_file=None):
+    """Blocks until the controller is done; raises ControllerFailed with its last words.
+    The key files (as for SessionClient) go to hil-controller for a CURVE daemon."""
     binary = binary or os.path.join(BUILD_DIR, "bin", "hil-controller")
     argv = [binary, "--drive", drive_endpoint, "--config", config, "--program", program,
             "--name", name]
+    if curve_key_file or server_key_file:
+        argv += ["--curve-key", curve_key_file, "--server-key", server_key_file]
     if log_csv:
         argv += ["--log", log_csv]
     argv += list(extra_args)

@@ -8,12 +8,22 @@ import collections
 import zmq
 
 from hil.v1 import telemetry_pb2
+from hil_arm.session import read_curve_key_file
 
 
 class TelemetrySubscriber:
-    def __init__(self, endpoint="ipc:///tmp/hil-telemetry", context=None):
+    def __init__(self, endpoint="ipc:///tmp/hil-telemetry", context=None,
+                 curve_key_file=None, server_key_file=None):
+        """The key files as for SessionClient, for a daemon that runs CURVE."""
         self._ctx = context or zmq.Context.instance()
         self._socket = self._ctx.socket(zmq.SUB)
+        if curve_key_file or server_key_file:
+            if not (curve_key_file and server_key_file):
+                raise ValueError("CURVE needs both curve_key_file and server_key_file")
+            public, secret = read_curve_key_file(curve_key_file)
+            self._socket.curve_serverkey = read_curve_key_file(server_key_file)[0]
+            self._socket.curve_publickey = public
+            self._socket.curve_secretkey = secret
         self._socket.setsockopt(zmq.LINGER, 0)
         self._socket.setsockopt(zmq.MAXMSGSIZE, 64 << 10)
         self._socket.setsockopt(zmq.RCVHWM, 10000)

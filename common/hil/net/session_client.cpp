@@ -31,10 +31,11 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
     zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
     if (left.count() <= 0 || zmq::poll(&item, 1, left) == 0) {
       connect();
-      throw SessionTimeout(
-          "no reply from the emulator at " + endpoint_ + " within " +
-          std::to_string(timeout_.count()) + " ms (is hil-emulator running" +
-          (isLoopback(endpoint_) ? std::string("?)") : ", and does it allow your CURVE key?)"));
+      throw SessionTimeout("no reply from the emulator at " + endpoint_ + " within " +
+                           std::to_string(timeout_.count()) + " ms (is hil-emulator running" +
+                           (isLoopback(endpoint_) && !security_.client
+                                ? std::string("?)")
+                                : ", and does it allow your CURVE key?)"));
     }
     zmq::message_t msg;
     if (!socket_.recv(msg, zmq::recv_flags::dontwait)) continue;
