@@ -129,6 +129,14 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
   if (!opt.record_path.empty()) scenario.telemetry->startRecording(opt.record_path);
   SessionChannel session(ctx, opt.session_endpoint, *scenario.core, *scenario.drive, stats,
                          *scenario.telemetry, security);
+  // Clients that fail the handshake before ZAP (no CURVE at all) are counted too.
+  auto watchScenario = [&] {
+    if (!zap) return;
+    zap->watch(scenario.drive->socket(), "drive");
+    if (scenario.telemetry->socket()) zap->watch(*scenario.telemetry->socket(), "telemetry");
+  };
+  if (zap) zap->watch(session.socket(), "session");
+  watchScenario();
   std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
   // A new scenario: checked completely before anything of the old one is let go, so that
   // a broken config leaves the daemon serving the old one. Only without a controller.
@@ -152,6 +160,7 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
     scenario.telemetry.reset();
     scenario = serveScenario(ctx, next, path, opt, security);
     session.rebind(*scenario.core, *scenario.drive, *scenario.telemetry);
+    watchScenario();
     reloaded = true;
   });
 

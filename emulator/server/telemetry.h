@@ -44,6 +44,7 @@ class Telemetry {
   const Recorder& recorder() const { return recorder_; }
 
   const std::string& endpoint() const { return endpoint_; }
+  zmq::socket_t* socket() { return pub_.get(); }  // null without a stream
   const std::string& configPath() const { return config_path_; }
   uint64_t sequence() const { return sequence_; }
   // The latest period as a serialized PeriodRecord (empty before the first period).

@@ -105,6 +105,7 @@ TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
   EXPECT_GE(s.auth_refused(), 1u);
   EXPECT_EQ(daemon.stop(), 0);
   EXPECT_NE(slurp(log).find("is not allowed"), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("refused a client without CURVE"), std::string::npos) << slurp(log);
 }
 
 }  // namespace
