@@ -163,9 +163,8 @@ std::string faultCost(int n) {
     if (std::string(kind) == "channel.loss") f.parameters["probability"] = 0.01;
     faults.push_back(f);
   }
-  hil::FaultSchedule schedule;
+  const hil::FaultScheduleText schedule{5, faults};
   hil::WireError e;
-  if (!hil::makeFaultSchedule({5, faults}, schedule, e)) throw std::runtime_error(e.message);
   auto period_us = [&](bool with_faults) {
     hil::emu::EmulatorCore core(cfg);
     if (with_faults && !core.setFaultSchedule(schedule, e)) throw std::runtime_error(e.message);

@@ -288,8 +288,8 @@ int main(int argc, char** argv) {
       return r.ok() ? 0 : 1;
     }
     if (*keygen) {
-      hil::net::writeCurveKeyFiles(keygen_name, hil::net::generateCurveKeyPair());
-      const auto k = hil::net::loadCurveKeyFile(keygen_name + ".key");
+      const auto k = hil::net::generateCurveKeyPair();
+      hil::net::writeCurveKeyFiles(keygen_name, k);
       std::printf("%s\n", as_json ? json{{"key_file", keygen_name + ".key"},
                                          {"public_file", keygen_name + ".pub"},
                                          {"public", k.public_z85}}

@@ -56,7 +56,6 @@ class FaultInjector {
   // Checks joint and tracker numbers against the robot; false + error if one is outside.
   bool setSchedule(const FaultSchedule& schedule, int dof, int tracker_count, WireError& error);
   void setLatency(const ChannelLatency& latency) { latency_ = latency; }
-  const ChannelLatency& latency() const { return latency_; }
   size_t size() const { return count_; }
   // Triggers and random streams from the start (at a reset).
   void arm();

@@ -24,18 +24,11 @@ EmulatorCore::EmulatorCore(const EmulatorConfig& config)
 
 bool EmulatorCore::setFaultSchedule(const FaultScheduleText& text, WireError& error) {
   FaultSchedule schedule;
-  if (!makeFaultSchedule(text, schedule, error) || !setFaultSchedule(schedule, error)) {
+  if (!makeFaultSchedule(text, schedule, error) ||
+      !faults_.setSchedule(schedule, dof(), 1 + tracker_.params().worktable_count, error)) {
     return false;
   }
   schedule_text_ = text;
-  return true;
-}
-
-bool EmulatorCore::setFaultSchedule(const FaultSchedule& schedule, WireError& error) {
-  if (!faults_.setSchedule(schedule, dof(), 1 + tracker_.params().worktable_count, error)) {
-    return false;
-  }
-  // Triggers by time count from the last reset: those already passed start now.
   return true;
 }
 
@@ -106,7 +99,7 @@ void EmulatorCore::latch(const DriveCommandFrame& c) {
         break;
       }
     }
-    if (slot == nullptr) {  // more in flight than the channel holds: the oldest is lost
+    if (slot == nullptr) {  // more in flight than the channel holds: this one is lost
       ++counters_.commands_lost;
       return;
     }
@@ -188,7 +181,10 @@ void EmulatorCore::beginSession() {
   clearChannel();
   success_.clear();
   feedback_.sequence = 0;
-  for (auto& m : measured_) m.sequence = 0;
+  // Sensor latency builds up again from here: no frame of an earlier session is sent.
+  measured_count_ = 0;
+  delivered_index_ = 0;
+  delivered_ = &feedback_;
 }
 
 const DriveFeedbackFrame& EmulatorCore::advance() {
@@ -230,9 +226,11 @@ void EmulatorCore::driveOutputs(const FaultEffects& fx) {
   const bool quick_stop =
       watchdog_tripped_ && config_.watchdog_reaction == WatchdogReaction::kQuickStop &&
       state_.time_ns - watchdog_trip_ns_ < static_cast<int64_t>(config_.quick_stop_s * 1e9);
-  const bool was_enabled = enabled_;
-  enabled_ = command_.enable && !estop_ && (!watchdog_tripped_ || hold_last || quick_stop);
-  if (quick_stop) enabled_ = was_enabled;  // stays on for the ramp if it was on
+  if (quick_stop) {
+    enabled_ = enabled_ && !estop_;  // powered through the ramp if it was on
+  } else {
+    enabled_ = command_.enable && !estop_ && (!watchdog_tripped_ || hold_last);
+  }
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<size_t>(i);
     if (fx.drive_fault_onset[k]) drive_fault_[k] = true;
@@ -321,7 +319,6 @@ void EmulatorCore::applySensorFaults(const FaultEffects& fx, DriveFeedbackFrame&
       missed_fraction_acc_[k] -= whole;
     }
     fb.encoder_counts[k] = truth + count_offset_[k];
-    last_reported_count_[k] = fb.encoder_counts[k];
   }
   for (int t = 0; t < 1 + fb.worktable_count; ++t) {
     const auto u = static_cast<size_t>(t);
@@ -374,9 +371,6 @@ std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
   missed_fraction_acc_.fill(0.0);
   stale_held_.fill(false);
   noise_sample_time_.fill(-1);
-  measured_count_ = 0;
-  delivered_index_ = 0;
-  delivered_ = &feedback_;
   for (int i = 0; i < dof(); ++i) {
     drive_status_[static_cast<size_t>(i)] =
         config_.plant.joints[static_cast<size_t>(i)].brake ? status_bit::kBrake : 0u;

@@ -78,9 +78,9 @@ class EmulatorCore {
   const DriveCommandFrame& receivedCommand() const { return received_; }
   bool commandReceived() const { return received_valid_ && received_for_step_ + 1 == state_.step; }
 
-  // Replaces the fault schedule (re-armed: it runs from the current time's triggers).
-  bool setFaultSchedule(const FaultSchedule& schedule, WireError& error);
-  // The same from its written form, which the core keeps (recordings start with it).
+  // Checks and replaces the fault schedule (re-armed: time triggers count from the last
+  // reset, those already passed start now). The core keeps the written form: recordings
+  // start with it.
   bool setFaultSchedule(const FaultScheduleText& schedule, WireError& error);
   const FaultScheduleText& faultScheduleText() const { return schedule_text_; }
   size_t faultCount() const { return faults_.size(); }
@@ -170,7 +170,6 @@ class EmulatorCore {
   std::array<int64_t, kMaxJoints> count_offset_{};
   std::array<int64_t, kMaxJoints> last_true_count_{};
   std::array<double, kMaxJoints> missed_fraction_acc_{};
-  std::array<int64_t, kMaxJoints> last_reported_count_{};
   // Tracker faults: the sample a stale tracker repeats; extra noise per sample.
   std::array<TrackerFrame, kMaxTrackers> stale_frame_{};
   std::array<bool, kMaxTrackers> stale_held_{};

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "hil/faults/fault_catalogue.h"
 #include "hil/net/router_peer.h"
 #include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
@@ -351,11 +350,6 @@ void SessionChannel::serve(const v1::SessionRequest& req, v1::SessionReply& rep)
       break;
     case v1::SessionRequest::kSetFaultSchedule: {
       WireError e;
-      if (req.set_fault_schedule().faults_size() > static_cast<int>(kMaxFaults)) {
-        setError(rep, ErrorCode::kInvalidArgument,
-                 "a schedule holds at most " + std::to_string(kMaxFaults) + " faults");
-        break;
-      }
       if (!core_->setFaultSchedule(fromProto(req.set_fault_schedule()), e)) {
         setError(rep, e.code, e.message);
         break;

@@ -71,7 +71,6 @@ void driveFeedback(const uint8_t* data, size_t size) {
 void sessionFaults(const uint8_t* data, size_t size) {
   hil::v1::SessionRequest req;
   if (!req.ParseFromArray(data, static_cast<int>(size)) || !req.has_set_fault_schedule()) return;
-  if (req.set_fault_schedule().faults_size() > static_cast<int>(hil::kMaxFaults)) return;
   hil::FaultSchedule s;
   hil::WireError e;
   if (!hil::makeFaultSchedule(hil::fromProto(req.set_fault_schedule()), s, e)) {

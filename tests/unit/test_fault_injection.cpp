@@ -35,10 +35,8 @@ FaultSpecText fault(const std::string& kind, double at_s, double duration_s,
 }
 
 void arm(EmulatorCore& core, std::vector<FaultSpecText> faults, uint64_t seed = 1) {
-  FaultSchedule s;
   WireError e;
-  ASSERT_TRUE(makeFaultSchedule({seed, std::move(faults)}, s, e)) << e.message;
-  ASSERT_TRUE(core.setFaultSchedule(s, e)) << e.message;
+  ASSERT_TRUE(core.setFaultSchedule({seed, std::move(faults)}, e)) << e.message;
 }
 
 DriveCommandFrame command(uint64_t seq, double v = 0.0, bool enable = true) {
@@ -95,7 +93,7 @@ TEST(FaultCatalogue, ChecksKindsParametersAndTiming) {
   EmulatorCore core(config());
   FaultSchedule sched;
   ASSERT_TRUE(makeFaultSchedule({1, {fault("drive.fault", 0, 0, {{"joint", 6}})}}, sched, e));
-  EXPECT_FALSE(core.setFaultSchedule(sched, e));
+  EXPECT_FALSE(core.setFaultSchedule({1, {fault("drive.fault", 0, 0, {{"joint", 6}})}}, e));
   EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
 }
 

@@ -94,10 +94,8 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
       s.period_s = 0.1;
       f.push_back(s);
     }
-    FaultSchedule schedule;
     WireError e;
-    ASSERT_TRUE(makeFaultSchedule({3, f}, schedule, e)) << e.message;
-    ASSERT_TRUE(core.setFaultSchedule(schedule, e)) << e.message;
+    ASSERT_TRUE(core.setFaultSchedule({3, f}, e)) << e.message;
   }
   const ctl::ControllerConfig cfg =
       ctl::loadControllerConfig(src + "/configs/controller/dobdpf_conventional.yaml");
