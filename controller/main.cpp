@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--server-key", opt.server_key, "the drive interface's public key (NAME.pub)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--fault-reset", opt.fault_reset,
+               "clear faults the drive interface has latched (watchdog, drive fault, a released "
+               "e-stop) before starting; without it a latched fault stops the run");
   CLI11_PARSE(app, argc, argv);
   try {
     return hil::ctl::runController(opt);

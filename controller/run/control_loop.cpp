@@ -161,6 +161,35 @@ class DriveGuard {
   int n_;
 };
 
+// The drive interface reports latched faults in its handshake: they stay until a command
+// with fault_reset clears them (after their cause is gone). Only on request.
+void clearLatchedFaults(DriveClient& drive, const HandshakeInfo& hs, bool reset, int n,
+                        uint64_t& seq, DriveFeedbackFrame& fb, std::chrono::milliseconds timeout) {
+  if (!reset) {
+    drive.goodbye();
+    throw std::runtime_error(
+        "the drive interface has latched faults: " + faultWordText(hs.fault_word) +
+        "; once their cause is gone, run again with --fault-reset");
+  }
+  DriveCommandFrame c;
+  c.joint_count = n;
+  c.fault_reset = true;  // drives stay disabled: enable comes with the program
+  WireError err;
+  for (int k = 0; k < 100 && fb.fault_word != 0; ++k) {
+    c.sequence = ++seq;
+    if (!drive.send(c) || drive.receive(fb, err, timeout) != ReceiveStatus::kFeedback) {
+      throw std::runtime_error("no feedback to the fault reset: " + err.message);
+    }
+  }
+  if (fb.fault_word != 0) {
+    drive.goodbye();
+    throw std::runtime_error("fault reset refused: " + faultWordText(fb.fault_word) +
+                             " is still latched (its cause persists)");
+  }
+  std::fprintf(stderr, "hil-controller: latched %s cleared by a fault reset\n",
+               faultWordText(hs.fault_word).c_str());
+}
+
 }  // namespace
 
 int runController(const RunOptions& opt) {
@@ -190,6 +219,7 @@ int runController(const RunOptions& opt) {
 
   DriveGuard guard(drive, n);
   uint64_t seq = 0;
+  if (hs.fault_word != 0) clearLatchedFaults(drive, hs, opt.fault_reset, n, seq, fb, timeout);
   // The tracker-fed laws need a first tracker sample before anything moves: wait for it
   // with the drives disabled (its latency plus one sample period, normally).
   TrackerJointSensor tracker(cfg.tracker_calibration, cfg.t1_in_flange, ik, n);

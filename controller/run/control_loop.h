@@ -17,6 +17,7 @@ struct RunOptions {
   std::string tracker_calibration;  // non-empty: overrides the config's tracker: calibration
   std::string curve_key;            // CURVE: this controller's key pair and
   std::string server_key;           // the drive interface's public key (off loopback)
+  bool fault_reset = false;         // clear latched faults (after their cause) before starting
 };
 
 // Returns the exit code; prints the reason of a failure on stderr.

@@ -16,7 +16,7 @@ DriveChannel::DriveChannel(zmq::context_t& ctx, const std::string& endpoint, Emu
       telemetry_(telemetry),
       socket_(net::makeSocket(ctx, zmq::socket_type::router, net::driveLimits(), security)),
       endpoint_(endpoint) {
-  net::bindOrThrow(socket_, endpoint, "drive");
+  net::bindOrThrow(socket_, endpoint, "drive", security);
 }
 
 bool DriveChannel::isLeaseHolder(const zmq::message_t& id) const {
@@ -162,10 +162,11 @@ bool DriveChannel::endLeaseIfRestarted(const zmq::message_t& id, bool req_envelo
   return true;
 }
 
-// A tripped watchdog ends the lease once the controller has had the feedback that says
-// so: the drives stay off until a controller says Hello again (the explicit reset).
+// A watchdog trip ends the lease once the controller has had the feedback that says so.
+// The fault stays latched: the next controller's handshake reports it, and the drives
+// stay off until a command with fault_reset.
 void DriveChannel::endLeaseIfTripped() {
-  if (lease_size_ == 0 || !core_.watchdogTripped()) return;
+  if (!core_.takeWatchdogTrip() || lease_size_ == 0) return;
   telemetry_.onDrive(DriveEventKind::kWatchdog, lease_name_, nullptr, {});
   dropLease();
 }

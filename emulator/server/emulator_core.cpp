@@ -32,14 +32,6 @@ bool EmulatorCore::setFaultSchedule(const FaultScheduleText& text, WireError& er
   return true;
 }
 
-uint32_t EmulatorCore::faultWord() const {
-  uint32_t w = watchdog_tripped_ ? fault_bit::kWatchdog : 0u;
-  for (int i = 0; i < dof(); ++i) {
-    if (drive_fault_[static_cast<size_t>(i)]) w |= fault_bit::kDriveFault;
-  }
-  return w | (estop_ ? fault_bit::kEstop : 0u);
-}
-
 bool EmulatorCore::validateJointPositions(const std::vector<double>& q, WireError& error) const {
   if (q.empty()) return true;
   if (q.size() != static_cast<size_t>(dof())) {
@@ -72,6 +64,7 @@ HandshakeInfo EmulatorCore::handshake() const {
   h.control_period_ns = config_.control_period_ns;
   h.timing_mode = config_.timing_mode;
   h.watchdog_periods = config_.watchdog_periods;
+  h.fault_word = latch_.word();  // a new controller must see what it has to reset
   return h;
 }
 
@@ -134,18 +127,11 @@ void EmulatorCore::deliverDueCommands() {
   }
 }
 
-// An explicit reset clears what no longer has a cause: a tripped watchdog, a drive fault
-// whose window has passed, a released e-stop.
 void EmulatorCore::applyFaultReset() {
   const FaultEffects& fx = faults_.effects();
-  if (watchdog_tripped_) {
-    watchdog_tripped_ = false;
-    missed_periods_ = 0;
-  }
-  for (size_t k = 0; k < drive_fault_.size(); ++k) {
-    if (!fx.drive_fault_active[k]) drive_fault_[k] = false;
-  }
-  if (!fx.estop) estop_ = false;
+  if (latch_.watchdog()) missed_periods_ = 0;
+  latch_.reset(fx.drive_fault_active, fx.estop);
+  holding_ = false;
 }
 
 void EmulatorCore::clearChannel() {
@@ -163,17 +149,21 @@ void EmulatorCore::countRejected() {
 }
 
 void EmulatorCore::tripWatchdogIfDue() {
-  if (enabled_ && !watchdog_tripped_ && missed_periods_ >= config_.watchdog_periods) {
-    watchdog_tripped_ = true;
+  if (enabled_ && !latch_.watchdog() && missed_periods_ >= config_.watchdog_periods) {
+    latch_.tripWatchdog();
     watchdog_trip_ns_ = state_.time_ns;
+    watchdog_trip_pending_ = true;
+    // hold_last keeps the output the drives had, not whatever arrives later.
+    held_command_ = command_;
+    holding_ = config_.watchdog_reaction == WatchdogReaction::kHoldLast;
     ++counters_.watchdog_trips;
   }
 }
 
 void EmulatorCore::beginSession() {
   last_sequence_ = 0;
-  watchdog_tripped_ = false;
   missed_periods_ = 0;
+  holding_ = false;  // drives off; latched faults stay
   fresh_command_ = false;
   command_ = DriveCommandFrame{};
   received_valid_ = false;
@@ -194,8 +184,7 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
     // (the channel sees takeRestart), latched faults gone as after a power cycle.
     ++counters_.restarts;
     beginSession();
-    drive_fault_.fill(false);
-    estop_ = false;
+    latch_.powerUp();
     restart_pending_ = true;
   }
   if (fx.payload_drop) state_.payload_kg = 0.0;
@@ -220,24 +209,25 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
 
 void EmulatorCore::driveOutputs(const FaultEffects& fx) {
   const int n = dof();
-  if (fx.estop) estop_ = true;
-  const bool hold_last =
-      watchdog_tripped_ && config_.watchdog_reaction == WatchdogReaction::kHoldLast;
+  if (fx.estop) latch_.latchEstop();
+  const bool tripped = latch_.watchdog();
   const bool quick_stop =
-      watchdog_tripped_ && config_.watchdog_reaction == WatchdogReaction::kQuickStop &&
+      tripped && config_.watchdog_reaction == WatchdogReaction::kQuickStop &&
       state_.time_ns - watchdog_trip_ns_ < static_cast<int64_t>(config_.quick_stop_s * 1e9);
+  // After a trip the drives follow nothing new until a fault reset.
+  const DriveCommandFrame& cmd = tripped ? held_command_ : command_;
   if (quick_stop) {
-    enabled_ = enabled_ && !estop_;  // powered through the ramp if it was on
+    enabled_ = enabled_ && !latch_.estop();  // powered through the ramp if it was on
   } else {
-    enabled_ = command_.enable && !estop_ && (!watchdog_tripped_ || hold_last);
+    enabled_ = cmd.enable && !latch_.estop() && (!tripped || holding_);
   }
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<size_t>(i);
-    if (fx.drive_fault_onset[k]) drive_fault_[k] = true;
-    if (fx.drive_stuck_onset[k]) stuck_voltage_[k] = command_.voltage[k];
-    const bool on = enabled_ && !drive_fault_[k];
+    if (fx.drive_fault_onset[k]) latch_.latchDriveFault(i);
+    if (fx.drive_stuck_onset[k]) stuck_voltage_[k] = cmd.voltage[k];
+    const bool on = enabled_ && !latch_.driveFault(i);
     const double v =
-        (fx.drive_stuck[k] ? stuck_voltage_[k] : command_.voltage[k]) + fx.voltage_offset[k];
+        (fx.drive_stuck[k] ? stuck_voltage_[k] : cmd.voltage[k]) + fx.voltage_offset[k];
     DriveOutput out = drives_[k].torque(v, on);
     if (quick_stop && on) {
       // The drive's own speed loop brings the motor to rest (B phi'' = N tau_m), on top
@@ -251,9 +241,9 @@ void EmulatorCore::driveOutputs(const FaultEffects& fx) {
     }
     input_.motor_torque_target[k] = out.torque;
     input_.brake[k] = !on && config_.plant.joints[k].brake;
-    drive_status_[k] = out.status | (watchdog_tripped_ ? status_bit::kWatchdog : 0u) |
-                       (drive_fault_[k] ? status_bit::kFault : 0u) |
-                       (estop_ ? status_bit::kEstop : 0u) |
+    drive_status_[k] = out.status | (tripped ? status_bit::kWatchdog : 0u) |
+                       (latch_.driveFault(i) ? status_bit::kFault : 0u) |
+                       (latch_.estop() ? status_bit::kEstop : 0u) |
                        (input_.brake[k] ? status_bit::kBrake : 0u);
   }
 }
@@ -364,9 +354,9 @@ std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
   history_.clear();
   beginSession();
   faults_.arm();
-  drive_fault_.fill(false);
-  estop_ = false;
+  latch_.powerUp();  // the testbed starts again
   restart_pending_ = false;
+  watchdog_trip_pending_ = false;
   count_offset_.fill(0);
   missed_fraction_acc_.fill(0.0);
   stale_held_.fill(false);

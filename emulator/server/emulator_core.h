@@ -2,6 +2,7 @@
 // The emulated drive interface without any sockets: validates commands, runs drives,
 // plant and sensors one control period at a time and produces the feedback frame. The
 // servers around it decide *when* a period passes (lockstep or realtime).
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "config/emulator_config.h"
 #include "disturbances/wrench_profile.h"
 #include "drives/drive.h"
+#include "drives/fault_latch.h"
 #include "faults/fault_injector.h"
 #include "hil/wire/error_code.h"
 #include "hil/wire/frames.h"
@@ -91,26 +93,42 @@ class EmulatorCore {
     restart_pending_ = false;
     return r;
   }
-  uint32_t faultWord() const;
+  uint32_t faultWord() const { return latch_.word(); }
   double commandSuccessRate() const { return success_.rate(); }
 
-  // A new controller session: drives off, sequence numbering starts again, watchdog
-  // fault cleared (re-enabling needs a new handshake, as on a real drive).
+  // A new controller session: drives off, sequence numbering starts again. Latched
+  // faults stay (FaultLatch): only a command with fault_reset clears them.
   void beginSession();
   bool validateJointPositions(const std::vector<double>& q, WireError& error) const;
   // Back to rest at `q` (the configured home if empty) in static equilibrium, with no
   // external force (the payload stays attached).
   std::vector<double> reset(const std::vector<double>& q);
-  void setPayload(double mass_kg) { state_.payload_kg = mass_kg; }
+  // A payload at the flange, within [0, kMaxPayloadKg]; false (and why) otherwise.
+  static constexpr double kMaxPayloadKg = 50.0;
+  bool setPayload(double mass_kg, WireError* error = nullptr) {
+    if (!std::isfinite(mass_kg) || mass_kg < 0.0 || mass_kg > kMaxPayloadKg) {
+      if (error)
+        *error = {ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg"};
+      return false;
+    }
+    state_.payload_kg = mass_kg;
+    return true;
+  }
   // From the profile's start time on (now, if that has passed), until replaced.
-  void setWrench(const WrenchProfile& profile) { wrench_ = profile; }
+  void setWrench(WrenchProfile profile) { wrench_ = std::move(profile); }
   const WrenchProfile& wrench() const { return wrench_; }
   // Mounts the probe with its zero where the link point is now; returns that point.
   Eigen::Vector3d setProbe(const ProbeSetting& s);
   void removeProbe() { probe_.remove(); }
   double payload() const { return state_.payload_kg; }
   bool drivesEnabled() const { return enabled_; }
-  bool watchdogTripped() const { return watchdog_tripped_; }
+  bool watchdogTripped() const { return latch_.watchdog(); }
+  // True once after the period in which the watchdog tripped: the channel ends the lease.
+  bool takeWatchdogTrip() {
+    const bool t = watchdog_trip_pending_;
+    watchdog_trip_pending_ = false;
+    return t;
+  }
 
   const PlantState& state() const { return state_; }
   FlangeTruth flange() { return plant_.flange(state_); }
@@ -139,8 +157,11 @@ class EmulatorCore {
   DriveCommandFrame command_;
   bool fresh_command_ = false;
   bool enabled_ = false;
-  bool watchdog_tripped_ = false;
   uint32_t missed_periods_ = 0;
+  FaultLatch latch_;
+  bool watchdog_trip_pending_ = false;
+  DriveCommandFrame held_command_;  // what the drives followed when the watchdog tripped
+  bool holding_ = false;            // hold_last: keep following it until a reset or a session
   uint64_t last_sequence_ = 0;
   std::array<uint32_t, kMaxJoints> drive_status_{};
   TruthHistory history_;
@@ -160,9 +181,6 @@ class EmulatorCore {
   uint64_t received_for_step_ = 0;  // the step of the period it arrived for
   FaultInjector faults_;
   FaultScheduleText schedule_text_;
-  // Faults latched at the drives.
-  std::array<bool, kMaxJoints> drive_fault_{};
-  bool estop_ = false;
   std::array<double, kMaxJoints> stuck_voltage_{};
   int64_t watchdog_trip_ns_ = 0;
   bool restart_pending_ = false;

@@ -39,17 +39,19 @@ class RawDrivePeer {
     EXPECT_EQ(receive(f, e, h), EmulatorMessageKind::kError);
     return e.code;
   }
-  // Hello, the handshake and the first feedback.
-  bool hello(const std::string& name) {
+  // Hello, the handshake (into `handshake` if given) and the first feedback.
+  bool hello(const std::string& name, HandshakeInfo* handshake = nullptr) {
     HelloInfo hello;
     hello.client_name = name;
     send(codec_.encodeHello(hello));
     DriveFeedbackFrame f;
     WireError e;
     HandshakeInfo h;
-    return receive(f, e, h) == EmulatorMessageKind::kHandshake &&
-           receive(f, e, h) == EmulatorMessageKind::kFeedback;
+    const bool ok = receive(f, e, h) == EmulatorMessageKind::kHandshake;
+    if (handshake) *handshake = h;
+    return ok && receive(f, e, h) == EmulatorMessageKind::kFeedback;
   }
+  void goodbye() { send(codec_.encodeGoodbye()); }
   // One lockstep period: the command out, its feedback (or error) back.
   EmulatorMessageKind step(const DriveCommandFrame& c, DriveFeedbackFrame& f, WireError& e) {
     HandshakeInfo h;

@@ -265,5 +265,57 @@ TEST_F(Faults, WatchdogReactsWithinItsLimitInLockstep) {
   expectRecordingComplete(s, 100);
 }
 
+// The latched watchdog survives a new session: the next controller is told in the
+// handshake, its enable commands leave the drives off, and only fault_reset clears it.
+TEST_F(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
+  net::SessionClient s(ctx_, session_);
+  s.reset();
+  schedule(R"(faults:
+  - {kind: channel.loss, at_sequence: 50, duration_s: 0.03, probability: 1.0}
+)");
+  {
+    RawDrivePeer first(ctx_, drive_);
+    ASSERT_TRUE(first.hello("tripper"));
+    DriveFeedbackFrame f;
+    WireError e;
+    DriveCommandFrame c;
+    c.joint_count = 5;
+    c.enable = true;
+    for (c.sequence = 1; c.sequence <= 100 && !(f.fault_word & fault_bit::kWatchdog);
+         ++c.sequence) {
+      ASSERT_EQ(first.step(c, f, e), EmulatorMessageKind::kFeedback) << e.message;
+    }
+    ASSERT_NE(f.fault_word & fault_bit::kWatchdog, 0u);
+  }
+  ASSERT_FALSE(s.status().controller_connected());
+  // A controller that does not reset is refused with the reason, drives off.
+  const std::string log = dir() + "/" + name() + "-controller.log";
+  EXPECT_EQ(controller(log), 1);
+  EXPECT_NE(slurp(log).find("latched faults: fault word 1 (watchdog)"), std::string::npos)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("--fault-reset"), std::string::npos);
+  RawDrivePeer next(ctx_, drive_);
+  HandshakeInfo hs;
+  ASSERT_TRUE(next.hello("next", &hs));
+  EXPECT_EQ(hs.fault_word, fault_bit::kWatchdog);
+  DriveFeedbackFrame f;
+  WireError e;
+  DriveCommandFrame c;
+  c.joint_count = 5;
+  c.enable = true;
+  for (c.sequence = 1; c.sequence <= 30; ++c.sequence) {
+    ASSERT_EQ(next.step(c, f, e), EmulatorMessageKind::kFeedback) << e.message;
+    EXPECT_EQ(f.fault_word, fault_bit::kWatchdog);
+    EXPECT_EQ(f.status[0] & status_bit::kEnabled, 0u) << "enabled without fault_reset";
+  }
+  EXPECT_TRUE(s.status().controller_connected()) << "the latched fault does not end the lease";
+  EXPECT_FALSE(s.status().drives_enabled());
+  next.goodbye();
+  // Asked to, hil-controller clears it and runs its program.
+  EXPECT_EQ(controller(log, {"--fault-reset"}), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("cleared by a fault reset"), std::string::npos) << slurp(log);
+  EXPECT_EQ(s.status().fault_word(), 0u);
+}
+
 }  // namespace
 }  // namespace hil::test

@@ -121,8 +121,10 @@ TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
     bool stalled = false;
     for (uint64_t k = 1; k <= last && !stalled; ++k) {
       ASSERT_EQ(next(), EmulatorMessageKind::kFeedback);
-      stalled = (f.status[0] & status_bit::kWatchdog) != 0;
+      // Once a command of this attempt is followed (the first resets any earlier trip).
+      stalled = f.sequence >= 1 && (f.status[0] & status_bit::kWatchdog) != 0;
       cmd.sequence = k;
+      cmd.fault_reset = k == 1;  // a trip of an earlier attempt stays latched until reset
       bytes = codec.encodeCommand(cmd);
       s.send(zmq::buffer(bytes.data(), bytes.size()));
     }

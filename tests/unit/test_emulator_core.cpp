@@ -112,14 +112,25 @@ TEST(EmulatorCore, WatchdogRemovesTorqueAfterTheConfiguredRejectedPeriods) {
   EXPECT_FALSE(core.drivesEnabled());
   EXPECT_NE(f.status[0] & status_bit::kWatchdog, 0u);
   EXPECT_EQ(core.counters().watchdog_trips, 1u);
-  // Only a new session clears it.
+  // Commands again: the fault stays latched.
   core.latch(command(4, 0.0));
   core.advance();
   EXPECT_FALSE(core.drivesEnabled());
+  // A new controller session does not clear it either; its handshake says so.
   core.beginSession();
-  core.latch(command(1, 0.0));
-  core.advance();
+  EXPECT_EQ(core.handshake().fault_word, fault_bit::kWatchdog);
+  for (uint64_t k = 1; k <= 3; ++k) {
+    core.latch(command(k, 0.0));
+    EXPECT_EQ(core.advance().fault_word, fault_bit::kWatchdog);
+    EXPECT_FALSE(core.drivesEnabled()) << "enable without fault_reset after a trip";
+  }
+  // The fault-reset bit does.
+  DriveCommandFrame reset = command(4, 0.0);
+  reset.fault_reset = true;
+  core.latch(reset);
+  EXPECT_EQ(core.advance().fault_word, 0u);
   EXPECT_TRUE(core.drivesEnabled());
+  EXPECT_EQ(core.handshake().fault_word, 0u);
 }
 
 TEST(EmulatorCore, ResetReturnsToHomeAtRestAndChecksItsArgument) {

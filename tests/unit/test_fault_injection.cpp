@@ -186,6 +186,32 @@ TEST(FaultInjection, WatchdogReactionsTorqueOffQuickStopHoldLast) {
   EXPECT_LT(std::abs(c_quick->state().phid[1]), 1e-3);
 }
 
+// hold_last keeps the output the drives had at the trip: commands that come back later,
+// or a new controller session, do not take the drives over without a fault reset.
+TEST(FaultInjection, HoldLastHoldsTheOutputAtTheTripUntilAResetOrANewSession) {
+  EmulatorConfig cfg = config();
+  cfg.watchdog_periods = 5;
+  cfg.watchdog_reaction = WatchdogReaction::kHoldLast;
+  EmulatorCore core(cfg);
+  arm(core, {fault("channel.loss", 0.1, 0.01, {{"probability", 1.0}})});
+  run(core, 100, 2.0);
+  const auto after = run(core, 50, -3.0, 101);  // lost, tripped, then -3 V arrives again
+  EXPECT_NE(after.back().fault_word & fault_bit::kWatchdog, 0u);
+  EXPECT_TRUE(core.drivesEnabled());
+  const double held = core.state().motor_torque[0];
+  EXPECT_GT(held, 0.0) << "the +2 V of the trip, not the -3 V that followed";
+  core.beginSession();  // a new Hello: drives off, the fault still latched
+  core.latch(command(1, -3.0));
+  EXPECT_NE(core.advance().fault_word & fault_bit::kWatchdog, 0u);
+  EXPECT_FALSE(core.drivesEnabled());
+  DriveCommandFrame reset = command(2, -3.0);
+  reset.fault_reset = true;
+  core.latch(reset);
+  EXPECT_EQ(core.advance().fault_word, 0u);
+  EXPECT_TRUE(core.drivesEnabled());
+  EXPECT_LT(core.state().motor_torque[0], 0.0) << "after the reset the drives follow again";
+}
+
 TEST(FaultInjection, BurstLossComesInLongerRunsThanRandomLossOfTheSameRate) {
   auto mean_run = [](const FaultSpecText& f) {
     EmulatorConfig cfg = config();

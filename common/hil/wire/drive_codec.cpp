@@ -109,6 +109,7 @@ std::span<const uint8_t> DriveCodec::encodeHandshake(const HandshakeInfo& h) {
   hs->set_control_period_ns(h.control_period_ns);
   hs->set_timing_mode(toWire(h.timing_mode));
   hs->set_watchdog_periods(h.watchdog_periods);
+  hs->set_fault_word(h.fault_word);
   return impl_->serialize(msg);
 }
 
@@ -166,6 +167,7 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
       handshake.timing_mode = hs.timing_mode() == v1::TIMING_MODE_REALTIME ? TimingMode::kRealtime
                                                                            : TimingMode::kLockstep;
       handshake.watchdog_periods = hs.watchdog_periods();
+      handshake.fault_word = hs.fault_word();
       return EmulatorMessageKind::kHandshake;
     }
     case v1::EmulatorMessage::kError:

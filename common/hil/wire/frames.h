@@ -87,6 +87,7 @@ struct HandshakeInfo {
   int64_t control_period_ns = 1'000'000;
   TimingMode timing_mode = TimingMode::kLockstep;
   uint32_t watchdog_periods = 0;
+  uint32_t fault_word = 0;  // fault_bit latched now: a new controller must reset them
 };
 
 }  // namespace hil
