@@ -23,6 +23,7 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "bench_support.h"
 #include "config/controller_config.h"
 #include "config/emulator_config.h"
 #include "control/semi_closed_loop.h"
@@ -35,33 +36,11 @@
 #include "hil/v1/telemetry.pb.h"
 #include "model/rigid_body_model.h"
 #include "server/emulator_core.h"
+#include "session_load.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-const std::string kSrc = HIL_SOURCE_DIR;
-
-double seconds(Clock::duration d) {
-  return std::chrono::duration<double>(d).count();
-}
-
-struct Percentiles {
-  double p50, p90, p99, max;
-};
-
-Percentiles percentiles(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  auto at = [&](double q) {
-    return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
-  };
-  return {at(0.5), at(0.9), at(0.99), v.back()};
-}
-
-int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
+using namespace hil::bench;
 
 // ---- bare limits ---------------------------------------------------------------------
 
@@ -80,11 +59,6 @@ int runPong(const std::string& endpoint, size_t reply_bytes) {
     s.send(zmq::buffer(reply));
   }
 }
-
-struct LoopFigures {
-  double cycles_per_s;
-  Percentiles rtt_us;
-};
 
 LoopFigures pingPong(const std::string& endpoint, size_t request_bytes, size_t reply_bytes, int n) {
   auto pong = hil::ChildProcess::start({hil::executableDir() + "/hil-bench", "pong", "--endpoint",
@@ -198,111 +172,6 @@ std::string faultCost(int n) {
 }
 
 // ---- the closed loop against a real daemon ------------------------------------------
-
-struct Daemon {
-  hil::ChildProcess process;
-  std::string drive, session;
-};
-
-Daemon startDaemon(const std::string& drive, const std::string& session, const std::string& timing,
-                   const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> argv{hil::executableDir() + "/hil-emulator",
-                                "--drive",
-                                drive,
-                                "--session",
-                                session,
-                                "--timing",
-                                timing};
-  if (extra.empty()) argv.insert(argv.end(), {"--telemetry", session + "-telemetry"});
-  argv.insert(argv.end(), extra.begin(), extra.end());
-  Daemon d{hil::ChildProcess::start(argv, "/tmp/hil-bench-emulator.log"), drive, session};
-  zmq::context_t ctx(1);
-  hil::net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
-  for (int i = 0; i < 50; ++i) {
-    try {
-      probe.status();
-      return d;
-    } catch (const hil::net::SessionTimeout&) {
-    }
-  }
-  throw std::runtime_error("hil-emulator did not start");
-}
-
-long peakRssKb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-  }
-  return -1;
-}
-
-// A controller process of its own: the real drive client and semi-closed loop holding
-// the home pose, timing every exchange. With `realtime`, it measures the time from a
-// command to the first feedback that echoes it.
-struct ClosedLoop {
-  LoopFigures figures;
-  size_t request_bytes = 0, reply_bytes = 0;
-};
-
-ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
-  const hil::ctl::ControllerConfig cfg =
-      hil::ctl::loadControllerConfig(kSrc + "/configs/controller/dobdpf_conventional.yaml");
-  const hil::ctl::RigidBodyModel model(cfg.robot);
-  zmq::context_t ctx(1);
-  hil::ctl::DriveClient drive(ctx, drive_endpoint);
-  const hil::HandshakeInfo hs = drive.connect("hil-bench", std::chrono::milliseconds(2000));
-  std::vector<double> gears;
-  for (const auto& j : hs.joints) gears.push_back(j.gear_ratio);
-  hil::ctl::SemiClosedLoop law(model, cfg.gains, gears, cfg.loop, 1e-3);
-  hil::DriveFeedbackFrame fb;
-  hil::WireError err;
-  if (drive.receive(fb, err, std::chrono::milliseconds(2000)) !=
-      hil::ctl::ReceiveStatus::kFeedback) {
-    throw std::runtime_error("no first feedback");
-  }
-  const hil::ctl::JointVector q_ref = hil::ctl::jointAngles(fb, hs),
-                              zero = hil::ctl::JointVector::Zero(5);
-  law.reset(q_ref);
-  hil::DriveCommandFrame cmd;
-  cmd.joint_count = 5;
-  cmd.enable = true;
-  std::vector<double> rtt;
-  rtt.reserve(static_cast<size_t>(n));
-  ClosedLoop out;
-  const auto t0 = Clock::now();
-  for (int k = 1; k <= n; ++k) {
-    const hil::ctl::JointVector& tau =
-        law.update({&q_ref, &zero, &zero}, hil::ctl::jointAngles(fb, hs));
-    for (int i = 0; i < 5; ++i) {
-      const auto& j = hs.joints[static_cast<size_t>(i)];
-      cmd.voltage[static_cast<size_t>(i)] =
-          std::clamp(tau(i) / (j.gear_ratio * j.rated_torque_nm) * 10.0, -10.0, 10.0);
-    }
-    cmd.sequence = static_cast<uint64_t>(k);
-    const auto a = Clock::now();
-    drive.send(cmd);
-    // In realtime the feedback of a period comes whether or not we sent: wait for the
-    // one that follows our command.
-    do {
-      if (drive.receive(fb, err, std::chrono::milliseconds(2000)) !=
-          hil::ctl::ReceiveStatus::kFeedback) {
-        throw std::runtime_error("feedback lost: " + err.message);
-      }
-    } while (realtime && fb.sequence < cmd.sequence);
-    rtt.push_back(seconds(Clock::now() - a) * 1e6);
-  }
-  const double total = seconds(Clock::now() - t0);
-  cmd.enable = false;
-  cmd.sequence = static_cast<uint64_t>(n + 1);
-  drive.send(cmd);
-  drive.goodbye();
-  hil::DriveCodec codec;
-  out.request_bytes = codec.encodeCommand(cmd).size();
-  out.reply_bytes = codec.encodeFeedback(fb).size();
-  out.figures = {n / total, percentiles(rtt)};
-  return out;
-}
 
 // ---- realtime baseline -----------------------------------------------------------------
 
@@ -531,6 +400,7 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   const OutputFigures outputs = outputCost(cycles);
   md << formatOutputs(outputs);
   md << faultCost(4000);
+  md << sessionIsolation(cycles / 5, realtime_s / 3);
   std::snprintf(
       line, sizeof line,
       "\n## Plant\n\n| figure | value |\n|---|---|\n| plant step, one 1 ms period (10 substeps, "
@@ -588,17 +458,29 @@ int main(int argc, char** argv) {
   auto* all = app.add_subcommand("all", "run every benchmark and write the results");
   int cycles = 50000, realtime_s = 30;
   std::string out = kSrc + "/bench/RESULTS.md";
+  std::string endpoint;
   all->add_option("--cycles", cycles, "lockstep cycles per transport")->capture_default_str();
   all->add_option("--realtime-s", realtime_s, "realtime run length")->capture_default_str();
   all->add_option("--out", out, "results file")->capture_default_str();
   auto* outputs = app.add_subcommand("outputs", "telemetry and recording cost only");
   outputs->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
   auto* faults = app.add_subcommand("faults", "the cost of fault injection only");
+  auto* isolation = app.add_subcommand(
+      "session", "the lease holder's feedback delay under session load, and memory");
+  isolation->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
+  isolation->add_option("--realtime-s", realtime_s, "realtime seconds in all")
+      ->capture_default_str();
+  auto* client = app.add_subcommand("session-client", "a session client (used by 'session')");
+  int depth = 4, requests = 100;
+  bool silent = false;
+  client->add_option("--endpoint", endpoint)->required();
+  client->add_option("--depth", depth, "requests in flight");
+  client->add_flag("--silent", silent, "send --requests and never read");
+  client->add_option("--requests", requests);
   auto* observe = app.add_subcommand("observe", "telemetry observer (used by 'all')");
   std::string observe_ep;
   observe->add_option("--endpoint", observe_ep)->required();
   auto* pong = app.add_subcommand("pong", "ping-pong echo server (used by 'all')");
-  std::string endpoint;
   size_t reply_bytes = 150;
   pong->add_option("--endpoint", endpoint)->required();
   pong->add_option("--reply-bytes", reply_bytes);
@@ -606,6 +488,11 @@ int main(int argc, char** argv) {
   try {
     if (*pong) return runPong(endpoint, reply_bytes);
     if (*observe) return runObserver(observe_ep);
+    if (*client) return runSessionClient(endpoint, depth, silent, requests);
+    if (*isolation) {
+      std::fprintf(stderr, "%s", sessionIsolation(cycles, realtime_s).c_str());
+      return 0;
+    }
     if (*faults) {
       std::fprintf(stderr, "%s", faultCost(4000).c_str());
       return 0;

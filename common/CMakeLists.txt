@@ -11,6 +11,7 @@ add_library(hil_common STATIC
   hil/faults/fault_schedule_file.cpp
   hil/net/socket_factory.cpp
   hil/net/curve_keys.cpp
+  hil/net/endpoint_address.cpp
   hil/net/session_client.cpp
   hil/net/router_peer.cpp
   hil/robot/robot_description.cpp

@@ -10,6 +10,7 @@ add_library(hil_emulator_core STATIC
   server/emulator_core.cpp
   server/drive_channel.cpp
   server/session_channel.cpp
+  server/session_service.cpp
   server/daemon.cpp
   server/recorder.cpp
   server/telemetry.cpp

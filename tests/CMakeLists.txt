@@ -16,7 +16,8 @@ add_executable(hil_unit_tests
   unit/test_disturbance_observer.cpp
   unit/test_wrench.cpp
   unit/test_tracker_sensing.cpp
-  unit/test_fault_injection.cpp)
+  unit/test_fault_injection.cpp
+  unit/test_endpoint_address.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
                                              GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -34,7 +35,8 @@ add_executable(hil_integration_tests
   integration/test_circle_experiment.cpp
   integration/test_recording_and_telemetry.cpp
   integration/test_fault_injection.cpp
-  integration/test_access_control.cpp)
+  integration/test_access_control.cpp
+  integration/test_session_isolation.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

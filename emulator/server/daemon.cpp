@@ -10,6 +10,7 @@
 
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/net/curve_keys.h"
+#include "hil/net/endpoint_address.h"
 #include "hil/net/socket_factory.h"
 #include "server/daemon_stats.h"
 #include "server/drive_channel.h"
@@ -84,6 +85,22 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
   return s;
 }
 
+// Lockstep: waits up to 10 ms for the next drive message (the fast path, a blocking
+// receive, while a controller holds the lease) or, without one, for a drive message or
+// a session request, whichever comes first. Returns the drive messages handled.
+size_t waitLockstep(DriveChannel& drive, const SessionChannel& session) {
+  try {
+    if (drive.connected()) return drive.drain(true);
+    zmq::pollitem_t items[] = {{drive.socket().handle(), 0, ZMQ_POLLIN, 0},
+                               {nullptr, session.wakeFd(), ZMQ_POLLIN, 0}};
+    zmq::poll(items, 2, std::chrono::milliseconds(10));
+    return drive.drain(false);
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;
+    return 0;
+  }
+}
+
 }  // namespace
 
 void checkAccessControl(const DaemonOptions& opt) {
@@ -95,10 +112,12 @@ void checkAccessControl(const DaemonOptions& opt) {
   }
   if (!opt.curve_key_path.empty()) return;
   for (const auto* e : {&opt.drive_endpoint, &opt.session_endpoint, &opt.telemetry_endpoint}) {
-    if (!e->empty() && !net::isLoopback(*e)) {
-      throw std::runtime_error("endpoint " + *e +
-                               " is not on loopback: strangers could reach the drives. Give "
-                               "--curve-key and --allow (hilctl keygen makes the keys)");
+    if (e->empty()) continue;
+    const net::EndpointReach reach = net::classifyEndpoint(*e);
+    if (!reach.on_loopback) {
+      throw std::runtime_error("endpoint " + *e + " would listen on " + reach.why +
+                               ", which is not on loopback: strangers could reach the drives. "
+                               "Give --curve-key and --allow (hilctl keygen makes the keys)");
     }
   }
 }
@@ -127,8 +146,9 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
   }
   Scenario scenario = serveScenario(ctx, config, opt.config_path, opt, security);
   if (!opt.record_path.empty()) scenario.telemetry->startRecording(opt.record_path);
-  SessionChannel session(ctx, opt.session_endpoint, *scenario.core, *scenario.drive, stats,
-                         *scenario.telemetry, security);
+  SessionChannel session(ctx, opt.session_endpoint, security);
+  SessionService service(*scenario.core, *scenario.drive, stats, *scenario.telemetry,
+                         session.counters());
   // Clients that fail the handshake before ZAP (no CURVE at all) are counted too.
   auto watchScenario = [&] {
     if (!zap) return;
@@ -137,11 +157,12 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
   };
   if (zap) zap->watch(session.socket(), "session");
   watchScenario();
+  session.start();
   std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
   // A new scenario: checked completely before anything of the old one is let go, so that
   // a broken config leaves the daemon serving the old one. Only without a controller.
   bool reloaded = false;
-  session.setScenarioLoader([&](const std::string& path) {
+  service.setScenarioLoader([&](const std::string& path) {
     if (scenario.drive->connected()) {
       throw ScenarioRefused(ErrorCode::kLeaseHeld,
                             "controller '" + scenario.drive->controllerName() +
@@ -159,40 +180,39 @@ int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomi
     scenario.drive.reset();  // unbinds the endpoints before the new scenario binds them
     scenario.telemetry.reset();
     scenario = serveScenario(ctx, next, path, opt, security);
-    session.rebind(*scenario.core, *scenario.drive, *scenario.telemetry);
+    service.rebind(*scenario.core, *scenario.drive, *scenario.telemetry);
     watchScenario();
     reloaded = true;
   });
 
   while (!stop.load(std::memory_order_relaxed)) {
     reloaded = false;
-    const EmulatorConfig& cfg = scenario.core->config();
-    if (cfg.timing_mode == TimingMode::kLockstep) {
+    if (scenario.core->config().timing_mode == TimingMode::kLockstep) {
       while (!stop.load(std::memory_order_relaxed) && !reloaded) {
-        size_t handled = 0;
-        try {
-          handled = scenario.drive->drain(true);
-        } catch (const zmq::error_t& e) {
-          if (e.num() != EINTR) throw;
-        }
-        session.drain();
+        const size_t handled = waitLockstep(*scenario.drive, session);
+        // At most one session request between two periods: a client costs the controller
+        // one request's share of the loop (a memcpy of a ground-truth page at most).
+        session.serveWaiting(service);
         // 10 ms without a command: hold nothing back.
         if (handled == 0 && !reloaded) scenario.telemetry->flush();
       }
     } else {
       if (opt.realtime_priority) raisePriority();
-      const int64_t period = cfg.control_period_ns;
+      const int64_t period = scenario.core->config().control_period_ns;
       int64_t deadline = monotonicNs() + period;
       while (!stop.load(std::memory_order_relaxed) && !reloaded) {
         sleepUntil(deadline);
         const int64_t now = monotonicNs();
         if (now >= deadline + period) ++stats.late_periods;
         scenario.drive->drain();
-        session.drain();
-        if (reloaded) break;
         scenario.core->advance();
         scenario.drive->publishFeedback();
         scenario.telemetry->onPeriod();
+        // Session requests in what is left of the period, never past 60 % of it: the
+        // next deadline belongs to the drives.
+        const int64_t slack_end = deadline + period * 6 / 10;
+        while (!reloaded && monotonicNs() < slack_end && session.serveWaiting(service)) {
+        }
         deadline += period;
         // After a long stall, start the clock again rather than run a burst of periods.
         if (now > deadline + 100 * period) deadline = now + period;

@@ -1,66 +1,52 @@
 #pragma once
-// The session channel's server end (ZeroMQ ROUTER): typed requests, exactly one typed
-// reply each (an Error reply when the request cannot be carried out).
-#include <functional>
-#include <stdexcept>
+// The session channel's server end (ZeroMQ ROUTER) on a thread of its own, so that no
+// client can stall the control loop. The thread receives a request, checks that its
+// peer can take a reply (its queue is not full: otherwise nothing is built and the
+// request is counted as dropped), parses and prepares it, hands it to the loop thread,
+// which carries it out between periods (serveWaiting, within a time budget), then
+// finishes and sends the reply: exactly one per request. One request is in hand at a
+// time; others wait in the socket's bounded queues.
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <zmq.hpp>
 
-#include "server/daemon_stats.h"
-#include "server/drive_channel.h"
-#include "server/emulator_core.h"
-#include "server/telemetry.h"
-
-namespace hil::v1 {
-class SessionRequest;
-class SessionReply;
-class RecordingReply;
-}  // namespace hil::v1
+#include "hil/net/socket_factory.h"
+#include "server/session_job.h"
+#include "server/session_service.h"
 
 namespace hil::emu {
 
-// A scenario the daemon would not load, with the reason (a config error names the file
-// and the key).
-class ScenarioRefused : public std::runtime_error {
- public:
-  ScenarioRefused(ErrorCode code, const std::string& what)
-      : std::runtime_error(what), code_(code) {}
-  ErrorCode code() const { return code_; }
-
- private:
-  ErrorCode code_;
-};
-
 class SessionChannel {
  public:
-  SessionChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
-                 const DriveChannel& drive, const DaemonStats& stats, Telemetry& telemetry,
+  SessionChannel(zmq::context_t& ctx, const std::string& endpoint,
                  const net::Security& security = {});
+  ~SessionChannel();
   zmq::socket_t& socket() { return socket_; }
-  // Loads the scenario at a path or throws ScenarioRefused; the daemon provides it.
-  void setScenarioLoader(std::function<void(const std::string&)> loader) {
-    loader_ = std::move(loader);
-  }
-  // After a scenario load: the new core and channels.
-  void rebind(EmulatorCore& core, const DriveChannel& drive, Telemetry& telemetry) {
-    core_ = &core, drive_ = &drive, telemetry_ = &telemetry;
-  }
-  void drain();
-  uint64_t malformed() const { return malformed_; }
+  const SessionCounters& counters() const { return counters_; }
+  // Starts the thread (after any socket monitors are attached).
+  void start();
+  // Loop thread: carries out the request in hand, if there is one. Returns whether it did.
+  bool serveWaiting(SessionService& service);
+  // Readable when a request waits for serveWaiting (for a poll while the loop is idle).
+  int wakeFd() const { return wake_fd_; }
 
  private:
-  std::string handle(const zmq::message_t& body);
-  void serve(const v1::SessionRequest& req, v1::SessionReply& rep);
-  void fillRecording(v1::RecordingReply& r) const;
+  void run();
+  void handle(const zmq::message_t& body);
+  bool waitForLoop();
+  void finish();
 
-  EmulatorCore* core_;
-  const DriveChannel* drive_;
-  const DaemonStats& stats_;
-  Telemetry* telemetry_;
-  std::function<void(const std::string&)> loader_;
   zmq::socket_t socket_;
-  uint64_t malformed_ = 0;
-  std::array<uint64_t, kErrorCodeCount> errors_{};
+  SessionCounters counters_;
+  int wake_fd_ = -1;
+  SessionJob job_;
+  std::mutex mutex_;
+  std::condition_variable done_cv_;
+  bool posted_ = false, done_ = false, stop_ = false;
+  std::thread thread_;
 };
 
 }  // namespace hil::emu

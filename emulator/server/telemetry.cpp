@@ -67,7 +67,7 @@ Telemetry::Telemetry(zmq::context_t& ctx, const std::string& endpoint, const Emu
   if (!endpoint_.empty()) {
     pub_ = std::make_unique<zmq::socket_t>(
         net::makeSocket(ctx, zmq::socket_type::pub, net::telemetryLimits(), security));
-    net::bindOrThrow(*pub_, endpoint_, "telemetry");
+    net::bindOrThrow(*pub_, endpoint_, "telemetry", security);
   }
 }
 

@@ -50,11 +50,29 @@ TEST_F(AccessControl, AnEndpointOffLoopbackNeedsKeys) {
                                 "ipc://" + dir_ + "/d", "--telemetry", ""},
                                log);
   EXPECT_EQ(d.wait(std::chrono::seconds(10)).value_or(-1), 2);
-  EXPECT_NE(slurp(log).find("is not on loopback"), std::string::npos) << slurp(log);
-  EXPECT_TRUE(net::isLoopback("ipc:///tmp/x"));
-  EXPECT_TRUE(net::isLoopback("tcp://127.0.0.1:5555"));
-  EXPECT_FALSE(net::isLoopback("tcp://*:5555"));
-  EXPECT_FALSE(net::isLoopback("tcp://192.168.1.20:5555"));
+  EXPECT_NE(slurp(log).find("not on loopback"), std::string::npos) << slurp(log);
+}
+
+// libzmq's tcp://SOURCE;ADDRESS form binds ADDRESS: a loopback source is no excuse.
+TEST_F(AccessControl, ASourceAddressOnLoopbackDoesNotOpenABindOnEveryInterface) {
+  const int port = 30000 + static_cast<int>(getpid() % 15000) * 2;
+  const std::vector<std::pair<std::string, std::string>> forms{
+      {"--drive", "tcp://127.0.0.1:0;0.0.0.0:" + std::to_string(port)},
+      {"--telemetry", "tcp://127.0.0.1:0;*:" + std::to_string(port + 1)},
+      {"--session", "tcp://0:" + std::to_string(port)}};
+  for (const auto& [option, endpoint] : forms) {
+    std::vector<std::string> argv{
+        kBin + "/hil-emulator", "--session",   "ipc://" + dir_ + "/s", "--drive",
+        "ipc://" + dir_ + "/d", "--telemetry", "ipc://" + dir_ + "/t"};
+    for (size_t i = 1; i + 1 < argv.size(); i += 2) {
+      if (argv[i] == option) argv[i + 1] = endpoint;
+    }
+    const std::string log = dir_ + "/source-form.log";
+    auto d = ChildProcess::start(argv, log);
+    EXPECT_EQ(d.wait(std::chrono::seconds(10)).value_or(-1), 2) << endpoint << ": " << slurp(log);
+    EXPECT_NE(slurp(log).find("0.0.0.0"), std::string::npos) << slurp(log);
+    EXPECT_NE(slurp(log).find("not on loopback"), std::string::npos) << slurp(log);
+  }
 }
 
 TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {

@@ -61,7 +61,7 @@ class SessionClient:
             self._socket.close(linger=0)
         s = self._ctx.socket(zmq.DEALER)
         s.setsockopt(zmq.LINGER, 0)
-        s.setsockopt(zmq.MAXMSGSIZE, 16 << 20)
+        s.setsockopt(zmq.MAXMSGSIZE, 5 << 20)  # as the daemon: its largest reply is ~0.35 MB
         s.setsockopt(zmq.RCVHWM, 100)
         s.setsockopt(zmq.SNDHWM, 100)
         if self._curve:
@@ -185,8 +185,9 @@ class SessionClient:
         r.telemetry_snapshot.SetInParent()
         return self.call(r).telemetry_snapshot
 
-    def ground_truth_history(self, from_step=0, max_samples=20000):
-        """Pages the daemon's ground truth from `from_step` on; raises if it was lost."""
+    def ground_truth_history(self, from_step=0, max_samples=0):
+        """Pages the daemon's ground truth from `from_step` on (at most 2000 samples per
+        page, `max_samples` 0 for whole pages); raises if it was lost."""
         samples = []
         step = from_step
         while True:
@@ -196,6 +197,6 @@ class SessionClient:
             r.ground_truth.max_samples = max_samples
             page = self.call(r).ground_truth
             samples.extend(page.samples)
-            if page.next_step == step or len(page.samples) == 0:
+            if not page.more or page.next_step == step:
                 return samples
             step = page.next_step

@@ -101,12 +101,4 @@ Security curveClient(const std::string& key_path, const std::string& server_key_
   s.client = CurveClient{server.public_z85, own.public_z85, own.secret_z85};
   return s;
 }
-
-bool isLoopback(const std::string& endpoint) {
-  if (endpoint.rfind("ipc://", 0) == 0 || endpoint.rfind("inproc://", 0) == 0) return true;
-  if (endpoint.rfind("tcp://", 0) != 0) return false;
-  const std::string host = endpoint.substr(6, endpoint.rfind(':') - 6);
-  return host.rfind("127.", 0) == 0 || host == "localhost" || host == "[::1]";
-}
-
 }  // namespace hil::net

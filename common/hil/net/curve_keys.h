@@ -24,7 +24,5 @@ std::vector<std::string> loadCurveAllowList(const std::string& path);
 // A client's CURVE settings from its key file and the server's public key file; both
 // empty: open (loopback); one without the other is an error.
 Security curveClient(const std::string& key_path, const std::string& server_key_path);
-// ipc://, inproc:// and tcp:// on 127.0.0.0/8, ::1 or localhost stay on this machine.
-bool isLoopback(const std::string& endpoint);
 
 }  // namespace hil::net

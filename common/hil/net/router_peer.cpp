@@ -21,22 +21,31 @@ bool receiveFromPeer(zmq::socket_t& router, PeerMessage& m, zmq::recv_flags flag
   return true;
 }
 
-ReplyStatus replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
-                        const void* data, size_t size) {
+ReplyStatus beginReply(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope) {
   try {
     zmq::message_t to(id.data(), id.size());
     if (!router.send(to, zmq::send_flags::sndmore | zmq::send_flags::dontwait)) {
       return ReplyStatus::kQueueFull;
     }
+    // The peer's pipe took the first part: the rest of the message cannot fail on it.
     if (req_envelope) {
       router.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
     }
-    return router.send(zmq::buffer(data, size), zmq::send_flags::dontwait)
-               ? ReplyStatus::kSent
-               : ReplyStatus::kQueueFull;
+    return ReplyStatus::kSent;
   } catch (const zmq::error_t&) {
     return ReplyStatus::kPeerGone;
   }
+}
+
+void endReply(zmq::socket_t& router, const void* data, size_t size) {
+  (void)router.send(zmq::buffer(data, size), zmq::send_flags::dontwait);
+}
+
+ReplyStatus replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
+                        const void* data, size_t size) {
+  const ReplyStatus s = beginReply(router, id, req_envelope);
+  if (s == ReplyStatus::kSent) endReply(router, data, size);
+  return s;
 }
 
 }  // namespace hil::net

@@ -1,6 +1,6 @@
 #include "hil/net/session_client.h"
 
-#include "hil/net/curve_keys.h"
+#include "hil/net/endpoint_address.h"
 #include "hil/net/socket_factory.h"
 
 namespace hil::net {

@@ -1,5 +1,7 @@
 #include "hil/net/socket_factory.h"
 
+#include "hil/net/endpoint_address.h"
+
 #include <stdexcept>
 
 namespace hil::net {
@@ -11,10 +13,14 @@ SocketLimits driveLimits() {
   return l;
 }
 
+// The largest legitimate session message is a set_wrench with a 100000-sample table
+// (4.0 MB); a ground-truth page is at most 2000 samples (~0.35 MB with 8 joints). A
+// queue of 4 messages per peer and direction bounds what a client that does not read
+// can make the daemon hold: 4 replies (~1.4 MB) out, 4 requests (~20 MB) in.
 SocketLimits sessionLimits() {
   SocketLimits l;
-  l.max_message_bytes = 16 << 20;
-  l.high_water_mark = 100;
+  l.max_message_bytes = 5 << 20;
+  l.high_water_mark = 4;
   return l;
 }
 
@@ -51,12 +57,23 @@ zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const Socke
   return s;
 }
 
-void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what) {
+void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what,
+                 const Security& security) {
   try {
     socket.bind(endpoint);
   } catch (const zmq::error_t& e) {
     throw std::runtime_error(std::string("cannot bind the ") + what + " endpoint '" + endpoint +
                              "': " + e.what());
+  }
+  if (security.server) return;
+  const std::string bound = socket.get(zmq::sockopt::last_endpoint);
+  const EndpointReach reach = classifyEndpoint(bound);
+  if (!reach.on_loopback) {
+    socket.close();
+    throw std::runtime_error(std::string("the ") + what + " endpoint '" + endpoint + "' bound " +
+                             bound + ", " + reach.why +
+                             ", not on loopback: refused without CURVE (give --curve-key and "
+                             "--allow; hilctl keygen makes the keys)");
   }
 }
 

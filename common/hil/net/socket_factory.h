@@ -17,7 +17,7 @@ struct SocketLimits {
 
 // Drive channel: small frames, a short queue (stale commands are worthless).
 SocketLimits driveLimits();
-// Session channel: ground-truth pages can be a few MB.
+// Session channel: the largest request (a 100000-sample wrench table) is 4 MB.
 SocketLimits sessionLimits();
 // Telemetry: batches of periods (50 by default); a bounded queue per observer, beyond which a slow
 // observer loses batches (PUB never blocks the loop).
@@ -41,8 +41,11 @@ inline constexpr const char* kZapDomain = "hil";
 zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const SocketLimits& limits,
                          const Security& security = {});
 
-// A throwing bind with a message naming the endpoint.
-void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what);
+// A throwing bind with a message naming the endpoint. Without a CURVE server key the
+// address libzmq really bound (ZMQ_LAST_ENDPOINT) must be on loopback: otherwise the
+// socket is closed again and the bind refused, whatever the endpoint string looked like.
+void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what,
+                 const Security& security);
 
 // Path of an ipc:// endpoint, or empty.
 std::string ipcPath(const std::string& endpoint);
