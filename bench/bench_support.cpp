@@ -6,12 +6,12 @@
 #include <stdexcept>
 #include <zmq.hpp>
 
-#include "config/controller_config.h"
-#include "control/semi_closed_loop.h"
-#include "drive/drive_client.h"
-#include "drive/joint_angles.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/control/semi_closed_loop.h"
+#include "hil/ctl/drive/drive_client.h"
+#include "hil/ctl/drive/joint_angles.h"
+#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/net/session_client.h"
-#include "model/rigid_body_model.h"
 
 namespace hil::bench {
 

@@ -24,18 +24,18 @@
 #include <zmq.hpp>
 
 #include "bench_support.h"
-#include "config/controller_config.h"
-#include "config/emulator_config.h"
-#include "control/semi_closed_loop.h"
-#include "drive/drive_client.h"
-#include "drive/joint_angles.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/control/semi_closed_loop.h"
+#include "hil/ctl/drive/drive_client.h"
+#include "hil/ctl/drive/joint_angles.h"
+#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/util/child_process.h"
 #include "hil/v1/telemetry.pb.h"
-#include "model/rigid_body_model.h"
-#include "server/emulator_core.h"
 #include "session_load.h"
 
 namespace {

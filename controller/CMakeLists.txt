@@ -1,15 +1,15 @@
 # The controller never links Bullet and never includes the emulator's headers.
 add_library(hil_controller_core STATIC
-  model/dh_kinematics.cpp
-  model/rigid_body_model.cpp
-  trajectory/velocity_profiler.cpp
-  trajectory/path_program.cpp
-  control/semi_closed_loop.cpp
-  control/disturbance_observer.cpp
-  sensing/tracker_joint_sensor.cpp
-  config/controller_config.cpp
-  drive/drive_client.cpp
-  run/control_loop.cpp)
+  hil/ctl/model/dh_kinematics.cpp
+  hil/ctl/model/rigid_body_model.cpp
+  hil/ctl/trajectory/velocity_profiler.cpp
+  hil/ctl/trajectory/path_program.cpp
+  hil/ctl/control/semi_closed_loop.cpp
+  hil/ctl/control/disturbance_observer.cpp
+  hil/ctl/sensing/tracker_joint_sensor.cpp
+  hil/ctl/config/controller_config.cpp
+  hil/ctl/drive/drive_client.cpp
+  hil/ctl/run/control_loop.cpp)
 target_include_directories(hil_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_controller_core PUBLIC hil_common PRIVATE hil_warnings)
 

@@ -2,19 +2,19 @@
 # link the three libraries the plant uses.
 # The emulator core is a library so that tests and benchmarks drive it without sockets.
 add_library(hil_emulator_core STATIC
-  config/emulator_config.cpp
-  config/as_built.cpp
-  plant/arm_plant.cpp
-  sensors/tracker.cpp
-  faults/fault_injector.cpp
-  server/emulator_core.cpp
-  server/drive_channel.cpp
-  server/session_channel.cpp
-  server/session_service.cpp
-  server/daemon.cpp
-  server/recorder.cpp
-  server/telemetry.cpp
-  server/zap_handler.cpp)
+  hil/emu/config/emulator_config.cpp
+  hil/emu/config/as_built.cpp
+  hil/emu/plant/arm_plant.cpp
+  hil/emu/sensors/tracker.cpp
+  hil/emu/faults/fault_injector.cpp
+  hil/emu/server/emulator_core.cpp
+  hil/emu/server/drive_channel.cpp
+  hil/emu/server/session_channel.cpp
+  hil/emu/server/session_service.cpp
+  hil/emu/server/daemon.cpp
+  hil/emu/server/recorder.cpp
+  hil/emu/server/telemetry.cpp
+  hil/emu/server/zap_handler.cpp)
 target_include_directories(hil_emulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hil_emulator_core SYSTEM PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_compile_definitions(hil_emulator_core PUBLIC ${BULLET_DEFINITIONS})

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <zmq.hpp>
 
-#include "config/emulator_config.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/server/daemon.h"
 #include "hil/net/session_client.h"
-#include "server/daemon.h"
 
 namespace {
 std::atomic<bool> g_stop{false};

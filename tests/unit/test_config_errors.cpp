@@ -5,8 +5,8 @@
 #include <fstream>
 #include <regex>
 
-#include "config/controller_config.h"
-#include "config/emulator_config.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/emu/config/emulator_config.h"
 #include "hil/util/config_error.h"
 
 namespace hil {

@@ -2,14 +2,14 @@
 // design; the DPF law's limits (eq. 2).
 #include <gtest/gtest.h>
 
-#include "config/controller_config.h"
-#include "config/emulator_config.h"
-#include "control/disturbance_observer.h"
-#include "control/dual_position_feedback.h"
-#include "control/semi_closed_loop.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/control/disturbance_observer.h"
+#include "hil/ctl/control/dual_position_feedback.h"
+#include "hil/ctl/control/semi_closed_loop.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/plant/arm_plant.h"
+#include "hil/emu/server/emulator_core.h"
 #include "hil/util/butterworth.h"
-#include "plant/arm_plant.h"
-#include "server/emulator_core.h"
 
 namespace hil {
 namespace {

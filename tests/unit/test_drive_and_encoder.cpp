@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "drives/drive.h"
-#include "sensors/encoder.h"
+#include "hil/emu/drives/drive.h"
+#include "hil/emu/sensors/encoder.h"
 
 namespace hil::emu {
 namespace {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "config/emulator_config.h"
-#include "server/emulator_core.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/server/emulator_core.h"
 
 namespace hil::emu {
 namespace {

@@ -8,12 +8,12 @@
 
 #include <filesystem>
 #include <fstream>
-#include "config/emulator_config.h"
+#include "hil/emu/config/emulator_config.h"
 
+#include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/util/config_error.h"
-#include "server/emulator_core.h"
 
 namespace hil::emu {
 namespace {

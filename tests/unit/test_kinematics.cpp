@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "config/controller_config.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/model/dh_kinematics.h"
+#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/util/rng.h"
-#include "model/dh_kinematics.h"
-#include "model/rigid_body_model.h"
 
 namespace hil::ctl {
 namespace {

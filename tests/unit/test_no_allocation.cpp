@@ -7,16 +7,16 @@
 #include <cstdlib>
 #include <new>
 
-#include "config/controller_config.h"
-#include "config/emulator_config.h"
-#include "control/disturbance_observer.h"
-#include "control/dual_position_feedback.h"
-#include "control/semi_closed_loop.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/control/disturbance_observer.h"
+#include "hil/ctl/control/dual_position_feedback.h"
+#include "hil/ctl/control/semi_closed_loop.h"
+#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/ctl/sensing/tracker_joint_sensor.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/wire/drive_codec.h"
-#include "model/rigid_body_model.h"
-#include "sensing/tracker_joint_sensor.h"
-#include "server/emulator_core.h"
 
 // The replaced operators pair malloc with free; GCC cannot see that they replace the
 // global ones and warns about the pairing.

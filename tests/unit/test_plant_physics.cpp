@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "config/emulator_config.h"
-#include "plant/arm_plant.h"
-#include "plant/motor_side.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/plant/arm_plant.h"
+#include "hil/emu/plant/motor_side.h"
 
 namespace hil::emu {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "config/emulator_config.h"
+#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/plant/arm_plant.h"
 #include "hil/robot/robot_description.h"
 #include "hil/util/rng.h"
-#include "model/rigid_body_model.h"
-#include "plant/arm_plant.h"
 
 namespace hil {
 namespace {

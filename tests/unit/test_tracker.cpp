@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "sensors/tracker.h"
+#include "hil/emu/sensors/tracker.h"
 
 namespace hil::emu {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-#include "config/controller_config.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/model/dh_kinematics.h"
+#include "hil/ctl/sensing/tracker_joint_sensor.h"
 #include "hil/util/rng.h"
 #include "hilctl/tracker_frame_fit.h"
-#include "model/dh_kinematics.h"
-#include "sensing/tracker_joint_sensor.h"
 
 namespace hil {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <deque>
 
+#include "hil/ctl/trajectory/velocity_profiler.h"
 #include "hil/util/rng.h"
-#include "trajectory/velocity_profiler.h"
 
 namespace hil::ctl {
 namespace {

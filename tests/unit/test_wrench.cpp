@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "config/emulator_config.h"
-#include "disturbances/wrench_profile.h"
-#include "sensors/displacement_probe.h"
-#include "server/emulator_core.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/disturbances/wrench_profile.h"
+#include "hil/emu/sensors/displacement_probe.h"
+#include "hil/emu/server/emulator_core.h"
 
 namespace hil::emu {
 namespace {

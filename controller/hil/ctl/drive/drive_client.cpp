@@ -1,0 +1,97 @@
+#include "hil/ctl/drive/drive_client.h"
+
+#include <stdexcept>
+
+#include "hil/net/socket_factory.h"
+
+namespace hil::ctl {
+
+DriveClient::DriveClient(zmq::context_t& ctx, const std::string& endpoint,
+                         const net::Security& security)
+    : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)) {
+  socket_.connect(endpoint);
+}
+
+HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::milliseconds timeout) {
+  HelloInfo hello;
+  hello.client_name = name;
+  const auto bytes = codec_.encodeHello(hello);
+  if (!socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait)) {
+    throw std::runtime_error("drive endpoint does not accept messages");
+  }
+  zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+  if (zmq::poll(&item, 1, timeout) == 0) {
+    throw std::runtime_error("no handshake from the drive endpoint within " +
+                             std::to_string(timeout.count()) + " ms");
+  }
+  if (!socket_.recv(msg_, zmq::recv_flags::none)) throw std::runtime_error("drive receive failed");
+  WireError error;
+  switch (codec_.decodeEmulatorMessage(msg_.data(), msg_.size(), scratch_feedback_,
+                                       scratch_handshake_, error)) {
+    case EmulatorMessageKind::kHandshake:
+      drain_backlog_ = scratch_handshake_.timing_mode == TimingMode::kRealtime;
+      if (scratch_handshake_.protocol_version != kProtocolVersion) {
+        throw std::runtime_error("drive endpoint speaks protocol " +
+                                 std::to_string(scratch_handshake_.protocol_version));
+      }
+      return scratch_handshake_;
+    case EmulatorMessageKind::kError:
+      throw std::runtime_error(std::string("drive endpoint refused the handshake (") +
+                               toString(error.code) + "): " + error.message);
+    default:
+      throw std::runtime_error("drive endpoint answered the hello with something else");
+  }
+}
+
+ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& error,
+                                   std::chrono::milliseconds timeout) {
+  // A blocking receive with a timeout costs fewer system calls per cycle than a poll
+  // followed by a receive.
+  if (timeout != receive_timeout_) {
+    socket_.set(zmq::sockopt::rcvtimeo, static_cast<int>(timeout.count()));
+    receive_timeout_ = timeout;
+  }
+  if (!socket_.recv(msg_, zmq::recv_flags::none)) return ReceiveStatus::kTimeout;
+  for (;;) {
+    const ReceiveStatus s = decode(feedback, error);
+    if (s != ReceiveStatus::kFeedback) return s;
+    // Lockstep never queues more than one frame; skip the extra look there.
+    if (!drain_backlog_ || !socket_.recv(msg_, zmq::recv_flags::dontwait)) return s;
+    ++skipped_;
+  }
+}
+
+ReceiveStatus DriveClient::decode(DriveFeedbackFrame& feedback, WireError& error) {
+  switch (
+      codec_.decodeEmulatorMessage(msg_.data(), msg_.size(), feedback, scratch_handshake_, error)) {
+    case EmulatorMessageKind::kFeedback:
+      return ReceiveStatus::kFeedback;
+    case EmulatorMessageKind::kError:
+    case EmulatorMessageKind::kInvalid:
+      return ReceiveStatus::kError;
+    case EmulatorMessageKind::kHandshake:
+      error = {ErrorCode::kUnknownMessage, "unexpected handshake in the cycle"};
+      return ReceiveStatus::kError;
+  }
+  return ReceiveStatus::kError;
+}
+
+bool DriveClient::send(const DriveCommandFrame& command) {
+  const auto bytes = codec_.encodeCommand(command);
+  return socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait)
+      .has_value();
+}
+
+}  // namespace hil::ctl
+
+namespace hil::ctl {
+
+void DriveClient::goodbye() {
+  const auto bytes = codec_.encodeGoodbye();
+  (void)socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait);
+  // LINGER 0 would drop this last message when the process exits right after; a short,
+  // bounded linger lets it (and the disable command before it) reach the drive.
+  socket_.set(zmq::sockopt::linger, 200);
+}
+
+}  // namespace hil::ctl

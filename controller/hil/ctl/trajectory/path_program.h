@@ -1,0 +1,62 @@
+#pragma once
+// The NC kernel's program: dwells, linear moves and circles in the robot base frame,
+// with the tool direction interpolated along linear moves. Turned into joint targets
+// for every control period at start-up (interpolator + paper IK + velocity profiler),
+// so that the cycle only reads precomputed references and every sample's IK is known
+// to succeed before the drives are enabled.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "hil/ctl/model/dh_kinematics.h"
+#include "hil/ctl/model/joint_vector.h"
+
+namespace hil::ctl {
+
+struct Segment {
+  enum class Type { kDwell, kLinear, kCircle } type = Type::kDwell;
+  double duration_s = 0.0;  // dwell
+  // dwell: a joint-space sinusoid about the held pose (rad per joint, Hz), so that the
+  // motors keep moving and the reducers' static friction averages out of the torques.
+  std::vector<double> dither_rad;
+  double dither_hz = 0.0;
+  Eigen::Vector3d to = Eigen::Vector3d::Zero();  // linear, m
+  Eigen::Vector3d tool_dir = Eigen::Vector3d(0, 0, -1);
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // circle (in a plane z = const), m
+  double radius = 0.0;
+  double feed = 0.05;  // m/s
+  double turns = 1.0;
+  std::string tag;
+};
+
+struct PathProgram {
+  std::vector<Segment> segments;
+};
+
+// One sample of the planned reference.
+struct ReferenceSample {
+  JointVector q, qd, qdd;     // profiled joint targets
+  Eigen::Vector3d cartesian;  // interpolator output before profiling
+  int segment = 0;
+};
+
+struct PlannedWindow {
+  std::string tag;
+  int segment = 0;
+  size_t first_sample = 0;  // the profiled reference lies on the segment's path
+  size_t last_sample = 0;   // from first to last, inclusive
+};
+
+struct Plan {
+  std::vector<ReferenceSample> samples;
+  std::vector<PlannedWindow> windows;  // one per tagged segment
+};
+
+// Plans from the current joint angles `q_start` (flange pose: their forward kinematics).
+// A program of dwells only holds q_start, whatever the pose; any other must start on the
+// paper's IK branch. Throws std::runtime_error naming the segment when a target is out of
+// reach or a circle does not start on its circle.
+Plan planProgram(const PathProgram& program, const DhKinematics& kinematics, const PaperIk& ik,
+                 const JointVector& q_start, int profiler_samples, double period_s);
+
+}  // namespace hil::ctl

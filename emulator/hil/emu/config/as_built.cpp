@@ -1,0 +1,32 @@
+#include "hil/emu/config/as_built.h"
+
+#include <algorithm>
+
+#include "hil/util/rng.h"
+
+namespace hil::emu {
+
+AsBuilt applyAsBuilt(const EmulatorConfig& c) {
+  AsBuilt a{c.plant, c.drives, c.encoders};
+  const AsBuiltSpread& s = c.as_built;
+  Rng rng(s.seed);
+  // Relative factors are kept positive: a 3-sigma draw must not make a mass negative.
+  auto factor = [&](double rel) { return std::max(0.5, 1.0 + rel * rng.normal()); };
+  for (auto& link : a.plant.robot.links) {
+    link.mass *= factor(s.mass_rel);
+    for (int k = 0; k < 3; ++k) link.com[k] += s.com_m * rng.normal();
+    for (int k = 0; k < 3; ++k) link.inertia(k, k) *= factor(s.inertia_rel);
+  }
+  for (size_t i = 0; i < a.plant.joints.size(); ++i) {
+    auto& j = a.plant.joints[i];
+    j.stiffness *= factor(s.stiffness_rel);
+    j.coulomb_friction *= factor(s.friction_rel);
+    j.viscous_friction *= factor(s.friction_rel);
+    a.encoders[i].offset_rad = s.encoder_offset_rad * rng.normal();
+    a.drives[i].gain = factor(s.drive_gain_rel);
+    a.drives[i].offset_v = s.drive_offset_v * rng.normal();
+  }
+  return a;
+}
+
+}  // namespace hil::emu

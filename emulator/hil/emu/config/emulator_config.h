@@ -1,0 +1,60 @@
+#pragma once
+// The emulator's YAML configuration as plain structs, validated on load with messages
+// that name the file and the key. These are the *nominal* values; as_built.h adds the
+// seeded deviations of the emulated unit.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hil/emu/drives/drive.h"
+#include "hil/emu/faults/fault_injector.h"
+#include "hil/emu/plant/plant_model.h"
+#include "hil/emu/plant/plant_state.h"
+#include "hil/emu/sensors/encoder.h"
+#include "hil/emu/sensors/tracker.h"
+#include "hil/faults/fault_catalogue.h"
+#include "hil/wire/frames.h"
+
+namespace hil::emu {
+
+struct AsBuiltSpread {
+  uint64_t seed = 1;
+  double mass_rel = 0.0;  // 1-sigma relative deviation of link masses
+  double com_m = 0.0;     // 1-sigma deviation of each COM coordinate
+  double inertia_rel = 0.0;
+  double stiffness_rel = 0.0;
+  double friction_rel = 0.0;
+  double encoder_offset_rad = 0.0;  // at the motor shaft
+  double drive_gain_rel = 0.0;
+  double drive_offset_v = 0.0;
+};
+
+// What the drives do when the watchdog trips.
+enum class WatchdogReaction {
+  kTorqueOff,  // torque off and brakes on at once (the default; an STO)
+  kQuickStop,  // brake the motors to standstill over quick_stop_s, then torque off
+  kHoldLast,   // keep the last command's output (an EtherCAT "keep outputs" setting)
+};
+
+struct EmulatorConfig {
+  std::string file;
+  PlantModel plant;  // nominal
+  std::vector<DriveParams> drives;
+  std::vector<EncoderParams> encoders;
+  TrackerParams tracker;
+  AsBuiltSpread as_built;
+  TimingMode timing_mode = TimingMode::kLockstep;
+  int64_t control_period_ns = 1'000'000;
+  uint32_t watchdog_periods = 20;
+  WatchdogReaction watchdog_reaction = WatchdogReaction::kTorqueOff;
+  double quick_stop_s = 0.2;
+  ChannelLatency latency;
+  FaultScheduleText faults;  // armed at start and at every reset
+  double command_range_v = 12.0;
+  size_t history_samples = 65536;
+  JointArray home{};
+};
+
+EmulatorConfig loadEmulatorConfig(const std::string& path);
+
+}  // namespace hil::emu

@@ -1,0 +1,36 @@
+#pragma once
+// One substep of a joint's motor side (semi-implicit Euler). Viscous friction is taken
+// implicitly and Coulomb friction as a velocity-level stick/slip impulse, so both are
+// stable at any substep and the motor truly sticks when the net torque is below the
+// Coulomb level.
+#include <algorithm>
+#include <cmath>
+
+#include "hil/emu/plant/plant_model.h"
+
+namespace hil::emu {
+
+struct MotorSideResult {
+  double phi;
+  double phid;
+};
+
+inline MotorSideResult stepMotorSide(const JointDriveTrain& j, double phi, double phid,
+                                     double motor_torque, double spring_torque, bool brake,
+                                     double h) {
+  if (brake) return {phi, 0.0};
+  const double b = j.reflectedInertia();
+  // Free velocity with the drive, the spring and (implicit) viscous friction.
+  double v = (phid + h / b * (j.gear_ratio * motor_torque - spring_torque)) /
+             (1.0 + h * j.viscous_friction / b);
+  // Coulomb: the largest velocity change friction can cause in one substep.
+  const double dv_max = h * j.coulomb_friction / b;
+  if (std::abs(v) <= dv_max) {
+    v = 0.0;
+  } else {
+    v -= std::copysign(dv_max, v);
+  }
+  return {phi + h * v, v};
+}
+
+}  // namespace hil::emu

@@ -1,0 +1,235 @@
+#include "hil/emu/server/daemon.h"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "hil/emu/server/daemon_stats.h"
+#include "hil/emu/server/drive_channel.h"
+#include "hil/emu/server/emulator_core.h"
+#include "hil/emu/server/session_channel.h"
+#include "hil/emu/server/zap_handler.h"
+#include "hil/faults/fault_schedule_file.h"
+#include "hil/net/curve_keys.h"
+#include "hil/net/endpoint_address.h"
+#include "hil/net/socket_factory.h"
+
+namespace hil::emu {
+namespace {
+
+int64_t monotonicNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
+
+void sleepUntil(int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = t_ns / 1'000'000'000;
+  ts.tv_nsec = t_ns % 1'000'000'000;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+void raisePriority() {
+  sched_param p{};
+  p.sched_priority = 80;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    std::fprintf(stderr, "hil-emulator: SCHED_FIFO not available, running at normal priority\n");
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::fprintf(stderr, "hil-emulator: mlockall failed, pages may fault in the loop\n");
+  }
+}
+
+// A stale socket file from a killed daemon would make bind fail; a live daemon on the
+// same path is detected by the session status probe in main before we get here.
+void removeStaleIpc(const std::string& endpoint) {
+  const std::string path = net::ipcPath(endpoint);
+  if (!path.empty()) std::filesystem::remove(path);
+}
+
+// What a scenario consists of while it is served: the core and the channels bound to it.
+struct Scenario {
+  std::unique_ptr<EmulatorCore> core;
+  std::unique_ptr<Telemetry> telemetry;
+  std::unique_ptr<DriveChannel> drive;
+  std::string config_path;
+};
+
+Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
+                       const std::string& config_path, const DaemonOptions& opt,
+                       const net::Security& security) {
+  Scenario s;
+  s.config_path = config_path;
+  s.core = std::make_unique<EmulatorCore>(config);
+  removeStaleIpc(opt.drive_endpoint);
+  removeStaleIpc(opt.telemetry_endpoint);
+  s.telemetry = std::make_unique<Telemetry>(ctx, opt.telemetry_endpoint, *s.core, config_path,
+                                            config.watchdog_periods, opt.telemetry_batch, security);
+  s.drive =
+      std::make_unique<DriveChannel>(ctx, opt.drive_endpoint, *s.core, *s.telemetry, security);
+  // Block on the drive socket in lockstep (a poll over both sockets costs more system
+  // calls per cycle); session requests are then served between drive messages, or
+  // within 10 ms when no controller runs.
+  s.drive->socket().set(zmq::sockopt::rcvtimeo, 10);
+  std::fprintf(stderr, "hil-emulator: %s (%s), %d joints, %s, drive %s, telemetry %s\n",
+               config.plant.robot.name.c_str(), config_path.c_str(), s.core->dof(),
+               config.timing_mode == TimingMode::kLockstep ? "lockstep" : "realtime",
+               opt.drive_endpoint.c_str(),
+               opt.telemetry_endpoint.empty() ? "off" : opt.telemetry_endpoint.c_str());
+  return s;
+}
+
+// Lockstep: waits up to 10 ms for the next drive message (the fast path, a blocking
+// receive, while a controller holds the lease) or, without one, for a drive message or
+// a session request, whichever comes first. Returns the drive messages handled.
+size_t waitLockstep(DriveChannel& drive, const SessionChannel& session) {
+  try {
+    if (drive.connected()) return drive.drain(true);
+    zmq::pollitem_t items[] = {{drive.socket().handle(), 0, ZMQ_POLLIN, 0},
+                               {nullptr, session.wakeFd(), ZMQ_POLLIN, 0}};
+    zmq::poll(items, 2, std::chrono::milliseconds(10));
+    return drive.drain(false);
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;
+    return 0;
+  }
+}
+
+}  // namespace
+
+void checkAccessControl(const DaemonOptions& opt) {
+  if (!opt.curve_key_path.empty() && opt.allow_path.empty()) {
+    throw std::runtime_error("--curve-key needs --allow (the clients' public keys)");
+  }
+  if (opt.curve_key_path.empty() && !opt.allow_path.empty()) {
+    throw std::runtime_error("--allow needs --curve-key (the daemon's own key pair)");
+  }
+  if (!opt.curve_key_path.empty()) return;
+  for (const auto* e : {&opt.drive_endpoint, &opt.session_endpoint, &opt.telemetry_endpoint}) {
+    if (e->empty()) continue;
+    const net::EndpointReach reach = net::classifyEndpoint(*e);
+    if (!reach.on_loopback) {
+      throw std::runtime_error("endpoint " + *e + " would listen on " + reach.why +
+                               ", which is not on loopback: strangers could reach the drives. "
+                               "Give --curve-key and --allow (hilctl keygen makes the keys)");
+    }
+  }
+}
+
+EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& opt) {
+  if (opt.timing_override) config.timing_mode = *opt.timing_override;
+  if (opt.watchdog_override > 0) config.watchdog_periods = opt.watchdog_override;
+  if (!opt.faults_path.empty()) config.faults = loadFaultSchedule(opt.faults_path);
+  return config;
+}
+
+int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop) {
+  zmq::context_t ctx(1);
+  removeStaleIpc(opt.session_endpoint);
+  DaemonStats stats;
+  // Access control: CURVE with an allow-list, or open on loopback only.
+  net::Security security;
+  std::unique_ptr<ZapHandler> zap;
+  if (!opt.curve_key_path.empty()) {
+    const net::CurveKeyPair keys = net::loadCurveKeyFile(opt.curve_key_path);
+    zap = std::make_unique<ZapHandler>(ctx, net::loadCurveAllowList(opt.allow_path),
+                                       stats.auth_refused);
+    security.server = net::CurveServer{keys.secret_z85};
+    std::fprintf(stderr, "hil-emulator: CURVE on every endpoint, server key %s\n",
+                 keys.public_z85.c_str());
+  }
+  Scenario scenario = serveScenario(ctx, config, opt.config_path, opt, security);
+  if (!opt.record_path.empty()) scenario.telemetry->startRecording(opt.record_path);
+  SessionChannel session(ctx, opt.session_endpoint, security);
+  SessionService service(*scenario.core, *scenario.drive, stats, *scenario.telemetry,
+                         session.counters());
+  // Clients that fail the handshake before ZAP (no CURVE at all) are counted too.
+  auto watchScenario = [&] {
+    if (!zap) return;
+    zap->watch(scenario.drive->socket(), "drive");
+    if (scenario.telemetry->socket()) zap->watch(*scenario.telemetry->socket(), "telemetry");
+  };
+  if (zap) zap->watch(session.socket(), "session");
+  watchScenario();
+  session.start();
+  std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
+  // A new scenario: checked completely before anything of the old one is let go, so that
+  // a broken config leaves the daemon serving the old one. Only without a controller.
+  bool reloaded = false;
+  service.setScenarioLoader([&](const std::string& path) {
+    if (scenario.drive->connected()) {
+      throw ScenarioRefused(ErrorCode::kLeaseHeld,
+                            "controller '" + scenario.drive->controllerName() +
+                                "' holds the drive channel; a scenario loads only without one");
+    }
+    EmulatorConfig next;
+    try {
+      next = applyOverrides(loadEmulatorConfig(path), opt);
+      EmulatorCore probe(next);  // the plant builds from it
+    } catch (const std::exception& e) {
+      throw ScenarioRefused(ErrorCode::kInvalidArgument, e.what());
+    }
+    scenario.telemetry->flush();
+    scenario.telemetry->stopRecording();
+    scenario.drive.reset();  // unbinds the endpoints before the new scenario binds them
+    scenario.telemetry.reset();
+    scenario = serveScenario(ctx, next, path, opt, security);
+    service.rebind(*scenario.core, *scenario.drive, *scenario.telemetry);
+    watchScenario();
+    reloaded = true;
+  });
+
+  while (!stop.load(std::memory_order_relaxed)) {
+    reloaded = false;
+    if (scenario.core->config().timing_mode == TimingMode::kLockstep) {
+      while (!stop.load(std::memory_order_relaxed) && !reloaded) {
+        const size_t handled = waitLockstep(*scenario.drive, session);
+        // At most one session request between two periods: a client costs the controller
+        // one request's share of the loop (a memcpy of a ground-truth page at most).
+        session.serveWaiting(service);
+        // 10 ms without a command: hold nothing back.
+        if (handled == 0 && !reloaded) scenario.telemetry->flush();
+      }
+    } else {
+      if (opt.realtime_priority) raisePriority();
+      const int64_t period = scenario.core->config().control_period_ns;
+      int64_t deadline = monotonicNs() + period;
+      while (!stop.load(std::memory_order_relaxed) && !reloaded) {
+        sleepUntil(deadline);
+        const int64_t now = monotonicNs();
+        if (now >= deadline + period) ++stats.late_periods;
+        scenario.drive->drain();
+        scenario.core->advance();
+        scenario.drive->publishFeedback();
+        scenario.telemetry->onPeriod();
+        // Session requests in what is left of the period, never past 60 % of it: the
+        // next deadline belongs to the drives.
+        const int64_t slack_end = deadline + period * 6 / 10;
+        while (!reloaded && monotonicNs() < slack_end && session.serveWaiting(service)) {
+        }
+        deadline += period;
+        // After a long stall, start the clock again rather than run a burst of periods.
+        if (now > deadline + 100 * period) deadline = now + period;
+      }
+    }
+  }
+  scenario.telemetry->flush();
+  scenario.telemetry->stopRecording();  // SIGTERM: everything recorded is on disk
+  const uint64_t steps = scenario.core->state().step;
+  scenario.drive.reset();
+  scenario.telemetry.reset();
+  removeStaleIpc(opt.drive_endpoint);
+  removeStaleIpc(opt.session_endpoint);
+  removeStaleIpc(opt.telemetry_endpoint);
+  std::fprintf(stderr, "hil-emulator: stopped after %llu steps\n",
+               static_cast<unsigned long long>(steps));
+  return 0;
+}
+
+}  // namespace hil::emu

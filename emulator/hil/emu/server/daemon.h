@@ -1,0 +1,40 @@
+#pragma once
+// The daemon's clock loop: binds the drive, session and telemetry endpoints, serves until
+// `stop` is set. Lockstep: a period passes when a valid command arrives. Realtime:
+// a period passes every control period on the emulator's own clock, with the command
+// latched last; periods that start after the next deadline are counted as late.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "hil/emu/config/emulator_config.h"
+
+namespace hil::emu {
+
+struct DaemonOptions {
+  std::string drive_endpoint = "ipc:///tmp/hil-drive";
+  std::string session_endpoint = "ipc:///tmp/hil-session";
+  std::string telemetry_endpoint = "ipc:///tmp/hil-telemetry";  // empty: no stream
+  int telemetry_batch = 50;        // periods per telemetry message: 50 ms at 1 kHz
+  std::string config_path;         // for recordings' headers
+  std::string record_path;         // non-empty: record from the start
+  bool realtime_priority = false;  // SCHED_FIFO + mlockall when allowed
+  // Command-line overrides, applied to every scenario the daemon loads.
+  std::optional<TimingMode> timing_override;
+  uint32_t watchdog_override = 0;
+  std::string faults_path;  // a fault schedule (YAML) armed in every scenario
+  // CURVE: the daemon's key pair and the clients' public keys. Required when an endpoint
+  // is not on loopback; with them every endpoint is encrypted and authenticated.
+  std::string curve_key_path;
+  std::string allow_path;
+};
+
+EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& options);
+// Refuses an endpoint off loopback without CURVE keys, and half a key configuration.
+void checkAccessControl(const DaemonOptions& options);
+
+// Returns the process exit code.
+int runDaemon(const EmulatorConfig& config, const DaemonOptions& options, std::atomic<bool>& stop);
+
+}  // namespace hil::emu

@@ -1,0 +1,207 @@
+#pragma once
+// The emulated drive interface without any sockets: validates commands, runs drives,
+// plant and sensors one control period at a time and produces the feedback frame. The
+// servers around it decide *when* a period passes (lockstep or realtime).
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "hil/emu/config/as_built.h"
+#include "hil/emu/config/emulator_config.h"
+#include "hil/emu/disturbances/wrench_profile.h"
+#include "hil/emu/drives/drive.h"
+#include "hil/emu/drives/fault_latch.h"
+#include "hil/emu/faults/fault_injector.h"
+#include "hil/emu/plant/arm_plant.h"
+#include "hil/emu/sensors/displacement_probe.h"
+#include "hil/emu/sensors/encoder.h"
+#include "hil/emu/sensors/tracker.h"
+#include "hil/emu/server/truth_history.h"
+#include "hil/wire/error_code.h"
+#include "hil/wire/frames.h"
+
+namespace hil::emu {
+
+struct CoreCounters {
+  uint64_t commands_applied = 0;
+  uint64_t commands_rejected = 0;
+  uint64_t watchdog_trips = 0;
+  uint64_t missed_periods = 0;    // periods without a valid command while a controller ran
+  uint64_t commands_lost = 0;     // by the drive channel's faults
+  uint64_t stale_deliveries = 0;  // reordered or duplicated commands the drives ignored
+  uint64_t restarts = 0;
+};
+
+// The commands whose fate was decided over the last 100 periods.
+class SuccessWindow {
+ public:
+  static constexpr int kPeriods = 100;
+  void push(bool ok) {
+    if (count_ == kPeriods) ok_count_ -= bits_[static_cast<size_t>(head_)] ? 1 : 0;
+    bits_[static_cast<size_t>(head_)] = ok;
+    ok_count_ += ok ? 1 : 0;
+    head_ = (head_ + 1) % kPeriods;
+    count_ = count_ < kPeriods ? count_ + 1 : count_;
+  }
+  void clear() { *this = SuccessWindow{}; }
+  // The share of periods with a fresh command (1 before any period has run).
+  double rate() const { return count_ == 0 ? 1.0 : static_cast<double>(ok_count_) / count_; }
+
+ private:
+  std::array<bool, kPeriods> bits_{};
+  int head_ = 0, count_ = 0, ok_count_ = 0;
+};
+
+class EmulatorCore {
+ public:
+  explicit EmulatorCore(const EmulatorConfig& config);
+
+  const EmulatorConfig& config() const { return config_; }
+  // The unit as built (the configuration with its seeded deviations): for evaluation.
+  const PlantModel& plantModel() const { return plant_.model(); }
+  HandshakeInfo handshake() const;
+  int dof() const { return plant_.dof(); }
+
+  // Checks a command before anything of it reaches the physics: joint count, finite
+  // voltages within the accepted range, a sequence number newer than the last one.
+  bool validate(const DriveCommandFrame& command, WireError& error) const;
+  // Takes a validated command into the drive channel: it reaches the drives in the
+  // coming period, or later, or never, as the channel's latency and faults decide.
+  void latch(const DriveCommandFrame& command);
+  // A rejected command in lockstep: a period without a valid command, for the watchdog.
+  void countRejected();
+  // One control period. Returns the feedback frame for it.
+  const DriveFeedbackFrame& advance();
+  // What the controller gets for the last period (after any feedback latency).
+  const DriveFeedbackFrame& feedback() const { return *delivered_; }
+  // The command the drives follow (the last one delivered).
+  const DriveCommandFrame& appliedCommand() const { return command_; }
+  // The command that arrived for the last period, if one did.
+  const DriveCommandFrame& receivedCommand() const { return received_; }
+  bool commandReceived() const { return received_valid_ && received_for_step_ + 1 == state_.step; }
+
+  // Checks and replaces the fault schedule (re-armed: time triggers count from the last
+  // reset, those already passed start now). The core keeps the written form: recordings
+  // start with it.
+  bool setFaultSchedule(const FaultScheduleText& schedule, WireError& error);
+  const FaultScheduleText& faultScheduleText() const { return schedule_text_; }
+  size_t faultCount() const { return faults_.size(); }
+  // True once after a period in which an emulator.restart fault struck: the channel
+  // ends the lease.
+  bool takeRestart() {
+    const bool r = restart_pending_;
+    restart_pending_ = false;
+    return r;
+  }
+  uint32_t faultWord() const { return latch_.word(); }
+  double commandSuccessRate() const { return success_.rate(); }
+
+  // A new controller session: drives off, sequence numbering starts again. Latched
+  // faults stay (FaultLatch): only a command with fault_reset clears them.
+  void beginSession();
+  bool validateJointPositions(const std::vector<double>& q, WireError& error) const;
+  // Back to rest at `q` (the configured home if empty) in static equilibrium, with no
+  // external force (the payload stays attached).
+  std::vector<double> reset(const std::vector<double>& q);
+  // A payload at the flange, within [0, kMaxPayloadKg]; false (and why) otherwise.
+  static constexpr double kMaxPayloadKg = 50.0;
+  bool setPayload(double mass_kg, WireError* error = nullptr) {
+    if (!std::isfinite(mass_kg) || mass_kg < 0.0 || mass_kg > kMaxPayloadKg) {
+      if (error)
+        *error = {ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg"};
+      return false;
+    }
+    state_.payload_kg = mass_kg;
+    return true;
+  }
+  // From the profile's start time on (now, if that has passed), until replaced.
+  void setWrench(WrenchProfile profile) { wrench_ = std::move(profile); }
+  const WrenchProfile& wrench() const { return wrench_; }
+  // Mounts the probe with its zero where the link point is now; returns that point.
+  Eigen::Vector3d setProbe(const ProbeSetting& s);
+  void removeProbe() { probe_.remove(); }
+  double payload() const { return state_.payload_kg; }
+  bool drivesEnabled() const { return enabled_; }
+  bool watchdogTripped() const { return latch_.watchdog(); }
+  // True once after the period in which the watchdog tripped: the channel ends the lease.
+  bool takeWatchdogTrip() {
+    const bool t = watchdog_trip_pending_;
+    watchdog_trip_pending_ = false;
+    return t;
+  }
+
+  const PlantState& state() const { return state_; }
+  FlangeTruth flange() { return plant_.flange(state_); }
+  const TruthHistory& history() const { return history_; }
+  const CoreCounters& counters() const { return counters_; }
+
+ private:
+  void recordTruthAndFeedback(const FlangeTruth& flange);
+  void tripWatchdogIfDue();
+  void deliverDueCommands();
+  void applyFaultReset();
+  void driveOutputs(const FaultEffects& fx);
+  void applySensorFaults(const FaultEffects& fx, DriveFeedbackFrame& f);
+  void clearChannel();
+
+  EmulatorConfig config_;
+  AsBuilt as_built_;
+  ArmPlant plant_;
+  std::vector<Drive> drives_;
+  std::vector<Encoder> encoders_;
+  Tracker tracker_;
+  PlantState state_;
+  PlantInput input_;
+  WrenchProfile wrench_;
+  DisplacementProbe probe_;
+  DriveCommandFrame command_;
+  bool fresh_command_ = false;
+  bool enabled_ = false;
+  uint32_t missed_periods_ = 0;
+  FaultLatch latch_;
+  bool watchdog_trip_pending_ = false;
+  DriveCommandFrame held_command_;  // what the drives followed when the watchdog tripped
+  bool holding_ = false;            // hold_last: keep following it until a reset or a session
+  uint64_t last_sequence_ = 0;
+  std::array<uint32_t, kMaxJoints> drive_status_{};
+  TruthHistory history_;
+  // The drive channel between the controller and the drives.
+  static constexpr int kChannelDepth = 64;
+  struct InFlight {
+    bool used = false;
+    uint64_t due = 0;    // 2 x the period's step (+1: held back behind that period's own)
+    uint64_t order = 0;  // arrival order among equal `due`
+    DriveCommandFrame command;
+  };
+  std::array<InFlight, kChannelDepth> in_flight_{};
+  uint64_t arrivals_ = 0;
+  uint64_t last_delivered_sequence_ = 0;
+  DriveCommandFrame received_;
+  bool received_valid_ = false;
+  uint64_t received_for_step_ = 0;  // the step of the period it arrived for
+  FaultInjector faults_;
+  FaultScheduleText schedule_text_;
+  std::array<double, kMaxJoints> stuck_voltage_{};
+  int64_t watchdog_trip_ns_ = 0;
+  bool restart_pending_ = false;
+  // Encoder faults: what the encoder reports differs from the true count by this.
+  std::array<int64_t, kMaxJoints> count_offset_{};
+  std::array<int64_t, kMaxJoints> last_true_count_{};
+  std::array<double, kMaxJoints> missed_fraction_acc_{};
+  // Tracker faults: the sample a stale tracker repeats; extra noise per sample.
+  std::array<TrackerFrame, kMaxTrackers> stale_frame_{};
+  std::array<bool, kMaxTrackers> stale_held_{};
+  std::array<int64_t, kMaxTrackers> noise_sample_time_{};
+  std::array<std::array<double, 3>, kMaxTrackers> noise_offset_{};
+  SuccessWindow success_;
+  // Feedback measured in past periods: sensor latency picks an older one.
+  static constexpr int kFeedbackDepth = 64;
+  std::array<DriveFeedbackFrame, kFeedbackDepth> measured_{};
+  uint64_t measured_count_ = 0;
+  uint64_t delivered_index_ = 0;
+  DriveFeedbackFrame feedback_;  // the period just measured, before latency
+  const DriveFeedbackFrame* delivered_ = &feedback_;
+  CoreCounters counters_;
+};
+
+}  // namespace hil::emu

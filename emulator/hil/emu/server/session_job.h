@@ -1,0 +1,36 @@
+#pragma once
+// One session request on its way through the daemon: parsed and prepared (translated to
+// plain types) on the session thread, carried out on the loop thread between periods,
+// its reply finished and sent on the session thread. The expensive parts (parsing a
+// 4 MB table, building and serializing a page of ground truth) stay off the loop.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hil/emu/disturbances/wrench_profile.h"
+#include "hil/emu/server/truth_history.h"
+#include "hil/v1/session.pb.h"
+#include "hil/wire/error_code.h"
+
+namespace hil::emu {
+
+// Ground truth per reply: a page costs ~0.3 ms to build and ~250 KB on the wire (5
+// joints); a client pages through the history with next_step and `more`.
+inline constexpr uint32_t kMaxTruthSamplesPerReply = 2000;
+
+struct SessionJob {
+  v1::SessionRequest request;
+  v1::SessionReply reply;
+  std::span<const uint8_t> body;  // the request as received, for the recording
+  // Prepared on the session thread: a wrench profile in plain form, or why it is refused.
+  WrenchProfile wrench;
+  WireError wrench_error;
+  bool wrench_ok = false;
+  // Filled on the loop thread: the ground-truth page, turned into protobuf afterwards.
+  std::vector<TruthSample> truth;
+  int truth_joints = 0;
+
+  SessionJob() { truth.reserve(kMaxTruthSamplesPerReply); }
+};
+
+}  // namespace hil::emu

@@ -1,0 +1,281 @@
+#include "hil/emu/server/session_service.h"
+
+#include <algorithm>
+
+#include "hil/wire/fault_convert.h"
+
+namespace hil::emu {
+namespace {
+
+void setError(v1::SessionReply& r, ErrorCode code, const std::string& message) {
+  r.mutable_error()->set_code(static_cast<v1::ErrorCode>(code));
+  r.mutable_error()->set_message(message);
+}
+
+bool finitePoint(const v1::Vector3& v, double limit) {
+  for (double c : {v.x(), v.y(), v.z()}) {
+    if (!std::isfinite(c) || std::abs(c) > limit) return false;
+  }
+  return true;
+}
+
+bool changesTheEmulator(v1::SessionRequest::RequestCase c) {
+  switch (c) {
+    case v1::SessionRequest::kReset:
+    case v1::SessionRequest::kSetPayload:
+    case v1::SessionRequest::kSetWrench:
+    case v1::SessionRequest::kSetProbe:
+    case v1::SessionRequest::kSetFaultSchedule:
+      return true;
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+void SessionService::execute(SessionJob& job) {
+  serve(job);
+  if (changesTheEmulator(job.request.request_case())) {
+    const bool ok = !job.reply.has_error();
+    telemetry_->onSession(job.body, ok, ok ? "" : job.reply.error().message());
+  }
+}
+
+void SessionService::serve(SessionJob& job) {
+  const v1::SessionRequest& req = job.request;
+  v1::SessionReply& rep = job.reply;
+  switch (req.request_case()) {
+    case v1::SessionRequest::kStatus:
+      return serveStatus(*rep.mutable_status());
+    case v1::SessionRequest::kReset:
+      return serveReset(req.reset(), rep);
+    case v1::SessionRequest::kSetPayload: {
+      WireError e;
+      if (!core_->setPayload(req.set_payload().mass_kg(), &e))
+        return setError(rep, e.code, e.message);
+      rep.mutable_payload()->set_mass_kg(core_->payload());
+      return;
+    }
+    case v1::SessionRequest::kGroundTruth:
+      return serveGroundTruth(req.ground_truth(), job);
+    case v1::SessionRequest::kSetWrench:
+      return serveWrench(job);
+    case v1::SessionRequest::kSetProbe:
+      return serveProbe(req.set_probe(), rep);
+    case v1::SessionRequest::kStartRecording:
+      return serveStartRecording(req.start_recording(), rep);
+    case v1::SessionRequest::kStopRecording:
+      telemetry_->stopRecording();
+      return fillRecording(*rep.mutable_recording());
+    case v1::SessionRequest::kSetFaultSchedule:
+      return serveFaultSchedule(req.set_fault_schedule(), rep);
+    case v1::SessionRequest::kLoadScenario:
+      return serveLoadScenario(req.load_scenario(), rep);
+    case v1::SessionRequest::kTelemetrySnapshot:
+      return serveTelemetrySnapshot(rep);
+    case v1::SessionRequest::REQUEST_NOT_SET:
+      break;
+  }
+  setError(rep, ErrorCode::kUnknownMessage, "session request carries no known request");
+}
+
+void SessionService::serveStatus(v1::StatusReply& s) const {
+  const auto& cfg = core_->config();
+  const CoreCounters& c = core_->counters();
+  s.set_protocol_version(kProtocolVersion);
+  s.set_robot_name(cfg.plant.robot.name);
+  s.set_joint_count(static_cast<uint32_t>(core_->dof()));
+  s.set_timing_mode(cfg.timing_mode == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME
+                                                             : v1::TIMING_MODE_LOCKSTEP);
+  s.set_control_period_ns(cfg.control_period_ns);
+  s.set_drive_endpoint(drive_->endpoint());
+  s.set_step(core_->state().step);
+  s.set_emulator_time_ns(core_->state().time_ns);
+  s.set_controller_connected(drive_->connected());
+  s.set_controller_name(drive_->controllerName());
+  s.set_drives_enabled(core_->drivesEnabled());
+  s.set_payload_kg(core_->payload());
+  s.set_commands_applied(c.commands_applied);
+  s.set_commands_rejected(c.commands_rejected);
+  s.set_watchdog_trips(c.watchdog_trips);
+  s.set_late_periods(stats_.late_periods);
+  s.set_malformed_messages(counters_.malformed.load(std::memory_order_relaxed) +
+                           drive_->malformed());
+  s.set_dropped_feedback(drive_->droppedReplies());
+  s.set_telemetry_endpoint(telemetry_->endpoint());
+  s.set_recording(telemetry_->recorder().active());
+  s.set_recording_path(telemetry_->recorder().path());
+  s.set_emulator_config_path(telemetry_->configPath());
+  s.set_missed_periods(c.missed_periods);
+  s.set_commands_lost(c.commands_lost);
+  s.set_stale_deliveries(c.stale_deliveries);
+  s.set_command_success_rate(core_->commandSuccessRate());
+  s.set_fault_word(core_->faultWord());
+  s.set_faults_scheduled(static_cast<uint32_t>(core_->faultCount()));
+  s.set_restarts(c.restarts);
+  for (size_t code = 0; code < kErrorCodeCount; ++code) {
+    const uint64_t count =
+        counters_.errors[code].load(std::memory_order_relaxed) + drive_->errorsSent()[code];
+    if (count == 0) continue;
+    auto* e = s.add_errors();
+    e->set_code(static_cast<v1::ErrorCode>(code));
+    e->set_count(count);
+  }
+  s.set_auth_refused(stats_.auth_refused.load(std::memory_order_relaxed));
+  s.set_session_replies_dropped(counters_.replies_dropped.load(std::memory_order_relaxed));
+}
+
+void SessionService::serveReset(const v1::ResetRequest& req, v1::SessionReply& rep) {
+  const std::vector<double> q(req.joint_position_rad().begin(), req.joint_position_rad().end());
+  WireError e;
+  if (!core_->validateJointPositions(q, e)) return setError(rep, e.code, e.message);
+  for (double v : core_->reset(q)) rep.mutable_reset()->add_joint_position_rad(v);
+}
+
+// The page is copied here as plain samples (the loop's share: a memcpy); the session
+// thread builds the protobuf from it.
+void SessionService::serveGroundTruth(const v1::GroundTruthRequest& g, SessionJob& job) const {
+  const TruthHistory& h = core_->history();
+  auto* out = job.reply.mutable_ground_truth();
+  out->set_oldest_available(h.oldest());
+  job.truth_joints = core_->dof();
+  for (int i = 0; i < core_->dof(); ++i) {
+    out->add_joint_stiffness_nm_per_rad(
+        core_->plantModel().joints[static_cast<size_t>(i)].stiffness);
+  }
+  if (!g.history()) {
+    job.truth.push_back(h.at(h.newest()));
+    out->set_next_step(h.newest() + 1);
+    return;
+  }
+  if (!h.empty() && g.from_step() < h.oldest()) {
+    return setError(job.reply, ErrorCode::kHistoryLost,
+                    "ground truth from step " + std::to_string(g.from_step()) +
+                        " was overwritten; the oldest stored step is " +
+                        std::to_string(h.oldest()));
+  }
+  const uint32_t limit = std::min(g.max_samples() == 0 ? kMaxTruthSamplesPerReply : g.max_samples(),
+                                  kMaxTruthSamplesPerReply);
+  uint64_t step = g.from_step();
+  for (uint32_t k = 0; k < limit && !h.empty() && step <= h.newest(); ++k, ++step) {
+    job.truth.push_back(h.at(step));
+  }
+  out->set_next_step(step);
+  out->set_more(!h.empty() && step <= h.newest());
+}
+
+void SessionService::serveWrench(SessionJob& job) {
+  const auto& p = job.request.set_wrench().profile();
+  if (!job.wrench_ok) return setError(job.reply, job.wrench_error.code, job.wrench_error.message);
+  if (p.link() > static_cast<uint32_t>(core_->dof())) {
+    return setError(job.reply, ErrorCode::kOutOfRange,
+                    "wrench link must be 0 (flange) or 1-" + std::to_string(core_->dof()));
+  }
+  job.wrench.start_ns = std::max(job.wrench.start_ns, core_->state().time_ns);
+  const int64_t start = job.wrench.start_ns;
+  const auto samples = static_cast<uint32_t>(job.wrench.table.size());
+  core_->setWrench(std::move(job.wrench));
+  auto* out = job.reply.mutable_wrench()->mutable_profile();
+  *out = p;
+  out->clear_table();  // the client has it; the reply says how many were taken
+  out->set_start_time_ns(start);
+  job.reply.mutable_wrench()->set_table_samples(samples);
+}
+
+void SessionService::serveProbe(const v1::SetProbeRequest& p, v1::SessionReply& rep) {
+  if (!p.enabled()) {
+    core_->removeProbe();
+    rep.mutable_probe()->set_enabled(false);
+    return;
+  }
+  const int dof = core_->dof();
+  const Eigen::Vector3d axis(p.axis().x(), p.axis().y(), p.axis().z());
+  const double range = p.range_m() == 0.0 ? 1.25e-3 : p.range_m();
+  const double noise = p.noise_set() ? p.noise_m() : 2e-8;
+  if (p.link() < 1 || p.link() > static_cast<uint32_t>(dof) ||
+      !finitePoint(p.point_in_link_m(), 3.0) || !finitePoint(p.axis(), 10.0) || axis.norm() < 0.5 ||
+      !std::isfinite(range) || range <= 0.0 || range > 0.1 || !std::isfinite(noise) ||
+      noise < 0.0 || noise > 1e-3) {
+    return setError(rep, ErrorCode::kOutOfRange,
+                    "probe needs link 1-" + std::to_string(dof) +
+                        ", a finite point within 3 m, a non-zero axis, range (0, 0.1] m and "
+                        "noise [0, 1e-3] m");
+  }
+  ProbeSetting s;
+  s.enabled = true;
+  s.link = static_cast<int>(p.link()) - 1;
+  s.point_in_link = {p.point_in_link_m().x(), p.point_in_link_m().y(), p.point_in_link_m().z()};
+  s.axis = axis.normalized();
+  s.range_m = range;
+  s.noise_m = noise;
+  s.seed = p.seed();
+  const Eigen::Vector3d at = core_->setProbe(s);
+  auto* out = rep.mutable_probe();
+  out->set_enabled(true);
+  out->mutable_target_m()->set_x(at.x());
+  out->mutable_target_m()->set_y(at.y());
+  out->mutable_target_m()->set_z(at.z());
+}
+
+void SessionService::serveStartRecording(const v1::StartRecordingRequest& req,
+                                         v1::SessionReply& rep) {
+  const std::string& path = req.path();
+  if (path.empty() || path.size() > 4096) {
+    return setError(rep, ErrorCode::kInvalidArgument, "recording needs a file path");
+  }
+  if (telemetry_->recorder().active()) {
+    return setError(rep, ErrorCode::kInvalidArgument,
+                    "already recording to " + telemetry_->recorder().path());
+  }
+  try {
+    telemetry_->startRecording(path);
+  } catch (const std::exception& e) {
+    return setError(rep, ErrorCode::kInvalidArgument, e.what());
+  }
+  fillRecording(*rep.mutable_recording());
+}
+
+void SessionService::serveFaultSchedule(const v1::SetFaultScheduleRequest& req,
+                                        v1::SessionReply& rep) {
+  WireError e;
+  if (!core_->setFaultSchedule(fromProto(req), e)) return setError(rep, e.code, e.message);
+  rep.mutable_fault_schedule()->set_scheduled(static_cast<uint32_t>(core_->faultCount()));
+}
+
+void SessionService::serveLoadScenario(const v1::LoadScenarioRequest& req, v1::SessionReply& rep) {
+  const std::string& path = req.emulator_config_path();
+  if (path.empty() || !loader_) {
+    return setError(rep, ErrorCode::kInvalidArgument,
+                    "load_scenario needs an emulator config path");
+  }
+  try {
+    loader_(path);
+  } catch (const ScenarioRefused& e) {
+    return setError(rep, e.code(), e.what());
+  }
+  auto* out = rep.mutable_scenario();
+  out->set_emulator_config_path(path);
+  out->set_robot_name(core_->config().plant.robot.name);
+  out->set_joint_count(static_cast<uint32_t>(core_->dof()));
+}
+
+void SessionService::serveTelemetrySnapshot(v1::SessionReply& rep) const {
+  auto* out = rep.mutable_telemetry_snapshot();
+  out->set_telemetry_endpoint(telemetry_->endpoint());
+  const auto bytes = telemetry_->latest();
+  if (!bytes.empty() &&
+      !out->mutable_latest()->ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    setError(rep, ErrorCode::kInternal, "the latest period record does not parse");
+  }
+}
+
+void SessionService::fillRecording(v1::RecordingReply& r) const {
+  const Recorder& rec = telemetry_->recorder();
+  r.set_recording(rec.active());
+  r.set_path(rec.path());
+  r.set_entries(rec.entries());
+  r.set_bytes(rec.bytes());
+}
+
+}  // namespace hil::emu

@@ -1,0 +1,194 @@
+#include "hil/emu/server/telemetry.h"
+
+#include <google/protobuf/arena.h>
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/descriptor.pb.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "hil/net/socket_factory.h"
+#include "hil/v1/session.pb.h"
+#include "hil/v1/telemetry.pb.h"
+#include "hil/wire/drive_convert.h"
+#include "hil/wire/fault_convert.h"
+
+namespace hil::emu {
+namespace {
+
+constexpr size_t kArenaBytes = 64 * 1024;
+
+// Every .proto file a message depends on, dependencies first: the schema a recording
+// carries so that any reader can decode it without our sources.
+void addFile(const google::protobuf::FileDescriptor* f, std::set<std::string>& seen,
+             google::protobuf::FileDescriptorSet& out) {
+  if (!seen.insert(f->name()).second) return;
+  for (int i = 0; i < f->dependency_count(); ++i) addFile(f->dependency(i), seen, out);
+  f->CopyTo(out.add_file());
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+// The arena's first block is ours, so filling and serializing a PeriodRecord per period
+// does not ask the heap for memory (as in the drive codec).
+struct Telemetry::Impl {
+  std::vector<char> block = std::vector<char>(kArenaBytes);
+  google::protobuf::Arena arena{[this] {
+    google::protobuf::ArenaOptions o;
+    o.initial_block = block.data();
+    o.initial_block_size = block.size();
+    return o;
+  }()};
+  std::array<uint8_t, 8192 + 16> entry{};
+};
+
+Telemetry::Telemetry(zmq::context_t& ctx, const std::string& endpoint, const EmulatorCore& core,
+                     std::string config_path, uint32_t watchdog_periods, int batch,
+                     const net::Security& security)
+    : impl_(std::make_unique<Impl>()),
+      core_(core),
+      endpoint_(endpoint),
+      config_path_(std::move(config_path)),
+      watchdog_periods_(watchdog_periods),
+      batch_(std::max(1, batch)),
+      batch_bytes_(static_cast<size_t>(std::max(1, batch)) * (8192 + 16)) {
+  if (!endpoint_.empty()) {
+    pub_ = std::make_unique<zmq::socket_t>(
+        net::makeSocket(ctx, zmq::socket_type::pub, net::telemetryLimits(), security));
+    net::bindOrThrow(*pub_, endpoint_, "telemetry", security);
+  }
+}
+
+Telemetry::~Telemetry() = default;
+
+void Telemetry::onPeriod() {
+  ++sequence_;
+  impl_->arena.Reset();
+  auto* r = google::protobuf::Arena::CreateMessage<v1::PeriodRecord>(&impl_->arena);
+  r->set_sequence(sequence_);
+  const PlantState& s = core_.state();
+  r->set_step(s.step);
+  toProto(core_.appliedCommand(), r->mutable_command());
+  toProto(core_.feedback(), r->mutable_feedback());
+  if (core_.commandReceived()) {
+    toProto(core_.receivedCommand(), r->mutable_received());
+    r->set_command_received(true);
+  }
+  const int n = core_.dof();
+  r->mutable_link_position_rad()->Reserve(n);
+  r->mutable_motor_position_rad()->Reserve(n);
+  for (int i = 0; i < n; ++i) {
+    r->add_link_position_rad(s.q[static_cast<size_t>(i)]);
+    r->add_motor_position_rad(s.phi[static_cast<size_t>(i)]);
+  }
+  const TruthSample& t = core_.history().at(core_.history().newest());
+  r->mutable_flange_position_m()->set_x(t.flange[0]);
+  r->mutable_flange_position_m()->set_y(t.flange[1]);
+  r->mutable_flange_position_m()->set_z(t.flange[2]);
+  const size_t size = r->ByteSizeLong();
+  if (size > latest_.size()) return;  // cannot happen for kMaxJoints joints
+  r->SerializeWithCachedSizesToArray(latest_.data());
+  latest_size_ = size;
+  if (pub_) {
+    // TelemetryBatch.records (field 1, length-delimited) around the record's bytes.
+    uint8_t* b = batch_bytes_.data() + batch_size_;
+    size_t k = 0;
+    b[k++] = 0x0a;
+    k += putVarint(size, b + k);
+    std::memcpy(b + k, latest_.data(), size);
+    batch_size_ += k + size;
+    if (++batched_ >= batch_) flush();
+  }
+  if (recorder_.active()) {
+    // RecordingEntry.period (field 2, length-delimited) around the same bytes.
+    uint8_t* e = impl_->entry.data();
+    size_t k = 0;
+    e[k++] = 0x12;
+    k += putVarint(size, e + k);
+    std::memcpy(e + k, latest_.data(), size);
+    (void)recorder_.write({e, k + size});
+  }
+}
+
+void Telemetry::flush() {
+  recorder_.flushIfDue();
+  if (!pub_ || batched_ == 0) return;
+  // PUB never blocks: an observer whose queue is full misses this batch, and sees the
+  // gap in the sequence numbers.
+  (void)pub_->send(zmq::const_buffer(batch_bytes_.data(), batch_size_), zmq::send_flags::dontwait);
+  batched_ = 0;
+  batch_size_ = 0;
+}
+
+void Telemetry::onDrive(DriveEventKind kind, const std::string& client, const WireError* error,
+                        std::span<const uint8_t> raw) {
+  if (!recorder_.active()) return;
+  v1::RecordingEntry e;
+  auto* d = e.mutable_drive();
+  d->set_step(core_.state().step);
+  d->set_kind(static_cast<v1::DriveEvent::Kind>(kind));
+  d->set_client_name(client);
+  if (error) {
+    d->mutable_error()->set_code(static_cast<v1::ErrorCode>(error->code));
+    d->mutable_error()->set_message(error->message);
+  }
+  d->set_raw(raw.data(), raw.size());
+  const std::string bytes = e.SerializeAsString();
+  (void)recorder_.write({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+}
+
+void Telemetry::onSession(std::span<const uint8_t> request, bool ok, const std::string& error) {
+  if (!recorder_.active()) return;
+  v1::RecordingEntry e;
+  auto* s = e.mutable_session();
+  s->set_step(core_.state().step);
+  s->set_request(request.data(), request.size());
+  s->set_ok(ok);
+  s->set_error(error);
+  const std::string bytes = e.SerializeAsString();
+  (void)recorder_.write({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+}
+
+void Telemetry::startRecording(const std::string& path) {
+  v1::RecordingEntry e;
+  auto* h = e.mutable_header();
+  std::set<std::string> seen;
+  addFile(v1::RecordingEntry::descriptor()->file(), seen, *h->mutable_schema());
+  addFile(v1::SessionRequest::descriptor()->file(), seen, *h->mutable_schema());
+  h->set_emulator_config_path(config_path_);
+  h->set_emulator_config_yaml(slurp(config_path_));
+  h->set_timing_mode(core_.config().timing_mode == TimingMode::kRealtime
+                         ? v1::TIMING_MODE_REALTIME
+                         : v1::TIMING_MODE_LOCKSTEP);
+  h->set_control_period_ns(core_.config().control_period_ns);
+  h->set_started_unix_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count());
+  h->set_first_step(core_.state().step);
+  h->set_payload_kg(core_.payload());
+  h->set_watchdog_periods(watchdog_periods_);
+  const std::string bytes = e.SerializeAsString();
+  recorder_.open(path, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+  // The schedule armed now (from --faults, the config or a session) as the first session
+  // event, so that a replay arms the same faults.
+  if (!core_.faultScheduleText().faults.empty()) {
+    v1::SessionRequest req;
+    toProto(core_.faultScheduleText(), req.mutable_set_fault_schedule());
+    const std::string r = req.SerializeAsString();
+    onSession({reinterpret_cast<const uint8_t*>(r.data()), r.size()}, true, "");
+  }
+}
+
+}  // namespace hil::emu
