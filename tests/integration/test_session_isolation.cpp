@@ -11,6 +11,7 @@
 #include "daemon_fixture.h"
 #include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
+#include "raw_drive_peer.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -117,6 +118,38 @@ TEST_F(DaemonFixture, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeve
                rss_before, rss_loaded, static_cast<unsigned long long>(replies.load()),
                static_cast<unsigned long long>(st.session_replies_dropped()));
   EXPECT_LT(rss_loaded - rss_before, 30 * 1024);
+}
+
+// A client that sends more than the daemon takes in and then vanishes leaves it serving
+// (libzmq 4.3.4 aborted on this with heartbeats on: issue #4364).
+TEST_F(DaemonFixture, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServing) {
+  {  // some history, so that the requests below are slow to answer
+    RawDrivePeer peer(ctx_, drive_);
+    ASSERT_TRUE(peer.hello("history"));
+    DriveFeedbackFrame f;
+    WireError e;
+    DriveCommandFrame c;
+    c.joint_count = 5;
+    for (c.sequence = 1; c.sequence <= 3000; ++c.sequence) {
+      ASSERT_EQ(peer.step(c, f, e), EmulatorMessageKind::kFeedback);
+    }
+    peer.goodbye();
+  }
+  const std::string request = groundTruthRequest(1);
+  net::SocketLimits deep;
+  deep.high_water_mark = 10000;
+  for (const std::string& ep : {session_, drive_}) {
+    zmq::socket_t flood = net::makeSocket(ctx_, zmq::socket_type::dealer, deep);
+    flood.set(zmq::sockopt::rcvhwm, 1);
+    flood.connect(ep);
+    // Faster than the daemon reads them: its queue for this peer fills up.
+    for (int i = 0; i < 3000; ++i)
+      (void)flood.send(zmq::buffer(request), zmq::send_flags::dontwait);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
+  EXPECT_EQ(session.status().joint_count(), 5u) << slurp(log_);
 }
 
 // The largest legitimate request (a 100000-sample wrench table, 4 MB) fits the inbound

@@ -47,9 +47,10 @@ zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const Socke
   s.set(zmq::sockopt::maxmsgsize, limits.max_message_bytes);
   s.set(zmq::sockopt::sndhwm, limits.high_water_mark);
   s.set(zmq::sockopt::rcvhwm, limits.high_water_mark);
-  s.set(zmq::sockopt::heartbeat_ivl, limits.heartbeat_ivl_ms);
-  s.set(zmq::sockopt::heartbeat_timeout, limits.heartbeat_timeout_ms);
-  s.set(zmq::sockopt::heartbeat_ttl, limits.heartbeat_timeout_ms);
+  s.set(zmq::sockopt::tcp_keepalive, 1);
+  s.set(zmq::sockopt::tcp_keepalive_idle, limits.keepalive_idle_s);
+  s.set(zmq::sockopt::tcp_keepalive_intvl, 1);
+  s.set(zmq::sockopt::tcp_keepalive_cnt, limits.keepalive_count);
   if (type == zmq::socket_type::router) {
     // A reply to a peer that has gone is an error we see, not a silent drop.
     s.set(zmq::sockopt::router_mandatory, 1);

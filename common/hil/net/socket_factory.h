@@ -1,6 +1,14 @@
 #pragma once
 // Every socket of the project is made here, so that each endpoint gets an explicit
-// maximum message size, bounded high-water marks, LINGER 0 and heartbeats.
+// maximum message size, bounded high-water marks, LINGER 0 and TCP keepalive.
+//
+// No ZMTP heartbeats: in libzmq 4.3.4 (Debian 12) a peer that disconnects while the
+// pipe it fills is full leaves its engine in an I/O-error state, and the next heartbeat
+// timer asserts (!_io_error, stream_engine_base.cpp:331) and aborts the process: any
+// client could bring the daemon down by flooding a socket and closing it (libzmq issue
+// #4364, fixed upstream in d1d7f765, after 4.3.4). A dead ipc or tcp peer is seen at
+// once when its process ends (the kernel closes the connection); a vanished host on tcp
+// by keepalive probes; a silent controller by the lease timeout and the watchdog.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -11,8 +19,8 @@ namespace hil::net {
 struct SocketLimits {
   int64_t max_message_bytes = 1 << 20;
   int high_water_mark = 1000;
-  int heartbeat_ivl_ms = 1000;
-  int heartbeat_timeout_ms = 3000;
+  int keepalive_idle_s = 5;  // tcp: probes after 5 s of silence, one a second,
+  int keepalive_count = 3;   // the connection dropped after 3 unanswered (8 s)
 };
 
 // Drive channel: small frames, a short queue (stale commands are worthless).
