@@ -7,7 +7,7 @@
 #include <zmq.hpp>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/control/semi_closed_loop.h"
+#include "hil/ctl/run/drive_scaling.h"
 #include "hil/ctl/drive/drive_client.h"
 #include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/model/rigid_body_model.h"
@@ -75,21 +75,25 @@ long residentKb(int pid) {
 ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
   const ctl::ControllerConfig cfg =
       ctl::loadControllerConfig(kSrc + "/configs/controller/dobdpf_conventional.yaml");
-  const ctl::RigidBodyModel model(cfg.robot);
+  const ctl::RigidBodyModel model(cfg.robot, cfg.gravity);
+  const auto kinematics = cfg.kinematics(model);
   zmq::context_t ctx(1);
   ctl::DriveClient drive(ctx, drive_endpoint);
   const HandshakeInfo hs = drive.connect("hil-bench", std::chrono::milliseconds(2000));
-  std::vector<double> gears;
-  for (const auto& j : hs.joints) gears.push_back(j.gear_ratio);
-  ctl::SemiClosedLoop law(model, cfg.gains, gears, cfg.loop, 1e-3);
+  const double T = static_cast<double>(hs.control_period_ns) * 1e-9;
+  const auto law = cfg.law({hs, model, *kinematics, T});
   DriveFeedbackFrame fb;
   WireError err;
   if (drive.receive(fb, err, std::chrono::milliseconds(2000)) != ctl::ReceiveStatus::kFeedback) {
     throw std::runtime_error("no first feedback");
   }
   const int dof = static_cast<int>(hs.joints.size());
-  const ctl::JointVector q_ref = ctl::jointAngles(fb, hs), zero = ctl::JointVector::Zero(dof);
-  law.reset(q_ref);
+  ctl::ReferenceSample ref;  // hold the pose it finds
+  ref.q = ctl::jointAngles(fb, hs);
+  ref.qd = ref.qdd = ctl::JointVector::Zero(dof);
+  law->reset({fb.emulator_time_ns, ref.q, fb});
+  const ctl::DriveScaling scaling(hs);
+  ctl::JointVector applied = ctl::JointVector::Zero(dof);
   DriveCommandFrame cmd;
   cmd.joint_count = dof;
   cmd.enable = true;
@@ -98,21 +102,16 @@ ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
   ClosedLoop out;
   const auto t0 = Clock::now();
   for (int k = 1; k <= n; ++k) {
-    const ctl::JointVector& tau = law.update({&q_ref, &zero, &zero}, ctl::jointAngles(fb, hs));
-    for (int i = 0; i < dof; ++i) {
-      const auto& j = hs.joints[static_cast<size_t>(i)];
-      cmd.voltage[static_cast<size_t>(i)] =
-          std::clamp(tau(i) / (j.gear_ratio * j.rated_torque_nm) * j.voltage_limit_v,
-                     -j.voltage_limit_v, j.voltage_limit_v);
-    }
+    const ctl::JointVector q = ctl::jointAngles(fb, hs);
+    const ctl::Measurement m{fb.emulator_time_ns, q, fb};
+    (void)scaling.toVolts(law->update({m, ref, applied}), cmd, applied);
     cmd.sequence = static_cast<uint64_t>(k);
     const auto a = Clock::now();
     drive.send(cmd);
     // In realtime the feedback of a period comes whether or not we sent: wait for the
     // one that follows our command.
     do {
-      if (drive.receive(fb, err, std::chrono::milliseconds(2000)) !=
-          ctl::ReceiveStatus::kFeedback) {
+      if (drive.receive(fb, err, std::chrono::milliseconds(2000)) != ctl::ReceiveStatus::kFeedback) {
         throw std::runtime_error("feedback lost: " + err.message);
       }
     } while (realtime && fb.sequence < cmd.sequence);

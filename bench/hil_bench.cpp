@@ -100,7 +100,9 @@ PlantFigures plantCost(int n) {
   hil::emu::ArmPlant plant(cfg.plant);
   hil::emu::PlantState s = plant.equilibrium(cfg.home, 2.2);
   hil::emu::PlantInput in{};
-  for (int i = 0; i < 5; ++i) in.motor_torque_target[static_cast<size_t>(i)] = 0.01 * (i + 1);
+  for (int i = 0; i < plant.dof(); ++i) {
+    in.motor_torque_target[static_cast<size_t>(i)] = 0.01 * (i + 1);
+  }
   for (int i = 0; i < 500; ++i) plant.step(in, s);
   auto t0 = Clock::now();
   for (int i = 0; i < n; ++i) plant.step(in, s);
@@ -108,7 +110,7 @@ PlantFigures plantCost(int n) {
 
   hil::emu::EmulatorCore core(cfg);
   hil::DriveCommandFrame c;
-  c.joint_count = 5;
+  c.joint_count = core.dof();
   c.enable = true;
   t0 = Clock::now();
   for (int i = 1; i <= n; ++i) {
@@ -143,7 +145,7 @@ std::string faultCost(int n) {
     hil::emu::EmulatorCore core(cfg);
     if (with_faults && !core.setFaultSchedule(schedule, e)) throw std::runtime_error(e.message);
     hil::DriveCommandFrame c;
-    c.joint_count = 5;
+    c.joint_count = core.dof();
     c.enable = true;
     const auto t0 = Clock::now();
     for (int i = 1; i <= n; ++i) {

@@ -1,15 +1,25 @@
 # The controller never links Bullet and never includes the emulator's headers.
 add_library(hil_controller_core STATIC
-  hil/ctl/model/dh_kinematics.cpp
+  hil/ctl/kinematics/paper_ik.cpp
   hil/ctl/model/rigid_body_model.cpp
   hil/ctl/trajectory/velocity_profiler.cpp
   hil/ctl/trajectory/path_program.cpp
   hil/ctl/control/semi_closed_loop.cpp
+  hil/ctl/control/semi_closed_loop_config.cpp
   hil/ctl/control/disturbance_observer.cpp
+  hil/ctl/control/conventional_law.cpp
+  hil/ctl/control/dob_dpf_law.cpp
+  hil/ctl/control/tracker_fed_law.cpp
+  hil/ctl/control/joint_pd_law.cpp
+  hil/ctl/control/law_factory.cpp
   hil/ctl/sensing/tracker_joint_sensor.cpp
   hil/ctl/config/controller_config.cpp
   hil/ctl/drive/drive_client.cpp
-  hil/ctl/run/control_loop.cpp)
+  hil/ctl/run/supervisor.cpp
+  hil/ctl/run/cycle_log.cpp
+  hil/ctl/run/control_cycle.cpp
+  hil/ctl/run/run_summary.cpp
+  hil/ctl/run/controller_run.cpp)
 target_include_directories(hil_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_controller_core PUBLIC hil_common PRIVATE hil_warnings)
 

@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "hil/ctl/run/control_loop.h"
+#include "hil/ctl/run/controller_run.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-controller: runs a program on a robot arm through its drive interface"};

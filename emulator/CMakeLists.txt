@@ -4,8 +4,12 @@
 add_library(hil_emulator_core STATIC
   hil/emu/config/emulator_config.cpp
   hil/emu/config/as_built.cpp
+  hil/emu/config/config_shapes.cpp
   hil/emu/plant/arm_plant.cpp
   hil/emu/sensors/tracker.cpp
+  hil/emu/sensors/sensor_factory.cpp
+  hil/emu/faults/sensor_fault_stage.cpp
+  hil/emu/server/command_channel.cpp
   hil/emu/faults/fault_injector.cpp
   hil/emu/server/emulator_core.cpp
   hil/emu/server/drive_channel.cpp

@@ -77,10 +77,11 @@ constexpr int kTrackerAverage = 5;
 
 std::vector<ContourPoint> trackerContour(const ControllerLog& log, const Window& w,
                                          const TrackerCalibration& cal,
+                                         const std::string& flange_tracker,
                                          const Eigen::Vector3d& t1_in_flange) {
   std::vector<int64_t> times;
   std::vector<Eigen::Vector3d> station;
-  for (const TrackerPoint& p : log.t1) {
+  for (const TrackerPoint& p : log.pose(flange_tracker)) {
     if (p.time_ns < w.t_start_ns || p.time_ns > w.t_end_ns) continue;
     times.push_back(p.time_ns);
     station.push_back(flangeInStation(p, t1_in_flange));
@@ -165,7 +166,8 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     CaseResult cr{c.controller, c.payload_kg, stats(from_truth), {}, stem};
     if (cal) {
       const std::vector<ContourPoint> from_tracker = trackerContour(
-          readControllerLog(stem + ".csv"), w, cal->calibration, cal_spec->t1_in_flange);
+          readControllerLog(stem + ".csv"), w, cal->calibration, cal_spec->flange_tracker,
+          cal_spec->t1_in_flange);
       writeContour(stem + "-tracker-contour.csv", from_tracker);
       cr.tracker_mm = stats(from_tracker);
     }

@@ -1,5 +1,7 @@
 #include "hilctl/controller_log.h"
 
+#include "hil/log/controller_log_columns.h"
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -20,6 +22,78 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
+namespace {
+
+// A sensor's columns: NAME_valid, NAME_time_ns, then its values.
+struct SensorColumns {
+  std::string name;
+  size_t valid;
+  size_t values;  // how many follow time_ns
+};
+
+std::vector<SensorColumns> sensorColumns(const std::vector<std::string>& header) {
+  std::vector<SensorColumns> out;
+  const std::string valid = "_valid", time = "_time_ns";
+  for (size_t i = 0; i + 1 < header.size(); ++i) {
+    const std::string& h = header[i];
+    if (h.size() <= valid.size() || h.compare(h.size() - valid.size(), valid.size(), valid) != 0) {
+      continue;
+    }
+    const std::string name = h.substr(0, h.size() - valid.size());
+    if (header[i + 1] != log::sensorColumn(name, "time_ns")) continue;
+    size_t n = 0;
+    while (i + 2 + n < header.size() && header[i + 2 + n].rfind(name + "_", 0) == 0 &&
+           header[i + 2 + n].find("_valid") == std::string::npos) {
+      ++n;
+    }
+    out.push_back({name, i, n});
+  }
+  return out;
+}
+
+double cell(const std::vector<std::string>& cells, size_t i, const std::string& where) {
+  try {
+    return std::stod(cells[i]);
+  } catch (const std::exception&) {
+    throw std::runtime_error(where + ": '" + cells[i] + "' is not a number");
+  }
+}
+
+void readSensors(const std::vector<SensorColumns>& sensors, const std::vector<std::string>& cells,
+                 const std::string& where, ControllerLog& log) {
+  for (const SensorColumns& s : sensors) {
+    const bool valid = cell(cells, s.valid, where) != 0.0;
+    if (s.values == 1) {
+      log.scalars[s.name].push_back(valid ? cell(cells, s.valid + 2, where) : NAN);
+      continue;
+    }
+    if (s.values != 7 || !valid) continue;  // a pose: x, y, z, qw, qx, qy, qz
+    std::vector<TrackerPoint>& dst = log.poses[s.name];
+    const int64_t sample_time = std::stoll(cells[s.valid + 1]);
+    if (!dst.empty() && dst.back().time_ns == sample_time) continue;
+    double v[7];
+    for (size_t k = 0; k < 7; ++k) v[k] = cell(cells, s.valid + 2 + k, where);
+    dst.push_back({sample_time, Eigen::Vector3d(v[0], v[1], v[2]),
+                   Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized()});
+  }
+}
+
+}  // namespace
+
+const std::vector<TrackerPoint>& ControllerLog::pose(const std::string& name) const {
+  const auto it = poses.find(name);
+  if (it == poses.end() || it->second.empty()) {
+    throw std::runtime_error(file + ": no valid samples of sensor '" + name + "'");
+  }
+  return it->second;
+}
+
+const std::vector<double>& ControllerLog::scalar(const std::string& name) const {
+  const auto it = scalars.find(name);
+  if (it == scalars.end()) throw std::runtime_error(file + ": no sensor '" + name + "'");
+  return it->second;
+}
+
 ControllerLog readControllerLog(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read controller log " + path);
@@ -34,61 +108,29 @@ ControllerLog readControllerLog(const std::string& path) {
     return it->second;
   };
   ControllerLog log;
-  while (log.joints < kMaxJoints && col.count("q_motor" + std::to_string(log.joints + 1))) {
-    ++log.joints;
-  }
+  log.file = path;
+  while (log.joints < kMaxJoints && col.count(log::jointColumn("q_motor", log.joints))) ++log.joints;
   const size_t c_time = need("time_ns"), c_seg = need("segment"), c_x = need("x_ref");
   std::array<size_t, kMaxJoints> c_t{};
-  for (int j = 0; j < log.joints; ++j) {
-    c_t[static_cast<size_t>(j)] = need("tau_cmd" + std::to_string(j + 1));
-  }
-  const bool has_tracker = col.count("t1_valid") > 0;
-  const size_t c_t1 = has_tracker ? need("t1_valid") : 0;
-  constexpr size_t kTrackerCols = 9;  // valid, time, x, y, z, qw, qx, qy, qz
-  const bool has_probe = col.count("probe_valid") > 0;
-  const size_t c_probe = has_probe ? need("probe_valid") : 0;
-
-  std::vector<double> v;
-  size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
+  for (int j = 0; j < log.joints; ++j) c_t[static_cast<size_t>(j)] = need(log::jointColumn("tau_cmd", j));
+  const std::vector<SensorColumns> sensors = sensorColumns(header);
+  for (size_t line_no = 2; std::getline(in, line); ++line_no) {
     const std::vector<std::string> cells = split(line);
+    const std::string where = path + ":" + std::to_string(line_no);
     if (cells.size() != header.size()) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " +
-                               std::to_string(cells.size()) + " cells, the header has " +
-                               std::to_string(header.size()));
-    }
-    v.assign(cells.size(), 0.0);
-    for (size_t i = 0; i < cells.size(); ++i) {
-      try {
-        v[i] = std::stod(cells[i]);
-      } catch (const std::exception&) {
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": '" + cells[i] +
-                                 "' is not a number");
-      }
+      throw std::runtime_error(where + ": " + std::to_string(cells.size()) +
+                               " cells, the header has " + std::to_string(header.size()));
     }
     log.time_ns.push_back(std::stoll(cells[c_time]));
-    log.segment.push_back(static_cast<int>(v[c_seg]));
-    log.cartesian_ref.emplace_back(v[c_x], v[c_x + 1], v[c_x + 2]);
+    log.segment.push_back(static_cast<int>(cell(cells, c_seg, where)));
+    log.cartesian_ref.emplace_back(cell(cells, c_x, where), cell(cells, c_x + 1, where),
+                                   cell(cells, c_x + 2, where));
     std::array<double, kMaxJoints> tau{};
     for (int j = 0; j < log.joints; ++j) {
-      tau[static_cast<size_t>(j)] = v[c_t[static_cast<size_t>(j)]];
+      tau[static_cast<size_t>(j)] = cell(cells, c_t[static_cast<size_t>(j)], where);
     }
     log.torque_command.push_back(tau);
-    if (has_probe) log.probe_gap_m.push_back(v[c_probe] != 0.0 ? v[c_probe + 1] : NAN);
-    if (!has_tracker) continue;
-    for (size_t t = 0; t < 1 + kMaxWorktableTrackers; ++t) {
-      const size_t c = c_t1 + t * kTrackerCols;
-      if (v[c] == 0.0) continue;  // not valid
-      std::vector<TrackerPoint>& dst = t == 0 ? log.t1 : log.worktable[t - 1];
-      const int64_t sample_time = std::stoll(cells[c + 1]);
-      if (!dst.empty() && dst.back().time_ns == sample_time) continue;
-      TrackerPoint p;
-      p.time_ns = sample_time;
-      p.position = Eigen::Vector3d(v[c + 2], v[c + 3], v[c + 4]);
-      p.orientation = Eigen::Quaterniond(v[c + 5], v[c + 6], v[c + 7], v[c + 8]).normalized();
-      dst.push_back(p);
-    }
+    readSensors(sensors, cells, where, log);
   }
   return log;
 }

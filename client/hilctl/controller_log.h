@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,15 +20,21 @@ struct TrackerPoint {
 };
 
 struct ControllerLog {
+  std::string file;
   int joints = 0;
   std::vector<int64_t> time_ns;
   std::vector<int> segment;
   std::vector<Eigen::Vector3d> cartesian_ref;                  // interpolator output, robot frame
   std::vector<std::array<double, kMaxJoints>> torque_command;  // joint side, N m
-  // Each tracker sample once, in time order (the log repeats a sample until the next).
-  std::vector<TrackerPoint> t1;
-  std::array<std::vector<TrackerPoint>, kMaxWorktableTrackers> worktable;
-  std::vector<double> probe_gap_m;  // per cycle; NaN where the probe had no valid reading
+  // Each pose sensor's samples once, in time order (the log repeats a sample until the
+  // next), by the sensor's name.
+  std::map<std::string, std::vector<TrackerPoint>> poses;
+  // Each one-value sensor's value per cycle, NaN where it had no valid reading.
+  std::map<std::string, std::vector<double>> scalars;
+
+  // The samples of pose sensor `name`; throws naming the file if the log has none.
+  const std::vector<TrackerPoint>& pose(const std::string& name) const;
+  const std::vector<double>& scalar(const std::string& name) const;
 };
 
 // Throws std::runtime_error naming the file and the line on a malformed log.

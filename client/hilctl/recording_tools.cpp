@@ -12,19 +12,17 @@
 #include "hil/wire/drive_codec.h"
 #include "hil/wire/drive_convert.h"
 #include "hilctl/private_daemon.h"
+#include "hil/log/controller_log_columns.h"
 #include "hilctl/recording_reader.h"
 
 namespace hil::client {
 namespace {
 
-template <class T>
-bool sameBits(const T& a, const T& b) {
-  return std::memcmp(&a, &b, sizeof(T)) == 0;
-}
-
-bool sameTracker(const TrackerFrame& a, const TrackerFrame& b) {
+bool sameSample(const SensorSample& a, const SensorSample& b) {
   return a.valid == b.valid && a.sample_time_ns == b.sample_time_ns &&
-         sameBits(a.position_m, b.position_m) && sameBits(a.orientation_wxyz, b.orientation_wxyz);
+         a.value_count == b.value_count &&
+         std::memcmp(a.values.data(), b.values.data(),
+                     sizeof(double) * static_cast<size_t>(a.value_count)) == 0;
 }
 
 // Bit for bit, field by field (padding bytes are not compared).
@@ -37,13 +35,11 @@ std::string difference(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b)
     if (a.encoder_counts[k] != b.encoder_counts[k]) return "encoder " + std::to_string(i + 1);
     if (a.status[k] != b.status[k]) return "status " + std::to_string(i + 1);
   }
-  if (!sameTracker(a.tracker, b.tracker)) return "tracker T1";
-  if (a.worktable_count != b.worktable_count) return "worktable tracker count";
-  for (int i = 0; i < a.worktable_count; ++i) {
-    if (!sameTracker(a.worktable[static_cast<size_t>(i)], b.worktable[static_cast<size_t>(i)]))
-      return "tracker T" + std::to_string(i + 2);
+  if (a.sensor_count != b.sensor_count) return "sensor count";
+  for (int i = 0; i < a.sensor_count; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (!sameSample(a.sensors[k], b.sensors[k])) return "sensor " + std::to_string(i + 1);
   }
-  if (a.probe.valid != b.probe.valid || !sameBits(a.probe.gap_m, b.probe.gap_m)) return "probe";
   if (a.fault_word != b.fault_word) return "fault word";
   return {};
 }
@@ -126,7 +122,11 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
       for (int i = 1; i <= n; ++i) out << ",voltage" << i;
       for (int i = 1; i <= n; ++i) out << ",encoder" << i;
       for (int i = 1; i <= n; ++i) out << ",status" << i;
-      out << ",t1_valid,t1_time_ns,t1_x,t1_y,t1_z,probe_valid,probe_gap_m";
+      for (const auto& info : r.header().sensors()) {
+        out << ',' << log::sensorColumn(info.name(), "valid") << ','
+            << log::sensorColumn(info.name(), "time_ns");
+        for (const auto& ch : info.channels()) out << ',' << log::sensorColumn(info.name(), ch);
+      }
       for (int i = 1; i <= n; ++i) out << ",q" << i;
       for (int i = 1; i <= n; ++i) out << ",motor" << i;
       out << ",flange_x,flange_y,flange_z\n";
@@ -138,10 +138,16 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
     for (int i = 0; i < n; ++i) out << ',' << (i < c.voltage_size() ? c.voltage(i) : 0.0);
     for (int i = 0; i < n; ++i) out << ',' << f.encoder_counts(i);
     for (int i = 0; i < n; ++i) out << ',' << f.status(i);
-    const auto& t = f.tracker();
-    out << ',' << (t.valid() ? 1 : 0) << ',' << t.sample_time_ns() << ',' << t.position_m().x()
-        << ',' << t.position_m().y() << ',' << t.position_m().z() << ','
-        << (f.probe().valid() ? 1 : 0) << ',' << f.probe().gap_m();
+    for (int k = 0; k < r.header().sensors_size(); ++k) {
+      const int values = r.header().sensors(k).channels_size();
+      if (k >= f.sensors_size()) {  // a frame without its sensors: empty cells
+        out << std::string(static_cast<size_t>(values) + 2, ',');
+        continue;
+      }
+      const auto& smp = f.sensors(k);
+      out << ',' << (smp.valid() ? 1 : 0) << ',' << smp.sample_time_ns();
+      for (int v = 0; v < values; ++v) out << ',' << (v < smp.values_size() ? smp.values(v) : 0.0);
+    }
     for (int i = 0; i < n; ++i) out << ',' << p.link_position_rad(i);
     for (int i = 0; i < n; ++i) out << ',' << p.motor_position_rad(i);
     out << ',' << p.flange_position_m().x() << ',' << p.flange_position_m().y() << ','

@@ -144,6 +144,7 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
       run.runController(stem, {"--config", exp.path("controller"), "--program", program, "--log",
                                stem + ".csv", "--name", "hilctl-stiffness"});
       const ControllerLog log = readControllerLog(stem + ".csv");
+      const std::vector<double>& gaps = log.scalar("probe");  // the scenario's probe
 
       // Steady state at the end of each level: mean torque commands and probe gap.
       std::vector<std::array<double, kMaxJoints>> tau(static_cast<size_t>(steps) + 1);
@@ -156,13 +157,13 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
         int count = 0;
         for (size_t k = 0; k < log.time_ns.size(); ++k) {
           if (log.time_ns[k] < t0 || log.time_ns[k] >= t1) continue;
-          if (log.probe_gap_m.empty() || std::isnan(log.probe_gap_m[k])) {
+          if (std::isnan(gaps[k])) {
             throw std::runtime_error(stem + ".csv: the probe is out of its range at " +
                                      std::to_string(m * step_kg) + " kg");
           }
           for (int j = 0; j < n; ++j)
             sum[static_cast<size_t>(j)] += log.torque_command[k][static_cast<size_t>(j)];
-          gsum += log.probe_gap_m[k];
+          gsum += gaps[k];
           ++count;
         }
         if (count == 0)

@@ -25,13 +25,20 @@ void forTail(const SummaryWindow& w, double keep, F&& f, int64_t t) {
 
 CalibrationSpec loadCalibrationSpec(const std::string& path) {
   const YamlReader r = YamlReader::load(path);
-  r.onlyKeys({"description", "emulator_config", "controller", "t1_in_flange_m", "program"});
+  r.onlyKeys({"description", "emulator_config", "controller", "t1_in_flange_m", "flange_tracker",
+              "worktable_trackers", "program"});
   CalibrationSpec s;
   s.file = path;
   s.emulator_config = r.path("emulator_config");
   s.controller = r.path("controller");
   const auto o = r.numbers("t1_in_flange_m", 3, -1.0, 1.0);
   s.t1_in_flange = Eigen::Vector3d(o[0], o[1], o[2]);
+  s.flange_tracker = r.text("flange_tracker", s.flange_tracker);
+  if (r.has("worktable_trackers")) {
+    const auto names = r.list("worktable_trackers");
+    if (names.size() != 3) r.fail("worktable_trackers", "names 3 trackers: origin, x axis, plane");
+    for (size_t i = 0; i < 3; ++i) s.worktable_trackers[i] = names[i].node().as<std::string>();
+  }
   return s;
 }
 
@@ -46,24 +53,21 @@ CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec
   const std::vector<SummaryWindow> windows = readSummaryWindows(stem + ".json");
 
   // Worktable: the mean of each fixed tracker over the whole run.
-  std::array<Eigen::Vector3d, kMaxWorktableTrackers> table{};
+  std::array<Eigen::Vector3d, 3> table{};
   for (size_t i = 0; i < table.size(); ++i) {
-    if (log.worktable[i].empty()) {
-      throw std::runtime_error(stem + ".csv: no samples of worktable tracker T" +
-                               std::to_string(i + 2));
-    }
+    const std::vector<TrackerPoint>& samples = log.pose(spec.worktable_trackers[i]);
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
-    for (const TrackerPoint& p : log.worktable[i]) s += p.position;
-    table[i] = s / static_cast<double>(log.worktable[i].size());
+    for (const TrackerPoint& p : samples) s += p.position;
+    table[i] = s / static_cast<double>(samples.size());
   }
-  if (log.t1.empty()) throw std::runtime_error(stem + ".csv: no samples of tracker T1");
+  const std::vector<TrackerPoint>& t1 = log.pose(spec.flange_tracker);
 
   std::array<Eigen::Vector3d, 3> axes;
   const char* names[3] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a) {
     const SummaryWindow w = findWindow(windows, names[a], spec.file);
     std::vector<Eigen::Vector3d> pts;
-    for (const TrackerPoint& p : log.t1) {
+    for (const TrackerPoint& p : t1) {
       if (p.time_ns >= w.t_start_ns && p.time_ns <= w.t_end_ns)
         pts.push_back(flangeInStation(p, spec.t1_in_flange));
     }
@@ -76,7 +80,7 @@ CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec
     if (w.tag != "rest") continue;
     RestPoint rp{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     int ns = 0, nr = 0;
-    for (const TrackerPoint& p : log.t1) {
+    for (const TrackerPoint& p : t1) {
       forTail(
           w, 0.5, [&] { rp.station += flangeInStation(p, spec.t1_in_flange), ++ns; }, p.time_ns);
     }

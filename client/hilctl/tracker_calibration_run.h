@@ -2,6 +2,7 @@
 // `hilctl experiment calibrate`, and the first step of every experiment that evaluates
 // with the tracker: run the calibration program with a controller on the emulator, read
 // the tracker samples back from the controller's log and fit the paper's HTMs.
+#include <array>
 #include <string>
 
 #include "hil/robot/tracker_calibration.h"
@@ -14,6 +15,9 @@ struct CalibrationSpec {
   std::string emulator_config;
   std::string controller;  // controller config that runs the moves
   Eigen::Vector3d t1_in_flange = Eigen::Vector3d::Zero();
+  std::string flange_tracker = "t1";  // the tracker on the flange (T1 of Fig. 8)
+  // The worktable's trackers: its origin, one on its x axis, one in its xy plane (T2-T4).
+  std::array<std::string, 3> worktable_trackers{"t2", "t3", "t4"};
 };
 
 CalibrationSpec loadCalibrationSpec(const std::string& path);

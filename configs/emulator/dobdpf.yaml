@@ -96,23 +96,29 @@ joints:
     encoder_counts_per_rev: 1048576
     brake: true
 
-# HTC Vive trackers (section 4.2, Fig. 8): T1 on the flange, T2-T4 on the worktable, all
-# seen from one base station; 0.1 mm accuracy in the paper's set-up.
-tracker:
-  rate_hz: 250
-  latency_s: 0.004
-  noise_m: 1.0e-4
-  t1_in_flange_m: [0.0, 0.05, 0.0]   # clamped beside the tool
-  base_station:                       # on a tripod 1.5 m off, looking at the worktable
-    xyz_m: [1.2, -0.9, 1.6]
-    rpy_deg: [0.0, 30.0, 143.0]
-  # The worktable in front of the robot, not quite square to it (set up by hand): T2 is
-  # its origin, T3 on its x axis, T4 in its plane. Robot base frame.
-  worktable_m:
-    t2: [0.25, -0.25, 0.02]
-    t3: [0.65, -0.243, 0.021]
-    t4: [0.243, 0.25, 0.019]
-  seed: 11
+# Sensors besides the motor encoders, in the order the handshake lists them and every
+# feedback frame carries their samples.
+sensors:
+  # HTC Vive trackers (section 4.2, Fig. 8): T1 on the flange, T2-T4 on the worktable, all
+  # seen from one base station and sampled together; 0.1 mm accuracy in the paper's set-up.
+  - kind: tracker
+    rate_hz: 250
+    latency_s: 0.004
+    noise_m: 1.0e-4
+    base_station:                       # on a tripod 1.5 m off, looking at the worktable
+      xyz_m: [1.2, -0.9, 1.6]
+      rpy_deg: [0.0, 30.0, 143.0]
+    seed: 11
+    trackers:
+      - {name: t1, on: flange, at_m: [0.0, 0.05, 0.0]}   # clamped beside the tool
+      # The worktable in front of the robot, not quite square to it (set up by hand): T2
+      # is its origin, T3 on its x axis, T4 in its plane. Robot base frame.
+      - {name: t2, on: world, at_m: [0.25, -0.25, 0.02]}
+      - {name: t3, on: world, at_m: [0.65, -0.243, 0.021]}
+      - {name: t4, on: world, at_m: [0.243, 0.25, 0.019]}
+  # The capacitance probe of the stiffness measurement (section 3.3), on a stand; the
+  # session mounts it against a link (hilctl/SetProbe), its samples invalid until then.
+  - {kind: probe, name: probe}
 
 # The unit as built: deviations from the nominal URDF and data sheets, seeded.
 as_built:

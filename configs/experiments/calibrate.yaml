@@ -6,6 +6,8 @@ description: >
 emulator_config: ../emulator/dobdpf.yaml
 controller: ../controller/dobdpf_conventional.yaml
 t1_in_flange_m: [0.0, 0.05, 0.0]   # T1's clamp, from its drawing (as the controller has it)
+flange_tracker: t1                  # the emulator config's names of T1 and of T2-T4
+worktable_trackers: [t2, t3, t4]    # origin, on the x axis, in the xy plane
 program:
   tool_direction: [0, 0, -1]
   segments:

@@ -7,6 +7,7 @@
 
 #include "hil/ctl/config/controller_config.h"
 #include "hil/emu/config/emulator_config.h"
+#include "hil/emu/server/emulator_core.h"
 #include "hil/util/config_error.h"
 
 namespace hil {
@@ -50,7 +51,9 @@ TEST(ConfigErrors, NameTheFileAndTheKey) {
   expectConfigError(brokenEmulatorConfig("stiffness_nm_per_rad: 4900", "stiffness_nm_per_rad: -3"),
                     "joints[0].stiffness_nm_per_rad");
   expectConfigError(brokenEmulatorConfig("mode: lockstep", "mode: sometimes"), "timing.mode");
-  expectConfigError(brokenEmulatorConfig("rate_hz: 250", "rate_hz: .nan"), "tracker.rate_hz");
+  expectConfigError(brokenEmulatorConfig("rate_hz: 250", "rate_hz: .nan"), "sensors[0].rate_hz");
+  expectConfigError(brokenEmulatorConfig("kind: probe", "kind: lidar"), "sensors[1].kind");
+  expectConfigError(brokenEmulatorConfig("on: flange", "on: elbow"), "sensors[0].trackers[0].on");
   expectConfigError(
       brokenEmulatorConfig("watchdog_periods: 20", "watchdog_periods: 20\nwatchdgo: 3"),
       "watchdgo");
@@ -99,10 +102,19 @@ TEST(ConfigErrors, TrackerLawsNeedTheTrackerAndNoDeflectionCompensation) {
   expectKey(no_tracker, "tracker");
 }
 
+// The plant judges it (the coupled rotor-link mode); the unit is refused as it is built,
+// naming the file and the joint.
 TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
-  expectConfigError(
-      brokenEmulatorConfig("stiffness_nm_per_rad: 800", "stiffness_nm_per_rad: 5.0e6"),
-      "joints[3].stiffness_nm_per_rad");
+  const std::string path =
+      brokenEmulatorConfig("stiffness_nm_per_rad: 800", "stiffness_nm_per_rad: 5.0e6");
+  try {
+    emu::EmulatorCore core(emu::loadEmulatorConfig(path));
+    FAIL() << "built a unit too stiff for its substep";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.key(), "joints[3].stiffness_nm_per_rad") << e.what();
+    EXPECT_NE(std::string(e.what()).find("substep"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

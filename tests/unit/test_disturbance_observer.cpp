@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/control/dob_dpf_law.h"
+#include "hil/ctl/control/semi_closed_loop_config.h"
 #include "hil/ctl/control/disturbance_observer.h"
 #include "hil/ctl/control/dual_position_feedback.h"
 #include "hil/ctl/control/semi_closed_loop.h"
@@ -57,13 +59,17 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
   const emu::JointArray with = plant.gravityTorque(plant.equilibrium(ecfg.home, 2.2));
   const emu::JointArray without = plant.gravityTorque(plant.equilibrium(ecfg.home, 0.0));
 
-  const ctl::ControllerConfig cfg =
-      ctl::loadControllerConfig(kSrc + "/configs/controller/dobdpf_dob_dpf.yaml");
-  const ctl::RigidBodyModel model(cfg.robot);
+  const std::string file = kSrc + "/configs/controller/dobdpf_dob_dpf.yaml";
+  const YamlReader root = YamlReader::load(file);
+  const ctl::RigidBodyModel model(ctl::loadControllerConfig(file).robot);
+  const ctl::SemiClosedLoopConfig loop = ctl::readSemiClosedLoop(root, 5);
+  double cutoff_hz = 0.0, tau_s = 0.0;
+  ctl::LawOverrides none;
+  ctl::readDob(root, cutoff_hz, tau_s, none);
   std::vector<double> rotor;
-  for (const auto& g : cfg.gains) rotor.push_back(g.rotor_inertia * 1e4);
-  ctl::DisturbanceObserver dob(model, rotor, cfg.dob_cutoff_hz, 1e-3);
-  ctl::SemiClosedLoop law(model, cfg.gains, {100, 100, 100, 100, 100}, cfg.loop, 1e-3);
+  for (const auto& g : loop.gains) rotor.push_back(g.rotor_inertia * 1e4);
+  ctl::DisturbanceObserver dob(model, rotor, cutoff_hz, 1e-3);
+  ctl::SemiClosedLoop law(model, loop.gains, {100, 100, 100, 100, 100}, loop.options, 1e-3);
   auto encoders = [&] {
     ctl::JointVector q(5);
     for (int i = 0; i < 5; ++i) {

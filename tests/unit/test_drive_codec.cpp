@@ -1,6 +1,7 @@
 // The convert layer round-trips frames and reports bad bytes instead of guessing.
 #include <gtest/gtest.h>
 
+#include "hil/v1/drive.pb.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil {
@@ -30,14 +31,10 @@ TEST(DriveCodec, CommandAndFeedbackRoundTrip) {
   f.joint_count = 5;
   f.encoder_counts = {1, -2, 1LL << 40, 0, -7};
   f.status = {1, 3, 16, 0, 4};
-  f.tracker.valid = true;
-  f.tracker.sample_time_ns = 4'000'000;
-  f.tracker.position_m = {0.1, 0.2, 0.3};
-  f.worktable_count = 3;
-  for (int i = 0; i < 3; ++i) {
-    f.worktable[static_cast<size_t>(i)].valid = true;
-    f.worktable[static_cast<size_t>(i)].position_m = {1.0 + i, 2.0, -0.5 * i};
-  }
+  f.sensor_count = 3;  // a pose, a gap, a 2-axis acceleration
+  f.sensors[0] = {true, 4'000'000, 7, {0.1, 0.2, 0.3, 1.0, 0.0, 0.0, 0.0}};
+  f.sensors[1] = {false, 5'000'000, 1, {-3e-5}};
+  f.sensors[2] = {true, 5'000'000, 2, {0.25, -9.81}};
   const auto fb_bytes = emulator.encodeFeedback(f);
   DriveFeedbackFrame f2;
   HandshakeInfo hs;
@@ -45,13 +42,52 @@ TEST(DriveCodec, CommandAndFeedbackRoundTrip) {
             EmulatorMessageKind::kFeedback);
   EXPECT_EQ(f2.encoder_counts, f.encoder_counts);
   EXPECT_EQ(f2.status, f.status);
-  EXPECT_EQ(f2.tracker.position_m, f.tracker.position_m);
-  EXPECT_TRUE(f2.tracker.valid);
-  ASSERT_EQ(f2.worktable_count, 3);
+  ASSERT_EQ(f2.sensor_count, 3);
   for (size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(f2.worktable[i].position_m, f.worktable[i].position_m);
-    EXPECT_TRUE(f2.worktable[i].valid);
+    EXPECT_EQ(f2.sensors[i].valid, f.sensors[i].valid) << i;
+    EXPECT_EQ(f2.sensors[i].sample_time_ns, f.sensors[i].sample_time_ns) << i;
+    EXPECT_EQ(f2.sensors[i].value_count, f.sensors[i].value_count) << i;
+    EXPECT_EQ(f2.sensors[i].values, f.sensors[i].values) << i;
   }
+}
+
+TEST(DriveCodec, TheHandshakeDescribesTheSensorsInTheirOrder) {
+  DriveCodec emulator, controller;
+  HandshakeInfo h;
+  h.robot_name = "arm";
+  h.joints.push_back({"j1", 4096, 50.0, 1.2, 10.0});
+  h.fault_word = fault_bit::kWatchdog;
+  h.sensors.push_back({"tracker", "t1", "flange", "station", 250.0,
+                       {"x", "y", "z", "qw", "qx", "qy", "qz"}, {"m", "m", "m", "1", "1", "1", "1"}});
+  h.sensors.push_back({"accelerometer", "tip", "link2", "sensor", 100.0, {"x", "z"}, {"m/s^2", "m/s^2"}});
+  const auto bytes = emulator.encodeHandshake(h);
+  HandshakeInfo out;
+  DriveFeedbackFrame f;
+  WireError e;
+  ASSERT_EQ(controller.decodeEmulatorMessage(bytes.data(), bytes.size(), f, out, e),
+            EmulatorMessageKind::kHandshake);
+  EXPECT_EQ(out.protocol_version, 2u);
+  EXPECT_EQ(out.fault_word, fault_bit::kWatchdog);
+  ASSERT_EQ(out.sensors.size(), 2u);
+  EXPECT_EQ(out.sensors[1].kind, "accelerometer");
+  EXPECT_EQ(out.sensors[1].name, "tip");
+  EXPECT_EQ(out.sensors[1].mounted_on, "link2");
+  EXPECT_EQ(out.sensors[1].rate_hz, 100.0);
+  EXPECT_EQ(out.sensors[1].channels, (std::vector<std::string>{"x", "z"}));
+  EXPECT_EQ(out.sensors[0].units.size(), 7u);
+}
+
+TEST(DriveCodec, AFeedbackFrameWithMoreSensorsThanItHoldsIsRefused) {
+  v1::EmulatorMessage m;
+  for (int i = 0; i <= kMaxSensors; ++i) m.mutable_feedback()->add_sensors()->set_valid(true);
+  const std::string bytes = m.SerializeAsString();
+  DriveCodec codec;
+  DriveFeedbackFrame f;
+  HandshakeInfo h;
+  WireError e;
+  EXPECT_EQ(codec.decodeEmulatorMessage(bytes.data(), bytes.size(), f, h, e),
+            EmulatorMessageKind::kInvalid);
+  EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
 }
 
 TEST(DriveCodec, GarbageAndEmptyMessagesAreTypedErrors) {

@@ -73,7 +73,7 @@ TEST(EmulatorCore, LockstepIsBitReproducible) {
   for (size_t k = 0; k < fa.size(); ++k) {
     ASSERT_EQ(fa[k].encoder_counts, fb[k].encoder_counts) << "period " << k;
     ASSERT_EQ(fa[k].encoder_counts, fa2[k].encoder_counts) << "period " << k;
-    ASSERT_EQ(fa[k].tracker.position_m, fb[k].tracker.position_m) << "period " << k;
+    ASSERT_EQ(fa[k].sensors[0].values, fb[k].sensors[0].values) << "period " << k;
     ASSERT_EQ(fa[k].status, fb[k].status);
   }
   EXPECT_TRUE(a.state() == b.state());

@@ -62,9 +62,9 @@ std::vector<DriveFeedbackFrame> run(EmulatorCore& core, int periods, double v = 
 bool same(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b) {
   return a.sequence == b.sequence && a.emulator_time_ns == b.emulator_time_ns &&
          a.encoder_counts == b.encoder_counts && a.status == b.status &&
-         a.fault_word == b.fault_word && a.tracker.valid == b.tracker.valid &&
-         a.tracker.sample_time_ns == b.tracker.sample_time_ns &&
-         a.tracker.position_m == b.tracker.position_m;
+         a.fault_word == b.fault_word && a.sensors[0].valid == b.sensors[0].valid &&
+         a.sensors[0].sample_time_ns == b.sensors[0].sample_time_ns &&
+         a.sensors[0].values == b.sensors[0].values;
 }
 
 TEST(FaultCatalogue, ChecksKindsParametersAndTiming) {
@@ -95,6 +95,12 @@ TEST(FaultCatalogue, ChecksKindsParametersAndTiming) {
   ASSERT_TRUE(makeFaultSchedule({1, {fault("drive.fault", 0, 0, {{"joint", 6}})}}, sched, e));
   EXPECT_FALSE(core.setFaultSchedule({1, {fault("drive.fault", 0, 0, {{"joint", 6}})}}, e));
   EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
+  // T1-T4 are its four tracker samples; it has no accelerometer.
+  EXPECT_TRUE(core.setFaultSchedule({1, {fault("tracker.stale", 0, 0, {{"tracker", 4}})}}, e));
+  EXPECT_FALSE(core.setFaultSchedule({1, {fault("tracker.stale", 0, 0, {{"tracker", 5}})}}, e));
+  EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
+  EXPECT_FALSE(core.setFaultSchedule({1, {fault("accel.stuck", 0, 0, {{"accel", 1}})}}, e));
+  EXPECT_NE(e.message.find("does not have"), std::string::npos) << e.message;
 }
 
 TEST(FaultCatalogue, TheExampleSchedulesLoadAndABrokenOneNamesFileAndKey) {
@@ -138,7 +144,7 @@ TEST(FaultInjection, WatchdogReactsAtItsLimitWhenTheChannelLosesEveryCommand) {
   EXPECT_EQ(tripped - first_lost + 1, 20);
   EXPECT_NE(fb[static_cast<size_t>(tripped)].status[1] & status_bit::kBrake, 0u) << "torque off";
   EXPECT_EQ(fb[static_cast<size_t>(tripped)].fault_word, fault_bit::kWatchdog);
-  EXPECT_EQ(core.counters().commands_lost, 30u);
+  EXPECT_EQ(core.commandsLost(), 30u);
   // Commands arrive again after 30 ms, but only an explicit reset re-enables.
   EXPECT_FALSE(core.drivesEnabled());
   EXPECT_NE(fb.back().fault_word & fault_bit::kWatchdog, 0u);
@@ -262,7 +268,7 @@ TEST(FaultInjection, DelayJitterReorderDuplicationAndFeedbackLatency) {
   }
   EXPECT_GT(late, 20);
   // Reordered and duplicated commands reach the drives, which ignore the older copies.
-  EXPECT_GT(core.counters().stale_deliveries, 40u);
+  EXPECT_GT(core.staleDeliveries(), 40u);
   // Feedback latency: the frame of 5 periods ago (sensor data and status alike).
   EXPECT_EQ(fb[850].emulator_time_ns, (851 - 5) * kPeriodNs);
   EXPECT_EQ(fb[950].emulator_time_ns, 951 * kPeriodNs) << "latency ends with the window";
@@ -322,23 +328,23 @@ TEST(FaultInjection, TrackerOcclusionStaleNoiseAndOffset) {
              fault("tracker.offset", 0.3, 0.05, {{"x_m", 0.01}, {"z_m", -0.002}}),
              fault("tracker.noise", 0.4, 0.1, {{"std_m", 2e-3}})});
   const auto a = run(clean, 600), b = run(core, 600);
-  EXPECT_TRUE(a[120].tracker.valid);
-  EXPECT_FALSE(b[120].tracker.valid);
-  EXPECT_TRUE(b[160].tracker.valid) << "back after the window";
+  EXPECT_TRUE(a[120].sensors[0].valid);
+  EXPECT_FALSE(b[120].sensors[0].valid);
+  EXPECT_TRUE(b[160].sensors[0].valid) << "back after the window";
   // Stale: T2 repeats the sample it had at the onset (old time stamp, still valid).
-  EXPECT_TRUE(b[240].worktable[0].valid);
-  EXPECT_EQ(b[240].worktable[0].sample_time_ns, b[200].worktable[0].sample_time_ns);
-  EXPECT_LT(b[240].worktable[0].sample_time_ns,
-            a[240].worktable[0].sample_time_ns - 30 * kPeriodNs);
+  EXPECT_TRUE(b[240].sensors[1].valid);
+  EXPECT_EQ(b[240].sensors[1].sample_time_ns, b[200].sensors[1].sample_time_ns);
+  EXPECT_LT(b[240].sensors[1].sample_time_ns,
+            a[240].sensors[1].sample_time_ns - 30 * kPeriodNs);
   // Offset: every tracker, exactly.
-  EXPECT_NEAR(b[320].tracker.position_m[0] - a[320].tracker.position_m[0], 0.01, 1e-12);
-  EXPECT_NEAR(b[320].worktable[2].position_m[2] - a[320].worktable[2].position_m[2], -0.002, 1e-12);
+  EXPECT_NEAR(b[320].sensors[0].values[0] - a[320].sensors[0].values[0], 0.01, 1e-12);
+  EXPECT_NEAR(b[320].sensors[3].values[2] - a[320].sensors[3].values[2], -0.002, 1e-12);
   // Noise: one draw per tracker sample, about the configured deviation.
   double sum2 = 0.0;
   int samples = 0;
   for (size_t k = 400; k < 500; k += 4) {
     for (size_t ax = 0; ax < 3; ++ax) {
-      const double d = b[k].tracker.position_m[ax] - a[k].tracker.position_m[ax];
+      const double d = b[k].sensors[0].values[ax] - a[k].sensors[0].values[ax];
       sum2 += d * d;
       ++samples;
     }

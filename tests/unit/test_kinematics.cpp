@@ -5,8 +5,9 @@
 #include <cmath>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/model/dh_kinematics.h"
+#include "hil/ctl/kinematics/paper_ik.h"
 #include "hil/ctl/model/rigid_body_model.h"
+#include "dobdpf_kinematics.h"
 #include "hil/util/rng.h"
 
 namespace hil::ctl {
@@ -17,9 +18,10 @@ const std::string kConfig =
 
 class Kinematics : public ::testing::Test {
  protected:
-  ControllerConfig cfg = loadControllerConfig(kConfig);
-  DhKinematics kin{cfg.dh, cfg.tool};
-  PaperIk ik{kin};
+  test::DobDpfKinematics arm;
+  ControllerConfig& cfg = arm.cfg;
+  const PaperIk& ik = arm.ik;
+  const PaperIk& kin = arm.ik;  // its forward kinematics are the DH table's
 };
 
 TEST_F(Kinematics, IkThenFkReturnsTheTargetOverTheWorkspace) {

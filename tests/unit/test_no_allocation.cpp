@@ -1,18 +1,18 @@
-// The cyclic path allocates nothing: command decode and validation, one emulator
-// period (drives, Bullet plant, sensors, truth history), feedback encode, and the
-// controller's decode, DOB, DPF, law update and command encode. operator new is counted.
+// The cyclic path allocates nothing: hil-controller's cycle (feedback decode, supervisor,
+// law, command encode, log) and the emulator's period (command decode and validation,
+// drive channel, drives, Bullet plant, sensors, sensor faults, feedback encode) for every
+// law. operator new is counted.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "core_drive_link.h"
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/control/disturbance_observer.h"
-#include "hil/ctl/control/dual_position_feedback.h"
-#include "hil/ctl/control/semi_closed_loop.h"
+#include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/model/rigid_body_model.h"
-#include "hil/ctl/sensing/tracker_joint_sensor.h"
+#include "hil/ctl/run/control_cycle.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
@@ -74,95 +74,76 @@ TEST(NoAllocation, TheCounterCountsAnAllocation) {
   EXPECT_GE(g_allocations.load(), 1);
 }
 
-TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
+// A scenario's emulator core with the faults that leave the drives on active in the
+// counted cycles: their draws and delivery queues are fixed-size too.
+void armFaults(emu::EmulatorCore& core) {
+  std::vector<FaultSpecText> f;
+  for (const char* kind :
+       {"channel.jitter", "channel.reorder", "channel.duplicate", "channel.feedback_delay",
+        "tracker.noise", "tracker.offset", "tracker.stale", "encoder.missed_counts",
+        "drive.voltage_offset", "drive.stuck_output", "encoder.jump"}) {
+    FaultSpecText s;
+    s.kind = kind;
+    s.at_time_ns = 60'000'000;
+    s.duration_s = 0.02;
+    s.period_s = 0.1;
+    if (std::string(kind).rfind("tracker.", 0) == 0 && core.handshake().sensors.empty()) continue;
+    f.push_back(s);
+  }
+  WireError e;
+  ASSERT_TRUE(core.setFaultSchedule({3, f}, e)) << e.message;
+}
+
+// The real cycle of hil-controller (drive link, law, supervisor, log) against the real
+// emulator core through both codecs: no allocation in 2000 cycles after a warm-up.
+void expectCyclesAllocateNothing(const std::string& emulator_config,
+                                 const std::string& controller_config) {
   const std::string src = HIL_SOURCE_DIR;
-  emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
+  emu::EmulatorCore core(emu::loadEmulatorConfig(src + emulator_config));
   core.setPayload(2.2);
   core.reset({});
-  // With the faults that leave the drives on active in the counted cycles: their draws
-  // and delivery queues are fixed-size too.
-  {
-    std::vector<FaultSpecText> f;
-    for (const char* kind :
-         {"channel.jitter", "channel.reorder", "channel.duplicate", "channel.feedback_delay",
-          "tracker.noise", "tracker.offset", "tracker.stale", "encoder.missed_counts",
-          "drive.voltage_offset", "drive.stuck_output", "encoder.jump"}) {
-      FaultSpecText s;
-      s.kind = kind;
-      s.at_time_ns = 60'000'000;
-      s.duration_s = 0.02;
-      s.period_s = 0.1;
-      f.push_back(s);
-    }
-    WireError e;
-    ASSERT_TRUE(core.setFaultSchedule({3, f}, e)) << e.message;
-  }
-  const ctl::ControllerConfig cfg =
-      ctl::loadControllerConfig(src + "/configs/controller/dobdpf_conventional.yaml");
-  const ctl::RigidBodyModel model(cfg.robot);
-  ctl::SemiClosedLoop law(model, cfg.gains, {100, 100, 100, 100, 100}, cfg.loop, 1e-3);
-  ctl::DisturbanceObserver dob(model, {2.0, 2.0, 0.6, 0.05, 0.05}, 20.0, 1e-3);
-  ctl::DualPositionFeedback dpf(5, 0.05, 1e-3), tracker_dpf(5, 0.05, 1e-3);
-  const ctl::DhKinematics kin(cfg.dh, cfg.tool);
-  const ctl::PaperIk ik(kin);
-  ctl::TrackerJointSensor tracker(loadTrackerCalibration(src + "/configs/calibration/tracker.yaml"),
-                                  Eigen::Vector3d(0.0, 0.05, 0.0), ik, 5);
-  int tracker_samples = 0;
-  ctl::JointVector torque = ctl::JointVector::Zero(5);
-  DriveCodec emulator_codec, controller_codec;
-  ctl::JointVector q_ref(5), qd(5), qdd(5);
-  for (int i = 0; i < 5; ++i) q_ref(i) = core.config().home[static_cast<size_t>(i)];
-  qd.setZero();
-  qdd.setZero();
-  DriveCommandFrame cmd, decoded;
-  cmd.joint_count = 5;
-  cmd.enable = true;
-  DriveFeedbackFrame fb;
-  HandshakeInfo hs;
-  HelloInfo hello;
-  WireError err;
-
-  auto cycle = [&](uint64_t k) {
-    // controller: decode feedback, update, encode the command
-    const auto fb_bytes = emulator_codec.encodeFeedback(core.feedback());
-    if (controller_codec.decodeEmulatorMessage(fb_bytes.data(), fb_bytes.size(), fb, hs, err) !=
-        EmulatorMessageKind::kFeedback)
-      return false;
-    ctl::JointVector q_m(5);
-    for (int i = 0; i < 5; ++i) {
-      q_m(i) = static_cast<double>(fb.encoder_counts[static_cast<size_t>(i)]) / 1048576.0 * 2 *
-               M_PI / 100.0;
-    }
-    const ctl::JointVector& gap = dpf.update(dob.update(torque, q_m) / 4900.0);
-    // The tracker-fed laws' sensor and filter, on the emulator's own T1 samples.
-    if (tracker.update(fb.emulator_time_ns, fb.tracker, q_m) == ctl::TrackerGapStatus::kNewSample)
-      ++tracker_samples;
-    (void)tracker_dpf.update(tracker.gap());
-    const ctl::JointVector& tau = law.update({&q_ref, &qd, &qdd}, q_m, &gap);
-    torque = tau;
-    for (int i = 0; i < 5; ++i)
-      cmd.voltage[static_cast<size_t>(i)] = std::clamp(tau(i) / 239.0 * 10.0, -10.0, 10.0);
-    cmd.sequence = k;
-    const auto cmd_bytes = controller_codec.encodeCommand(cmd);
-    // emulator: decode, validate, latch, one period
-    if (emulator_codec.decodeControllerMessage(cmd_bytes.data(), cmd_bytes.size(), decoded, hello,
-                                               err) != ControllerMessageKind::kCommand)
-      return false;
-    if (!core.validate(decoded, err)) return false;
-    core.latch(decoded);
-    core.advance();
-    return true;
-  };
-  for (uint64_t k = 1; k <= 50; ++k) ASSERT_TRUE(cycle(k));  // warm-up: first-use buffers
+  armFaults(core);
+  const ctl::ControllerConfig cfg = ctl::loadControllerConfig(src + controller_config);
+  const ctl::RigidBodyModel model(cfg.robot, cfg.gravity);
+  const auto kinematics = cfg.kinematics(model);
+  test::CoreDriveLink link(core);
+  const HandshakeInfo hs = link.connect("test", std::chrono::milliseconds(1000));
+  const double T = static_cast<double>(hs.control_period_ns) * 1e-9;
+  const auto law = cfg.law({hs, model, *kinematics, T});
+  ctl::CycleState s;
+  const auto timeout = std::chrono::milliseconds(1000);
+  ctl::receiveOrThrow(link, s.feedback, timeout, 0);
+  ctl::waitUntilReady(link, *law, hs, s, timeout);
+  const ctl::JointVector q0 = ctl::jointAngles(s.feedback, hs);
+  const ctl::Measurement m0{s.feedback.emulator_time_ns, q0, s.feedback};
+  ctl::PathProgram hold;
+  hold.segments.push_back({});
+  hold.segments.back().duration_s = 2.2;
+  const ctl::Plan plan = ctl::planProgram(hold, *kinematics, law->linkAngles(m0), 10, T);
+  law->reset(m0);
+  ctl::Supervisor supervisor(100.0, 1.0, T);
+  supervisor.start(m0);
+  const ctl::DriveScaling scaling(hs);
+  ctl::CycleLog log(hs, plan.samples.size());
+  s.command.joint_count = core.dof();
+  s.command.enable = true;
+  s.torque_applied = ctl::JointVector::Zero(core.dof());
+  const ctl::CycleParts parts{link, *law, supervisor, scaling, log, hs, timeout};
+  for (size_t k = 0; k < 50; ++k) ctl::runCycle(parts, plan.samples[k], k, s);  // warm-up
   g_allocations = 0;
   g_counting = true;
-  bool ok = true;
-  for (uint64_t k = 51; k <= 2050; ++k) ok = ok && cycle(k);
+  for (size_t k = 50; k < 2050; ++k) ctl::runCycle(parts, plan.samples[k], k, s);
   g_counting = false;
-  ASSERT_TRUE(ok);
-  EXPECT_EQ(g_allocations.load(), 0) << "allocations in 2000 cycles";
-  EXPECT_GT(tracker_samples, 400);  // 250 Hz: the IK path ran
+  EXPECT_EQ(g_allocations.load(), 0) << controller_config << ": allocations in 2000 cycles";
   EXPECT_TRUE(core.drivesEnabled());
+  EXPECT_EQ(log.size(), 2050u);
+}
+
+TEST(NoAllocation, EveryLawsCycleOnTheElasticArmAllocatesNothing) {
+  for (const char* law : {"conventional", "dob_dpf", "tracker_dpf", "fully_closed"}) {
+    expectCyclesAllocateNothing("/configs/emulator/dobdpf.yaml",
+                                std::string("/configs/controller/dobdpf_") + law + ".yaml");
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "hil/ctl/config/controller_config.h"
+#include "dobdpf_kinematics.h"
 #include "hil/ctl/trajectory/path_program.h"
 
 namespace hil::ctl {
@@ -11,10 +12,9 @@ const std::string kSrc = HIL_SOURCE_DIR;
 
 class Plan_ : public ::testing::Test {
  protected:
-  ControllerConfig cfg =
-      loadControllerConfig(kSrc + "/configs/controller/dobdpf_conventional.yaml");
-  DhKinematics kin{cfg.dh, cfg.tool};
-  PaperIk ik{kin};
+  test::DobDpfKinematics arm;
+  const PaperIk& ik = arm.ik;
+  const PaperIk& kin = arm.ik;
   // The home pose: the paper's start point (300, 0, 100) mm, tool down.
   const JointVector start = [this] {
     JointVector q;
@@ -26,7 +26,7 @@ class Plan_ : public ::testing::Test {
 TEST_F(Plan_, TheCircleWindowLiesOnTheCircleAndTakesCircumferenceOverFeed) {
   const PathProgram prog = loadProgram(kSrc + "/configs/experiments/circle.yaml");
   const int m = 100;
-  const Plan plan = planProgram(prog, kin, ik, start, m, 1e-3);
+  const Plan plan = planProgram(prog, ik, start, m, 1e-3);
   ASSERT_EQ(plan.windows.size(), 1u);
   const PlannedWindow& w = plan.windows[0];
   const Segment& c = prog.segments[static_cast<size_t>(w.segment)];
@@ -52,7 +52,7 @@ TEST_F(Plan_, UnreachableTargetsAndOffCircleStartsAreRefusedWithTheSegment) {
   s.to = Eigen::Vector3d(1.5, 0, 0.2);
   far.segments.push_back(s);
   try {
-    planProgram(far, kin, ik, start, 10, 1e-3);
+    planProgram(far, ik, start, 10, 1e-3);
     FAIL() << "planned an unreachable move";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("segment 1"), std::string::npos) << e.what();
@@ -63,7 +63,7 @@ TEST_F(Plan_, UnreachableTargetsAndOffCircleStartsAreRefusedWithTheSegment) {
   c.center = Eigen::Vector3d(0.4, 0, 0.2);
   c.radius = 0.1;
   circle.segments.push_back(c);
-  EXPECT_THROW(planProgram(circle, kin, ik, start, 10, 1e-3), std::runtime_error);
+  EXPECT_THROW(planProgram(circle, ik, start, 10, 1e-3), std::runtime_error);
 }
 
 TEST_F(Plan_, AHoldKeepsAnyPoseAndAMoveRefusesAnotherIkBranch) {
@@ -74,7 +74,7 @@ TEST_F(Plan_, AHoldKeepsAnyPoseAndAMoveRefusesAnotherIkBranch) {
   hold.segments.push_back(d);
   JointVector up(5);
   up << 0.0, 1.5708, 1.5708, 0.0, 0.0;  // forearm up, tool forward: off the IK's branch
-  const Plan plan = planProgram(hold, kin, ik, up, 10, 1e-3);
+  const Plan plan = planProgram(hold, ik, up, 10, 1e-3);
   for (const ReferenceSample& r : plan.samples) EXPECT_LT((r.q - up).norm(), 1e-12);
   PathProgram move = hold;
   Segment l;
@@ -85,7 +85,7 @@ TEST_F(Plan_, AHoldKeepsAnyPoseAndAMoveRefusesAnotherIkBranch) {
   JointVector q_ik;
   ASSERT_EQ(ik.solve(kin.forward(up).translation(), l.tool_dir, q_ik), IkStatus::kOk);
   if ((q_ik - up).cwiseAbs().maxCoeff() > 0.01) {
-    EXPECT_THROW(planProgram(move, kin, ik, up, 10, 1e-3), std::runtime_error);
+    EXPECT_THROW(planProgram(move, ik, up, 10, 1e-3), std::runtime_error);
   }
 }
 

@@ -5,7 +5,8 @@
 #include <cmath>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/model/dh_kinematics.h"
+#include "dobdpf_kinematics.h"
+#include "hil/ctl/kinematics/paper_ik.h"
 #include "hil/ctl/sensing/tracker_joint_sensor.h"
 #include "hil/util/rng.h"
 #include "hilctl/tracker_frame_fit.h"
@@ -22,7 +23,7 @@ Eigen::Isometry3d someStation() {
 }
 
 // What T1 reports (noise-free) when the links stand at q.
-TrackerFrame t1At(const ctl::DhKinematics& kin, const ctl::JointVector& q,
+TrackerFrame t1At(const ctl::PaperIk& kin, const ctl::JointVector& q,
                   const Eigen::Isometry3d& robot_in_station, const Eigen::Vector3d& offset,
                   int64_t t) {
   const Eigen::Isometry3d f = robot_in_station * kin.forward(q);
@@ -37,10 +38,9 @@ TrackerFrame t1At(const ctl::DhKinematics& kin, const ctl::JointVector& q,
 }
 
 TEST(TrackerJointSensor, GapIsTheDeflectionAtTheSampleTimeNotAtTheNewestEncoderReading) {
-  const ctl::ControllerConfig cfg = ctl::loadControllerConfig(
-      std::string(HIL_SOURCE_DIR) + "/configs/controller/dobdpf_conventional.yaml");
-  const ctl::DhKinematics kin(cfg.dh, cfg.tool);
-  const ctl::PaperIk ik(kin);
+  const test::DobDpfKinematics arm;
+  const ctl::PaperIk& ik = arm.ik;
+  const ctl::PaperIk& kin = arm.ik;
   TrackerCalibration cal;
   cal.robot_in_station = someStation();
   const Eigen::Vector3d offset(0.0, 0.05, 0.0);
@@ -75,10 +75,8 @@ TEST(TrackerJointSensor, GapIsTheDeflectionAtTheSampleTimeNotAtTheNewestEncoderR
 }
 
 TEST(TrackerJointSensor, StaleUntilTheFirstSample) {
-  const ctl::ControllerConfig cfg = ctl::loadControllerConfig(
-      std::string(HIL_SOURCE_DIR) + "/configs/controller/dobdpf_conventional.yaml");
-  const ctl::DhKinematics kin(cfg.dh, cfg.tool);
-  const ctl::PaperIk ik(kin);
+  const test::DobDpfKinematics arm;
+  const ctl::PaperIk& ik = arm.ik;
   ctl::TrackerJointSensor sensor(TrackerCalibration{}, Eigen::Vector3d::Zero(), ik, 5);
   EXPECT_TRUE(sensor.stale(0, 50'000'000));
 }

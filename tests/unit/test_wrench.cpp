@@ -66,13 +66,13 @@ TEST(DisplacementProbe, ReadsTheGapChangeAlongItsAxisQuantizedAndWithinItsRange)
   s.noise_m = 0.0;
   p.set(s, Eigen::Vector3d(0.3, 0.0, 0.25));
   p.update(Eigen::Vector3d(0.3, 0.001, 0.25 - 4e-4));  // 0.4 mm down, sideways ignored
-  ASSERT_TRUE(p.reading().valid);
-  EXPECT_NEAR(p.reading().gap_m, 4e-4, 2e-3 / 65536.0);
+  ASSERT_TRUE(p.reading(0).valid);
+  EXPECT_NEAR(p.reading(0).values[0], 4e-4, 2e-3 / 65536.0);
   p.update(Eigen::Vector3d(0.3, 0.0, 0.25 - 1.5e-3));  // beyond the range
-  EXPECT_FALSE(p.reading().valid);
-  EXPECT_DOUBLE_EQ(p.reading().gap_m, 1e-3);
+  EXPECT_FALSE(p.reading(0).valid);
+  EXPECT_DOUBLE_EQ(p.reading(0).values[0], 1e-3);
   p.remove();
-  EXPECT_FALSE(p.reading().valid);
+  EXPECT_FALSE(p.reading(0).valid);
 }
 
 TEST(WrenchProfile, AForceOnTheBrakedArmDeflectsItAndAResetRemovesIt) {

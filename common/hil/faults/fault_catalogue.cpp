@@ -7,7 +7,8 @@ namespace hil {
 namespace {
 
 constexpr FaultParamInfo kJoint{"joint", 1, 1, 8, true};
-constexpr FaultParamInfo kTracker{"tracker", 1, 1, 4, true};
+constexpr FaultParamInfo kTracker{"tracker", 1, 1, 8, true};  // among the tracker samples
+constexpr FaultParamInfo kAccel{"accel", 1, 1, 8, true};      // among the accelerometers
 constexpr FaultParamInfo kProbability{"probability", 1.0, 0.0, 1.0, false};
 constexpr double kMaxPeriods = 50;  // the delivery queues' depth leaves room for this
 
@@ -73,6 +74,21 @@ std::vector<FaultKindInfo> buildCatalogue() {
        3,
        {FaultParamInfo{"x_m", 0, -1, 1, false}, FaultParamInfo{"y_m", 0, -1, 1, false},
         FaultParamInfo{"z_m", 0, -1, 1, false}}},
+      {K::kAccelBias,
+       "accel.bias",
+       "an accelerometer's reading offset (sensor axes)",
+       4,
+       {kAccel, FaultParamInfo{"x_mps2", 0, -200, 200, false},
+        FaultParamInfo{"y_mps2", 0, -200, 200, false},
+        FaultParamInfo{"z_mps2", 0, -200, 200, false}}},
+      {K::kAccelDrift,
+       "accel.drift",
+       "an accelerometer's offset growing from the onset (sensor axes, per second)",
+       4,
+       {kAccel, FaultParamInfo{"x_mps2_per_s", 0, -100, 100, false},
+        FaultParamInfo{"y_mps2_per_s", 0, -100, 100, false},
+        FaultParamInfo{"z_mps2_per_s", 0, -100, 100, false}}},
+      {K::kAccelStuck, "accel.stuck", "an accelerometer repeats its last sample", 1, {kAccel}},
       {K::kDriveFault, "drive.fault", "a drive faults (latched)", 1, {kJoint}},
       {K::kDriveVoltageOffset,
        "drive.voltage_offset",

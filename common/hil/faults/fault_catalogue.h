@@ -30,6 +30,9 @@ enum class FaultKind : uint8_t {
   kTrackerNoise,         // extra Gaussian noise on every tracker position
   kTrackerStale,         // a tracker repeats its last sample (old time stamp, still valid)
   kTrackerOffset,        // the base station moved: every position is offset
+  kAccelBias,            // an accelerometer's reading offset (sensor frame)
+  kAccelDrift,           // ... offset growing at a rate from the onset
+  kAccelStuck,           // an accelerometer repeats its last sample
   kDriveFault,           // a drive faults: no torque, latched until a fault reset
   kDriveVoltageOffset,   // an analog offset on a drive's input
   kDriveStuckOutput,     // a drive keeps the output it had at the onset

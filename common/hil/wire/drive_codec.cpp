@@ -110,6 +110,7 @@ std::span<const uint8_t> DriveCodec::encodeHandshake(const HandshakeInfo& h) {
   hs->set_timing_mode(toWire(h.timing_mode));
   hs->set_watchdog_periods(h.watchdog_periods);
   hs->set_fault_word(h.fault_word);
+  for (const SensorInfo& s : h.sensors) toProto(s, hs->add_sensors());
   return impl_->serialize(msg);
 }
 
@@ -168,6 +169,8 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
                                                                            : TimingMode::kLockstep;
       handshake.watchdog_periods = hs.watchdog_periods();
       handshake.fault_word = hs.fault_word();
+      handshake.sensors.clear();
+      for (const auto& w : hs.sensors()) handshake.sensors.push_back(fromProto(w));
       return EmulatorMessageKind::kHandshake;
     }
     case v1::EmulatorMessage::kError:

@@ -3,29 +3,6 @@
 #include <string>
 
 namespace hil {
-namespace {
-
-void writeTracker(const TrackerFrame& f, v1::TrackerSample* t) {
-  t->set_valid(f.valid);
-  t->set_sample_time_ns(f.sample_time_ns);
-  t->mutable_position_m()->set_x(f.position_m[0]);
-  t->mutable_position_m()->set_y(f.position_m[1]);
-  t->mutable_position_m()->set_z(f.position_m[2]);
-  t->mutable_orientation()->set_w(f.orientation_wxyz[0]);
-  t->mutable_orientation()->set_x(f.orientation_wxyz[1]);
-  t->mutable_orientation()->set_y(f.orientation_wxyz[2]);
-  t->mutable_orientation()->set_z(f.orientation_wxyz[3]);
-}
-
-void readTracker(const v1::TrackerSample& t, TrackerFrame& f) {
-  f.valid = t.valid();
-  f.sample_time_ns = t.sample_time_ns();
-  f.position_m = {t.position_m().x(), t.position_m().y(), t.position_m().z()};
-  f.orientation_wxyz = {t.orientation().w(), t.orientation().x(), t.orientation().y(),
-                        t.orientation().z()};
-}
-
-}  // namespace
 
 void toProto(const DriveCommandFrame& c, v1::DriveCommand* cmd) {
   cmd->set_sequence(c.sequence);
@@ -45,16 +22,33 @@ void toProto(const DriveFeedbackFrame& f, v1::DriveFeedback* fb) {
     fb->add_encoder_counts(f.encoder_counts[static_cast<size_t>(i)]);
     fb->add_status(f.status[static_cast<size_t>(i)]);
   }
-  writeTracker(f.tracker, fb->mutable_tracker());
-  fb->mutable_worktable()->Reserve(f.worktable_count);
-  for (int i = 0; i < f.worktable_count; ++i) {
-    writeTracker(f.worktable[static_cast<size_t>(i)], fb->add_worktable());
-  }
-  if (f.probe.valid || f.probe.gap_m != 0.0) {
-    fb->mutable_probe()->set_valid(f.probe.valid);
-    fb->mutable_probe()->set_gap_m(f.probe.gap_m);
+  fb->mutable_sensors()->Reserve(f.sensor_count);
+  for (int i = 0; i < f.sensor_count; ++i) {
+    const SensorSample& s = f.sensors[static_cast<size_t>(i)];
+    auto* out = fb->add_sensors();
+    out->set_valid(s.valid);
+    out->set_sample_time_ns(s.sample_time_ns);
+    out->mutable_values()->Reserve(s.value_count);
+    for (int v = 0; v < s.value_count; ++v) out->add_values(s.values[static_cast<size_t>(v)]);
   }
   fb->set_fault_word(f.fault_word);
+}
+
+void toProto(const SensorInfo& s, v1::SensorInfo* w) {
+  w->set_kind(s.kind);
+  w->set_name(s.name);
+  w->set_mounted_on(s.mounted_on);
+  w->set_frame(s.frame);
+  w->set_rate_hz(s.rate_hz);
+  for (const auto& c : s.channels) w->add_channels(c);
+  for (const auto& u : s.units) w->add_units(u);
+}
+
+SensorInfo fromProto(const v1::SensorInfo& w) {
+  return {w.kind(),    w.name(),
+          w.mounted_on(), w.frame(),
+          w.rate_hz(), {w.channels().begin(), w.channels().end()},
+          {w.units().begin(), w.units().end()}};
 }
 
 bool fromProto(const v1::DriveCommand& c, DriveCommandFrame& command, WireError& error) {
@@ -77,10 +71,17 @@ bool fromProto(const v1::DriveFeedback& fb, DriveFeedbackFrame& f, WireError& er
     error = {ErrorCode::kWrongJointCount, "feedback joint arrays are inconsistent"};
     return false;
   }
-  if (fb.worktable_size() > kMaxWorktableTrackers) {
-    error = {ErrorCode::kWrongJointCount, "feedback carries more worktable trackers than " +
-                                              std::to_string(kMaxWorktableTrackers)};
+  if (fb.sensors_size() > kMaxSensors) {
+    error = {ErrorCode::kOutOfRange,
+             "feedback carries more sensor samples than " + std::to_string(kMaxSensors)};
     return false;
+  }
+  for (const auto& s : fb.sensors()) {
+    if (s.values_size() > kMaxSensorValues) {
+      error = {ErrorCode::kOutOfRange, "a sensor sample carries more values than " +
+                                           std::to_string(kMaxSensorValues)};
+      return false;
+    }
   }
   f.sequence = fb.sequence();
   f.emulator_time_ns = fb.emulator_time_ns();
@@ -89,13 +90,15 @@ bool fromProto(const v1::DriveFeedback& fb, DriveFeedbackFrame& f, WireError& er
     f.encoder_counts[static_cast<size_t>(i)] = fb.encoder_counts(i);
     f.status[static_cast<size_t>(i)] = fb.status(i);
   }
-  readTracker(fb.tracker(), f.tracker);
-  f.worktable_count = fb.worktable_size();
-  for (int i = 0; i < f.worktable_count; ++i) {
-    readTracker(fb.worktable(i), f.worktable[static_cast<size_t>(i)]);
+  f.sensor_count = fb.sensors_size();
+  for (int i = 0; i < f.sensor_count; ++i) {
+    const auto& in = fb.sensors(i);
+    SensorSample& s = f.sensors[static_cast<size_t>(i)];
+    s.valid = in.valid();
+    s.sample_time_ns = in.sample_time_ns();
+    s.value_count = in.values_size();
+    for (int v = 0; v < s.value_count; ++v) s.values[static_cast<size_t>(v)] = in.values(v);
   }
-  f.probe.valid = fb.probe().valid();
-  f.probe.gap_m = fb.probe().gap_m();
   f.fault_word = fb.fault_word();
   return true;
 }

@@ -9,9 +9,12 @@
 namespace hil {
 
 inline constexpr int kMaxJoints = 8;
-// Trackers fixed to the worktable (T2-T4 of the DOB-DPF paper's Fig. 8).
-inline constexpr int kMaxWorktableTrackers = 3;
-inline constexpr uint32_t kProtocolVersion = 1;
+// Sensor samples in one feedback frame besides the encoders, and values per sample (a
+// pose: x, y, z, qw, qx, qy, qz).
+inline constexpr int kMaxSensors = 8;
+inline constexpr int kMaxSensorValues = 7;
+// 2: sensors as a list, described in the handshake (version 1 named them: T1-T4, probe).
+inline constexpr uint32_t kProtocolVersion = 2;
 
 enum class TimingMode { kLockstep, kRealtime };
 
@@ -41,17 +44,13 @@ struct DriveCommandFrame {
   std::array<double, kMaxJoints> voltage{};
 };
 
-struct TrackerFrame {
-  bool valid = false;
-  int64_t sample_time_ns = 0;
-  std::array<double, 3> position_m{};
-  std::array<double, 4> orientation_wxyz{1.0, 0.0, 0.0, 0.0};
-};
-
-// A displacement probe's reading (the DOB-DPF paper's capacitance sensor).
-struct ProbeFrame {
-  bool valid = false;  // false without a probe, or beyond its range
-  double gap_m = 0.0;  // change of the gap since the probe was set
+// The newest sample of one sensor, its values in the order and units the handshake's
+// SensorInfo gives (MuJoCo's sensordata: a kind and an address in one array).
+struct SensorSample {
+  bool valid = false;          // false before the first sample, when occluded, out of range
+  int64_t sample_time_ns = 0;  // emulator time at which it was taken
+  int value_count = 0;
+  std::array<double, kMaxSensorValues> values{};
 };
 
 struct DriveFeedbackFrame {
@@ -60,11 +59,20 @@ struct DriveFeedbackFrame {
   int joint_count = 0;
   std::array<int64_t, kMaxJoints> encoder_counts{};
   std::array<uint32_t, kMaxJoints> status{};
-  TrackerFrame tracker;  // T1, on the flange
-  int worktable_count = 0;
-  std::array<TrackerFrame, kMaxWorktableTrackers> worktable{};
-  ProbeFrame probe;
+  int sensor_count = 0;  // in the handshake's order
+  std::array<SensorSample, kMaxSensors> sensors{};
   uint32_t fault_word = 0;  // fault_bit
+};
+
+// What the handshake says of a sensor.
+struct SensorInfo {
+  std::string kind;       // tracker, probe, accelerometer
+  std::string name;       // unique in the scenario: t1, probe, tip
+  std::string mounted_on; // a URDF link, "flange", or "world"
+  std::string frame;      // the frame its values are in: "station", "sensor", ...
+  double rate_hz = 0.0;   // samples per second (0: every period)
+  std::vector<std::string> channels;  // one name per value
+  std::vector<std::string> units;     // one unit per value
 };
 
 struct HelloInfo {
@@ -88,6 +96,7 @@ struct HandshakeInfo {
   TimingMode timing_mode = TimingMode::kLockstep;
   uint32_t watchdog_periods = 0;
   uint32_t fault_word = 0;  // fault_bit latched now: a new controller must reset them
+  std::vector<SensorInfo> sensors;  // what DriveFeedbackFrame::sensors holds, in order
 };
 
 }  // namespace hil

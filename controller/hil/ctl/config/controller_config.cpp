@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "hil/ctl/control/law_factory.h"
+#include "hil/ctl/kinematics/paper_ik.h"
 #include "hil/util/yaml_reader.h"
 
 namespace hil::ctl {
@@ -12,124 +14,74 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, 
   const auto v = r.numbers(key, 3, -lim, lim);
   return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
 }
-}  // namespace
 
-ControllerConfig loadControllerConfig(const std::string& path,
-                                      const std::string& tracker_calibration) {
-  const YamlReader root = YamlReader::load(path);
-  root.onlyKeys({"robot_urdf", "kinematics", "law", "dob", "profiler_samples", "feedback_timeout_s",
-                 "limits", "velocity_filter_hz", "feedforward", "joints", "tracker",
-                 "identified_stiffness"});
-  ControllerConfig c;
-  c.file = path;
-  c.robot = loadRobotDescription(root.path("robot_urdf"));
-  const size_t n = c.robot.dof();
 
-  const YamlReader kin = root.child("kinematics");
-  kin.onlyKeys({"dh", "tool"});
+// `kinematics:` - the DOB-DPF paper's closed form on its DH table (solver: paper).
+KinematicsBuilder readKinematics(const YamlReader& kin, size_t n) {
+  kin.onlyKeys({"solver", "dh", "tool"});
+  const std::string solver = kin.text("solver", "paper");
+  if (solver != "paper") kin.fail("solver", "must be paper, not '" + solver + "'");
   const auto rows = kin.list("dh");
   if (rows.size() != n) kin.fail("dh", "needs one row per URDF joint (" + std::to_string(n) + ")");
-  for (size_t i = 0; i < rows.size(); ++i) {
-    rows[i].onlyKeys({"d_m", "a_m", "alpha_deg", "theta_offset_deg"});
-    c.dh.push_back({rows[i].number("d_m", -10, 10), rows[i].number("a_m", -10, 10),
-                    rows[i].number("alpha_deg", -360, 360) * kDeg,
-                    rows[i].number("theta_offset_deg", -360, 360, 0.0) * kDeg});
+  std::vector<DhRow> dh;
+  for (const YamlReader& r : rows) {
+    r.onlyKeys({"d_m", "a_m", "alpha_deg", "theta_offset_deg"});
+    dh.push_back({r.number("d_m", -10, 10), r.number("a_m", -10, 10),
+                  r.number("alpha_deg", -360, 360) * kDeg,
+                  r.number("theta_offset_deg", -360, 360, 0.0) * kDeg});
   }
   const YamlReader tool = kin.child("tool");
   tool.onlyKeys({"xyz_m", "rpy_deg"});
   const Eigen::Vector3d rpy = vec3(tool, "rpy_deg", kDeg, 360);
-  c.tool.translation() = vec3(tool, "xyz_m", 1.0, 10);
-  c.tool.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                     Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                     Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                        .toRotationMatrix();
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = vec3(tool, "xyz_m", 1.0, 10);
+  t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  try {
+    const PaperIk check{DhKinematics(dh, t)};
+  } catch (const std::invalid_argument& e) {
+    kin.fail("dh", e.what());
+  }
+  return [dh, t](const RigidBodyModel&) { return std::make_unique<PaperIk>(DhKinematics(dh, t)); };
+}
 
-  const std::string law = root.text("law", "conventional");
-  if (law == "conventional") {
-    c.law = ControllerConfig::Law::kConventional;
-  } else if (law == "dob-dpf") {
-    c.law = ControllerConfig::Law::kDobDpf;
-  } else if (law == "tracker-dpf") {
-    c.law = ControllerConfig::Law::kTrackerDpf;
-  } else if (law == "fully-closed") {
-    c.law = ControllerConfig::Law::kFullyClosed;
-  } else {
-    root.fail("law", "unknown law '" + law +
-                         "' (known: conventional, dob-dpf, tracker-dpf, fully-closed)");
+void readLimits(const YamlReader& l, ControllerConfig& c) {
+  l.onlyKeys({"max_joint_speed_rad_s", "max_following_error_rad"});
+  c.max_joint_speed_rad_s = l.number("max_joint_speed_rad_s", 0.01, 1000.0, 10.0);
+  c.max_following_error_rad = l.number("max_following_error_rad", 1e-5, 10.0, 0.2);
+}
+
+void checkOverridesTaken(const YamlReader& root, const LawOverrides& o, const std::string& law) {
+  if (o.dpf_tau_s > 0.0 && !o.dpf_tau_taken) {
+    root.fail("law", "--dpf-tau was given, but law '" + law + "' has no DPF filter");
   }
-  if (root.has("tracker")) {
-    const YamlReader t = root.child("tracker");
-    t.onlyKeys({"calibration", "t1_in_flange_m", "stale_after_s"});
-    c.tracker_stale_s = t.number("stale_after_s", 0.001, 10.0, c.tracker_stale_s);
-    c.tracker_calibration_file =
-        tracker_calibration.empty() ? t.path("calibration") : tracker_calibration;
-    c.t1_in_flange = vec3(t, "t1_in_flange_m", 1.0, 1.0);
-  } else if (c.usesTracker()) {
-    root.fail("tracker", "law '" + law + "' needs the tracker's calibration and T1's mounting");
+  if (!o.tracker_calibration.empty() && !o.tracker_calibration_taken) {
+    root.fail("law", "--tracker-calibration was given, but law '" + law + "' uses no tracker");
   }
-  if (c.usesTracker()) c.tracker_calibration = loadTrackerCalibration(c.tracker_calibration_file);
-  if (root.has("dob")) {
-    const YamlReader dob = root.child("dob");
-    dob.onlyKeys({"q_cutoff_hz", "dpf_tau_s"});
-    c.dob_cutoff_hz = dob.number("q_cutoff_hz", 0.1, 400.0, c.dob_cutoff_hz);
-    c.dpf_tau_s = dob.number("dpf_tau_s", 1e-4, 1e3, c.dpf_tau_s);
-  }
+}
+
+}  // namespace
+
+ControllerConfig loadControllerConfig(const std::string& path, LawOverrides overrides) {
+  const YamlReader root = YamlReader::load(path);
+  ControllerConfig c;
+  c.file = path;
+  c.law_name = root.text("law", "conventional");
+  const LawKind& law = findLaw(root, c.law_name);
+  std::vector<std::string> keys{"robot_urdf", "kinematics", "law", "profiler_samples",
+                                "feedback_timeout_s", "limits", "gravity_mps2"};
+  keys.insert(keys.end(), law.keys.begin(), law.keys.end());
+  root.onlyKeys(keys);
+  c.robot = loadRobotDescription(root.path("robot_urdf"));
+  if (root.has("gravity_mps2")) c.gravity = vec3(root, "gravity_mps2", 1.0, 100.0);
+  c.kinematics = readKinematics(root.child("kinematics"), c.robot.dof());
   c.profiler_samples = static_cast<int>(root.integer("profiler_samples", 1, 10000, 100));
   c.feedback_timeout_s = root.number("feedback_timeout_s", 0.001, 60.0, 1.0);
-  if (root.has("limits")) {
-    const YamlReader l = root.child("limits");
-    l.onlyKeys({"max_joint_speed_rad_s", "max_following_error_rad"});
-    c.max_joint_speed_rad_s = l.number("max_joint_speed_rad_s", 0.01, 1000.0, 10.0);
-    c.max_following_error_rad = l.number("max_following_error_rad", 1e-5, 10.0, 0.2);
-  }
-  c.loop.velocity_filter_hz = root.number("velocity_filter_hz", 1.0, 1e5, 200.0);
-  if (root.has("feedforward")) {
-    const YamlReader ff = root.child("feedforward");
-    ff.onlyKeys({"dynamics", "deflection_compensation", "velocity"});
-    c.loop.dynamics_feedforward = ff.boolean("dynamics", true);
-    c.loop.deflection_compensation = ff.boolean("deflection_compensation", true);
-    c.loop.velocity_feedforward = ff.boolean("velocity", true);
-  }
-  if (c.usesTracker() && c.loop.deflection_compensation) {
-    root.fail(
-        "feedforward",
-        "deflection_compensation must be false with law '" + law +
-            "': the tracker sees the self-weight deflection, adding G/k would count it twice");
-  }
-  const auto joints = root.list("joints");
-  if (joints.size() != n)
-    root.fail("joints", "needs one entry per URDF joint (" + std::to_string(n) + ")");
-  for (const YamlReader& j : joints) {
-    j.onlyKeys(
-        {"kp", "kv", "ki", "integrator_limit_nm", "stiffness_nm_per_rad", "rotor_inertia_kgm2"});
-    JointGains g;
-    g.kp = j.number("kp", 0.0, 1e4);
-    g.kv = j.number("kv", 0.0, 1e6);
-    g.ki = j.number("ki", 0.0, 1e8);
-    g.integrator_limit = j.number("integrator_limit_nm", 0.0, 1e5, 50.0);
-    g.stiffness = j.number("stiffness_nm_per_rad", 1.0, 1e9);
-    g.rotor_inertia = j.number("rotor_inertia_kgm2", 0.0, 1.0, 0.0);
-    c.gains.push_back(g);
-  }
-  // The stiffness identified by `hilctl experiment stiffness` replaces the joints' figures.
-  if (root.has("identified_stiffness")) {
-    const std::string file = root.path("identified_stiffness");
-    const YamlReader id = YamlReader::load(file);
-    id.onlyKeys({"stiffness_nm_per_rad", "configured_nm_per_rad", "identified_by"});
-    const YAML::Node k = id.node()["stiffness_nm_per_rad"];
-    if (!k.IsSequence() || k.size() != n) {
-      id.fail("stiffness_nm_per_rad", "needs one entry per joint (" + std::to_string(n) + ")");
-    }
-    for (size_t i = 0; i < n; ++i) {
-      if (k[i].IsNull()) continue;  // not identified: the joint keeps its figure above
-      const double v = k[i].as<double>(0.0);
-      if (!std::isfinite(v) || v < 1.0 || v > 1e9) {
-        id.fail("stiffness_nm_per_rad", "entry " + std::to_string(i + 1) +
-                                            " must be a stiffness in [1, 1e9] N m/rad or null");
-      }
-      c.gains[i].stiffness = v;
-    }
-  }
+  if (root.has("limits")) readLimits(root.child("limits"), c);
+  c.law = law.read(root, c.robot, overrides);
+  checkOverridesTaken(root, overrides, c.law_name);
   return c;
 }
 

@@ -31,8 +31,9 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
     case EmulatorMessageKind::kHandshake:
       drain_backlog_ = scratch_handshake_.timing_mode == TimingMode::kRealtime;
       if (scratch_handshake_.protocol_version != kProtocolVersion) {
-        throw std::runtime_error("drive endpoint speaks protocol " +
-                                 std::to_string(scratch_handshake_.protocol_version));
+        throw std::runtime_error("drive endpoint speaks drive protocol " +
+                                 std::to_string(scratch_handshake_.protocol_version) +
+                                 ", this controller " + std::to_string(kProtocolVersion));
       }
       return scratch_handshake_;
     case EmulatorMessageKind::kError:

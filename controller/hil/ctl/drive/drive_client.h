@@ -5,26 +5,23 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "hil/ctl/drive/drive_link.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil::ctl {
 
-enum class ReceiveStatus { kFeedback, kTimeout, kError };
-
-class DriveClient {
+class DriveClient : public DriveLink {
  public:
   DriveClient(zmq::context_t& ctx, const std::string& endpoint, const net::Security& security = {});
-  // Hello -> Handshake; throws std::runtime_error on refusal or timeout.
-  HandshakeInfo connect(const std::string& client_name, std::chrono::milliseconds timeout);
+  HandshakeInfo connect(const std::string& client_name, std::chrono::milliseconds timeout) override;
   // Waits for feedback; in realtime, then takes any newer frames already queued, so that
   // a controller that fell behind works on the newest state, not on a backlog.
   ReceiveStatus receive(DriveFeedbackFrame& feedback, WireError& error,
-                        std::chrono::milliseconds timeout);
+                        std::chrono::milliseconds timeout) override;
   uint64_t skippedFeedback() const { return skipped_; }
-  bool send(const DriveCommandFrame& command);
-  // Ends the lease at once (the emulator turns the drives off).
-  void goodbye();
+  bool send(const DriveCommandFrame& command) override;
+  void goodbye() override;
 
  private:
   ReceiveStatus decode(DriveFeedbackFrame& feedback, WireError& error);

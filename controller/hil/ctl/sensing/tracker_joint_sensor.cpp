@@ -3,7 +3,7 @@
 namespace hil::ctl {
 
 TrackerJointSensor::TrackerJointSensor(const TrackerCalibration& calibration,
-                                       const Eigen::Vector3d& t1_in_flange, const PaperIk& ik,
+                                       const Eigen::Vector3d& t1_in_flange, const InverseKinematics& ik,
                                        int joints)
     : station_to_robot_(calibration.robot_in_station.inverse()),
       t1_in_flange_(t1_in_flange),
@@ -44,7 +44,9 @@ TrackerGapStatus TrackerJointSensor::update(int64_t now_ns, const TrackerFrame& 
       station_to_robot_ * Eigen::Vector3d(t1.position_m[0], t1.position_m[1], t1.position_m[2]);
   const Eigen::Vector3d flange = p_t1 - r * t1_in_flange_;
   JointVector q(at_sample->size());
-  if (ik_.solve(flange, r.col(2), q) != IkStatus::kOk) return TrackerGapStatus::kIkFailed;
+  if (ik_.solve({flange, r.col(2)}, *at_sample, q) != IkStatus::kOk) {
+    return TrackerGapStatus::kIkFailed;
+  }
   q_ext_ = q;
   gap_ = *at_sample - q_ext_;
   sample_time_ns_ = t1.sample_time_ns;

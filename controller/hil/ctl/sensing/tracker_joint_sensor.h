@@ -8,10 +8,10 @@
 #include <array>
 #include <cstdint>
 
-#include "hil/ctl/model/dh_kinematics.h"
+#include "hil/ctl/kinematics/inverse_kinematics.h"
 #include "hil/ctl/model/joint_vector.h"
 #include "hil/robot/tracker_calibration.h"
-#include "hil/wire/frames.h"
+#include "hil/wire/sensor_views.h"
 
 namespace hil::ctl {
 
@@ -20,7 +20,7 @@ enum class TrackerGapStatus { kHeld, kNewSample, kNoSample, kIkFailed };
 class TrackerJointSensor {
  public:
   TrackerJointSensor(const TrackerCalibration& calibration, const Eigen::Vector3d& t1_in_flange,
-                     const PaperIk& ik, int joints);
+                     const InverseKinematics& ik, int joints);
   // Once per period with the feedback's time, T1's latest sample and the encoder angles.
   TrackerGapStatus update(int64_t now_ns, const TrackerFrame& t1, const JointVector& q_motor);
   bool valid() const { return valid_; }
@@ -37,7 +37,7 @@ class TrackerJointSensor {
   static constexpr int kHistory = 128;  // periods of encoder angles kept for alignment
   Eigen::Isometry3d station_to_robot_;
   Eigen::Vector3d t1_in_flange_;
-  const PaperIk& ik_;
+  const InverseKinematics& ik_;
   std::array<int64_t, kHistory> times_{};
   std::array<JointVector, kHistory> motor_{};
   int head_ = 0, count_ = 0;

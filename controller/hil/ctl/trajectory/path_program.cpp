@@ -25,9 +25,9 @@ std::string where(size_t i) {
 
 }  // namespace
 
-Plan planProgram(const PathProgram& program, const DhKinematics& kin, const PaperIk& ik,
+Plan planProgram(const PathProgram& program, const InverseKinematics& ik,
                  const JointVector& q_start, int profiler_samples, double T) {
-  const Eigen::Isometry3d start_pose = kin.forward(q_start);
+  const Eigen::Isometry3d start_pose = ik.forward(q_start);
   const Eigen::Vector3d start = start_pose.translation();
   const Eigen::Vector3d start_dir = start_pose.linear().col(2);
   const bool hold_only =
@@ -99,24 +99,26 @@ Plan planProgram(const PathProgram& program, const DhKinematics& kin, const Pape
   JointVector q0;
   if (hold_only) {
     q0 = q_start;  // holding a pose needs no IK (and works on any of its branches)
-  } else if (ik.solve(start, start_dir, q0) != IkStatus::kOk) {
-    throw std::runtime_error("the start pose is outside the workspace of the paper's IK");
+  } else if (ik.solve({start, start_dir}, q_start, q0) != IkStatus::kOk) {
+    throw std::runtime_error("the start pose is outside the workspace of the kinematics");
   } else if ((q0 - q_start).cwiseAbs().maxCoeff() > 0.01) {
     throw std::runtime_error(
-        "the arm stands on another branch of the paper's IK than the program would move it "
+        "the arm stands on another branch of the kinematics than the program would move it "
         "on (reset it to a pose the IK reaches, e.g. the home pose)");
   }
-  VelocityProfiler profiler(kin.dof(), profiler_samples, T);
+  VelocityProfiler profiler(ik.dof(), profiler_samples, T);
   profiler.reset(q0);
-  JointVector prev_qd = JointVector::Zero(kin.dof());
+  JointVector prev_qd = JointVector::Zero(ik.dof());
+  JointVector seed = q0;  // a numeric solver follows the path from sample to sample
   for (const Pose& pose : poses) {
     JointVector q = q0;
-    if (!hold_only && ik.solve(pose.p, pose.v, q) != IkStatus::kOk) {
+    if (!hold_only && ik.solve({pose.p, pose.v}, seed, q) != IkStatus::kOk) {
       throw std::runtime_error(where(static_cast<size_t>(pose.segment)) + ": target (" +
                                std::to_string(pose.p.x() * 1e3) + ", " +
                                std::to_string(pose.p.y() * 1e3) + ", " +
                                std::to_string(pose.p.z() * 1e3) + ") mm is out of reach");
     }
+    seed = q;
     ReferenceSample r;
     r.q = profiler.step(q);
     r.qd = profiler.velocity();

@@ -1,14 +1,14 @@
 #pragma once
 // The NC kernel's program: dwells, linear moves and circles in the robot base frame,
 // with the tool direction interpolated along linear moves. Turned into joint targets
-// for every control period at start-up (interpolator + paper IK + velocity profiler),
+// for every control period at start-up (interpolator + IK + velocity profiler),
 // so that the cycle only reads precomputed references and every sample's IK is known
 // to succeed before the drives are enabled.
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
-#include "hil/ctl/model/dh_kinematics.h"
+#include "hil/ctl/kinematics/inverse_kinematics.h"
 #include "hil/ctl/model/joint_vector.h"
 
 namespace hil::ctl {
@@ -54,9 +54,9 @@ struct Plan {
 
 // Plans from the current joint angles `q_start` (flange pose: their forward kinematics).
 // A program of dwells only holds q_start, whatever the pose; any other must start on the
-// paper's IK branch. Throws std::runtime_error naming the segment when a target is out of
-// reach or a circle does not start on its circle.
-Plan planProgram(const PathProgram& program, const DhKinematics& kinematics, const PaperIk& ik,
+// kinematics' branch through q_start. Throws std::runtime_error naming the segment when
+// a target is out of reach or a circle does not start on its circle.
+Plan planProgram(const PathProgram& program, const InverseKinematics& kinematics,
                  const JointVector& q_start, int profiler_samples, double period_s);
 
 }  // namespace hil::ctl

@@ -11,7 +11,8 @@
 #include "hil/emu/plant/plant_model.h"
 #include "hil/emu/plant/plant_state.h"
 #include "hil/emu/sensors/encoder.h"
-#include "hil/emu/sensors/tracker.h"
+#include "hil/emu/drives/drive_watchdog.h"
+#include "hil/emu/sensors/sensor.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/wire/frames.h"
 
@@ -29,19 +30,12 @@ struct AsBuiltSpread {
   double drive_offset_v = 0.0;
 };
 
-// What the drives do when the watchdog trips.
-enum class WatchdogReaction {
-  kTorqueOff,  // torque off and brakes on at once (the default; an STO)
-  kQuickStop,  // brake the motors to standstill over quick_stop_s, then torque off
-  kHoldLast,   // keep the last command's output (an EtherCAT "keep outputs" setting)
-};
-
 struct EmulatorConfig {
   std::string file;
   PlantModel plant;  // nominal
   std::vector<DriveParams> drives;
   std::vector<EncoderParams> encoders;
-  TrackerParams tracker;
+  std::vector<SensorBuilder> sensors;  // besides the encoders, in the handshake's order
   AsBuiltSpread as_built;
   TimingMode timing_mode = TimingMode::kLockstep;
   int64_t control_period_ns = 1'000'000;

@@ -18,7 +18,7 @@ size_t index(double one_based) {
 
 }  // namespace
 
-bool FaultInjector::setSchedule(const FaultSchedule& s, int dof, int tracker_count,
+bool FaultInjector::setSchedule(const FaultSchedule& s, const Targets& targets,
                                 WireError& error) {
   if (s.faults.size() > kMaxFaults) {
     error = {ErrorCode::kInvalidArgument, "too many faults"};
@@ -30,12 +30,16 @@ bool FaultInjector::setSchedule(const FaultSchedule& s, int dof, int tracker_cou
     for (int p = 0; p < info.param_count; ++p) {
       const std::string name = info.params[static_cast<size_t>(p)].name;
       const double v = f.param[static_cast<size_t>(p)];
-      const int limit = name == "joint" ? dof : name == "tracker" ? tracker_count : 0;
-      if (limit > 0 && v > limit) {
+      const bool indexed = name == "joint" || name == "tracker" || name == "accel";
+      const int limit = name == "joint"     ? targets.joints
+                        : name == "tracker" ? targets.trackers
+                                            : targets.accelerometers;
+      if (indexed && v > limit) {
         error = {ErrorCode::kOutOfRange,
                  "faults[" + std::to_string(i) + "]." + name + " (" + info.name +
-                     "): " + std::to_string(static_cast<int>(v)) + " is outside 1.." +
-                     std::to_string(limit) + " on this robot"};
+                     "): " + std::to_string(static_cast<int>(v)) +
+                     (limit == 0 ? " names a sensor this scenario does not have"
+                                 : " is outside 1.." + std::to_string(limit) + " on this robot")};
         return false;
       }
     }
@@ -148,6 +152,19 @@ const FaultEffects& FaultInjector::beginPeriod(int64_t time_ns, int64_t period_n
         break;
       case FaultKind::kTrackerOffset:
         for (size_t a = 0; a < 3; ++a) e.tracker_offset_m[a] += p[a];
+        break;
+      case FaultKind::kAccelBias:
+        for (size_t a = 0; a < 3; ++a) e.accel_offset[index(p[0])][a] += p[a + 1];
+        break;
+      case FaultKind::kAccelDrift: {
+        const int64_t since = time_ns - f.start_ns;
+        const int64_t in_window = f.spec.period_ns > 0 ? since % f.spec.period_ns : since;
+        const double t = static_cast<double>(in_window) * 1e-9;
+        for (size_t a = 0; a < 3; ++a) e.accel_offset[index(p[0])][a] += p[a + 1] * t;
+        break;
+      }
+      case FaultKind::kAccelStuck:
+        e.accel_stuck[index(p[0])] = true;
         break;
       case FaultKind::kDriveFault:
         e.drive_fault_active[index(p[0])] = true;

@@ -13,18 +13,18 @@
 
 namespace hil::emu {
 
-inline constexpr int kMaxTrackers = 1 + kMaxWorktableTrackers;
-
 // What the active faults do in one period (the drive channel's draws are per command).
 struct FaultEffects {
   int feedback_delay = 0;  // periods
   std::array<bool, kMaxJoints> encoder_stuck{};
   std::array<double, kMaxJoints> encoder_missed_fraction{};
   std::array<int64_t, kMaxJoints> encoder_jump{};  // counts, at an onset
-  std::array<bool, kMaxTrackers> tracker_occluded{};
-  std::array<bool, kMaxTrackers> tracker_stale{};
+  std::array<bool, kMaxSensors> tracker_occluded{};
+  std::array<bool, kMaxSensors> tracker_stale{};
   double tracker_noise_m = 0.0;
   std::array<double, 3> tracker_offset_m{};
+  std::array<std::array<double, 3>, kMaxSensors> accel_offset{};  // m/s^2, sensor axes
+  std::array<bool, kMaxSensors> accel_stuck{};
   std::array<bool, kMaxJoints> drive_fault_onset{};
   std::array<bool, kMaxJoints> drive_fault_active{};
   std::array<bool, kMaxJoints> drive_stuck{};
@@ -53,8 +53,12 @@ struct ChannelLatency {
 
 class FaultInjector {
  public:
-  // Checks joint and tracker numbers against the robot; false + error if one is outside.
-  bool setSchedule(const FaultSchedule& schedule, int dof, int tracker_count, WireError& error);
+  // What a schedule's joint, tracker and accelerometer numbers are checked against.
+  struct Targets {
+    int joints = 0, trackers = 0, accelerometers = 0;
+  };
+  // False + error if a number is outside its target's count.
+  bool setSchedule(const FaultSchedule& schedule, const Targets& targets, WireError& error);
   void setLatency(const ChannelLatency& latency) { latency_ = latency; }
   size_t size() const { return count_; }
   // Triggers and random streams from the start (at a reset).

@@ -9,13 +9,19 @@
 //
 // Immutable once built; the changing part lives in PlantState.
 #include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "hil/robot/robot_description.h"
+#include "hil/wire/frames.h"
 
 namespace hil::emu {
 
 struct JointDriveTrain {
+  // Elastic: motor and link coupled by the spring below. Rigid: one body through the gear,
+  // the reflected rotor inertia acting as armature on the joint.
+  enum class Kind { kElastic, kRigid } kind = Kind::kElastic;
   double gear_ratio = 100.0;                // N: motor turns per joint turn
   double rotor_inertia = 1e-4;              // kg m^2 at the motor shaft (motor + reducer input)
   double stiffness = 1e4;                   // N m / rad at the joint
@@ -24,6 +30,8 @@ struct JointDriveTrain {
   double viscous_friction = 0.0;            // N m s / rad at the joint, motor side
   double current_loop_time_constant = 0.0;  // s; 0 = the torque follows at once
   bool brake = true;                        // holding brake while the drive is disabled
+  double end_stop_stiffness = 0.0;          // N m / rad beyond the URDF limits; 0: derived
+  double end_stop_damping = 0.0;            // N m s / rad; 0: derived
 
   double reflectedInertia() const { return rotor_inertia * gear_ratio * gear_ratio; }
 };
@@ -41,6 +49,8 @@ struct PlantModel {
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
   double substep = 1e-4;  // s
   int substeps_per_period = 10;
+  int64_t period_ns = 1'000'000;  // the control period, substeps_per_period substeps
+  std::array<double, kMaxJoints> home{};  // the configured rest pose
 
   int dof() const { return static_cast<int>(robot.dof()); }
 };

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "hil/emu/config/config_shapes.h"
+
 namespace hil::emu {
 
 Tracker::Tracker(const TrackerParams& p) : p_(p), station_inv_(p.base_station.inverse()) {
@@ -9,10 +11,19 @@ Tracker::Tracker(const TrackerParams& p) : p_(p), station_inv_(p.base_station.in
   if (p_.latency_ns < 0 || p_.latency_ns / p_.period_ns + 2 > kQueue) {
     throw std::invalid_argument("tracker latency must be within 62 sample periods");
   }
-  if (p_.worktable_count < 0 || p_.worktable_count > kMaxWorktableTrackers) {
-    throw std::invalid_argument("at most 3 worktable trackers");
+  if (p_.bodies.empty() || p_.bodies.size() > static_cast<size_t>(kMaxSensors)) {
+    throw std::invalid_argument("a tracking system has 1 to 8 trackers");
   }
   reset();
+}
+
+void Tracker::describe(std::vector<SensorInfo>& out) const {
+  for (const TrackedBody& b : p_.bodies) {
+    out.push_back({"tracker", b.name, b.on_flange ? "flange" : "world", "station",
+                   1e9 / static_cast<double>(p_.period_ns),
+                   {"x", "y", "z", "qw", "qx", "qy", "qz"},
+                   {"m", "m", "m", "1", "1", "1", "1"}});
+  }
 }
 
 void Tracker::reset() {
@@ -22,7 +33,8 @@ void Tracker::reset() {
   latest_ = SampleSet{};
 }
 
-TrackerFrame Tracker::measure(int64_t t, const Eigen::Vector3d& world, const Eigen::Matrix3d& rot) {
+TrackerFrame Tracker::measureBody(int64_t t, const Eigen::Vector3d& world,
+                                  const Eigen::Matrix3d& rot) {
   Eigen::Vector3d meas = station_inv_ * world;
   for (int i = 0; i < 3; ++i) meas[i] += p_.noise_m * rng_.normal();
   const Eigen::Quaterniond q(station_inv_.linear() * rot);
@@ -36,15 +48,14 @@ TrackerFrame Tracker::measure(int64_t t, const Eigen::Vector3d& world, const Eig
 
 void Tracker::update(int64_t t, const Eigen::Vector3d& flange_pos,
                      const Eigen::Quaterniond& flange_rot) {
-  if (!p_.enabled) return;
   if (t >= next_sample_ns_ && count_ < kQueue) {
     SampleSet& s = pending_[static_cast<size_t>((head_ + count_) % kQueue)];
     const Eigen::Matrix3d r = flange_rot.toRotationMatrix();
-    s.t1 = measure(t, flange_pos + r * p_.t1_in_flange, r);
-    // The worktable trackers sit with their axes along the robot base's.
-    for (int i = 0; i < p_.worktable_count; ++i) {
-      s.worktable[static_cast<size_t>(i)] =
-          measure(t, p_.worktable[static_cast<size_t>(i)], Eigen::Matrix3d::Identity());
+    for (size_t i = 0; i < p_.bodies.size(); ++i) {
+      const TrackedBody& b = p_.bodies[i];
+      // Fixed trackers sit with their axes along the robot base's.
+      s[i] = b.on_flange ? measureBody(t, flange_pos + r * b.at, r)
+                         : measureBody(t, b.at, Eigen::Matrix3d::Identity());
     }
     ++count_;
     next_sample_ns_ += p_.period_ns;
@@ -52,11 +63,38 @@ void Tracker::update(int64_t t, const Eigen::Vector3d& flange_pos,
   }
   while (count_ > 0) {
     const SampleSet& s = pending_[static_cast<size_t>(head_)];
-    if (s.t1.sample_time_ns + p_.latency_ns > t) break;
+    if (s[0].sample_time_ns + p_.latency_ns > t) break;
     latest_ = s;
     head_ = (head_ + 1) % kQueue;
     --count_;
   }
+}
+
+void Tracker::measure(const SensorContext& c, std::span<SensorSample> out) {
+  update(c.time_ns, c.flange.position, c.flange.orientation);
+  for (size_t i = 0; i < p_.bodies.size(); ++i) out[i] = sampleOf(latest_[i]);
+}
+
+SensorBuilder readTracker(const YamlReader& t) {
+  t.onlyKeys({"kind", "rate_hz", "latency_s", "noise_m", "base_station", "seed", "trackers"});
+  TrackerParams p;
+  p.period_ns = std::llround(1e9 / t.number("rate_hz", 1.0, 1e5, 250.0));
+  p.latency_ns = std::llround(t.number("latency_s", 0.0, 0.2, 0.004) * 1e9);
+  p.noise_m = t.number("noise_m", 0.0, 0.1, 1e-4);
+  if (t.has("base_station")) p.base_station = readPose(t.child("base_station"));
+  p.seed = static_cast<uint64_t>(t.integer("seed", 0, INT64_MAX, 1));
+  const auto bodies = t.list("trackers");
+  if (bodies.empty() || bodies.size() > static_cast<size_t>(kMaxSensors)) {
+    t.fail("trackers", "lists 1 to " + std::to_string(kMaxSensors) + " trackers");
+  }
+  for (const YamlReader& b : bodies) {
+    b.onlyKeys({"name", "on", "at_m"});
+    const std::string on = b.text("on");
+    if (on != "flange" && on != "world") b.fail("on", "must be flange or world, not '" + on + "'");
+    p.bodies.push_back({b.text("name"), on == "flange", readVector(b, "at_m", 5.0)});
+  }
+  if (p.latency_ns / p.period_ns + 2 > 64) t.fail("latency_s", "at most 62 sample periods");
+  return [p] { return std::make_unique<Tracker>(p); };
 }
 
 }  // namespace hil::emu

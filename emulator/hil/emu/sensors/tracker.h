@@ -1,57 +1,66 @@
 #pragma once
-// An optical tracking system (HTC Vive-like): tracker T1 on the flange and up to three
-// trackers fixed to the worktable (T2-T4), all sampled together at the system's rate,
-// reported in the base-station frame with Gaussian noise on each position, and delivered
-// `latency` after they were taken. Sample times are on the emulator clock.
+// An optical tracking system (HTC Vive-like): one base station sampling its trackers
+// together at the system's rate, reporting each pose in the base-station frame with
+// Gaussian noise on the position, delivered `latency` after it was taken. Trackers sit
+// on the flange (T1 of the DOB-DPF paper's Fig. 8) or fixed in the world (T2-T4 on the
+// worktable). Sample times are on the emulator clock.
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
+#include "hil/emu/sensors/sensor.h"
 #include "hil/util/rng.h"
-#include "hil/wire/frames.h"
+#include "hil/util/yaml_reader.h"
+#include "hil/wire/sensor_views.h"
 
 namespace hil::emu {
 
+struct TrackedBody {
+  std::string name;
+  bool on_flange = false;  // else fixed in the world (robot base frame)
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();  // m: in the flange frame, or in the world
+};
+
 struct TrackerParams {
-  bool enabled = true;
   int64_t period_ns = 4'000'000;  // 250 Hz
   int64_t latency_ns = 4'000'000;
   double noise_m = 1e-4;  // standard deviation per axis
-  Eigen::Vector3d t1_in_flange = Eigen::Vector3d::Zero();
   Eigen::Isometry3d base_station = Eigen::Isometry3d::Identity();  // station pose in robot base
-  int worktable_count = 0;
-  std::array<Eigen::Vector3d, kMaxWorktableTrackers> worktable{};  // in the robot base frame
+  std::vector<TrackedBody> bodies;  // at most kMaxSensors, in the order they are reported
   uint64_t seed = 1;
 };
 
-class Tracker {
+class Tracker : public Sensor {
  public:
   explicit Tracker(const TrackerParams& p);
-  void reset();
+  int samples() const override { return static_cast<int>(p_.bodies.size()); }
+  void describe(std::vector<SensorInfo>& out) const override;
+  void reset() override;
+  void measure(const SensorContext& c, std::span<SensorSample> out) override;
+
   // Called once per control period with the time and the true flange pose then.
   void update(int64_t time_ns, const Eigen::Vector3d& flange_pos,
               const Eigen::Quaterniond& flange_rot);
-  // The newest samples whose latency has passed.
-  const TrackerFrame& latest() const { return latest_.t1; }
-  const TrackerFrame& latestWorktable(int i) const {
-    return latest_.worktable[static_cast<size_t>(i)];
-  }
+  // The newest sample of tracker `body` whose latency has passed.
+  const TrackerFrame& latest(int body) const { return latest_[static_cast<size_t>(body)]; }
   const TrackerParams& params() const { return p_; }
 
  private:
   static constexpr int kQueue = 64;
-  struct SampleSet {
-    TrackerFrame t1;
-    std::array<TrackerFrame, kMaxWorktableTrackers> worktable{};
-  };
-  TrackerFrame measure(int64_t t, const Eigen::Vector3d& world, const Eigen::Matrix3d& rot);
+  using SampleSet = std::array<TrackerFrame, kMaxSensors>;
+  TrackerFrame measureBody(int64_t t, const Eigen::Vector3d& world, const Eigen::Matrix3d& rot);
   TrackerParams p_;
   Eigen::Isometry3d station_inv_;
   Rng rng_;
   int64_t next_sample_ns_ = 0;
   std::array<SampleSet, kQueue> pending_{};
   int head_ = 0, count_ = 0;
-  SampleSet latest_;
+  SampleSet latest_{};
 };
+
+// `kind: tracker` in the emulator config.
+SensorBuilder readTracker(const YamlReader& entry);
 
 }  // namespace hil::emu

@@ -1,31 +1,84 @@
 #include "hil/emu/server/emulator_core.h"
 
 #include <cmath>
+#include <cstdio>
+#include <set>
 #include <string>
 
-#include "hil/emu/config/as_built.h"
 #include "hil/util/config_error.h"
 #include "hil/wire/command_check.h"
 
 namespace hil::emu {
-EmulatorCore::EmulatorCore(const EmulatorConfig& config)
+namespace {
+
+// The plant names a joint as "joint N: <parameter> ..." (N from 1): the config's key.
+std::string plantErrorKey(const std::string& what) {
+  int joint = 0;
+  char parameter[64] = "";
+  if (std::sscanf(what.c_str(), "joint %d: %63s", &joint, parameter) != 2 || joint < 1) {
+    return "joints";
+  }
+  const std::string p = parameter;
+  const std::string key = p == "stiffness"             ? "stiffness_nm_per_rad"
+                          : p == "end_stop_stiffness" ? "end_stop_stiffness_nm_per_rad"
+                          : p == "end_stop_damping"   ? "end_stop_damping_nms_per_rad"
+                                                      : "";
+  return "joints[" + std::to_string(joint - 1) + "]" + (key.empty() ? "" : "." + key);
+}
+
+}  // namespace
+
+// The plant refuses a model it cannot integrate (std::invalid_argument, naming the joint):
+// that is the config's error.
+EmulatorCore::EmulatorCore(const EmulatorConfig& config) try
     : config_(config),
       as_built_(applyAsBuilt(config)),
       plant_(as_built_.plant),
-      tracker_(config.tracker),
-      history_(config.history_samples) {
+      history_(config.history_samples),
+      watchdog_(config.watchdog_periods, config.watchdog_reaction, config.quick_stop_s) {
   for (const auto& d : as_built_.drives) drives_.emplace_back(d);
   for (const auto& e : as_built_.encoders) encoders_.emplace_back(e);
+  buildSensors();
   faults_.setLatency(config.latency);
   WireError e;
   if (!setFaultSchedule(config.faults, e)) throw ConfigError(config.file, "faults", e.message);
   reset({});
+} catch (const std::invalid_argument& e) {
+  throw ConfigError(config.file, plantErrorKey(e.what()), e.what());
+}
+
+// The scenario's sensors in their order; each says what its samples are.
+void EmulatorCore::buildSensors() {
+  std::vector<int> trackers, accels;
+  std::set<std::string> names;
+  for (const SensorBuilder& build : config_.sensors) {
+    sensors_.push_back(build());
+    const size_t first = sensor_infos_.size();
+    sensors_.back()->describe(sensor_infos_);
+    if (auto* p = dynamic_cast<DisplacementProbe*>(sensors_.back().get())) {
+      probe_ = p;
+      probe_sample_ = static_cast<int>(first);
+    }
+  }
+  if (sensor_infos_.size() > static_cast<size_t>(kMaxSensors)) {
+    throw ConfigError(config_.file, "sensors",
+                      "more than " + std::to_string(kMaxSensors) + " sensor samples");
+  }
+  for (size_t i = 0; i < sensor_infos_.size(); ++i) {
+    if (!names.insert(sensor_infos_[i].name).second) {
+      throw ConfigError(config_.file, "sensors", "two sensors named '" + sensor_infos_[i].name + "'");
+    }
+    if (sensor_infos_[i].kind == "tracker") trackers.push_back(static_cast<int>(i));
+    if (sensor_infos_[i].kind == "accelerometer") accels.push_back(static_cast<int>(i));
+  }
+  sensor_faults_ = std::make_unique<SensorFaultStage>(trackers, accels);
 }
 
 bool EmulatorCore::setFaultSchedule(const FaultScheduleText& text, WireError& error) {
   FaultSchedule schedule;
-  if (!makeFaultSchedule(text, schedule, error) ||
-      !faults_.setSchedule(schedule, dof(), 1 + tracker_.params().worktable_count, error)) {
+  const FaultInjector::Targets targets{dof(), sensor_faults_->trackers(),
+                                       sensor_faults_->accelerometers()};
+  if (!makeFaultSchedule(text, schedule, error) || !faults_.setSchedule(schedule, targets, error)) {
     return false;
   }
   schedule_text_ = text;
@@ -51,6 +104,15 @@ bool EmulatorCore::validateJointPositions(const std::vector<double>& q, WireErro
   return true;
 }
 
+bool EmulatorCore::setPayload(double mass_kg, WireError* error) {
+  if (!std::isfinite(mass_kg) || mass_kg < 0.0 || mass_kg > kMaxPayloadKg) {
+    if (error) *error = {ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg"};
+    return false;
+  }
+  state_.payload_kg = mass_kg;
+  return true;
+}
+
 HandshakeInfo EmulatorCore::handshake() const {
   HandshakeInfo h;
   h.robot_name = config_.plant.robot.name;
@@ -65,6 +127,7 @@ HandshakeInfo EmulatorCore::handshake() const {
   h.timing_mode = config_.timing_mode;
   h.watchdog_periods = config_.watchdog_periods;
   h.fault_word = latch_.word();  // a new controller must see what it has to reset
+  h.sensors = sensor_infos_;
   return h;
 }
 
@@ -77,103 +140,43 @@ void EmulatorCore::latch(const DriveCommandFrame& c) {
   received_ = c;
   received_valid_ = true;
   received_for_step_ = state_.step;
-  const CommandFate fate = faults_.onCommand(c.sequence, state_.time_ns);
-  if (fate.lost) {
-    ++counters_.commands_lost;
-    return;
-  }
-  const uint64_t due =
-      2 * (state_.step + static_cast<uint64_t>(fate.delay_periods)) + (fate.held_back ? 1u : 0u);
-  for (int copies = fate.duplicated ? 2 : 1; copies > 0; --copies) {
-    InFlight* slot = nullptr;
-    for (auto& f : in_flight_) {
-      if (!f.used) {
-        slot = &f;
-        break;
-      }
-    }
-    if (slot == nullptr) {  // more in flight than the channel holds: this one is lost
-      ++counters_.commands_lost;
-      return;
-    }
-    *slot = {true, due, arrivals_++, c};
-  }
+  channel_.send(c, state_.step, faults_.onCommand(c.sequence, state_.time_ns));
 }
 
-// The commands due in this period reach the drives in order; one older than the newest
-// the drives have (reordered, duplicated) is ignored, as a drive ignores a repeated
-// sequence number.
 void EmulatorCore::deliverDueCommands() {
-  const uint64_t now = 2 * state_.step + 1;
-  for (;;) {
-    InFlight* next = nullptr;
-    for (auto& f : in_flight_) {
-      if (f.used && f.due <= now &&
-          (next == nullptr || f.due < next->due || (f.due == next->due && f.order < next->order))) {
-        next = &f;
-      }
-    }
-    if (next == nullptr) return;
-    next->used = false;
-    if (next->command.sequence <= last_delivered_sequence_) {
-      ++counters_.stale_deliveries;
-      continue;
-    }
-    last_delivered_sequence_ = next->command.sequence;
-    command_ = next->command;
-    fresh_command_ = true;
-    ++counters_.commands_applied;
-    if (command_.fault_reset) applyFaultReset();
+  const CommandChannel::Delivery d = channel_.deliver(state_.step);
+  if (d.newest == nullptr) return;
+  command_ = *d.newest;
+  fresh_command_ = true;
+  counters_.commands_applied += static_cast<uint64_t>(d.delivered);
+  if (d.fault_reset) {
+    // Clears what no longer has a cause (FaultLatch's rule).
+    const FaultEffects& fx = faults_.effects();
+    watchdog_.onFaultReset(latch_);
+    latch_.reset(fx.drive_fault_active, fx.estop);
   }
-}
-
-void EmulatorCore::applyFaultReset() {
-  const FaultEffects& fx = faults_.effects();
-  if (latch_.watchdog()) missed_periods_ = 0;
-  latch_.reset(fx.drive_fault_active, fx.estop);
-  holding_ = false;
-}
-
-void EmulatorCore::clearChannel() {
-  for (auto& f : in_flight_) f.used = false;
-  last_delivered_sequence_ = 0;
 }
 
 void EmulatorCore::countRejected() {
   ++counters_.commands_rejected;
-  if (config_.timing_mode == TimingMode::kLockstep) {
-    ++missed_periods_;
-    ++counters_.missed_periods;
-    tripWatchdogIfDue();
-  }
-}
-
-void EmulatorCore::tripWatchdogIfDue() {
-  if (enabled_ && !latch_.watchdog() && missed_periods_ >= config_.watchdog_periods) {
-    latch_.tripWatchdog();
-    watchdog_trip_ns_ = state_.time_ns;
-    watchdog_trip_pending_ = true;
-    // hold_last keeps the output the drives had, not whatever arrives later.
-    held_command_ = command_;
-    holding_ = config_.watchdog_reaction == WatchdogReaction::kHoldLast;
-    ++counters_.watchdog_trips;
-  }
+  if (config_.timing_mode != TimingMode::kLockstep) return;
+  ++counters_.missed_periods;
+  const bool was = latch_.watchdog();
+  watchdog_.missed(enabled_, state_.time_ns, command_, latch_);
+  if (!was && latch_.watchdog()) ++counters_.watchdog_trips;
 }
 
 void EmulatorCore::beginSession() {
   last_sequence_ = 0;
-  missed_periods_ = 0;
-  holding_ = false;  // drives off; latched faults stay
+  watchdog_.restart();  // drives off; latched faults stay
   fresh_command_ = false;
   command_ = DriveCommandFrame{};
   received_valid_ = false;
   enabled_ = false;
-  clearChannel();
+  channel_.clear();
   success_.clear();
   feedback_.sequence = 0;
-  // Sensor latency builds up again from here: no frame of an earlier session is sent.
-  measured_count_ = 0;
-  delivered_index_ = 0;
+  delay_line_.restart();
   delivered_ = &feedback_;
 }
 
@@ -191,11 +194,12 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
   deliverDueCommands();
   success_.push(fresh_command_);
   if (fresh_command_) {
-    missed_periods_ = 0;
+    watchdog_.fresh();
   } else {
-    ++missed_periods_;
     if (enabled_) ++counters_.missed_periods;  // idle periods without a controller are not missed
-    tripWatchdogIfDue();
+    const bool was = latch_.watchdog();
+    watchdog_.missed(enabled_, state_.time_ns, command_, latch_);
+    if (!was && latch_.watchdog()) ++counters_.watchdog_trips;
   }
   fresh_command_ = false;
   driveOutputs(fx);
@@ -203,7 +207,7 @@ const DriveFeedbackFrame& EmulatorCore::advance() {
   input_.flange_force = wrench_.at(state_.time_ns);
   input_.force_link = wrench_.link;
   input_.force_point = wrench_.point_in_link;
-  recordTruthAndFeedback(plant_.step(input_, state_));
+  measure(plant_.step(input_, state_));
   return *delivered_;
 }
 
@@ -211,15 +215,12 @@ void EmulatorCore::driveOutputs(const FaultEffects& fx) {
   const int n = dof();
   if (fx.estop) latch_.latchEstop();
   const bool tripped = latch_.watchdog();
-  const bool quick_stop =
-      tripped && config_.watchdog_reaction == WatchdogReaction::kQuickStop &&
-      state_.time_ns - watchdog_trip_ns_ < static_cast<int64_t>(config_.quick_stop_s * 1e9);
-  // After a trip the drives follow nothing new until a fault reset.
-  const DriveCommandFrame& cmd = tripped ? held_command_ : command_;
+  const bool quick_stop = watchdog_.quickStopping(tripped, state_.time_ns);
+  const DriveCommandFrame& cmd = watchdog_.following(command_, tripped);
   if (quick_stop) {
     enabled_ = enabled_ && !latch_.estop();  // powered through the ramp if it was on
   } else {
-    enabled_ = cmd.enable && !latch_.estop() && (!tripped || holding_);
+    enabled_ = cmd.enable && !latch_.estop() && (!tripped || watchdog_.holding());
   }
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<size_t>(i);
@@ -248,8 +249,9 @@ void EmulatorCore::driveOutputs(const FaultEffects& fx) {
   }
 }
 
-void EmulatorCore::recordTruthAndFeedback(const FlangeTruth& f) {
-  const int n = dof();
+// Ground truth of the period, then the feedback frame: encoders, the sensors in their
+// order, the fault word, the sensor faults, the sensor latency.
+void EmulatorCore::measure(const FlangeTruth& f) {
   TruthSample t;
   t.step = state_.step;
   t.time_ns = state_.time_ns;
@@ -258,87 +260,42 @@ void EmulatorCore::recordTruthAndFeedback(const FlangeTruth& f) {
   t.flange = {f.position.x(), f.position.y(), f.position.z()};
   history_.push(t);
 
-  tracker_.update(state_.time_ns, f.position, f.orientation);
   feedback_.sequence = command_.sequence;
   feedback_.emulator_time_ns = state_.time_ns;
-  feedback_.joint_count = n;
-  for (int i = 0; i < n; ++i) {
+  feedback_.joint_count = dof();
+  for (int i = 0; i < dof(); ++i) {
     const auto k = static_cast<size_t>(i);
     feedback_.encoder_counts[k] = encoders_[k].counts(state_.phi[k]);
     feedback_.status[k] = drive_status_[k];
   }
-  feedback_.tracker = tracker_.latest();
-  if (probe_.setting().enabled) {
-    probe_.update(plant_.pointOnLink(probe_.setting().link, probe_.setting().point_in_link));
+  const SensorContext context{state_.time_ns, state_, plant_, f};
+  size_t at = 0;
+  for (const auto& s : sensors_) {
+    const auto n = static_cast<size_t>(s->samples());
+    s->measure(context, std::span<SensorSample>(feedback_.sensors.data() + at, n));
+    at += n;
   }
-  feedback_.probe = probe_.reading();
-  feedback_.worktable_count = tracker_.params().worktable_count;
-  for (int i = 0; i < feedback_.worktable_count; ++i) {
-    feedback_.worktable[static_cast<size_t>(i)] = tracker_.latestWorktable(i);
-  }
-  feedback_.fault_word = faultWord();
-  applySensorFaults(faults_.effects(), feedback_);
-
-  // Sensor latency: the frame of `delay` periods ago, never older than the one sent
-  // before (a late frame does not overtake an earlier one).
-  measured_[measured_count_ % kFeedbackDepth] = feedback_;
-  ++measured_count_;
-  const uint64_t newest = measured_count_ - 1;
-  const uint64_t delay = std::min<uint64_t>(static_cast<uint64_t>(faults_.effects().feedback_delay),
-                                            std::min<uint64_t>(newest, kFeedbackDepth - 1));
-  delivered_index_ = std::max(delivered_index_, newest - delay);
-  delivered_ = delay == 0 && delivered_index_ == newest
-                   ? &feedback_
-                   : &measured_[delivered_index_ % kFeedbackDepth];
+  feedback_.sensor_count = static_cast<int>(at);
+  feedback_.fault_word = latch_.word();
+  sensor_faults_->apply(faults_.effects(), faults_, feedback_);
+  delivered_ = &delay_line_.push(feedback_, faults_.effects().feedback_delay);
 }
 
-void EmulatorCore::applySensorFaults(const FaultEffects& fx, DriveFeedbackFrame& fb) {
-  for (int i = 0; i < fb.joint_count; ++i) {
-    const auto k = static_cast<size_t>(i);
-    const int64_t truth = fb.encoder_counts[k];
-    const int64_t step = truth - last_true_count_[k];
-    last_true_count_[k] = truth;
-    count_offset_[k] += fx.encoder_jump[k];
-    if (fx.encoder_stuck[k]) {
-      count_offset_[k] -= step;  // the reported count stays where it was
-    } else if (fx.encoder_missed_fraction[k] > 0.0) {
-      // A share of the increments never reaches the counter (a dirty disk, a noisy line).
-      missed_fraction_acc_[k] += fx.encoder_missed_fraction[k] * static_cast<double>(step);
-      const double whole = std::trunc(missed_fraction_acc_[k]);
-      count_offset_[k] -= static_cast<int64_t>(whole);
-      missed_fraction_acc_[k] -= whole;
-    }
-    fb.encoder_counts[k] = truth + count_offset_[k];
+bool EmulatorCore::setProbe(const ProbeSetting& s, Eigen::Vector3d& target, WireError& error) {
+  if (probe_ == nullptr) {
+    error = {ErrorCode::kInvalidArgument,
+             "this scenario has no probe (add {kind: probe} to the emulator config's sensors)"};
+    return false;
   }
-  for (int t = 0; t < 1 + fb.worktable_count; ++t) {
-    const auto u = static_cast<size_t>(t);
-    TrackerFrame& s = t == 0 ? fb.tracker : fb.worktable[u - 1];
-    if (fx.tracker_stale[u]) {
-      if (!stale_held_[u]) stale_frame_[u] = s;
-      stale_held_[u] = true;
-      s = stale_frame_[u];
-      continue;
-    }
-    stale_held_[u] = false;
-    if (fx.tracker_occluded[u]) s.valid = false;
-    if (!s.valid) continue;
-    if (fx.tracker_noise_m > 0.0) {
-      if (noise_sample_time_[u] != s.sample_time_ns) {  // one draw per sample, not per period
-        noise_sample_time_[u] = s.sample_time_ns;
-        for (auto& o : noise_offset_[u]) o = fx.tracker_noise_m * faults_.normal();
-      }
-      for (size_t a = 0; a < 3; ++a) s.position_m[a] += noise_offset_[u][a];
-    }
-    for (size_t a = 0; a < 3; ++a) s.position_m[a] += fx.tracker_offset_m[a];
-  }
-}
-
-Eigen::Vector3d EmulatorCore::setProbe(const ProbeSetting& s) {
   (void)plant_.flange(state_);  // the engine at the current state
-  const Eigen::Vector3d target = plant_.pointOnLink(s.link, s.point_in_link);
-  probe_.set(s, target);
-  feedback_.probe = probe_.reading();
-  return target;
+  target = plant_.pointOnLink(s.link, s.point_in_link);
+  probe_->set(s, target);
+  feedback_.sensors[static_cast<size_t>(probe_sample_)] = probe_->reading(state_.time_ns);
+  return true;
+}
+
+void EmulatorCore::removeProbe() {
+  if (probe_ != nullptr) probe_->remove();
 }
 
 std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
@@ -349,23 +306,18 @@ std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
   const double payload = state_.payload_kg;
   state_ = plant_.equilibrium(target, payload);
   wrench_ = WrenchProfile{};  // a reset starts undisturbed; the payload stays attached
-  probe_.remove();
-  tracker_.reset();
+  for (const auto& s : sensors_) s->reset();
   history_.clear();
   beginSession();
   faults_.arm();
   latch_.powerUp();  // the testbed starts again
   restart_pending_ = false;
-  watchdog_trip_pending_ = false;
-  count_offset_.fill(0);
-  missed_fraction_acc_.fill(0.0);
-  stale_held_.fill(false);
-  noise_sample_time_.fill(-1);
+  sensor_faults_->reset();
   for (int i = 0; i < dof(); ++i) {
     drive_status_[static_cast<size_t>(i)] =
         config_.plant.joints[static_cast<size_t>(i)].brake ? status_bit::kBrake : 0u;
   }
-  recordTruthAndFeedback(plant_.flange(state_));
+  measure(plant_.flange(state_));
   return {target.begin(), target.begin() + dof()};
 }
 

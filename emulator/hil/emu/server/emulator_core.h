@@ -1,7 +1,10 @@
 #pragma once
 // The emulated drive interface without any sockets: validates commands, runs drives,
 // plant and sensors one control period at a time and produces the feedback frame. The
-// servers around it decide *when* a period passes (lockstep or realtime).
+// servers around it decide *when* a period passes (lockstep or realtime). Its jobs are
+// parts of their own: the drive network (CommandChannel), the watchdog (DriveWatchdog)
+// and the latched faults (FaultLatch), the sensors (the scenario's list), the sensor
+// faults (SensorFaultStage) and the sensor latency (FeedbackDelayLine).
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -10,12 +13,16 @@
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/disturbances/wrench_profile.h"
 #include "hil/emu/drives/drive.h"
+#include "hil/emu/drives/drive_watchdog.h"
 #include "hil/emu/drives/fault_latch.h"
 #include "hil/emu/faults/fault_injector.h"
+#include "hil/emu/faults/sensor_fault_stage.h"
 #include "hil/emu/plant/arm_plant.h"
 #include "hil/emu/sensors/displacement_probe.h"
 #include "hil/emu/sensors/encoder.h"
-#include "hil/emu/sensors/tracker.h"
+#include "hil/emu/sensors/sensor.h"
+#include "hil/emu/server/command_channel.h"
+#include "hil/emu/server/feedback_delay_line.h"
 #include "hil/emu/server/truth_history.h"
 #include "hil/wire/error_code.h"
 #include "hil/wire/frames.h"
@@ -26,9 +33,7 @@ struct CoreCounters {
   uint64_t commands_applied = 0;
   uint64_t commands_rejected = 0;
   uint64_t watchdog_trips = 0;
-  uint64_t missed_periods = 0;    // periods without a valid command while a controller ran
-  uint64_t commands_lost = 0;     // by the drive channel's faults
-  uint64_t stale_deliveries = 0;  // reordered or duplicated commands the drives ignored
+  uint64_t missed_periods = 0;  // periods without a valid command while a controller ran
   uint64_t restarts = 0;
 };
 
@@ -54,6 +59,7 @@ class SuccessWindow {
 
 class EmulatorCore {
  public:
+  // Throws ConfigError (naming the config file) if the unit cannot be built from it.
   explicit EmulatorCore(const EmulatorConfig& config);
 
   const EmulatorConfig& config() const { return config_; }
@@ -105,100 +111,64 @@ class EmulatorCore {
   std::vector<double> reset(const std::vector<double>& q);
   // A payload at the flange, within [0, kMaxPayloadKg]; false (and why) otherwise.
   static constexpr double kMaxPayloadKg = 50.0;
-  bool setPayload(double mass_kg, WireError* error = nullptr) {
-    if (!std::isfinite(mass_kg) || mass_kg < 0.0 || mass_kg > kMaxPayloadKg) {
-      if (error)
-        *error = {ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg"};
-      return false;
-    }
-    state_.payload_kg = mass_kg;
-    return true;
-  }
+  bool setPayload(double mass_kg, WireError* error = nullptr);
   // From the profile's start time on (now, if that has passed), until replaced.
   void setWrench(WrenchProfile profile) { wrench_ = std::move(profile); }
   const WrenchProfile& wrench() const { return wrench_; }
-  // Mounts the probe with its zero where the link point is now; returns that point.
-  Eigen::Vector3d setProbe(const ProbeSetting& s);
-  void removeProbe() { probe_.remove(); }
+  // Mounts the scenario's probe with its zero where the link point is now; returns that
+  // point. False (and why) if the scenario has no probe.
+  bool setProbe(const ProbeSetting& s, Eigen::Vector3d& target, WireError& error);
+  void removeProbe();
   double payload() const { return state_.payload_kg; }
   bool drivesEnabled() const { return enabled_; }
   bool watchdogTripped() const { return latch_.watchdog(); }
   // True once after the period in which the watchdog tripped: the channel ends the lease.
-  bool takeWatchdogTrip() {
-    const bool t = watchdog_trip_pending_;
-    watchdog_trip_pending_ = false;
-    return t;
-  }
+  bool takeWatchdogTrip() { return watchdog_.takeTrip(); }
 
   const PlantState& state() const { return state_; }
   FlangeTruth flange() { return plant_.flange(state_); }
   const TruthHistory& history() const { return history_; }
   const CoreCounters& counters() const { return counters_; }
+  uint64_t commandsLost() const { return channel_.lost(); }
+  uint64_t staleDeliveries() const { return channel_.stale(); }
 
  private:
-  void recordTruthAndFeedback(const FlangeTruth& flange);
-  void tripWatchdogIfDue();
+  void buildSensors();
+  void measure(const FlangeTruth& flange);
   void deliverDueCommands();
-  void applyFaultReset();
   void driveOutputs(const FaultEffects& fx);
-  void applySensorFaults(const FaultEffects& fx, DriveFeedbackFrame& f);
-  void clearChannel();
 
   EmulatorConfig config_;
   AsBuilt as_built_;
   ArmPlant plant_;
   std::vector<Drive> drives_;
   std::vector<Encoder> encoders_;
-  Tracker tracker_;
+  std::vector<std::unique_ptr<Sensor>> sensors_;
+  std::vector<SensorInfo> sensor_infos_;
+  DisplacementProbe* probe_ = nullptr;  // the scenario's probe, if it has one
+  int probe_sample_ = -1;
+  std::unique_ptr<SensorFaultStage> sensor_faults_;
   PlantState state_;
   PlantInput input_;
   WrenchProfile wrench_;
-  DisplacementProbe probe_;
   DriveCommandFrame command_;
   bool fresh_command_ = false;
   bool enabled_ = false;
-  uint32_t missed_periods_ = 0;
-  FaultLatch latch_;
-  bool watchdog_trip_pending_ = false;
-  DriveCommandFrame held_command_;  // what the drives followed when the watchdog tripped
-  bool holding_ = false;            // hold_last: keep following it until a reset or a session
   uint64_t last_sequence_ = 0;
   std::array<uint32_t, kMaxJoints> drive_status_{};
   TruthHistory history_;
-  // The drive channel between the controller and the drives.
-  static constexpr int kChannelDepth = 64;
-  struct InFlight {
-    bool used = false;
-    uint64_t due = 0;    // 2 x the period's step (+1: held back behind that period's own)
-    uint64_t order = 0;  // arrival order among equal `due`
-    DriveCommandFrame command;
-  };
-  std::array<InFlight, kChannelDepth> in_flight_{};
-  uint64_t arrivals_ = 0;
-  uint64_t last_delivered_sequence_ = 0;
+  CommandChannel channel_;
   DriveCommandFrame received_;
   bool received_valid_ = false;
   uint64_t received_for_step_ = 0;  // the step of the period it arrived for
   FaultInjector faults_;
   FaultScheduleText schedule_text_;
+  FaultLatch latch_;
+  DriveWatchdog watchdog_;
   std::array<double, kMaxJoints> stuck_voltage_{};
-  int64_t watchdog_trip_ns_ = 0;
   bool restart_pending_ = false;
-  // Encoder faults: what the encoder reports differs from the true count by this.
-  std::array<int64_t, kMaxJoints> count_offset_{};
-  std::array<int64_t, kMaxJoints> last_true_count_{};
-  std::array<double, kMaxJoints> missed_fraction_acc_{};
-  // Tracker faults: the sample a stale tracker repeats; extra noise per sample.
-  std::array<TrackerFrame, kMaxTrackers> stale_frame_{};
-  std::array<bool, kMaxTrackers> stale_held_{};
-  std::array<int64_t, kMaxTrackers> noise_sample_time_{};
-  std::array<std::array<double, 3>, kMaxTrackers> noise_offset_{};
   SuccessWindow success_;
-  // Feedback measured in past periods: sensor latency picks an older one.
-  static constexpr int kFeedbackDepth = 64;
-  std::array<DriveFeedbackFrame, kFeedbackDepth> measured_{};
-  uint64_t measured_count_ = 0;
-  uint64_t delivered_index_ = 0;
+  FeedbackDelayLine delay_line_;
   DriveFeedbackFrame feedback_;  // the period just measured, before latency
   const DriveFeedbackFrame* delivered_ = &feedback_;
   CoreCounters counters_;

@@ -108,8 +108,8 @@ void SessionService::serveStatus(v1::StatusReply& s) const {
   s.set_recording_path(telemetry_->recorder().path());
   s.set_emulator_config_path(telemetry_->configPath());
   s.set_missed_periods(c.missed_periods);
-  s.set_commands_lost(c.commands_lost);
-  s.set_stale_deliveries(c.stale_deliveries);
+  s.set_commands_lost(core_->commandsLost());
+  s.set_stale_deliveries(core_->staleDeliveries());
   s.set_command_success_rate(core_->commandSuccessRate());
   s.set_fault_word(core_->faultWord());
   s.set_faults_scheduled(static_cast<uint32_t>(core_->faultCount()));
@@ -210,7 +210,9 @@ void SessionService::serveProbe(const v1::SetProbeRequest& p, v1::SessionReply& 
   s.range_m = range;
   s.noise_m = noise;
   s.seed = p.seed();
-  const Eigen::Vector3d at = core_->setProbe(s);
+  Eigen::Vector3d at;
+  WireError e;
+  if (!core_->setProbe(s, at, e)) return setError(rep, e.code, e.message);
   auto* out = rep.mutable_probe();
   out->set_enabled(true);
   out->mutable_target_m()->set_x(at.x());

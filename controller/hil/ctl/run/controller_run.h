@@ -1,7 +1,9 @@
 #pragma once
-// hil-controller's cyclic loop: read feedback -> update the law -> write the command,
-// for every sample of the planned program. Any error or exception disables the drives
-// before it propagates (libfranka's ControlLoop).
+// hil-controller's run: load the config and the program, connect to the drive
+// interface, clear latched faults when asked, wait until the law is ready, plan from
+// where the arm is, run every cycle, write the log and the summary. Any stop or
+// exception after the connection disables the drives and ends the lease before it
+// propagates (libfranka's ControlLoop).
 #include <string>
 
 namespace hil::ctl {
@@ -10,10 +12,10 @@ struct RunOptions {
   std::string drive_endpoint;
   std::string config_path;
   std::string program_path;
-  std::string log_csv;       // per-cycle log, written at the end
+  std::string log_csv;       // per-cycle log, written at the end (also after a stop)
   std::string summary_json;  // windows of tagged segments, cycle counts
   std::string name = "hil-controller";
-  double dpf_tau_s = 0.0;           // > 0: overrides the config's dob.dpf_tau_s (for tau sweeps)
+  double dpf_tau_s = 0.0;           // > 0: overrides the law's DPF time constant (tau sweeps)
   std::string tracker_calibration;  // non-empty: overrides the config's tracker: calibration
   std::string curve_key;            // CURVE: this controller's key pair and
   std::string server_key;           // the drive interface's public key (off loopback)

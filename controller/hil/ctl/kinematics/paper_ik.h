@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "hil/ctl/kinematics/inverse_kinematics.h"
 #include "hil/ctl/model/joint_vector.h"
 
 namespace hil::ctl {
@@ -29,8 +30,6 @@ class DhKinematics {
   Eigen::Isometry3d tool_;
 };
 
-enum class IkStatus { kOk, kOutOfReach, kSingular };
-
 // The paper's interpolator (eqs. 3-9) for an arm whose DH table has the layout
 //   1: (D1, 0, +90)  2: (-D2, A2, 0)  3: (0, A3, +90)  4: (D4, 0, -90)  5: (0, D6, 0)
 // with the flange z along the tool. Differences from the printed equations:
@@ -39,14 +38,21 @@ enum class IkStatus { kOk, kOutOfReach, kSingular };
 //    is the same for the paper's tool-down moves and exact for any tool direction;
 //  - eq. 7's acos gives |theta4|; its sign is taken from (Y1 x Z5) . X3.
 // Every angle is checked against forward kinematics in the tests.
-class PaperIk {
+class PaperIk : public InverseKinematics {
  public:
+  // Throws std::invalid_argument unless the table has the layout above.
   explicit PaperIk(const DhKinematics& kinematics);
+  int dof() const override { return 5; }
+  Eigen::Isometry3d forward(const JointVector& q) const override { return kin_.forward(q); }
+  // The closed form has one branch here: the seed is not needed.
+  IkStatus solve(const CartesianTarget& target, const JointVector& seed,
+                 JointVector& q) const override;
   // Joint angles that put the flange at `position` with its z axis along `tool_dir`.
   IkStatus solve(const Eigen::Vector3d& position, const Eigen::Vector3d& tool_dir,
                  JointVector& q) const;
 
  private:
+  DhKinematics kin_;
   double d1_, d2_, a2_, a3_, d4_, d6_;
 };
 

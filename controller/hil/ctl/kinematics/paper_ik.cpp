@@ -1,4 +1,4 @@
-#include "hil/ctl/model/dh_kinematics.h"
+#include "hil/ctl/kinematics/paper_ik.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -24,7 +24,7 @@ Eigen::Isometry3d DhKinematics::forward(const JointVector& q) const {
   return t * tool_;
 }
 
-PaperIk::PaperIk(const DhKinematics& k) {
+PaperIk::PaperIk(const DhKinematics& k) : kin_(k) {
   const auto& r = k.rows();
   if (r.size() != 5) throw std::invalid_argument("the paper's IK is for a 5-DOF arm");
   d1_ = r[0].d;
@@ -33,6 +33,10 @@ PaperIk::PaperIk(const DhKinematics& k) {
   a3_ = r[2].a;
   d4_ = r[3].d;
   d6_ = r[4].a;
+}
+
+IkStatus PaperIk::solve(const CartesianTarget& target, const JointVector&, JointVector& q) const {
+  return solve(target.position, target.tool_direction, q);
 }
 
 IkStatus PaperIk::solve(const Eigen::Vector3d& p, const Eigen::Vector3d& tool_dir,

@@ -1,0 +1,72 @@
+#pragma once
+// A control law: from what the drive interface measured and the planned reference to a
+// joint torque command, once per control period (libfranka's control callback). The
+// cycle (run/control_cycle.h) reads, calls the law, supervises and writes; the law never
+// touches the drive link. A new law is one file (its class and its config reader) and
+// one line in law_factory.cpp.
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hil/ctl/kinematics/inverse_kinematics.h"
+#include "hil/ctl/model/joint_vector.h"
+#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/ctl/trajectory/path_program.h"
+#include "hil/wire/frames.h"
+
+namespace hil::ctl {
+
+// What the drive interface reported this period.
+struct Measurement {
+  int64_t time_ns;                      // the feedback's emulator time
+  const JointVector& q_motor;           // encoder joint angles: counts / CPR * 2 pi / N
+  const DriveFeedbackFrame& feedback;   // everything else (sensor samples, status)
+};
+
+struct CycleInput {
+  const Measurement& measured;
+  const ReferenceSample& ref;          // the planned sample for this period
+  const JointVector& torque_applied;   // joint torque the drives took last period (N m)
+};
+
+// Figures a law adds to the run's summary.
+using LawReport = std::vector<std::pair<std::string, double>>;
+
+class ControlLaw {
+ public:
+  virtual ~ControlLaw() = default;
+  // Whether the law can start from this measurement; the cycle waits with the drives
+  // disabled until it can (a tracker-fed law needs its first sample).
+  virtual bool ready(const Measurement&) { return true; }
+  // Where the links are now: the program is planned from there (the encoders see the
+  // motors; an elastic arm's links hang below them).
+  virtual JointVector linkAngles(const Measurement& m) const { return m.q_motor; }
+  // Filters, integrators and observers from the measured state at the start.
+  virtual void reset(const Measurement& m) = 0;
+  // The joint torque command (joint side, N m) for this period. Must not allocate.
+  virtual const JointVector& update(const CycleInput& in) = 0;
+  virtual LawReport report() const { return {}; }
+};
+
+// What a law is built against once the drive interface has answered.
+struct LawSetup {
+  const HandshakeInfo& drive;     // gears, rated torques, period, the sensors and their order
+  const RigidBodyModel& model;    // the nominal model from the URDF
+  const InverseKinematics& kinematics;
+  double period_s;
+};
+
+// A law as its config describes it; built when the drive interface is known.
+using LawBuilder = std::function<std::unique_ptr<ControlLaw>(const LawSetup&)>;
+
+// Command-line settings that belong to particular laws; a law takes what it knows, and
+// the loader refuses one that no law took.
+struct LawOverrides {
+  double dpf_tau_s = 0.0;           // > 0: the DPF time constant
+  std::string tracker_calibration;  // non-empty: the tracker HTMs file
+  bool dpf_tau_taken = false, tracker_calibration_taken = false;
+};
+
+}  // namespace hil::ctl

@@ -1,0 +1,146 @@
+#include "hil/ctl/run/controller_run.h"
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <zmq.hpp>
+
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/drive/drive_client.h"
+#include "hil/ctl/drive/joint_angles.h"
+#include "hil/ctl/run/control_cycle.h"
+#include "hil/ctl/run/run_summary.h"
+#include "hil/net/curve_keys.h"
+
+namespace hil::ctl {
+namespace {
+
+// On any way out after the connection: drives off (zero volts, enable false), then the
+// lease ends.
+class DriveGuard {
+ public:
+  DriveGuard(DriveLink& link, const HandshakeInfo& hs, CycleState& state)
+      : link_(link), hs_(hs), state_(state) {}
+  ~DriveGuard() {
+    try {
+      if (!released_) release();
+    } catch (...) {  // unwinding already: the drive interface's watchdog is the last line
+    }
+  }
+  void release() {
+    sendDisabled(link_, hs_, state_);
+    goodbye();
+  }
+  void goodbye() {
+    released_ = true;
+    link_.goodbye();
+  }
+
+ private:
+  DriveLink& link_;
+  const HandshakeInfo& hs_;
+  CycleState& state_;
+  bool released_ = false;
+};
+
+// What the operator needs after a stop: where the arm was and what was last commanded.
+std::string lastStates(const DriveFeedbackFrame& fb, const DriveCommandFrame& cmd,
+                       const HandshakeInfo& hs) {
+  const int n = static_cast<int>(hs.joints.size());
+  std::ostringstream s;
+  s.precision(6);
+  s << "  last feedback: sequence " << fb.sequence << " at "
+    << static_cast<double>(fb.emulator_time_ns) * 1e-9 << " s, fault word " << fb.fault_word
+    << "\n  joint angles (encoders, rad):";
+  const JointVector q = jointAngles(fb, hs);
+  for (int i = 0; i < n; ++i) s << ' ' << q(i);
+  s << "\n  status:";
+  for (int i = 0; i < n; ++i) s << ' ' << fb.status[static_cast<size_t>(i)];
+  s << "\n  last command: sequence " << cmd.sequence << ", volts:";
+  for (int i = 0; i < n; ++i) s << ' ' << cmd.voltage[static_cast<size_t>(i)];
+  s << '\n';
+  return s.str();
+}
+
+struct Run {
+  const ControllerConfig& cfg;
+  const PathProgram& program;
+  const RunOptions& opt;
+  DriveLink& link;
+};
+
+int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::milliseconds timeout);
+
+}  // namespace
+
+int runController(const RunOptions& opt) {
+  LawOverrides overrides;
+  overrides.dpf_tau_s = opt.dpf_tau_s;
+  overrides.tracker_calibration = opt.tracker_calibration;
+  const ControllerConfig cfg = loadControllerConfig(opt.config_path, overrides);
+  const PathProgram program = loadProgram(opt.program_path);
+  zmq::context_t ctx(1);
+  DriveClient link(ctx, opt.drive_endpoint, net::curveClient(opt.curve_key, opt.server_key));
+  const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
+  const HandshakeInfo hs = link.connect(opt.name, timeout);
+  return runConnected({cfg, program, opt, link}, hs, timeout);
+}
+
+namespace {
+
+int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::milliseconds timeout) {
+  const int n = static_cast<int>(r.cfg.robot.dof());
+  CycleState s;
+  DriveGuard guard(r.link, hs, s);
+  if (static_cast<int>(hs.joints.size()) != n) {
+    throw std::runtime_error("the drive reports " + std::to_string(hs.joints.size()) +
+                             " joints, the controller's robot has " + std::to_string(n));
+  }
+  const double T = static_cast<double>(hs.control_period_ns) * 1e-9;
+  const RigidBodyModel model(r.cfg.robot, r.cfg.gravity);
+  const std::unique_ptr<InverseKinematics> kinematics = r.cfg.kinematics(model);
+  const std::unique_ptr<ControlLaw> law = r.cfg.law({hs, model, *kinematics, T});
+  receiveOrThrow(r.link, s.feedback, timeout, 0);  // the first frame follows the handshake
+  clearLatchedFaults(r.link, hs, r.opt.fault_reset, s, timeout);
+  waitUntilReady(r.link, *law, hs, s, timeout);
+  const JointVector q0 = jointAngles(s.feedback, hs);
+  const Measurement m0{s.feedback.emulator_time_ns, q0, s.feedback};
+  const Plan plan = planProgram(r.program, *kinematics, law->linkAngles(m0), r.cfg.profiler_samples, T);
+  law->reset(m0);
+  Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
+  supervisor.start(m0);
+  const DriveScaling scaling(hs);
+  CycleLog log(hs, plan.samples.size());
+  s.command.joint_count = n;
+  s.command.enable = true;
+  s.torque_applied = JointVector::Zero(n);
+  const CycleParts parts{r.link, *law, supervisor, scaling, log, hs, timeout};
+  try {
+    for (size_t k = 0; k < plan.samples.size(); ++k) runCycle(parts, plan.samples[k], k, s);
+  } catch (const std::exception& e) {
+    guard.release();  // drives off before anything else
+    std::fprintf(stderr, "hil-controller: drives disabled: %s\n%s", e.what(),
+                 lastStates(s.feedback, s.command, hs).c_str());
+    if (!r.opt.log_csv.empty()) log.write(r.opt.log_csv);  // nothing recorded is lost
+    throw;
+  } catch (...) {
+    guard.release();  // whatever it was: drives off first
+    throw;
+  }
+  sendDisabled(r.link, hs, s);
+  WireError ignored;
+  (void)r.link.receive(s.feedback, ignored, timeout);
+  guard.goodbye();
+  if (!r.opt.log_csv.empty()) log.write(r.opt.log_csv);
+  const RunFigures figures{s.saturated, law->report(), supervisor.lag()};
+  if (!r.opt.summary_json.empty()) writeSummary(r.opt.summary_json, plan, r.program, log, figures);
+  std::fprintf(stderr,
+               "hil-controller: %zu cycles, %llu saturated, feedback lag %.2f periods mean, %llu "
+               "max\n",
+               log.size(), static_cast<unsigned long long>(s.saturated), figures.lag.mean(),
+               static_cast<unsigned long long>(figures.lag.max));
+  return 0;
+}
+
+}  // namespace
+}  // namespace hil::ctl

@@ -1,0 +1,44 @@
+#include "hil/ctl/run/run_summary.h"
+
+#include <fstream>
+#include <stdexcept>
+
+namespace hil::ctl {
+namespace {
+
+const char* typeName(Segment::Type t) {
+  switch (t) {
+    case Segment::Type::kCircle:
+      return "circle";
+    case Segment::Type::kLinear:
+      return "linear";
+    case Segment::Type::kDwell:
+      break;
+  }
+  return "dwell";
+}
+
+}  // namespace
+
+void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
+                  const CycleLog& log, const RunFigures& f) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write summary " + path);
+  out.precision(12);
+  out << "{\"cycles\":" << log.size() << ",\"saturated_cycles\":" << f.saturated;
+  for (const auto& [name, value] : f.law) out << ",\"" << name << "\":" << value;
+  out << ",\"feedback_lag_periods\":{\"mean\":" << f.lag.mean() << ",\"max\":" << f.lag.max
+      << "},\"windows\":[";
+  for (size_t w = 0; w < plan.windows.size(); ++w) {
+    const PlannedWindow& win = plan.windows[w];
+    const Segment& s = program.segments[static_cast<size_t>(win.segment)];
+    out << (w ? "," : "") << "{\"tag\":\"" << win.tag << "\",\"segment\":" << win.segment
+        << ",\"t_start_ns\":" << log[win.first_sample].time_ns
+        << ",\"t_end_ns\":" << log[win.last_sample].time_ns << ",\"type\":\"" << typeName(s.type)
+        << "\",\"center_m\":[" << s.center.x() << ',' << s.center.y() << ',' << s.center.z()
+        << "],\"radius_m\":" << s.radius << '}';
+  }
+  out << "]}\n";
+}
+
+}  // namespace hil::ctl

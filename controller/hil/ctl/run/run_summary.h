@@ -1,0 +1,23 @@
+#pragma once
+// The run's summary (JSON): cycles, saturation, the law's own figures, how far the
+// feedback trailed, and the time windows of the program's tagged segments (what the
+// experiments evaluate).
+#include <string>
+
+#include "hil/ctl/control/control_law.h"
+#include "hil/ctl/run/cycle_log.h"
+#include "hil/ctl/run/supervisor.h"
+#include "hil/ctl/trajectory/path_program.h"
+
+namespace hil::ctl {
+
+struct RunFigures {
+  uint64_t saturated = 0;
+  LawReport law;
+  LagFigures lag;
+};
+
+void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
+                  const CycleLog& log, const RunFigures& figures);
+
+}  // namespace hil::ctl

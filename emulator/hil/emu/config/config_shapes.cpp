@@ -1,0 +1,26 @@
+#include "hil/emu/config/config_shapes.h"
+
+#include <cmath>
+
+namespace hil::emu {
+
+Eigen::Isometry3d readPose(const YamlReader& r) {
+  constexpr double kDeg = M_PI / 180.0;
+  r.onlyKeys({"xyz_m", "rpy_deg"});
+  const auto xyz = r.numbers("xyz_m", 3, -100.0, 100.0);
+  const auto rpy = r.numbers("rpy_deg", 3, -360.0, 360.0);
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
+  t.linear() = (Eigen::AngleAxisd(rpy[2] * kDeg, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(rpy[1] * kDeg, Eigen::Vector3d::UnitY()) *
+                Eigen::AngleAxisd(rpy[0] * kDeg, Eigen::Vector3d::UnitX()))
+                   .toRotationMatrix();
+  return t;
+}
+
+Eigen::Vector3d readVector(const YamlReader& r, const std::string& key, double limit) {
+  const auto v = r.numbers(key, 3, -limit, limit);
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace hil::emu

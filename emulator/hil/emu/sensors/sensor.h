@@ -1,0 +1,44 @@
+#pragma once
+// An instrument of the emulated unit besides the motor encoders. The scenario lists its
+// sensors (emulator config `sensors:`); the handshake describes each of the samples they
+// produce and the feedback carries those samples in the same order. A new kind is one
+// file here (the class and its config reader) and one line in sensor_factory.cpp.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "hil/emu/plant/arm_plant.h"
+#include "hil/emu/plant/plant_state.h"
+#include "hil/wire/frames.h"
+
+namespace hil::emu {
+
+// What a sensor may look at, once per control period, after the plant stepped.
+struct SensorContext {
+  int64_t time_ns;
+  const PlantState& state;
+  ArmPlant& plant;           // the engine holds `state` (pointOnLink, pointMotion)
+  const FlangeTruth& flange;
+};
+
+class Sensor {
+ public:
+  virtual ~Sensor() = default;
+  // How many samples it puts into each feedback frame (a tracking system: one per
+  // tracker), and what each of them is.
+  virtual int samples() const { return 1; }
+  virtual void describe(std::vector<SensorInfo>& out) const = 0;
+  // Back to its state at a reset (noise streams restart, queues empty).
+  virtual void reset() = 0;
+  // Its newest samples (those whose latency has passed) into `out` (samples() of them).
+  // Called every period; must not allocate.
+  virtual void measure(const SensorContext& context, std::span<SensorSample> out) = 0;
+};
+
+// A sensor as the config describes it, built when the scenario is served.
+using SensorBuilder = std::function<std::unique_ptr<Sensor>()>;
+
+}  // namespace hil::emu

@@ -1,0 +1,16 @@
+#pragma once
+// The sensor kinds a scenario may list, by the `kind:` of their config entry.
+#include <string>
+#include <vector>
+
+#include "hil/emu/sensors/sensor.h"
+#include "hil/util/yaml_reader.h"
+
+namespace hil::emu {
+
+// Reads one `sensors:` entry; a ConfigError names the file and key if it is wrong.
+SensorBuilder readSensor(const YamlReader& entry);
+// "tracker, probe, accelerometer": for messages.
+std::string sensorKindNames();
+
+}  // namespace hil::emu

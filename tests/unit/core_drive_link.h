@@ -1,0 +1,67 @@
+#pragma once
+// The emulator core behind the controller's DriveLink, in one process, through both
+// sides' codecs: the whole cycle of controller and emulator, lockstep, without sockets.
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include "hil/ctl/drive/drive_link.h"
+#include "hil/emu/server/emulator_core.h"
+#include "hil/wire/drive_codec.h"
+
+namespace hil::test {
+
+class CoreDriveLink : public ctl::DriveLink {
+ public:
+  explicit CoreDriveLink(emu::EmulatorCore& core) : core_(core) {}
+  HandshakeInfo connect(const std::string&, std::chrono::milliseconds) override {
+    core_.beginSession();
+    pending_ = true;  // the first feedback follows the handshake
+    return core_.handshake();
+  }
+  ctl::ReceiveStatus receive(DriveFeedbackFrame& fb, WireError& error,
+                             std::chrono::milliseconds) override {
+    if (!pending_) return ctl::ReceiveStatus::kTimeout;
+    pending_ = false;
+    if (rejected_) {
+      error = error_;
+      rejected_ = false;
+      return ctl::ReceiveStatus::kError;
+    }
+    const auto bytes = emulator_.encodeFeedback(core_.feedback());
+    return controller_.decodeEmulatorMessage(bytes.data(), bytes.size(), fb, scratch_, error) ==
+                   EmulatorMessageKind::kFeedback
+               ? ctl::ReceiveStatus::kFeedback
+               : ctl::ReceiveStatus::kError;
+  }
+  bool send(const DriveCommandFrame& c) override {
+    const auto bytes = controller_.encodeCommand(c);
+    if (emulator_.decodeControllerMessage(bytes.data(), bytes.size(), decoded_, hello_, error_) !=
+        ControllerMessageKind::kCommand) {
+      throw std::logic_error("the command did not survive its codec");
+    }
+    pending_ = true;
+    if (!core_.validate(decoded_, error_)) {
+      rejected_ = true;
+      return true;
+    }
+    core_.latch(decoded_);
+    core_.advance();
+    ++periods_;
+    return true;
+  }
+  void goodbye() override { core_.beginSession(); }
+  uint64_t periods() const { return periods_; }
+
+ private:
+  emu::EmulatorCore& core_;
+  DriveCodec emulator_, controller_;
+  DriveCommandFrame decoded_;
+  HelloInfo hello_;
+  HandshakeInfo scratch_;
+  WireError error_;
+  bool pending_ = false, rejected_ = false;
+  uint64_t periods_ = 0;
+};
+
+}  // namespace hil::test
