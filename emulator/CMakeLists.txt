@@ -5,6 +5,7 @@ add_library(hil_emulator_core STATIC
   hil/emu/config/emulator_config.cpp
   hil/emu/config/as_built.cpp
   hil/emu/plant/arm_plant.cpp
+  hil/emu/plant/rigid_joints.cpp
   hil/emu/sensors/tracker.cpp
   hil/emu/faults/fault_injector.cpp
   hil/emu/server/emulator_core.cpp
