@@ -5,13 +5,23 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <btBulletDynamicsCommon.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "hil/emu/plant/motor_side.h"
+#include "hil/emu/plant/rigid_joints.h"
 
 namespace hil::emu {
 namespace {
+
+// Explicit coupling is stable for omega h < 2 (BULLET-NOTES); refuse beyond a quarter of
+// that. Derived end stops sit at omega h = 0.2, critically damped: inside the limit of
+// the damped scheme (omega h < 2 (sqrt(2) - 1) = 0.83 at critical damping) with margin.
+constexpr double kMaxOmegaH = 0.5;
+constexpr double kEndStopOmegaH = 0.2;
 
 btVector3 bt(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
@@ -22,11 +32,51 @@ Eigen::Vector3d eig(const btVector3& v) {
 btQuaternion bt(const Eigen::Quaterniond& q) {
   return {q.x(), q.y(), q.z(), q.w()};
 }
+Eigen::Matrix3d eig(const btQuaternion& q) {
+  const btMatrix3x3 m(q);
+  Eigen::Matrix3d r;
+  for (int a = 0; a < 3; ++a) r.row(a) = eig(m.getRow(a));
+  return r;
+}
 
 // A solid cylinder about its z axis.
 btVector3 cylinderInertia(double m, double r, double len) {
   const double side = m * (3.0 * r * r + len * len) / 12.0;
   return {side, side, 0.5 * m * r * r};
+}
+
+// A link's principal frame. btMultiBody takes a diagonal inertia in the link's own frame,
+// so a full tensor becomes Bullet's link frame along its principal axes (det +1). A
+// diagonal tensor keeps the URDF frame untouched, on exactly the arithmetic it had.
+struct PrincipalAxes {
+  Eigen::Vector3d moments;
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns in the URDF link frame
+  bool rotated = false;
+};
+
+PrincipalAxes principalAxes(const Eigen::Matrix3d& inertia) {
+  PrincipalAxes p;
+  p.moments = inertia.diagonal();
+  if (inertia(0, 1) == 0.0 && inertia(0, 2) == 0.0 && inertia(1, 2) == 0.0 &&
+      inertia(1, 0) == 0.0 && inertia(2, 0) == 0.0 && inertia(2, 1) == 0.0) {
+    return p;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(inertia);
+  p.moments = es.eigenvalues();
+  p.axes = es.eigenvectors();
+  if (p.axes.determinant() < 0.0) p.axes.col(2) = -p.axes.col(2);
+  p.rotated = true;
+  return p;
+}
+
+std::string fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+[[noreturn]] void refuse(int joint, const std::string& what) {
+  throw std::invalid_argument("joint " + std::to_string(joint + 1) + ": " + what);
 }
 
 }  // namespace
@@ -40,38 +90,39 @@ struct ArmPlant::Engine {
   btAlignedObjectArray<btScalar> scratch_r;
   btAlignedObjectArray<btVector3> scratch_v;
   btAlignedObjectArray<btMatrix3x3> scratch_m;
+  // calcAccelerationDeltasMultiDof: its own scratch, a unit joint torque, its answer.
+  btAlignedObjectArray<btScalar> delta_r;
+  btAlignedObjectArray<btVector3> delta_v;
+  std::array<btScalar, 6 + kMaxJoints> unit_torque{}, delta{};
   int payload_link = 0;
+  std::array<PrincipalAxes, kMaxJoints> frames{};
+  RigidJointStep rigid;  // fixed per model but the velocities, the columns and the brakes
+  RigidJointSolver solver;
+  JointArray v_new{}, qdd{};
+
+  // Column `joint` of M^-1 at the configuration of the last articulated-body pass.
+  void inverseMassColumn(int joint) {
+    unit_torque[static_cast<size_t>(6 + joint)] = 1.0;
+    body->calcAccelerationDeltasMultiDof(unit_torque.data(), delta.data(), delta_r, delta_v);
+    unit_torque[static_cast<size_t>(6 + joint)] = 0.0;
+  }
+  // The joint accelerations of the last articulated-body pass (Bullet's output layout).
+  double abaAcceleration(int joint) const { return scratch_r[body->getNumDofs() + 6 + joint]; }
 };
 
 ArmPlant::ArmPlant(PlantModel model)
     : model_(std::move(model)), engine_(std::make_unique<Engine>()) {
-  const auto& robot = model_.robot;
   const int n = model_.dof();
   if (n < 1 || n > kMaxJoints) throw std::invalid_argument("plant: unsupported joint count");
-  if (model_.joints.size() != robot.dof())
+  if (model_.joints.size() != model_.robot.dof())
     throw std::invalid_argument("plant: drive trains != joints");
-
-  // Base: fixed, its frame is the URDF root link frame (its mass does not matter).
-  // Links 0..n-1 are the URDF links moved by the joints; link n is the payload, fixed to
-  // the flange, with zero mass until one is attached.
-  engine_->body = std::make_unique<btMultiBody>(n + 1, 1.0, btVector3(1, 1, 1), true, false);
-  btMultiBody& mb = *engine_->body;
-  Eigen::Vector3d parent_com = Eigen::Vector3d::Zero();
-  for (int i = 0; i < n; ++i) {
-    const auto& j = robot.joints[static_cast<size_t>(i)];
-    const auto& l = robot.links[static_cast<size_t>(i)];
-    const Eigen::Quaterniond parent_to_this(j.origin.linear().transpose());
-    mb.setupRevolute(i, l.mass, bt(Eigen::Vector3d(l.inertia.diagonal())), i - 1,
-                     bt(parent_to_this), bt(j.axis),
-                     bt(Eigen::Vector3d(j.origin.translation() - parent_com)), bt(l.com), true);
-    parent_com = l.com;
+  const double period_s = model_.substep * model_.substeps_per_period;
+  if (std::abs(period_s * 1e9 - static_cast<double>(model_.period_ns)) > 1.0) {
+    throw std::invalid_argument("plant: period_ns " + std::to_string(model_.period_ns) +
+                                " != substep x substeps_per_period (" + fmt(period_s) + " s)");
   }
-  engine_->payload_link = n;
-  const Eigen::Quaterniond flange_rot(robot.flange.linear().transpose());
-  mb.setupFixed(n, 0.0, btVector3(0, 0, 0), n - 1, bt(flange_rot),
-                bt(Eigen::Vector3d(robot.flange.translation() - parent_com)),
-                bt(model_.payload.com_in_flange), true);
-  mb.finalizeMultiDof();
+  buildBody();
+  btMultiBody& mb = *engine_->body;
   // BULLET-NOTES: default damping 0.04 and a 100 rad/s velocity clamp would falsify the
   // dynamics; sleeping would make a still arm ignore torques.
   mb.setLinearDamping(0.0);
@@ -80,19 +131,134 @@ ArmPlant::ArmPlant(PlantModel model)
   mb.setUseGyroTerm(true);
   mb.setCanSleep(false);
   mb.setHasSelfCollision(false);
+  RigidJointStep& rigid = engine_->rigid;
+  rigid.joints = n;
+  rigid.substep = model_.substep;
   for (int i = 0; i < n; ++i) {
-    const double tau = model_.joints[static_cast<size_t>(i)].current_loop_time_constant;
-    current_loop_gain_[static_cast<size_t>(i)] =
-        tau > 0.0 ? 1.0 - std::exp(-model_.substep / tau) : 1.0;
+    const auto k = static_cast<size_t>(i);
+    const JointDriveTrain& j = model_.joints[k];
+    const double tau = j.current_loop_time_constant;
+    current_loop_gain_[k] = tau > 0.0 ? 1.0 - std::exp(-model_.substep / tau) : 1.0;
+    if (j.kind != JointDriveTrain::Kind::kRigid) continue;
+    const auto c = static_cast<size_t>(rigid.rigid++);
+    rigid.index[c] = i;
+    rigid.armature[c] = j.reflectedInertia();
+    rigid.viscous_h[c] = model_.substep * j.viscous_friction;
+    rigid.coulomb_h[c] = model_.substep * j.coulomb_friction;
   }
   const int links = n + 1;
   engine_->scratch_r.resize(links + 1);
   engine_->scratch_v.resize(links + 1);
   engine_->scratch_m.resize(links + 1);
+  engine_->delta_r.resize(n);
+  engine_->delta_v.resize(4 * links + 4);
   setPayload(0.0);
+  setUpEndStopsAndCheckStability();
 }
 
 ArmPlant::~ArmPlant() = default;
+
+// Base: fixed, its frame is the URDF root link frame (its mass does not matter).
+// Links 0..n-1 are the URDF links moved by the joints, in their principal frames; link n
+// is the payload, fixed to the flange, with zero mass until one is attached.
+void ArmPlant::buildBody() {
+  const auto& robot = model_.robot;
+  const int n = model_.dof();
+  engine_->body = std::make_unique<btMultiBody>(n + 1, 1.0, btVector3(1, 1, 1), true, false);
+  btMultiBody& mb = *engine_->body;
+  Eigen::Vector3d parent_com = Eigen::Vector3d::Zero();
+  const PrincipalAxes base;
+  const PrincipalAxes* parent = &base;
+  for (int i = 0; i < n; ++i) {
+    const auto& j = robot.joints[static_cast<size_t>(i)];
+    const auto& l = robot.links[static_cast<size_t>(i)];
+    PrincipalAxes& f = engine_->frames[static_cast<size_t>(i)] = principalAxes(l.inertia);
+    if (f.moments.minCoeff() < 0.0) {
+      throw std::invalid_argument("link " + j.child_link +
+                                  ": inertia is not positive semi-definite");
+    }
+    Eigen::Matrix3d parent_to_this = j.origin.linear().transpose();
+    if (f.rotated || parent->rotated)
+      parent_to_this = f.axes.transpose() * parent_to_this * parent->axes;
+    const Eigen::Vector3d to_pivot = j.origin.translation() - parent_com;
+    mb.setupRevolute(i, l.mass, bt(f.moments), i - 1, bt(Eigen::Quaterniond(parent_to_this)),
+                     bt(inBody(i, j.axis)), bt(i == 0 ? to_pivot : inBody(i - 1, to_pivot)),
+                     bt(inBody(i, l.com)), true);
+    parent_com = l.com;
+    parent = &f;
+  }
+  engine_->payload_link = n;
+  Eigen::Matrix3d flange_rot = robot.flange.linear().transpose();
+  if (parent->rotated) flange_rot = flange_rot * parent->axes;
+  mb.setupFixed(n, 0.0, btVector3(0, 0, 0), n - 1, bt(Eigen::Quaterniond(flange_rot)),
+                bt(inBody(n - 1, robot.flange.translation() - parent_com)),
+                bt(model_.payload.com_in_flange), true);
+  mb.finalizeMultiDof();
+}
+
+Eigen::Vector3d ArmPlant::inBody(int link, const Eigen::Vector3d& v_in_link) const {
+  const PrincipalAxes& f = engine_->frames[static_cast<size_t>(link)];
+  return f.rotated ? Eigen::Vector3d(f.axes.transpose() * v_in_link) : v_in_link;
+}
+
+// 1 / (M^-1)_ii at link angles q without payload: what joint i's link side weighs with
+// the other joints free, the lightest it can look.
+JointArray ArmPlant::linkSideInertia(const JointArray& q) {
+  PlantState s;
+  s.q = q;
+  load(s);
+  btMultiBody& mb = *engine_->body;
+  mb.clearForcesAndTorques();
+  mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(
+      0.0, engine_->scratch_r, engine_->scratch_v, engine_->scratch_m, false, false, false);
+  JointArray inertia{};
+  for (int i = 0; i < dof(); ++i) {
+    engine_->inverseMassColumn(i);
+    inertia[static_cast<size_t>(i)] = 1.0 / engine_->delta[static_cast<size_t>(6 + i)];
+  }
+  return inertia;
+}
+
+void ArmPlant::setUpEndStopsAndCheckStability() {
+  // Home first, so that the engine is left at q = 0 as before.
+  const JointArray at_home = linkSideInertia(model_.home);
+  const JointArray at_zero = linkSideInertia(JointArray{});
+  const double h = model_.substep;
+  for (int i = 0; i < dof(); ++i) {
+    const auto k = static_cast<size_t>(i);
+    const JointDriveTrain& j = model_.joints[k];
+    const double j_link = std::min(at_home[k], at_zero[k]);
+    const bool rigid = j.kind == JointDriveTrain::Kind::kRigid;
+    if (!rigid) {
+      const double omega_h =
+          std::sqrt(j.stiffness * (1.0 / j.reflectedInertia() + 1.0 / j_link)) * h;
+      if (omega_h > kMaxOmegaH) {
+        refuse(i, "stiffness " + fmt(j.stiffness) + " N m/rad is too stiff for the substep of " +
+                      fmt(h) + " s (rotor-link mode omega h = " + fmt(omega_h) +
+                      " > 0.5): use more substeps");
+      }
+    }
+    if (j.end_stop_stiffness < 0.0 || j.end_stop_damping < 0.0)
+      refuse(i, "end_stop_stiffness and end_stop_damping must be >= 0");
+    // The stop moves the link, and the rotor with it where the joint is rigid.
+    const double j_stop = j_link + (rigid ? j.reflectedInertia() : 0.0);
+    EndStop& e = end_stops_[k];
+    e.lower = model_.robot.joints[k].lower;
+    e.upper = model_.robot.joints[k].upper;
+    e.stiffness = j.end_stop_stiffness > 0.0 ? j.end_stop_stiffness
+                                             : j_stop * std::pow(kEndStopOmegaH / h, 2);
+    e.damping =
+        j.end_stop_damping > 0.0 ? j.end_stop_damping : 2.0 * std::sqrt(e.stiffness * j_stop);
+    if (std::sqrt(e.stiffness / j_stop) * h > kMaxOmegaH) {
+      refuse(i, "end_stop_stiffness " + fmt(e.stiffness) +
+                    " N m/rad is too stiff for the substep of " + fmt(h) + " s");
+    }
+    if (e.damping * h / j_stop > 1.0) {
+      refuse(i, "end_stop_damping " + fmt(e.damping) +
+                    " N m s/rad is too high for the substep of " + fmt(h) + " s");
+    }
+  }
+}
 
 void ArmPlant::setPayload(double mass_kg) {
   if (mass_kg == payload_in_engine_) return;
@@ -114,55 +280,103 @@ void ArmPlant::load(const PlantState& s) {
 
 FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) {
   load(s);
+  for (int sub = 0; sub < model_.substeps_per_period; ++sub) substep(in, s);
+  btMultiBody& mb = *engine_->body;
+  for (int i = 0; i < dof(); ++i) {
+    const auto k = static_cast<size_t>(i);
+    s.q[k] = mb.getJointPos(i);
+    s.qd[k] = mb.getJointVel(i);
+    s.qdd[k] = engine_->qdd[k];
+    if (model_.joints[k].kind == JointDriveTrain::Kind::kRigid) {
+      s.phi[k] = s.q[k];  // the encoder reads the motor, which is the link here
+      s.phid[k] = s.qd[k];
+    }
+  }
+  s.step += 1;
+  s.time_ns += model_.period_ns;
+  return flangeOfLoaded();
+}
+
+void ArmPlant::substep(const PlantInput& in, PlantState& s) {
   btMultiBody& mb = *engine_->body;
   const double h = model_.substep;
   const int n = dof();
-  const btVector3 flange_force(in.flange_force[0], in.flange_force[1], in.flange_force[2]);
-  const bool has_force = flange_force.length2() > 0.0;
-  for (int sub = 0; sub < model_.substeps_per_period; ++sub) {
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<size_t>(i);
-      const JointDriveTrain& j = model_.joints[k];
-      // Current loop: first-order lag from the commanded to the actual motor torque.
-      s.motor_torque[k] += (in.motor_torque_target[k] - s.motor_torque[k]) * current_loop_gain_[k];
-      const double q = mb.getJointPos(i), qd = mb.getJointVel(i);
-      const double spring = j.stiffness * (s.phi[k] - q) + j.spring_damping * (s.phid[k] - qd);
-      mb.addJointTorque(i, spring);
-      const MotorSideResult m =
-          stepMotorSide(j, s.phi[k], s.phid[k], s.motor_torque[k], spring, in.brake[k], h);
-      s.phi[k] = m.phi;
-      s.phid[k] = m.phid;
-    }
-    if (has_force) {
-      // The force acts at its point (the flange by default); Bullet applies link forces
-      // at the COM, so the moment of the offset is added as a torque.
-      const int link = in.force_link < 0 ? n - 1 : in.force_link;
-      const Eigen::Vector3d point =
-          in.force_link < 0
-              ? Eigen::Vector3d(model_.robot.flange.translation())
-              : Eigen::Vector3d(in.force_point[0], in.force_point[1], in.force_point[2]);
-      const btVector3 at = mb.localPosToWorld(
-          link, bt(Eigen::Vector3d(point - model_.robot.links[static_cast<size_t>(link)].com)));
-      const btVector3 com = mb.localPosToWorld(link, btVector3(0, 0, 0));
-      mb.addLinkForce(link, flange_force);
-      mb.addLinkTorque(link, (at - com).cross(flange_force));
-    }
-    // Fixed substep h (BULLET-NOTES 4: never stepSimulation's default 1/60 s steps).
-    const btVector3 g = bt(model_.gravity);
-    for (int l = 0; l <= n; ++l) mb.addLinkForce(l, g * mb.getLinkMass(l));
+  for (int i = 0; i < n; ++i) driveJoint(i, in, s);
+  applyExternalForce(in);
+  // Fixed substep h (BULLET-NOTES 4: never stepSimulation's default 1/60 s steps).
+  const btVector3 g = bt(model_.gravity);
+  for (int l = 0; l <= n; ++l) mb.addLinkForce(l, g * mb.getLinkMass(l));
+  if (engine_->rigid.rigid == 0) {
     mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(
         h, engine_->scratch_r, engine_->scratch_v, engine_->scratch_m, false, false, false);
-    mb.stepPositionsMultiDof(h);
-    // Forces and torques added above hold for this substep only (BULLET-NOTES 5).
-    mb.clearForcesAndTorques();
+    for (int i = 0; i < n; ++i) engine_->qdd[static_cast<size_t>(i)] = engine_->abaAcceleration(i);
+  } else {
+    integrateRigid(in);
   }
-  for (int i = 0; i < n; ++i) {
-    s.q[static_cast<size_t>(i)] = mb.getJointPos(i);
-    s.qd[static_cast<size_t>(i)] = mb.getJointVel(i);
+  mb.stepPositionsMultiDof(h);
+  // Forces and torques added above hold for this substep only (BULLET-NOTES 5).
+  mb.clearForcesAndTorques();
+}
+
+// One joint's torque on the link side for this substep; an elastic joint's motor side
+// is stepped here too, on the spring torque at the substep's start.
+void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) {
+  btMultiBody& mb = *engine_->body;
+  const auto k = static_cast<size_t>(i);
+  const JointDriveTrain& j = model_.joints[k];
+  // Current loop: first-order lag from the commanded to the actual motor torque.
+  s.motor_torque[k] += (in.motor_torque_target[k] - s.motor_torque[k]) * current_loop_gain_[k];
+  const double q = mb.getJointPos(i), qd = mb.getJointVel(i);
+  if (j.kind == JointDriveTrain::Kind::kRigid) {
+    mb.addJointTorque(i, j.gear_ratio * s.motor_torque[k]);  // friction: integrateRigid
+  } else {
+    const double spring = j.stiffness * (s.phi[k] - q) + j.spring_damping * (s.phid[k] - qd);
+    mb.addJointTorque(i, spring);
+    const MotorSideResult m = stepMotorSide(j, s.phi[k], s.phid[k], s.motor_torque[k], spring,
+                                            in.brake[k], model_.substep);
+    s.phi[k] = m.phi;
+    s.phid[k] = m.phid;
   }
-  s.step += 1;
-  s.time_ns += static_cast<int64_t>(std::llround(h * 1e9)) * model_.substeps_per_period;
-  return flangeOfLoaded();
+  if (end_stops_[k].active(q)) mb.addJointTorque(i, end_stops_[k].torque(q, qd));
+}
+
+void ArmPlant::applyExternalForce(const PlantInput& in) {
+  const btVector3 flange_force(in.flange_force[0], in.flange_force[1], in.flange_force[2]);
+  if (!(flange_force.length2() > 0.0)) return;
+  btMultiBody& mb = *engine_->body;
+  // The force acts at its point (the flange by default); Bullet applies link forces at
+  // the COM, so the moment of the offset is added as a torque.
+  const int link = in.force_link < 0 ? dof() - 1 : in.force_link;
+  const Eigen::Vector3d point =
+      in.force_link < 0 ? Eigen::Vector3d(model_.robot.flange.translation())
+                        : Eigen::Vector3d(in.force_point[0], in.force_point[1], in.force_point[2]);
+  const btVector3 at = mb.localPosToWorld(
+      link, bt(inBody(link, point - model_.robot.links[static_cast<size_t>(link)].com)));
+  const btVector3 com = mb.localPosToWorld(link, btVector3(0, 0, 0));
+  mb.addLinkForce(link, flange_force);
+  mb.addLinkTorque(link, (at - com).cross(flange_force));
+}
+
+// Bullet's articulated-body step without armature, then the rigid joints' correction
+// (rigid_joints.h) with the columns of M^-1 at the rigid joints.
+void ArmPlant::integrateRigid(const PlantInput& in) {
+  btMultiBody& mb = *engine_->body;
+  Engine& e = *engine_;
+  RigidJointStep& r = e.rigid;
+  mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, e.scratch_r, e.scratch_v,
+                                                          e.scratch_m, false, false, false);
+  for (int i = 0; i < r.joints; ++i) {
+    r.v[static_cast<size_t>(i)] = mb.getJointVel(i);
+    r.a0[static_cast<size_t>(i)] = e.abaAcceleration(i);
+  }
+  for (int c = 0; c < r.rigid; ++c) {
+    const auto u = static_cast<size_t>(c);
+    e.inverseMassColumn(r.index[u]);
+    for (int i = 0; i < r.joints; ++i) r.minv_columns(i, c) = e.delta[static_cast<size_t>(6 + i)];
+    r.brake[u] = in.brake[static_cast<size_t>(r.index[u])];
+  }
+  e.solver.solve(r, e.v_new, e.qdd);
+  for (int i = 0; i < r.joints; ++i) mb.setJointVel(i, e.v_new[static_cast<size_t>(i)]);
 }
 
 JointArray ArmPlant::gravityTorque(const PlantState& s) {
@@ -175,8 +389,8 @@ JointArray ArmPlant::gravityTorque(const PlantState& s) {
   for (int i = 0; i < n; ++i) {
     const auto& j = model_.robot.joints[static_cast<size_t>(i)];
     const auto& l = model_.robot.links[static_cast<size_t>(i)];
-    const Eigen::Vector3d z = eig(mb.localDirToWorld(i, bt(j.axis)));
-    const Eigen::Vector3d p = eig(mb.localPosToWorld(i, bt(Eigen::Vector3d(-l.com))));
+    const Eigen::Vector3d z = eig(mb.localDirToWorld(i, bt(inBody(i, j.axis))));
+    const Eigen::Vector3d p = eig(mb.localPosToWorld(i, bt(inBody(i, Eigen::Vector3d(-l.com)))));
     double t = 0.0;
     for (int k = i; k <= n; ++k) {
       const double m = mb.getLinkMass(k);
@@ -196,7 +410,13 @@ PlantState ArmPlant::equilibrium(const JointArray& q, double payload_kg) {
   const JointArray g = gravityTorque(s);
   for (int i = 0; i < dof(); ++i) {
     const auto k = static_cast<size_t>(i);
-    s.phi[k] = q[k] + g[k] / model_.joints[k].stiffness;
+    const JointDriveTrain& j = model_.joints[k];
+    if (j.kind == JointDriveTrain::Kind::kRigid) {
+      s.phi[k] = q[k];
+      s.motor_torque[k] = g[k] / j.gear_ratio;
+    } else {
+      s.phi[k] = q[k] + g[k] / j.stiffness;
+    }
   }
   return s;
 }
@@ -208,8 +428,7 @@ FlangeTruth ArmPlant::flange(const PlantState& s) {
 
 Eigen::Vector3d ArmPlant::pointOnLink(int link, const Eigen::Vector3d& point_in_link) const {
   return eig(engine_->body->localPosToWorld(
-      link,
-      bt(Eigen::Vector3d(point_in_link - model_.robot.links[static_cast<size_t>(link)].com))));
+      link, bt(inBody(link, point_in_link - model_.robot.links[static_cast<size_t>(link)].com))));
 }
 
 FlangeTruth ArmPlant::flangeOfLoaded() {
@@ -218,13 +437,50 @@ FlangeTruth ArmPlant::flangeOfLoaded() {
   const auto& robot = model_.robot;
   FlangeTruth f;
   f.position = eig(mb.localPosToWorld(
-      last, bt(Eigen::Vector3d(robot.flange.translation() - robot.links.back().com))));
+      last, bt(inBody(last, robot.flange.translation() - robot.links.back().com))));
   Eigen::Matrix3d r;
   for (int c = 0; c < 3; ++c) {
-    r.col(c) = eig(mb.localDirToWorld(last, bt(Eigen::Vector3d(robot.flange.linear().col(c)))));
+    r.col(c) = eig(mb.localDirToWorld(last, bt(inBody(last, robot.flange.linear().col(c)))));
   }
   f.orientation = Eigen::Quaterniond(r).normalized();
   return f;
+}
+
+// From the base outwards in Bullet's link frames (origin at the COM): each pivot is a
+// point of the parent, each link turns about its axis relative to the parent.
+ArmPlant::PointMotion ArmPlant::pointMotion(const PlantState& s, int link,
+                                            const Eigen::Vector3d& point_in_link) {
+  if (link < 0 || link >= dof()) throw std::invalid_argument("pointMotion: no such link");
+  load(s);
+  const btMultiBody& mb = *engine_->body;
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();  // Bullet link frame -> base
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), v = com, a = com, w = com, dw = com;
+  for (int i = 0; i <= link; ++i) {
+    const btMultibodyLink& l = mb.getLink(i);
+    const auto k = static_cast<size_t>(i);
+    rot = rot * eig(l.m_cachedRotParentToThis).transpose();
+    const Eigen::Vector3d next_com = com + rot * eig(l.m_cachedRVector);
+    const Eigen::Vector3d pivot = next_com - rot * eig(l.m_dVector);
+    const Eigen::Vector3d axis = rot * eig(l.getAxisTop(0));
+    const Eigen::Vector3d to_pivot = pivot - com, to_com = next_com - pivot;
+    const Eigen::Vector3d w_next = w + axis * s.qd[k];
+    const Eigen::Vector3d dw_next = dw + axis * s.qdd[k] + w.cross(axis * s.qd[k]);
+    v += w.cross(to_pivot) + w_next.cross(to_com);
+    a += dw.cross(to_pivot) + w.cross(w.cross(to_pivot)) + dw_next.cross(to_com) +
+         w_next.cross(w_next.cross(to_com));
+    w = w_next;
+    dw = dw_next;
+    com = next_com;
+  }
+  const auto k = static_cast<size_t>(link);
+  const Eigen::Vector3d r = rot * inBody(link, point_in_link - model_.robot.links[k].com);
+  PointMotion m;
+  m.position = com + r;
+  m.velocity = v + w.cross(r);
+  m.acceleration = a + dw.cross(r) + w.cross(w.cross(r));
+  const PrincipalAxes& f = engine_->frames[k];
+  m.rotation = f.rotated ? Eigen::Matrix3d(rot * f.axes.transpose()) : rot;
+  return m;
 }
 
 }  // namespace hil::emu

@@ -1,11 +1,13 @@
 #pragma once
 // The emulated arm: Bullet btMultiBody on the link side (double precision, fixed base,
-// fixed substeps), motor sides and springs integrated beside it. A PlantModel plus
-// engine scratch; each step reads a PlantState and writes the next one, so the state
-// is separate and a run is reproducible bit for bit.
+// fixed substeps), motor sides and springs of elastic joints integrated beside it, the
+// rotors of rigid joints as armature (rigid_joints.h), end stops beyond the URDF limits.
+// A PlantModel plus engine scratch; each step reads a PlantState and writes the next
+// one, so the state is separate and a run is reproducible bit for bit.
 #include <Eigen/Geometry>
 #include <memory>
 
+#include "hil/emu/plant/end_stop.h"
 #include "hil/emu/plant/plant_model.h"
 #include "hil/emu/plant/plant_state.h"
 
@@ -21,6 +23,16 @@ struct FlangeTruth {
 
 class ArmPlant {
  public:
+  //! Motion of a point fixed on a link, in the robot base frame.
+  struct PointMotion {
+    Eigen::Vector3d position, velocity, acceleration;  // m, m/s, m/s^2
+    Eigen::Matrix3d rotation;                          // the link's URDF frame -> base
+  };
+
+  // Throws std::invalid_argument for a model it cannot step stably: a message beginning
+  // "joint N:" (1-based) for an elastic joint too stiff for the substep (its coupled
+  // rotor-link mode omega = sqrt(k (1/B + 1/J_link)) at q = 0 and at home, omega h > 0.5)
+  // or an end stop too stiff or too damped for it.
   explicit ArmPlant(PlantModel model);
   ~ArmPlant();
   ArmPlant(const ArmPlant&) = delete;
@@ -33,8 +45,9 @@ class ArmPlant {
   // the flange pose at its end.
   FlangeTruth step(const PlantInput& input, PlantState& state);
 
-  // A state at rest in static equilibrium at link angles q: each motor side is wound up
-  // so that its spring holds the arm (and the payload) against gravity.
+  // A state at rest in static equilibrium at link angles q: each elastic motor side is
+  // wound up so that its spring holds the arm (and the payload) against gravity; each
+  // rigid joint has phi = q and the motor torque that holds it.
   PlantState equilibrium(const JointArray& q, double payload_kg);
 
   // Torque each joint must carry to hold the arm still at the state's link angles.
@@ -44,14 +57,34 @@ class ArmPlant {
   // A point given in link `link`'s URDF frame, in the robot base frame, for the state the
   // last step() or flange() left in the engine.
   Eigen::Vector3d pointOnLink(int link, const Eigen::Vector3d& point_in_link) const;
+  // Position, velocity, acceleration and orientation of a point given in link `link`'s
+  // URDF frame (0-based, the link moved by joint `link`), from the state's q, qd, qdd by
+  // the plant's own kinematics (an accelerometer subtracts gravity from it).
+  PointMotion pointMotion(const PlantState& state, int link, const Eigen::Vector3d& point_in_link);
+
+  // The end stop in use at a joint (N m/rad, N m s/rad): the model's, or derived.
+  double endStopStiffness(int joint) const {
+    return end_stops_[static_cast<size_t>(joint)].stiffness;
+  }
+  double endStopDamping(int joint) const { return end_stops_[static_cast<size_t>(joint)].damping; }
 
  private:
+  void buildBody();
+  void setUpEndStopsAndCheckStability();
+  JointArray linkSideInertia(const JointArray& q);
+  void substep(const PlantInput& in, PlantState& s);
+  void driveJoint(int i, const PlantInput& in, PlantState& s);
+  void applyExternalForce(const PlantInput& in);
+  void integrateRigid(const PlantInput& in);
+  // A vector of link `link`'s URDF frame in its Bullet frame (the principal axes).
+  Eigen::Vector3d inBody(int link, const Eigen::Vector3d& v_in_link) const;
   void load(const PlantState& state);
   FlangeTruth flangeOfLoaded();
   void setPayload(double mass_kg);
 
   PlantModel model_;
   JointArray current_loop_gain_{};  // per substep: 1 - exp(-h / tau), 1 without a lag
+  std::array<EndStop, kMaxJoints> end_stops_{};
   struct Engine;
   std::unique_ptr<Engine> engine_;
   double payload_in_engine_ = -1.0;

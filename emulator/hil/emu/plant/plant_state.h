@@ -13,7 +13,8 @@ using JointArray = std::array<double, kMaxJoints>;
 struct PlantState {
   JointArray q{};             // link angle, rad
   JointArray qd{};            // link velocity, rad/s
-  JointArray phi{};           // motor angle / gear ratio, rad
+  JointArray qdd{};           // link acceleration of the last substep (as integrated), rad/s^2
+  JointArray phi{};           // motor angle / gear ratio, rad (= q for a rigid joint)
   JointArray phid{};          // its velocity
   JointArray motor_torque{};  // actual motor shaft torque after the current loop, N m
   double payload_kg = 0.0;
