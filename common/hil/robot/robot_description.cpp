@@ -2,7 +2,10 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "hil/util/config_error.h"
@@ -19,27 +22,52 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& p) {
   return t;
 }
 
+// The principal moments of a rigid body obey the triangle inequality (each at most the
+// sum of the other two); a flat plate is on the limit, and URDF decimals may round it
+// just past, hence a relative tolerance of 1e-6.
+void checkInertia(const std::string& file, const std::string& key, const Eigen::Matrix3d& i) {
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(i).eigenvalues();
+  const double tol = 1e-6 * std::max(1e-12, m.cwiseAbs().sum());
+  auto moments = [&] {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, " (principal moments %g, %g, %g)", m[0], m[1], m[2]);
+    return std::string(buf);
+  };
+  if (m.minCoeff() < -tol) throw ConfigError(file, key, "not positive semi-definite" + moments());
+  if (m[2] > m[0] + m[1] + tol) {
+    throw ConfigError(
+        file, key,
+        "violates the triangle inequality" + moments() + ": no rigid body has these moments");
+  }
+}
+
 LinkInertia toInertia(const std::string& file, const urdf::Link& link) {
   LinkInertia li;
   if (!link.inertial) return li;  // massless link
   const auto& in = *link.inertial;
   const std::string key = "link[" + link.name + "].inertial";
   if (!std::isfinite(in.mass) || in.mass < 0.0) throw ConfigError(file, key, "mass must be >= 0");
-  double r, p, y;
-  in.origin.rotation.getRPY(r, p, y);
-  if (std::abs(r) + std::abs(p) + std::abs(y) > 1e-12) {
-    throw ConfigError(file, key + ".origin", "rpy must be 0: inertia is given in the link axes");
-  }
-  if (std::abs(in.ixy) + std::abs(in.ixz) + std::abs(in.iyz) > 1e-12) {
-    // Bullet's btMultiBody takes a diagonal inertia in the link frame.
-    throw ConfigError(file, key + ".inertia", "off-diagonal terms must be 0 (principal axes)");
+  for (double v : {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz}) {
+    if (!std::isfinite(v)) throw ConfigError(file, key + ".inertia", "terms must be finite");
   }
   if (in.ixx < 0 || in.iyy < 0 || in.izz < 0) {
     throw ConfigError(file, key + ".inertia", "diagonal terms must be >= 0");
   }
   li.mass = in.mass;
   li.com = Eigen::Vector3d(in.origin.position.x, in.origin.position.y, in.origin.position.z);
-  li.inertia = Eigen::Vector3d(in.ixx, in.iyy, in.izz).asDiagonal();
+  double r, p, y;
+  in.origin.rotation.getRPY(r, p, y);
+  const bool diagonal = in.ixy == 0.0 && in.ixz == 0.0 && in.iyz == 0.0;
+  if (diagonal && r == 0.0 && p == 0.0 && y == 0.0) {
+    li.inertia = Eigen::Vector3d(in.ixx, in.iyy, in.izz).asDiagonal();
+  } else {
+    // Symmetric by construction; given in the inertial frame, rotated into the link's.
+    Eigen::Matrix3d t;
+    t << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    const Eigen::Matrix3d rot = toIsometry(in.origin).linear();
+    li.inertia = rot * t * rot.transpose();
+  }
+  checkInertia(file, key + ".inertia", li.inertia);
   return li;
 }
 
