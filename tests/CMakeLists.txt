@@ -9,6 +9,7 @@ add_executable(hil_unit_tests
   unit/test_drive_and_encoder.cpp
   unit/test_tracker.cpp
   unit/test_plant_physics.cpp
+  unit/test_rigid_joints.cpp
   unit/test_emulator_core.cpp
   unit/test_config_errors.cpp
   unit/test_contour_error.cpp
