@@ -4,21 +4,17 @@
 // the articulated-body step of the link side, which knows none of them.
 //
 // Why this way: btMultiBody has no armature term, and adding the rotor to the child
-// link's inertia is wrong (it changes the parents' entries of M too). With the columns
-// of M^-1 at the rigid joints S (one calcAccelerationDeltasMultiDof call each) the exact
-// solution of (M + B) qdd = tau - C - G is a correction of Bullet's free acceleration
-// a0 = M^-1 (tau - C - G) by generalized impulses p on S alone:
-//   v_new = v + h a0 + W_:S p,   W = M^-1.
-// On S, with E = W_SS^-1 (the effective mass there, the other joints free) and the
-// velocity change du = v_new_S - v_S:
+// link's inertia is wrong (it changes the parents' entries of M too). The exact solution
+// of (M + B) qdd = tau - C - G is Bullet's free acceleration a0 = M^-1 (tau - C - G)
+// corrected by impulses p on the rigid joints S: v_new = v + h a0 + W_:S p, W = M^-1,
+// whose columns at S cost one calcAccelerationDeltasMultiDof each (cheap for n <= 8).
+// On S, with E = W_SS^-1 and du = v_new_S - v_S:
 //   (E + B + h D) du = h (E a0_S - D v_S) + p_f,
-// where p_f is the friction and brake impulse, |p_f,i| <= h tau_c,i (unbounded for a
-// brake), opposing the new velocity, and v_new_i = 0 while it is below the bound. That is
-// a small convex problem (r <= 8); Gauss-Seidel sweeps over the joints solve it (each a
-// scalar stick/slip as in motor_side.h, so a joint below its Coulomb level sticks at
-// exactly zero), and a final exact solve on the active set they found removes the
-// sweeps' residual. Solving for du rather than v_new keeps qdd = du / h free of the
-// cancellation of v_new - v.
+// p_f the friction and brake impulse: |p_f,i| <= h tau_c,i (unbounded for a brake), and
+// zero velocity while inside that bound. Gauss-Seidel sweeps solve this small convex
+// problem (each joint a stick/slip as in motor_side.h, so sticking is exactly zero); an
+// exact solve on the active set they found removes their residual. Solving for du, not
+// v_new, keeps qdd = du / h free of the cancellation in v_new - v.
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
@@ -56,13 +52,15 @@ class RigidJointSolver {
   void sweep(const RigidJointStep& step);
   void polish(const RigidJointStep& step);
 
+  // Scratch, sized for kMaxJoints so that nothing is allocated.
   Matrix effective_mass_;  // E = W_SS^-1
   Matrix k_;               // E + B + h D
   Vector v_s_;             // v on S
-  Vector g_, du_, scratch_;
-  Matrix sub_;
+  Vector g_;               // h (E a0_S - D v_S)
+  Vector du_, scratch_;
+  Matrix sub_;  // W_SS, then the free joints' block of k_
   Vector sub_b_;
-  std::array<int, kMaxJoints> free_{};
+  std::array<int, kMaxJoints> free_{};  // the joints that slide
   Eigen::LLT<Matrix> llt_;
 };
 
