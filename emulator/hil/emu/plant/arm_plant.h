@@ -32,7 +32,8 @@ class ArmPlant {
   // Throws std::invalid_argument for a model it cannot step stably: a message beginning
   // "joint N:" (1-based) for an elastic joint too stiff for the substep (its coupled
   // rotor-link mode omega = sqrt(k (1/B + 1/J_link)) at q = 0 and at home, omega h > 0.5)
-  // or an end stop too stiff or too damped for it.
+  // or an end stop too stiff or too damped for it; "plant: ..." for a period_ns that is
+  // not substep x substeps_per_period; "link ...:" for a negative principal moment.
   explicit ArmPlant(PlantModel model);
   ~ArmPlant();
   ArmPlant(const ArmPlant&) = delete;
