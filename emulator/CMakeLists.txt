@@ -6,6 +6,7 @@ add_library(hil_emulator_core STATIC
   hil/emu/config/as_built.cpp
   hil/emu/config/config_shapes.cpp
   hil/emu/plant/arm_plant.cpp
+  hil/emu/plant/rigid_joints.cpp
   hil/emu/sensors/tracker.cpp
   hil/emu/sensors/sensor_factory.cpp
   hil/emu/faults/sensor_fault_stage.cpp
