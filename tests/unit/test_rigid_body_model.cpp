@@ -1,8 +1,10 @@
 // The controller's Newton-Euler model against analytic identities, and against the
-// emulator's (independent, Bullet-based) gravity torque for the same nominal robot.
+// emulator's (independent, Bullet-based) gravity torque for the same nominal robot; its
+// flange Jacobian against finite differences of the flange pose.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/emu/config/emulator_config.h"
@@ -14,6 +16,7 @@ namespace hil {
 namespace {
 
 const std::string kUrdf = std::string(HIL_SOURCE_DIR) + "/configs/robots/dobdpf_5dof.urdf";
+const std::string kPlanarUrdf = std::string(HIL_SOURCE_DIR) + "/configs/robots/planar_2link.urdf";
 
 double potentialEnergy(const RobotDescription& d, const ctl::JointVector& q) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -94,6 +97,65 @@ TEST(RigidBodyModel, AgreesWithTheEmulatorPlantOnGravityAndFlangePose) {
     for (int i = 0; i < 5; ++i) EXPECT_NEAR(g[static_cast<size_t>(i)], gm(i), 1e-9);
     EXPECT_LT((plant.flange(s).position - m.flangePose(q).translation()).norm(), 1e-12);
   }
+}
+
+// Worst difference between the Jacobian and central differences of the flange pose (the
+// angular rows from the rotation R(q + h e_i) R(q - h e_i)^T as a rotation vector).
+double worstJacobianError(const RobotDescription& d, uint64_t seed) {
+  const ctl::RigidBodyModel m(d);
+  const int n = m.dof();
+  Rng rng(seed);
+  double worst = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    ctl::JointVector q(n);
+    for (int i = 0; i < n; ++i)
+      q(i) = m.lowerLimits()(i) + (m.upperLimits()(i) - m.lowerLimits()(i)) * rng.uniform();
+    const ctl::FlangeJacobian j = m.flangeJacobian(q);
+    EXPECT_EQ(j.cols(), n);
+    const double h = 1e-6;
+    for (int i = 0; i < n; ++i) {
+      ctl::JointVector a = q, b = q;
+      a(i) += h;
+      b(i) -= h;
+      const Eigen::Isometry3d ta = m.flangePose(a), tb = m.flangePose(b);
+      const Eigen::AngleAxisd turn(ta.linear() * tb.linear().transpose());
+      Eigen::Matrix<double, 6, 1> fd;
+      fd << (ta.translation() - tb.translation()) / (2 * h), turn.angle() * turn.axis() / (2 * h);
+      worst = std::max(worst, (j.col(i) - fd).cwiseAbs().maxCoeff());
+    }
+  }
+  return worst;
+}
+
+TEST(RigidBodyModel, FlangeJacobianIsTheDerivativeOfTheFlangePoseOnBothArms) {
+  EXPECT_LT(worstJacobianError(loadRobotDescription(kUrdf), 4), 1e-8);
+  EXPECT_LT(worstJacobianError(loadRobotDescription(kPlanarUrdf), 5), 1e-8);
+}
+
+TEST(RigidBodyModel, PoseWithJacobianIsThePoseAlone) {
+  const ctl::RigidBodyModel m(loadRobotDescription(kUrdf));
+  Rng rng(6);
+  for (int trial = 0; trial < 20; ++trial) {
+    const ctl::JointVector q = randomQ(rng);
+    ctl::FlangeJacobian j;
+    const Eigen::Isometry3d both = m.flangePose(q, j), alone = m.flangePose(q);
+    EXPECT_LT((both.matrix() - alone.matrix()).norm(), 1e-15);
+    EXPECT_LT((j - m.flangeJacobian(q)).norm(), 1e-15);
+  }
+}
+
+TEST(RigidBodyModel, JointLimitsAndReachComeFromTheUrdf) {
+  const RobotDescription d = loadRobotDescription(kPlanarUrdf);
+  const ctl::RigidBodyModel m(d);
+  ASSERT_EQ(m.lowerLimits().size(), 2);
+  ASSERT_EQ(m.upperLimits().size(), 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(m.lowerLimits()(i), d.joints[static_cast<size_t>(i)].lower);
+    EXPECT_EQ(m.upperLimits()(i), d.joints[static_cast<size_t>(i)].upper);
+  }
+  // l1 + l2; the stretched arm's flange is exactly that far from joint 1.
+  EXPECT_NEAR(m.reach(), 0.5, 1e-12);
+  EXPECT_NEAR(m.flangePose(ctl::JointVector::Zero(2)).translation().norm(), m.reach(), 1e-12);
 }
 
 }  // namespace

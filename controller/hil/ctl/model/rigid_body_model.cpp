@@ -7,10 +7,14 @@ namespace hil::ctl {
 RigidBodyModel::RigidBodyModel(const RobotDescription& d, const Eigen::Vector3d& gravity)
     : dof_(static_cast<int>(d.dof())), flange_(d.flange), gravity_(gravity) {
   if (dof_ > kMaxJoints) throw std::invalid_argument("too many joints for the controller");
+  lower_.resize(dof_);
+  upper_.resize(dof_);
   for (int i = 0; i < dof_; ++i) {
     const auto& j = d.joints[static_cast<size_t>(i)];
     const auto& l = d.links[static_cast<size_t>(i)];
     links_[static_cast<size_t>(i)] = {j.origin, j.axis, l.mass, l.com, l.inertia};
+    lower_(i) = j.lower;
+    upper_(i) = j.upper;
   }
 }
 
@@ -74,6 +78,41 @@ Eigen::Isometry3d RigidBodyModel::flangePose(const JointVector& q) const {
     t = t * L.origin * Eigen::AngleAxisd(q(i), L.axis);
   }
   return t * flange_;
+}
+
+double RigidBodyModel::reach() const {
+  double r = flange_.translation().norm();
+  for (int i = 1; i < dof_; ++i) r += links_[static_cast<size_t>(i)].origin.translation().norm();
+  return r;
+}
+
+FlangeJacobian RigidBodyModel::flangeJacobian(const JointVector& q) const {
+  FlangeJacobian jacobian;
+  flangePose(q, jacobian);
+  return jacobian;
+}
+
+Eigen::Isometry3d RigidBodyModel::flangePose(const JointVector& q, FlangeJacobian& jacobian) const {
+  // Joint i turns everything beyond it about the axis z_i through its origin p_i:
+  // v = z_i x (p_flange - p_i), w = z_i per unit rate.
+  std::array<Eigen::Vector3d, kMaxJoints> p, z;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < dof_; ++i) {
+    const auto k = static_cast<size_t>(i);
+    const Link& L = links_[k];
+    t = t * L.origin;
+    p[k] = t.translation();
+    z[k] = t.linear() * L.axis;
+    t = t * Eigen::AngleAxisd(q(i), L.axis);
+  }
+  t = t * flange_;
+  jacobian.resize(6, dof_);
+  for (int i = 0; i < dof_; ++i) {
+    const auto k = static_cast<size_t>(i);
+    jacobian.col(i).head<3>() = z[k].cross(t.translation() - p[k]);
+    jacobian.col(i).tail<3>() = z[k];
+  }
+  return t;
 }
 
 }  // namespace hil::ctl

@@ -10,6 +10,11 @@
 
 namespace hil::ctl {
 
+// The flange's geometric Jacobian in the robot base frame, one column per joint: rows 0-2
+// the flange origin's linear velocity [m/s per rad/s], rows 3-5 its angular velocity
+// [rad/s per rad/s]. Fixed maximum size, so it lives on the stack.
+using FlangeJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxJoints>;
+
 class RigidBodyModel {
  public:
   explicit RigidBodyModel(const RobotDescription& description,
@@ -19,7 +24,18 @@ class RigidBodyModel {
   JointVector inverseDynamics(const JointVector& q, const JointVector& qd,
                               const JointVector& qdd) const;
   JointVector gravityTorque(const JointVector& q) const;
+  //! The flange pose in the robot base frame at joint angles q [rad].
   Eigen::Isometry3d flangePose(const JointVector& q) const;
+  //! The flange's geometric Jacobian at q, in the base frame.
+  FlangeJacobian flangeJacobian(const JointVector& q) const;
+  //! Pose and Jacobian from one pass over the chain (what an IK iteration needs).
+  Eigen::Isometry3d flangePose(const JointVector& q, FlangeJacobian& jacobian) const;
+  //! The URDF's joint limits. Unit: [rad].
+  const JointVector& lowerLimits() const { return lower_; }
+  const JointVector& upperLimits() const { return upper_; }
+  //! Sum of the distances from joint to joint and on to the flange: the flange is never
+  //! farther than this from joint 1. Unit: [m].
+  double reach() const;
 
  private:
   struct Link {
@@ -33,6 +49,7 @@ class RigidBodyModel {
   std::array<Link, kMaxJoints> links_{};
   Eigen::Isometry3d flange_;
   Eigen::Vector3d gravity_;
+  JointVector lower_, upper_;
 };
 
 }  // namespace hil::ctl
