@@ -2,6 +2,7 @@
 add_library(hil_controller_core STATIC
   hil/ctl/model/dh_kinematics.cpp
   hil/ctl/model/rigid_body_model.cpp
+  hil/ctl/kinematics/numeric_ik.cpp
   hil/ctl/trajectory/velocity_profiler.cpp
   hil/ctl/trajectory/path_program.cpp
   hil/ctl/control/semi_closed_loop.cpp

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(hil_unit_tests
   unit/test_kinematics.cpp
   unit/test_rigid_body_model.cpp
+  unit/test_numeric_ik.cpp
   unit/test_velocity_profiler.cpp
   unit/test_path_program.cpp
   unit/test_drive_and_encoder.cpp
