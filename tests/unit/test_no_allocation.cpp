@@ -1,12 +1,17 @@
 // The cyclic path allocates nothing: command decode and validation, one emulator
 // period (drives, Bullet plant, sensors, truth history), feedback encode, and the
-// controller's decode, DOB, DPF, law update and command encode. operator new is counted.
+// controller's decode, DOB, DPF, law update and command encode; nor does the numeric IK
+// the tracker-fed laws call in the cycle. operator new is counted.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
+// dh_kinematics.h still defines an IkStatus of its own in hil::ctl (PaperIk is not an
+// InverseKinematics yet); it is renamed in this file so that numeric_ik.h fits beside it.
+// Drop the two macro lines when PaperIk returns the interface's enum.
+#define IkStatus PaperIkStatus
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/control/disturbance_observer.h"
 #include "hil/ctl/control/dual_position_feedback.h"
@@ -17,6 +22,10 @@
 #include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/wire/drive_codec.h"
+#undef IkStatus
+
+#include "hil/ctl/kinematics/numeric_ik.h"
+#include "hil/robot/robot_description.h"
 
 // The replaced operators pair malloc with free; GCC cannot see that they replace the
 // global ones and warns about the pairing.
@@ -25,7 +34,17 @@
 namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
+// Eigen takes its heap from malloc, not operator new: counted apart, for the tests that
+// ask (the IK's fixed-size Eigen types must really stay off the heap).
+std::atomic<long> g_mallocs{0};
+std::atomic<bool> g_counting_malloc{false};
 }  // namespace
+
+extern "C" void* __libc_malloc(std::size_t n);
+extern "C" void* malloc(std::size_t n) noexcept {
+  if (g_counting_malloc.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+  return __libc_malloc(n);
+}
 
 void* operator new(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
@@ -163,6 +182,51 @@ TEST(NoAllocation, CyclicPathOfEmulatorAndControllerAllocatesNothing) {
   EXPECT_EQ(g_allocations.load(), 0) << "allocations in 2000 cycles";
   EXPECT_GT(tracker_samples, 400);  // 250 Hz: the IK path ran
   EXPECT_TRUE(core.drivesEnabled());
+}
+
+TEST(NoAllocation, TheMallocCounterSeesEigensHeap) {
+  g_mallocs = 0;
+  g_counting_malloc = true;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Random(20, 20);
+  g_counting_malloc = false;
+  EXPECT_GT(m.squaredNorm(), 0.0);
+  EXPECT_GE(g_mallocs.load(), 1);
+}
+
+TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
+  const std::string src = HIL_SOURCE_DIR;
+  const ctl::RigidBodyModel arm(loadRobotDescription(src + "/configs/robots/dobdpf_5dof.urdf"));
+  const ctl::RigidBodyModel planar(loadRobotDescription(src + "/configs/robots/planar_2link.urdf"));
+  const ctl::NumericIk ik(arm, ctl::IkTask::kPositionAndDirection);
+  const ctl::NumericIk ik_planar(planar, ctl::IkTask::kPosition);
+  const auto emu_cfg = emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml");
+  ctl::JointVector home(5), q(5), q2(2), stretched(2);
+  for (int i = 0; i < 5; ++i) home(i) = emu_cfg.home[static_cast<size_t>(i)];
+  stretched << std::atan2(0.1, 0.3), 0.0;
+  int solved = 0, refused = 0;
+  auto count = [&](ctl::IkStatus s) { s == ctl::IkStatus::kOk ? ++solved : ++refused; };
+  g_allocations = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  g_counting_malloc = true;
+  // The paper's circle as the cycle tracks it, then a cold start, an unreachable target,
+  // and on the 2-link arm a target behind its elbow limit and one from a singular seed.
+  ctl::JointVector seed = home;
+  for (int k = 0; k <= 1000; ++k) {
+    const double a = 2 * M_PI * k / 1000.0;
+    count(ik.solve({Eigen::Vector3d(0.4 + 0.1 * std::cos(a), 0.1 * std::sin(a), 0.2)}, seed, q));
+    seed = q;
+  }
+  count(ik.solve({Eigen::Vector3d(0.3, 0.0, 0.2)}, home, q));
+  count(ik.solve({Eigen::Vector3d(1.5, 0.0, 0.2)}, home, q));
+  count(ik_planar.solve({Eigen::Vector3d(0.03, 0.0, 0.0)}, stretched, q2));
+  count(ik_planar.solve({Eigen::Vector3d(0.3, 0.0, 0.1)}, stretched, q2));
+  g_counting = false;
+  g_counting_malloc = false;
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new in 1005 solves";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 1005 solves";
+  EXPECT_EQ(solved, 1003);  // the paths above ran: the circle, the cold start, the escape
+  EXPECT_EQ(refused, 2);
 }
 
 }  // namespace
