@@ -19,6 +19,12 @@ enum class IkTask {
 // The task by its config name, `position` or `position_and_direction`; nullopt otherwise.
 std::optional<IkTask> ikTaskFromName(std::string_view name);
 
+// The tolerances lie far below what any sensor resolves (a 20-bit encoder through 100:1
+// is 4e-8 m at 0.7 m) and far above the forward kinematics' rounding (1e-16 m); near a
+// solution Gauss-Newton squares the error per iteration, so they cost at most one more
+// than 1e-6 would. Cold solves from seeds a radian or more away take up to about 25
+// iterations; 50 bound a solve at about 0.25 ms (5 us per iteration on this project's
+// 2-core host), a quarter of the 1 kHz period.
 struct NumericIkOptions {
   //! Converged when the flange origin is this close to the target. Unit: [m].
   double position_tolerance_m = 1e-10;
@@ -31,7 +37,11 @@ struct NumericIkOptions {
   //! arm would cross to another branch) and grows back to this. Unit: [rad].
   double max_step_rad = 0.2;
   //! Smallest task singular value below which damping starts, and the damping at a
-  //! singularity, as fractions of the arm's reach (so one setting fits any arm).
+  //! singularity, as fractions of the arm's reach (so one setting fits any arm). 2 % of
+  //! the reach is well below the smallest singular value along the papers' paths
+  //! (16 % on table 1's move and circle, 29 % on the 2-link arm's cosine path), so the
+  //! damping stays out of their way; at a singularity it bounds the step to
+  //! 1 / (2 lambda) = 25 / reach rad per metre of error.
   double singular_region = 0.02;
   double max_damping = 0.02;
 };
