@@ -66,7 +66,7 @@ class DobDpfArm : public ::testing::Test {
   // the interpolator of the NC kernel, before the joint-space profiler.
   std::vector<CartesianTarget> table1Targets() const {
     const PathProgram program = loadProgram(kSrc + "/configs/experiments/table1.yaml");
-    const Plan plan = planProgram(program, kin, paper, home, 100, 1e-3);
+    const Plan plan = planProgram(program, kin, paper, home, cfg.profiler_samples, 1e-3);
     std::vector<CartesianTarget> targets;
     for (const ReferenceSample& s : plan.samples)
       targets.push_back({s.cartesian, program.segments[static_cast<size_t>(s.segment)].tool_dir});
