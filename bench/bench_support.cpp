@@ -7,10 +7,10 @@
 #include <zmq.hpp>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/run/drive_scaling.h"
 #include "hil/ctl/drive/drive_client.h"
 #include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/model/rigid_body_model.h"
+#include "hil/ctl/run/drive_scaling.h"
 #include "hil/net/session_client.h"
 
 namespace hil::bench {
@@ -111,7 +111,8 @@ ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
     // In realtime the feedback of a period comes whether or not we sent: wait for the
     // one that follows our command.
     do {
-      if (drive.receive(fb, err, std::chrono::milliseconds(2000)) != ctl::ReceiveStatus::kFeedback) {
+      if (drive.receive(fb, err, std::chrono::milliseconds(2000)) !=
+          ctl::ReceiveStatus::kFeedback) {
         throw std::runtime_error("feedback lost: " + err.message);
       }
     } while (realtime && fb.sequence < cmd.sequence);

@@ -165,9 +165,9 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     writeContour(stem + "-contour.csv", from_truth);
     CaseResult cr{c.controller, c.payload_kg, stats(from_truth), {}, stem};
     if (cal) {
-      const std::vector<ContourPoint> from_tracker = trackerContour(
-          readControllerLog(stem + ".csv"), w, cal->calibration, cal_spec->flange_tracker,
-          cal_spec->t1_in_flange);
+      const std::vector<ContourPoint> from_tracker =
+          trackerContour(readControllerLog(stem + ".csv"), w, cal->calibration,
+                         cal_spec->flange_tracker, cal_spec->t1_in_flange);
       writeContour(stem + "-tracker-contour.csv", from_tracker);
       cr.tracker_mm = stats(from_tracker);
     }

@@ -109,10 +109,12 @@ ControllerLog readControllerLog(const std::string& path) {
   };
   ControllerLog log;
   log.file = path;
-  while (log.joints < kMaxJoints && col.count(log::jointColumn("q_motor", log.joints))) ++log.joints;
+  while (log.joints < kMaxJoints && col.count(log::jointColumn("q_motor", log.joints)))
+    ++log.joints;
   const size_t c_time = need("time_ns"), c_seg = need("segment"), c_x = need("x_ref");
   std::array<size_t, kMaxJoints> c_t{};
-  for (int j = 0; j < log.joints; ++j) c_t[static_cast<size_t>(j)] = need(log::jointColumn("tau_cmd", j));
+  for (int j = 0; j < log.joints; ++j)
+    c_t[static_cast<size_t>(j)] = need(log::jointColumn("tau_cmd", j));
   const std::vector<SensorColumns> sensors = sensorColumns(header);
   for (size_t line_no = 2; std::getline(in, line); ++line_no) {
     const std::vector<std::string> cells = split(line);

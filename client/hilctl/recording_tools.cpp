@@ -7,12 +7,12 @@
 #include <stdexcept>
 #include <zmq.hpp>
 
+#include "hil/log/controller_log_columns.h"
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 #include "hil/wire/drive_convert.h"
 #include "hilctl/private_daemon.h"
-#include "hil/log/controller_log_columns.h"
 #include "hilctl/recording_reader.h"
 
 namespace hil::client {

@@ -63,7 +63,11 @@ void driveFeedback(const uint8_t* data, size_t size) {
   const auto kind = codec.decodeEmulatorMessage(data, size, f, h, e);
   if (kind == hil::EmulatorMessageKind::kFeedback) {
     require(f.joint_count >= 0 && f.joint_count <= hil::kMaxJoints);
-    require(f.worktable_count >= 0 && f.worktable_count <= hil::kMaxWorktableTrackers);
+    require(f.sensor_count >= 0 && f.sensor_count <= hil::kMaxSensors);
+    for (int i = 0; i < f.sensor_count; ++i) {
+      const auto& s = f.sensors[static_cast<size_t>(i)];
+      require(s.value_count >= 0 && s.value_count <= hil::kMaxSensorValues);
+    }
   }
   if (kind == hil::EmulatorMessageKind::kInvalid) require(e.code != hil::ErrorCode::kUnspecified);
 }

@@ -50,15 +50,22 @@ int main(int argc, char** argv) {
   hil::DriveFeedbackFrame f;
   f.sequence = 3;
   f.joint_count = 5;
-  f.tracker.valid = true;
-  f.worktable_count = 3;
+  f.sensor_count = 2;
+  f.sensors[0] = {true, 4'000'000, 7, {0.1, 0.2, 0.3, 1.0, 0.0, 0.0, 0.0}};
+  f.sensors[1] = {true, 5'000'000, 1, {-2e-5}};
   f.fault_word = 1;
-  f.probe.valid = true;
   b = codec.encodeFeedback(f);
   write(dir, 1, b.data(), b.size());
   hil::HandshakeInfo h;
   h.robot_name = "seed";
   h.joints.resize(5);
+  h.sensors.push_back({"tracker",
+                       "t1",
+                       "flange",
+                       "station",
+                       250.0,
+                       {"x", "y", "z", "qw", "qx", "qy", "qz"},
+                       {"m", "m", "m", "1", "1", "1", "1"}});
   b = codec.encodeHandshake(h);
   write(dir, 1, b.data(), b.size());
   b = codec.encodeError({hil::ErrorCode::kOutOfRange, "seed"});

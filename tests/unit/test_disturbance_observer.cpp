@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/control/dob_dpf_law.h"
-#include "hil/ctl/control/semi_closed_loop_config.h"
 #include "hil/ctl/control/disturbance_observer.h"
+#include "hil/ctl/control/dob_dpf_law.h"
 #include "hil/ctl/control/dual_position_feedback.h"
 #include "hil/ctl/control/semi_closed_loop.h"
+#include "hil/ctl/control/semi_closed_loop_config.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
 #include "hil/emu/server/emulator_core.h"

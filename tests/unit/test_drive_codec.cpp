@@ -57,9 +57,15 @@ TEST(DriveCodec, TheHandshakeDescribesTheSensorsInTheirOrder) {
   h.robot_name = "arm";
   h.joints.push_back({"j1", 4096, 50.0, 1.2, 10.0});
   h.fault_word = fault_bit::kWatchdog;
-  h.sensors.push_back({"tracker", "t1", "flange", "station", 250.0,
-                       {"x", "y", "z", "qw", "qx", "qy", "qz"}, {"m", "m", "m", "1", "1", "1", "1"}});
-  h.sensors.push_back({"accelerometer", "tip", "link2", "sensor", 100.0, {"x", "z"}, {"m/s^2", "m/s^2"}});
+  h.sensors.push_back({"tracker",
+                       "t1",
+                       "flange",
+                       "station",
+                       250.0,
+                       {"x", "y", "z", "qw", "qx", "qy", "qz"},
+                       {"m", "m", "m", "1", "1", "1", "1"}});
+  h.sensors.push_back(
+      {"accelerometer", "tip", "link2", "sensor", 100.0, {"x", "z"}, {"m/s^2", "m/s^2"}});
   const auto bytes = emulator.encodeHandshake(h);
   HandshakeInfo out;
   DriveFeedbackFrame f;

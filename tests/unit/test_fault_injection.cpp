@@ -334,8 +334,7 @@ TEST(FaultInjection, TrackerOcclusionStaleNoiseAndOffset) {
   // Stale: T2 repeats the sample it had at the onset (old time stamp, still valid).
   EXPECT_TRUE(b[240].sensors[1].valid);
   EXPECT_EQ(b[240].sensors[1].sample_time_ns, b[200].sensors[1].sample_time_ns);
-  EXPECT_LT(b[240].sensors[1].sample_time_ns,
-            a[240].sensors[1].sample_time_ns - 30 * kPeriodNs);
+  EXPECT_LT(b[240].sensors[1].sample_time_ns, a[240].sensors[1].sample_time_ns - 30 * kPeriodNs);
   // Offset: every tracker, exactly.
   EXPECT_NEAR(b[320].sensors[0].values[0] - a[320].sensors[0].values[0], 0.01, 1e-12);
   EXPECT_NEAR(b[320].sensors[3].values[2] - a[320].sensors[3].values[2], -0.002, 1e-12);

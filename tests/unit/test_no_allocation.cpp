@@ -11,14 +11,14 @@
 #include "core_drive_link.h"
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/drive/joint_angles.h"
+#include "hil/ctl/kinematics/numeric_ik.h"
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
-#include "hil/wire/drive_codec.h"
-#include "hil/ctl/kinematics/numeric_ik.h"
 #include "hil/robot/robot_description.h"
+#include "hil/wire/drive_codec.h"
 
 // The replaced operators pair malloc with free; GCC cannot see that they replace the
 // global ones and warns about the pairing.

@@ -1,8 +1,8 @@
 // The NC kernel's plan: interpolator + IK + profiler, checked with forward kinematics.
 #include <gtest/gtest.h>
 
-#include "hil/ctl/config/controller_config.h"
 #include "dobdpf_kinematics.h"
+#include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/trajectory/path_program.h"
 
 namespace hil::ctl {

@@ -75,7 +75,8 @@ TEST(Tracker, FixedTrackersComeWithEachSampleInTheStationFrame) {
   const std::array<Eigen::Vector3d, 3> table{Eigen::Vector3d(0.2, 0, 0), Eigen::Vector3d(0.6, 0, 0),
                                              Eigen::Vector3d(0.2, 0.4, 0)};
   p = withT1(p);
-  for (int i = 0; i < 3; ++i) p.bodies.push_back({"t" + std::to_string(i + 2), false, table[static_cast<size_t>(i)]});
+  for (int i = 0; i < 3; ++i)
+    p.bodies.push_back({"t" + std::to_string(i + 2), false, table[static_cast<size_t>(i)]});
   Tracker t(p);
   for (int64_t k = 0; k <= 8; ++k) {
     t.update(k * 1'000'000, Eigen::Vector3d(0.3, 0.1, 0.2), Eigen::Quaterniond::Identity());

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "hil/ctl/config/controller_config.h"
 #include "dobdpf_kinematics.h"
+#include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/kinematics/paper_ik.h"
 #include "hil/ctl/sensing/tracker_joint_sensor.h"
 #include "hil/util/rng.h"

@@ -45,9 +45,12 @@ void toProto(const SensorInfo& s, v1::SensorInfo* w) {
 }
 
 SensorInfo fromProto(const v1::SensorInfo& w) {
-  return {w.kind(),    w.name(),
-          w.mounted_on(), w.frame(),
-          w.rate_hz(), {w.channels().begin(), w.channels().end()},
+  return {w.kind(),
+          w.name(),
+          w.mounted_on(),
+          w.frame(),
+          w.rate_hz(),
+          {w.channels().begin(), w.channels().end()},
           {w.units().begin(), w.units().end()}};
 }
 
@@ -78,8 +81,8 @@ bool fromProto(const v1::DriveFeedback& fb, DriveFeedbackFrame& f, WireError& er
   }
   for (const auto& s : fb.sensors()) {
     if (s.values_size() > kMaxSensorValues) {
-      error = {ErrorCode::kOutOfRange, "a sensor sample carries more values than " +
-                                           std::to_string(kMaxSensorValues)};
+      error = {ErrorCode::kOutOfRange,
+               "a sensor sample carries more values than " + std::to_string(kMaxSensorValues)};
       return false;
     }
   }

@@ -66,11 +66,11 @@ struct DriveFeedbackFrame {
 
 // What the handshake says of a sensor.
 struct SensorInfo {
-  std::string kind;       // tracker, probe, accelerometer
-  std::string name;       // unique in the scenario: t1, probe, tip
-  std::string mounted_on; // a URDF link, "flange", or "world"
-  std::string frame;      // the frame its values are in: "station", "sensor", ...
-  double rate_hz = 0.0;   // samples per second (0: every period)
+  std::string kind;                   // tracker, probe, accelerometer
+  std::string name;                   // unique in the scenario: t1, probe, tip
+  std::string mounted_on;             // a URDF link, "flange", or "world"
+  std::string frame;                  // the frame its values are in: "station", "sensor", ...
+  double rate_hz = 0.0;               // samples per second (0: every period)
   std::vector<std::string> channels;  // one name per value
   std::vector<std::string> units;     // one unit per value
 };
@@ -95,7 +95,7 @@ struct HandshakeInfo {
   int64_t control_period_ns = 1'000'000;
   TimingMode timing_mode = TimingMode::kLockstep;
   uint32_t watchdog_periods = 0;
-  uint32_t fault_word = 0;  // fault_bit latched now: a new controller must reset them
+  uint32_t fault_word = 0;          // fault_bit latched now: a new controller must reset them
   std::vector<SensorInfo> sensors;  // what DriveFeedbackFrame::sensors holds, in order
 };
 

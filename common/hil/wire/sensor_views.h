@@ -32,8 +32,9 @@ inline SensorSample sampleOf(const TrackerFrame& t) {
   s.valid = t.valid;
   s.sample_time_ns = t.sample_time_ns;
   s.value_count = 7;
-  s.values = {t.position_m[0], t.position_m[1], t.position_m[2], t.orientation_wxyz[0],
-              t.orientation_wxyz[1], t.orientation_wxyz[2], t.orientation_wxyz[3]};
+  s.values = {t.position_m[0],       t.position_m[1],       t.position_m[2],
+              t.orientation_wxyz[0], t.orientation_wxyz[1], t.orientation_wxyz[2],
+              t.orientation_wxyz[3]};
   return s;
 }
 

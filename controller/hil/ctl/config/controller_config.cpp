@@ -1,6 +1,7 @@
 #include "hil/ctl/config/controller_config.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "hil/ctl/control/law_factory.h"
 #include "hil/ctl/kinematics/paper_ik.h"
@@ -14,7 +15,6 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, 
   const auto v = r.numbers(key, 3, -lim, lim);
   return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
 }
-
 
 // `kinematics:` - the DOB-DPF paper's closed form on its DH table (solver: paper).
 KinematicsBuilder readKinematics(const YamlReader& kin, size_t n) {
@@ -53,12 +53,17 @@ void readLimits(const YamlReader& l, ControllerConfig& c) {
   c.max_following_error_rad = l.number("max_following_error_rad", 1e-5, 10.0, 0.2);
 }
 
-void checkOverridesTaken(const YamlReader& root, const LawOverrides& o, const std::string& law) {
+// A setting for another law is not an error (an experiment passes its calibration to
+// every controller it runs), but it is said.
+void reportUnusedOverrides(const LawOverrides& o, const std::string& law) {
   if (o.dpf_tau_s > 0.0 && !o.dpf_tau_taken) {
-    root.fail("law", "--dpf-tau was given, but law '" + law + "' has no DPF filter");
+    std::fprintf(stderr, "hil-controller: --dpf-tau ignored: law '%s' has no DPF filter\n",
+                 law.c_str());
   }
   if (!o.tracker_calibration.empty() && !o.tracker_calibration_taken) {
-    root.fail("law", "--tracker-calibration was given, but law '" + law + "' uses no tracker");
+    std::fprintf(stderr,
+                 "hil-controller: --tracker-calibration ignored: law '%s' uses no tracker\n",
+                 law.c_str());
   }
 }
 
@@ -70,8 +75,9 @@ ControllerConfig loadControllerConfig(const std::string& path, LawOverrides over
   c.file = path;
   c.law_name = root.text("law", "conventional");
   const LawKind& law = findLaw(root, c.law_name);
-  std::vector<std::string> keys{"robot_urdf", "kinematics", "law", "profiler_samples",
-                                "feedback_timeout_s", "limits", "gravity_mps2"};
+  std::vector<std::string> keys{"robot_urdf",       "kinematics",         "law",
+                                "profiler_samples", "feedback_timeout_s", "limits",
+                                "gravity_mps2"};
   keys.insert(keys.end(), law.keys.begin(), law.keys.end());
   root.onlyKeys(keys);
   c.robot = loadRobotDescription(root.path("robot_urdf"));
@@ -81,7 +87,7 @@ ControllerConfig loadControllerConfig(const std::string& path, LawOverrides over
   c.feedback_timeout_s = root.number("feedback_timeout_s", 0.001, 60.0, 1.0);
   if (root.has("limits")) readLimits(root.child("limits"), c);
   c.law = law.read(root, c.robot, overrides);
-  checkOverridesTaken(root, overrides, c.law_name);
+  reportUnusedOverrides(overrides, c.law_name);
   return c;
 }
 

@@ -20,7 +20,7 @@ using KinematicsBuilder =
 
 struct ControllerConfig {
   std::string file;
-  RobotDescription robot;  // nominal, from the URDF
+  RobotDescription robot;                                      // nominal, from the URDF
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  // robot base frame (mounting)
   KinematicsBuilder kinematics;
   std::string law_name;

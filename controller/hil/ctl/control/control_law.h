@@ -20,15 +20,15 @@ namespace hil::ctl {
 
 // What the drive interface reported this period.
 struct Measurement {
-  int64_t time_ns;                      // the feedback's emulator time
-  const JointVector& q_motor;           // encoder joint angles: counts / CPR * 2 pi / N
-  const DriveFeedbackFrame& feedback;   // everything else (sensor samples, status)
+  int64_t time_ns;                     // the feedback's emulator time
+  const JointVector& q_motor;          // encoder joint angles: counts / CPR * 2 pi / N
+  const DriveFeedbackFrame& feedback;  // everything else (sensor samples, status)
 };
 
 struct CycleInput {
   const Measurement& measured;
-  const ReferenceSample& ref;          // the planned sample for this period
-  const JointVector& torque_applied;   // joint torque the drives took last period (N m)
+  const ReferenceSample& ref;         // the planned sample for this period
+  const JointVector& torque_applied;  // joint torque the drives took last period (N m)
 };
 
 // Figures a law adds to the run's summary.
@@ -52,8 +52,8 @@ class ControlLaw {
 
 // What a law is built against once the drive interface has answered.
 struct LawSetup {
-  const HandshakeInfo& drive;     // gears, rated torques, period, the sensors and their order
-  const RigidBodyModel& model;    // the nominal model from the URDF
+  const HandshakeInfo& drive;   // gears, rated torques, period, the sensors and their order
+  const RigidBodyModel& model;  // the nominal model from the URDF
   const InverseKinematics& kinematics;
   double period_s;
 };
@@ -62,7 +62,7 @@ struct LawSetup {
 using LawBuilder = std::function<std::unique_ptr<ControlLaw>(const LawSetup&)>;
 
 // Command-line settings that belong to particular laws; a law takes what it knows, and
-// the loader refuses one that no law took.
+// the loader says so of one the law did not take.
 struct LawOverrides {
   double dpf_tau_s = 0.0;           // > 0: the DPF time constant
   std::string tracker_calibration;  // non-empty: the tracker HTMs file

@@ -12,8 +12,8 @@
 namespace hil::ctl {
 
 struct JointPdConfig {
-  std::vector<double> kp, kd;   // N m / rad, N m s / rad, per joint
-  std::vector<double> rotor;    // kg m^2 at the motor shaft, per joint (dynamics feedforward)
+  std::vector<double> kp, kd;  // N m / rad, N m s / rad, per joint
+  std::vector<double> rotor;   // kg m^2 at the motor shaft, per joint (dynamics feedforward)
   enum class Feedforward { kNone, kGravity, kDynamics } feedforward = Feedforward::kGravity;
   double velocity_filter_hz = 100.0;
 };

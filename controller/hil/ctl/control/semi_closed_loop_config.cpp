@@ -24,14 +24,15 @@ void readIdentifiedStiffness(const std::string& file, std::vector<JointGains>& g
   id.onlyKeys({"stiffness_nm_per_rad", "configured_nm_per_rad", "identified_by"});
   const YAML::Node k = id.node()["stiffness_nm_per_rad"];
   if (!k.IsSequence() || k.size() != gains.size()) {
-    id.fail("stiffness_nm_per_rad", "needs one entry per joint (" + std::to_string(gains.size()) + ")");
+    id.fail("stiffness_nm_per_rad",
+            "needs one entry per joint (" + std::to_string(gains.size()) + ")");
   }
   for (size_t i = 0; i < gains.size(); ++i) {
     if (k[i].IsNull()) continue;  // not identified: the joint keeps its figure
     const double v = k[i].as<double>(0.0);
     if (!std::isfinite(v) || v < 1.0 || v > 1e9) {
-      id.fail("stiffness_nm_per_rad",
-              "entry " + std::to_string(i + 1) + " must be a stiffness in [1, 1e9] N m/rad or null");
+      id.fail("stiffness_nm_per_rad", "entry " + std::to_string(i + 1) +
+                                          " must be a stiffness in [1, 1e9] N m/rad or null");
     }
     gains[i].stiffness = v;
   }
@@ -50,9 +51,11 @@ SemiClosedLoopConfig readSemiClosedLoop(const YamlReader& root, size_t n) {
     c.options.velocity_feedforward = ff.boolean("velocity", true);
   }
   const auto joints = root.list("joints");
-  if (joints.size() != n) root.fail("joints", "needs one entry per URDF joint (" + std::to_string(n) + ")");
+  if (joints.size() != n)
+    root.fail("joints", "needs one entry per URDF joint (" + std::to_string(n) + ")");
   for (const YamlReader& j : joints) c.gains.push_back(readGains(j));
-  if (root.has("identified_stiffness")) readIdentifiedStiffness(root.path("identified_stiffness"), c.gains);
+  if (root.has("identified_stiffness"))
+    readIdentifiedStiffness(root.path("identified_stiffness"), c.gains);
   return c;
 }
 

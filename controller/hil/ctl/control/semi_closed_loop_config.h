@@ -17,9 +17,8 @@ struct SemiClosedLoopConfig {
 };
 
 // The top-level keys it reads.
-inline const std::vector<std::string> kSemiClosedLoopKeys{"joints", "feedforward",
-                                                          "velocity_filter_hz",
-                                                          "identified_stiffness"};
+inline const std::vector<std::string> kSemiClosedLoopKeys{
+    "joints", "feedforward", "velocity_filter_hz", "identified_stiffness"};
 
 SemiClosedLoopConfig readSemiClosedLoop(const YamlReader& root, size_t joints);
 

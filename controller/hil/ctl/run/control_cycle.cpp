@@ -26,9 +26,9 @@ void clearLatchedFaults(DriveLink& link, const HandshakeInfo& hs, bool reset, Cy
                         std::chrono::milliseconds timeout) {
   if (hs.fault_word == 0) return;
   if (!reset) {
-    throw std::runtime_error("the drive interface has latched faults: " +
-                             faultWordText(hs.fault_word) +
-                             "; once their cause is gone, run again with --fault-reset");
+    throw std::runtime_error(
+        "the drive interface has latched faults: " + faultWordText(hs.fault_word) +
+        "; once their cause is gone, run again with --fault-reset");
   }
   DriveCommandFrame c;
   c.joint_count = static_cast<int>(hs.joints.size());

@@ -25,11 +25,11 @@ struct CycleParts {
 
 // What the cycle carries from one period to the next.
 struct CycleState {
-  DriveFeedbackFrame feedback;    // the newest frame
-  DriveCommandFrame command;      // the last one sent
-  JointVector torque_applied;     // what the drives took for it (joint side, N m)
+  DriveFeedbackFrame feedback;  // the newest frame
+  DriveCommandFrame command;    // the last one sent
+  JointVector torque_applied;   // what the drives took for it (joint side, N m)
   uint64_t sequence = 0;
-  uint64_t saturated = 0;         // cycles with a command clipped at the drives' limit
+  uint64_t saturated = 0;  // cycles with a command clipped at the drives' limit
 };
 
 // One cycle for reference sample `ref` (the k-th of the plan).

@@ -81,7 +81,8 @@ int runController(const RunOptions& opt) {
   const PathProgram program = loadProgram(opt.program_path);
   zmq::context_t ctx(1);
   DriveClient link(ctx, opt.drive_endpoint, net::curveClient(opt.curve_key, opt.server_key));
-  const auto timeout = std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
+  const auto timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
   const HandshakeInfo hs = link.connect(opt.name, timeout);
   return runConnected({cfg, program, opt, link}, hs, timeout);
 }
@@ -105,7 +106,8 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   waitUntilReady(r.link, *law, hs, s, timeout);
   const JointVector q0 = jointAngles(s.feedback, hs);
   const Measurement m0{s.feedback.emulator_time_ns, q0, s.feedback};
-  const Plan plan = planProgram(r.program, *kinematics, law->linkAngles(m0), r.cfg.profiler_samples, T);
+  const Plan plan =
+      planProgram(r.program, *kinematics, law->linkAngles(m0), r.cfg.profiler_samples, T);
   law->reset(m0);
   Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
   supervisor.start(m0);

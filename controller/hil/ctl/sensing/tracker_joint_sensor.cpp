@@ -3,8 +3,8 @@
 namespace hil::ctl {
 
 TrackerJointSensor::TrackerJointSensor(const TrackerCalibration& calibration,
-                                       const Eigen::Vector3d& t1_in_flange, const InverseKinematics& ik,
-                                       int joints)
+                                       const Eigen::Vector3d& t1_in_flange,
+                                       const InverseKinematics& ik, int joints)
     : station_to_robot_(calibration.robot_in_station.inverse()),
       t1_in_flange_(t1_in_flange),
       ik_(ik),

@@ -107,7 +107,8 @@ void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, Emul
   d.rated_torque = j.number("rated_torque_nm", 1e-6, 1e4);
   c.drives.push_back(d);
   EncoderParams e;
-  e.counts_per_rev = static_cast<uint64_t>(j.integer("encoder_counts_per_rev", 4, int64_t{1} << 40));
+  e.counts_per_rev =
+      static_cast<uint64_t>(j.integer("encoder_counts_per_rev", 4, int64_t{1} << 40));
   e.gear_ratio = t.gear_ratio;
   c.encoders.push_back(e);
 }

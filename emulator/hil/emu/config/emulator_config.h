@@ -7,11 +7,11 @@
 #include <vector>
 
 #include "hil/emu/drives/drive.h"
+#include "hil/emu/drives/drive_watchdog.h"
 #include "hil/emu/faults/fault_injector.h"
 #include "hil/emu/plant/plant_model.h"
 #include "hil/emu/plant/plant_state.h"
 #include "hil/emu/sensors/encoder.h"
-#include "hil/emu/drives/drive_watchdog.h"
 #include "hil/emu/sensors/sensor.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/wire/frames.h"

@@ -20,7 +20,9 @@ enum class WatchdogReaction {
 class DriveWatchdog {
  public:
   DriveWatchdog(uint32_t limit, WatchdogReaction reaction, double quick_stop_s)
-      : limit_(limit), reaction_(reaction), quick_stop_ns_(static_cast<int64_t>(quick_stop_s * 1e9)) {}
+      : limit_(limit),
+        reaction_(reaction),
+        quick_stop_ns_(static_cast<int64_t>(quick_stop_s * 1e9)) {}
 
   // A period without a valid command (or a rejected one in lockstep). The drives were
   // powered (`enabled`) following `following`; trips the latch at the limit.
@@ -53,7 +55,8 @@ class DriveWatchdog {
     return tripped ? held_ : current;
   }
   bool quickStopping(bool tripped, int64_t now_ns) const {
-    return tripped && reaction_ == WatchdogReaction::kQuickStop && now_ns - trip_ns_ < quick_stop_ns_;
+    return tripped && reaction_ == WatchdogReaction::kQuickStop &&
+           now_ns - trip_ns_ < quick_stop_ns_;
   }
   bool holding() const { return holding_; }
   uint32_t limit() const { return limit_; }

@@ -18,8 +18,7 @@ size_t index(double one_based) {
 
 }  // namespace
 
-bool FaultInjector::setSchedule(const FaultSchedule& s, const Targets& targets,
-                                WireError& error) {
+bool FaultInjector::setSchedule(const FaultSchedule& s, const Targets& targets, WireError& error) {
   if (s.faults.size() > kMaxFaults) {
     error = {ErrorCode::kInvalidArgument, "too many faults"};
     return false;

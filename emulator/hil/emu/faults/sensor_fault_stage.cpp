@@ -5,8 +5,7 @@
 
 namespace hil::emu {
 
-SensorFaultStage::SensorFaultStage(const std::vector<int>& trackers,
-                                   const std::vector<int>& accels)
+SensorFaultStage::SensorFaultStage(const std::vector<int>& trackers, const std::vector<int>& accels)
     : tracker_count_(static_cast<int>(trackers.size())),
       accel_count_(static_cast<int>(accels.size())) {
   if (trackers.size() + accels.size() > static_cast<size_t>(kMaxSensors)) {
@@ -24,8 +23,7 @@ void SensorFaultStage::reset() {
   noise_sample_time_.fill(-1);
 }
 
-void SensorFaultStage::apply(const FaultEffects& fx, FaultInjector& noise,
-                             DriveFeedbackFrame& f) {
+void SensorFaultStage::apply(const FaultEffects& fx, FaultInjector& noise, DriveFeedbackFrame& f) {
   encoders(fx, f);
   trackerSamples(fx, noise, f);
   accelSamples(fx, f);

@@ -20,7 +20,7 @@ namespace hil::emu {
 struct SensorContext {
   int64_t time_ns;
   const PlantState& state;
-  ArmPlant& plant;           // the engine holds `state` (pointOnLink, pointMotion)
+  ArmPlant& plant;  // the engine holds `state` (pointOnLink, pointMotion)
   const FlangeTruth& flange;
 };
 

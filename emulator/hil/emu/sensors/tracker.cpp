@@ -19,7 +19,10 @@ Tracker::Tracker(const TrackerParams& p) : p_(p), station_inv_(p.base_station.in
 
 void Tracker::describe(std::vector<SensorInfo>& out) const {
   for (const TrackedBody& b : p_.bodies) {
-    out.push_back({"tracker", b.name, b.on_flange ? "flange" : "world", "station",
+    out.push_back({"tracker",
+                   b.name,
+                   b.on_flange ? "flange" : "world",
+                   "station",
                    1e9 / static_cast<double>(p_.period_ns),
                    {"x", "y", "z", "qw", "qx", "qy", "qz"},
                    {"m", "m", "m", "1", "1", "1", "1"}});

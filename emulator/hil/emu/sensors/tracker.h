@@ -19,14 +19,14 @@ namespace hil::emu {
 
 struct TrackedBody {
   std::string name;
-  bool on_flange = false;  // else fixed in the world (robot base frame)
+  bool on_flange = false;                        // else fixed in the world (robot base frame)
   Eigen::Vector3d at = Eigen::Vector3d::Zero();  // m: in the flange frame, or in the world
 };
 
 struct TrackerParams {
   int64_t period_ns = 4'000'000;  // 250 Hz
   int64_t latency_ns = 4'000'000;
-  double noise_m = 1e-4;  // standard deviation per axis
+  double noise_m = 1e-4;                                           // standard deviation per axis
   Eigen::Isometry3d base_station = Eigen::Isometry3d::Identity();  // station pose in robot base
   std::vector<TrackedBody> bodies;  // at most kMaxSensors, in the order they are reported
   uint64_t seed = 1;

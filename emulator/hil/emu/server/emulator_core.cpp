@@ -19,7 +19,7 @@ std::string plantErrorKey(const std::string& what) {
     return "joints";
   }
   const std::string p = parameter;
-  const std::string key = p == "stiffness"             ? "stiffness_nm_per_rad"
+  const std::string key = p == "stiffness"            ? "stiffness_nm_per_rad"
                           : p == "end_stop_stiffness" ? "end_stop_stiffness_nm_per_rad"
                           : p == "end_stop_damping"   ? "end_stop_damping_nms_per_rad"
                                                       : "";
@@ -66,7 +66,8 @@ void EmulatorCore::buildSensors() {
   }
   for (size_t i = 0; i < sensor_infos_.size(); ++i) {
     if (!names.insert(sensor_infos_[i].name).second) {
-      throw ConfigError(config_.file, "sensors", "two sensors named '" + sensor_infos_[i].name + "'");
+      throw ConfigError(config_.file, "sensors",
+                        "two sensors named '" + sensor_infos_[i].name + "'");
     }
     if (sensor_infos_[i].kind == "tracker") trackers.push_back(static_cast<int>(i));
     if (sensor_infos_[i].kind == "accelerometer") accels.push_back(static_cast<int>(i));
@@ -106,7 +107,8 @@ bool EmulatorCore::validateJointPositions(const std::vector<double>& q, WireErro
 
 bool EmulatorCore::setPayload(double mass_kg, WireError* error) {
   if (!std::isfinite(mass_kg) || mass_kg < 0.0 || mass_kg > kMaxPayloadKg) {
-    if (error) *error = {ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg"};
+    if (error)
+      *error = {ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg"};
     return false;
   }
   state_.payload_kg = mass_kg;
