@@ -9,6 +9,7 @@ add_library(hil_emulator_core STATIC
   hil/emu/plant/rigid_joints.cpp
   hil/emu/sensors/tracker.cpp
   hil/emu/sensors/sensor_factory.cpp
+  hil/emu/sensors/accelerometer.cpp
   hil/emu/faults/sensor_fault_stage.cpp
   hil/emu/server/command_channel.cpp
   hil/emu/faults/fault_injector.cpp

@@ -20,7 +20,8 @@ add_executable(hil_unit_tests
   unit/test_tracker_sensing.cpp
   unit/test_fault_injection.cpp
   unit/test_endpoint_address.cpp
-  unit/test_socket_factory.cpp)
+  unit/test_socket_factory.cpp
+  unit/test_accelerometer.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
                                              GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

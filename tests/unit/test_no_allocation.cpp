@@ -89,17 +89,25 @@ TEST(NoAllocation, TheCounterCountsAnAllocation) {
 // A scenario's emulator core with the faults that leave the drives on active in the
 // counted cycles: their draws and delivery queues are fixed-size too.
 void armFaults(emu::EmulatorCore& core) {
+  auto has = [&](const std::string& kind) {
+    for (const SensorInfo& s : core.handshake().sensors) {
+      if (s.kind == kind) return true;
+    }
+    return false;
+  };
   std::vector<FaultSpecText> f;
-  for (const char* kind :
+  for (const std::string kind :
        {"channel.jitter", "channel.reorder", "channel.duplicate", "channel.feedback_delay",
         "tracker.noise", "tracker.offset", "tracker.stale", "encoder.missed_counts",
-        "drive.voltage_offset", "drive.stuck_output", "encoder.jump"}) {
+        "drive.voltage_offset", "drive.stuck_output", "encoder.jump", "accel.bias", "accel.drift",
+        "accel.stuck"}) {
     FaultSpecText s;
     s.kind = kind;
     s.at_time_ns = 60'000'000;
     s.duration_s = 0.02;
     s.period_s = 0.1;
-    if (std::string(kind).rfind("tracker.", 0) == 0 && core.handshake().sensors.empty()) continue;
+    if (kind.rfind("tracker.", 0) == 0 && !has("tracker")) continue;
+    if (kind.rfind("accel.", 0) == 0 && !has("accelerometer")) continue;
     f.push_back(s);
   }
   WireError e;
@@ -130,7 +138,7 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   const ctl::Measurement m0{s.feedback.emulator_time_ns, q0, s.feedback};
   ctl::PathProgram hold;
   hold.segments.push_back({});
-  hold.segments.back().duration_s = 2.2;
+  hold.segments.back().duration_s = 2100 * T;
   const ctl::Plan plan = ctl::planProgram(hold, *kinematics, law->linkAngles(m0), 10, T);
   law->reset(m0);
   ctl::Supervisor supervisor(100.0, 1.0, T);
@@ -153,6 +161,11 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   EXPECT_EQ(g_mallocs.load(), 0) << controller_config << ": malloc in 2000 cycles";
   EXPECT_TRUE(core.drivesEnabled());
   EXPECT_EQ(log.size(), 2050u);
+}
+
+TEST(NoAllocation, ThePdCycleOnTheRigidArmWithItsAccelerometerAllocatesNothing) {
+  expectCyclesAllocateNothing("/configs/emulator/planar_2link.yaml",
+                              "/configs/controller/planar_2link_pd.yaml");
 }
 
 TEST(NoAllocation, EveryLawsCycleOnTheElasticArmAllocatesNothing) {

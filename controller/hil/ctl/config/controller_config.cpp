@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "hil/ctl/control/law_factory.h"
+#include "hil/ctl/kinematics/numeric_ik.h"
 #include "hil/ctl/kinematics/paper_ik.h"
 #include "hil/util/yaml_reader.h"
 
@@ -16,11 +17,23 @@ Eigen::Vector3d vec3(const YamlReader& r, const std::string& key, double scale, 
   return Eigen::Vector3d(v[0], v[1], v[2]) * scale;
 }
 
-// `kinematics:` - the DOB-DPF paper's closed form on its DH table (solver: paper).
+// `kinematics: {solver: numeric, task: position | position_and_direction}` - damped least
+// squares on the URDF chain, for any arm.
+KinematicsBuilder readNumericKinematics(const YamlReader& kin) {
+  kin.onlyKeys({"solver", "task"});
+  const std::string name = kin.text("task", "position_and_direction");
+  const std::optional<IkTask> task = ikTaskFromName(name);
+  if (!task) kin.fail("task", "must be position or position_and_direction, not '" + name + "'");
+  return [t = *task](const RigidBodyModel& m) { return std::make_unique<NumericIk>(m, t); };
+}
+
+// `kinematics: {solver: paper, dh: [...], tool: {...}}` - the DOB-DPF paper's closed
+// form on its DH table (the default with a DH table).
 KinematicsBuilder readKinematics(const YamlReader& kin, size_t n) {
+  const std::string solver = kin.text("solver", kin.has("dh") ? "paper" : "numeric");
+  if (solver == "numeric") return readNumericKinematics(kin);
+  if (solver != "paper") kin.fail("solver", "must be paper or numeric, not '" + solver + "'");
   kin.onlyKeys({"solver", "dh", "tool"});
-  const std::string solver = kin.text("solver", "paper");
-  if (solver != "paper") kin.fail("solver", "must be paper, not '" + solver + "'");
   const auto rows = kin.list("dh");
   if (rows.size() != n) kin.fail("dh", "needs one row per URDF joint (" + std::to_string(n) + ")");
   std::vector<DhRow> dh;

@@ -173,7 +173,8 @@ EmulatorConfig loadEmulatorConfig(const std::string& path) {
   if (root.has("payload")) readPayload(root.child("payload"), c.plant.payload);
   readJoints(root, c);
   if (root.has("sensors")) {
-    for (const YamlReader& s : root.list("sensors")) c.sensors.push_back(readSensor(s));
+    for (const YamlReader& s : root.list("sensors"))
+      c.sensors.push_back(readSensor(s, c.plant.robot));
   }
   if (root.has("as_built")) c.as_built = readAsBuilt(root.child("as_built"));
   return c;

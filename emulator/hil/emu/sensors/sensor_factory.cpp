@@ -1,5 +1,6 @@
 #include "hil/emu/sensors/sensor_factory.h"
 
+#include "hil/emu/sensors/accelerometer.h"
 #include "hil/emu/sensors/displacement_probe.h"
 #include "hil/emu/sensors/tracker.h"
 
@@ -8,13 +9,21 @@ namespace {
 
 struct SensorKind {
   const char* name;
-  SensorBuilder (*read)(const YamlReader& entry);
+  SensorBuilder (*read)(const YamlReader& entry, const RobotDescription& robot);
 };
+
+SensorBuilder tracker(const YamlReader& e, const RobotDescription&) {
+  return readTracker(e);
+}
+SensorBuilder probe(const YamlReader& e, const RobotDescription&) {
+  return readProbe(e);
+}
 
 // One line per kind.
 constexpr SensorKind kKinds[] = {
-    {"tracker", readTracker},
-    {"probe", readProbe},
+    {"tracker", tracker},
+    {"probe", probe},
+    {"accelerometer", readAccelerometer},
 };
 
 }  // namespace
@@ -25,10 +34,10 @@ std::string sensorKindNames() {
   return out;
 }
 
-SensorBuilder readSensor(const YamlReader& entry) {
+SensorBuilder readSensor(const YamlReader& entry, const RobotDescription& robot) {
   const std::string kind = entry.text("kind");
   for (const SensorKind& k : kKinds) {
-    if (kind == k.name) return k.read(entry);
+    if (kind == k.name) return k.read(entry, robot);
   }
   entry.fail("kind", "unknown sensor kind '" + kind + "' (known: " + sensorKindNames() + ")");
 }

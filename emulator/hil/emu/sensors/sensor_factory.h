@@ -4,12 +4,14 @@
 #include <vector>
 
 #include "hil/emu/sensors/sensor.h"
+#include "hil/robot/robot_description.h"
 #include "hil/util/yaml_reader.h"
 
 namespace hil::emu {
 
-// Reads one `sensors:` entry; a ConfigError names the file and key if it is wrong.
-SensorBuilder readSensor(const YamlReader& entry);
+// Reads one `sensors:` entry for `robot`; a ConfigError names the file and key if it is
+// wrong.
+SensorBuilder readSensor(const YamlReader& entry, const RobotDescription& robot);
 // "tracker, probe, accelerometer": for messages.
 std::string sensorKindNames();
 
