@@ -21,7 +21,9 @@ add_executable(hil_unit_tests
   unit/test_fault_injection.cpp
   unit/test_endpoint_address.cpp
   unit/test_socket_factory.cpp
-  unit/test_accelerometer.cpp)
+  unit/test_accelerometer.cpp
+  unit/test_control_cycle.cpp
+  unit/test_emulator_parts.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
                                              GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -40,7 +42,8 @@ add_executable(hil_integration_tests
   integration/test_recording_and_telemetry.cpp
   integration/test_fault_injection.cpp
   integration/test_access_control.cpp
-  integration/test_session_isolation.cpp)
+  integration/test_session_isolation.cpp
+  integration/test_second_arm.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

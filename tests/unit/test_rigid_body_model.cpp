@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdio>
 
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/emu/config/emulator_config.h"
@@ -97,6 +98,61 @@ TEST(RigidBodyModel, AgreesWithTheEmulatorPlantOnGravityAndFlangePose) {
     for (int i = 0; i < 5; ++i) EXPECT_NEAR(g[static_cast<size_t>(i)], gm(i), 1e-9);
     EXPECT_LT((plant.flange(s).position - m.flangePose(q).translation()).norm(), 1e-12);
   }
+}
+
+// The controller's inverse dynamics against the emulator's forward dynamics (Bullet's
+// articulated-body solve, written independently): the torque the model asks for a chosen
+// acceleration makes the plant accelerate so, on both arms (rigid joints, no gear, no
+// armature, no friction).
+double worstInverseDynamicsError(const std::string& urdf, uint64_t seed) {
+  emu::PlantModel pm;
+  pm.robot = loadRobotDescription(urdf);
+  for (size_t i = 0; i < pm.robot.dof(); ++i) {
+    emu::JointDriveTrain j;
+    j.kind = emu::JointDriveTrain::Kind::kRigid;
+    j.gear_ratio = 1.0;
+    j.rotor_inertia = 1e-12;
+    j.brake = false;
+    pm.joints.push_back(j);
+  }
+  pm.substep = 1e-4;
+  pm.substeps_per_period = 1;
+  pm.period_ns = 100'000;
+  emu::ArmPlant plant(pm);
+  const ctl::RigidBodyModel m(pm.robot);
+  const int n = m.dof();
+  Rng rng(seed);
+  double worst = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    ctl::JointVector q(n), qd(n), qdd(n);
+    emu::PlantState s;
+    emu::PlantInput in;
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<size_t>(i);
+      q(i) = m.lowerLimits()(i) +
+             (m.upperLimits()(i) - m.lowerLimits()(i)) * (0.1 + 0.8 * rng.uniform());
+      qd(i) = -1.0 + 2.0 * rng.uniform();
+      qdd(i) = -5.0 + 10.0 * rng.uniform();
+      s.q[k] = s.phi[k] = q(i);
+      s.qd[k] = s.phid[k] = qd(i);
+    }
+    const ctl::JointVector tau = m.inverseDynamics(q, qd, qdd);
+    for (int i = 0; i < n; ++i) in.motor_torque_target[static_cast<size_t>(i)] = tau(i);
+    plant.step(in, s);  // s.qdd: the acceleration of the substep, from its start state
+    for (int i = 0; i < n; ++i) {
+      worst = std::max(worst, std::abs(s.qdd[static_cast<size_t>(i)] - qdd(i)));
+    }
+  }
+  return worst;
+}
+
+TEST(RigidBodyModel, ItsInverseDynamicsAreThePlantsForwardDynamicsOnBothArms) {
+  const double dobdpf = worstInverseDynamicsError(kUrdf, 11);
+  const double planar = worstInverseDynamicsError(kPlanarUrdf, 12);
+  std::fprintf(stderr, "worst qdd difference: %.3g (DOB-DPF arm), %.3g (2-link) rad/s^2\n", dobdpf,
+               planar);
+  EXPECT_LT(dobdpf, 1e-6);  // rad/s^2, of accelerations up to 5 rad/s^2
+  EXPECT_LT(planar, 1e-6);
 }
 
 // Worst difference between the Jacobian and central differences of the flange pose (the

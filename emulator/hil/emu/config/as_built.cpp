@@ -1,10 +1,28 @@
 #include "hil/emu/config/as_built.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 
 #include "hil/util/rng.h"
 
 namespace hil::emu {
+
+namespace {
+
+// Each principal moment by its own factor (a diagonal tensor: each diagonal term, in
+// order, as the deviations were always drawn); the axes stay.
+void scaleInertia(Eigen::Matrix3d& inertia, double f0, double f1, double f2) {
+  const Eigen::Vector3d f(f0, f1, f2);
+  if (inertia.isDiagonal(0.0)) {
+    for (int k = 0; k < 3; ++k) inertia(k, k) *= f[k];
+    return;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(inertia);
+  inertia = e.eigenvectors() * (e.eigenvalues().cwiseProduct(f)).asDiagonal() *
+            e.eigenvectors().transpose();
+}
+
+}  // namespace
 
 AsBuilt applyAsBuilt(const EmulatorConfig& c) {
   AsBuilt a{c.plant, c.drives, c.encoders};
@@ -15,7 +33,7 @@ AsBuilt applyAsBuilt(const EmulatorConfig& c) {
   for (auto& link : a.plant.robot.links) {
     link.mass *= factor(s.mass_rel);
     for (int k = 0; k < 3; ++k) link.com[k] += s.com_m * rng.normal();
-    for (int k = 0; k < 3; ++k) link.inertia(k, k) *= factor(s.inertia_rel);
+    scaleInertia(link.inertia, factor(s.inertia_rel), factor(s.inertia_rel), factor(s.inertia_rel));
   }
   for (size_t i = 0; i < a.plant.joints.size(); ++i) {
     auto& j = a.plant.joints[i];
