@@ -33,7 +33,8 @@ AsBuilt applyAsBuilt(const EmulatorConfig& c) {
   for (auto& link : a.plant.robot.links) {
     link.mass *= factor(s.mass_rel);
     for (int k = 0; k < 3; ++k) link.com[k] += s.com_m * rng.normal();
-    scaleInertia(link.inertia, factor(s.inertia_rel), factor(s.inertia_rel), factor(s.inertia_rel));
+    const double f0 = factor(s.inertia_rel), f1 = factor(s.inertia_rel);  // in this order
+    scaleInertia(link.inertia, f0, f1, factor(s.inertia_rel));
   }
   for (size_t i = 0; i < a.plant.joints.size(); ++i) {
     auto& j = a.plant.joints[i];
