@@ -23,93 +23,120 @@ std::string where(size_t i) {
   return "program segment " + std::to_string(i + 1);
 }
 
-}  // namespace
+// The interpolator's output for one period: Cartesian position and tool direction.
+struct Pose {
+  Eigen::Vector3d p, v;
+  int segment;
+  double t = 0.0;  // since the segment began
+};
 
-Plan planProgram(const PathProgram& program, const InverseKinematics& ik,
-                 const JointVector& q_start, int profiler_samples, double T) {
-  const Eigen::Isometry3d start_pose = ik.forward(q_start);
-  const Eigen::Vector3d start = start_pose.translation();
-  const Eigen::Vector3d start_dir = start_pose.linear().col(2);
-  const bool hold_only =
-      std::all_of(program.segments.begin(), program.segments.end(),
-                  [](const Segment& s) { return s.type == Segment::Type::kDwell; });
-  // Interpolator: Cartesian position and tool direction for every period.
-  struct Pose {
-    Eigen::Vector3d p, v;
-    int segment;
-    double t = 0.0;  // since the segment began
-  };
-  std::vector<Pose> poses;
-  std::vector<std::pair<size_t, size_t>> ranges;
-  Eigen::Vector3d p = start, v = start_dir.normalized();
-  for (size_t i = 0; i < program.segments.size(); ++i) {
-    const Segment& s = program.segments[i];
+// The interpolator: poses for every period of the program, and each segment's range.
+class Interpolator {
+ public:
+  Interpolator(const Eigen::Vector3d& start, const Eigen::Vector3d& dir, double period_s)
+      : p_(start), v_(dir.normalized()), T_(period_s) {}
+  void add(const Segment& s, size_t index) {
     const size_t first = poses.size();
-    const int seg = static_cast<int>(i);
+    const int seg = static_cast<int>(index);
     switch (s.type) {
       case Segment::Type::kDwell: {
-        const auto n = static_cast<size_t>(std::llround(s.duration_s / T));
-        for (size_t k = 0; k < n; ++k) poses.push_back({p, v, seg, static_cast<double>(k) * T});
+        const auto n = static_cast<size_t>(std::llround(s.duration_s / T_));
+        for (size_t k = 0; k < n; ++k) poses.push_back({p_, v_, seg, static_cast<double>(k) * T_});
         break;
       }
-      case Segment::Type::kLinear: {
-        const double len = (s.to - p).norm();
-        const Eigen::Vector3d v1 = s.tool_dir.normalized();
-        // A pure reorientation still takes time: at least 1 s per radian.
-        const double dur = std::max(len / s.feed, std::acos(std::clamp(v.dot(v1), -1.0, 1.0)));
-        const auto n = static_cast<size_t>(std::max<long long>(1, std::llround(dur / T)));
-        for (size_t k = 1; k <= n; ++k) {
-          const double u = static_cast<double>(k) / static_cast<double>(n);
-          poses.push_back({p + (s.to - p) * u, slerpDirection(v, v1, u), seg});
-        }
-        p = s.to;
-        v = v1;
+      case Segment::Type::kLinear:
+        linear(s, seg);
         break;
-      }
-      case Segment::Type::kCircle: {
-        const Eigen::Vector3d rel = p - s.center;
-        const double off = std::hypot(std::hypot(rel.x(), rel.y()) - s.radius, rel.z());
-        if (off > 1e-4) {
-          throw std::runtime_error(where(i) + ": a circle must start on it; the path is " +
-                                   std::to_string(off * 1e3) + " mm away (add a linear move)");
-        }
-        const double a0 = std::atan2(rel.y(), rel.x());
-        const double total = 2.0 * M_PI * s.turns;
-        const auto n = static_cast<size_t>(std::llround(total * s.radius / s.feed / T));
-        for (size_t k = 1; k <= n; ++k) {
-          const double a = a0 + total * static_cast<double>(k) / static_cast<double>(n);
-          poses.push_back(
-              {s.center + Eigen::Vector3d(s.radius * std::cos(a), s.radius * std::sin(a), 0.0), v,
-               seg});
-        }
-        p = poses.empty() ? p : poses.back().p;
+      case Segment::Type::kCircle:
+        circle(s, index);
         break;
-      }
     }
     ranges.emplace_back(first, poses.size());
   }
   // Let the profiler's ramp finish at the end.
-  for (int k = 0; k < profiler_samples + 1; ++k)
-    poses.push_back({p, v, static_cast<int>(program.segments.size()) - 1,
-                     std::numeric_limits<double>::infinity()});
+  void finish(int segment, int samples) {
+    for (int k = 0; k < samples; ++k) {
+      poses.push_back({p_, v_, segment, std::numeric_limits<double>::infinity()});
+    }
+  }
+  std::vector<Pose> poses;
+  std::vector<std::pair<size_t, size_t>> ranges;
 
-  // IK for every sample, then the velocity profiler.
-  Plan plan;
-  plan.samples.reserve(poses.size());
+ private:
+  void linear(const Segment& s, int seg) {
+    const double len = (s.to - p_).norm();
+    const Eigen::Vector3d v1 = s.tool_dir.normalized();
+    // A pure reorientation still takes time: at least 1 s per radian.
+    const double dur = std::max(len / s.feed, std::acos(std::clamp(v_.dot(v1), -1.0, 1.0)));
+    const auto n = static_cast<size_t>(std::max<long long>(1, std::llround(dur / T_)));
+    for (size_t k = 1; k <= n; ++k) {
+      const double u = static_cast<double>(k) / static_cast<double>(n);
+      poses.push_back({p_ + (s.to - p_) * u, slerpDirection(v_, v1, u), seg});
+    }
+    p_ = s.to;
+    v_ = v1;
+  }
+  void circle(const Segment& s, size_t index) {
+    const Eigen::Vector3d rel = p_ - s.center;
+    const double off = std::hypot(std::hypot(rel.x(), rel.y()) - s.radius, rel.z());
+    if (off > 1e-4) {
+      throw std::runtime_error(where(index) + ": a circle must start on it; the path is " +
+                               std::to_string(off * 1e3) + " mm away (add a linear move)");
+    }
+    const double a0 = std::atan2(rel.y(), rel.x());
+    const double total = 2.0 * M_PI * s.turns;
+    const auto n = static_cast<size_t>(std::llround(total * s.radius / s.feed / T_));
+    for (size_t k = 1; k <= n; ++k) {
+      const double a = a0 + total * static_cast<double>(k) / static_cast<double>(n);
+      poses.push_back(
+          {s.center + Eigen::Vector3d(s.radius * std::cos(a), s.radius * std::sin(a), 0.0), v_,
+           static_cast<int>(index)});
+    }
+    p_ = poses.empty() ? p_ : poses.back().p;
+  }
+  Eigen::Vector3d p_, v_;
+  double T_;
+};
+
+// A dwell's joint-space dither about the held pose, on the profiled sample.
+void addDither(const Segment& s, double t, ReferenceSample& r) {
+  if (s.type != Segment::Type::kDwell || s.dither_rad.empty() || t >= s.duration_s) return;
+  const double w = 2.0 * M_PI * s.dither_hz;
+  for (size_t j = 0; j < s.dither_rad.size() && j < static_cast<size_t>(r.q.size()); ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    r.q(i) += s.dither_rad[j] * std::sin(w * t);
+    r.qd(i) += s.dither_rad[j] * w * std::cos(w * t);
+    r.qdd(i) -= s.dither_rad[j] * w * w * std::sin(w * t);
+  }
+}
+
+// Where the plan starts in joint space: q_start itself for a program that only holds
+// (no IK, any branch), else the IK's solution, which must be q_start's branch.
+JointVector startAngles(const InverseKinematics& ik, const Eigen::Isometry3d& start,
+                        const JointVector& q_start, bool hold_only) {
   JointVector q0;
-  if (hold_only) {
-    q0 = q_start;  // holding a pose needs no IK (and works on any of its branches)
-  } else if (ik.solve({start, start_dir}, q_start, q0) != IkStatus::kOk) {
+  if (hold_only) return q_start;
+  if (ik.solve({start.translation(), start.linear().col(2)}, q_start, q0) != IkStatus::kOk) {
     throw std::runtime_error("the start pose is outside the workspace of the kinematics");
-  } else if ((q0 - q_start).cwiseAbs().maxCoeff() > 0.01) {
+  }
+  if ((q0 - q_start).cwiseAbs().maxCoeff() > 0.01) {
     throw std::runtime_error(
         "the arm stands on another branch of the kinematics than the program would move it "
         "on (reset it to a pose the IK reaches, e.g. the home pose)");
   }
+  return q0;
+}
+
+// IK for every pose (each solve seeded with the last), then the velocity profiler.
+std::vector<ReferenceSample> profile(const PathProgram& program, const std::vector<Pose>& poses,
+                                     const InverseKinematics& ik, const JointVector& q0,
+                                     bool hold_only, int profiler_samples, double T) {
+  std::vector<ReferenceSample> out;
+  out.reserve(poses.size());
   VelocityProfiler profiler(ik.dof(), profiler_samples, T);
   profiler.reset(q0);
   JointVector prev_qd = JointVector::Zero(ik.dof());
-  JointVector seed = q0;  // a numeric solver follows the path from sample to sample
+  JointVector seed = q0;
   for (const Pose& pose : poses) {
     JointVector q = q0;
     if (!hold_only && ik.solve({pose.p, pose.v}, seed, q) != IkStatus::kOk) {
@@ -124,25 +151,33 @@ Plan planProgram(const PathProgram& program, const InverseKinematics& ik,
     r.qd = profiler.velocity();
     r.qdd = (r.qd - prev_qd) / T;
     prev_qd = r.qd;
-    const Segment& s = program.segments[static_cast<size_t>(
-        std::min<int>(pose.segment, static_cast<int>(program.segments.size()) - 1))];
-    if (s.type == Segment::Type::kDwell && !s.dither_rad.empty() && pose.t < s.duration_s) {
-      const double w = 2.0 * M_PI * s.dither_hz;
-      for (size_t j = 0; j < s.dither_rad.size() && j < static_cast<size_t>(r.q.size()); ++j) {
-        const auto i = static_cast<Eigen::Index>(j);
-        r.q(i) += s.dither_rad[j] * std::sin(w * pose.t);
-        r.qd(i) += s.dither_rad[j] * w * std::cos(w * pose.t);
-        r.qdd(i) -= s.dither_rad[j] * w * w * std::sin(w * pose.t);
-      }
-    }
+    const size_t last = program.segments.size() - 1;
+    addDither(program.segments[std::min(static_cast<size_t>(pose.segment), last)], pose.t, r);
     r.cartesian = pose.p;
     r.segment = pose.segment;
-    plan.samples.push_back(r);
+    out.push_back(r);
   }
+  return out;
+}
+
+}  // namespace
+
+Plan planProgram(const PathProgram& program, const InverseKinematics& ik,
+                 const JointVector& q_start, int profiler_samples, double T) {
+  const Eigen::Isometry3d start = ik.forward(q_start);
+  const bool hold_only =
+      std::all_of(program.segments.begin(), program.segments.end(),
+                  [](const Segment& s) { return s.type == Segment::Type::kDwell; });
+  Interpolator interpolator(start.translation(), start.linear().col(2), T);
+  for (size_t i = 0; i < program.segments.size(); ++i) interpolator.add(program.segments[i], i);
+  interpolator.finish(static_cast<int>(program.segments.size()) - 1, profiler_samples + 1);
+  const JointVector q0 = startAngles(ik, start, q_start, hold_only);
+  Plan plan;
+  plan.samples = profile(program, interpolator.poses, ik, q0, hold_only, profiler_samples, T);
   for (size_t i = 0; i < program.segments.size(); ++i) {
     const Segment& s = program.segments[i];
     if (s.tag.empty()) continue;
-    const auto [first, end] = ranges[i];
+    const auto [first, end] = interpolator.ranges[i];
     // The moving average needs m samples inside the segment before its output is on it.
     const size_t lag = static_cast<size_t>(profiler_samples);
     if (end <= first + lag)

@@ -123,74 +123,97 @@ const FaultEffects& FaultInjector::beginPeriod(int64_t time_ns, int64_t period_n
     Instance& f = faults_[i];
     f.was_active = f.active;
     f.active = activeAt(f, time_ns, period_ns);
-    if (!f.active) continue;
-    const bool onset = !f.was_active;
-    const auto& p = f.spec.param;
-    switch (f.spec.kind) {
-      case FaultKind::kFeedbackDelay:
-        e.feedback_delay += static_cast<int>(p[0]) + uniformUpTo(f.rng, static_cast<int>(p[1]));
-        break;
-      case FaultKind::kEncoderStuck:
-        e.encoder_stuck[index(p[0])] = true;
-        break;
-      case FaultKind::kEncoderJump:
-        if (onset) e.encoder_jump[index(p[0])] += static_cast<int64_t>(p[1]);
-        break;
-      case FaultKind::kEncoderMissedCounts:
-        e.encoder_missed_fraction[index(p[0])] =
-            std::max(e.encoder_missed_fraction[index(p[0])], p[1]);
-        break;
-      case FaultKind::kTrackerOcclusion:
-        e.tracker_occluded[index(p[0])] = true;
-        break;
-      case FaultKind::kTrackerNoise:
-        noise_var += p[0] * p[0];
-        break;
-      case FaultKind::kTrackerStale:
-        e.tracker_stale[index(p[0])] = true;
-        break;
-      case FaultKind::kTrackerOffset:
-        for (size_t a = 0; a < 3; ++a) e.tracker_offset_m[a] += p[a];
-        break;
-      case FaultKind::kAccelBias:
-        for (size_t a = 0; a < 3; ++a) e.accel_offset[index(p[0])][a] += p[a + 1];
-        break;
-      case FaultKind::kAccelDrift: {
-        const int64_t since = time_ns - f.start_ns;
-        const int64_t in_window = f.spec.period_ns > 0 ? since % f.spec.period_ns : since;
-        const double t = static_cast<double>(in_window) * 1e-9;
-        for (size_t a = 0; a < 3; ++a) e.accel_offset[index(p[0])][a] += p[a + 1] * t;
-        break;
-      }
-      case FaultKind::kAccelStuck:
-        e.accel_stuck[index(p[0])] = true;
-        break;
-      case FaultKind::kDriveFault:
-        e.drive_fault_active[index(p[0])] = true;
-        e.drive_fault_onset[index(p[0])] = e.drive_fault_onset[index(p[0])] || onset;
-        break;
-      case FaultKind::kDriveVoltageOffset:
-        e.voltage_offset[index(p[0])] += p[1];
-        break;
-      case FaultKind::kDriveStuckOutput:
-        e.drive_stuck[index(p[0])] = true;
-        e.drive_stuck_onset[index(p[0])] = e.drive_stuck_onset[index(p[0])] || onset;
-        break;
-      case FaultKind::kDriveEstop:
-        e.estop = true;
-        break;
-      case FaultKind::kPayloadDrop:
-        e.payload_drop = e.payload_drop || onset;
-        break;
-      case FaultKind::kEmulatorRestart:
-        e.restart = e.restart || onset;
-        break;
-      default:  // the drive channel's faults act per command
-        break;
-    }
+    if (f.active) applyActive(f, time_ns, noise_var);
   }
   e.tracker_noise_m = std::sqrt(noise_var);
   return e;
+}
+
+// What one active fault does in this period (the drive channel's act per command).
+void FaultInjector::applyActive(Instance& f, int64_t time_ns, double& noise_var) {
+  if (!applySensorFault(f, time_ns, noise_var)) (void)applyUnitFault(f);
+}
+
+// Encoders, trackers, accelerometers.
+bool FaultInjector::applySensorFault(Instance& f, int64_t time_ns, double& noise_var) {
+  FaultEffects& e = effects_;
+  const bool onset = !f.was_active;
+  const auto& p = f.spec.param;
+  switch (f.spec.kind) {
+    case FaultKind::kEncoderStuck:
+      e.encoder_stuck[index(p[0])] = true;
+      break;
+    case FaultKind::kEncoderJump:
+      if (onset) e.encoder_jump[index(p[0])] += static_cast<int64_t>(p[1]);
+      break;
+    case FaultKind::kEncoderMissedCounts:
+      e.encoder_missed_fraction[index(p[0])] =
+          std::max(e.encoder_missed_fraction[index(p[0])], p[1]);
+      break;
+    case FaultKind::kTrackerOcclusion:
+      e.tracker_occluded[index(p[0])] = true;
+      break;
+    case FaultKind::kTrackerNoise:
+      noise_var += p[0] * p[0];
+      break;
+    case FaultKind::kTrackerStale:
+      e.tracker_stale[index(p[0])] = true;
+      break;
+    case FaultKind::kTrackerOffset:
+      for (size_t a = 0; a < 3; ++a) e.tracker_offset_m[a] += p[a];
+      break;
+    case FaultKind::kAccelBias:
+      for (size_t a = 0; a < 3; ++a) e.accel_offset[index(p[0])][a] += p[a + 1];
+      break;
+    case FaultKind::kAccelDrift: {
+      const int64_t since = time_ns - f.start_ns;
+      const int64_t in_window = f.spec.period_ns > 0 ? since % f.spec.period_ns : since;
+      const double t = static_cast<double>(in_window) * 1e-9;
+      for (size_t a = 0; a < 3; ++a) e.accel_offset[index(p[0])][a] += p[a + 1] * t;
+      break;
+    }
+    case FaultKind::kAccelStuck:
+      e.accel_stuck[index(p[0])] = true;
+      break;
+    default:
+      return false;
+  }
+  return true;
+}
+
+// Drives, the plant, the drive interface, the feedback path.
+bool FaultInjector::applyUnitFault(Instance& f) {
+  FaultEffects& e = effects_;
+  const bool onset = !f.was_active;
+  const auto& p = f.spec.param;
+  switch (f.spec.kind) {
+    case FaultKind::kFeedbackDelay:
+      e.feedback_delay += static_cast<int>(p[0]) + uniformUpTo(f.rng, static_cast<int>(p[1]));
+      break;
+    case FaultKind::kDriveFault:
+      e.drive_fault_active[index(p[0])] = true;
+      e.drive_fault_onset[index(p[0])] = e.drive_fault_onset[index(p[0])] || onset;
+      break;
+    case FaultKind::kDriveVoltageOffset:
+      e.voltage_offset[index(p[0])] += p[1];
+      break;
+    case FaultKind::kDriveStuckOutput:
+      e.drive_stuck[index(p[0])] = true;
+      e.drive_stuck_onset[index(p[0])] = e.drive_stuck_onset[index(p[0])] || onset;
+      break;
+    case FaultKind::kDriveEstop:
+      e.estop = true;
+      break;
+    case FaultKind::kPayloadDrop:
+      e.payload_drop = e.payload_drop || onset;
+      break;
+    case FaultKind::kEmulatorRestart:
+      e.restart = e.restart || onset;
+      break;
+    default:
+      return false;
+  }
+  return true;
 }
 
 }  // namespace hil::emu

@@ -83,6 +83,9 @@ class FaultInjector {
     bool bad_state = false;  // Gilbert-Elliott
   };
   bool activeAt(const Instance& f, int64_t time_ns, int64_t period_ns) const;
+  void applyActive(Instance& f, int64_t time_ns, double& noise_var);
+  bool applySensorFault(Instance& f, int64_t time_ns, double& noise_var);
+  bool applyUnitFault(Instance& f);
 
   std::array<Instance, kMaxFaults> faults_;
   size_t count_ = 0;

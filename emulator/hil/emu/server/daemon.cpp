@@ -129,107 +129,151 @@ EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& opt) {
   return config;
 }
 
-int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop) {
-  zmq::context_t ctx(1);
-  removeStaleIpc(opt.session_endpoint);
-  DaemonStats stats;
-  // Access control: CURVE with an allow-list, or open on loopback only.
-  net::Security security;
-  std::unique_ptr<ZapHandler> zap;
-  if (!opt.curve_key_path.empty()) {
-    const net::CurveKeyPair keys = net::loadCurveKeyFile(opt.curve_key_path);
-    zap = std::make_unique<ZapHandler>(ctx, net::loadCurveAllowList(opt.allow_path),
-                                       stats.auth_refused);
+namespace {
+
+// The daemon while it serves: access control, the scenario (core, drive channel,
+// telemetry), the session channel, and the clock loop of the scenario's timing mode.
+class Daemon {
+ public:
+  Daemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop)
+      : opt_(opt), stop_(stop), security_(accessControl()) {
+    scenario_ = serveScenario(ctx_, config, opt.config_path, opt, security_);
+    if (!opt.record_path.empty()) scenario_.telemetry->startRecording(opt.record_path);
+    session_ = std::make_unique<SessionChannel>(ctx_, opt.session_endpoint, security_);
+    service_ = std::make_unique<SessionService>(*scenario_.core, *scenario_.drive, stats_,
+                                                *scenario_.telemetry, session_->counters());
+    service_->setScenarioLoader([this](const std::string& path) { loadScenario(path); });
+    if (zap_) zap_->watch(session_->socket(), "session");
+    watchScenario();
+    session_->start();  // after the monitors: the socket is the session thread's from here
+    std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
+  }
+
+  int run() {
+    while (!stop_.load(std::memory_order_relaxed)) {
+      reloaded_ = false;
+      if (scenario_.core->config().timing_mode == TimingMode::kLockstep) {
+        runLockstep();
+      } else {
+        runRealtime();
+      }
+    }
+    return shutDown();
+  }
+
+ private:
+  // CURVE with an allow-list, or open on loopback only.
+  net::Security accessControl() {
+    net::Security security;
+    if (opt_.curve_key_path.empty()) return security;
+    const net::CurveKeyPair keys = net::loadCurveKeyFile(opt_.curve_key_path);
+    zap_ = std::make_unique<ZapHandler>(ctx_, net::loadCurveAllowList(opt_.allow_path),
+                                        stats_.auth_refused);
     security.server = net::CurveServer{keys.secret_z85};
     std::fprintf(stderr, "hil-emulator: CURVE on every endpoint, server key %s\n",
                  keys.public_z85.c_str());
+    return security;
   }
-  Scenario scenario = serveScenario(ctx, config, opt.config_path, opt, security);
-  if (!opt.record_path.empty()) scenario.telemetry->startRecording(opt.record_path);
-  SessionChannel session(ctx, opt.session_endpoint, security);
-  SessionService service(*scenario.core, *scenario.drive, stats, *scenario.telemetry,
-                         session.counters());
+
   // Clients that fail the handshake before ZAP (no CURVE at all) are counted too.
-  auto watchScenario = [&] {
-    if (!zap) return;
-    zap->watch(scenario.drive->socket(), "drive");
-    if (scenario.telemetry->socket()) zap->watch(*scenario.telemetry->socket(), "telemetry");
-  };
-  if (zap) zap->watch(session.socket(), "session");
-  watchScenario();
-  session.start();
-  std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
+  void watchScenario() {
+    if (!zap_) return;
+    zap_->watch(scenario_.drive->socket(), "drive");
+    if (scenario_.telemetry->socket()) zap_->watch(*scenario_.telemetry->socket(), "telemetry");
+  }
+
   // A new scenario: checked completely before anything of the old one is let go, so that
   // a broken config leaves the daemon serving the old one. Only without a controller.
-  bool reloaded = false;
-  service.setScenarioLoader([&](const std::string& path) {
-    if (scenario.drive->connected()) {
+  void loadScenario(const std::string& path) {
+    if (scenario_.drive->connected()) {
       throw ScenarioRefused(ErrorCode::kLeaseHeld,
-                            "controller '" + scenario.drive->controllerName() +
+                            "controller '" + scenario_.drive->controllerName() +
                                 "' holds the drive channel; a scenario loads only without one");
     }
     EmulatorConfig next;
     try {
-      next = applyOverrides(loadEmulatorConfig(path), opt);
+      next = applyOverrides(loadEmulatorConfig(path), opt_);
       EmulatorCore probe(next);  // the plant builds from it
     } catch (const std::exception& e) {
       throw ScenarioRefused(ErrorCode::kInvalidArgument, e.what());
     }
-    scenario.telemetry->flush();
-    scenario.telemetry->stopRecording();
-    scenario.drive.reset();  // unbinds the endpoints before the new scenario binds them
-    scenario.telemetry.reset();
-    scenario = serveScenario(ctx, next, path, opt, security);
-    service.rebind(*scenario.core, *scenario.drive, *scenario.telemetry);
+    scenario_.telemetry->flush();
+    scenario_.telemetry->stopRecording();
+    scenario_.drive.reset();  // unbinds the endpoints before the new scenario binds them
+    scenario_.telemetry.reset();
+    scenario_ = serveScenario(ctx_, next, path, opt_, security_);
+    service_->rebind(*scenario_.core, *scenario_.drive, *scenario_.telemetry);
     watchScenario();
-    reloaded = true;
-  });
+    reloaded_ = true;
+  }
 
-  while (!stop.load(std::memory_order_relaxed)) {
-    reloaded = false;
-    if (scenario.core->config().timing_mode == TimingMode::kLockstep) {
-      while (!stop.load(std::memory_order_relaxed) && !reloaded) {
-        const size_t handled = waitLockstep(*scenario.drive, session);
-        // At most one session request between two periods: a client costs the controller
-        // one request's share of the loop (a memcpy of a ground-truth page at most).
-        session.serveWaiting(service);
-        // 10 ms without a command: hold nothing back.
-        if (handled == 0 && !reloaded) scenario.telemetry->flush();
-      }
-    } else {
-      if (opt.realtime_priority) raisePriority();
-      const int64_t period = scenario.core->config().control_period_ns;
-      int64_t deadline = monotonicNs() + period;
-      while (!stop.load(std::memory_order_relaxed) && !reloaded) {
-        sleepUntil(deadline);
-        const int64_t now = monotonicNs();
-        if (now >= deadline + period) ++stats.late_periods;
-        scenario.drive->drain();
-        scenario.core->advance();
-        scenario.drive->publishFeedback();
-        scenario.telemetry->onPeriod();
-        // Session requests in what is left of the period, never past 60 % of it: the
-        // next deadline belongs to the drives.
-        const int64_t slack_end = deadline + period * 6 / 10;
-        while (!reloaded && monotonicNs() < slack_end && session.serveWaiting(service)) {
-        }
-        deadline += period;
-        // After a long stall, start the clock again rather than run a burst of periods.
-        if (now > deadline + 100 * period) deadline = now + period;
-      }
+  void runLockstep() {
+    while (!stop_.load(std::memory_order_relaxed) && !reloaded_) {
+      const size_t handled = waitLockstep(*scenario_.drive, *session_);
+      // At most one session request between two periods: a client costs the controller
+      // one request's share of the loop (a memcpy of a ground-truth page at most).
+      session_->serveWaiting(*service_);
+      // 10 ms without a command: hold nothing back.
+      if (handled == 0 && !reloaded_) scenario_.telemetry->flush();
     }
   }
-  scenario.telemetry->flush();
-  scenario.telemetry->stopRecording();  // SIGTERM: everything recorded is on disk
-  const uint64_t steps = scenario.core->state().step;
-  scenario.drive.reset();
-  scenario.telemetry.reset();
-  removeStaleIpc(opt.drive_endpoint);
+
+  void runRealtime() {
+    if (opt_.realtime_priority) raisePriority();
+    const int64_t period = scenario_.core->config().control_period_ns;
+    int64_t deadline = monotonicNs() + period;
+    while (!stop_.load(std::memory_order_relaxed) && !reloaded_) {
+      sleepUntil(deadline);
+      const int64_t now = monotonicNs();
+      if (now >= deadline + period) ++stats_.late_periods;
+      scenario_.drive->drain();
+      scenario_.core->advance();
+      scenario_.drive->publishFeedback();
+      scenario_.telemetry->onPeriod();
+      // Session requests in what is left of the period, never past 60 % of it: the next
+      // deadline belongs to the drives.
+      const int64_t slack_end = deadline + period * 6 / 10;
+      while (!reloaded_ && monotonicNs() < slack_end && session_->serveWaiting(*service_)) {
+      }
+      deadline += period;
+      // After a long stall, start the clock again rather than run a burst of periods.
+      if (now > deadline + 100 * period) deadline = now + period;
+    }
+  }
+
+  int shutDown() {
+    scenario_.telemetry->flush();
+    scenario_.telemetry->stopRecording();  // SIGTERM: everything recorded is on disk
+    const uint64_t steps = scenario_.core->state().step;
+    session_.reset();  // its thread first: it may still hand a request to the loop
+    scenario_.drive.reset();
+    scenario_.telemetry.reset();
+    for (const auto* e : {&opt_.drive_endpoint, &opt_.session_endpoint, &opt_.telemetry_endpoint}) {
+      removeStaleIpc(*e);
+    }
+    std::fprintf(stderr, "hil-emulator: stopped after %llu steps\n",
+                 static_cast<unsigned long long>(steps));
+    return 0;
+  }
+
+  zmq::context_t ctx_{1};
+  const DaemonOptions& opt_;
+  std::atomic<bool>& stop_;
+  DaemonStats stats_;
+  std::unique_ptr<ZapHandler> zap_;
+  net::Security security_;
+  Scenario scenario_;
+  std::unique_ptr<SessionChannel> session_;
+  std::unique_ptr<SessionService> service_;
+  bool reloaded_ = false;
+};
+
+}  // namespace
+
+int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop) {
   removeStaleIpc(opt.session_endpoint);
-  removeStaleIpc(opt.telemetry_endpoint);
-  std::fprintf(stderr, "hil-emulator: stopped after %llu steps\n",
-               static_cast<unsigned long long>(steps));
-  return 0;
+  Daemon daemon(config, opt, stop);
+  return daemon.run();
 }
 
 }  // namespace hil::emu

@@ -62,44 +62,13 @@ size_t DriveChannel::drain(bool block) {
 void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, bool req_envelope) {
   const ControllerMessageKind kind =
       codec_.decodeControllerMessage(body.data(), body.size(), command_, hello_, error_);
-  const auto now = std::chrono::steady_clock::now();
   switch (kind) {
     case ControllerMessageKind::kInvalid:
       ++malformed_;
       replyError(id, error_, req_envelope);
       return;
-    case ControllerMessageKind::kHello: {
-      if (hello_.protocol_version != kProtocolVersion) {
-        replyError(id,
-                   {ErrorCode::kProtocolMismatch,
-                    "emulator speaks drive protocol " + std::to_string(kProtocolVersion) +
-                        ", client " + std::to_string(hello_.protocol_version)},
-                   req_envelope);
-        return;
-      }
-      if (lease_size_ > 0 && !isLeaseHolder(id) && now - lease_seen_ < kLeaseIdle) {
-        replyError(id,
-                   {ErrorCode::kLeaseHeld,
-                    "the drive channel is leased to controller '" + lease_name_ + "'"},
-                   req_envelope);
-        return;
-      }
-      if (id.size() > lease_id_.size()) {
-        replyError(id, {ErrorCode::kInvalidArgument, "peer identity too long"}, req_envelope);
-        return;
-      }
-      std::memcpy(lease_id_.data(), id.data(), id.size());
-      lease_size_ = id.size();
-      lease_req_envelope_ = req_envelope;
-      lease_name_ = hello_.client_name.empty() ? "unnamed" : hello_.client_name;
-      lease_seen_ = now;
-      core_.beginSession();
-      telemetry_.onDrive(DriveEventKind::kHello, lease_name_, nullptr, {});
-      reply(id, codec_.encodeHandshake(core_.handshake()), req_envelope);
-      // The first feedback (sequence 0) lets every controller loop start with a read.
-      if (!req_envelope) reply(id, codec_.encodeFeedback(core_.feedback()), req_envelope);
-      return;
-    }
+    case ControllerMessageKind::kHello:
+      return handleHello(id, req_envelope);
     case ControllerMessageKind::kGoodbye:
       if (isLeaseHolder(id)) {
         core_.beginSession();  // drives off
@@ -108,17 +77,51 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
       }
       return;
     case ControllerMessageKind::kCommand:
-      break;
+      return handleCommand(id, body, req_envelope);
   }
-  if (!isLeaseHolder(id)) {
-    replyError(id,
-               {lease_size_ > 0 ? ErrorCode::kLeaseHeld : ErrorCode::kNotConnected,
-                lease_size_ > 0 ? "the drive channel is leased to controller '" + lease_name_ + "'"
-                                : "send a Hello before drive commands"},
-               req_envelope);
-    return;
+}
+
+void DriveChannel::handleHello(const zmq::message_t& id, bool req_envelope) {
+  const auto now = std::chrono::steady_clock::now();
+  if (hello_.protocol_version != kProtocolVersion) {
+    return replyError(id,
+                      {ErrorCode::kProtocolMismatch,
+                       "emulator speaks drive protocol " + std::to_string(kProtocolVersion) +
+                           ", client " + std::to_string(hello_.protocol_version)},
+                      req_envelope);
   }
+  if (lease_size_ > 0 && !isLeaseHolder(id) && now - lease_seen_ < kLeaseIdle) {
+    return replyError(
+        id,
+        {ErrorCode::kLeaseHeld, "the drive channel is leased to controller '" + lease_name_ + "'"},
+        req_envelope);
+  }
+  if (id.size() > lease_id_.size()) {
+    return replyError(id, {ErrorCode::kInvalidArgument, "peer identity too long"}, req_envelope);
+  }
+  std::memcpy(lease_id_.data(), id.data(), id.size());
+  lease_size_ = id.size();
+  lease_req_envelope_ = req_envelope;
+  lease_name_ = hello_.client_name.empty() ? "unnamed" : hello_.client_name;
   lease_seen_ = now;
+  core_.beginSession();
+  telemetry_.onDrive(DriveEventKind::kHello, lease_name_, nullptr, {});
+  reply(id, codec_.encodeHandshake(core_.handshake()), req_envelope);
+  // The first feedback (sequence 0) lets every controller loop start with a read.
+  if (!req_envelope) reply(id, codec_.encodeFeedback(core_.feedback()), req_envelope);
+}
+
+void DriveChannel::handleCommand(const zmq::message_t& id, const zmq::message_t& body,
+                                 bool req_envelope) {
+  if (!isLeaseHolder(id)) {
+    return replyError(
+        id,
+        {lease_size_ > 0 ? ErrorCode::kLeaseHeld : ErrorCode::kNotConnected,
+         lease_size_ > 0 ? "the drive channel is leased to controller '" + lease_name_ + "'"
+                         : "send a Hello before drive commands"},
+        req_envelope);
+  }
+  lease_seen_ = std::chrono::steady_clock::now();
   if (!core_.validate(command_, error_)) {
     core_.countRejected();
     telemetry_.onDrive(DriveEventKind::kRejected, lease_name_, &error_,
@@ -128,14 +131,11 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
     return;
   }
   core_.latch(command_);
-  if (core_.config().timing_mode == TimingMode::kLockstep) {
-    const DriveFeedbackFrame& fb = core_.advance();
-    if (!endLeaseIfRestarted(id, req_envelope)) {
-      reply(id, codec_.encodeFeedback(fb), req_envelope);
-    }
-    telemetry_.onPeriod();  // after the reply: observers never delay the controller
-    endLeaseIfTripped();
-  }
+  if (core_.config().timing_mode != TimingMode::kLockstep) return;
+  const DriveFeedbackFrame& fb = core_.advance();
+  if (!endLeaseIfRestarted(id, req_envelope)) reply(id, codec_.encodeFeedback(fb), req_envelope);
+  telemetry_.onPeriod();  // after the reply: observers never delay the controller
+  endLeaseIfTripped();
 }
 
 void DriveChannel::publishFeedback() {

@@ -37,6 +37,8 @@ class DriveChannel {
 
  private:
   void handle(const zmq::message_t& id, const zmq::message_t& body, bool req_envelope);
+  void handleHello(const zmq::message_t& id, bool req_envelope);
+  void handleCommand(const zmq::message_t& id, const zmq::message_t& body, bool req_envelope);
   void reply(const zmq::message_t& id, std::span<const uint8_t> bytes, bool req_envelope);
   void replyError(const zmq::message_t& id, const WireError& e, bool req_envelope);
   bool isLeaseHolder(const zmq::message_t& id) const;

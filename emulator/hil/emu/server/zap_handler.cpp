@@ -90,60 +90,65 @@ void ZapHandler::serve() {
     for (size_t i = 1; i < items.size(); ++i) {
       if (items[i].revents & ZMQ_POLLIN) readMonitor(*monitors_[i - 1]);
     }
-    if (!(items[0].revents & ZMQ_POLLIN)) continue;
-    // version, request id, domain, address, identity, mechanism, credentials...
-    std::array<zmq::message_t, 8> f;
-    size_t n = 0;
-    try {
-      if (!socket_.recv(f[0], zmq::recv_flags::dontwait)) continue;
-      n = 1;
-      while (f[n - 1].more() && n < f.size()) {
-        (void)socket_.recv(f[n]);
-        ++n;
-      }
-      while (f[n - 1].more()) {  // more frames than RFC 27 has: drain them
-        zmq::message_t extra;
-        (void)socket_.recv(extra);
-        if (!extra.more()) break;
-      }
-    } catch (const zmq::error_t&) {
-      if (stop_.load()) return;
-      continue;
-    }
-    const std::string version = n > 0 ? f[0].to_string() : "";
-    const std::string request_id = n > 1 ? f[1].to_string() : "";
-    const std::string domain = n > 2 ? f[2].to_string() : "";
-    const std::string address = n > 3 ? f[3].to_string() : "";
-    const std::string mechanism = n > 5 ? f[5].to_string() : "";
-    std::string key;
-    if (mechanism == "CURVE" && n > 6 && f[6].size() == 32) {
-      char z85[41];
-      zmq_z85_encode(z85, static_cast<const uint8_t*>(f[6].data()), 32);
-      key = z85;
-    }
-    const bool ok =
-        version == "1.0" && domain == net::kZapDomain && !key.empty() && allowed_.count(key) > 0;
-    if (!ok) {
-      refused_.fetch_add(1);
-      // Each retry of a refused client is counted; its line is written once a second.
-      const auto now = std::chrono::steady_clock::now();
-      auto& last = last_logged_[key + "@" + address];
-      if (now - last >= std::chrono::seconds(1)) {
-        last = now;
-        std::fprintf(stderr, "hil-emulator: refused a %s client from %s: %s\n",
-                     mechanism.empty() ? "?" : mechanism.c_str(), address.c_str(),
-                     key.empty() ? "no CURVE key" : ("key " + key + " is not allowed").c_str());
-      }
-    }
-    const char* status = ok ? "200" : "400";
-    const char* text = ok ? "OK" : "key not allowed";
-    socket_.send(zmq::buffer(std::string("1.0")), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(request_id), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(status, 3), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(std::string(text)), zmq::send_flags::sndmore);
-    socket_.send(zmq::buffer(ok ? key : std::string()), zmq::send_flags::sndmore);
-    socket_.send(zmq::message_t(), zmq::send_flags::none);
+    if (items[0].revents & ZMQ_POLLIN) answerRequest();
   }
+}
+
+// One ZAP request (RFC 27): version, request id, domain, address, identity, mechanism,
+// credentials; answered 200 for an allowed CURVE key, 400 otherwise.
+void ZapHandler::answerRequest() {
+  std::array<zmq::message_t, 8> f;
+  size_t n = 0;
+  try {
+    if (!socket_.recv(f[0], zmq::recv_flags::dontwait)) return;
+    n = 1;
+    while (f[n - 1].more() && n < f.size()) {
+      (void)socket_.recv(f[n]);
+      ++n;
+    }
+    while (f[n - 1].more()) {  // more frames than RFC 27 has: drain them
+      zmq::message_t extra;
+      (void)socket_.recv(extra);
+      if (!extra.more()) break;
+    }
+  } catch (const zmq::error_t&) {
+    return;
+  }
+  const std::string version = n > 0 ? f[0].to_string() : "";
+  const std::string request_id = n > 1 ? f[1].to_string() : "";
+  const std::string domain = n > 2 ? f[2].to_string() : "";
+  const std::string address = n > 3 ? f[3].to_string() : "";
+  const std::string mechanism = n > 5 ? f[5].to_string() : "";
+  std::string key;
+  if (mechanism == "CURVE" && n > 6 && f[6].size() == 32) {
+    char z85[41];
+    zmq_z85_encode(z85, static_cast<const uint8_t*>(f[6].data()), 32);
+    key = z85;
+  }
+  const bool ok =
+      version == "1.0" && domain == net::kZapDomain && !key.empty() && allowed_.count(key) > 0;
+  if (!ok) countRefusal(mechanism, address, key);
+  const char* status = ok ? "200" : "400";
+  const char* text = ok ? "OK" : "key not allowed";
+  socket_.send(zmq::buffer(std::string("1.0")), zmq::send_flags::sndmore);
+  socket_.send(zmq::buffer(request_id), zmq::send_flags::sndmore);
+  socket_.send(zmq::buffer(status, 3), zmq::send_flags::sndmore);
+  socket_.send(zmq::buffer(std::string(text)), zmq::send_flags::sndmore);
+  socket_.send(zmq::buffer(ok ? key : std::string()), zmq::send_flags::sndmore);
+  socket_.send(zmq::message_t(), zmq::send_flags::none);
+}
+
+// Each retry of a refused client is counted; its line is written once a second.
+void ZapHandler::countRefusal(const std::string& mechanism, const std::string& address,
+                              const std::string& key) {
+  refused_.fetch_add(1);
+  const auto now = std::chrono::steady_clock::now();
+  auto& last = last_logged_[key + "@" + address];
+  if (now - last < std::chrono::seconds(1)) return;
+  last = now;
+  std::fprintf(stderr, "hil-emulator: refused a %s client from %s: %s\n",
+               mechanism.empty() ? "?" : mechanism.c_str(), address.c_str(),
+               key.empty() ? "no CURVE key" : ("key " + key + " is not allowed").c_str());
 }
 
 }  // namespace hil::emu

@@ -36,6 +36,9 @@ class ZapHandler {
     std::chrono::steady_clock::time_point logged{};
   };
   void serve();
+  void answerRequest();
+  void countRefusal(const std::string& mechanism, const std::string& address,
+                    const std::string& key);
   void takeNewMonitors();
   void readMonitor(Monitor& m);
 
