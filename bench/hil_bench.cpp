@@ -426,8 +426,8 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   const auto st = sc.status();
   rss_kb = std::max(rss_kb, peakRssKb(d.process.pid()));
   d.process.stop();
-  const double late_share = static_cast<double>(st.late_periods()) /
-                            static_cast<double>(std::max<uint64_t>(1, st.step()));
+  const double late_share =
+      static_cast<double>(st.late_periods) / static_cast<double>(std::max<uint64_t>(1, st.step));
   md << "\n## Realtime, 1 kHz for " << realtime_s << " s\n\n"
      << "A period is late when it starts after the next period's deadline. Command-to-feedback\n"
      << "latency: from sending a command to receiving the first feedback that carries it (the\n"
@@ -435,8 +435,8 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
      << "| figure | bare clock_nanosleep loop | emulator daemon |\n|---|---|---|\n";
   std::snprintf(line, sizeof line, "| late periods | %.3f %% | %.3f %% (%llu of %llu) |\n",
                 bare.late_share * 100, late_share * 100,
-                static_cast<unsigned long long>(st.late_periods()),
-                static_cast<unsigned long long>(st.step()));
+                static_cast<unsigned long long>(st.late_periods),
+                static_cast<unsigned long long>(st.step));
   md << line;
   md << "| wake-up after deadline p50 / p90 / p99 / max (us) | " << fmtP(bare.wake_us)
      << " | - |\n";

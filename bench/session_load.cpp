@@ -72,8 +72,8 @@ Phase realtimePhase(const Daemon& d, int periods, int clients) {
   p.rtt_us = closedLoop(d.drive, periods, true).figures.rtt_us;
   const auto after = s.status();
   stopAll(load);
-  p.late = after.late_periods() - before.late_periods();
-  p.periods = after.step() - before.step();
+  p.late = after.late_periods - before.late_periods;
+  p.periods = after.step - before.step;
   p.late_share =
       static_cast<double>(p.late) / static_cast<double>(std::max<uint64_t>(1, p.periods));
   return p;
@@ -171,7 +171,7 @@ std::string sessionIsolation(int cycles, int realtime_s) {
     std::vector<ChildProcess> silent = startClients(session, 3, true);
     std::this_thread::sleep_for(std::chrono::seconds(3));
     const long held = residentKb(d.process.pid());
-    const uint64_t dropped = s.status().session_replies_dropped();
+    const uint64_t dropped = s.status().session_replies_dropped;
     stopAll(silent);
     std::snprintf(line, sizeof line,
                   "\nMemory: the daemon's resident set %.1f MB idle, %.1f MB with 3 clients that "

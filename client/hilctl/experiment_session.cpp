@@ -34,9 +34,9 @@ ExperimentSession::ExperimentSession(const ExperimentOptions& opt,
       ctx_, endpoint, std::chrono::milliseconds(5000),
       daemon_ ? net::Security{} : net::curveClient(opt.curve_key, opt.server_key));
   if (daemon_) curve_args_.clear();
-  const v1::StatusReply status = session_->status();
-  drive_endpoint_ = status.drive_endpoint();
-  if (status.timing_mode() != v1::TIMING_MODE_LOCKSTEP && !quiet_) {
+  const DaemonStatus status = session_->status();
+  drive_endpoint_ = status.drive_endpoint;
+  if (status.timing_mode != TimingMode::kLockstep && !quiet_) {
     std::fprintf(stderr, "hilctl: the emulator runs in realtime; the experiment takes real time\n");
   }
 }

@@ -90,8 +90,8 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
   result.out_dir = run.outDir();
   result.repeats = repeats;
   for (int m = 1; m <= steps; ++m) result.loads_kg.push_back(m * step_kg);
-  const v1::GroundTruthReply truth = run.session().groundTruth(false, 0, 1);
-  const int n = truth.joint_stiffness_nm_per_rad_size();
+  const TruthPage truth = run.session().groundTruth(false, 0, 1);
+  const int n = static_cast<int>(truth.joint_stiffness_nm_per_rad.size());
 
   // The controller holds its start pose for the whole staircase, dithering every joint
   // so that the reducers' static friction averages out of the stall torques (without it
@@ -115,7 +115,7 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
     }
     JointStiffness js;
     js.joint = t.joint;
-    js.as_built = truth.joint_stiffness_nm_per_rad(t.joint - 1);
+    js.as_built = truth.joint_stiffness_nm_per_rad[static_cast<size_t>(t.joint - 1)];
     std::vector<double> levers;
     for (int r = 0; r < repeats; ++r) {
       run.session().setPayload(0.0);

@@ -86,7 +86,7 @@ TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
   bool up = false;
   for (int i = 0; i < 20 && !up; ++i) {
     try {
-      up = alice.status().joint_count() == 5;
+      up = alice.status().joint_count == 5;
     } catch (const net::SessionTimeout&) {
     }
   }
@@ -119,8 +119,8 @@ TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
   EXPECT_NE(slurp(dir_ + "/hilctl-mallory.log").find("does it allow your CURVE key"),
             std::string::npos);
   const auto s = alice.status();
-  EXPECT_GT(s.commands_applied(), 500u);
-  EXPECT_GE(s.auth_refused(), 1u);
+  EXPECT_GT(s.commands_applied, 500u);
+  EXPECT_GE(s.auth_refused, 1u);
   EXPECT_EQ(daemon.stop(), 0);
   EXPECT_NE(slurp(log).find("is not allowed"), std::string::npos) << slurp(log);
   EXPECT_NE(slurp(log).find("refused a client without CURVE"), std::string::npos) << slurp(log);

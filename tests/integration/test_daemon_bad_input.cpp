@@ -92,12 +92,11 @@ TEST_F(DaemonFixture, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
 
   net::SessionClient session(ctx_, session_);
   const auto s = session.status();
-  EXPECT_EQ(s.commands_applied(), 2u);
-  EXPECT_EQ(s.commands_rejected(), 4u);
-  EXPECT_EQ(s.malformed_messages(), 2u);
+  EXPECT_EQ(s.commands_applied, 2u);
+  EXPECT_EQ(s.commands_rejected, 4u);
+  EXPECT_EQ(s.malformed_messages, 2u);
   // Every typed error sent is counted by its code.
-  std::map<int, uint64_t> errors;
-  for (const auto& c : s.errors()) errors[c.code()] = c.count();
+  const auto& errors = s.errors;
   EXPECT_EQ(errors[v1::ERROR_CODE_MALFORMED], 1u);
   EXPECT_EQ(errors[v1::ERROR_CODE_UNKNOWN_MESSAGE], 1u);
   EXPECT_EQ(errors[v1::ERROR_CODE_NOT_CONNECTED], 1u);
@@ -106,9 +105,9 @@ TEST_F(DaemonFixture, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   EXPECT_EQ(errors[v1::ERROR_CODE_OUT_OF_RANGE], 1u);
   EXPECT_EQ(errors[v1::ERROR_CODE_STALE_SEQUENCE], 1u);
   EXPECT_EQ(errors[v1::ERROR_CODE_LEASE_HELD], 1u);
-  EXPECT_TRUE(s.controller_connected());
-  EXPECT_EQ(s.controller_name(), "first");
-  EXPECT_EQ(s.step(), 2u);
+  EXPECT_TRUE(s.controller_connected);
+  EXPECT_EQ(s.controller_name, "first");
+  EXPECT_EQ(s.step, 2u);
 }
 
 TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
@@ -144,7 +143,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   w.mutable_force_n()->set_x(std::nan(""));
   EXPECT_THROW(session.setWrench(w), net::SessionRefused);
   w.mutable_force_n()->set_x(0.0);
-  EXPECT_EQ(session.setWrench(w).profile().frequency_hz(), 2.0);
+  EXPECT_GE(session.setWrench(w), 0) << "accepted, from now on";
   w.set_link(6);  // the arm has 5 links
   EXPECT_THROW(session.setWrench(w), net::SessionRefused);
   w.set_link(2);
@@ -155,7 +154,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   EXPECT_THROW(session.setWrench(w), net::SessionRefused);
   w.set_step_count(5);
   w.set_step_duration_s(1.5);
-  EXPECT_EQ(session.setWrench(w).profile().step_count(), 5u);
+  EXPECT_GE(session.setWrench(w), 0);
   v1::SetProbeRequest probe;
   probe.set_enabled(true);
   probe.set_link(2);
@@ -165,7 +164,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   probe.set_link(0);
   EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
   probe.set_link(2);
-  EXPECT_TRUE(session.setProbe(probe).enabled());
+  EXPECT_TRUE(session.setProbe(probe).allFinite()) << "its zero: the link point now";
   v1::SessionRequest faults;
   faults.mutable_set_fault_schedule()->add_faults()->set_kind("drive.command_loss");
   try {
@@ -178,16 +177,16 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   faults.mutable_set_fault_schedule()->clear_faults();
   EXPECT_EQ(session.call(faults).fault_schedule().scheduled(), 0u);  // clearing works
   // Still serving, with the payload unchanged.
-  EXPECT_EQ(session.status().payload_kg(), 0.0);
-  EXPECT_EQ(session.setPayload(2.2).mass_kg(), 2.2);
-  EXPECT_EQ(session.status().payload_kg(), 2.2);
+  EXPECT_EQ(session.status().payload_kg, 0.0);
+  EXPECT_EQ(session.setPayload(2.2), 2.2);
+  EXPECT_EQ(session.status().payload_kg, 2.2);
 }
 
 // A broken scenario is refused with the file and the key, and the daemon goes on
 // serving the old one; a good one replaces it.
 TEST_F(DaemonFixture, ABrokenScenarioIsRefusedAndTheOldOneServed) {
   net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
-  const std::string before = session.status().emulator_config_path();
+  const std::string before = session.status().emulator_config_path;
   EXPECT_NE(before.find("dobdpf.yaml"), std::string::npos) << before;
   const std::string src = HIL_SOURCE_DIR;
   std::ifstream in(src + "/configs/emulator/dobdpf.yaml");
@@ -212,11 +211,11 @@ TEST_F(DaemonFixture, ABrokenScenarioIsRefusedAndTheOldOneServed) {
     EXPECT_NE(std::string(e.what()).find(broken), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("watchdgo"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(session.status().emulator_config_path(), before);
+  EXPECT_EQ(session.status().emulator_config_path, before);
   load.mutable_load_scenario()->set_emulator_config_path(good);
   EXPECT_EQ(session.call(load).scenario().joint_count(), 5u);
-  EXPECT_EQ(session.status().emulator_config_path(), good);
-  EXPECT_EQ(session.status().step(), 0u);
+  EXPECT_EQ(session.status().emulator_config_path, good);
+  EXPECT_EQ(session.status().step, 0u);
   // The new unit serves a controller on the same drive endpoint.
   auto c = ChildProcess::start({std::string(HIL_BIN_DIR) + "/hil-controller", "--drive", drive_,
                                 "--program", src + "/tests/data/short_move.yaml"},

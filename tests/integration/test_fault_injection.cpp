@@ -100,9 +100,9 @@ faults:
   const std::string log = dir() + "/" + name() + "-controller.log";
   ASSERT_EQ(controller(log), 0) << slurp(log);
   const auto st = s.status();
-  EXPECT_GT(st.commands_lost(), 30u);
-  EXPECT_GT(st.stale_deliveries(), 10u);
-  EXPECT_EQ(st.watchdog_trips(), 0u);
+  EXPECT_GT(st.commands_lost, 30u);
+  EXPECT_GT(st.stale_deliveries, 10u);
+  EXPECT_EQ(st.watchdog_trips, 0u);
   EXPECT_GE(summary()["feedback_lag_periods"]["max"].get<int>(), 3) << "latency is visible";
   expectRecordingComplete(s);
   // Same seed, same commands: the same faults, bit for bit.
@@ -124,11 +124,11 @@ class FaultsFromTheCommandLine : public Faults {
 
 TEST_F(FaultsFromTheCommandLine, AScheduleFromStartReplaysBitIdentical) {
   net::SessionClient s(ctx_, session_);
-  EXPECT_EQ(s.status().faults_scheduled(), 2u);
+  EXPECT_EQ(s.status().faults_scheduled, 2u);
   s.reset();
   const std::string log = dir() + "/" + name() + "-controller.log";
   ASSERT_EQ(controller(log), 0) << slurp(log);
-  EXPECT_GT(s.status().commands_lost(), 50u);
+  EXPECT_GT(s.status().commands_lost, 50u);
   expectRecordingComplete(s);
   const std::string out = dir() + "/" + name() + "-replay.out";
   ASSERT_EQ(hilctl({"replay", recording(), "--out", dir() + "/replay-" + name()}, out), 0)
@@ -151,7 +151,7 @@ faults:
   EXPECT_NE(text.find("joint 2 encoder moved"), std::string::npos) << text;
   EXPECT_NE(text.find("drives disabled"), std::string::npos) << text;
   EXPECT_NE(text.find("last feedback: sequence 600"), std::string::npos) << text;
-  EXPECT_FALSE(s.status().drives_enabled());
+  EXPECT_FALSE(s.status().drives_enabled);
   expectRecordingComplete(s);
 }
 
@@ -187,7 +187,7 @@ TEST_F(Faults, ADriveFaultStopsTheControllerAndStaysLatchedUntilAnExplicitReset)
   EXPECT_EQ(controller(log), 1);
   const std::string text = slurp(log);
   EXPECT_NE(text.find("fault word 2 (drive fault)"), std::string::npos) << text;
-  EXPECT_EQ(s.status().fault_word(), 2u) << "latched after the fault's window";
+  EXPECT_EQ(s.status().fault_word, 2u) << "latched after the fault's window";
   // A new controller session does not clear it; the fault-reset bit does.
   RawDrivePeer peer(ctx_, drive_);
   ASSERT_TRUE(peer.hello("resetter"));
@@ -221,10 +221,10 @@ TEST_F(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
   EXPECT_NE(text.find("not-connected"), std::string::npos) << text;
   EXPECT_NE(text.find("restarted"), std::string::npos) << text;
   const auto st = s.status();
-  EXPECT_EQ(st.restarts(), 1u);
-  EXPECT_EQ(st.payload_kg(), 0.0);
-  EXPECT_FALSE(st.controller_connected());
-  EXPECT_FALSE(st.drives_enabled());
+  EXPECT_EQ(st.restarts, 1u);
+  EXPECT_EQ(st.payload_kg, 0.0);
+  EXPECT_FALSE(st.controller_connected);
+  EXPECT_FALSE(st.drives_enabled);
   expectRecordingComplete(s);
   client::RecordingReader r(recording());
   v1::RecordingEntry e;
@@ -259,9 +259,9 @@ TEST_F(Faults, WatchdogReactsWithinItsLimitInLockstep) {
   std::fprintf(stderr, "watchdog reaction: %d periods (limit 20)\n", reaction);
   EXPECT_GE(reaction, 1);
   EXPECT_LE(reaction, 21);
-  EXPECT_EQ(st.watchdog_trips(), 1u);
-  EXPECT_LT(st.command_success_rate(), 0.85);
-  EXPECT_FALSE(st.controller_connected()) << "a tripped watchdog ends the lease";
+  EXPECT_EQ(st.watchdog_trips, 1u);
+  EXPECT_LT(st.command_success_rate, 0.85);
+  EXPECT_FALSE(st.controller_connected) << "a tripped watchdog ends the lease";
   expectRecordingComplete(s, 100);
 }
 
@@ -287,7 +287,7 @@ TEST_F(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
     }
     ASSERT_NE(f.fault_word & fault_bit::kWatchdog, 0u);
   }
-  ASSERT_FALSE(s.status().controller_connected());
+  ASSERT_FALSE(s.status().controller_connected);
   // A controller that does not reset is refused with the reason, drives off.
   const std::string log = dir() + "/" + name() + "-controller.log";
   EXPECT_EQ(controller(log), 1);
@@ -308,13 +308,13 @@ TEST_F(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
     EXPECT_EQ(f.fault_word, fault_bit::kWatchdog);
     EXPECT_EQ(f.status[0] & status_bit::kEnabled, 0u) << "enabled without fault_reset";
   }
-  EXPECT_TRUE(s.status().controller_connected()) << "the latched fault does not end the lease";
-  EXPECT_FALSE(s.status().drives_enabled());
+  EXPECT_TRUE(s.status().controller_connected) << "the latched fault does not end the lease";
+  EXPECT_FALSE(s.status().drives_enabled);
   next.goodbye();
   // Asked to, hil-controller clears it and runs its program.
   EXPECT_EQ(controller(log, {"--fault-reset"}), 0) << slurp(log);
   EXPECT_NE(slurp(log).find("cleared by a fault reset"), std::string::npos) << slurp(log);
-  EXPECT_EQ(s.status().fault_word(), 0u);
+  EXPECT_EQ(s.status().fault_word, 0u);
 }
 
 }  // namespace

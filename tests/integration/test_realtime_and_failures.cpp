@@ -42,13 +42,13 @@ TEST_F(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtime
   EXPECT_EQ(c.wait(std::chrono::seconds(30)).value_or(-1), 0) << slurp(log);
   net::SessionClient session(ctx_, session_);
   const auto s = session.status();
-  EXPECT_EQ(s.timing_mode(), v1::TIMING_MODE_REALTIME);
+  EXPECT_EQ(s.timing_mode, TimingMode::kRealtime);
   // About 1 s of program at 1 kHz: one command per feedback it read. Realtime periods run
   // whether or not a command came, so there are at least as many periods.
-  EXPECT_GT(s.commands_applied(), 500u);
-  EXPECT_GE(s.step(), s.commands_applied());
-  EXPECT_EQ(s.commands_rejected(), 0u);
-  EXPECT_FALSE(s.controller_connected()) << "the lease ends with the controller's goodbye";
+  EXPECT_GT(s.commands_applied, 500u);
+  EXPECT_GE(s.step, s.commands_applied);
+  EXPECT_EQ(s.commands_rejected, 0u);
+  EXPECT_FALSE(s.controller_connected) << "the lease ends with the controller's goodbye";
 }
 
 // Realtime latency emulation: 2 periods of sensor latency and 1 of command latency with
@@ -151,8 +151,8 @@ TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
     EXPECT_GE(tripped_step - applied_step, 19u);
     EXPECT_LE(tripped_step - applied_step, 21u);
     net::SessionClient session(ctx_, session_);
-    EXPECT_GE(session.status().watchdog_trips(), 1u);
-    EXPECT_FALSE(session.status().controller_connected()) << "a tripped watchdog ends the lease";
+    EXPECT_GE(session.status().watchdog_trips, 1u);
+    EXPECT_FALSE(session.status().controller_connected) << "a tripped watchdog ends the lease";
     return;
   }
   FAIL() << "the test peer stalled for 20 ms in every attempt";
@@ -165,7 +165,7 @@ TEST_F(DaemonFixture, ControllerDisablesAndExitsWhenItsFeedbackStops) {
                                log);
   // Let it run, then kill the daemon outright.
   net::SessionClient session(ctx_, session_);
-  for (int i = 0; i < 100 && session.status().commands_applied() < 500; ++i) {
+  for (int i = 0; i < 100 && session.status().commands_applied < 500; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   daemon_.signal(SIGKILL);

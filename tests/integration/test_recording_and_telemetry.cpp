@@ -112,7 +112,7 @@ TEST_F(Recording, SurvivesSigtermInTheMiddleOfARun) {
   ChildProcess c = controller(d + "/controller-sigterm.log");
   // Stop the daemon as soon as the run is under way.
   net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
-  for (int i = 0; i < 500 && s.status().commands_applied() < 100; ++i) {
+  for (int i = 0; i < 500 && s.status().commands_applied < 100; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   daemon_.signal(SIGTERM);
@@ -143,7 +143,7 @@ TEST_F(Recording, AfterSigkillTheRecordingReadsUpToItsLastFlush) {
   ASSERT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));  // > one flush interval
   net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
-  const uint64_t periods_run = s.status().commands_applied();
+  const uint64_t periods_run = s.status().commands_applied;
   daemon_.signal(SIGKILL);
   (void)daemon_.wait(std::chrono::seconds(5));
   client::RecordingReader r(rec);
@@ -197,7 +197,7 @@ TEST_F(Recording, TwoTelemetryObserversFollowAControllerRun) {
   v1::SessionRequest req;
   req.mutable_telemetry_snapshot();
   const auto snap = s.call(req).telemetry_snapshot();
-  const uint64_t periods = s.status().commands_applied();
+  const uint64_t periods = s.status().commands_applied;
   ASSERT_GT(periods, 500u);
   EXPECT_EQ(snap.latest().sequence(), periods);  // a late joiner learns where the stream is
   for (const Seen& o : seen) {

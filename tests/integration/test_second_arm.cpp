@@ -67,12 +67,12 @@ TEST_F(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGr
   // Back at its start point (the PD leaves the friction's share of error).
   net::SessionClient s(ctx_, session_);
   const auto truth = s.groundTruth(false, 0, 1);
-  ASSERT_EQ(truth.samples_size(), 1);
-  const auto& p = truth.samples(0).flange_position_m();
+  ASSERT_EQ(truth.samples.size(), 1u);
+  const Eigen::Vector3d& p = truth.samples[0].flange_position_m;
   EXPECT_NEAR(p.x(), 0.32, 3e-3);
   EXPECT_NEAR(p.z(), 0.196, 3e-3);
   EXPECT_NEAR(p.y(), 0.0, 1e-9) << "the arm stays in its plane";
-  EXPECT_EQ(s.status().joint_count(), 2u);
+  EXPECT_EQ(s.status().joint_count, 2u);
   // The hand's accelerometer at rest reads the specific force of gravity, |f| = g, in
   // its own axes; its bias is a few hundredths of a m/s^2.
   const client::ControllerLog log = client::readControllerLog(dir + "/run.csv");

@@ -111,12 +111,12 @@ TEST_F(DaemonFixture, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeve
   EXPECT_GT(replies.load(), 100u) << "the reading clients were served meanwhile";
   EXPECT_LE(max_samples.load(), 2000u) << "a page holds at most 2000 samples";
   const auto st = session.status();
-  EXPECT_GT(st.session_replies_dropped(), 0u) << "nothing built for clients that do not read";
+  EXPECT_GT(st.session_replies_dropped, 0u) << "nothing built for clients that do not read";
   // Bounded: 4 replies of <= 0.35 MB queued per silent client; before, the daemon held
   // every reply it built (67 MB for these three).
   std::fprintf(stderr, "daemon RSS %ld kB idle, %ld kB under load; %llu replies, %llu dropped\n",
                rss_before, rss_loaded, static_cast<unsigned long long>(replies.load()),
-               static_cast<unsigned long long>(st.session_replies_dropped()));
+               static_cast<unsigned long long>(st.session_replies_dropped));
   EXPECT_LT(rss_loaded - rss_before, 30 * 1024);
 }
 
@@ -149,7 +149,7 @@ TEST_F(DaemonFixture, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServ
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
-  EXPECT_EQ(session.status().joint_count(), 5u) << slurp(log_);
+  EXPECT_EQ(session.status().joint_count, 5u) << slurp(log_);
 }
 
 // The largest legitimate request (a 100000-sample wrench table, 4 MB) fits the inbound
@@ -165,7 +165,9 @@ TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndNothingBigger) {
     s->mutable_force_n()->set_y(-2.5);
     s->mutable_force_n()->set_z(0.125 * (i % 13));
   }
-  EXPECT_EQ(session.setWrench(p).table_samples(), 100000u);
+  v1::SessionRequest r0;
+  *r0.mutable_set_wrench()->mutable_profile() = p;
+  EXPECT_EQ(session.call(r0).wrench().table_samples(), 100000u);
   zmq::socket_t big = net::makeSocket(ctx_, zmq::socket_type::dealer, net::SocketLimits{});
   big.set(zmq::sockopt::rcvtimeo, 1000);
   big.connect(session_);
@@ -175,7 +177,7 @@ TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndNothingBigger) {
   big.send(zmq::buffer(r.SerializeAsString()));
   zmq::message_t m;
   EXPECT_FALSE(big.recv(m)) << "a 6 MB message was taken";
-  EXPECT_EQ(session.status().joint_count(), 5u);
+  EXPECT_EQ(session.status().joint_count, 5u);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "hil/net/endpoint_address.h"
 #include "hil/net/socket_factory.h"
+#include "hil/session/session_convert.h"
 
 namespace hil::net {
 
@@ -51,51 +52,46 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
   }
 }
 
-v1::StatusReply SessionClient::status() {
+DaemonStatus SessionClient::status() {
   v1::SessionRequest r;
   r.mutable_status();
-  return call(r).status();
+  return fromProto(call(r).status());
 }
 
-v1::ResetReply SessionClient::reset() {
-  v1::SessionRequest r;
-  r.mutable_reset();
-  return call(r).reset();
-}
-
-v1::PayloadReply SessionClient::setPayload(double mass_kg) {
-  v1::SessionRequest r;
-  r.mutable_set_payload()->set_mass_kg(mass_kg);
-  return call(r).payload();
-}
-
-v1::ResetReply SessionClient::reset(const std::vector<double>& q) {
+std::vector<double> SessionClient::reset(const std::vector<double>& q) {
   v1::SessionRequest r;
   auto* reset = r.mutable_reset();
   for (double v : q) reset->add_joint_position_rad(v);
-  return call(r).reset();
+  const auto rep = call(r).reset();
+  return {rep.joint_position_rad().begin(), rep.joint_position_rad().end()};
 }
 
-v1::ProbeReply SessionClient::setProbe(const v1::SetProbeRequest& probe) {
+double SessionClient::setPayload(double mass_kg) {
+  v1::SessionRequest r;
+  r.mutable_set_payload()->set_mass_kg(mass_kg);
+  return call(r).payload().mass_kg();
+}
+
+Eigen::Vector3d SessionClient::setProbe(const v1::SetProbeRequest& probe) {
   v1::SessionRequest r;
   *r.mutable_set_probe() = probe;
-  return call(r).probe();
+  const auto t = call(r).probe().target_m();
+  return {t.x(), t.y(), t.z()};
 }
 
-v1::WrenchReply SessionClient::setWrench(const v1::WrenchProfile& profile) {
+int64_t SessionClient::setWrench(const v1::WrenchProfile& profile) {
   v1::SessionRequest r;
   *r.mutable_set_wrench()->mutable_profile() = profile;
-  return call(r).wrench();
+  return call(r).wrench().profile().start_time_ns();
 }
 
-v1::GroundTruthReply SessionClient::groundTruth(bool history, uint64_t from_step,
-                                                uint32_t max_samples) {
+TruthPage SessionClient::groundTruth(bool history, uint64_t from_step, uint32_t max_samples) {
   v1::SessionRequest r;
   auto* g = r.mutable_ground_truth();
   g->set_history(history);
   g->set_from_step(from_step);
   g->set_max_samples(max_samples);
-  return call(r).ground_truth();
+  return fromProto(call(r).ground_truth());
 }
 
 }  // namespace hil::net

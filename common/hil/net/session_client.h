@@ -8,6 +8,7 @@
 #include <zmq.hpp>
 
 #include "hil/net/socket_factory.h"
+#include "hil/session/session_types.h"
 #include "hil/v1/session.pb.h"
 #include "hil/wire/error_code.h"
 
@@ -35,17 +36,20 @@ class SessionClient {
                 std::chrono::milliseconds timeout = std::chrono::milliseconds(3000),
                 Security security = {});
 
-  // Sends the request (request_id is filled in) and returns the reply; throws
-  // SessionTimeout or SessionRefused.
+  // Sends the request (request_id is filled in) and returns the reply as it came; throws
+  // SessionTimeout or SessionRefused. For requests the typed calls below do not cover.
   v1::SessionReply call(v1::SessionRequest request);
 
-  v1::StatusReply status();
-  v1::ResetReply reset();
-  v1::ResetReply reset(const std::vector<double>& joint_position_rad);
-  v1::ProbeReply setProbe(const v1::SetProbeRequest& probe);
-  v1::PayloadReply setPayload(double mass_kg);
-  v1::WrenchReply setWrench(const v1::WrenchProfile& profile);
-  v1::GroundTruthReply groundTruth(bool history, uint64_t from_step, uint32_t max_samples);
+  // The typed calls return plain types (hil/session/session_types.h).
+  DaemonStatus status();
+  // The joint angles it rests at (the configured home if `joint_position_rad` is empty).
+  std::vector<double> reset(const std::vector<double>& joint_position_rad = {});
+  // Where the probed link point is (robot base frame, m): the probe's zero.
+  Eigen::Vector3d setProbe(const v1::SetProbeRequest& probe);
+  double setPayload(double mass_kg);
+  // The emulator time the force starts at.
+  int64_t setWrench(const v1::WrenchProfile& profile);
+  TruthPage groundTruth(bool history, uint64_t from_step, uint32_t max_samples);
 
   const std::string& endpoint() const { return endpoint_; }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "hil/session/session_convert.h"
 #include "hil/wire/fault_convert.h"
 
 namespace hil::emu {
@@ -80,50 +81,45 @@ void SessionService::serve(SessionJob& job) {
   setError(rep, ErrorCode::kUnknownMessage, "session request carries no known request");
 }
 
-void SessionService::serveStatus(v1::StatusReply& s) const {
+void SessionService::serveStatus(v1::StatusReply& out) const {
   const auto& cfg = core_->config();
   const CoreCounters& c = core_->counters();
-  s.set_protocol_version(kProtocolVersion);
-  s.set_robot_name(cfg.plant.robot.name);
-  s.set_joint_count(static_cast<uint32_t>(core_->dof()));
-  s.set_timing_mode(cfg.timing_mode == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME
-                                                             : v1::TIMING_MODE_LOCKSTEP);
-  s.set_control_period_ns(cfg.control_period_ns);
-  s.set_drive_endpoint(drive_->endpoint());
-  s.set_step(core_->state().step);
-  s.set_emulator_time_ns(core_->state().time_ns);
-  s.set_controller_connected(drive_->connected());
-  s.set_controller_name(drive_->controllerName());
-  s.set_drives_enabled(core_->drivesEnabled());
-  s.set_payload_kg(core_->payload());
-  s.set_commands_applied(c.commands_applied);
-  s.set_commands_rejected(c.commands_rejected);
-  s.set_watchdog_trips(c.watchdog_trips);
-  s.set_late_periods(stats_.late_periods);
-  s.set_malformed_messages(counters_.malformed.load(std::memory_order_relaxed) +
-                           drive_->malformed());
-  s.set_dropped_feedback(drive_->droppedReplies());
-  s.set_telemetry_endpoint(telemetry_->endpoint());
-  s.set_recording(telemetry_->recorder().active());
-  s.set_recording_path(telemetry_->recorder().path());
-  s.set_emulator_config_path(telemetry_->configPath());
-  s.set_missed_periods(c.missed_periods);
-  s.set_commands_lost(core_->commandsLost());
-  s.set_stale_deliveries(core_->staleDeliveries());
-  s.set_command_success_rate(core_->commandSuccessRate());
-  s.set_fault_word(core_->faultWord());
-  s.set_faults_scheduled(static_cast<uint32_t>(core_->faultCount()));
-  s.set_restarts(c.restarts);
+  DaemonStatus s;
+  s.robot_name = cfg.plant.robot.name;
+  s.joint_count = static_cast<uint32_t>(core_->dof());
+  s.timing_mode = cfg.timing_mode;
+  s.control_period_ns = cfg.control_period_ns;
+  s.drive_endpoint = drive_->endpoint();
+  s.telemetry_endpoint = telemetry_->endpoint();
+  s.emulator_config_path = telemetry_->configPath();
+  s.step = core_->state().step;
+  s.emulator_time_ns = core_->state().time_ns;
+  s.controller_connected = drive_->connected();
+  s.controller_name = drive_->controllerName();
+  s.drives_enabled = core_->drivesEnabled();
+  s.payload_kg = core_->payload();
+  s.commands_applied = c.commands_applied;
+  s.commands_rejected = c.commands_rejected;
+  s.late_periods = stats_.late_periods;
+  s.watchdog_trips = c.watchdog_trips;
+  s.missed_periods = c.missed_periods;
+  s.commands_lost = core_->commandsLost();
+  s.stale_deliveries = core_->staleDeliveries();
+  s.command_success_rate = core_->commandSuccessRate();
+  s.malformed_messages = counters_.malformed.load(std::memory_order_relaxed) + drive_->malformed();
+  s.dropped_feedback = drive_->droppedReplies();
+  s.recording = telemetry_->recorder().active();
+  s.recording_path = telemetry_->recorder().path();
+  s.fault_word = core_->faultWord();
+  s.faults_scheduled = static_cast<uint32_t>(core_->faultCount());
+  s.restarts = c.restarts;
   for (size_t code = 0; code < kErrorCodeCount; ++code) {
-    const uint64_t count =
+    s.errors[code] =
         counters_.errors[code].load(std::memory_order_relaxed) + drive_->errorsSent()[code];
-    if (count == 0) continue;
-    auto* e = s.add_errors();
-    e->set_code(static_cast<v1::ErrorCode>(code));
-    e->set_count(count);
   }
-  s.set_auth_refused(stats_.auth_refused.load(std::memory_order_relaxed));
-  s.set_session_replies_dropped(counters_.replies_dropped.load(std::memory_order_relaxed));
+  s.auth_refused = stats_.auth_refused.load(std::memory_order_relaxed);
+  s.session_replies_dropped = counters_.replies_dropped.load(std::memory_order_relaxed);
+  toProto(s, &out);
 }
 
 void SessionService::serveReset(const v1::ResetRequest& req, v1::SessionReply& rep) {

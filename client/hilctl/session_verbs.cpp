@@ -1,0 +1,197 @@
+// The verbs that talk to a running daemon's session channel.
+#include <google/protobuf/util/json_util.h>
+
+#include <array>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "hil/faults/fault_schedule_file.h"
+#include "hil/net/curve_keys.h"
+#include "hil/wire/fault_convert.h"
+#include "hilctl/session_verbs.h"
+
+namespace hil::client {
+namespace {
+
+// The daemon's own reply, printed by protobuf's JSON printer (the field list is the proto's).
+class StatusVerb : public Verb {
+ public:
+  const char* name() const override { return "status"; }
+  const char* help() const override { return "daemon status and counters"; }
+  void options(CLI::App&) override {}
+  int run(const GlobalOptions& g) override {
+    DaemonLink d(g);
+    v1::SessionRequest req;
+    req.mutable_status();
+    std::string text;
+    google::protobuf::util::JsonPrintOptions o;
+    o.always_print_primitive_fields = true;
+    o.preserve_proto_field_names = true;
+    (void)google::protobuf::util::MessageToJsonString(d->call(req).status(), &text, o);
+    const nlohmann::json j = nlohmann::json::parse(text);
+    print(g, j, keyValueLines(j));
+    return 0;
+  }
+};
+
+class ResetVerb : public Verb {
+ public:
+  const char* name() const override { return "reset"; }
+  const char* help() const override { return "put the arm at rest at a joint configuration"; }
+  void options(CLI::App& s) override {
+    s.add_option("--q", q_, "joint angles in rad (default: the configured home)")->delimiter(',');
+  }
+  int run(const GlobalOptions& g) override {
+    const std::vector<double> q = DaemonLink(g)->reset(q_);
+    print(g, {{"joint_position_rad", q}}, "reset to " + nlohmann::json(q).dump() + " rad");
+    return 0;
+  }
+
+ private:
+  std::vector<double> q_;
+};
+
+class PayloadVerb : public Verb {
+ public:
+  const char* name() const override { return "payload"; }
+  const char* help() const override { return "attach (mass > 0) or detach (0) the flange payload"; }
+  void options(CLI::App& s) override {
+    s.add_option("mass_kg", mass_, "payload mass in kg")->required();
+  }
+  int run(const GlobalOptions& g) override {
+    const double m = DaemonLink(g)->setPayload(mass_);
+    print(g, {{"payload_kg", m}}, "payload " + std::to_string(m) + " kg");
+    return 0;
+  }
+
+ private:
+  double mass_ = 0.0;
+};
+
+class TruthVerb : public Verb {
+ public:
+  const char* name() const override { return "truth"; }
+  const char* help() const override { return "ground truth now (for evaluation only)"; }
+  void options(CLI::App&) override {}
+  int run(const GlobalOptions& g) override {
+    const TruthPage page = DaemonLink(g)->groundTruth(false, 0, 1);
+    if (page.samples.size() != 1) throw std::runtime_error("the daemon returned no ground truth");
+    const TruthState& s = page.samples[0];
+    const Eigen::Vector3d& f = s.flange_position_m;
+    const nlohmann::json j{{"step", s.step},
+                           {"time_ns", s.time_ns},
+                           {"link_position_rad", s.link_position_rad},
+                           {"motor_position_rad", s.motor_position_rad},
+                           {"flange_position_m", {f.x(), f.y(), f.z()}}};
+    print(g, j, keyValueLines(j));
+    return 0;
+  }
+};
+
+class ScenarioVerb : public Verb {
+ public:
+  const char* name() const override { return "scenario"; }
+  const char* help() const override {
+    return "load another emulated unit (an emulator config on the daemon's machine)";
+  }
+  void options(CLI::App& s) override {
+    s.add_option("emulator_config", path_, "emulator YAML")->required();
+  }
+  int run(const GlobalOptions& g) override {
+    v1::SessionRequest req;
+    req.mutable_load_scenario()->set_emulator_config_path(
+        std::filesystem::absolute(path_).string());
+    const auto rep = DaemonLink(g)->call(req).scenario();
+    const nlohmann::json j{{"emulator_config_path", rep.emulator_config_path()},
+                           {"robot", rep.robot_name()},
+                           {"joints", rep.joint_count()}};
+    print(g, j, "scenario " + j.dump());
+    return 0;
+  }
+
+ private:
+  std::string path_;
+};
+
+class FaultsVerb : public Verb {
+ public:
+  const char* name() const override { return "faults"; }
+  const char* help() const override {
+    return "arm a fault schedule (YAML) from the next period on; --clear, --list";
+  }
+  void options(CLI::App& s) override {
+    s.add_option("schedule", path_, "fault schedule YAML")->check(CLI::ExistingFile);
+    s.add_flag("--clear", clear_, "remove every scheduled fault");
+    s.add_flag("--list", list_, "print the fault catalogue and exit");
+  }
+  int run(const GlobalOptions& g) override {
+    if (list_) return listCatalogue();
+    if (path_.empty() == !clear_) {
+      throw std::runtime_error("faults: give a schedule file or --clear (or --list)");
+    }
+    const FaultScheduleText text = clear_ ? FaultScheduleText{} : loadFaultSchedule(path_);
+    v1::SessionRequest req;
+    toProto(text, req.mutable_set_fault_schedule());
+    const uint32_t n = DaemonLink(g)->call(req).fault_schedule().scheduled();
+    print(g, {{"scheduled", n}}, std::to_string(n) + " faults scheduled");
+    return 0;
+  }
+
+ private:
+  static int listCatalogue() {
+    for (const auto& k : faultCatalogue()) {
+      std::printf("%-24s %s", k.name, k.what);
+      for (int i = 0; i < k.param_count; ++i) {
+        const auto& p = k.params[static_cast<size_t>(i)];
+        std::printf("%s %s=%g [%g..%g]", i == 0 ? ";" : ",", p.name, p.fallback, p.lo, p.hi);
+      }
+      std::printf("\n");
+    }
+    return 0;
+  }
+  std::string path_;
+  bool clear_ = false, list_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Verb> statusVerb() {
+  return std::make_unique<StatusVerb>();
+}
+std::unique_ptr<Verb> resetVerb() {
+  return std::make_unique<ResetVerb>();
+}
+std::unique_ptr<Verb> payloadVerb() {
+  return std::make_unique<PayloadVerb>();
+}
+std::unique_ptr<Verb> truthVerb() {
+  return std::make_unique<TruthVerb>();
+}
+std::unique_ptr<Verb> scenarioVerb() {
+  return std::make_unique<ScenarioVerb>();
+}
+std::unique_ptr<Verb> faultsVerb() {
+  return std::make_unique<FaultsVerb>();
+}
+
+DaemonLink::DaemonLink(const GlobalOptions& g)
+    : session_(ctx_, g.endpoint, std::chrono::milliseconds(g.timeout_ms),
+               net::curveClient(g.curve_key, g.server_key)) {}
+
+void print(const GlobalOptions& g, const nlohmann::json& j, const std::string& text) {
+  std::printf("%s\n", g.json ? j.dump().c_str() : text.c_str());
+}
+
+std::string keyValueLines(const nlohmann::json& j) {
+  std::string out;
+  char line[512];
+  for (const auto& [k, v] : j.items()) {
+    std::snprintf(line, sizeof line, "%-24s %s\n", k.c_str(), v.dump().c_str());
+    out += line;
+  }
+  if (!out.empty()) out.pop_back();
+  return out;
+}
+
+}  // namespace hil::client

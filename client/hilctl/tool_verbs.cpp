@@ -1,0 +1,138 @@
+// The verbs for recordings (start, stop, export, replay) and keys.
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "hil/net/curve_keys.h"
+#include "hil/session/session_convert.h"
+#include "hil/util/child_process.h"
+#include "hilctl/recording_tools.h"
+#include "hilctl/session_verbs.h"
+
+namespace hil::client {
+namespace {
+
+nlohmann::json recordingJson(const RecordingState& r) {
+  return {{"recording", r.recording}, {"path", r.path}, {"entries", r.entries}, {"bytes", r.bytes}};
+}
+
+class RecordVerb : public Verb {
+ public:
+  const char* name() const override { return "record"; }
+  const char* help() const override { return "recordings: start, stop, export"; }
+  void options(CLI::App& s) override {
+    s.require_subcommand(1);
+    start_ = s.add_subcommand("start", "record everything from now to a file");
+    start_->add_option("path", path_, "file on the daemon's machine")->required();
+    stop_ = s.add_subcommand("stop", "stop and close the recording");
+    export_ = s.add_subcommand("export", "a recording's periods as CSV");
+    export_->add_option("recording", path_, "recording file")->required()->check(CLI::ExistingFile);
+    export_->add_option("--csv", csv_, "CSV file to write")->required();
+  }
+  int run(const GlobalOptions& g) override {
+    if (*export_) return exportRecording(g);
+    v1::SessionRequest req;
+    if (*start_) {
+      req.mutable_start_recording()->set_path(std::filesystem::absolute(path_).string());
+    } else {
+      req.mutable_stop_recording();
+    }
+    const nlohmann::json j = recordingJson(fromProto(DaemonLink(g)->call(req).recording()));
+    print(g, j, "recording " + j.dump());
+    return 0;
+  }
+
+ private:
+  int exportRecording(const GlobalOptions& g) {
+    const auto r = exportCsv(path_, csv_);
+    const nlohmann::json j{{"periods", r.periods},
+                           {"drive_events", r.drive_events},
+                           {"session_events", r.session_events},
+                           {"truncated", r.truncated},
+                           {"csv", csv_}};
+    print(g, j,
+          "exported " + std::to_string(r.periods) + " periods to " + csv_ +
+              (r.truncated ? " (the recording's tail was cut)" : ""));
+    return 0;
+  }
+  CLI::App *start_ = nullptr, *stop_ = nullptr, *export_ = nullptr;
+  std::string path_, csv_;
+};
+
+class ReplayVerb : public Verb {
+ public:
+  const char* name() const override { return "replay"; }
+  const char* help() const override {
+    return "feed a lockstep recording's commands to a fresh daemon; exit 1 unless every "
+           "feedback frame is bit-identical";
+  }
+  void options(CLI::App& s) override {
+    s.add_option("recording", path_, "recording file")->required()->check(CLI::ExistingFile);
+    s.add_option("--out", dir_, "folder for the replay daemon's log");
+  }
+  int run(const GlobalOptions& g) override {
+    if (dir_.empty()) {
+      dir_ =
+          (std::filesystem::temp_directory_path() / ("hilctl-replay-" + std::to_string(::getpid())))
+              .string();
+    }
+    const auto r = replay(path_, executableDir(), dir_);
+    const nlohmann::json j{{"periods", r.periods},
+                           {"identical", r.identical},
+                           {"bit_identical", r.ok()},
+                           {"first_mismatch", r.first_mismatch},
+                           {"first_mismatch_sequence", r.first_mismatch_sequence},
+                           {"skipped_before_reset", r.skipped_before_reset},
+                           {"truncated", r.truncated}};
+    std::string text = "replay: " + std::to_string(r.identical) + " of " +
+                       std::to_string(r.periods) + " feedback frames bit-identical";
+    if (!r.ok()) {
+      text += "; first difference at period " + std::to_string(r.first_mismatch_sequence) + ": " +
+              (r.periods == 0 ? "no reset before the drive traffic (start recording, then "
+                                "reset: a replay starts from the state a reset defines)"
+                              : r.first_mismatch);
+    }
+    print(g, j, text);
+    return r.ok() ? 0 : 1;
+  }
+
+ private:
+  std::string path_, dir_;
+};
+
+class KeygenVerb : public Verb {
+ public:
+  const char* name() const override { return "keygen"; }
+  const char* help() const override {
+    return "make a CURVE key pair: NAME.key (keep it) and NAME.pub (give it away)";
+  }
+  void options(CLI::App& s) override {
+    s.add_option("name", name_, "file name without extension")->required();
+  }
+  int run(const GlobalOptions& g) override {
+    const auto k = net::generateCurveKeyPair();
+    net::writeCurveKeyFiles(name_, k);
+    print(g,
+          {{"key_file", name_ + ".key"}, {"public_file", name_ + ".pub"}, {"public", k.public_z85}},
+          "wrote " + name_ + ".key (secret, 0600) and " + name_ + ".pub (public: " + k.public_z85 +
+              ")");
+    return 0;
+  }
+
+ private:
+  std::string name_;
+};
+
+}  // namespace
+
+std::unique_ptr<Verb> recordVerb() {
+  return std::make_unique<RecordVerb>();
+}
+std::unique_ptr<Verb> replayVerb() {
+  return std::make_unique<ReplayVerb>();
+}
+std::unique_ptr<Verb> keygenVerb() {
+  return std::make_unique<KeygenVerb>();
+}
+
+}  // namespace hil::client

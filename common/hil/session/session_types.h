@@ -1,0 +1,71 @@
+#pragma once
+// What the session channel's replies say, as plain types: the daemon fills them in its
+// domain, the session client returns them; hil.v1 (session.proto) stays behind
+// session_convert.h, as the drive frames stay behind the drive codec.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hil/wire/error_code.h"
+#include "hil/wire/frames.h"
+
+namespace hil {
+
+// The daemon's state and counters (`hilctl status`).
+struct DaemonStatus {
+  uint32_t protocol_version = kProtocolVersion;
+  std::string robot_name;
+  uint32_t joint_count = 0;
+  TimingMode timing_mode = TimingMode::kLockstep;
+  int64_t control_period_ns = 0;
+  std::string drive_endpoint, telemetry_endpoint, emulator_config_path;
+  uint64_t step = 0;
+  int64_t emulator_time_ns = 0;
+  bool controller_connected = false;
+  std::string controller_name;
+  bool drives_enabled = false;
+  double payload_kg = 0.0;
+  uint64_t commands_applied = 0, commands_rejected = 0;
+  uint64_t late_periods = 0;  // realtime: periods that started after the next deadline
+  uint64_t watchdog_trips = 0;
+  uint64_t missed_periods = 0;        // periods without a valid command (what the watchdog counts)
+  uint64_t commands_lost = 0;         // by the drive channel's faults
+  uint64_t stale_deliveries = 0;      // reordered or duplicated commands the drives ignored
+  double command_success_rate = 1.0;  // periods with a fresh command, of the last 100
+  uint64_t malformed_messages = 0;
+  uint64_t dropped_feedback = 0;  // frames a controller did not read in time
+  bool recording = false;
+  std::string recording_path;
+  uint32_t fault_word = 0;  // fault_bit, latched until a fault reset
+  uint32_t faults_scheduled = 0;
+  uint64_t restarts = 0;
+  std::array<uint64_t, kErrorCodeCount> errors{};  // every typed error sent, by code
+  uint64_t auth_refused = 0;                       // connections refused by the CURVE allow-list
+  uint64_t session_replies_dropped = 0;            // requests of clients that did not read
+};
+
+// One period of ground truth (for evaluation only).
+struct TruthState {
+  uint64_t step = 0;
+  int64_t time_ns = 0;
+  std::vector<double> link_position_rad, motor_position_rad;
+  Eigen::Vector3d flange_position_m = Eigen::Vector3d::Zero();  // robot base frame
+};
+
+struct TruthPage {
+  std::vector<TruthState> samples;
+  uint64_t next_step = 0;                          // ask from here next time
+  uint64_t oldest_available = 0;                   // the oldest step still stored
+  bool more = false;                               // samples from next_step on are stored already
+  std::vector<double> joint_stiffness_nm_per_rad;  // the unit as built
+};
+
+struct RecordingState {
+  bool recording = false;
+  std::string path;
+  uint64_t entries = 0, bytes = 0;
+};
+
+}  // namespace hil
