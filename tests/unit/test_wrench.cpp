@@ -82,7 +82,8 @@ TEST(WrenchProfile, AForceOnTheBrakedArmDeflectsItAndAResetRemovesIt) {
   WrenchProfile w;
   w.shape = WrenchProfile::Shape::kConstant;
   w.force_n = {0.0, 0.0, -20.0};
-  core.setWrench(w);
+  WireError error;
+  ASSERT_EQ(core.setWrench(w, error), 0) << error.message;
   DriveCommandFrame off;  // drives disabled: the brakes hold the motors, the springs give
   off.joint_count = 5;
   for (uint64_t k = 1; k <= 2000; ++k) {
@@ -96,6 +97,29 @@ TEST(WrenchProfile, AForceOnTheBrakedArmDeflectsItAndAResetRemovesIt) {
   EXPECT_LT(sag, 2e-3);
   core.reset({});
   EXPECT_EQ(core.wrench().shape, WrenchProfile::Shape::kNone);
+}
+
+TEST(WrenchProfile, TheCoreRefusesALinkTheRobotDoesNotHaveAndMovesAPastStartToNow) {
+  EmulatorCore core(
+      loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml"));
+  WrenchProfile w;
+  w.shape = WrenchProfile::Shape::kConstant;
+  w.link = core.dof();  // 0-based: one past the last link
+  WireError error;
+  EXPECT_EQ(core.setWrench(w, error), -1);
+  EXPECT_EQ(error.code, ErrorCode::kOutOfRange);
+  EXPECT_EQ(core.wrench().shape, WrenchProfile::Shape::kNone) << "nothing was set";
+  DriveCommandFrame off;
+  off.joint_count = 5;
+  for (uint64_t k = 1; k <= 10; ++k) {
+    off.sequence = k;
+    core.latch(off);
+    core.advance();
+  }
+  w.link = core.dof() - 1;
+  w.start_ns = 0;  // in the past by now
+  EXPECT_EQ(core.setWrench(w, error), core.state().time_ns);
+  EXPECT_GT(core.wrench().start_ns, 0);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "hil/emu/server/emulator_core.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -283,12 +284,36 @@ void EmulatorCore::measure(const FlangeTruth& f) {
   delivered_ = &delay_line_.push(feedback_, faults_.effects().feedback_delay);
 }
 
-bool EmulatorCore::setProbe(const ProbeSetting& s, Eigen::Vector3d& target, WireError& error) {
+int64_t EmulatorCore::setWrench(WrenchProfile profile, WireError& error) {
+  if (profile.link < -1 || profile.link >= dof()) {
+    error = {ErrorCode::kOutOfRange,
+             "wrench link must be 0 (flange) or 1-" + std::to_string(dof())};
+    return -1;
+  }
+  profile.start_ns = std::max(profile.start_ns, state_.time_ns);
+  wrench_ = std::move(profile);
+  return wrench_.start_ns;
+}
+
+bool EmulatorCore::setProbe(ProbeSetting s, Eigen::Vector3d& target, WireError& error) {
+  const bool ok = s.link >= 0 && s.link < dof() && s.point_in_link.allFinite() &&
+                  s.point_in_link.cwiseAbs().maxCoeff() <= 3.0 && s.axis.allFinite() &&
+                  s.axis.cwiseAbs().maxCoeff() <= 10.0 && s.axis.norm() >= 0.5 &&
+                  std::isfinite(s.range_m) && s.range_m > 0.0 && s.range_m <= 0.1 &&
+                  std::isfinite(s.noise_m) && s.noise_m >= 0.0 && s.noise_m <= 1e-3;
+  if (!ok) {
+    error = {ErrorCode::kOutOfRange,
+             "probe needs link 1-" + std::to_string(dof()) +
+                 ", a finite point within 3 m, a non-zero axis, range (0, 0.1] m and noise "
+                 "[0, 1e-3] m"};
+    return false;
+  }
   if (probe_ == nullptr) {
     error = {ErrorCode::kInvalidArgument,
              "this scenario has no probe (add {kind: probe} to the emulator config's sensors)"};
     return false;
   }
+  s.axis.normalize();
   (void)plant_.flange(state_);  // the engine at the current state
   target = plant_.pointOnLink(s.link, s.point_in_link);
   probe_->set(s, target);

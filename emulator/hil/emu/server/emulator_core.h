@@ -112,12 +112,14 @@ class EmulatorCore {
   // A payload at the flange, within [0, kMaxPayloadKg]; false (and why) otherwise.
   static constexpr double kMaxPayloadKg = 50.0;
   bool setPayload(double mass_kg, WireError* error = nullptr);
-  // From the profile's start time on (now, if that has passed), until replaced.
-  void setWrench(WrenchProfile profile) { wrench_ = std::move(profile); }
+  // From the profile's start time on (now, if that has passed), until replaced. Returns
+  // the start time, or -1 (and why) for a link the robot does not have.
+  int64_t setWrench(WrenchProfile profile, WireError& error);
   const WrenchProfile& wrench() const { return wrench_; }
   // Mounts the scenario's probe with its zero where the link point is now; returns that
-  // point. False (and why) if the scenario has no probe.
-  bool setProbe(const ProbeSetting& s, Eigen::Vector3d& target, WireError& error);
+  // point. False (and why) if the scenario has no probe or the setting is out of range
+  // (link, a point within 3 m, a non-zero axis, range (0, 0.1] m, noise [0, 1e-3] m).
+  bool setProbe(ProbeSetting s, Eigen::Vector3d& target, WireError& error);
   void removeProbe();
   double payload() const { return state_.payload_kg; }
   bool drivesEnabled() const { return enabled_; }

@@ -103,7 +103,8 @@ bool wrenchOf(const v1::WrenchProfile& p, WrenchProfile& w, WireError& e) {
     e = {ErrorCode::kOutOfRange, "wrench duration must be finite and >= 0 s"};
     return false;
   }
-  w.link = static_cast<int>(p.link()) - 1;
+  w.link =
+      static_cast<int>(std::min<uint32_t>(p.link(), 1000)) - 1;  // no overflow; the core checks
   w.point_in_link = {p.point_in_link_m().x(), p.point_in_link_m().y(), p.point_in_link_m().z()};
   w.force_n = {p.force_n().x(), p.force_n().y(), p.force_n().z()};
   w.frequency_hz = p.frequency_hz();

@@ -13,13 +13,6 @@ void setError(v1::SessionReply& r, ErrorCode code, const std::string& message) {
   r.mutable_error()->set_message(message);
 }
 
-bool finitePoint(const v1::Vector3& v, double limit) {
-  for (double c : {v.x(), v.y(), v.z()}) {
-    if (!std::isfinite(c) || std::abs(c) > limit) return false;
-  }
-  return true;
-}
-
 bool changesTheEmulator(v1::SessionRequest::RequestCase c) {
   switch (c) {
     case v1::SessionRequest::kReset:
@@ -164,14 +157,10 @@ void SessionService::serveGroundTruth(const v1::GroundTruthRequest& g, SessionJo
 void SessionService::serveWrench(SessionJob& job) {
   const auto& p = job.request.set_wrench().profile();
   if (!job.wrench_ok) return setError(job.reply, job.wrench_error.code, job.wrench_error.message);
-  if (p.link() > static_cast<uint32_t>(core_->dof())) {
-    return setError(job.reply, ErrorCode::kOutOfRange,
-                    "wrench link must be 0 (flange) or 1-" + std::to_string(core_->dof()));
-  }
-  job.wrench.start_ns = std::max(job.wrench.start_ns, core_->state().time_ns);
-  const int64_t start = job.wrench.start_ns;
   const auto samples = static_cast<uint32_t>(job.wrench.table.size());
-  core_->setWrench(std::move(job.wrench));
+  WireError e;
+  const int64_t start = core_->setWrench(std::move(job.wrench), e);
+  if (start < 0) return setError(job.reply, e.code, e.message);
   auto* out = job.reply.mutable_wrench()->mutable_profile();
   *out = p;
   out->clear_table();  // the client has it; the reply says how many were taken
@@ -179,32 +168,20 @@ void SessionService::serveWrench(SessionJob& job) {
   job.reply.mutable_wrench()->set_table_samples(samples);
 }
 
+// Translation only: the core checks the setting.
 void SessionService::serveProbe(const v1::SetProbeRequest& p, v1::SessionReply& rep) {
   if (!p.enabled()) {
     core_->removeProbe();
     rep.mutable_probe()->set_enabled(false);
     return;
   }
-  const int dof = core_->dof();
-  const Eigen::Vector3d axis(p.axis().x(), p.axis().y(), p.axis().z());
-  const double range = p.range_m() == 0.0 ? 1.25e-3 : p.range_m();
-  const double noise = p.noise_set() ? p.noise_m() : 2e-8;
-  if (p.link() < 1 || p.link() > static_cast<uint32_t>(dof) ||
-      !finitePoint(p.point_in_link_m(), 3.0) || !finitePoint(p.axis(), 10.0) || axis.norm() < 0.5 ||
-      !std::isfinite(range) || range <= 0.0 || range > 0.1 || !std::isfinite(noise) ||
-      noise < 0.0 || noise > 1e-3) {
-    return setError(rep, ErrorCode::kOutOfRange,
-                    "probe needs link 1-" + std::to_string(dof) +
-                        ", a finite point within 3 m, a non-zero axis, range (0, 0.1] m and "
-                        "noise [0, 1e-3] m");
-  }
   ProbeSetting s;
   s.enabled = true;
-  s.link = static_cast<int>(p.link()) - 1;
+  s.link = static_cast<int>(std::min<uint32_t>(p.link(), 1000)) - 1;  // no overflow
   s.point_in_link = {p.point_in_link_m().x(), p.point_in_link_m().y(), p.point_in_link_m().z()};
-  s.axis = axis.normalized();
-  s.range_m = range;
-  s.noise_m = noise;
+  s.axis = Eigen::Vector3d(p.axis().x(), p.axis().y(), p.axis().z());
+  s.range_m = p.range_m() == 0.0 ? 1.25e-3 : p.range_m();
+  s.noise_m = p.noise_set() ? p.noise_m() : 2e-8;
   s.seed = p.seed();
   Eigen::Vector3d at;
   WireError e;
