@@ -14,7 +14,40 @@
 namespace hil::client {
 namespace {
 
-// The daemon's own reply, printed by protobuf's JSON printer (the field list is the proto's).
+// Protobuf's JSON printer writes 64-bit integers as strings (JavaScript's doubles cannot
+// hold them all); counters read better, and compute in jq, as numbers.
+void integersAsNumbers(const google::protobuf::Descriptor& d, nlohmann::json& j) {
+  using FD = google::protobuf::FieldDescriptor;
+  for (int i = 0; i < d.field_count(); ++i) {
+    const FD& f = *d.field(i);
+    if (!j.contains(f.name())) continue;
+    nlohmann::json& v = j[f.name()];
+    const auto fix = [&](nlohmann::json& x) {
+      if (f.cpp_type() == FD::CPPTYPE_MESSAGE) integersAsNumbers(*f.message_type(), x);
+      if (f.cpp_type() == FD::CPPTYPE_INT64 && x.is_string()) x = std::stoll(x.get<std::string>());
+      if (f.cpp_type() == FD::CPPTYPE_UINT64 && x.is_string())
+        x = std::stoull(x.get<std::string>());
+    };
+    if (v.is_array()) {
+      for (auto& x : v) fix(x);
+    } else {
+      fix(v);
+    }
+  }
+}
+
+nlohmann::json jsonOf(const google::protobuf::Message& m) {
+  std::string text;
+  google::protobuf::util::JsonPrintOptions o;
+  o.always_print_primitive_fields = true;
+  o.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(m, &text, o);
+  nlohmann::json j = nlohmann::json::parse(text);
+  integersAsNumbers(*m.GetDescriptor(), j);
+  return j;
+}
+
+// The daemon's own reply (the field list is the proto's).
 class StatusVerb : public Verb {
  public:
   const char* name() const override { return "status"; }
@@ -24,12 +57,7 @@ class StatusVerb : public Verb {
     DaemonLink d(g);
     v1::SessionRequest req;
     req.mutable_status();
-    std::string text;
-    google::protobuf::util::JsonPrintOptions o;
-    o.always_print_primitive_fields = true;
-    o.preserve_proto_field_names = true;
-    (void)google::protobuf::util::MessageToJsonString(d->call(req).status(), &text, o);
-    const nlohmann::json j = nlohmann::json::parse(text);
+    const nlohmann::json j = jsonOf(d->call(req).status());
     print(g, j, keyValueLines(j));
     return 0;
   }

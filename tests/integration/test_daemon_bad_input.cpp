@@ -240,6 +240,8 @@ TEST_F(DaemonFixture, HilctlAnswersAgainstADaemonItDidNotStart) {
   std::ifstream in(out);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"payload_kg\":2.2"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"joint_count\":5"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"commands_lost\":0"), std::string::npos) << "counters as numbers: " << text;
   EXPECT_NE(run({"payload", "-3"}), 0);
   // A force profile from a CSV file (a header line, then t_s,fx,fy,fz).
   const std::string csv = out + ".wrench.csv";
