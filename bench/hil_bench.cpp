@@ -2,7 +2,8 @@
 // measured in the same run, so that overheads are ratios, not absolute numbers.
 //   lockstep: closed loop (daemon and controller in separate processes) over ipc and tcp,
 //             against a ZeroMQ ping-pong of the same message sizes plus the plant step;
-//   plant:    one 1 ms control period of the 5-DOF elastic arm;
+//   plant:    one 1 ms control period of the 5-DOF elastic arm; by drive train, elastic
+//             against rigid;
 //   realtime: 1 kHz for N s, late periods and command-to-feedback latency, against a
 //             bare clock_nanosleep loop;
 //   memory:   the daemon's peak resident set.
@@ -89,16 +90,18 @@ LoopFigures pingPong(const std::string& endpoint, size_t request_bytes, size_t r
 
 // ---- the plant alone -----------------------------------------------------------------
 
+std::string machine();
+std::string today();
+
 struct PlantFigures {
   double plant_step_us;   // ArmPlant::step for one 1 ms period (10 substeps)
   double core_period_us;  // the whole emulator period: drives, plant, sensors, history
 };
 
-PlantFigures plantCost(int n) {
-  hil::emu::EmulatorConfig cfg =
-      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
+// One control period of `cfg`'s plant alone, then of its whole emulator core.
+PlantFigures plantCost(hil::emu::EmulatorConfig cfg, int n, double payload_kg) {
   hil::emu::ArmPlant plant(cfg.plant);
-  hil::emu::PlantState s = plant.equilibrium(cfg.home, 2.2);
+  hil::emu::PlantState s = plant.equilibrium(cfg.home, payload_kg);
   hil::emu::PlantInput in{};
   for (int i = 0; i < plant.dof(); ++i) {
     in.motor_torque_target[static_cast<size_t>(i)] = 0.01 * (i + 1);
@@ -119,6 +122,53 @@ PlantFigures plantCost(int n) {
     core.advance();
   }
   return {step_us, seconds(Clock::now() - t0) / n * 1e6};
+}
+
+PlantFigures plantCost(int n) {
+  return plantCost(hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml"), n, 2.2);
+}
+
+// What a rigid drive train costs against an elastic one, in alternating rounds: the
+// DOB-DPF arm as configured (elastic), the same arm with every joint rigid (the armature
+// solve and friction impulses each substep), and the 2-link arm (rigid, 20 substeps of
+// 0.5 ms per 10 ms period). Per period and per substep, medians of 5 rounds.
+std::string plantKinds(int n) {
+  using hil::emu::EmulatorConfig;
+  const EmulatorConfig elastic =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
+  EmulatorConfig rigid = elastic;
+  for (auto& j : rigid.plant.joints) j.kind = hil::emu::JointDriveTrain::Kind::kRigid;
+  const EmulatorConfig two =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link.yaml");
+  const std::vector<std::pair<const char*, const EmulatorConfig*>> cases = {
+      {"DOB-DPF 5-DOF, elastic (as configured)", &elastic},
+      {"DOB-DPF 5-DOF, every joint rigid", &rigid},
+      {"2-link, rigid (as configured)", &two}};
+  std::vector<std::vector<double>> us(cases.size());
+  for (int round = 0; round < 5; ++round) {
+    for (size_t k = 0; k < cases.size(); ++k) {
+      us[k].push_back(plantCost(*cases[k].second, n, 0.0).plant_step_us);
+    }
+  }
+  std::string out =
+      "\n## Plant by drive train\n\n`build/bin/hil-bench plant`, " + today() + ", " + machine() +
+      ". One control period of the plant alone (no payload), medians of 5 alternating rounds "
+      "of " +
+      std::to_string(n) +
+      " periods.\n\n| arm | substeps per period | us per period | us "
+      "per substep | ratio per substep to the elastic arm |\n|---|---|---|---|---|\n";
+  double base = 0.0;
+  for (size_t k = 0; k < cases.size(); ++k) {
+    std::sort(us[k].begin(), us[k].end());
+    const int sub = cases[k].second->plant.substeps_per_period;
+    const double per_sub = us[k][2] / sub;
+    if (k == 0) base = per_sub;
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %d | %.1f | %.2f | %.2f |\n", cases[k].first, sub,
+                  us[k][2], per_sub, per_sub / base);
+    out += line;
+  }
+  return out;
 }
 
 // The emulator period with eleven faults active in every period (the channel's draws and
@@ -403,6 +453,7 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   md << formatOutputs(outputs);
   md << faultCost(4000);
   md << sessionIsolation(cycles / 5, realtime_s / 3);
+  md << plantKinds(5000);
   std::snprintf(
       line, sizeof line,
       "\n## Plant\n\n| figure | value |\n|---|---|\n| plant step, one 1 ms period (10 substeps, "
@@ -464,6 +515,7 @@ int main(int argc, char** argv) {
   all->add_option("--cycles", cycles, "lockstep cycles per transport")->capture_default_str();
   all->add_option("--realtime-s", realtime_s, "realtime run length")->capture_default_str();
   all->add_option("--out", out, "results file")->capture_default_str();
+  auto* plant = app.add_subcommand("plant", "the plant's cost by drive train (elastic, rigid)");
   auto* outputs = app.add_subcommand("outputs", "telemetry and recording cost only");
   outputs->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
   auto* faults = app.add_subcommand("faults", "the cost of fault injection only");
@@ -493,6 +545,10 @@ int main(int argc, char** argv) {
     if (*client) return runSessionClient(endpoint, depth, silent, requests);
     if (*isolation) {
       std::fprintf(stderr, "%s", sessionIsolation(cycles, realtime_s).c_str());
+      return 0;
+    }
+    if (*plant) {
+      std::fprintf(stderr, "%s", plantKinds(5000).c_str());
       return 0;
     }
     if (*faults) {

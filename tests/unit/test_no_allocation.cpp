@@ -33,11 +33,26 @@ std::atomic<long> g_mallocs{0};
 std::atomic<bool> g_counting_malloc{false};
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer owns malloc (a replacement would hand its free foreign blocks); it
+// calls a hook on every allocation instead (sanitizer/allocator_interface.h, which GCC's
+// packages do not ship).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void countMalloc(const volatile void*, std::size_t) {
+  if (g_counting_malloc.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
+}
+const int g_hook_installed = __sanitizer_install_malloc_and_free_hooks(countMalloc, nullptr);
+}  // namespace
+#else
 extern "C" void* __libc_malloc(std::size_t n);
 extern "C" void* malloc(std::size_t n) noexcept {
   if (g_counting_malloc.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
   return __libc_malloc(n);
 }
+#endif
 
 void* operator new(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);

@@ -141,8 +141,11 @@ TEST(RigidJoints, WorkOfAConstantDriveTorqueEqualsTheEnergyGained) {
 }
 
 // Joint 1 rigid, joint 2 elastic: the energy counts the elastic rotor and the spring;
-// relative to the energy in motion (kinetic and spring), as above.
-double worstMixedEnergyError(double substep) {
+// relative to the energy in motion (kinetic and spring), as above. With Coulomb friction
+// on joint 1 (sliding one way under a drive torque, no gravity) the rigid solver's
+// friction path sets the elastic joint's acceleration through the friction impulse:
+// W = (tau - tau_c) (q1 - q1(0)) while q1' >= 0.
+double worstMixedEnergyError(double substep, double coulomb = 0.0) {
   const TwoLink arm{.b1 = 0.05};
   JointDriveTrain elastic;
   elastic.gear_ratio = 10.0;
@@ -150,25 +153,44 @@ double worstMixedEnergyError(double substep) {
   elastic.stiffness = 2000.0;
   elastic.spring_damping = 0.0;
   elastic.brake = false;
-  ArmPlant plant(twoLink(substep, rigidJoint(10.0, 5e-4), elastic));
+  JointDriveTrain rigid = rigidJoint(10.0, 5e-4);
+  rigid.coulomb_friction = coulomb;
+  PlantModel m = twoLink(substep, rigid, elastic);
+  const double drive = coulomb > 0.0 ? 1.0 : 0.0;  // N m at joint 1
+  if (coulomb > 0.0) m.gravity.setZero();
+  const double g_scale = coulomb > 0.0 ? 0.0 : 1.0;
+  ArmPlant plant(m);
   PlantState s = plant.equilibrium({0.3, 0.5}, 0.0);
   s.motor_torque = {};
   auto energy = [&](const PlantState& x) {
-    return arm.energy(x) + 0.5 * 0.02 * x.phid[1] * x.phid[1] +
-           0.5 * 2000.0 * std::pow(x.phi[1] - x.q[1], 2);
+    return arm.energy(x) - (1.0 - g_scale) * arm.potential(x.q[0], x.q[1]) +
+           0.5 * 0.02 * x.phid[1] * x.phid[1] + 0.5 * 2000.0 * std::pow(x.phi[1] - x.q[1], 2);
   };
-  const double e0 = energy(s);
-  double worst = 0.0, moving = 0.0;
+  const double e0 = energy(s), q1_0 = s.q[0];
+  double worst = 0.0, moving = 0.0, slowest = 0.0;
+  PlantInput in{};
+  in.motor_torque_target[0] = drive / 10.0;
   for (int k = 0; k < 2000; ++k) {
-    plant.step(PlantInput{}, s);
-    worst = std::max(worst, std::abs(energy(s) - e0));
-    moving = std::max(moving, energy(s) - arm.potential(s.q[0], s.q[1]));
+    plant.step(in, s);
+    const double work = (drive - coulomb) * (s.q[0] - q1_0);
+    worst = std::max(worst, std::abs(energy(s) - e0 - work));
+    moving = std::max(moving, energy(s) - g_scale * arm.potential(s.q[0], s.q[1]));
+    slowest = std::min(slowest, s.qd[0]);
+  }
+  if (coulomb > 0.0) {
+    EXPECT_GE(slowest, 0.0) << "joint 1 turned back: the friction work is not (tau - tau_c) dq";
   }
   return worst / moving;
 }
 
 TEST(RigidJoints, AChainMixingRigidAndElasticJointsConservesEnergyToFirstOrder) {
   const double coarse = worstMixedEnergyError(1e-4), fine = worstMixedEnergyError(5e-5);
+  EXPECT_LT(coarse, 1.5e-3);
+  EXPECT_NEAR(coarse / fine, 2.0, 0.1) << coarse << " at 0.1 ms, " << fine << " at 0.05 ms";
+}
+
+TEST(RigidJoints, AnElasticJointBesideASlidingRigidOneBalancesEnergyToFirstOrder) {
+  const double coarse = worstMixedEnergyError(1e-4, 0.3), fine = worstMixedEnergyError(5e-5, 0.3);
   EXPECT_LT(coarse, 1.5e-3);
   EXPECT_NEAR(coarse / fine, 2.0, 0.1) << coarse << " at 0.1 ms, " << fine << " at 0.05 ms";
 }

@@ -27,18 +27,18 @@ void RigidJointSolver::solve(const RigidJointStep& step, JointArray& v_new, Join
   llt_.compute(sub_);
   effective_mass_ = llt_.solve(Matrix::Identity(r, r));
   k_ = effective_mass_;
-  scratch_.resize(r);
+  a0_s_.resize(r);
   v_s_.resize(r);
   bool constrained = false;
   for (int c = 0; c < r; ++c) {
     const auto j = static_cast<size_t>(step.index[c]);
     const auto u = static_cast<size_t>(c);
     k_(c, c) += step.armature[u] + step.viscous_h[u];
-    scratch_(c) = step.a0[j];
+    a0_s_(c) = step.a0[j];
     v_s_(c) = step.v[j];
     constrained = constrained || step.brake[u] || step.coulomb_h[u] > 0.0;
   }
-  g_ = h * (effective_mass_ * scratch_);
+  g_ = h * (effective_mass_ * a0_s_);
   for (int c = 0; c < r; ++c) g_(c) -= step.viscous_h[static_cast<size_t>(c)] * v_s_(c);
   llt_.compute(k_);
   du_ = llt_.solve(g_);  // no friction, no brake: the exact answer
@@ -47,7 +47,7 @@ void RigidJointSolver::solve(const RigidJointStep& step, JointArray& v_new, Join
     polish(step);
   }
   // The impulses that give the rigid joints du; they move the others too.
-  scratch_ = effective_mass_ * (du_ - h * scratch_);
+  scratch_ = effective_mass_ * (du_ - h * a0_s_);
   for (int i = 0; i < step.joints; ++i) {
     const auto k = static_cast<size_t>(i);
     double correction = 0.0;

@@ -56,9 +56,10 @@ class RigidJointSolver {
   Matrix effective_mass_;  // E = W_SS^-1
   Matrix k_;               // E + B + h D
   Vector v_s_;             // v on S
+  Vector a0_s_;            // a0 on S
   Vector g_;               // h (E a0_S - D v_S)
-  Vector du_, scratch_;
-  Matrix sub_;  // W_SS, then the free joints' block of k_
+  Vector du_, scratch_;    // scratch_: the polish's solution, then the impulses
+  Matrix sub_;             // W_SS, then the free joints' block of k_
   Vector sub_b_;
   std::array<int, kMaxJoints> free_{};  // the joints that slide
   Eigen::LLT<Matrix> llt_;
