@@ -111,6 +111,7 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
   ExportResult res;
   v1::RecordingEntry e;
   int n = -1;
+  const bool digital = r.header().command_interface() == v1::COMMAND_INTERFACE_DIGITAL_TORQUE;
   while (r.next(e)) {
     if (e.has_drive()) ++res.drive_events;
     if (e.has_session()) ++res.session_events;
@@ -119,7 +120,7 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
     if (n < 0) {
       n = p.feedback().encoder_counts_size();
       out << "sequence,step,time_ns,command_sequence,enable";
-      for (int i = 1; i <= n; ++i) out << ",voltage" << i;
+      for (int i = 1; i <= n; ++i) out << (digital ? ",torque_permille" : ",voltage") << i;
       for (int i = 1; i <= n; ++i) out << ",encoder" << i;
       for (int i = 1; i <= n; ++i) out << ",status" << i;
       for (const auto& info : r.header().sensors()) {
@@ -135,7 +136,13 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
     const auto& f = p.feedback();
     out << p.sequence() << ',' << p.step() << ',' << f.emulator_time_ns() << ',' << c.sequence()
         << ',' << (c.enable() ? 1 : 0);
-    for (int i = 0; i < n; ++i) out << ',' << (i < c.voltage_size() ? c.voltage(i) : 0.0);
+    for (int i = 0; i < n; ++i) {
+      if (digital) {
+        out << ',' << (i < c.torque_permille_size() ? c.torque_permille(i) : 0);
+      } else {
+        out << ',' << (i < c.voltage_size() ? c.voltage(i) : 0.0);
+      }
+    }
     for (int i = 0; i < n; ++i) out << ',' << f.encoder_counts(i);
     for (int i = 0; i < n; ++i) out << ',' << f.status(i);
     for (int k = 0; k < r.header().sensors_size(); ++k) {

@@ -18,7 +18,6 @@ gravity_mps2: [0.0, 0.0, -9.81]
 
 watchdog_periods: 10        # 100 ms without a command at 10 ms: a CAN node-guarding timeout
 watchdog_reaction: torque_off
-command_range_v: 12.0
 history_samples: 16384      # 164 s of ground truth at 100 Hz
 
 # At rest at the paper's start point (x0, y0) = (0.32, 0.196) m, elbow bent (q4 > 0).
@@ -29,23 +28,26 @@ payload:
   radius_m: 0.03
   length_m: 0.04
 
-# The torque command as a +-10 V scale of the drives' full torque: the DSP sends a
-# digital torque over CAN at 16 bit (the drive model's DAC resolution).
+# The paper's actuators take their torque over CAN from the DSP (section 3.2): a digital
+# torque drive, the command in per mille of the rated torque as CiA 402's target torque
+# (an integer: 1 per mille of 8 N m = 8 mN m at the joint is its resolution), limited at
+# 250 % (the flat motor's peak, 20 N m at the joint; B.1).
 drive:
-  voltage_limit_v: 10.0
-  dac_bits: 16
+  interface: digital_torque
+  max_torque_permille: 2500
   current_loop_time_constant_s: 0.0005   # a small BLDC's current loop, ~300 Hz
 
 # Per joint: rigid drive trains (motor and link one body through the harmonic drive).
-# rated_torque_nm is the motor torque at +10 V: 0.2 N m x 100 = 20 N m at the joint, the
-# flat motor's peak through the gear (B.1). Rotor 1.0e-5 kg m^2 (a 50 W flat BLDC) gives
-# an armature of N^2 J_m = 0.1 kg m^2, larger than the links themselves. Friction: a
+# rated_torque_nm is the motor's rated (continuous) torque, 1000 per mille: 0.08 N m x
+# 100 = 8 N m at the joint (B.1: about 8 N m continuous, 20 N m peak). Rotor 1.0e-5
+# kg m^2 (a 50 W flat BLDC) gives an armature of N^2 J_m = 0.1 kg m^2, larger than the
+# links themselves. Friction: a
 # harmonic drive's no-load torque, 2-4 % of the rated output (B.1).
 # Encoders: 2048 lines x 4 on the motor (8192 counts per motor turn, 819,200 per joint turn).
 joints:
   - drive_train: rigid
     gear_ratio: 100
-    rated_torque_nm: 0.2
+    rated_torque_nm: 0.08
     rotor_inertia_kgm2: 1.0e-5
     coulomb_friction_nm: 0.4
     viscous_friction_nms_per_rad: 0.3
@@ -53,7 +55,7 @@ joints:
     brake: true
   - drive_train: rigid
     gear_ratio: 100
-    rated_torque_nm: 0.2
+    rated_torque_nm: 0.08
     rotor_inertia_kgm2: 1.0e-5
     coulomb_friction_nm: 0.3
     viscous_friction_nms_per_rad: 0.2

@@ -36,14 +36,24 @@ void driveCommand(const uint8_t* data, size_t size) {
   if (kind == hil::ControllerMessageKind::kHello) require(hello.client_name.size() <= 64);
   if (kind != hil::ControllerMessageKind::kCommand) return;
   require(c.joint_count >= 0 && c.joint_count <= hil::kMaxJoints);
-  if (hil::checkCommand(c, 5, 12.0, 0, e)) {
-    for (int i = 0; i < c.joint_count; ++i) {
-      const double v = c.voltage[static_cast<size_t>(i)];
-      require(std::isfinite(v) && std::abs(v) <= 12.0);
+  // Against an analog and a digital drive interface of 5 joints.
+  for (const auto interface :
+       {hil::CommandInterface::kAnalogVoltage, hil::CommandInterface::kDigitalTorque}) {
+    if (hil::checkCommand(c, {5, interface, 12.0}, 0, e)) {
+      require(c.interface == interface);
+      for (int i = 0; i < c.joint_count; ++i) {
+        const auto k = static_cast<size_t>(i);
+        const double v = c.voltage[k];
+        if (interface == hil::CommandInterface::kAnalogVoltage) {
+          require(std::isfinite(v) && std::abs(v) <= 12.0);
+        } else {
+          require(std::abs(c.torque_permille[k]) <= hil::kMaxTorquePermilleWord);
+        }
+      }
+      require(c.sequence > 0);
+    } else {
+      require(e.code != hil::ErrorCode::kUnspecified && !e.message.empty());
     }
-    require(c.sequence > 0);
-  } else {
-    require(e.code != hil::ErrorCode::kUnspecified && !e.message.empty());
   }
   const auto bytes = codec.encodeCommand(c);
   hil::DriveCommandFrame again;
@@ -51,8 +61,11 @@ void driveCommand(const uint8_t* data, size_t size) {
           hil::ControllerMessageKind::kCommand);
   require(again.sequence == c.sequence && again.enable == c.enable &&
           again.fault_reset == c.fault_reset && again.joint_count == c.joint_count &&
+          (c.joint_count == 0 || again.interface == c.interface) &&
           std::memcmp(again.voltage.data(), c.voltage.data(),
-                      sizeof(double) * static_cast<size_t>(c.joint_count)) == 0);
+                      sizeof(double) * static_cast<size_t>(c.joint_count)) == 0 &&
+          std::memcmp(again.torque_permille.data(), c.torque_permille.data(),
+                      sizeof(int32_t) * static_cast<size_t>(c.joint_count)) == 0);
 }
 
 void driveFeedback(const uint8_t* data, size_t size) {

@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   c.voltage[2] = NAN;
   b = codec.encodeCommand(c);
   write(dir, 0, b.data(), b.size());
+  c.interface = hil::CommandInterface::kDigitalTorque;  // a digital drive's torques
+  for (size_t i = 0; i < 5; ++i) c.torque_permille[i] = 400 * static_cast<int32_t>(i) - 800;
+  b = codec.encodeCommand(c);
+  write(dir, 0, b.data(), b.size());
   b = codec.encodeGoodbye();
   write(dir, 0, b.data(), b.size());
 

@@ -39,6 +39,26 @@ TEST_F(SecondArm, TheHandshakeDescribesItsJointsAndItsAccelerometer) {
   EXPECT_EQ(hs.sensors[0].mounted_on, "link2");
   EXPECT_EQ(hs.sensors[0].channels, (std::vector<std::string>{"x", "z"}));
   EXPECT_EQ(hs.sensors[0].units[0], "m/s^2");
+  // Digital torque drives (the paper's CAN actuators): a voltage command is refused with
+  // the reason, per mille within the INT16 is taken, and the daemon keeps serving.
+  EXPECT_EQ(hs.command_interface, CommandInterface::kDigitalTorque);
+  EXPECT_EQ(hs.joints[0].max_torque_permille, 2500u);
+  DriveCommandFrame c;
+  c.sequence = 1;
+  c.joint_count = 2;
+  c.voltage = {1.0, 1.0};
+  DriveFeedbackFrame fb;
+  WireError err;
+  ASSERT_EQ(peer.step(c, fb, err), EmulatorMessageKind::kError);
+  EXPECT_EQ(err.code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(err.message.find("digital torque"), std::string::npos) << err.message;
+  c.interface = CommandInterface::kDigitalTorque;
+  c.torque_permille = {40000, 0};
+  ASSERT_EQ(peer.step(c, fb, err), EmulatorMessageKind::kError);
+  EXPECT_EQ(err.code, ErrorCode::kOutOfRange);
+  c.torque_permille = {120, -80};
+  EXPECT_EQ(peer.step(c, fb, err), EmulatorMessageKind::kFeedback) << err.message;
+  peer.goodbye();
   // Another protocol version is refused with both named.
   RawDrivePeer old(ctx_, drive_);
   HelloInfo hello;

@@ -117,7 +117,9 @@ TEST_F(DaemonFixture, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeve
   std::fprintf(stderr, "daemon RSS %ld kB idle, %ld kB under load; %llu replies, %llu dropped\n",
                rss_before, rss_loaded, static_cast<unsigned long long>(replies.load()),
                static_cast<unsigned long long>(st.session_replies_dropped));
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's quarantine keeps freed blocks resident
   EXPECT_LT(rss_loaded - rss_before, 30 * 1024);
+#endif
 }
 
 // A client that sends more than the daemon takes in and then vanishes leaves it serving

@@ -59,6 +59,10 @@ TEST(ConfigErrors, NameTheFileAndTheKey) {
       "watchdgo");
   expectConfigError(brokenEmulatorConfig("home_rad: \\[-0.133732", "home_rad: [-9.0"),
                     "home_rad[0]");
+  expectConfigError(brokenEmulatorConfig("drive:", "drive:\n  interface: pwm"), "drive.interface");
+  // A digital drive has no analog range: its keys are typos there, not ignored settings.
+  expectConfigError(brokenEmulatorConfig("drive:", "drive:\n  interface: digital_torque"),
+                    "drive.voltage_limit_v");
 }
 
 TEST(ConfigErrors, AMissingFileIsNamed) {

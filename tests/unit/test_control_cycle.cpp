@@ -90,6 +90,7 @@ struct Rig {
     s.torque_applied = JointVector::Zero(1);
     s.command.joint_count = 1;
     s.command.enable = true;
+    s.feedback.joint_count = 1;  // the frame waitUntilReady leaves
     const JointVector q0 = JointVector::Zero(1);
     supervisor.start({0, q0, s.feedback});
   }
@@ -117,6 +118,24 @@ TEST(ControlCycle, EachCycleSendsTheNextSequenceAndTheLawSeesWhatTheDrivesTook) 
   ASSERT_EQ(r.log.size(), 3u);
   EXPECT_DOUBLE_EQ(r.log[1].torque[0], 20.0);
   EXPECT_EQ(r.log[2].sequence, 3u);
+}
+
+// A digital drive takes per mille of its rated torque (20 N m at the joint here), rounded
+// and limited at its maximum; the law is given what it took.
+TEST(ControlCycle, ADigitalDriveGetsRoundedPerMilleWithinItsLimit) {
+  HandshakeInfo hs = oneJoint();
+  hs.command_interface = CommandInterface::kDigitalTorque;
+  hs.joints[0].max_torque_permille = 1500;
+  const DriveScaling scaling(hs);
+  DriveCommandFrame cmd;
+  JointVector applied(1);
+  EXPECT_FALSE(scaling.toCommand(JointVector::Constant(1, 4.0123), cmd, applied));
+  EXPECT_EQ(cmd.interface, CommandInterface::kDigitalTorque);
+  EXPECT_EQ(cmd.torque_permille[0], 201);  // 4.0123 / 20 = 200.6 per mille
+  EXPECT_DOUBLE_EQ(applied(0), 0.201 * 20.0);
+  EXPECT_TRUE(scaling.toCommand(JointVector::Constant(1, -45.0), cmd, applied));
+  EXPECT_EQ(cmd.torque_permille[0], -1500);
+  EXPECT_DOUBLE_EQ(applied(0), -30.0);
 }
 
 TEST(ControlCycle, AnEncoderJumpAFaultWordAndLostFeedbackStopItWithTheReason) {

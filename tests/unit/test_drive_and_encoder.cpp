@@ -42,6 +42,23 @@ TEST(Drive, DacQuantizesToItsLeastSignificantBit) {
   EXPECT_DOUBLE_EQ(d.torque(0.6 * lsb, true).torque, lsb / 10.0);
 }
 
+TEST(Drive, ADigitalDriveTakesPerMilleOfRatedTorqueLimitedAtItsMaximum) {
+  DriveParams p;
+  p.interface = CommandInterface::kDigitalTorque;
+  p.rated_torque = 0.08;
+  p.max_torque_permille = 2500;
+  p.offset_v = 0.3;  // an analog offset: a digital drive has no analog input
+  p.gain = 1.01;
+  const Drive d(p);
+  EXPECT_DOUBLE_EQ(d.torque(1000.0, true).torque, 1.01 * 0.08);
+  EXPECT_DOUBLE_EQ(d.torque(-250.0, true).torque, 1.01 * -0.25 * 0.08);
+  EXPECT_EQ(d.torque(2500.0, true).status & status_bit::kSaturated, 0u);
+  const DriveOutput sat = d.torque(3000.0, true);
+  EXPECT_DOUBLE_EQ(sat.torque, 1.01 * 2.5 * 0.08);
+  EXPECT_NE(sat.status & status_bit::kSaturated, 0u);
+  EXPECT_EQ(d.torque(900.0, false).torque, 0.0);
+}
+
 TEST(Encoder, CountsAreTheMotorAngleQuantizedAndTheGearMapsThemBack) {
   EncoderParams p;
   p.counts_per_rev = 1u << 20;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "hil/v1/drive.pb.h"
+#include "hil/wire/command_check.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil {
@@ -49,6 +50,54 @@ TEST(DriveCodec, CommandAndFeedbackRoundTrip) {
     EXPECT_EQ(f2.sensors[i].value_count, f.sensors[i].value_count) << i;
     EXPECT_EQ(f2.sensors[i].values, f.sensors[i].values) << i;
   }
+}
+
+// A digital drive's command (CiA 402 target torques) and its handshake; a command with
+// both kinds of value, or the wrong kind, or beyond an INT16, is refused with the reason.
+TEST(DriveCodec, DigitalTorqueCommandsRoundTripAndAreCheckedAgainstTheDrives) {
+  DriveCodec emulator, controller;
+  DriveCommandFrame c;
+  c.sequence = 3;
+  c.joint_count = 2;
+  c.interface = CommandInterface::kDigitalTorque;
+  c.torque_permille = {-2500, 731};
+  auto bytes = controller.encodeCommand(c);
+  DriveCommandFrame out;
+  HelloInfo hello;
+  WireError e;
+  ASSERT_EQ(emulator.decodeControllerMessage(bytes.data(), bytes.size(), out, hello, e),
+            ControllerMessageKind::kCommand);
+  EXPECT_EQ(out.interface, CommandInterface::kDigitalTorque);
+  EXPECT_EQ(out.torque_permille, c.torque_permille);
+  const CommandLimits digital{2, CommandInterface::kDigitalTorque, 12.0};
+  EXPECT_TRUE(checkCommand(out, digital, 0, e)) << e.message;
+  const CommandLimits analog{2, CommandInterface::kAnalogVoltage, 12.0};
+  EXPECT_FALSE(checkCommand(out, analog, 0, e));
+  EXPECT_EQ(e.code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(e.message.find("take volts"), std::string::npos) << e.message;
+  out.torque_permille[1] = 40000;
+  EXPECT_FALSE(checkCommand(out, digital, 0, e));
+  EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
+
+  v1::ControllerMessage both;
+  both.mutable_command()->add_voltage(1.0);
+  both.mutable_command()->add_torque_permille(10);
+  const std::string b = both.SerializeAsString();
+  EXPECT_EQ(emulator.decodeControllerMessage(reinterpret_cast<const uint8_t*>(b.data()), b.size(),
+                                             out, hello, e),
+            ControllerMessageKind::kInvalid);
+  EXPECT_EQ(e.code, ErrorCode::kInvalidArgument);
+
+  HandshakeInfo h;
+  h.command_interface = CommandInterface::kDigitalTorque;
+  h.joints.push_back({"j1", 8192, 100.0, 0.08, 10.0, 2500});
+  bytes = emulator.encodeHandshake(h);
+  DriveFeedbackFrame f;
+  HandshakeInfo h2;
+  ASSERT_EQ(controller.decodeEmulatorMessage(bytes.data(), bytes.size(), f, h2, e),
+            EmulatorMessageKind::kHandshake);
+  EXPECT_EQ(h2.command_interface, CommandInterface::kDigitalTorque);
+  EXPECT_EQ(h2.joints[0].max_torque_permille, 2500u);
 }
 
 TEST(DriveCodec, TheHandshakeDescribesTheSensorsInTheirOrder) {

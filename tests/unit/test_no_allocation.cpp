@@ -44,7 +44,9 @@ namespace {
 void countMalloc(const volatile void*, std::size_t) {
   if (g_counting_malloc.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
 }
-const int g_hook_installed = __sanitizer_install_malloc_and_free_hooks(countMalloc, nullptr);
+void ignoreFree(const volatile void*) {}
+// Both hooks are needed: with a null one the call installs nothing (and returns 0).
+const int g_hook_installed = __sanitizer_install_malloc_and_free_hooks(countMalloc, ignoreFree);
 }  // namespace
 #else
 extern "C" void* __libc_malloc(std::size_t n);

@@ -45,6 +45,35 @@ TEST_F(Plan_, TheCircleWindowLiesOnTheCircleAndTakesCircumferenceOverFeed) {
   EXPECT_LT(plan.samples.back().qd.norm(), 1e-9);
 }
 
+// p(t) = p0 + stroke (1 - cos(2 pi t / T)) / 2: the far end at T/2, back at T, its
+// velocity the analytic derivative, from rest to rest.
+TEST_F(Plan_, ACosineStrokeGoesOutAndBackWithItsAnalyticVelocity) {
+  PathProgram prog;
+  Segment c;
+  c.type = Segment::Type::kCosine;
+  c.stroke = {0.0, 0.0, 0.02};
+  c.period_s = 2.0;
+  c.cycles = 2.0;
+  prog.segments = {c};
+  const double T = 1e-3;
+  const Plan plan = planProgram(prog, ik, start, 20, T);
+  const Eigen::Vector3d p0 = kin.forward(start).translation();
+  ASSERT_GE(plan.samples.size(), 4000u);
+  EXPECT_NEAR((plan.samples[999].cartesian - p0 - c.stroke).norm(), 0.0, 1e-12);  // t = 1 s
+  EXPECT_NEAR((plan.samples[1999].cartesian - p0).norm(), 0.0, 1e-12);            // t = 2 s
+  EXPECT_NEAR((plan.samples[3999].cartesian - p0).norm(), 0.0, 1e-12);
+  double worst = 0.0;
+  for (size_t k = 1; k + 1 < 4000; ++k) {
+    const Eigen::Vector3d d =
+        (plan.samples[k + 1].cartesian - plan.samples[k - 1].cartesian) / (2.0 * T);
+    worst = std::max(worst, (d - plan.samples[k].cartesian_velocity).norm());
+  }
+  // Central differences are off by v_max (w T)^2 / 6 = 0.031 m/s x 1.6e-6 = 5.2e-8 m/s.
+  EXPECT_LT(worst, 5.5e-8);
+  EXPECT_NEAR(plan.samples[499].cartesian_velocity.z(), 0.02 * M_PI / 2.0, 1e-12);  // t = 0.5 s
+  EXPECT_LT(plan.samples[3999].cartesian_velocity.norm(), 1e-12);
+}
+
 TEST_F(Plan_, UnreachableTargetsAndOffCircleStartsAreRefusedWithTheSegment) {
   PathProgram far;
   Segment s;

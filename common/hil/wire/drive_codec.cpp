@@ -105,7 +105,11 @@ std::span<const uint8_t> DriveCodec::encodeHandshake(const HandshakeInfo& h) {
     w->set_gear_ratio(j.gear_ratio);
     w->set_rated_torque_nm(j.rated_torque_nm);
     w->set_voltage_limit_v(j.voltage_limit_v);
+    w->set_max_torque_permille(j.max_torque_permille);
   }
+  hs->set_command_interface(h.command_interface == CommandInterface::kDigitalTorque
+                                ? v1::COMMAND_INTERFACE_DIGITAL_TORQUE
+                                : v1::COMMAND_INTERFACE_ANALOG_VOLTAGE);
   hs->set_control_period_ns(h.control_period_ns);
   hs->set_timing_mode(toWire(h.timing_mode));
   hs->set_watchdog_periods(h.watchdog_periods);
@@ -162,8 +166,12 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
       handshake.joints.clear();
       for (const auto& j : hs.joints()) {
         handshake.joints.push_back({j.name(), j.encoder_counts_per_rev(), j.gear_ratio(),
-                                    j.rated_torque_nm(), j.voltage_limit_v()});
+                                    j.rated_torque_nm(), j.voltage_limit_v(),
+                                    j.max_torque_permille()});
       }
+      handshake.command_interface = hs.command_interface() == v1::COMMAND_INTERFACE_DIGITAL_TORQUE
+                                        ? CommandInterface::kDigitalTorque
+                                        : CommandInterface::kAnalogVoltage;
       handshake.control_period_ns = hs.control_period_ns();
       handshake.timing_mode = hs.timing_mode() == v1::TIMING_MODE_REALTIME ? TimingMode::kRealtime
                                                                            : TimingMode::kLockstep;

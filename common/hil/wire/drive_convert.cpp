@@ -9,6 +9,13 @@ void toProto(const DriveCommandFrame& c, v1::DriveCommand* cmd) {
   cmd->set_controller_time_ns(c.controller_time_ns);
   cmd->set_enable(c.enable);
   cmd->set_fault_reset(c.fault_reset);
+  if (c.interface == CommandInterface::kDigitalTorque) {
+    cmd->mutable_torque_permille()->Reserve(c.joint_count);
+    for (int i = 0; i < c.joint_count; ++i) {
+      cmd->add_torque_permille(c.torque_permille[static_cast<size_t>(i)]);
+    }
+    return;
+  }
   cmd->mutable_voltage()->Reserve(c.joint_count);
   for (int i = 0; i < c.joint_count; ++i) cmd->add_voltage(c.voltage[static_cast<size_t>(i)]);
 }
@@ -55,17 +62,31 @@ SensorInfo fromProto(const v1::SensorInfo& w) {
 }
 
 bool fromProto(const v1::DriveCommand& c, DriveCommandFrame& command, WireError& error) {
-  if (c.voltage_size() > kMaxJoints) {
-    error = {ErrorCode::kWrongJointCount,
-             "command carries more voltages than any robot has joints"};
+  if (c.voltage_size() > 0 && c.torque_permille_size() > 0) {
+    error = {ErrorCode::kInvalidArgument,
+             "command carries both voltages and digital torques; the drives take one"};
+    return false;
+  }
+  const bool digital = c.torque_permille_size() > 0;
+  const int n = digital ? c.torque_permille_size() : c.voltage_size();
+  if (n > kMaxJoints) {
+    error = {ErrorCode::kWrongJointCount, "command carries more values than any robot has joints"};
     return false;
   }
   command.sequence = c.sequence();
   command.controller_time_ns = c.controller_time_ns();
   command.enable = c.enable();
   command.fault_reset = c.fault_reset();
-  command.joint_count = c.voltage_size();
-  for (int i = 0; i < c.voltage_size(); ++i) command.voltage[static_cast<size_t>(i)] = c.voltage(i);
+  command.joint_count = n;
+  command.interface = digital ? CommandInterface::kDigitalTorque : CommandInterface::kAnalogVoltage;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (digital) {
+      command.torque_permille[k] = c.torque_permille(i);
+    } else {
+      command.voltage[k] = c.voltage(i);
+    }
+  }
   return true;
 }
 

@@ -18,6 +18,11 @@ inline constexpr uint32_t kProtocolVersion = 2;
 
 enum class TimingMode { kLockstep, kRealtime };
 
+// What the drives take as a torque command (mirror hil.v1.CommandInterface): volts, or a
+// digital torque in per mille of the rated torque (CiA 402's target torque).
+enum class CommandInterface { kAnalogVoltage, kDigitalTorque };
+inline constexpr int32_t kMaxTorquePermilleWord = 32767;  // the INT16 of a target torque
+
 // Per-joint status word bits (mirror hil.v1.DriveStatusBit).
 namespace status_bit {
 inline constexpr uint32_t kEnabled = 1;
@@ -41,7 +46,16 @@ struct DriveCommandFrame {
   bool enable = false;
   bool fault_reset = false;  // clears latched faults whose cause is gone
   int joint_count = 0;
+  CommandInterface interface = CommandInterface::kAnalogVoltage;  // which array is filled
   std::array<double, kMaxJoints> voltage{};
+  std::array<int32_t, kMaxJoints> torque_permille{};
+
+  // The joint's command in its interface's unit (V or per mille).
+  double setpoint(size_t joint) const {
+    return interface == CommandInterface::kAnalogVoltage
+               ? voltage[joint]
+               : static_cast<double>(torque_permille[joint]);
+  }
 };
 
 // The newest sample of one sensor, its values in the order and units the handshake's
@@ -84,8 +98,9 @@ struct JointDriveInfo {
   std::string name;
   uint64_t encoder_counts_per_rev = 0;
   double gear_ratio = 1.0;
-  double rated_torque_nm = 0.0;
+  double rated_torque_nm = 0.0;  // at +voltage_limit_v (analog) or 1000 per mille (digital)
   double voltage_limit_v = 10.0;
+  uint32_t max_torque_permille = 0;  // digital: the drive's limit
 };
 
 struct HandshakeInfo {
@@ -97,6 +112,7 @@ struct HandshakeInfo {
   uint32_t watchdog_periods = 0;
   uint32_t fault_word = 0;          // fault_bit latched now: a new controller must reset them
   std::vector<SensorInfo> sensors;  // what DriveFeedbackFrame::sensors holds, in order
+  CommandInterface command_interface = CommandInterface::kAnalogVoltage;
 };
 
 }  // namespace hil

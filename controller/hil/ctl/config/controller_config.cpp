@@ -1,5 +1,6 @@
 #include "hil/ctl/config/controller_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -104,6 +105,54 @@ ControllerConfig loadControllerConfig(const std::string& path, LawOverrides over
   return c;
 }
 
+namespace {
+
+void readDwell(const YamlReader& s, Segment& seg) {
+  s.onlyKeys({"type", "duration_s", "tag", "dither_rad", "dither_hz"});
+  seg.type = Segment::Type::kDwell;
+  seg.duration_s = s.number("duration_s", 0.0, 3600.0);
+  if (!s.has("dither_rad")) return;
+  const YAML::Node d = s.node()["dither_rad"];
+  if (!d.IsSequence()) s.fail("dither_rad", "expected one amplitude per joint");
+  seg.dither_rad = s.numbers("dither_rad", d.size(), 0.0, 0.05);
+  seg.dither_hz = s.number("dither_hz", 0.01, 100.0);
+  const double periods = seg.duration_s * seg.dither_hz;
+  if (std::abs(periods - std::round(periods)) > 1e-6) {
+    s.fail("duration_s", "a dithered dwell must last a whole number of dither periods");
+  }
+}
+
+void readLinear(const YamlReader& s, Segment& seg) {
+  s.onlyKeys({"type", "to_mm", "feed_mm_s", "tool_direction", "tag"});
+  seg.type = Segment::Type::kLinear;
+  seg.to = vec3(s, "to_mm", 1e-3, 1e4);
+  seg.feed = s.number("feed_mm_s", 0.01, 5000.0) * 1e-3;
+  if (s.has("tool_direction")) seg.tool_dir = vec3(s, "tool_direction", 1.0, 10);
+  if (seg.tool_dir.norm() < 1e-6) s.fail("tool_direction", "must not be zero");
+}
+
+void readCircle(const YamlReader& s, Segment& seg) {
+  s.onlyKeys({"type", "center_mm", "radius_mm", "feed_mm_s", "turns", "tag"});
+  seg.type = Segment::Type::kCircle;
+  seg.center = vec3(s, "center_mm", 1e-3, 1e4);
+  seg.radius = s.number("radius_mm", 0.1, 1e4) * 1e-3;
+  seg.feed = s.number("feed_mm_s", 0.01, 5000.0) * 1e-3;
+  seg.turns = s.number("turns", 0.01, 100.0, 1.0);
+}
+
+void readCosine(const YamlReader& s, Segment& seg) {
+  s.onlyKeys({"type", "stroke_mm", "period_s", "cycles", "tag"});
+  seg.type = Segment::Type::kCosine;
+  seg.stroke = vec3(s, "stroke_mm", 1e-3, 1e4);
+  seg.period_s = s.number("period_s", 0.01, 3600.0);
+  seg.cycles = s.number("cycles", 0.5, 1000.0, 1.0);
+  if (std::abs(2.0 * seg.cycles - std::round(2.0 * seg.cycles)) > 1e-9) {
+    s.fail("cycles", "must be a multiple of 0.5 (the stroke ends at rest)");
+  }
+}
+
+}  // namespace
+
 PathProgram loadProgram(const std::string& path) {
   const YamlReader root = YamlReader::load(path);
   const YamlReader prog = root.child("program");
@@ -111,42 +160,20 @@ PathProgram loadProgram(const std::string& path) {
   const Eigen::Vector3d dir = prog.has("tool_direction") ? vec3(prog, "tool_direction", 1.0, 10)
                                                          : Eigen::Vector3d(0, 0, -1);
   if (dir.norm() < 1e-6) prog.fail("tool_direction", "must not be zero");
+  using Reader = void (*)(const YamlReader&, Segment&);
+  const std::vector<std::pair<std::string, Reader>> kinds{
+      {"dwell", readDwell}, {"linear", readLinear}, {"circle", readCircle}, {"cosine", readCosine}};
   for (const YamlReader& s : prog.list("segments")) {
     Segment seg;
     seg.tool_dir = dir;
     const std::string type = s.text("type");
     seg.tag = s.text("tag", "");
-    if (type == "dwell") {
-      s.onlyKeys({"type", "duration_s", "tag", "dither_rad", "dither_hz"});
-      seg.type = Segment::Type::kDwell;
-      seg.duration_s = s.number("duration_s", 0.0, 3600.0);
-      if (s.has("dither_rad")) {
-        const YAML::Node d = s.node()["dither_rad"];
-        if (!d.IsSequence()) s.fail("dither_rad", "expected one amplitude per joint");
-        seg.dither_rad = s.numbers("dither_rad", d.size(), 0.0, 0.05);
-        seg.dither_hz = s.number("dither_hz", 0.01, 100.0);
-        const double periods = seg.duration_s * seg.dither_hz;
-        if (std::abs(periods - std::round(periods)) > 1e-6) {
-          s.fail("duration_s", "a dithered dwell must last a whole number of dither periods");
-        }
-      }
-    } else if (type == "linear") {
-      s.onlyKeys({"type", "to_mm", "feed_mm_s", "tool_direction", "tag"});
-      seg.type = Segment::Type::kLinear;
-      seg.to = vec3(s, "to_mm", 1e-3, 1e4);
-      seg.feed = s.number("feed_mm_s", 0.01, 5000.0) * 1e-3;
-      if (s.has("tool_direction")) seg.tool_dir = vec3(s, "tool_direction", 1.0, 10);
-      if (seg.tool_dir.norm() < 1e-6) s.fail("tool_direction", "must not be zero");
-    } else if (type == "circle") {
-      s.onlyKeys({"type", "center_mm", "radius_mm", "feed_mm_s", "turns", "tag"});
-      seg.type = Segment::Type::kCircle;
-      seg.center = vec3(s, "center_mm", 1e-3, 1e4);
-      seg.radius = s.number("radius_mm", 0.1, 1e4) * 1e-3;
-      seg.feed = s.number("feed_mm_s", 0.01, 5000.0) * 1e-3;
-      seg.turns = s.number("turns", 0.01, 100.0, 1.0);
-    } else {
-      s.fail("type", "unknown segment type '" + type + "' (dwell, linear, circle)");
+    const auto kind =
+        std::find_if(kinds.begin(), kinds.end(), [&](const auto& k) { return k.first == type; });
+    if (kind == kinds.end()) {
+      s.fail("type", "unknown segment type '" + type + "' (dwell, linear, circle, cosine)");
     }
+    kind->second(s, seg);
     p.segments.push_back(seg);
   }
   if (p.segments.empty()) prog.fail("segments", "the program is empty");

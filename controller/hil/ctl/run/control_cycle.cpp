@@ -13,7 +13,7 @@ void runCycle(const CycleParts& p, const ReferenceSample& ref, size_t k, CycleSt
   const Measurement m{s.feedback.emulator_time_ns, q_motor, s.feedback};
   p.supervisor.checkMeasurement(m, ref);
   const JointVector& tau = p.law.update({m, ref, s.torque_applied});  // law
-  s.saturated += p.scaling.toVolts(tau, s.command, s.torque_applied) ? 1 : 0;
+  s.saturated += p.scaling.toCommand(tau, s.command, s.torque_applied) ? 1 : 0;
   s.command.sequence = ++s.sequence;
   s.command.controller_time_ns = static_cast<int64_t>(k) * p.drive.control_period_ns;
   p.log.add(s.feedback, ref, q_motor, s.command, s.torque_applied);

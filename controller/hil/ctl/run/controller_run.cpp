@@ -56,8 +56,9 @@ std::string lastStates(const DriveFeedbackFrame& fb, const DriveCommandFrame& cm
   for (int i = 0; i < n; ++i) s << ' ' << q(i);
   s << "\n  status:";
   for (int i = 0; i < n; ++i) s << ' ' << fb.status[static_cast<size_t>(i)];
-  s << "\n  last command: sequence " << cmd.sequence << ", volts:";
-  for (int i = 0; i < n; ++i) s << ' ' << cmd.voltage[static_cast<size_t>(i)];
+  s << "\n  last command: sequence " << cmd.sequence
+    << (cmd.interface == CommandInterface::kDigitalTorque ? ", torque per mille:" : ", volts:");
+  for (int i = 0; i < n; ++i) s << ' ' << cmd.setpoint(static_cast<size_t>(i));
   s << '\n';
   return s.str();
 }

@@ -24,7 +24,7 @@ void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
     const auto u = static_cast<size_t>(i);
     row.q_ref[u] = ref.q(i);
     row.q_motor[u] = q_motor(i);
-    row.voltage[u] = cmd.voltage[u];
+    row.command[u] = cmd.setpoint(u);
     row.torque[u] = torque(i);
   }
   row.cartesian_ref = {ref.cartesian.x(), ref.cartesian.y(), ref.cartesian.z()};
@@ -36,7 +36,9 @@ void CycleLog::write(const std::string& path) const {
   if (!out) throw std::runtime_error("cannot write log " + path);
   const char* sep = "";
   for (const char* c : log::kCycleColumns) out << std::exchange(sep, ",") << c;
-  for (const char* q : log::kJointQuantities) {
+  const bool digital = drive_.command_interface == CommandInterface::kDigitalTorque;
+  for (const char* q : {log::kJointReferenceAndMeasured[0], log::kJointReferenceAndMeasured[1],
+                        log::commandQuantity(digital), log::kJointTorque}) {
     for (int i = 0; i < joints_; ++i) out << ',' << log::jointColumn(q, i);
   }
   for (const char* c : log::kCartesianColumns) out << ',' << c;
@@ -48,7 +50,7 @@ void CycleLog::write(const std::string& path) const {
   out.precision(12);
   for (const CycleRow& r : rows_) {
     out << r.time_ns << ',' << r.sequence << ',' << r.segment;
-    for (const auto* a : {&r.q_ref, &r.q_motor, &r.voltage, &r.torque}) {
+    for (const auto* a : {&r.q_ref, &r.q_motor, &r.command, &r.torque}) {
       for (int i = 0; i < joints_; ++i) out << ',' << (*a)[static_cast<size_t>(i)];
     }
     out << ',' << r.cartesian_ref[0] << ',' << r.cartesian_ref[1] << ',' << r.cartesian_ref[2];

@@ -16,7 +16,8 @@ struct CycleRow {
   int64_t time_ns;
   uint64_t sequence;
   int segment;
-  std::array<double, kMaxJoints> q_ref, q_motor, voltage, torque;
+  std::array<double, kMaxJoints> q_ref, q_motor, torque;
+  std::array<double, kMaxJoints> command;  // in the drives' unit: V or per mille
   std::array<double, 3> cartesian_ref;
   std::array<SensorSample, kMaxSensors> sensors;  // as the drive interface delivered them
 };

@@ -12,6 +12,8 @@ const char* typeName(Segment::Type t) {
       return "circle";
     case Segment::Type::kLinear:
       return "linear";
+    case Segment::Type::kCosine:
+      return "cosine";
     case Segment::Type::kDwell:
       break;
   }

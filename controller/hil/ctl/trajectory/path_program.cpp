@@ -23,11 +23,13 @@ std::string where(size_t i) {
   return "program segment " + std::to_string(i + 1);
 }
 
-// The interpolator's output for one period: Cartesian position and tool direction.
+// The interpolator's output for one period: Cartesian position, tool direction and
+// velocity.
 struct Pose {
   Eigen::Vector3d p, v;
   int segment;
   double t = 0.0;  // since the segment began
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
 };
 
 // The interpolator: poses for every period of the program, and each segment's range.
@@ -50,6 +52,9 @@ class Interpolator {
       case Segment::Type::kCircle:
         circle(s, index);
         break;
+      case Segment::Type::kCosine:
+        cosine(s, seg);
+        break;
     }
     ranges.emplace_back(first, poses.size());
   }
@@ -69,9 +74,11 @@ class Interpolator {
     // A pure reorientation still takes time: at least 1 s per radian.
     const double dur = std::max(len / s.feed, std::acos(std::clamp(v_.dot(v1), -1.0, 1.0)));
     const auto n = static_cast<size_t>(std::max<long long>(1, std::llround(dur / T_)));
+    const Eigen::Vector3d velocity = (s.to - p_) / (static_cast<double>(n) * T_);
     for (size_t k = 1; k <= n; ++k) {
       const double u = static_cast<double>(k) / static_cast<double>(n);
-      poses.push_back({p_ + (s.to - p_) * u, slerpDirection(v_, v1, u), seg});
+      poses.push_back({p_ + (s.to - p_) * u, slerpDirection(v_, v1, u), seg, 0.0,
+                       k < n ? velocity : Eigen::Vector3d::Zero().eval()});
     }
     p_ = s.to;
     v_ = v1;
@@ -86,11 +93,25 @@ class Interpolator {
     const double a0 = std::atan2(rel.y(), rel.x());
     const double total = 2.0 * M_PI * s.turns;
     const auto n = static_cast<size_t>(std::llround(total * s.radius / s.feed / T_));
+    const double rate = total / (static_cast<double>(n) * T_);  // rad/s
     for (size_t k = 1; k <= n; ++k) {
       const double a = a0 + total * static_cast<double>(k) / static_cast<double>(n);
+      const Eigen::Vector3d tangent(-std::sin(a), std::cos(a), 0.0);
       poses.push_back(
           {s.center + Eigen::Vector3d(s.radius * std::cos(a), s.radius * std::sin(a), 0.0), v_,
-           static_cast<int>(index)});
+           static_cast<int>(index), 0.0,
+           k < n ? (s.radius * rate * tangent).eval() : Eigen::Vector3d::Zero().eval()});
+    }
+    p_ = poses.empty() ? p_ : poses.back().p;
+  }
+  void cosine(const Segment& s, int seg) {
+    const Eigen::Vector3d p0 = p_;
+    const double w = 2.0 * M_PI / s.period_s;
+    const auto n = static_cast<size_t>(std::llround(s.cycles * s.period_s / T_));
+    for (size_t k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) * T_;
+      poses.push_back({p0 + s.stroke * (0.5 - 0.5 * std::cos(w * t)), v_, seg, t,
+                       s.stroke * (0.5 * w * std::sin(w * t))});
     }
     p_ = poses.empty() ? p_ : poses.back().p;
   }
@@ -154,6 +175,7 @@ std::vector<ReferenceSample> profile(const PathProgram& program, const std::vect
     const size_t last = program.segments.size() - 1;
     addDither(program.segments[std::min(static_cast<size_t>(pose.segment), last)], pose.t, r);
     r.cartesian = pose.p;
+    r.cartesian_velocity = pose.velocity;
     r.segment = pose.segment;
     out.push_back(r);
   }

@@ -1,6 +1,6 @@
 #pragma once
-// The NC kernel's program: dwells, linear moves and circles in the robot base frame,
-// with the tool direction interpolated along linear moves. Turned into joint targets
+// The NC kernel's program: dwells, linear moves, circles and cosine strokes in the robot
+// base frame, with the tool direction interpolated along linear moves. Turned into joint targets
 // for every control period at start-up (interpolator + IK + velocity profiler),
 // so that the cycle only reads precomputed references and every sample's IK is known
 // to succeed before the drives are enabled.
@@ -14,7 +14,7 @@
 namespace hil::ctl {
 
 struct Segment {
-  enum class Type { kDwell, kLinear, kCircle } type = Type::kDwell;
+  enum class Type { kDwell, kLinear, kCircle, kCosine } type = Type::kDwell;
   double duration_s = 0.0;  // dwell
   // dwell: a joint-space sinusoid about the held pose (rad per joint, Hz), so that the
   // motors keep moving and the reducers' static friction averages out of the torques.
@@ -26,6 +26,11 @@ struct Segment {
   double radius = 0.0;
   double feed = 0.05;  // m/s
   double turns = 1.0;
+  // cosine: p(t) = p0 + stroke (1 - cos(2 pi t / period)) / 2 for `cycles` periods, from
+  // rest to rest (the ABDOB paper's eq. 14 with stroke -0.2 m and a 12 s period).
+  Eigen::Vector3d stroke = Eigen::Vector3d::Zero();
+  double period_s = 1.0;
+  double cycles = 1.0;
   std::string tag;
 };
 
@@ -37,6 +42,7 @@ struct PathProgram {
 struct ReferenceSample {
   JointVector q, qd, qdd;     // profiled joint targets
   Eigen::Vector3d cartesian;  // interpolator output before profiling
+  Eigen::Vector3d cartesian_velocity = Eigen::Vector3d::Zero();  // its derivative, analytic
   int segment = 0;
 };
 

@@ -113,12 +113,30 @@ void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, Emul
   c.encoders.push_back(e);
 }
 
+// The drives' interface: analog volts (a DAC's resolution) or a digital torque in per
+// mille of the rated torque (limited by the drive).
+DriveParams readDrive(const YamlReader& drive) {
+  DriveParams d;
+  const std::string kind = drive.text("interface", "analog_voltage");
+  if (kind == "analog_voltage") {
+    drive.onlyKeys({"interface", "voltage_limit_v", "dac_bits", "current_loop_time_constant_s"});
+    d.voltage_limit = drive.number("voltage_limit_v", 0.1, 100.0, 10.0);
+    d.dac_bits = static_cast<int>(drive.integer("dac_bits", 0, 24, 16));
+  } else if (kind == "digital_torque") {
+    drive.onlyKeys({"interface", "max_torque_permille", "current_loop_time_constant_s"});
+    d.interface = CommandInterface::kDigitalTorque;
+    d.max_torque_permille =
+        static_cast<int>(drive.integer("max_torque_permille", 1, kMaxTorquePermilleWord, 1000));
+  } else {
+    drive.fail("interface", "must be analog_voltage or digital_torque, not '" + kind + "'");
+  }
+  return d;
+}
+
 void readJoints(const YamlReader& root, EmulatorConfig& c) {
   const YamlReader drive = root.child("drive");
-  drive.onlyKeys({"voltage_limit_v", "dac_bits", "current_loop_time_constant_s"});
-  DriveParams d;
-  d.voltage_limit = drive.number("voltage_limit_v", 0.1, 100.0, 10.0);
-  d.dac_bits = static_cast<int>(drive.integer("dac_bits", 0, 24, 16));
+  const DriveParams d = readDrive(drive);
+  c.command_interface = d.interface;
   const double tau_c = drive.number("current_loop_time_constant_s", 0.0, 0.1, 0.0);
   const auto joints = root.list("joints");
   const size_t n = c.plant.robot.dof();

@@ -34,6 +34,7 @@ struct EmulatorConfig {
   std::string file;
   PlantModel plant;  // nominal
   std::vector<DriveParams> drives;
+  CommandInterface command_interface = CommandInterface::kAnalogVoltage;  // every drive's
   std::vector<EncoderParams> encoders;
   std::vector<SensorBuilder> sensors;  // besides the encoders, in the handshake's order
   AsBuiltSpread as_built;

@@ -1,8 +1,11 @@
 #pragma once
-// A servo drive in torque mode, as on the DOB-DPF testbed: the analog command of
-// +-10 V becomes a motor torque linear in the rated torque. The analog input is
-// sampled by a DAC of finite resolution and has an offset and gain error; a disabled
-// or faulted drive produces no torque.
+// A servo drive in torque mode. Analog, as on the DOB-DPF testbed: the command of
+// +-10 V becomes a motor torque linear in the rated torque; the input is sampled by a DAC
+// of finite resolution and has an offset and gain error. Digital, as the ABDOB paper's
+// CAN actuators: the command is a torque in per mille of the rated torque (CiA 402's
+// target torque, an integer: that is its resolution), limited at max_torque_permille,
+// with the gain error of the drive's current loop and no analog offset. A disabled or
+// faulted drive produces no torque.
 #include <cmath>
 #include <cstdint>
 
@@ -11,11 +14,13 @@
 namespace hil::emu {
 
 struct DriveParams {
-  double rated_torque = 1.0;    // N m at the motor shaft for +voltage_limit
-  double voltage_limit = 10.0;  // V, the analog range
-  int dac_bits = 16;            // over the full range -limit..+limit; 0 = ideal
-  double offset_v = 0.0;        // analog offset (as built)
-  double gain = 1.0;            // gain error (as built)
+  CommandInterface interface = CommandInterface::kAnalogVoltage;
+  double rated_torque = 1.0;       // N m at the motor shaft for +voltage_limit or 1000 per mille
+  double voltage_limit = 10.0;     // V, the analog range
+  int max_torque_permille = 1000;  // digital: the drive's limit (CiA 402's 0x6072)
+  int dac_bits = 16;               // over the full range -limit..+limit; 0 = ideal
+  double offset_v = 0.0;           // analog offset (as built)
+  double gain = 1.0;               // gain error (as built)
 };
 
 struct DriveOutput {
@@ -28,12 +33,22 @@ class Drive {
   explicit Drive(const DriveParams& p) : p_(p) {}
   const DriveParams& params() const { return p_; }
 
-  // `enabled` false: no torque, whatever the voltage.
-  DriveOutput torque(double voltage, bool enabled) const {
+  // `setpoint` in the interface's unit (V or per mille); `enabled` false: no torque.
+  DriveOutput torque(double setpoint, bool enabled) const {
     DriveOutput out;
     if (!enabled) return out;
     out.status |= status_bit::kEnabled;
-    double v = voltage + p_.offset_v;
+    if (p_.interface == CommandInterface::kDigitalTorque) {
+      const double limit = p_.max_torque_permille;
+      double t = std::round(setpoint);  // an integer on the wire; a held value stays one
+      if (t > limit || t < -limit) {
+        out.status |= status_bit::kSaturated;
+        t = std::fmax(-limit, std::fmin(limit, t));
+      }
+      out.torque = p_.gain * t / 1000.0 * p_.rated_torque;
+      return out;
+    }
+    double v = setpoint + p_.offset_v;
     if (v > p_.voltage_limit || v < -p_.voltage_limit) {
       out.status |= status_bit::kSaturated;
       v = std::fmax(-p_.voltage_limit, std::fmin(p_.voltage_limit, v));

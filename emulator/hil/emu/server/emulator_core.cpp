@@ -122,10 +122,12 @@ HandshakeInfo EmulatorCore::handshake() const {
   // The drive interface reports nominal (data-sheet) figures, not the as-built ones.
   for (int i = 0; i < dof(); ++i) {
     const auto k = static_cast<size_t>(i);
+    const DriveParams& d = config_.drives[k];
     h.joints.push_back({config_.plant.robot.joints[k].name, config_.encoders[k].counts_per_rev,
-                        config_.plant.joints[k].gear_ratio, config_.drives[k].rated_torque,
-                        config_.drives[k].voltage_limit});
+                        config_.plant.joints[k].gear_ratio, d.rated_torque, d.voltage_limit,
+                        static_cast<uint32_t>(d.max_torque_permille)});
   }
+  h.command_interface = commandInterface();
   h.control_period_ns = config_.control_period_ns;
   h.timing_mode = config_.timing_mode;
   h.watchdog_periods = config_.watchdog_periods;
@@ -135,7 +137,8 @@ HandshakeInfo EmulatorCore::handshake() const {
 }
 
 bool EmulatorCore::validate(const DriveCommandFrame& c, WireError& error) const {
-  return checkCommand(c, dof(), config_.command_range_v, last_sequence_, error);
+  return checkCommand(c, {dof(), commandInterface(), config_.command_range_v}, last_sequence_,
+                      error);
 }
 
 void EmulatorCore::latch(const DriveCommandFrame& c) {
@@ -228,10 +231,12 @@ void EmulatorCore::driveOutputs(const FaultEffects& fx) {
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<size_t>(i);
     if (fx.drive_fault_onset[k]) latch_.latchDriveFault(i);
-    if (fx.drive_stuck_onset[k]) stuck_voltage_[k] = cmd.voltage[k];
+    if (fx.drive_stuck_onset[k]) stuck_setpoint_[k] = cmd.setpoint(k);
     const bool on = enabled_ && !latch_.driveFault(i);
-    const double v =
-        (fx.drive_stuck[k] ? stuck_voltage_[k] : cmd.voltage[k]) + fx.voltage_offset[k];
+    // An offset fault is in volts: a digital drive has no analog input to offset.
+    const double offset =
+        commandInterface() == CommandInterface::kAnalogVoltage ? fx.voltage_offset[k] : 0.0;
+    const double v = (fx.drive_stuck[k] ? stuck_setpoint_[k] : cmd.setpoint(k)) + offset;
     DriveOutput out = drives_[k].torque(v, on);
     if (quick_stop && on) {
       // The drive's own speed loop brings the motor to rest (B phi'' = N tau_m), on top

@@ -67,6 +67,7 @@ class EmulatorCore {
   const PlantModel& plantModel() const { return plant_.model(); }
   HandshakeInfo handshake() const;
   int dof() const { return plant_.dof(); }
+  CommandInterface commandInterface() const { return config_.command_interface; }
 
   // Checks a command before anything of it reaches the physics: joint count, finite
   // voltages within the accepted range, a sequence number newer than the last one.
@@ -167,7 +168,7 @@ class EmulatorCore {
   FaultScheduleText schedule_text_;
   FaultLatch latch_;
   DriveWatchdog watchdog_;
-  std::array<double, kMaxJoints> stuck_voltage_{};
+  std::array<double, kMaxJoints> stuck_setpoint_{};  // V or per mille
   bool restart_pending_ = false;
   SuccessWindow success_;
   FeedbackDelayLine delay_line_;

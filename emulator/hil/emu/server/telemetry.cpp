@@ -180,6 +180,9 @@ void Telemetry::startRecording(const std::string& path) {
   h->set_payload_kg(core_.payload());
   h->set_watchdog_periods(watchdog_periods_);
   for (const SensorInfo& info : core_.handshake().sensors) toProto(info, h->add_sensors());
+  h->set_command_interface(core_.handshake().command_interface == CommandInterface::kDigitalTorque
+                               ? v1::COMMAND_INTERFACE_DIGITAL_TORQUE
+                               : v1::COMMAND_INTERFACE_ANALOG_VOLTAGE);
   const std::string bytes = e.SerializeAsString();
   recorder_.open(path, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
   // The schedule armed now (from --faults, the config or a session) as the first session
