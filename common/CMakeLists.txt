@@ -19,7 +19,8 @@ add_library(hil_common STATIC
   hil/robot/tracker_calibration.cpp
   hil/util/config_error.cpp
   hil/util/child_process.cpp
-  hil/util/yaml_reader.cpp)
+  hil/util/yaml_reader.cpp
+  hil/util/yaml_shapes.cpp)
 target_include_directories(hil_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_common
   PUBLIC hil_proto cppzmq Eigen3::Eigen yaml-cpp

@@ -12,6 +12,10 @@ add_library(hil_controller_core STATIC
   hil/ctl/control/dob_dpf_law.cpp
   hil/ctl/control/tracker_fed_law.cpp
   hil/ctl/control/joint_pd_law.cpp
+  hil/ctl/control/cartesian_pd.cpp
+  hil/ctl/control/cartesian_pd_law.cpp
+  hil/ctl/control/acceleration_observer.cpp
+  hil/ctl/control/abdob_law.cpp
   hil/ctl/control/law_factory.cpp
   hil/ctl/sensing/tracker_joint_sensor.cpp
   hil/ctl/config/controller_config.cpp

@@ -4,7 +4,6 @@
 add_library(hil_emulator_core STATIC
   hil/emu/config/emulator_config.cpp
   hil/emu/config/as_built.cpp
-  hil/emu/config/config_shapes.cpp
   hil/emu/plant/arm_plant.cpp
   hil/emu/plant/rigid_joints.cpp
   hil/emu/sensors/tracker.cpp

@@ -161,7 +161,7 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   ctl::Supervisor supervisor(100.0, 1.0, T);
   supervisor.start(m0);
   const ctl::DriveScaling scaling(hs);
-  ctl::CycleLog log(hs, plan.samples.size());
+  ctl::CycleLog log(hs, plan.samples.size(), law->signals());
   s.command.joint_count = core.dof();
   s.command.enable = true;
   s.torque_applied = ctl::JointVector::Zero(core.dof());

@@ -8,6 +8,7 @@
 #include "hil/ctl/kinematics/numeric_ik.h"
 #include "hil/ctl/kinematics/paper_ik.h"
 #include "hil/util/yaml_reader.h"
+#include "hil/util/yaml_shapes.h"
 
 namespace hil::ctl {
 namespace {
@@ -44,15 +45,7 @@ KinematicsBuilder readKinematics(const YamlReader& kin, size_t n) {
                   r.number("alpha_deg", -360, 360) * kDeg,
                   r.number("theta_offset_deg", -360, 360, 0.0) * kDeg});
   }
-  const YamlReader tool = kin.child("tool");
-  tool.onlyKeys({"xyz_m", "rpy_deg"});
-  const Eigen::Vector3d rpy = vec3(tool, "rpy_deg", kDeg, 360);
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = vec3(tool, "xyz_m", 1.0, 10);
-  t.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
+  const Eigen::Isometry3d t = readPose(kin.child("tool"));
   try {
     const PaperIk check{DhKinematics(dh, t)};
   } catch (const std::invalid_argument& e) {

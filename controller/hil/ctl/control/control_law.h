@@ -4,6 +4,7 @@
 // cycle (run/control_cycle.h) reads, calls the law, supervises and writes; the law never
 // touches the drive link. A new law is one file (its class and its config reader) and
 // one line in law_factory.cpp.
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -34,6 +35,14 @@ struct CycleInput {
 // Figures a law adds to the run's summary.
 using LawReport = std::vector<std::pair<std::string, double>>;
 
+// Signals of its own a law puts in the log every cycle (an observer's estimate, where it
+// thinks the tool is): named once before the run, their values read after each update.
+inline constexpr int kMaxLawSignals = 16;
+struct LawSignals {
+  std::vector<std::string> names;  // log columns law_NAME, at most kMaxLawSignals
+  std::array<double, kMaxLawSignals> values{};
+};
+
 class ControlLaw {
  public:
   virtual ~ControlLaw() = default;
@@ -48,6 +57,7 @@ class ControlLaw {
   // The joint torque command (joint side, N m) for this period. Must not allocate.
   virtual const JointVector& update(const CycleInput& in) = 0;
   virtual LawReport report() const { return {}; }
+  virtual const LawSignals* signals() const { return nullptr; }
 };
 
 // What a law is built against once the drive interface has answered.

@@ -1,5 +1,7 @@
 #include "hil/ctl/control/law_factory.h"
 
+#include "hil/ctl/control/abdob_law.h"
+#include "hil/ctl/control/cartesian_pd_law.h"
 #include "hil/ctl/control/conventional_law.h"
 #include "hil/ctl/control/dob_dpf_law.h"
 #include "hil/ctl/control/fully_closed_law.h"
@@ -23,6 +25,8 @@ const std::vector<LawKind>& laws() {
       {"tracker-dpf", with(kSemiClosedLoopKeys, {"dob", "tracker"}), readTrackerDpfLaw},
       {"fully-closed", with(kSemiClosedLoopKeys, {"tracker"}), readFullyClosedLaw},
       {"joint-pd", {"pd"}, readJointPdLaw},
+      {"cartesian-pd", {"cartesian_pd"}, readCartesianPdLaw},
+      {"abdob", {"cartesian_pd", "abdob"}, readAbdobLaw},
   };
   return kLaws;
 }

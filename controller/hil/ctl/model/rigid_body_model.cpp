@@ -80,6 +80,15 @@ Eigen::Isometry3d RigidBodyModel::flangePose(const JointVector& q) const {
   return t * flange_;
 }
 
+Eigen::Isometry3d RigidBodyModel::linkPose(const JointVector& q, int link) const {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int i = 0; i <= link && i < dof_; ++i) {
+    const Link& L = links_[static_cast<size_t>(i)];
+    t = t * L.origin * Eigen::AngleAxisd(q(i), L.axis);
+  }
+  return t;
+}
+
 double RigidBodyModel::reach() const {
   double r = flange_.translation().norm();
   for (int i = 1; i < dof_; ++i) r += links_[static_cast<size_t>(i)].origin.translation().norm();

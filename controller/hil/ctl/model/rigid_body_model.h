@@ -14,6 +14,9 @@ namespace hil::ctl {
 // the flange origin's linear velocity [m/s per rad/s], rows 3-5 its angular velocity
 // [rad/s per rad/s]. Fixed maximum size, so it lives on the stack.
 using FlangeJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxJoints>;
+// Its first three rows: the flange origin's linear velocity per joint rate.
+using TranslationJacobian =
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxJoints>;
 
 class RigidBodyModel {
  public:
@@ -26,6 +29,9 @@ class RigidBodyModel {
   JointVector gravityTorque(const JointVector& q) const;
   //! The flange pose in the robot base frame at joint angles q [rad].
   Eigen::Isometry3d flangePose(const JointVector& q) const;
+  //! The URDF frame of link `link` (0-based: the one joint `link` moves) at q.
+  Eigen::Isometry3d linkPose(const JointVector& q, int link) const;
+  const Eigen::Vector3d& gravity() const { return gravity_; }
   //! The flange's geometric Jacobian at q, in the base frame.
   FlangeJacobian flangeJacobian(const JointVector& q) const;
   //! Pose and Jacobian from one pass over the chain (what an IK iteration needs).

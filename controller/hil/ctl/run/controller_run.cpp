@@ -113,7 +113,7 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
   supervisor.start(m0);
   const DriveScaling scaling(hs);
-  CycleLog log(hs, plan.samples.size());
+  CycleLog log(hs, plan.samples.size(), law->signals());
   s.command.joint_count = n;
   s.command.enable = true;
   s.torque_applied = JointVector::Zero(n);

@@ -8,8 +8,12 @@
 
 namespace hil::ctl {
 
-CycleLog::CycleLog(const HandshakeInfo& drive, size_t capacity)
-    : drive_(drive), joints_(static_cast<int>(drive.joints.size())) {
+CycleLog::CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law)
+    : drive_(drive), law_(law), joints_(static_cast<int>(drive.joints.size())) {
+  if (law_ != nullptr && law_->names.size() > static_cast<size_t>(kMaxLawSignals)) {
+    throw std::invalid_argument("a law logs at most " + std::to_string(kMaxLawSignals) +
+                                " signals");
+  }
   rows_.reserve(capacity);
 }
 
@@ -29,6 +33,7 @@ void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
   }
   row.cartesian_ref = {ref.cartesian.x(), ref.cartesian.y(), ref.cartesian.z()};
   row.sensors = fb.sensors;
+  if (law_ != nullptr) row.law = law_->values;
 }
 
 void CycleLog::write(const std::string& path) const {
@@ -46,6 +51,8 @@ void CycleLog::write(const std::string& path) const {
     out << ',' << log::sensorColumn(s.name, "valid") << ',' << log::sensorColumn(s.name, "time_ns");
     for (const std::string& ch : s.channels) out << ',' << log::sensorColumn(s.name, ch);
   }
+  const size_t signals = law_ == nullptr ? 0 : law_->names.size();
+  for (size_t k = 0; k < signals; ++k) out << ',' << log::lawColumn(law_->names[k]);
   out << '\n';
   out.precision(12);
   for (const CycleRow& r : rows_) {
@@ -59,6 +66,7 @@ void CycleLog::write(const std::string& path) const {
       out << ',' << (s.valid ? 1 : 0) << ',' << s.sample_time_ns;
       for (size_t v = 0; v < drive_.sensors[k].channels.size(); ++v) out << ',' << s.values[v];
     }
+    for (size_t k = 0; k < signals; ++k) out << ',' << r.law[k];
     out << '\n';
   }
   if (!out) throw std::runtime_error("cannot write log " + path);

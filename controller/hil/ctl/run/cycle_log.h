@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hil/ctl/control/control_law.h"
 #include "hil/ctl/model/joint_vector.h"
 #include "hil/ctl/trajectory/path_program.h"
 #include "hil/wire/frames.h"
@@ -20,11 +21,13 @@ struct CycleRow {
   std::array<double, kMaxJoints> command;  // in the drives' unit: V or per mille
   std::array<double, 3> cartesian_ref;
   std::array<SensorSample, kMaxSensors> sensors;  // as the drive interface delivered them
+  std::array<double, kMaxLawSignals> law;         // the law's own signals
 };
 
 class CycleLog {
  public:
-  CycleLog(const HandshakeInfo& drive, size_t capacity);
+  // `law`: the law's signals (null: it has none), read at every add.
+  CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law = nullptr);
   void add(const DriveFeedbackFrame& fb, const ReferenceSample& ref, const JointVector& q_motor,
            const DriveCommandFrame& cmd, const JointVector& torque);
   size_t size() const { return rows_.size(); }
@@ -34,6 +37,7 @@ class CycleLog {
 
  private:
   const HandshakeInfo& drive_;
+  const LawSignals* law_;
   int joints_;
   std::vector<CycleRow> rows_;
 };

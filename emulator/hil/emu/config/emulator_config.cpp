@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "hil/emu/config/config_shapes.h"
 #include "hil/emu/sensors/sensor_factory.h"
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/robot/robot_description.h"
 #include "hil/util/yaml_reader.h"
+#include "hil/util/yaml_shapes.h"
 
 namespace hil::emu {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hil/emu/config/config_shapes.h"
+#include "hil/util/yaml_shapes.h"
 
 namespace hil::emu {
 

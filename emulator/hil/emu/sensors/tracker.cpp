@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "hil/emu/config/config_shapes.h"
+#include "hil/util/yaml_shapes.h"
 
 namespace hil::emu {
 

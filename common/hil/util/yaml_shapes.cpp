@@ -1,8 +1,8 @@
-#include "hil/emu/config/config_shapes.h"
+#include "hil/util/yaml_shapes.h"
 
 #include <cmath>
 
-namespace hil::emu {
+namespace hil {
 
 Eigen::Matrix3d readRpy(const YamlReader& r, const std::string& key) {
   constexpr double kDeg = M_PI / 180.0;
@@ -27,4 +27,4 @@ Eigen::Vector3d readVector(const YamlReader& r, const std::string& key, double l
   return {v[0], v[1], v[2]};
 }
 
-}  // namespace hil::emu
+}  // namespace hil
