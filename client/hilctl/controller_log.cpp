@@ -94,6 +94,13 @@ const std::vector<double>& ControllerLog::scalar(const std::string& name) const 
   return it->second;
 }
 
+const std::vector<double>& ControllerLog::lawSignal(const std::string& name) const {
+  const auto it = law.find(name);
+  if (it == law.end())
+    throw std::runtime_error(file + ": no column '" + log::lawColumn(name) + "'");
+  return it->second;
+}
+
 ControllerLog readControllerLog(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read controller log " + path);
@@ -116,6 +123,12 @@ ControllerLog readControllerLog(const std::string& path) {
   for (int j = 0; j < log.joints; ++j)
     c_t[static_cast<size_t>(j)] = need(log::jointColumn("tau_cmd", j));
   const std::vector<SensorColumns> sensors = sensorColumns(header);
+  std::vector<std::pair<size_t, std::vector<double>*>> law;
+  const std::string prefix = log::lawColumn("");
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i].rfind(prefix, 0) == 0)
+      law.emplace_back(i, &log.law[header[i].substr(prefix.size())]);
+  }
   for (size_t line_no = 2; std::getline(in, line); ++line_no) {
     const std::vector<std::string> cells = split(line);
     const std::string where = path + ":" + std::to_string(line_no);
@@ -133,6 +146,7 @@ ControllerLog readControllerLog(const std::string& path) {
     }
     log.torque_command.push_back(tau);
     readSensors(sensors, cells, where, log);
+    for (auto& [c, values] : law) values->push_back(cell(cells, c, where));
   }
   return log;
 }

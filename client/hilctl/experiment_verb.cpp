@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "hil/util/child_process.h"
+#include "hilctl/abdob_experiment.h"
 #include "hilctl/circle_experiment.h"
 #include "hilctl/session_verbs.h"
 #include "hilctl/stiffness_experiment.h"
@@ -32,6 +33,10 @@ Outcome runNamed(const std::string& name, const ExperimentOptions& o) {
     const auto r = runTauSweep(o);
     return {formatTauSweepTable(r), formatTauSweepJson(r), r.out_dir};
   }
+  if (name == "abdob") {
+    const auto r = runAbdobExperiment(o);
+    return {formatAbdobTable(r), formatAbdobJson(r), r.out_dir};
+  }
   const auto r = runCircleExperiment(o);
   return {formatTable(r), formatJson(r), r.out_dir};
 }
@@ -41,9 +46,11 @@ class ExperimentVerb : public Verb {
   const char* name() const override { return "experiment"; }
   const char* help() const override { return "run a scripted experiment"; }
   void options(CLI::App& s) override {
-    s.add_option("name", name_, "experiment: circle | table1 | tau-sweep | calibrate | stiffness")
+    s.add_option("name", name_,
+                 "experiment: circle | table1 | tau-sweep | calibrate | stiffness | abdob")
         ->required()
-        ->check(CLI::IsMember({"circle", "table1", "tau-sweep", "calibrate", "stiffness"}));
+        ->check(
+            CLI::IsMember({"circle", "table1", "tau-sweep", "calibrate", "stiffness", "abdob"}));
     s.add_option("--file", opt_.experiment_file,
                  "experiment YAML (default: configs/experiments/NAME.yaml)");
     s.add_option("--out", opt_.out_dir, "folder for controller logs (default: a temp folder)");

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "hil/util/butterworth.h"
+#include "hil/util/biquad.h"
 #include "hil/util/yaml_reader.h"
 #include "hilctl/experiment_session.h"
 #include "hilctl/tracker_calibration_run.h"
@@ -24,7 +24,7 @@ std::vector<Eigen::Vector3d> zeroPhaseLowPass(const std::vector<TruthPoint>& tru
                                               double period_s) {
   std::vector<Eigen::Vector3d> y(truth.size());
   if (truth.empty()) return y;
-  ButterworthLowPass<Eigen::Vector3d> f(truth.front().flange, hz, period_s);
+  Biquad<Eigen::Vector3d> f(butterworthLowPass(hz, period_s), truth.front().flange);
   for (size_t k = 0; k < truth.size(); ++k) y[k] = f.step(truth[k].flange);
   f.reset(y.back());
   for (size_t k = truth.size(); k-- > 0;) y[k] = f.step(y[k]);

@@ -2,7 +2,7 @@
 """Plots of hilctl's experiments, from the result.json it writes beside its logs.
 
 Usage: plot_experiment.py NAME RESULT_JSON OUT_PNG   (NAME: circle, table1, tau-sweep,
-stiffness). Runs on Debian's python3 with python3-matplotlib and python3-numpy.
+stiffness, abdob). Runs on Debian's python3 with python3-matplotlib and python3-numpy.
 """
 import csv
 import json
@@ -107,6 +107,37 @@ def plot_stiffness(result, out):
     fig.savefig(out, dpi=120)
 
 
+def plot_abdob(result, out):
+    """Like the ABDOB paper's Figs. 6-9, one column per plane: desired and actual y (the
+    base z), the x and y errors (from the encoders), the observer's estimate."""
+    planes = sorted({c["plane"] for c in result["cases"]}, reverse=True)
+    fig, axes = plt.subplots(3, len(planes), figsize=(6.5 * len(planes), 10), squeeze=False)
+    for col, plane in enumerate(planes):
+        ax_y, ax_e, ax_d = axes[:, col]
+        for case in [c for c in result["cases"] if c["plane"] == plane]:
+            e = read_csv(case["files"] + "-errors.csv")
+            t = [v - e["time_s"][0] for v in e["time_s"]]
+            name = case["controller"]
+            if name == "pd":
+                ax_y.plot(t, e["y_ref_mm"], "k--", lw=1, label="desired y")
+            ax_y.plot(t, e["y_mm"], lw=1, label=f"{name}: y")
+            ax_e.plot(t, e["error_x_mm"], lw=1, label=f"{name}: x error")
+            ax_e.plot(t, e["error_y_mm"], lw=1, label=f"{name}: y error")
+            if "d_hat1_nm" in e:
+                ax_d.plot(t, e["d_hat1_nm"], lw=1, label=f"{name}: D_hat joint 1")
+                ax_d.plot(t, e["d_hat2_nm"], lw=1, label=f"{name}: D_hat joint 2")
+        ax_y.set_title(f"{plane} plane: y (the base z) against time")
+        ax_y.set_ylabel("y (mm)")
+        ax_e.set_ylabel("error (mm), encoders' FK")
+        ax_d.set_ylabel("observer estimate (N m)")
+        ax_d.set_xlabel("time on the path (s)")
+        for ax in (ax_y, ax_e, ax_d):
+            ax.grid(True)
+            ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 def main(argv):
     if len(argv) != 4:
         raise SystemExit(__doc__)
@@ -114,7 +145,7 @@ def main(argv):
     with open(result_path) as f:
         result = json.load(f)
     plots = {"circle": plot_circle, "table1": plot_circle, "tau-sweep": plot_tau_sweep,
-             "stiffness": plot_stiffness}
+             "stiffness": plot_stiffness, "abdob": plot_abdob}
     if name not in plots:
         raise SystemExit(f"plot_experiment: no plot for '{name}'")
     plots[name](result, out)

@@ -7,38 +7,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "hil/util/child_process.h"
+#include "experiment_run.h"
 #include "slurp.h"
 
 namespace hil::test {
 namespace {
-
-struct ExperimentRun {
-  nlohmann::json result;
-  std::string dir;
-};
-
-ExperimentRun runExperiment(const std::string& name, const std::string& file = {}) {
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + name;
-  std::filesystem::create_directories(dir);
-  std::vector<std::string> argv{
-      std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", name, "--out", dir};
-  if (!file.empty()) {
-    argv.push_back("--file");
-    argv.push_back(file);
-  }
-  auto p = ChildProcess::start(argv, dir + "/hilctl.out");
-  const int code = p.wait(std::chrono::minutes(10)).value_or(-1);
-  std::ifstream in(dir + "/hilctl.out");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(code, 0) << text;
-  const auto brace = text.find('{');
-  if (brace == std::string::npos) {
-    ADD_FAILURE() << "no JSON in: " << text;
-    return {nlohmann::json::object(), dir};
-  }
-  return {nlohmann::json::parse(text.substr(brace)), dir};
-}
 
 double rms(const nlohmann::json& c) {
   return c.at("contour_error_mm").at("rms");

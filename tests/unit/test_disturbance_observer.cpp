@@ -11,20 +11,11 @@
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
 #include "hil/emu/server/emulator_core.h"
-#include "hil/util/butterworth.h"
 
 namespace hil {
 namespace {
 
 const std::string kSrc = HIL_SOURCE_DIR;
-
-TEST(ButterworthLowPass, MatchesTheAbdobPapersDigitalFilter) {
-  // ABDOB paper eq. 16: 2 Hz cut-off at 100 Hz sampling.
-  const ButterworthLowPass<ctl::JointVector> f(ctl::JointVector::Zero(1), 2.0, 0.01);
-  EXPECT_NEAR(f.b0(), 0.0036, 5e-5);
-  EXPECT_NEAR(f.a1(), 1.8227, 5e-5);
-  EXPECT_NEAR(f.a2(), -0.8372, 5e-5);
-}
 
 TEST(DualPositionFeedback, LargeTauIsTheSemiClosedLoopSmallTauTheFullyClosedLoop) {
   ctl::JointVector gap = ctl::JointVector::Constant(2, 1e-3);

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "core_drive_link.h"
+#include "controller_on_core.h"
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/kinematics/numeric_ik.h"
@@ -140,44 +140,26 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   core.setPayload(2.2);
   core.reset({});
   armFaults(core);
-  const ctl::ControllerConfig cfg = ctl::loadControllerConfig(src + controller_config);
-  const ctl::RigidBodyModel model(cfg.robot, cfg.gravity);
-  const auto kinematics = cfg.kinematics(model);
-  test::CoreDriveLink link(core);
-  const HandshakeInfo hs = link.connect("test", std::chrono::milliseconds(1000));
-  const double T = static_cast<double>(hs.control_period_ns) * 1e-9;
-  const auto law = cfg.law({hs, model, *kinematics, T});
-  ctl::CycleState s;
-  const auto timeout = std::chrono::milliseconds(1000);
-  ctl::receiveOrThrow(link, s.feedback, timeout, 0);
-  ctl::waitUntilReady(link, *law, hs, s, timeout);
-  const ctl::JointVector q0 = ctl::jointAngles(s.feedback, hs);
-  const ctl::Measurement m0{s.feedback.emulator_time_ns, q0, s.feedback};
-  ctl::PathProgram hold;
-  hold.segments.push_back({});
-  hold.segments.back().duration_s = 2100 * T;
-  const ctl::Plan plan = ctl::planProgram(hold, *kinematics, law->linkAngles(m0), 10, T);
-  law->reset(m0);
-  ctl::Supervisor supervisor(100.0, 1.0, T);
-  supervisor.start(m0);
-  const ctl::DriveScaling scaling(hs);
-  ctl::CycleLog log(hs, plan.samples.size(), law->signals());
-  s.command.joint_count = core.dof();
-  s.command.enable = true;
-  s.torque_applied = ctl::JointVector::Zero(core.dof());
-  const ctl::CycleParts parts{link, *law, supervisor, scaling, log, hs, timeout};
-  for (size_t k = 0; k < 50; ++k) ctl::runCycle(parts, plan.samples[k], k, s);  // warm-up
+  test::ControllerOnCore run(core, src + controller_config, 2050);
+  for (size_t k = 0; k < 50; ++k) run.runCycle();  // warm-up
   g_allocations = 0;
   g_mallocs = 0;
   g_counting = true;
   g_counting_malloc = true;
-  for (size_t k = 50; k < 2050; ++k) ctl::runCycle(parts, plan.samples[k], k, s);
+  for (size_t k = 50; k < 2050; ++k) run.runCycle();
   g_counting = false;
   g_counting_malloc = false;
   EXPECT_EQ(g_allocations.load(), 0) << controller_config << ": operator new in 2000 cycles";
   EXPECT_EQ(g_mallocs.load(), 0) << controller_config << ": malloc in 2000 cycles";
   EXPECT_TRUE(core.drivesEnabled());
-  EXPECT_EQ(log.size(), 2050u);
+  EXPECT_EQ(run.log().size(), 2050u);
+}
+
+TEST(NoAllocation, TheAbdobPapersLawsOnTheRigidArmAllocateNothing) {
+  for (const char* law : {"cartesian_pd", "abdob"}) {
+    expectCyclesAllocateNothing("/configs/emulator/planar_2link.yaml",
+                                std::string("/configs/controller/planar_2link_") + law + ".yaml");
+  }
 }
 
 TEST(NoAllocation, ThePdCycleOnTheRigidArmWithItsAccelerometerAllocatesNothing) {

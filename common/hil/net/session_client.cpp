@@ -72,6 +72,12 @@ double SessionClient::setPayload(double mass_kg) {
   return call(r).payload().mass_kg();
 }
 
+std::string SessionClient::loadScenario(const std::string& emulator_config_path) {
+  v1::SessionRequest r;
+  r.mutable_load_scenario()->set_emulator_config_path(emulator_config_path);
+  return call(r).scenario().robot_name();
+}
+
 Eigen::Vector3d SessionClient::setProbe(const v1::SetProbeRequest& probe) {
   v1::SessionRequest r;
   *r.mutable_set_probe() = probe;

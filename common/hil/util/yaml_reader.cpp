@@ -3,17 +3,72 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace hil {
 
-YamlReader YamlReader::load(const std::string& path) {
+namespace {
+
+YAML::Node parse(const std::string& path) {
   if (!std::filesystem::exists(path)) throw ConfigError(path, "", "file not found");
   try {
-    return YamlReader(YAML::LoadFile(path), path, "");
+    return YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, "", std::string("not valid YAML: ") + e.what());
   }
+}
+
+// `over` onto `base`: mappings key by key, anything else replaced.
+YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = out[key].IsDefined() ? merged(out[key], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+YAML::Node resolved(const std::string& path, int depth) {
+  YAML::Node doc = parse(path);
+  if (!doc.IsMap() || !doc["based_on"].IsDefined()) return doc;
+  if (depth > 8) throw ConfigError(path, "based_on", "more than 8 levels (a cycle?)");
+  const YAML::Node bases = doc["based_on"];
+  if (!bases.IsScalar() && !bases.IsSequence())
+    throw ConfigError(path, "based_on", "expected a file name or a list of them");
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  YAML::Node out(YAML::NodeType::Map);
+  auto take = [&](const YAML::Node& name) {
+    const std::string base = name.as<std::string>();
+    // Same folder: the base's relative paths then mean what they meant in the base.
+    if (std::filesystem::path(base).has_parent_path())
+      throw ConfigError(path, "based_on", "'" + base + "' must be in the same folder");
+    out = merged(out, resolved((dir / base).string(), depth + 1));
+  };
+  if (bases.IsScalar()) take(bases);
+  for (const auto& b : bases) take(b);
+  doc.remove("based_on");
+  return merged(out, doc);
+}
+
+}  // namespace
+
+YamlReader YamlReader::load(const std::string& path) {
+  return YamlReader(resolved(path, 0), path, "");
+}
+
+std::string YamlReader::selfContainedText(const std::string& path) {
+  const YAML::Node doc = parse(path);
+  if (!doc.IsMap() || !doc["based_on"].IsDefined()) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  YAML::Emitter e;
+  e << resolved(path, 0);
+  return std::string("# ") + path + " with its based_on files merged\n" + e.c_str() + "\n";
 }
 
 YamlReader::YamlReader(YAML::Node node, std::string file, std::string key)

@@ -11,8 +11,14 @@ namespace hil {
 
 class YamlReader {
  public:
-  // Loads a file; throws ConfigError if it is missing or does not parse.
+  // Loads a file; throws ConfigError if it is missing or does not parse. A top-level
+  // `based_on: FILE` (or a list of files, merged in order) takes that file from the same
+  // folder as the start: its mappings are merged key by key, this file's values win, and
+  // lists and scalars are replaced whole. Errors then name this file.
   static YamlReader load(const std::string& path);
+  // What a recording stores so that a replay needs nothing else: the file's text, or
+  // with `based_on` the merged document.
+  static std::string selfContainedText(const std::string& path);
   YamlReader(YAML::Node node, std::string file, std::string key);
 
   bool has(const std::string& key) const;

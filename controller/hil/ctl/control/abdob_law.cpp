@@ -9,7 +9,7 @@ namespace hil::ctl {
 namespace {
 
 BiquadCoefficients filterOf(const AbdobConfig& c, double period_s) {
-  if (!c.printed_coefficients) return butterworthLowPass(c.cutoff_hz, 1.0 / period_s);
+  if (!c.printed_coefficients) return butterworthLowPass(c.cutoff_hz, period_s);
   // Eq. 16 and its difference equation as printed: b 0.0036, 0.0072, 0.0036; a1 = 1.8227,
   // a2 = -0.837 in y = a1 y1 + a2 y2 + ... (DC gain 1.0070).
   return {0.0036, 0.0072, 0.0036, -1.8227, 0.837};

@@ -6,7 +6,7 @@ AccelerationObserver::AccelerationObserver(Form form, const BiquadCoefficients& 
                                            double nominal_mass_kg, int joints)
     : form_(form),
       mass_(nominal_mass_kg),
-      filter_(filter),
+      filter_(filter, JointVector::Zero(form == Form::kQ ? joints : 3)),
       input_(JointVector::Zero(form == Form::kQ ? joints : 3)),
       estimate_(JointVector::Zero(joints)) {}
 

@@ -10,8 +10,8 @@
 // integrator (time-delay control), stable only for g < 0.163; the Q form to g < 12.8.
 #include <Eigen/Core>
 
-#include "hil/ctl/control/biquad.h"
 #include "hil/ctl/model/rigid_body_model.h"
+#include "hil/util/biquad.h"
 
 namespace hil::ctl {
 
@@ -30,7 +30,7 @@ class AccelerationObserver {
  private:
   Form form_;
   double mass_;
-  Biquad filter_;
+  Biquad<JointVector> filter_;
   JointVector input_, estimate_;
 };
 

@@ -10,7 +10,7 @@ DisturbanceObserver::DisturbanceObserver(const RigidBodyModel& model,
     : model_(model),
       rotor_(std::move(reflected_rotor_inertia)),
       period_(period_s),
-      q_filter_(JointVector::Zero(model.dof()), q_cutoff_hz, period_s) {
+      q_filter_(butterworthLowPass(q_cutoff_hz, period_s), JointVector::Zero(model.dof())) {
   if (rotor_.size() != static_cast<size_t>(model.dof())) {
     throw std::invalid_argument("DOB: one rotor inertia per joint");
   }

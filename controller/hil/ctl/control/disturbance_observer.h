@@ -8,7 +8,7 @@
 
 #include "hil/ctl/model/joint_vector.h"
 #include "hil/ctl/model/rigid_body_model.h"
-#include "hil/util/butterworth.h"
+#include "hil/util/biquad.h"
 
 namespace hil::ctl {
 
@@ -26,7 +26,7 @@ class DisturbanceObserver {
   const RigidBodyModel& model_;
   std::vector<double> rotor_;
   double period_;
-  ButterworthLowPass<JointVector> q_filter_;
+  Biquad<JointVector> q_filter_;
   JointVector q1_, q2_, previous_command_, estimate_;
 };
 

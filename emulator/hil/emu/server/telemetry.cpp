@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "hil/net/socket_factory.h"
+#include "hil/util/yaml_reader.h"
 #include "hil/v1/session.pb.h"
 #include "hil/v1/telemetry.pb.h"
 #include "hil/wire/drive_convert.h"
@@ -30,13 +31,6 @@ void addFile(const google::protobuf::FileDescriptor* f, std::set<std::string>& s
   if (!seen.insert(f->name()).second) return;
   for (int i = 0; i < f->dependency_count(); ++i) addFile(f->dependency(i), seen, out);
   f->CopyTo(out.add_file());
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 }  // namespace
@@ -168,7 +162,7 @@ void Telemetry::startRecording(const std::string& path) {
   addFile(v1::RecordingEntry::descriptor()->file(), seen, *h->mutable_schema());
   addFile(v1::SessionRequest::descriptor()->file(), seen, *h->mutable_schema());
   h->set_emulator_config_path(config_path_);
-  h->set_emulator_config_yaml(slurp(config_path_));
+  h->set_emulator_config_yaml(YamlReader::selfContainedText(config_path_));
   h->set_timing_mode(core_.config().timing_mode == TimingMode::kRealtime
                          ? v1::TIMING_MODE_REALTIME
                          : v1::TIMING_MODE_LOCKSTEP);

@@ -1,0 +1,51 @@
+// The ABDOB paper's Table 1 end to end: hilctl starts a private daemon, switches it
+// between the vertical and the horizontal arm, and runs hil-controller with the Cartesian
+// PD and the ABDOB against it as separate processes over real sockets.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "experiment_run.h"
+#include "slurp.h"
+
+namespace hil::test {
+namespace {
+
+double axis(const nlohmann::json& c, const char* what, const char* a) {
+  return c.at(what).at(a).get<double>();
+}
+
+TEST(AbdobExperiment, PdAsCalibratedInBothPlanesAndTheObserverBetterThanPd) {
+  const ExperimentRun run = runExperiment("abdob");
+  const auto& cases = run.result.at("cases");
+  ASSERT_EQ(cases.size(), 4u);
+  std::map<std::string, nlohmann::json> by;  // "pd vertical", ...
+  for (const auto& c : cases)
+    by[c.at("controller").get<std::string>() + " " + c.at("plane").get<std::string>()] = c;
+  for (const std::string plane : {"vertical", "horizontal"}) {
+    const nlohmann::json& pd = by.at("pd " + plane);
+    const nlohmann::json& ab = by.at("abdob " + plane);
+    // The PD rows are the calibration (Table 1 read in cm): within 3 %.
+    EXPECT_NEAR(axis(pd, "rms_error_mm", "x"), 1.537, 0.05) << plane;
+    EXPECT_NEAR(axis(pd, "rms_error_mm", "y"), 2.912, 0.09) << plane;
+    // The prediction's ranking: the observer improves both axes with the same gains.
+    for (const char* a : {"x", "y"}) {
+      EXPECT_LT(axis(ab, "rms_error_mm", a), 0.9 * axis(pd, "rms_error_mm", a)) << plane << a;
+      EXPECT_LT(axis(ab, "peak_error_mm", a), axis(pd, "peak_error_mm", a)) << plane << a;
+      // Rigid joints: the encoders' FK and ground truth differ by quantization and the
+      // encoders' as-built offsets only.
+      for (const nlohmann::json* c : {&pd, &ab}) {
+        EXPECT_NEAR(axis(*c, "rms_error_mm", a), axis(c->at("ground_truth"), "rms_error_mm", a),
+                    0.1)
+            << plane << a;
+      }
+    }
+    // 24 s of path at 10 ms.
+    EXPECT_NEAR(ab.at("samples").get<double>(), 2400, 2) << plane;
+    EXPECT_GT(slurp(ab.at("files").get<std::string>() + "-errors.csv").size(), 2400u * 60u);
+  }
+  EXPECT_TRUE(std::filesystem::exists(run.dir + "/abdob.png"));
+}
+
+}  // namespace
+}  // namespace hil::test

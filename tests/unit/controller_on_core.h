@@ -1,0 +1,69 @@
+#pragma once
+// hil-controller's real cycle (drive link, law, supervisor, log) on the emulator core in
+// one process, through both codecs, holding where the arm starts: for tests that need
+// the whole loop on the emulated arm without processes and sockets.
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "core_drive_link.h"
+#include "hil/ctl/config/controller_config.h"
+#include "hil/ctl/drive/joint_angles.h"
+#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/ctl/run/control_cycle.h"
+#include "hil/emu/server/emulator_core.h"
+
+namespace hil::test {
+
+class ControllerOnCore {
+ public:
+  // `controller_config` is a path; the core must have been reset. Holds for `cycles`.
+  ControllerOnCore(emu::EmulatorCore& core, const std::string& controller_config, size_t cycles)
+      : cfg_(ctl::loadControllerConfig(controller_config)),
+        model_(cfg_.robot, cfg_.gravity),
+        kinematics_(cfg_.kinematics(model_)),
+        link_(core),
+        hs_(link_.connect("test", timeout_)),
+        law_(cfg_.law({hs_, model_, *kinematics_, period()})) {
+    ctl::receiveOrThrow(link_, s_.feedback, timeout_, 0);
+    ctl::waitUntilReady(link_, *law_, hs_, s_, timeout_);
+    const ctl::Measurement m0{s_.feedback.emulator_time_ns, ctl::jointAngles(s_.feedback, hs_),
+                              s_.feedback};
+    ctl::PathProgram hold;
+    hold.segments.push_back({});
+    hold.segments.back().duration_s = static_cast<double>(cycles + 50) * period();
+    plan_ = ctl::planProgram(hold, *kinematics_, law_->linkAngles(m0), 10, period());
+    law_->reset(m0);
+    supervisor_.start(m0);
+    log_ = std::make_unique<ctl::CycleLog>(hs_, plan_.samples.size(), law_->signals());
+    s_.command.joint_count = core.dof();
+    s_.command.enable = true;
+    s_.torque_applied = ctl::JointVector::Zero(core.dof());
+    parts_ = std::make_unique<ctl::CycleParts>(
+        ctl::CycleParts{link_, *law_, supervisor_, scaling_, *log_, hs_, timeout_});
+  }
+  double period() const { return static_cast<double>(hs_.control_period_ns) * 1e-9; }
+  void runCycle() { ctl::runCycle(*parts_, plan_.samples[k_], k_, s_), ++k_; }
+  const ctl::ControlLaw& law() const { return *law_; }
+  const ctl::RigidBodyModel& model() const { return model_; }
+  const ctl::CycleLog& log() const { return *log_; }
+  const ctl::CycleState& state() const { return s_; }
+
+ private:
+  const std::chrono::milliseconds timeout_{1000};
+  ctl::ControllerConfig cfg_;
+  ctl::RigidBodyModel model_;
+  std::unique_ptr<ctl::InverseKinematics> kinematics_;
+  CoreDriveLink link_;
+  HandshakeInfo hs_;
+  std::unique_ptr<ctl::ControlLaw> law_;
+  ctl::CycleState s_;
+  ctl::Plan plan_;
+  ctl::Supervisor supervisor_{100.0, 1.0, period()};
+  ctl::DriveScaling scaling_{hs_};
+  std::unique_ptr<ctl::CycleLog> log_;
+  std::unique_ptr<ctl::CycleParts> parts_;
+  size_t k_ = 0;
+};
+
+}  // namespace hil::test
