@@ -121,5 +121,56 @@ TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
   }
 }
 
+// based_on: the base's mappings merged key by key, lists and scalars replaced whole, the
+// derived file's values winning; only from the same folder; no cycles.
+TEST(ConfigErrors, ABasedOnFileMergesKeyByKeyFromItsFolderOnly) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hil-based-on-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "sub");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream((dir / name).string()) << text;
+    return (dir / name).string();
+  };
+  write("base.yaml", "a: {b: 1, c: 2}\nlist: [1, 2]\nkeep: base\n");
+  write("middle.yaml", "based_on: base.yaml\na: {c: 3}\n");
+  const std::string derived = write("derived.yaml", "based_on: [middle.yaml]\nlist: [5]\nnew: 7\n");
+  const YamlReader r = YamlReader::load(derived);
+  EXPECT_EQ(r.child("a").integer("b", 0, 9), 1);
+  EXPECT_EQ(r.child("a").integer("c", 0, 9), 3);
+  EXPECT_EQ(r.node()["list"].size(), 1u);
+  EXPECT_EQ(r.text("keep"), "base");
+  EXPECT_EQ(r.integer("new", 0, 9), 7);
+  EXPECT_FALSE(r.has("based_on"));
+  const std::string text = YamlReader::selfContainedText(derived);
+  EXPECT_NE(text.find("keep: base"), std::string::npos) << text;
+  EXPECT_EQ(YamlReader::selfContainedText(dir / "base.yaml"),
+            "a: {b: 1, c: 2}\nlist: [1, 2]\nkeep: base\n");
+  write("sub/other.yaml", "x: 1\n");
+  auto refused = [&](const std::string& file, const std::string& what) {
+    try {
+      YamlReader::load(file);
+      ADD_FAILURE() << file << " loaded";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "based_on") << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused(write("elsewhere.yaml", "based_on: sub/other.yaml\n"), "same folder");
+  write("loop_a.yaml", "based_on: loop_b.yaml\n");
+  refused(write("loop_b.yaml", "based_on: loop_a.yaml\n"), "cycle");
+  refused(write("number.yaml", "based_on: {a: 1}\n"), "file name");
+  std::filesystem::remove_all(dir);
+}
+
+// The horizontal 2-link arm is the vertical one with another gravity.
+TEST(ConfigErrors, TheHorizontalArmIsTheVerticalOneTurned) {
+  const auto v = emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link.yaml");
+  const auto h = emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link_horizontal.yaml");
+  EXPECT_EQ(h.plant.gravity, Eigen::Vector3d(0.0, 9.81, 0.0));
+  EXPECT_EQ(v.plant.gravity, Eigen::Vector3d(0.0, 0.0, -9.81));
+  EXPECT_EQ(h.home, v.home);
+  EXPECT_EQ(h.plant.joints[0].coulomb_friction, v.plant.joints[0].coulomb_friction);
+}
+
 }  // namespace
 }  // namespace hil
