@@ -1,11 +1,13 @@
 // The accelerometer against analytic results: the specific force of a point on a swinging
 // pendulum (radial -omega^2 r and tangential alpha r, less gravity, in the link's axes),
 // a joint driven from rest by a constant torque in a horizontal plane, and its rate,
-// latency, noise, bias, range and resolution.
+// latency, noise, bias, range and resolution; the hand of the 2-link arm falling in its
+// vertical plane.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
 #include "hil/emu/sensors/accelerometer.h"
 
@@ -100,6 +102,49 @@ TEST(Accelerometer, AConstantTorqueInAHorizontalPlaneReadsAlphaRAndOmegaSquaredR
     EXPECT_NEAR(out[0].values[2], (alpha * t) * (alpha * t) * kR,
                 1e-3 + 1e-3 * t * t * alpha * alpha);
   }
+}
+
+// The 2-link arm (planar_2link.urdf, l1 = 0.25 m, both axes -y) falls from its home in the
+// vertical plane; the sensor 0.25 m out along the forearm reads R^T (a - g), with a the
+// textbook two-link point acceleration J q'' + J' q' from the plant's own joint states
+// and R the forearm's turn by q1 + q2 about -y.
+TEST(Accelerometer, TheHandOfTheFallingTwoLinkArmReadsItsSpecificForce) {
+  EmulatorConfig cfg =
+      loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/planar_2link.yaml");
+  for (auto& j : cfg.plant.joints) j.coulomb_friction = j.viscous_friction = 0.0;
+  ArmPlant plant(cfg.plant);
+  PlantState s = plant.equilibrium(cfg.home, 0.0);
+  AccelerometerParams p;
+  p.mounted_on = "link2";
+  p.link = 1;
+  p.at = Eigen::Vector3d(0.25, 0.0, 0.0);
+  p.channels = {0, 2};
+  Accelerometer acc(p);
+  std::array<SensorSample, 1> out{};
+  const PlantInput in;  // drives off, brakes released
+  const double l1 = 0.25, r = 0.25;
+  double largest = 0.0;
+  for (int k = 1; k <= 40; ++k) {
+    const FlangeTruth f = plant.step(in, s);
+    acc.measure({s.time_ns, s, plant, f}, out);
+    const double q1 = s.q[0], q12 = s.q[0] + s.q[1], w1 = s.qd[0], w12 = s.qd[0] + s.qd[1];
+    const double a1 = s.qdd[0], a12 = s.qdd[0] + s.qdd[1];
+    // x = l1 cos q1 + r cos q12, z = l1 sin q1 + r sin q12, differentiated twice.
+    const Eigen::Vector3d a(-l1 * (a1 * std::sin(q1) + w1 * w1 * std::cos(q1)) -
+                                r * (a12 * std::sin(q12) + w12 * w12 * std::cos(q12)),
+                            0.0,
+                            l1 * (a1 * std::cos(q1) - w1 * w1 * std::sin(q1)) +
+                                r * (a12 * std::cos(q12) - w12 * w12 * std::sin(q12)));
+    const Eigen::Matrix3d rot =
+        Eigen::AngleAxisd(q12, -Eigen::Vector3d::UnitY()).toRotationMatrix();
+    const Eigen::Vector3d want = rot.transpose() * (a - cfg.plant.gravity);
+    ASSERT_TRUE(out[0].valid);
+    EXPECT_NEAR(out[0].values[0], want.x(), 1e-6) << k;
+    EXPECT_NEAR(out[0].values[1], want.z(), 1e-6) << k;
+    largest = std::max(largest, a.norm());
+  }
+  EXPECT_GT(largest, 2.0) << "the arm must really move";
+  EXPECT_GT(s.q[0], -2.0) << "and not have reached its end stop";
 }
 
 TEST(Accelerometer, RateLatencyNoiseBiasRangeAndResolution) {
