@@ -104,7 +104,7 @@ ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
   for (int k = 1; k <= n; ++k) {
     const ctl::JointVector q = ctl::jointAngles(fb, hs);
     const ctl::Measurement m{fb.emulator_time_ns, q, fb};
-    (void)scaling.toCommand(law->update({m, ref, applied}), cmd, applied);
+    (void)scaling.toCommand(law->update({m, ref, applied, 0}), cmd, applied);
     cmd.sequence = static_cast<uint64_t>(k);
     const auto a = Clock::now();
     drive.send(cmd);

@@ -12,7 +12,9 @@ add_library(hil_client_core STATIC
   hilctl/experiment_session.cpp
   hilctl/circle_experiment.cpp
   hilctl/tau_sweep_experiment.cpp
-  hilctl/abdob_experiment.cpp)
+  hilctl/path_samples.cpp
+  hilctl/abdob_experiment.cpp
+  hilctl/dff_ctc_experiment.cpp)
 target_include_directories(hil_client_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_client_core PUBLIC hil_common nlohmann_json::nlohmann_json PRIVATE hil_warnings)
 

@@ -16,6 +16,8 @@ add_library(hil_controller_core STATIC
   hil/ctl/control/cartesian_pd_law.cpp
   hil/ctl/control/acceleration_observer.cpp
   hil/ctl/control/abdob_law.cpp
+  hil/ctl/control/ctc_law.cpp
+  hil/ctl/control/dff_law.cpp
   hil/ctl/control/law_factory.cpp
   hil/ctl/sensing/tracker_joint_sensor.cpp
   hil/ctl/config/controller_config.cpp

@@ -12,6 +12,7 @@ add_executable(hil_unit_tests
   unit/test_plant_physics.cpp
   unit/test_rigid_joints.cpp
   unit/test_acceleration_observer.cpp
+  unit/test_computed_torque.cpp
   unit/test_emulator_core.cpp
   unit/test_config_errors.cpp
   unit/test_contour_error.cpp
@@ -45,7 +46,8 @@ add_executable(hil_integration_tests
   integration/test_access_control.cpp
   integration/test_session_isolation.cpp
   integration/test_second_arm.cpp
-  integration/test_abdob_experiment.cpp)
+  integration/test_abdob_experiment.cpp
+  integration/test_dff_ctc_experiment.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

@@ -10,6 +10,7 @@
 
 #include "hil/util/yaml_reader.h"
 #include "hilctl/controller_log.h"
+#include "hilctl/path_samples.h"
 
 namespace hil::client {
 namespace {
@@ -63,26 +64,17 @@ struct PathPoint {
   Eigen::Vector3d ref, encoders, truth;  // m
 };
 
-// The log's cycles of the window's segment, all of them (the window leaves out the joint
-// profiler's lag, which a Cartesian law's reference does not have), each with the ground
-// truth of its own period.
+// Every cycle of the window's segment (the window leaves out the joint profiler's lag,
+// which a Cartesian law's reference does not have), with the law's forward kinematics.
 std::vector<PathPoint> pathPoints(const ControllerLog& log, const std::vector<TruthPoint>& truth,
                                   const SummaryWindow& w) {
   const std::vector<double>& x = log.lawSignal("x_fk");
   const std::vector<double>& y = log.lawSignal("y_fk");
   const std::vector<double>& z = log.lawSignal("z_fk");
   std::vector<PathPoint> out;
-  size_t t = 0;
-  for (size_t i = 0; i < log.time_ns.size(); ++i) {
-    const int64_t now = log.time_ns[i];
-    if (log.segment[i] != w.segment) continue;
-    while (t < truth.size() && truth[t].time_ns < now) ++t;
-    if (t == truth.size() || truth[t].time_ns != now) {
-      throw std::runtime_error(log.file + ": no ground truth at " + std::to_string(now) + " ns");
-    }
-    out.push_back({now, log.cartesian_ref[i], Eigen::Vector3d(x[i], y[i], z[i]), truth[t].flange});
+  for (const PathSample& p : pathSamples(log, truth, w.segment)) {
+    out.push_back({p.time_ns, p.ref, Eigen::Vector3d(x[p.row], y[p.row], z[p.row]), p.truth});
   }
-  if (out.empty()) throw std::runtime_error(log.file + ": no cycle inside '" + w.tag + "'");
   return out;
 }
 

@@ -119,9 +119,12 @@ ControllerLog readControllerLog(const std::string& path) {
   while (log.joints < kMaxJoints && col.count(log::jointColumn("q_motor", log.joints)))
     ++log.joints;
   const size_t c_time = need("time_ns"), c_seg = need("segment"), c_x = need("x_ref");
-  std::array<size_t, kMaxJoints> c_t{};
-  for (int j = 0; j < log.joints; ++j)
+  std::array<size_t, kMaxJoints> c_t{}, c_qr{}, c_qm{};
+  for (int j = 0; j < log.joints; ++j) {
     c_t[static_cast<size_t>(j)] = need(log::jointColumn("tau_cmd", j));
+    c_qr[static_cast<size_t>(j)] = need(log::jointColumn("q_ref", j));
+    c_qm[static_cast<size_t>(j)] = need(log::jointColumn("q_motor", j));
+  }
   const std::vector<SensorColumns> sensors = sensorColumns(header);
   std::vector<std::pair<size_t, std::vector<double>*>> law;
   const std::string prefix = log::lawColumn("");
@@ -140,11 +143,14 @@ ControllerLog readControllerLog(const std::string& path) {
     log.segment.push_back(static_cast<int>(cell(cells, c_seg, where)));
     log.cartesian_ref.emplace_back(cell(cells, c_x, where), cell(cells, c_x + 1, where),
                                    cell(cells, c_x + 2, where));
-    std::array<double, kMaxJoints> tau{};
-    for (int j = 0; j < log.joints; ++j) {
-      tau[static_cast<size_t>(j)] = cell(cells, c_t[static_cast<size_t>(j)], where);
-    }
-    log.torque_command.push_back(tau);
+    auto joints = [&](const std::array<size_t, kMaxJoints>& c) {
+      std::array<double, kMaxJoints> v{};
+      for (size_t j = 0; j < static_cast<size_t>(log.joints); ++j) v[j] = cell(cells, c[j], where);
+      return v;
+    };
+    log.torque_command.push_back(joints(c_t));
+    log.q_ref.push_back(joints(c_qr));
+    log.q_motor.push_back(joints(c_qm));
     readSensors(sensors, cells, where, log);
     for (auto& [c, values] : law) values->push_back(cell(cells, c, where));
   }

@@ -26,6 +26,7 @@ struct ControllerLog {
   std::vector<int> segment;
   std::vector<Eigen::Vector3d> cartesian_ref;                  // interpolator output, robot frame
   std::vector<std::array<double, kMaxJoints>> torque_command;  // joint side, N m
+  std::vector<std::array<double, kMaxJoints>> q_ref, q_motor;  // rad: planned, encoders
   // Each pose sensor's samples once, in time order (the log repeats a sample until the
   // next), by the sensor's name.
   std::map<std::string, std::vector<TrackerPoint>> poses;

@@ -6,6 +6,7 @@
 #include "hil/util/child_process.h"
 #include "hilctl/abdob_experiment.h"
 #include "hilctl/circle_experiment.h"
+#include "hilctl/dff_ctc_experiment.h"
 #include "hilctl/session_verbs.h"
 #include "hilctl/stiffness_experiment.h"
 #include "hilctl/tau_sweep_experiment.h"
@@ -33,6 +34,10 @@ Outcome runNamed(const std::string& name, const ExperimentOptions& o) {
     const auto r = runTauSweep(o);
     return {formatTauSweepTable(r), formatTauSweepJson(r), r.out_dir};
   }
+  if (name == "dff-ctc") {
+    const auto r = runDffCtcExperiment(o);
+    return {formatDffCtcTable(r), formatDffCtcJson(r), r.out_dir};
+  }
   if (name == "abdob") {
     const auto r = runAbdobExperiment(o);
     return {formatAbdobTable(r), formatAbdobJson(r), r.out_dir};
@@ -46,11 +51,12 @@ class ExperimentVerb : public Verb {
   const char* name() const override { return "experiment"; }
   const char* help() const override { return "run a scripted experiment"; }
   void options(CLI::App& s) override {
-    s.add_option("name", name_,
-                 "experiment: circle | table1 | tau-sweep | calibrate | stiffness | abdob")
+    s.add_option(
+         "name", name_,
+         "experiment: circle | table1 | tau-sweep | calibrate | stiffness | abdob | dff-ctc")
         ->required()
-        ->check(
-            CLI::IsMember({"circle", "table1", "tau-sweep", "calibrate", "stiffness", "abdob"}));
+        ->check(CLI::IsMember(
+            {"circle", "table1", "tau-sweep", "calibrate", "stiffness", "abdob", "dff-ctc"}));
     s.add_option("--file", opt_.experiment_file,
                  "experiment YAML (default: configs/experiments/NAME.yaml)");
     s.add_option("--out", opt_.out_dir, "folder for controller logs (default: a temp folder)");

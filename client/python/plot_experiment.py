@@ -2,7 +2,7 @@
 """Plots of hilctl's experiments, from the result.json it writes beside its logs.
 
 Usage: plot_experiment.py NAME RESULT_JSON OUT_PNG   (NAME: circle, table1, tau-sweep,
-stiffness, abdob). Runs on Debian's python3 with python3-matplotlib and python3-numpy.
+stiffness, abdob, dff-ctc). Runs on Debian's python3 with python3-matplotlib and python3-numpy.
 """
 import csv
 import json
@@ -138,6 +138,41 @@ def plot_abdob(result, out):
     fig.savefig(out, dpi=110)
 
 
+def plot_dff_ctc(result, out):
+    """Like the DFF paper's Figs. 10-12, one column per load at the first case's period:
+    the path error along x, y, z (CTC solid, DFF dashed), the joint errors, the torques."""
+    period = result["cases"][0]["period"]
+    cases = [c for c in result["cases"] if c["period"] == period]
+    loads = sorted({c["payload_kg"] for c in cases})
+    fig, axes = plt.subplots(3, len(loads), figsize=(6.5 * len(loads), 10), squeeze=False)
+    colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
+    for col, load in enumerate(loads):
+        ax_p, ax_j, ax_t = axes[:, col]
+        for case in [c for c in cases if c["payload_kg"] == load]:
+            e = read_csv(case["files"] + "-errors.csv")
+            t = [v - e["time_s"][0] for v in e["time_s"]]
+            style = "-" if case["controller"] == "ctc" else "--"
+            for k, axis in enumerate("xyz"):
+                ax_p.plot(t, e[f"error_{axis}_um"], style, color=colours[k], lw=1,
+                          label=f"{case['controller']} {axis}")
+            joints = sum(1 for k in e if k.startswith("joint_error"))
+            for j in range(1, joints + 1):
+                ax_j.plot(t, e[f"joint_error{j}_urad"], style, color=colours[j - 1], lw=1,
+                          label=f"{case['controller']} J{j}")
+                ax_t.plot(t, e[f"tau_cmd{j}_nm"], style, color=colours[j - 1], lw=1,
+                          label=f"{case['controller']} J{j}")
+        ax_p.set_title(f"{load:.1f} kg, {period}: path error (ground truth)")
+        ax_p.set_ylabel("path error (um)")
+        ax_j.set_ylabel("joint error (urad)")
+        ax_t.set_ylabel("torque command (N m)")
+        ax_t.set_xlabel("time from the start of the line (s)")
+        for ax in (ax_p, ax_j, ax_t):
+            ax.grid(True)
+            ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 def main(argv):
     if len(argv) != 4:
         raise SystemExit(__doc__)
@@ -145,7 +180,8 @@ def main(argv):
     with open(result_path) as f:
         result = json.load(f)
     plots = {"circle": plot_circle, "table1": plot_circle, "tau-sweep": plot_tau_sweep,
-             "stiffness": plot_stiffness, "abdob": plot_abdob}
+             "stiffness": plot_stiffness, "abdob": plot_abdob,
+             "dff-ctc": plot_dff_ctc}
     if name not in plots:
         raise SystemExit(f"plot_experiment: no plot for '{name}'")
     plots[name](result, out)

@@ -33,6 +33,7 @@ class ControllerOnCore {
     hold.segments.push_back({});
     hold.segments.back().duration_s = static_cast<double>(cycles + 50) * period();
     plan_ = ctl::planProgram(hold, *kinematics_, law_->linkAngles(m0), 10, period());
+    law_->prepare(plan_);
     law_->reset(m0);
     supervisor_.start(m0);
     log_ = std::make_unique<ctl::CycleLog>(hs_, plan_.samples.size(), law_->signals());

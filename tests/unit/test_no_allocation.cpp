@@ -155,6 +155,13 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   EXPECT_EQ(run.log().size(), 2050u);
 }
 
+TEST(NoAllocation, TheDffPapersLawsOnTheRv2ajAllocateNothing) {
+  for (const char* law : {"ctc", "dff"}) {
+    expectCyclesAllocateNothing("/configs/emulator/rv2aj.yaml",
+                                std::string("/configs/controller/rv2aj_") + law + ".yaml");
+  }
+}
+
 TEST(NoAllocation, TheAbdobPapersLawsOnTheRigidArmAllocateNothing) {
   for (const char* law : {"cartesian_pd", "abdob"}) {
     expectCyclesAllocateNothing("/configs/emulator/planar_2link.yaml",

@@ -146,13 +146,17 @@ double worstInverseDynamicsError(const std::string& urdf, uint64_t seed) {
   return worst;
 }
 
-TEST(RigidBodyModel, ItsInverseDynamicsAreThePlantsForwardDynamicsOnBothArms) {
+TEST(RigidBodyModel, ItsInverseDynamicsAreThePlantsForwardDynamicsOnAllThreeArms) {
   const double dobdpf = worstInverseDynamicsError(kUrdf, 11);
   const double planar = worstInverseDynamicsError(kPlanarUrdf, 12);
-  std::fprintf(stderr, "worst qdd difference: %.3g (DOB-DPF arm), %.3g (2-link) rad/s^2\n", dobdpf,
-               planar);
+  const double rv2aj =
+      worstInverseDynamicsError(std::string(HIL_SOURCE_DIR) + "/configs/robots/rv2aj.urdf", 13);
+  std::fprintf(stderr,
+               "worst qdd difference: %.3g (DOB-DPF arm), %.3g (2-link), %.3g (RV-2AJ) rad/s^2\n",
+               dobdpf, planar, rv2aj);
   EXPECT_LT(dobdpf, 1e-6);  // rad/s^2, of accelerations up to 5 rad/s^2
   EXPECT_LT(planar, 1e-6);
+  EXPECT_LT(rv2aj, 1e-6);  // M, C and G of the DFF paper's eq. 10 all enter
 }
 
 // Worst difference between the Jacobian and central differences of the flange pose (the

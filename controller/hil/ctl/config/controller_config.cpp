@@ -133,6 +133,15 @@ void readCircle(const YamlReader& s, Segment& seg) {
   seg.turns = s.number("turns", 0.01, 100.0, 1.0);
 }
 
+void readQuintic(const YamlReader& s, Segment& seg) {
+  s.onlyKeys({"type", "to_mm", "duration_s", "tool_direction", "tag"});
+  seg.type = Segment::Type::kQuintic;
+  seg.to = vec3(s, "to_mm", 1e-3, 1e4);
+  seg.duration_s = s.number("duration_s", 0.01, 3600.0);
+  if (s.has("tool_direction")) seg.tool_dir = vec3(s, "tool_direction", 1.0, 10);
+  if (seg.tool_dir.norm() < 1e-6) s.fail("tool_direction", "must not be zero");
+}
+
 void readCosine(const YamlReader& s, Segment& seg) {
   s.onlyKeys({"type", "stroke_mm", "period_s", "cycles", "tag"});
   seg.type = Segment::Type::kCosine;
@@ -154,8 +163,11 @@ PathProgram loadProgram(const std::string& path) {
                                                          : Eigen::Vector3d(0, 0, -1);
   if (dir.norm() < 1e-6) prog.fail("tool_direction", "must not be zero");
   using Reader = void (*)(const YamlReader&, Segment&);
-  const std::vector<std::pair<std::string, Reader>> kinds{
-      {"dwell", readDwell}, {"linear", readLinear}, {"circle", readCircle}, {"cosine", readCosine}};
+  const std::vector<std::pair<std::string, Reader>> kinds{{"dwell", readDwell},
+                                                          {"linear", readLinear},
+                                                          {"circle", readCircle},
+                                                          {"cosine", readCosine},
+                                                          {"quintic", readQuintic}};
   for (const YamlReader& s : prog.list("segments")) {
     Segment seg;
     seg.tool_dir = dir;
@@ -164,7 +176,8 @@ PathProgram loadProgram(const std::string& path) {
     const auto kind =
         std::find_if(kinds.begin(), kinds.end(), [&](const auto& k) { return k.first == type; });
     if (kind == kinds.end()) {
-      s.fail("type", "unknown segment type '" + type + "' (dwell, linear, circle, cosine)");
+      s.fail("type",
+             "unknown segment type '" + type + "' (dwell, linear, circle, cosine, quintic)");
     }
     kind->second(s, seg);
     p.segments.push_back(seg);

@@ -30,6 +30,7 @@ struct CycleInput {
   const Measurement& measured;
   const ReferenceSample& ref;         // the planned sample for this period
   const JointVector& torque_applied;  // joint torque the drives took last period (N m)
+  size_t sample;                      // ref's index in the plan
 };
 
 // Figures a law adds to the run's summary.
@@ -52,6 +53,9 @@ class ControlLaw {
   // Where the links are now: the program is planned from there (the encoders see the
   // motors; an elastic arm's links hang below them).
   virtual JointVector linkAngles(const Measurement& m) const { return m.q_motor; }
+  // Before the first cycle, the whole planned reference: for a law that computes along
+  // the path beforehand (a feedforward torque table), so that the cycle only reads it.
+  virtual void prepare(const Plan&) {}
   // Filters, integrators and observers from the measured state at the start.
   virtual void reset(const Measurement& m) = 0;
   // The joint torque command (joint side, N m) for this period. Must not allocate.

@@ -3,6 +3,8 @@
 #include "hil/ctl/control/abdob_law.h"
 #include "hil/ctl/control/cartesian_pd_law.h"
 #include "hil/ctl/control/conventional_law.h"
+#include "hil/ctl/control/ctc_law.h"
+#include "hil/ctl/control/dff_law.h"
 #include "hil/ctl/control/dob_dpf_law.h"
 #include "hil/ctl/control/fully_closed_law.h"
 #include "hil/ctl/control/joint_pd_law.h"
@@ -27,6 +29,8 @@ const std::vector<LawKind>& laws() {
       {"joint-pd", {"pd"}, readJointPdLaw},
       {"cartesian-pd", {"cartesian_pd"}, readCartesianPdLaw},
       {"abdob", {"cartesian_pd", "abdob"}, readAbdobLaw},
+      {"ctc", {"servo"}, readCtcLaw},
+      {"dff", {"servo"}, readDffLaw},
   };
   return kLaws;
 }

@@ -12,7 +12,7 @@ void runCycle(const CycleParts& p, const ReferenceSample& ref, size_t k, CycleSt
   const JointVector q_motor = jointAngles(s.feedback, p.drive);  // read
   const Measurement m{s.feedback.emulator_time_ns, q_motor, s.feedback};
   p.supervisor.checkMeasurement(m, ref);
-  const JointVector& tau = p.law.update({m, ref, s.torque_applied});  // law
+  const JointVector& tau = p.law.update({m, ref, s.torque_applied, k});  // law
   s.saturated += p.scaling.toCommand(tau, s.command, s.torque_applied) ? 1 : 0;
   s.command.sequence = ++s.sequence;
   s.command.controller_time_ns = static_cast<int64_t>(k) * p.drive.control_period_ns;

@@ -109,6 +109,7 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   const Measurement m0{s.feedback.emulator_time_ns, q0, s.feedback};
   const Plan plan =
       planProgram(r.program, *kinematics, law->linkAngles(m0), r.cfg.profiler_samples, T);
+  law->prepare(plan);
   law->reset(m0);
   Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
   supervisor.start(m0);

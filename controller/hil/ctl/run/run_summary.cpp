@@ -14,6 +14,8 @@ const char* typeName(Segment::Type t) {
       return "linear";
     case Segment::Type::kCosine:
       return "cosine";
+    case Segment::Type::kQuintic:
+      return "quintic";
     case Segment::Type::kDwell:
       break;
   }

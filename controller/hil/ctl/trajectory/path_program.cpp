@@ -55,6 +55,9 @@ class Interpolator {
       case Segment::Type::kCosine:
         cosine(s, seg);
         break;
+      case Segment::Type::kQuintic:
+        quintic(s, seg);
+        break;
     }
     ranges.emplace_back(first, poses.size());
   }
@@ -114,6 +117,19 @@ class Interpolator {
                        s.stroke * (0.5 * w * std::sin(w * t))});
     }
     p_ = poses.empty() ? p_ : poses.back().p;
+  }
+  void quintic(const Segment& s, int seg) {
+    const Eigen::Vector3d p0 = p_, d = s.to - p_, v1 = s.tool_dir.normalized();
+    const auto n = static_cast<size_t>(std::max<long long>(1, std::llround(s.duration_s / T_)));
+    const double total = static_cast<double>(n) * T_;
+    for (size_t k = 1; k <= n; ++k) {
+      const double u = static_cast<double>(k) / static_cast<double>(n);
+      const double pos = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+      const double rate = 30.0 * u * u * (1.0 - u) * (1.0 - u) / total;
+      poses.push_back({p0 + d * pos, slerpDirection(v_, v1, pos), seg, u * total, d * rate});
+    }
+    p_ = s.to;
+    v_ = v1;
   }
   Eigen::Vector3d p_, v_;
   double T_;

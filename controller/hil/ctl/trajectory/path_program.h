@@ -14,13 +14,16 @@
 namespace hil::ctl {
 
 struct Segment {
-  enum class Type { kDwell, kLinear, kCircle, kCosine } type = Type::kDwell;
-  double duration_s = 0.0;  // dwell
+  enum class Type { kDwell, kLinear, kCircle, kCosine, kQuintic } type = Type::kDwell;
+  double duration_s = 0.0;  // dwell, quintic
   // dwell: a joint-space sinusoid about the held pose (rad per joint, Hz), so that the
   // motors keep moving and the reducers' static friction averages out of the torques.
   std::vector<double> dither_rad;
   double dither_hz = 0.0;
-  Eigen::Vector3d to = Eigen::Vector3d::Zero();  // linear, m
+  // linear, m; quintic: a straight line to `to` in duration_s, timed by the DFF paper's
+  // eq. 21, p = p0 + s (to - p0), s = 10 u^3 - 15 u^4 + 6 u^5, u = t / duration_s (at rest
+  // at both ends, no jerk step at the start)
+  Eigen::Vector3d to = Eigen::Vector3d::Zero();
   Eigen::Vector3d tool_dir = Eigen::Vector3d(0, 0, -1);
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // circle (in a plane z = const), m
   double radius = 0.0;
