@@ -27,6 +27,17 @@ struct Rv2aj {
     q << -0.3217505544, 0.8440402539, 1.3555889766, 0.9419634231, 0.0;
     return q;
   }
+  // From home (the line's start, P0) to P1 of the experiment, at period T.
+  Plan quinticLine(double duration_s, double T) const {
+    PathProgram prog;
+    Segment line;
+    line.type = Segment::Type::kQuintic;
+    line.to = kP1;
+    line.duration_s = duration_s;
+    prog.segments = {line};
+    return planProgram(prog, *ik, home(), 1, T);
+  }
+  static inline const Eigen::Vector3d kP1{0.25, 0.15, 0.20};
 };
 
 // M(q) qdd = tau - RNEA(q, qd, 0): the model's own forward dynamics, by its columns.
@@ -77,13 +88,7 @@ TEST(ComputedTorque, OnAPerfectModelTheErrorDecaysAsDesigned) {
 
 TEST(DynamicFeedforward, ItsTableIsTheModelOnTheDesiredPathAndItsGainsTheLargestInertia) {
   Rv2aj r;
-  PathProgram prog;
-  Segment line;
-  line.type = Segment::Type::kQuintic;
-  line.to = Eigen::Vector3d(0.25, 0.15, 0.20);
-  line.duration_s = 0.5;
-  prog.segments = {line};
-  const Plan plan = planProgram(prog, *r.ik, r.home(), 1, 1e-3);
+  const Plan plan = r.quinticLine(0.5, 1e-3);
   DffLaw law({300.0, 1.0, 0.0}, {r.hs, r.model, *r.ik, 1e-3});
   law.prepare(plan);
   ASSERT_EQ(law.table().size(), plan.samples.size());
@@ -115,19 +120,14 @@ TEST(DynamicFeedforward, ItsTableIsTheModelOnTheDesiredPathAndItsGainsTheLargest
 
 TEST(QuinticLine, StartsAndEndsAtRestOnAStraightLine) {
   Rv2aj r;
-  PathProgram prog;
-  Segment line;
-  line.type = Segment::Type::kQuintic;
-  line.to = Eigen::Vector3d(0.25, 0.15, 0.20);
-  line.duration_s = 2.0;
-  prog.segments = {line};
   const double T = 1e-3;
-  const Plan plan = planProgram(prog, *r.ik, r.home(), 1, T);
-  const Eigen::Vector3d p0 = r.model.flangePose(r.home()).translation(), d = line.to - p0;
+  const Plan plan = r.quinticLine(2.0, T);
+  const Eigen::Vector3d p1 = Rv2aj::kP1;
+  const Eigen::Vector3d p0 = r.model.flangePose(r.home()).translation(), d = p1 - p0;
   EXPECT_LT((p0 - Eigen::Vector3d(0.30, -0.10, 0.30)).norm(), 1e-9);  // home is P0
   const auto& s = plan.samples;
   ASSERT_GE(s.size(), 2000u);
-  EXPECT_LT((s[1999].cartesian - line.to).norm(), 1e-12);
+  EXPECT_LT((s[1999].cartesian - p1).norm(), 1e-12);
   EXPECT_LT((s[0].cartesian - p0).norm(), 1e-5);  // one period in: 10 u^3 of the way
   EXPECT_LT(s[0].cartesian_velocity.norm(), 1e-4);
   EXPECT_LT(s[1999].cartesian_velocity.norm(), 1e-12);
@@ -145,7 +145,7 @@ TEST(QuinticLine, StartsAndEndsAtRestOnAStraightLine) {
   EXPECT_NEAR((s[422].cartesian_velocity - s[421].cartesian_velocity).norm() / T,
               10.0 / std::sqrt(3.0) * d.norm() / 4.0, 0.01);
   // The joints follow: the IK's solution ends where the line does.
-  EXPECT_LT((r.model.flangePose(s[1999].q).translation() - line.to).norm(), 1e-7);
+  EXPECT_LT((r.model.flangePose(s[1999].q).translation() - p1).norm(), 1e-7);
 }
 
 }  // namespace
