@@ -130,8 +130,8 @@ PlantFigures plantCost(int n) {
 
 // What a rigid drive train costs against an elastic one, in alternating rounds: the
 // DOB-DPF arm as configured (elastic), the same arm with every joint rigid (the armature
-// solve and friction impulses each substep), and the 2-link arm (rigid, 20 substeps of
-// 0.5 ms per 10 ms period). Per period and per substep, medians of 5 rounds.
+// solve and friction impulses each substep), the 2-link arm (rigid, 20 substeps of
+// 0.5 ms per 10 ms period) and the RV-2AJ (rigid, 2 substeps of 0.1 ms per 0.2 ms). Per period and per substep, medians of 5 rounds.
 std::string plantKinds(int n) {
   using hil::emu::EmulatorConfig;
   const EmulatorConfig elastic =
@@ -140,10 +140,13 @@ std::string plantKinds(int n) {
   for (auto& j : rigid.plant.joints) j.kind = hil::emu::JointDriveTrain::Kind::kRigid;
   const EmulatorConfig two =
       hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link.yaml");
+  const EmulatorConfig rv2aj =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/rv2aj_fast.yaml");
   const std::vector<std::pair<const char*, const EmulatorConfig*>> cases = {
       {"DOB-DPF 5-DOF, elastic (as configured)", &elastic},
       {"DOB-DPF 5-DOF, every joint rigid", &rigid},
-      {"2-link, rigid (as configured)", &two}};
+      {"2-link, rigid (as configured)", &two},
+      {"RV-2AJ, rigid, 0.2 ms period (as configured)", &rv2aj}};
   std::vector<std::vector<double>> us(cases.size());
   for (int round = 0; round < 5; ++round) {
     for (size_t k = 0; k < cases.size(); ++k) {
