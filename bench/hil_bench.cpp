@@ -131,7 +131,8 @@ PlantFigures plantCost(int n) {
 // What a rigid drive train costs against an elastic one, in alternating rounds: the
 // DOB-DPF arm as configured (elastic), the same arm with every joint rigid (the armature
 // solve and friction impulses each substep), the 2-link arm (rigid, 20 substeps of
-// 0.5 ms per 10 ms period) and the RV-2AJ (rigid, 2 substeps of 0.1 ms per 0.2 ms). Per period and per substep, medians of 5 rounds.
+// 0.5 ms per 10 ms period) and the RV-2AJ (rigid, 2 substeps of 0.1 ms per 0.2 ms). Per period and
+// per substep, medians of 5 rounds.
 std::string plantKinds(int n) {
   using hil::emu::EmulatorConfig;
   const EmulatorConfig elastic =
