@@ -1,33 +1,25 @@
 #include "hil/ctl/control/cartesian_pd.h"
 
-#include <cmath>
-
 namespace hil::ctl {
 
 CartesianPd::CartesianPd(const CartesianPdConfig& c, const RigidBodyModel& model, double period)
-    : config_(c),
-      model_(model),
-      period_(period),
-      alpha_(c.velocity_filter_hz > 0.0
-                 ? 1.0 - std::exp(-2.0 * M_PI * c.velocity_filter_hz * period)
-                 : 1.0) {
+    : config_(c), model_(model), velocity_(c.velocity_filter_hz, period) {
   reset(JointVector::Zero(model.dof()));
 }
 
 void CartesianPd::reset(const JointVector& q) {
-  x_ = x_prev_ = model_.flangePose(q, full_).translation();
+  x_ = model_.flangePose(q, full_).translation();
   jacobian_ = full_.topRows<3>();
-  velocity_.setZero();
+  velocity_.reset(x_);
   force_.setZero();
 }
 
 const Eigen::Vector3d& CartesianPd::force(const JointVector& q, const ReferenceSample& ref) {
   x_ = model_.flangePose(q, full_).translation();
   jacobian_ = full_.topRows<3>();
-  velocity_ += alpha_ * ((x_ - x_prev_) / period_ - velocity_);
-  x_prev_ = x_;
+  const Eigen::Vector3d& xd = velocity_.update(x_);
   force_ = config_.kp.cwiseProduct(ref.cartesian - x_) +
-           config_.kd.cwiseProduct(ref.cartesian_velocity - velocity_);
+           config_.kd.cwiseProduct(ref.cartesian_velocity - xd);
   return force_;
 }
 

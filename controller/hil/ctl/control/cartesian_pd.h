@@ -6,6 +6,7 @@
 // it, for tau = J^T F.
 #include <Eigen/Core>
 
+#include "hil/ctl/control/filtered_difference.h"
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/trajectory/path_program.h"
 #include "hil/util/yaml_reader.h"
@@ -31,10 +32,10 @@ class CartesianPd {
  private:
   CartesianPdConfig config_;
   const RigidBodyModel& model_;
-  double period_, alpha_;
+  FilteredDifference<Eigen::Vector3d> velocity_;
   FlangeJacobian full_;
   TranslationJacobian jacobian_;
-  Eigen::Vector3d x_, x_prev_, velocity_, force_;
+  Eigen::Vector3d x_, force_;
 };
 
 // The `cartesian_pd:` block (kp_n_per_m, kd_ns_per_m, velocity_filter_hz).

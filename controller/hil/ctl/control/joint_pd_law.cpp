@@ -1,7 +1,5 @@
 #include "hil/ctl/control/joint_pd_law.h"
 
-#include <cmath>
-
 #include "hil/ctl/control/semi_closed_loop_config.h"
 
 namespace hil::ctl {
@@ -10,29 +8,26 @@ JointPdLaw::JointPdLaw(const JointPdConfig& c, const LawSetup& s)
     : config_(c),
       model_(s.model),
       gears_(gearRatios(s.drive)),
-      period_(s.period_s),
-      alpha_(1.0 - std::exp(-2.0 * M_PI * c.velocity_filter_hz * s.period_s)) {
+      velocity_(c.velocity_filter_hz, s.period_s) {
   reset({0, JointVector::Zero(s.model.dof()), DriveFeedbackFrame{}});
 }
 
 void JointPdLaw::reset(const Measurement& m) {
-  q_prev_ = m.q_motor;
-  velocity_.setZero(m.q_motor.size());
+  velocity_.reset(m.q_motor);
   torque_.setZero(m.q_motor.size());
 }
 
 const JointVector& JointPdLaw::update(const CycleInput& in) {
   const JointVector& q = in.measured.q_motor;
   const ReferenceSample& r = in.ref;
-  velocity_ += alpha_ * ((q - q_prev_) / period_ - velocity_);
-  q_prev_ = q;
+  const JointVector& qd = velocity_.update(q);
   using F = JointPdConfig::Feedforward;
   torque_.setZero(q.size());
   if (config_.feedforward == F::kGravity) torque_ = model_.gravityTorque(r.q);
   if (config_.feedforward == F::kDynamics) torque_ = model_.inverseDynamics(r.q, r.qd, r.qdd);
   for (int i = 0; i < q.size(); ++i) {
     const auto k = static_cast<size_t>(i);
-    torque_(i) += config_.kp[k] * (r.q(i) - q(i)) + config_.kd[k] * (r.qd(i) - velocity_(i));
+    torque_(i) += config_.kp[k] * (r.q(i) - q(i)) + config_.kd[k] * (r.qd(i) - qd(i));
     if (config_.feedforward == F::kDynamics) {
       torque_(i) += config_.rotor[k] * gears_[k] * gears_[k] * r.qdd(i);
     }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hil/ctl/control/control_law.h"
+#include "hil/ctl/control/filtered_difference.h"
 #include "hil/util/yaml_reader.h"
 
 namespace hil::ctl {
@@ -28,8 +29,8 @@ class JointPdLaw : public ControlLaw {
   JointPdConfig config_;
   const RigidBodyModel& model_;
   std::vector<double> gears_;
-  double period_, alpha_;
-  JointVector q_prev_, velocity_, torque_;
+  FilteredDifference<JointVector> velocity_;
+  JointVector torque_;
 };
 
 LawBuilder readJointPdLaw(const YamlReader& root, const RobotDescription& robot,

@@ -3,9 +3,8 @@
 // with Kp = omega^2, Kv = 2 zeta omega (eqs. 16-17; the paper prints no gains, so one
 // knob, omega, calibrated on its CTC baseline: SEEDS-001-002.md A.6 D3), and the joint
 // velocity the encoders give: the backward difference of their angles, optionally
-// through a first-order low-pass (D6).
-#include <cmath>
-
+// low-passed (D6).
+#include "hil/ctl/control/filtered_difference.h"
 #include "hil/ctl/model/joint_vector.h"
 #include "hil/util/yaml_reader.h"
 
@@ -29,24 +28,6 @@ inline JointServoConfig readJointServo(const YamlReader& b) {
   return c;
 }
 
-class EncoderVelocity {
- public:
-  EncoderVelocity(double filter_hz, double period_s)
-      : period_(period_s),
-        alpha_(filter_hz > 0.0 ? 1.0 - std::exp(-2.0 * M_PI * filter_hz * period_s) : 1.0) {}
-  void reset(const JointVector& q) {
-    q_prev_ = q;
-    velocity_.setZero(q.size());
-  }
-  const JointVector& update(const JointVector& q) {
-    velocity_ += alpha_ * ((q - q_prev_) / period_ - velocity_);
-    q_prev_ = q;
-    return velocity_;
-  }
-
- private:
-  double period_, alpha_;
-  JointVector q_prev_, velocity_;
-};
+using EncoderVelocity = FilteredDifference<JointVector>;
 
 }  // namespace hil::ctl
