@@ -45,9 +45,11 @@ drive:
 # the whole effect, D15). Gear 100 on every axis; rotor inertias of 50-100 W servo motors
 # (1e-6 to 8e-6 kg m^2), reflected N^2 J_m = 0.08, 0.08, 0.05, 0.01, 0.005 kg m^2: this
 # armature, about as large as the links' own inertia, is what the CAD model (and so the
-# controllers' model) lacks, the model error DFF's advantage rests on (A.5). Friction:
-# 3-5 % of the rated torque, harmonic-drive-like. Encoders: absolute, 2^17 counts per
-# motor turn (0.48 urad at the joint, 0.2 um at 0.45 m).
+# controllers' model) lacks, the model error DFF's advantage rests on (A.5); on this
+# slow line the friction outweighs it (the dff-ctc experiment's unloaded errors are 90 %
+# friction). Friction: harmonic-drive-like, 4-5 % of the joint torque limits (A.1's
+# proposal). Encoders: absolute, 2^17 counts per motor turn (0.48 urad at the joint,
+# 0.2 um at 0.45 m).
 joints:
   - {drive_train: rigid, gear_ratio: 100, rated_torque_nm: 0.1, rotor_inertia_kgm2: 8.0e-6,
      coulomb_friction_nm: 0.8, viscous_friction_nms_per_rad: 0.4, encoder_counts_per_rev: 131072, brake: true}
