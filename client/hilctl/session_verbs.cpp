@@ -127,13 +127,9 @@ class ScenarioVerb : public Verb {
     s.add_option("emulator_config", path_, "emulator YAML")->required();
   }
   int run(const GlobalOptions& g) override {
-    v1::SessionRequest req;
-    req.mutable_load_scenario()->set_emulator_config_path(
-        std::filesystem::absolute(path_).string());
-    const auto rep = DaemonLink(g)->call(req).scenario();
-    const nlohmann::json j{{"emulator_config_path", rep.emulator_config_path()},
-                           {"robot", rep.robot_name()},
-                           {"joints", rep.joint_count()}};
+    const ScenarioInfo s = DaemonLink(g)->loadScenario(std::filesystem::absolute(path_).string());
+    const nlohmann::json j{
+        {"emulator_config_path", s.emulator_config_path}, {"robot", s.robot}, {"joints", s.joints}};
     print(g, j, "scenario " + j.dump());
     return 0;
   }

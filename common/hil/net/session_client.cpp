@@ -72,10 +72,11 @@ double SessionClient::setPayload(double mass_kg) {
   return call(r).payload().mass_kg();
 }
 
-std::string SessionClient::loadScenario(const std::string& emulator_config_path) {
+ScenarioInfo SessionClient::loadScenario(const std::string& emulator_config_path) {
   v1::SessionRequest r;
   r.mutable_load_scenario()->set_emulator_config_path(emulator_config_path);
-  return call(r).scenario().robot_name();
+  const v1::ScenarioReply s = call(r).scenario();
+  return {s.emulator_config_path(), s.robot_name(), s.joint_count()};
 }
 
 Eigen::Vector3d SessionClient::setProbe(const v1::SetProbeRequest& probe) {

@@ -47,9 +47,9 @@ class SessionClient {
   // Where the probed link point is (robot base frame, m): the probe's zero.
   Eigen::Vector3d setProbe(const v1::SetProbeRequest& probe);
   double setPayload(double mass_kg);
-  // The emulated unit an emulator config on the daemon's machine describes; returns the
-  // robot's name. Refused while a controller holds the drives.
-  std::string loadScenario(const std::string& emulator_config_path);
+  // The emulated unit an emulator config on the daemon's machine describes. Refused while
+  // a controller holds the drives.
+  ScenarioInfo loadScenario(const std::string& emulator_config_path);
   // The emulator time the force starts at.
   int64_t setWrench(const v1::WrenchProfile& profile);
   TruthPage groundTruth(bool history, uint64_t from_step, uint32_t max_samples);

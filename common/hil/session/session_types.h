@@ -62,6 +62,13 @@ struct TruthPage {
   std::vector<double> joint_stiffness_nm_per_rad;  // the unit as built
 };
 
+// The emulated unit a daemon serves after a load_scenario.
+struct ScenarioInfo {
+  std::string emulator_config_path;
+  std::string robot;
+  uint32_t joints = 0;
+};
+
 struct RecordingState {
   bool recording = false;
   std::string path;
