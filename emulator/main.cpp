@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
   uint32_t watchdog = 0;
   app.add_option("--watchdog-periods", watchdog, "override watchdog_periods of the config")
       ->check(CLI::Range(1, 100000));
+  app.add_option("--substeps", opt.substeps_override,
+                 "override timing.substeps of the config (plant substeps per control period)")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--faults", opt.faults_path,
                  "a fault schedule (YAML, see hilctl faults --list) armed at every reset")
       ->check(CLI::ExistingFile);

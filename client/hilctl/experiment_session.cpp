@@ -24,9 +24,13 @@ ExperimentSession::ExperimentSession(const ExperimentOptions& opt,
   }
   std::filesystem::create_directories(out_dir_);
   std::string endpoint = opt.emulator_endpoint;
+  if (!endpoint.empty() && opt.substeps > 0)
+    throw std::runtime_error("--substeps applies to a private daemon, not to --emulator's");
   if (endpoint.empty()) {
+    std::vector<std::string> args;
+    if (opt.substeps > 0) args = {"--substeps", std::to_string(opt.substeps)};
     daemon_ = std::make_unique<PrivateDaemon>(bin_dir_ + "/hil-emulator", emulator_config,
-                                              out_dir_ + "/emulator.log");
+                                              out_dir_ + "/emulator.log", args);
     endpoint = daemon_->sessionEndpoint();
   }
   // A private daemon is on ipc: open; a named one may need the keys.

@@ -20,6 +20,7 @@ struct ExperimentOptions {
   std::string out_dir;            // controller logs, ground truth, summaries
   std::string bin_dir;            // where hil-emulator and hil-controller are
   bool quiet = false;
+  int substeps = 0;        // a private daemon's plant substeps per period; 0 = the config's
   std::string curve_key;   // CURVE (a daemon off loopback): for the session and the
   std::string server_key;  // controllers the experiment runs
 };

@@ -60,6 +60,9 @@ class ExperimentVerb : public Verb {
     s.add_option("--file", opt_.experiment_file,
                  "experiment YAML (default: configs/experiments/NAME.yaml)");
     s.add_option("--out", opt_.out_dir, "folder for controller logs (default: a temp folder)");
+    s.add_option("--substeps", opt_.substeps,
+                 "plant substeps per control period of the private daemon (convergence checks)")
+        ->check(CLI::Range(1, 1000));
     s.add_flag("--no-plot", no_plot_, "skip the PNG plot (it needs python3-matplotlib)");
   }
   int run(const GlobalOptions& g) override {

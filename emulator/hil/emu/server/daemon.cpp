@@ -125,6 +125,11 @@ void checkAccessControl(const DaemonOptions& opt) {
 EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& opt) {
   if (opt.timing_override) config.timing_mode = *opt.timing_override;
   if (opt.watchdog_override > 0) config.watchdog_periods = opt.watchdog_override;
+  if (opt.substeps_override > 0) {
+    config.plant.substeps_per_period = opt.substeps_override;
+    config.plant.substep =
+        static_cast<double>(config.plant.period_ns) * 1e-9 / opt.substeps_override;
+  }
   if (!opt.faults_path.empty()) config.faults = loadFaultSchedule(opt.faults_path);
   return config;
 }

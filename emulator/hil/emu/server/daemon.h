@@ -23,7 +23,8 @@ struct DaemonOptions {
   // Command-line overrides, applied to every scenario the daemon loads.
   std::optional<TimingMode> timing_override;
   uint32_t watchdog_override = 0;
-  std::string faults_path;  // a fault schedule (YAML) armed in every scenario
+  int substeps_override = 0;  // plant substeps per control period; 0 = the config's
+  std::string faults_path;    // a fault schedule (YAML) armed in every scenario
   // CURVE: the daemon's key pair and the clients' public keys. Required when an endpoint
   // is not on loopback; with them every endpoint is encrypted and authenticated.
   std::string curve_key_path;
