@@ -129,7 +129,8 @@ PlantFigures plantCost(int n) {
 }
 
 // What a rigid drive train costs against an elastic one, in alternating rounds: the
-// DOB-DPF arm as configured (elastic), the same arm with every joint rigid (the armature
+// DOB-DPF arm as configured (elastic), without its drive-train errors, also stepped by the
+// semi-implicit Euler it had before, the same arm with every joint rigid (the armature
 // solve and friction impulses each substep), the 2-link arm (rigid, 20 substeps of
 // 0.5 ms per 10 ms period) and the RV-2AJ (rigid, 2 substeps of 0.1 ms per 0.2 ms). Per period and
 // per substep, medians of 5 rounds.
@@ -138,13 +139,24 @@ std::string plantKinds(int n) {
   const EmulatorConfig elastic =
       hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
   EmulatorConfig rigid = elastic;
-  for (auto& j : rigid.plant.joints) j.kind = hil::emu::JointDriveTrain::Kind::kRigid;
+  for (auto& j : rigid.plant.joints) {
+    j.kind = hil::emu::JointDriveTrain::Kind::kRigid;
+    j.errors = {};
+  }
+  // Issue 13's two changes one at a time: the drive trains' error sources, and velocity
+  // Verlet in place of semi-implicit Euler.
+  EmulatorConfig ideal = elastic;
+  for (auto& j : ideal.plant.joints) j.errors = {};
+  EmulatorConfig euler = ideal;
+  euler.plant.integrator = hil::emu::PlantModel::Integrator::kSemiImplicitEuler;
   const EmulatorConfig two =
       hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link.yaml");
   const EmulatorConfig rv2aj =
       hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/rv2aj_fast.yaml");
   const std::vector<std::pair<const char*, const EmulatorConfig*>> cases = {
-      {"DOB-DPF 5-DOF, elastic (as configured)", &elastic},
+      {"DOB-DPF 5-DOF, elastic (as configured: Verlet, error sources)", &elastic},
+      {"DOB-DPF 5-DOF, elastic, Verlet, no drive-train errors", &ideal},
+      {"DOB-DPF 5-DOF, elastic, semi-implicit Euler, no errors (before)", &euler},
       {"DOB-DPF 5-DOF, every joint rigid", &rigid},
       {"2-link, rigid (as configured)", &two},
       {"RV-2AJ, rigid, 0.2 ms period (as configured)", &rv2aj}};

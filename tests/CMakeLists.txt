@@ -10,6 +10,7 @@ add_executable(hil_unit_tests
   unit/test_drive_and_encoder.cpp
   unit/test_tracker.cpp
   unit/test_plant_physics.cpp
+  unit/test_drive_train_errors.cpp
   unit/test_rigid_joints.cpp
   unit/test_acceleration_observer.cpp
   unit/test_computed_torque.cpp

@@ -48,7 +48,7 @@ void expectConfigError(const std::string& path, const std::string& key) {
 }
 
 TEST(ConfigErrors, NameTheFileAndTheKey) {
-  expectConfigError(brokenEmulatorConfig("stiffness_nm_per_rad: 4900", "stiffness_nm_per_rad: -3"),
+  expectConfigError(brokenEmulatorConfig("stiffness_nm_per_rad: 3900", "stiffness_nm_per_rad: -3"),
                     "joints[0].stiffness_nm_per_rad");
   expectConfigError(brokenEmulatorConfig("mode: lockstep", "mode: sometimes"), "timing.mode");
   expectConfigError(brokenEmulatorConfig("rate_hz: 250", "rate_hz: .nan"), "sensors[0].rate_hz");
@@ -63,6 +63,25 @@ TEST(ConfigErrors, NameTheFileAndTheKey) {
   // A digital drive has no analog range: its keys are typos there, not ignored settings.
   expectConfigError(brokenEmulatorConfig("drive:", "drive:\n  interface: digital_torque"),
                     "drive.voltage_limit_v");
+}
+
+TEST(ConfigErrors, TheDriveTrainsErrorSourcesAreCheckedWithTheirKeys) {
+  expectConfigError(brokenEmulatorConfig("backlash_arcmin: 5.0", "backlash_arcmin: -1"),
+                    "joints[0].backlash_arcmin");
+  expectConfigError(brokenEmulatorConfig("transmission_error_arcmin: \\[1.0, 0.3\\]",
+                                         "transmission_error_arcmin: [1.0]"),
+                    "joints[0].transmission_error_arcmin");
+  expectConfigError(brokenEmulatorConfig("torque_ripple_rel: 0.01", "torque_ripple_rel: .inf"),
+                    "joints[0].torque_ripple_rel");
+  expectConfigError(brokenEmulatorConfig("integrator: verlet", "integrator: rk4"),
+                    "timing.integrator");
+  expectConfigError(brokenEmulatorConfig("axis_tilt_rad: 0.0012", "axis_tilt_rad: 0.5"),
+                    "as_built.axis_tilt_rad");
+  // A rigid drive train has no reducer spring: no lost motion to give it.
+  expectConfigError(
+      brokenEmulatorConfig("stiffness_nm_per_rad: 3900\n    spring_damping_nms_per_rad: 6.0",
+                           "drive_train: rigid"),
+      "joints[0].backlash_arcmin");
 }
 
 TEST(ConfigErrors, AMissingFileIsNamed) {
@@ -110,7 +129,7 @@ TEST(ConfigErrors, TrackerLawsNeedTheTrackerAndNoDeflectionCompensation) {
 // naming the file and the joint.
 TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
   const std::string path =
-      brokenEmulatorConfig("stiffness_nm_per_rad: 800", "stiffness_nm_per_rad: 5.0e6");
+      brokenEmulatorConfig("stiffness_nm_per_rad: 640", "stiffness_nm_per_rad: 5.0e6");
   try {
     emu::EmulatorCore core(emu::loadEmulatorConfig(path));
     FAIL() << "built a unit too stiff for its substep";

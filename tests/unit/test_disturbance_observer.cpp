@@ -8,6 +8,7 @@
 #include "hil/ctl/control/dual_position_feedback.h"
 #include "hil/ctl/control/semi_closed_loop.h"
 #include "hil/ctl/control/semi_closed_loop_config.h"
+#include "hil/emu/config/as_built.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
 #include "hil/emu/server/emulator_core.h"
@@ -40,15 +41,13 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
   for (auto& j : ecfg.plant.joints) {
     j.coulomb_friction = 0.0;
     j.viscous_friction = 0.0;
+    j.errors = {};  // the reducers' and motors' imperfections are disturbances too
   }
   for (auto& d : ecfg.drives) d.dac_bits = 0;
   emu::EmulatorCore core(ecfg);
   core.setPayload(2.2);
   core.reset({});
-  // The payload's torque at each joint: the plant's gravity torque with minus without.
-  emu::ArmPlant plant(ecfg.plant);
-  const emu::JointArray with = plant.gravityTorque(plant.equilibrium(ecfg.home, 2.2));
-  const emu::JointArray without = plant.gravityTorque(plant.equilibrium(ecfg.home, 0.0));
+  emu::ArmPlant plant(emu::applyAsBuilt(ecfg).plant);
 
   const std::string file = kSrc + "/configs/controller/dobdpf_dob_dpf.yaml";
   const YamlReader root = YamlReader::load(file);
@@ -90,6 +89,12 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
     core.latch(cmd);
     core.advance();
   }
+  // The payload's torque at each joint: the plant's gravity torque with minus without, on
+  // the unit as built (its geometry moves the payload's lever) where the link sags to.
+  emu::PlantState at = core.state();
+  const emu::JointArray with = plant.gravityTorque(at);
+  at.payload_kg = 0.0;
+  const emu::JointArray without = plant.gravityTorque(at);
   for (int i = 0; i < 3; ++i) {
     const double expected = with[static_cast<size_t>(i)] - without[static_cast<size_t>(i)];
     EXPECT_NEAR(dob.estimate()(i), expected, 0.01 * std::abs(expected) + 0.02) << "joint " << i + 1;

@@ -194,14 +194,14 @@ std::string refusal(const PlantModel& m) {
 
 TEST(StabilityGuard, AWristJointTooStiffForItsSubstepIsRefusedThoughItsRotorAloneLooksSlow) {
   PlantModel m = dobdpfWithOneSubstep(3.9e-3);
-  // Only joint 4 elastic. On its rotor alone, sqrt(k/B) h = 0.49: the loader accepts it;
-  // the coupled mode with the light wrist link is 0.65 / ms, omega h = 2.5: it diverges.
+  // Only joint 4 elastic. On its rotor alone, sqrt(k/B) h = 0.44: the loader accepts it;
+  // the coupled mode with the light wrist link is 0.57 / ms, omega h = 2.2: it diverges.
   for (int i : {0, 1, 2, 4}) m.joints[static_cast<size_t>(i)].kind = JointDriveTrain::Kind::kRigid;
   const JointDriveTrain& j4 = m.joints[3];
   EXPECT_LT(std::sqrt(j4.stiffness / j4.reflectedInertia()) * 3.9e-3, 0.5);
   const std::string what = refusal(m);
   EXPECT_EQ(what.rfind("joint 4: ", 0), 0u) << what;
-  EXPECT_NE(what.find("stiffness 800 N m/rad"), std::string::npos) << what;
+  EXPECT_NE(what.find("stiffness 640 N m/rad"), std::string::npos) << what;
   EXPECT_NE(what.find("substep of 0.0039 s"), std::string::npos) << what;
 }
 

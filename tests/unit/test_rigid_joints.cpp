@@ -294,6 +294,7 @@ TEST(RigidJoints, ARigidArmAtEquilibriumHoldsAgainstGravity) {
   for (auto& j : cfg.plant.joints) {
     j.kind = JointDriveTrain::Kind::kRigid;
     j.coulomb_friction = 0.0;  // nothing but the motors holds it
+    j.errors = {};             // no cogging detents either
   }
   cfg.plant.home = cfg.home;
   ArmPlant plant(cfg.plant);

@@ -22,6 +22,32 @@ void scaleInertia(Eigen::Matrix3d& inertia, double f0, double f1, double f2) {
             e.eigenvectors().transpose();
 }
 
+// The joint frames as machined: origin moved, frame turned about the axis (its zero)
+// and tilted about two directions across it.
+void perturbGeometry(RobotDescription& robot, const AsBuiltSpread& s, Rng& rng) {
+  for (auto& j : robot.joints) {
+    Eigen::Vector3d shift;
+    for (int k = 0; k < 3; ++k) shift[k] = s.joint_origin_m * rng.normal();
+    const Eigen::Vector3d u = j.axis.unitOrthogonal(), v = j.axis.cross(u);
+    const double tilt_u = s.axis_tilt_rad * rng.normal(), tilt_v = s.axis_tilt_rad * rng.normal();
+    const double zero = s.joint_offset_rad * rng.normal();
+    j.origin.translation() += shift;
+    j.origin.linear() =
+        j.origin.linear() * (Eigen::AngleAxisd(tilt_u, u) * Eigen::AngleAxisd(tilt_v, v) *
+                             Eigen::AngleAxisd(zero, j.axis))
+                                .toRotationMatrix();
+  }
+}
+
+// Where in their period the drive trains' periodic errors start.
+void drawPhases(std::vector<JointDriveTrain>& joints, Rng& rng) {
+  for (auto& j : joints) {
+    for (Harmonic& h : j.errors.transmission) h.phase = 2.0 * M_PI * rng.uniform();
+    j.errors.cogging.phase = 2.0 * M_PI * rng.uniform();
+    j.errors.ripple.phase = 2.0 * M_PI * rng.uniform();
+  }
+}
+
 }  // namespace
 
 AsBuilt applyAsBuilt(const EmulatorConfig& c) {
@@ -45,6 +71,10 @@ AsBuilt applyAsBuilt(const EmulatorConfig& c) {
     a.drives[i].gain = factor(s.drive_gain_rel);
     a.drives[i].offset_v = s.drive_offset_v * rng.normal();
   }
+  // A stream of its own, so that the draws above stay what they were.
+  Rng geometry(s.seed ^ 0x6765'6f6d'6574'7279ull);
+  perturbGeometry(a.plant.robot, s, geometry);
+  drawPhases(a.plant.joints, geometry);
   return a;
 }
 

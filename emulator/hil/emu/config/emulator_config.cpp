@@ -12,7 +12,7 @@ namespace hil::emu {
 namespace {
 
 void readTiming(const YamlReader& timing, EmulatorConfig& c) {
-  timing.onlyKeys({"mode", "control_period_s", "substeps"});
+  timing.onlyKeys({"mode", "control_period_s", "substeps", "integrator"});
   const std::string mode = timing.text("mode", "lockstep");
   if (mode == "lockstep") {
     c.timing_mode = TimingMode::kLockstep;
@@ -26,6 +26,12 @@ void readTiming(const YamlReader& timing, EmulatorConfig& c) {
   c.plant.period_ns = c.control_period_ns;
   c.plant.substeps_per_period = static_cast<int>(timing.integer("substeps", 1, 1000, 10));
   c.plant.substep = period / c.plant.substeps_per_period;
+  const std::string integrator = timing.text("integrator", "verlet");
+  if (integrator == "euler") {
+    c.plant.integrator = PlantModel::Integrator::kSemiImplicitEuler;
+  } else if (integrator != "verlet") {
+    timing.fail("integrator", "must be 'verlet' or 'euler', not '" + integrator + "'");
+  }
 }
 
 void readWatchdog(const YamlReader& root, EmulatorConfig& c) {
@@ -76,12 +82,39 @@ void readPayload(const YamlReader& p, PayloadGeometry& g) {
   g.length = p.number("length_m", 0.0, 2.0, g.length);
 }
 
+constexpr double kArcmin = M_PI / (180.0 * 60.0);
+
+// The imperfections of one joint's reducer and motor (all off when absent).
+DriveTrainErrors readDriveTrainErrors(const YamlReader& j, const JointDriveTrain& t) {
+  DriveTrainErrors e;
+  if (t.kind == JointDriveTrain::Kind::kRigid) {
+    for (const char* key : {"backlash_arcmin", "output_friction_nm", "transmission_error_arcmin"})
+      if (j.has(key)) j.fail(key, "is a property of an elastic drive train's reducer");
+  } else {
+    e.backlash = j.number("backlash_arcmin", 0.0, 600.0, 0.0) * kArcmin;
+    e.output_friction = j.number("output_friction_nm", 0.0, 1e4, 0.0);
+    if (j.has("transmission_error_arcmin")) {
+      // Once per output revolution and once per input (motor) revolution.
+      const std::vector<double> a = j.numbers("transmission_error_arcmin", 2, 0.0, 60.0);
+      e.transmission[0] = {a[0] * kArcmin, 1.0, 0.0};
+      e.transmission[1] = {a[1] * kArcmin, t.gear_ratio, 0.0};
+    }
+  }
+  e.cogging.amplitude = j.number("cogging_nm", 0.0, 1e3, 0.0);
+  e.cogging.cycles = static_cast<double>(j.integer("cogging_cycles_per_rev", 1, 1000, 1));
+  e.ripple.amplitude = j.number("torque_ripple_rel", 0.0, 0.5, 0.0);
+  e.ripple.cycles = static_cast<double>(j.integer("torque_ripple_cycles_per_rev", 1, 1000, 1));
+  return e;
+}
+
 // One joint's drive train, drive and encoder. `drive` holds the settings all drives share.
 void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, EmulatorConfig& c) {
   j.onlyKeys({"drive_train", "gear_ratio", "rated_torque_nm", "rotor_inertia_kgm2",
               "stiffness_nm_per_rad", "spring_damping_nms_per_rad", "coulomb_friction_nm",
               "viscous_friction_nms_per_rad", "encoder_counts_per_rev", "brake",
-              "end_stop_stiffness_nm_per_rad", "end_stop_damping_nms_per_rad"});
+              "end_stop_stiffness_nm_per_rad", "end_stop_damping_nms_per_rad", "backlash_arcmin",
+              "output_friction_nm", "transmission_error_arcmin", "cogging_nm",
+              "cogging_cycles_per_rev", "torque_ripple_rel", "torque_ripple_cycles_per_rev"});
   JointDriveTrain t;
   const std::string train = j.text("drive_train", "elastic");
   if (train != "elastic" && train != "rigid") {
@@ -102,6 +135,7 @@ void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, Emul
   t.end_stop_damping = j.number("end_stop_damping_nms_per_rad", 0.0, 1e7, 0.0);
   t.current_loop_time_constant = tau_c;
   t.brake = j.boolean("brake", true);
+  t.errors = readDriveTrainErrors(j, t);
   c.plant.joints.push_back(t);
   DriveParams d = drive;
   d.rated_torque = j.number("rated_torque_nm", 1e-6, 1e4);
@@ -149,7 +183,8 @@ void readJoints(const YamlReader& root, EmulatorConfig& c) {
 
 AsBuiltSpread readAsBuilt(const YamlReader& a) {
   a.onlyKeys({"seed", "mass_rel", "com_m", "inertia_rel", "stiffness_rel", "friction_rel",
-              "encoder_offset_rad", "drive_gain_rel", "drive_offset_v"});
+              "encoder_offset_rad", "drive_gain_rel", "drive_offset_v", "joint_origin_m",
+              "joint_offset_rad", "axis_tilt_rad"});
   AsBuiltSpread s;
   s.seed = static_cast<uint64_t>(a.integer("seed", 0, INT64_MAX, 1));
   s.mass_rel = a.number("mass_rel", 0.0, 0.3, 0.0);
@@ -160,6 +195,9 @@ AsBuiltSpread readAsBuilt(const YamlReader& a) {
   s.encoder_offset_rad = a.number("encoder_offset_rad", 0.0, 1.0, 0.0);
   s.drive_gain_rel = a.number("drive_gain_rel", 0.0, 0.2, 0.0);
   s.drive_offset_v = a.number("drive_offset_v", 0.0, 0.5, 0.0);
+  s.joint_origin_m = a.number("joint_origin_m", 0.0, 0.01, 0.0);
+  s.joint_offset_rad = a.number("joint_offset_rad", 0.0, 0.05, 0.0);
+  s.axis_tilt_rad = a.number("axis_tilt_rad", 0.0, 0.05, 0.0);
   return s;
 }
 

@@ -28,6 +28,11 @@ struct AsBuiltSpread {
   double encoder_offset_rad = 0.0;  // at the motor shaft
   double drive_gain_rel = 0.0;
   double drive_offset_v = 0.0;
+  // The geometry as machined and assembled (1 sigma): each joint origin's position, the
+  // joint's zero about its axis, the tilt of its axis.
+  double joint_origin_m = 0.0;
+  double joint_offset_rad = 0.0;
+  double axis_tilt_rad = 0.0;
 };
 
 struct EmulatorConfig {

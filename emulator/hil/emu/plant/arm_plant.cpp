@@ -12,6 +12,7 @@
 #include <string>
 
 #include "hil/emu/plant/motor_side.h"
+#include "hil/emu/plant/reducer.h"
 #include "hil/emu/plant/rigid_joints.h"
 
 namespace hil::emu {
@@ -99,6 +100,9 @@ struct ArmPlant::Engine {
   RigidJointStep rigid;  // fixed per model but the velocities, the columns and the brakes
   RigidJointSolver solver;
   JointArray v_new{}, qdd{};
+  // The elastic arm's leapfrog: link and motor-side velocities at the half step, the
+  // smooth motor-side acceleration (drive less spring), its predicted velocity.
+  JointArray v_half{}, phid_half{}, phidd{}, phid_guess{};
 
   // Column `joint` of M^-1 at the configuration of the last articulated-body pass.
   void inverseMassColumn(int joint) {
@@ -229,6 +233,8 @@ void ArmPlant::setUpEndStopsAndCheckStability() {
     const JointDriveTrain& j = model_.joints[k];
     const double j_link = std::min(at_home[k], at_zero[k]);
     const bool rigid = j.kind == JointDriveTrain::Kind::kRigid;
+    // The output friction's linear band: its slope F / band times h / J_link = 1/2.
+    output_friction_band_[k] = std::max(1e-9, 2.0 * j.errors.output_friction * h / j_link);
     if (!rigid) {
       const double omega_h =
           std::sqrt(j.stiffness * (1.0 / j.reflectedInertia() + 1.0 / j_link)) * h;
@@ -280,7 +286,11 @@ void ArmPlant::load(const PlantState& s) {
 
 FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) {
   load(s);
-  for (int sub = 0; sub < model_.substeps_per_period; ++sub) substep(in, s);
+  if (engine_->rigid.rigid == 0 && model_.integrator == PlantModel::Integrator::kVerlet) {
+    stepElastic(in, s);
+  } else {
+    for (int sub = 0; sub < model_.substeps_per_period; ++sub) substep(in, s);
+  }
   btMultiBody& mb = *engine_->body;
   for (int i = 0; i < dof(); ++i) {
     const auto k = static_cast<size_t>(i);
@@ -318,6 +328,74 @@ void ArmPlant::substep(const PlantInput& in, PlantState& s) {
   mb.clearForcesAndTorques();
 }
 
+// An arm of elastic joints by velocity Verlet (kick, drift, kick): second order in the
+// substep where semi-implicit Euler is first order, for one articulated-body pass per
+// substep (and one at the period's start). Forces that depend on velocity (spring
+// damping, Coriolis, friction, end stops) are evaluated at the Euler-predicted velocity,
+// which keeps the order; viscous motor friction is trapezoidal, Coulomb friction an
+// impulse per half kick (first order where the motor sticks or slips: a discontinuity).
+void ArmPlant::stepElastic(const PlantInput& in, PlantState& s) {
+  Engine& e = *engine_;
+  btMultiBody& mb = *e.body;
+  const int n = dof();
+  const double h = model_.substep, half = 0.5 * h;
+  for (int i = 0; i < n; ++i) {  // a torque without a current-loop lag steps at once
+    const auto k = static_cast<size_t>(i);
+    if (current_loop_gain_[k] == 1.0) s.motor_torque[k] = in.motor_torque_target[k];
+  }
+  evaluateElastic(in, s, s.phid);
+  for (int sub = 0; sub < model_.substeps_per_period; ++sub) {
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<size_t>(i);
+      e.v_half[k] = mb.getJointVel(i) + half * e.qdd[k];
+      mb.setJointVel(i, e.v_half[k]);
+      e.phid_half[k] = motorKick(model_.joints[k], s.phid[k], e.phidd[k], half, false, in.brake[k]);
+      s.phi[k] += h * e.phid_half[k];
+    }
+    mb.stepPositionsMultiDof(h);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<size_t>(i);
+      s.motor_torque[k] += (in.motor_torque_target[k] - s.motor_torque[k]) * current_loop_gain_[k];
+      mb.setJointVel(i, e.v_half[k] + half * e.qdd[k]);
+      e.phid_guess[k] = 2.0 * e.phid_half[k] - s.phid[k];
+    }
+    evaluateElastic(in, s, e.phid_guess);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<size_t>(i);
+      mb.setJointVel(i, e.v_half[k] + half * e.qdd[k]);
+      s.phid[k] = motorKick(model_.joints[k], e.phid_half[k], e.phidd[k], half, true, in.brake[k]);
+    }
+  }
+}
+
+// The link accelerations (into qdd) and the motor sides' smooth accelerations (phidd) at
+// the engine's link state, the state's motor angles and currents, motor velocities phid.
+void ArmPlant::evaluateElastic(const PlantInput& in, const PlantState& s, const JointArray& phid) {
+  Engine& e = *engine_;
+  btMultiBody& mb = *e.body;
+  const int n = dof();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    const JointDriveTrain& j = model_.joints[k];
+    const double q = mb.getJointPos(i), qd = mb.getJointVel(i);
+    const double spring = springTorque(j, s.phi[k], phid[k], q, qd);
+    double link = spring + outputFriction(j, qd, output_friction_band_[k]);
+    if (end_stops_[k].active(q)) link += end_stops_[k].torque(q, qd);
+    mb.addJointTorque(i, link);
+    e.phidd[k] = in.brake[k]
+                     ? 0.0
+                     : (j.gear_ratio * shaftTorque(j, s.motor_torque[k], s.phi[k]) - spring) /
+                           j.reflectedInertia();
+  }
+  applyExternalForce(in);
+  const btVector3 g = bt(model_.gravity);
+  for (int l = 0; l <= n; ++l) mb.addLinkForce(l, g * mb.getLinkMass(l));
+  mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, e.scratch_r, e.scratch_v,
+                                                          e.scratch_m, false, false, false);
+  for (int i = 0; i < n; ++i) e.qdd[static_cast<size_t>(i)] = e.abaAcceleration(i);
+  mb.clearForcesAndTorques();
+}
+
 // One joint's torque on the link side for this substep; an elastic joint's motor side
 // is stepped here too, on the spring torque at the substep's start.
 void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) {
@@ -327,13 +405,14 @@ void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) {
   // Current loop: first-order lag from the commanded to the actual motor torque.
   s.motor_torque[k] += (in.motor_torque_target[k] - s.motor_torque[k]) * current_loop_gain_[k];
   const double q = mb.getJointPos(i), qd = mb.getJointVel(i);
+  const double shaft = shaftTorque(j, s.motor_torque[k], s.phi[k]);
   if (j.kind == JointDriveTrain::Kind::kRigid) {
-    mb.addJointTorque(i, j.gear_ratio * s.motor_torque[k]);  // friction: integrateRigid
+    mb.addJointTorque(i, j.gear_ratio * shaft);  // friction: integrateRigid
   } else {
-    const double spring = j.stiffness * (s.phi[k] - q) + j.spring_damping * (s.phid[k] - qd);
-    mb.addJointTorque(i, spring);
-    const MotorSideResult m = stepMotorSide(j, s.phi[k], s.phid[k], s.motor_torque[k], spring,
-                                            in.brake[k], model_.substep);
+    const double spring = springTorque(j, s.phi[k], s.phid[k], q, qd);
+    mb.addJointTorque(i, spring + outputFriction(j, qd, output_friction_band_[k]));
+    const MotorSideResult m =
+        stepMotorSide(j, s.phi[k], s.phid[k], shaft, spring, in.brake[k], model_.substep);
     s.phi[k] = m.phi;
     s.phid[k] = m.phid;
   }
@@ -413,9 +492,11 @@ PlantState ArmPlant::equilibrium(const JointArray& q, double payload_kg) {
     const JointDriveTrain& j = model_.joints[k];
     if (j.kind == JointDriveTrain::Kind::kRigid) {
       s.phi[k] = q[k];
-      s.motor_torque[k] = g[k] / j.gear_ratio;
+      const double theta_m = j.gear_ratio * q[k];
+      s.motor_torque[k] = (g[k] / j.gear_ratio - j.errors.cogging.at(theta_m)) /
+                          (1.0 + j.errors.ripple.at(theta_m));
     } else {
-      s.phi[k] = q[k] + g[k] / j.stiffness;
+      s.phi[k] = phiCarrying(j, q[k], g[k]);
     }
   }
   return s;

@@ -74,6 +74,8 @@ class ArmPlant {
   void setUpEndStopsAndCheckStability();
   JointArray linkSideInertia(const JointArray& q);
   void substep(const PlantInput& in, PlantState& s);
+  void stepElastic(const PlantInput& in, PlantState& s);
+  void evaluateElastic(const PlantInput& in, const PlantState& s, const JointArray& phid);
   void driveJoint(int i, const PlantInput& in, PlantState& s);
   void applyExternalForce(const PlantInput& in);
   void integrateRigid(const PlantInput& in);
@@ -84,7 +86,8 @@ class ArmPlant {
   void setPayload(double mass_kg);
 
   PlantModel model_;
-  JointArray current_loop_gain_{};  // per substep: 1 - exp(-h / tau), 1 without a lag
+  JointArray current_loop_gain_{};     // per substep: 1 - exp(-h / tau), 1 without a lag
+  JointArray output_friction_band_{};  // rad/s: where the output friction is linear
   std::array<EndStop, kMaxJoints> end_stops_{};
   struct Engine;
   std::unique_ptr<Engine> engine_;

@@ -33,4 +33,19 @@ inline MotorSideResult stepMotorSide(const JointDriveTrain& j, double phi, doubl
   return {phi + h * v, v};
 }
 
+// Half a kick of the motor side's velocity in the elastic arm's leapfrog: `accel` is the
+// smooth part (drive less spring, over B). Viscous friction explicit in the first half and
+// implicit in the second (together the trapezoidal rule: second order, A-stable); Coulomb
+// friction as in stepMotorSide, an impulse of at most dt F / B that sticks the motor.
+inline double motorKick(const JointDriveTrain& j, double phid, double accel, double dt,
+                        bool second_half, bool brake) {
+  if (brake) return 0.0;
+  const double b = j.reflectedInertia();
+  double v = second_half ? (phid + dt * accel) / (1.0 + dt * j.viscous_friction / b)
+                         : phid + dt * (accel - j.viscous_friction / b * phid);
+  const double dv_max = dt * j.coulomb_friction / b;
+  if (std::abs(v) <= dv_max) return 0.0;
+  return v - std::copysign(dv_max, v);
+}
+
 }  // namespace hil::emu

@@ -4,16 +4,22 @@
 // joint:
 //
 //   motor side (joint units, phi = motor angle / N):
-//     B phi'' = N tau_m - tau_s - tau_friction(phi')        B = J_rotor N^2
-//   spring (the reducer's compliance):   tau_s = k (phi - q) + c (phi' - q')
-//   link side (Bullet btMultiBody):      M(q) q'' + C q' + G(q) = tau_s + tau_ext
+//     B phi'' = N tau_m' - tau_s - tau_friction(phi')       B = J_rotor N^2
+//   spring (the reducer's compliance and lost motion), deflection d = phi + e(phi) - q:
+//     tau_s = k dz(d) + c (phi' - q') while the teeth touch (|d| > b/2), else 0,
+//     dz(d) = d - sign(d) b/2,  e(phi) the transmission error
+//   link side (Bullet btMultiBody):
+//     M(q) q'' + C q' + G(q) = tau_s - tau_out_friction(q') + tau_ext
+//   tau_m' = tau_m (1 + ripple(theta_m)) + cogging(theta_m),  theta_m = N phi
 //
 // A rigid joint (phi = q): the rotor is armature on the joint,
-//   (M(q) + B) q'' + C q' + G(q) = N tau_m - tau_friction(q') + tau_ext.
+//   (M(q) + B) q'' + C q' + G(q) = N tau_m' - tau_friction(q') + tau_ext.
 // Beyond its URDF limits every joint meets a unilateral spring-damper end stop.
 //
 // Immutable once built; the changing part lives in PlantState.
 #include <Eigen/Geometry>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -21,6 +27,28 @@
 #include "hil/robot/robot_description.h"
 
 namespace hil::emu {
+
+// A periodic error: amplitude * sin(cycles * angle + phase).
+struct Harmonic {
+  double amplitude = 0.0;  // in the unit of what it perturbs
+  double cycles = 1.0;     // per revolution of the angle it is periodic in
+  double phase = 0.0;      // rad (as built: seeded)
+
+  double at(double angle) const { return amplitude * std::sin(cycles * angle + phase); }
+};
+
+// The imperfections of a real drive train, each off at zero (DESIGN.md's plant model
+// extended; configs/emulator/dobdpf.yaml says why each has its size).
+struct DriveTrainErrors {
+  double backlash = 0.0;         // rad at the joint: the reducer's lost motion, full band
+  double output_friction = 0.0;  // N m: Coulomb friction on the link side (output bearing)
+  // Transmission error: the output lags or leads the ideal phi by these, periodic with
+  // the output revolution (carrier, output bearing) and the input revolution (sun shaft).
+  // rad at the joint, `cycles` per joint revolution.
+  std::array<Harmonic, 2> transmission{};
+  Harmonic cogging{};  // N m at the motor shaft, cycles per motor revolution
+  Harmonic ripple{};   // relative ripple of the motor torque, cycles per motor revolution
+};
 
 struct JointDriveTrain {
   enum class Kind {
@@ -37,6 +65,7 @@ struct JointDriveTrain {
   bool brake = true;                        // holding brake while the drive is disabled
   double end_stop_stiffness = 0.0;  // N m / rad beyond the URDF limits; 0 = derived by the plant
   double end_stop_damping = 0.0;    // N m s / rad; 0 = about critical for the stiffness
+  DriveTrainErrors errors{};
 
   double reflectedInertia() const { return rotor_inertia * gear_ratio * gear_ratio; }
 };
@@ -52,6 +81,11 @@ struct PlantModel {
   std::vector<JointDriveTrain> joints;
   PayloadGeometry payload;
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  // How an arm of elastic joints is stepped: velocity Verlet (second order in the
+  // substep) or semi-implicit Euler (first order: the scheme before issue 13, kept for
+  // comparison). An arm with a rigid joint is always stepped by the latter (its armature
+  // solve is a velocity-level step).
+  enum class Integrator { kVerlet, kSemiImplicitEuler } integrator = Integrator::kVerlet;
   double substep = 1e-4;  // s
   int substeps_per_period = 10;
   int64_t period_ns = 1'000'000;  // control period: the clock's advance per step
