@@ -142,9 +142,12 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     cal_spec = loadCalibrationSpec(exp.path("tracker_calibration"));
     cal = calibrateTracker(run, *cal_spec, result.out_dir + "/tracker-calibration");
     result.calibration_rest_error_mm = cal->rest_error_rms_mm;
+    result.calibration_arm_error_mm = cal->arm_error_rms_mm;
     if (!opt.quiet) {
-      std::fprintf(stderr, "hilctl: tracker calibrated (%.3f mm RMS at rest against truth)\n",
-                   cal->rest_error_rms_mm);
+      std::fprintf(stderr,
+                   "hilctl: tracker calibrated (%.3f mm RMS at rest against truth; the arm "
+                   "%.3f mm from its commanded rests)\n",
+                   cal->rest_error_rms_mm, cal->arm_error_rms_mm);
     }
   }
   int index = 0;
@@ -184,7 +187,7 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
 
 std::string formatTable(const ExperimentResult& r) {
   std::ostringstream s;
-  char line[256];
+  char line[400];
   const bool tracker = r.calibration_rest_error_mm >= 0.0;
   s << "Circle r = 100 mm in the xy plane: contour error (mm), from ground truth"
     << (tracker ? " | from the tracker" : "") << "\n";
@@ -217,8 +220,16 @@ std::string formatTable(const ExperimentResult& r) {
     if (loaded.payload_kg == 0.0) continue;
     for (const CaseResult& base : r.cases) {
       if (base.controller != loaded.controller || base.payload_kg != 0.0) continue;
-      std::snprintf(line, sizeof line, "RMS increase with %.1f kg, %s: %.3f mm", loaded.payload_kg,
-                    loaded.controller.c_str(), loaded.contour_mm.rms - base.contour_mm.rms);
+      // As the paper measured it (the tracker) where there is one, and from ground truth.
+      const double truth = loaded.contour_mm.rms - base.contour_mm.rms;
+      if (tracker) {
+        std::snprintf(line, sizeof line, "RMS increase with %.1f kg, %s: %.3f mm (truth %.3f)",
+                      loaded.payload_kg, loaded.controller.c_str(),
+                      loaded.tracker_mm.rms - base.tracker_mm.rms, truth);
+      } else {
+        std::snprintf(line, sizeof line, "RMS increase with %.1f kg, %s: %.3f mm",
+                      loaded.payload_kg, loaded.controller.c_str(), truth);
+      }
       s << line;
       for (const PaperRow& pl : r.paper) {
         if (pl.controller != loaded.controller || pl.payload_kg != loaded.payload_kg) continue;
@@ -236,8 +247,10 @@ std::string formatTable(const ExperimentResult& r) {
   if (tracker) {
     std::snprintf(line, sizeof line,
                   "tracker calibrated from T1-T4 (section 4.2): %.3f mm RMS from ground truth at "
-                  "rest\n",
-                  r.calibration_rest_error_mm);
+                  "rest, where the arm itself is %.3f mm from its commanded position (its "
+                  "as-built geometry: ground truth includes it, the calibrated tracker does "
+                  "not see its rigid part)\n",
+                  r.calibration_rest_error_mm, r.calibration_arm_error_mm);
     s << line;
   }
   s << "logs: " << r.out_dir << "\n";
@@ -266,6 +279,7 @@ std::string formatJson(const ExperimentResult& r) {
   }
   if (r.calibration_rest_error_mm >= 0.0)
     j["calibration_rest_error_mm"] = r.calibration_rest_error_mm;
+  if (r.calibration_arm_error_mm >= 0.0) j["calibration_arm_error_mm"] = r.calibration_arm_error_mm;
   j["out_dir"] = r.out_dir;
   return j.dump();
 }

@@ -30,6 +30,7 @@ struct ExperimentResult {
   std::vector<PaperRow> paper;
   std::string out_dir;
   double calibration_rest_error_mm = -1.0;  // < 0: no tracker calibration
+  double calibration_arm_error_mm = -1.0;   // the arm's own error at the rest points
 };
 
 ExperimentResult runCircleExperiment(const ExperimentOptions& options);

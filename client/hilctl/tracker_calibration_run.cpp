@@ -112,12 +112,15 @@ CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec
       out.axes_nonorthogonality_deg = std::max(out.axes_nonorthogonality_deg, std::abs(deg - 90));
     }
   }
-  double sum2 = 0.0;
+  double sum2 = 0.0, arm2 = 0.0;
   for (size_t i = 0; i < rests.size(); ++i) {
     const Eigen::Vector3d mapped = out.calibration.robot_in_station.inverse() * rests[i].station;
     sum2 += (mapped - rest_truth[i].second).squaredNorm();
+    arm2 += (rests[i].robot - rest_truth[i].second).squaredNorm();
   }
-  out.rest_error_rms_mm = std::sqrt(sum2 / static_cast<double>(rests.size())) * 1e3;
+  const double count = static_cast<double>(rests.size());
+  out.rest_error_rms_mm = std::sqrt(sum2 / count) * 1e3;
+  out.arm_error_rms_mm = std::sqrt(arm2 / count) * 1e3;
   out.file = stem + ".yaml";
   saveTrackerCalibration(out.file, out.calibration,
                          "written by hilctl experiment calibrate from " + spec.file);
@@ -143,11 +146,13 @@ std::string formatCalibration(const CalibrationResult& r) {
   s << "Tracker calibration (base-station frame)\n";
   pose("robot", r.calibration.robot_in_station);
   pose("worktable", r.calibration.worktable_in_station);
-  char line[200];
+  char line[400];
   std::snprintf(line, sizeof line,
                 "fitted robot axes within %.4f deg of orthogonal; at the rest points the "
-                "calibrated tracker is %.3f mm RMS from ground truth\n",
-                r.axes_nonorthogonality_deg, r.rest_error_rms_mm);
+                "calibrated tracker is %.3f mm RMS from ground truth, the arm itself %.3f mm "
+                "from where it was commanded (its geometric error, which a frame fitted to "
+                "commanded positions inherits)\n",
+                r.axes_nonorthogonality_deg, r.rest_error_rms_mm, r.arm_error_rms_mm);
   s << line << "written: " << r.file << "\n";
   return s.str();
 }
@@ -165,6 +170,7 @@ std::string formatCalibrationJson(const CalibrationResult& r) {
   j["robot_in_station"] = pose(r.calibration.robot_in_station);
   j["worktable_in_station"] = pose(r.calibration.worktable_in_station);
   j["rest_error_rms_mm"] = r.rest_error_rms_mm;
+  j["arm_error_rms_mm"] = r.arm_error_rms_mm;
   j["axes_nonorthogonality_deg"] = r.axes_nonorthogonality_deg;
   j["file"] = r.file;
   return j.dump();

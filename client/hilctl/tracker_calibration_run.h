@@ -27,6 +27,9 @@ struct CalibrationResult {
   std::string file;  // where it was written
   // Evaluation only: the calibrated tracker against ground truth where the arm rests.
   double rest_error_rms_mm = 0.0;
+  // Ground truth against the commanded rest positions: the arm's own absolute error
+  // there, which a calibration fitted to commanded positions (the paper's) inherits.
+  double arm_error_rms_mm = 0.0;
   double axes_nonorthogonality_deg = 0.0;  // the largest |angle - 90 deg| between fitted axes
 };
 

@@ -8,6 +8,9 @@ timing:
   mode: lockstep            # or realtime; hil-emulator --timing overrides
   control_period_s: 0.001   # the paper's dSPACE sampling time (section 4.1)
   substeps: 10              # 0.1 ms: omega*h <= 0.06 for the stiffest joint (BULLET-NOTES)
+  # Velocity Verlet (second order; `euler`: the first-order scheme before issue 13). At
+  # 0.1 ms Table 1 moves by under 1 % against 0.025 ms (README, convergence).
+  integrator: verlet
 
 # libfranka stops after 20 lost packets in a row; an EtherCAT SM watchdog is similar.
 watchdog_periods: 20
@@ -44,56 +47,116 @@ drive:
 # Rotor inertias: SGMAV data-sheet rotor plus the reducer's input inertia.
 # Stiffness: the paper identifies but does not print it (section 3.3). Its links are
 # aluminium profiles, its reducers small planetary gears; the values below are
-# calibrated against the paper's *baseline* rows only (conventional controller, Table 1:
-# RMS 0.59 -> 2.30 mm, +1.71 mm with 2.2 kg), with joints 1-3 in the ratio of their
-# reducer sizes (PGX90 : PGX62) and the wrist reducers (PGX44) softer still.
+# calibrated against the paper's *baseline* rows only (conventional controller, Table 1,
+# measured with the tracker as the paper did: 2.30 mm RMS with 2.2 kg), with joints 1-3
+# in the ratio of their reducer sizes (PGX90 : PGX62) and the wrist reducers (PGX44)
+# softer still. The controllers use what `hilctl experiment stiffness` identifies on
+# this unit (configs/calibration/stiffness.yaml), not these figures.
 # Spring damping: about 3 % of critical for the link on its spring (structural damping).
 # Friction: reducer no-load torque of the order of 1-2 % of the rated output torque.
+#
+# The error sources a real unit of this kind has (issue 13), each off when its key is
+# absent; their sizes are data-sheet classes, the overall size of the geometry (as_built
+# below) was calibrated on the conventional controller's unloaded row (0.59 mm RMS):
+#  - backlash_arcmin: the lost motion of ATG's two-stage 1/100 PGX planetaries; data
+#    sheets of precision planetaries of this class give <= 3-5 arcmin (PGX90, PGX62) and
+#    more for the smallest frame (PGX44: 8). Where gravity loads a joint (2, 3) it sits
+#    on one flank and shows as a constant offset of half the band; joint 1 (vertical
+#    axis) crosses it at every reversal, which the output friction makes a real lost
+#    motion rather than a free-floating link.
+#  - output_friction_nm: the output bearing and seal (crossed-roller bearing, lip seal)
+#    on the link side of the gear: 0.5 N m for the big joints, 0.05 for the wrist.
+#  - transmission_error_arcmin: [once per output revolution, once per input revolution]:
+#    carrier/ring eccentricity and the sun shaft's run-out, 1 and 0.3 arcmin (1.5 and
+#    0.5 on PGX44): a precision planetary's few arc-minutes of lost motion come with
+#    about an arc-minute of transmission error.
+#  - cogging_nm / torque_ripple_rel: the SGMAV motors' detent torque, about 0.5 % of
+#    rated (36 cycles per motor revolution), and 1 % ripple of the torque (24 cycles per
+#    revolution: 4 pole pairs, 6 per electrical period). 1 % cogging on the wrist
+#    (0.16 N m at the joint against 1 N m load steps) spoilt the stiffness
+#    identification of joint 5 by 11 %; 0.5 % leaves it within 2 %.
+#  - The encoders' own errors (interpolation, eccentricity) divide by the gear ratio at
+#    the joint: see encoder_* below; negligible on this arm.
 joints:
   - gear_ratio: 100
     rated_torque_nm: 2.39             # SGMAV-08A
     rotor_inertia_kgm2: 2.0e-4        # 1.5e-4 motor + 0.5e-4 PGX90 input
-    stiffness_nm_per_rad: 4900
+    stiffness_nm_per_rad: 3900
     spring_damping_nms_per_rad: 6.0
     coulomb_friction_nm: 4.0
     viscous_friction_nms_per_rad: 2.0
     encoder_counts_per_rev: 1048576   # 20 bit
+    backlash_arcmin: 5.0
+    output_friction_nm: 0.5
+    transmission_error_arcmin: [1.0, 0.3]
+    cogging_nm: 0.012
+    cogging_cycles_per_rev: 36
+    torque_ripple_rel: 0.01
+    torque_ripple_cycles_per_rev: 24
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 2.39             # SGMAV-08A
     rotor_inertia_kgm2: 2.0e-4
-    stiffness_nm_per_rad: 4900
+    stiffness_nm_per_rad: 3900
     spring_damping_nms_per_rad: 4.0
     coulomb_friction_nm: 4.0
     viscous_friction_nms_per_rad: 2.0
     encoder_counts_per_rev: 1048576
+    backlash_arcmin: 5.0
+    output_friction_nm: 0.5
+    transmission_error_arcmin: [1.0, 0.3]
+    cogging_nm: 0.012
+    cogging_cycles_per_rev: 36
+    torque_ripple_rel: 0.01
+    torque_ripple_cycles_per_rev: 24
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 1.27             # SGMAV-04A
     rotor_inertia_kgm2: 6.0e-5        # 4.5e-5 motor + 1.5e-5 PGX62 input
-    stiffness_nm_per_rad: 3050
+    stiffness_nm_per_rad: 2450
     spring_damping_nms_per_rad: 1.5
     coulomb_friction_nm: 2.0
     viscous_friction_nms_per_rad: 1.0
     encoder_counts_per_rev: 1048576
+    backlash_arcmin: 5.0
+    output_friction_nm: 0.5
+    transmission_error_arcmin: [1.0, 0.3]
+    cogging_nm: 0.0064
+    cogging_cycles_per_rev: 36
+    torque_ripple_rel: 0.01
+    torque_ripple_cycles_per_rev: 24
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 0.159            # SGMAV-A5A class (DESIGN.md: the 0.159 N m figure)
     rotor_inertia_kgm2: 5.0e-6        # 2.2e-6 motor + 2.8e-6 PGX44 input
-    stiffness_nm_per_rad: 800
+    stiffness_nm_per_rad: 640
     spring_damping_nms_per_rad: 0.1
     coulomb_friction_nm: 0.3
     viscous_friction_nms_per_rad: 0.1
     encoder_counts_per_rev: 1048576
+    backlash_arcmin: 8.0
+    output_friction_nm: 0.05
+    transmission_error_arcmin: [1.5, 0.5]
+    cogging_nm: 0.0008
+    cogging_cycles_per_rev: 36
+    torque_ripple_rel: 0.01
+    torque_ripple_cycles_per_rev: 24
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 0.159
     rotor_inertia_kgm2: 5.0e-6
-    stiffness_nm_per_rad: 800
+    stiffness_nm_per_rad: 640
     spring_damping_nms_per_rad: 0.1
     coulomb_friction_nm: 0.3
     viscous_friction_nms_per_rad: 0.1
     encoder_counts_per_rev: 1048576
+    backlash_arcmin: 8.0
+    output_friction_nm: 0.05
+    transmission_error_arcmin: [1.5, 0.5]
+    cogging_nm: 0.0008
+    cogging_cycles_per_rev: 36
+    torque_ripple_rel: 0.01
+    torque_ripple_cycles_per_rev: 24
     brake: true
 
 # Sensors besides the motor encoders, in the order the handshake lists them and every
@@ -120,7 +183,15 @@ sensors:
   # session mounts it against a link (hilctl/SetProbe), its samples invalid until then.
   - {kind: probe, name: probe}
 
-# The unit as built: deviations from the nominal URDF and data sheets, seeded.
+# The unit as built: deviations from the nominal URDF and data sheets, seeded. The
+# geometry (joint_origin_m, joint_offset_rad, axis_tilt_rad, 1 sigma each) is what an
+# arm of cut aluminium profiles bolted to machined joint housings has before any
+# kinematic calibration: 0.7 mm on each joint origin's coordinates (profile length and
+# plate position), 1.2 mrad (0.07 deg) of joint zero (homed against a level) and of axis
+# tilt (bearing seats on bolted plates). Its size was calibrated on the conventional
+# controller's unloaded row (0.59 mm RMS through the tracker, which absorbs its rigid
+# part); it leaves the arm about 3 mm from where the nominal kinematics put it, the
+# absolute accuracy of an uncalibrated arm of this build.
 as_built:
   seed: 2024
   mass_rel: 0.03            # machined parts, cables: a few per cent
@@ -131,3 +202,6 @@ as_built:
   encoder_offset_rad: 0.002  # at the motor: 20 urad at the joint after homing
   drive_gain_rel: 0.01
   drive_offset_v: 0.002
+  joint_origin_m: 0.0007
+  joint_offset_rad: 0.0012
+  axis_tilt_rad: 0.0012
