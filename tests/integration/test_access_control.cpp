@@ -1,7 +1,8 @@
 // Access control on the real daemon: an endpoint off loopback without CURVE keys is
 // refused at start; with keys, a client on the allow-list is served (session and a
 // whole controller run over tcp), a client with an unknown key or without CURVE is
-// refused and the refusal counted and logged, and the daemon keeps serving.
+// refused and the refusal counted and logged, and told why (a key not allowed, CURVE
+// required), and the daemon keeps serving.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -116,8 +117,27 @@ TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
   };
   EXPECT_EQ(hilctl("alice"), 0) << slurp(dir_ + "/hilctl-alice.log");
   EXPECT_EQ(hilctl("mallory"), 1);
-  EXPECT_NE(slurp(dir_ + "/hilctl-mallory.log").find("does it allow your CURVE key"),
-            std::string::npos);
+  EXPECT_NE(slurp(dir_ + "/hilctl-mallory.log").find("refused your CURVE key"), std::string::npos)
+      << slurp(dir_ + "/hilctl-mallory.log");
+  // Without keys the client learns from the failed handshake that CURVE is required.
+  const std::string open_log = dir_ + "/hilctl-without-keys.log";
+  EXPECT_EQ(
+      ChildProcess::start(
+          {kBin + "/hilctl", "--emulator", session_, "--timeout-ms", "1000", "status"}, open_log)
+          .wait(std::chrono::seconds(20))
+          .value_or(-1),
+      1);
+  EXPECT_NE(slurp(open_log).find("requires CURVE: give --curve-key"), std::string::npos)
+      << slurp(open_log);
+  const std::string open_controller = dir_ + "/controller-without-keys.log";
+  EXPECT_EQ(ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
+                                 kSrc + "/tests/data/short_move.yaml"},
+                                open_controller)
+                .wait(std::chrono::minutes(1))
+                .value_or(-1),
+            1);
+  EXPECT_NE(slurp(open_controller).find("requires CURVE"), std::string::npos)
+      << slurp(open_controller);
   const auto s = alice.status();
   EXPECT_GT(s.commands_applied, 500u);
   EXPECT_GE(s.auth_refused, 1u);

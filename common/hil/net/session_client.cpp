@@ -14,7 +14,17 @@ SessionClient::SessionClient(zmq::context_t& ctx, std::string endpoint,
 
 void SessionClient::connect() {
   socket_ = makeSocket(ctx_, zmq::socket_type::dealer, sessionLimits(), security_);
+  handshake_ = HandshakeWatch(ctx_, socket_, security_.client.has_value());
   socket_.connect(endpoint_);
+}
+
+std::string SessionClient::timeoutText() {
+  std::string text = "no reply from the emulator at " + endpoint_ + " within " +
+                     std::to_string(timeout_.count()) + " ms";
+  if (const std::string why = handshake_.explain(); !why.empty()) return text + ": " + why;
+  return text + " (is hil-emulator running" +
+         (isLoopback(endpoint_) && !security_.client ? std::string("?)")
+                                                     : ", and does it allow your CURVE key?)");
 }
 
 v1::SessionReply SessionClient::call(v1::SessionRequest request) {
@@ -31,12 +41,9 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
         deadline - std::chrono::steady_clock::now());
     zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
     if (left.count() <= 0 || zmq::poll(&item, 1, left) == 0) {
+      const std::string text = timeoutText();
       connect();
-      throw SessionTimeout("no reply from the emulator at " + endpoint_ + " within " +
-                           std::to_string(timeout_.count()) + " ms (is hil-emulator running" +
-                           (isLoopback(endpoint_) && !security_.client
-                                ? std::string("?)")
-                                : ", and does it allow your CURVE key?)"));
+      throw SessionTimeout(text);
     }
     zmq::message_t msg;
     if (!socket_.recv(msg, zmq::recv_flags::dontwait)) continue;

@@ -7,6 +7,7 @@
 #include <string>
 #include <zmq.hpp>
 
+#include "hil/net/handshake_watch.h"
 #include "hil/net/socket_factory.h"
 #include "hil/session/session_types.h"
 #include "hil/v1/session.pb.h"
@@ -58,12 +59,15 @@ class SessionClient {
 
  private:
   void connect();
+  // Why no reply came: the handshake's failure if there was one, else the usual suspects.
+  std::string timeoutText();
 
   zmq::context_t& ctx_;
   std::string endpoint_;
   std::chrono::milliseconds timeout_;
   Security security_;
   zmq::socket_t socket_;
+  HandshakeWatch handshake_;  // after socket_: closed before it
   uint64_t next_id_ = 1;
 };
 

@@ -8,7 +8,8 @@ namespace hil::ctl {
 
 DriveClient::DriveClient(zmq::context_t& ctx, const std::string& endpoint,
                          const net::Security& security)
-    : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)) {
+    : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)),
+      handshake_watch_(ctx, socket_, security.client.has_value()) {
   socket_.connect(endpoint);
 }
 
@@ -19,10 +20,23 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
   if (!socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait)) {
     throw std::runtime_error("drive endpoint does not accept messages");
   }
+  // From the Hello on, the drive interface may have granted the lease: every way out but
+  // the handshake ends it (a Goodbye from a controller without the lease is ignored).
+  try {
+    return awaitHandshake(timeout);
+  } catch (...) {
+    goodbye();
+    throw;
+  }
+}
+
+HandshakeInfo DriveClient::awaitHandshake(std::chrono::milliseconds timeout) {
   zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
   if (zmq::poll(&item, 1, timeout) == 0) {
+    const std::string why = handshake_watch_.explain();
     throw std::runtime_error("no handshake from the drive endpoint within " +
-                             std::to_string(timeout.count()) + " ms");
+                             std::to_string(timeout.count()) + " ms" +
+                             (why.empty() ? std::string() : ": " + why));
   }
   if (!socket_.recv(msg_, zmq::recv_flags::none)) throw std::runtime_error("drive receive failed");
   WireError error;

@@ -6,6 +6,7 @@
 #include <zmq.hpp>
 
 #include "hil/ctl/drive/drive_link.h"
+#include "hil/net/handshake_watch.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 
@@ -25,9 +26,11 @@ class DriveClient : public DriveLink {
 
  private:
   ReceiveStatus decode(DriveFeedbackFrame& feedback, WireError& error);
+  HandshakeInfo awaitHandshake(std::chrono::milliseconds timeout);
 
   DriveCodec codec_;
   zmq::socket_t socket_;
+  net::HandshakeWatch handshake_watch_;  // why a handshake never came (CURVE)
   zmq::message_t msg_;
   std::chrono::milliseconds receive_timeout_{-1};
   uint64_t skipped_ = 0;
