@@ -26,6 +26,7 @@ add_library(hil_controller_core STATIC
   hil/ctl/run/cycle_log.cpp
   hil/ctl/run/control_cycle.cpp
   hil/ctl/run/run_summary.cpp
+  hil/ctl/run/stop_signal.cpp
   hil/ctl/run/controller_run.cpp)
 target_include_directories(hil_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_controller_core PUBLIC hil_common PRIVATE hil_warnings)

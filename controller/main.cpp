@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "hil/ctl/run/controller_run.h"
+#include "hil/ctl/run/stop_signal.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-controller: runs a program on a robot arm through its drive interface"};
@@ -16,7 +17,8 @@ int main(int argc, char** argv) {
   app.add_option("-p,--program", opt.program_path, "program YAML (segments)")->required();
   app.add_option("--log", opt.log_csv, "write a per-cycle CSV log here");
   app.add_option("--summary", opt.summary_json, "write a JSON summary (tagged windows) here");
-  app.add_option("--name", opt.name, "name shown to the drive interface")->capture_default_str();
+  app.add_option("--name", opt.name,
+                 "name shown to the drive interface (default: hil-controller@HOST:PID)");
   app.add_option("--dpf-tau", opt.dpf_tau_s,
                  "override the DPF time constant (s) of a dob-dpf config")
       ->check(CLI::Range(1e-4, 1e3));
@@ -30,10 +32,25 @@ int main(int argc, char** argv) {
   app.add_flag("--fault-reset", opt.fault_reset,
                "clear faults the drive interface has latched (watchdog, drive fault, a released "
                "e-stop) before starting; without it a latched fault stops the run");
+  app.footer(
+      "Exit codes:\n"
+      "  0    the program ran to its end\n"
+      "  1    stopped (fault word, lost feedback, supervisor limit) or refused (config,\n"
+      "       program, handshake): drives disabled, Goodbye sent, the reason on stderr\n"
+      "  130  SIGINT, 143 SIGTERM: drives disabled, Goodbye sent, log and summary written\n"
+      "  other  a bad command line (CLI11's codes)");
   CLI11_PARSE(app, argc, argv);
+  hil::ctl::installStopSignals();
   try {
     return hil::ctl::runController(opt);
   } catch (const std::exception& e) {
+    if (const int sig = hil::ctl::stopSignal(); sig != 0) {
+      std::fprintf(stderr,
+                   "hil-controller: stopped by signal %d before the program ran: drives "
+                   "disabled, lease released; exit %d\n",
+                   sig, hil::ctl::stopExitCode(sig));
+      return hil::ctl::stopExitCode(sig);
+    }
     std::fprintf(stderr, "hil-controller: %s\n", e.what());
     return 1;
   }

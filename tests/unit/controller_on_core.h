@@ -18,7 +18,9 @@ namespace hil::test {
 class ControllerOnCore {
  public:
   // `controller_config` is a path; the core must have been reset. Holds for `cycles`.
-  ControllerOnCore(emu::EmulatorCore& core, const std::string& controller_config, size_t cycles)
+  // `log_csv` non-empty: the log is streamed there, as hil-controller --log does.
+  ControllerOnCore(emu::EmulatorCore& core, const std::string& controller_config, size_t cycles,
+                   const std::string& log_csv = {})
       : cfg_(ctl::loadControllerConfig(controller_config)),
         model_(cfg_.robot, cfg_.gravity),
         kinematics_(cfg_.kinematics(model_)),
@@ -36,7 +38,7 @@ class ControllerOnCore {
     law_->prepare(plan_);
     law_->reset(m0);
     supervisor_.start(m0);
-    log_ = std::make_unique<ctl::CycleLog>(hs_, plan_.samples.size(), law_->signals());
+    log_ = std::make_unique<ctl::CycleLog>(hs_, plan_.samples.size(), law_->signals(), log_csv);
     s_.command.joint_count = core.dof();
     s_.command.enable = true;
     s_.torque_applied = ctl::JointVector::Zero(core.dof());
@@ -47,7 +49,7 @@ class ControllerOnCore {
   void runCycle() { ctl::runCycle(*parts_, plan_.samples[k_], k_, s_), ++k_; }
   const ctl::ControlLaw& law() const { return *law_; }
   const ctl::RigidBodyModel& model() const { return model_; }
-  const ctl::CycleLog& log() const { return *log_; }
+  ctl::CycleLog& log() { return *log_; }
   const ctl::CycleState& state() const { return s_; }
 
  private:

@@ -4,8 +4,12 @@
 // law. operator new and malloc are counted.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <new>
 
 #include "controller_on_core.h"
@@ -140,7 +144,10 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   core.setPayload(2.2);
   core.reset({});
   armFaults(core);
-  test::ControllerOnCore run(core, src + controller_config, 2050);
+  // The log streamed as hil-controller --log streams it: rows formatted in the cycle,
+  // written once per emulated second (2000 cycles: at least two writes at 1 ms).
+  const std::string csv = "/tmp/hil-test-" + std::to_string(getpid()) + "-no-allocation.csv";
+  test::ControllerOnCore run(core, src + controller_config, 2050, csv);
   for (size_t k = 0; k < 50; ++k) run.runCycle();  // warm-up
   g_allocations = 0;
   g_mallocs = 0;
@@ -153,6 +160,12 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   EXPECT_EQ(g_mallocs.load(), 0) << controller_config << ": malloc in 2000 cycles";
   EXPECT_TRUE(core.drivesEnabled());
   EXPECT_EQ(run.log().size(), 2050u);
+  run.log().finish();
+  std::ifstream in(csv);
+  size_t lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  EXPECT_EQ(lines, 2051u) << csv << ": a header and a row per cycle";
+  std::remove(csv.c_str());
 }
 
 TEST(NoAllocation, TheDffPapersLawsOnTheRv2ajAllocateNothing) {

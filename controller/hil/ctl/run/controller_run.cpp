@@ -1,6 +1,10 @@
 #include "hil/ctl/run/controller_run.h"
 
+#include <unistd.h>
+
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 #include <zmq.hpp>
@@ -10,6 +14,7 @@
 #include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/ctl/run/run_summary.h"
+#include "hil/ctl/run/stop_signal.h"
 #include "hil/net/curve_keys.h"
 
 namespace hil::ctl {
@@ -28,6 +33,7 @@ class DriveGuard {
     }
   }
   void release() {
+    if (released_) return;
     sendDisabled(link_, hs_, state_);
     goodbye();
   }
@@ -74,21 +80,72 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
 
 }  // namespace
 
+std::string defaultControllerName() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "unknown-host");
+  return "hil-controller@" + std::string(host) + ":" + std::to_string(getpid());
+}
+
 int runController(const RunOptions& opt) {
   LawOverrides overrides;
   overrides.dpf_tau_s = opt.dpf_tau_s;
   overrides.tracker_calibration = opt.tracker_calibration;
   const ControllerConfig cfg = loadControllerConfig(opt.config_path, overrides);
   const PathProgram program = loadProgram(opt.program_path);
+  preflightProgram(program, cfg.robot);  // before the Hello: a refusal holds no lease
   zmq::context_t ctx(1);
   DriveClient link(ctx, opt.drive_endpoint, net::curveClient(opt.curve_key, opt.server_key));
   const auto timeout =
       std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
-  const HandshakeInfo hs = link.connect(opt.name, timeout);
+  const HandshakeInfo hs =
+      link.connect(opt.name.empty() ? defaultControllerName() : opt.name, timeout);
   return runConnected({cfg, program, opt, link}, hs, timeout);
 }
 
 namespace {
+
+// The program's cycles, the log streamed as they go. Returns false when a stop signal
+// came before the last one.
+bool runCycles(const CycleParts& parts, const Plan& plan, CycleState& s) {
+  for (size_t k = 0; k < plan.samples.size(); ++k) {
+    if (stopSignal() != 0) return false;
+    runCycle(parts, plan.samples[k], k, s);
+  }
+  return true;
+}
+
+// After a stop or a failure in the cycles: drives off first, then the reason and the
+// last states, the log so far. Returns normally only when a stop signal was the cause
+// (a wait it interrupted fails with EINTR): the run then ends as a complete one does.
+void stopCycles(const std::exception& e, DriveGuard& guard, CycleLog& log, const CycleState& s,
+                const HandshakeInfo& hs) {
+  guard.release();  // drives off before anything else
+  if (stopSignal() != 0) return;
+  std::fprintf(stderr, "hil-controller: drives disabled: %s\n%s", e.what(),
+               lastStates(s.feedback, s.command, hs).c_str());
+  log.finish();  // nothing recorded is lost
+  throw;
+}
+
+void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures, bool complete) {
+  if (!complete) {
+    const int sig = stopSignal();
+    std::fprintf(stderr,
+                 "hil-controller: stopped by %s after %zu of %zu cycles: drives disabled, lease "
+                 "released%s%s; exit %d\n",
+                 sig == SIGINT    ? "SIGINT"
+                 : sig == SIGTERM ? "SIGTERM"
+                                  : "a signal",
+                 log.size(), plan.samples.size(), log.path().empty() ? "" : ", log ",
+                 log.path().c_str(), stopExitCode(sig));
+    return;
+  }
+  std::fprintf(stderr,
+               "hil-controller: %zu cycles, %llu saturated, feedback lag %.2f periods mean, %llu "
+               "max\n",
+               log.size(), static_cast<unsigned long long>(figures.saturated), figures.lag.mean(),
+               static_cast<unsigned long long>(figures.lag.max));
+}
 
 int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::milliseconds timeout) {
   const int n = static_cast<int>(r.cfg.robot.dof());
@@ -114,36 +171,33 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
   supervisor.start(m0);
   const DriveScaling scaling(hs);
-  CycleLog log(hs, plan.samples.size(), law->signals());
+  CycleLog log(hs, plan.samples.size(), law->signals(), r.opt.log_csv);
   s.command.joint_count = n;
   s.command.enable = true;
   s.torque_applied = JointVector::Zero(n);
   const CycleParts parts{r.link, *law, supervisor, scaling, log, hs, timeout};
+  bool complete = false;
   try {
-    for (size_t k = 0; k < plan.samples.size(); ++k) runCycle(parts, plan.samples[k], k, s);
+    complete = runCycles(parts, plan, s);
   } catch (const std::exception& e) {
-    guard.release();  // drives off before anything else
-    std::fprintf(stderr, "hil-controller: drives disabled: %s\n%s", e.what(),
-                 lastStates(s.feedback, s.command, hs).c_str());
-    if (!r.opt.log_csv.empty()) log.write(r.opt.log_csv);  // nothing recorded is lost
-    throw;
+    stopCycles(e, guard, log, s, hs);
   } catch (...) {
     guard.release();  // whatever it was: drives off first
     throw;
   }
-  sendDisabled(r.link, hs, s);
-  WireError ignored;
-  (void)r.link.receive(s.feedback, ignored, timeout);
-  guard.goodbye();
-  if (!r.opt.log_csv.empty()) log.write(r.opt.log_csv);
+  if (complete) {
+    sendDisabled(r.link, hs, s);
+    WireError ignored;
+    (void)r.link.receive(s.feedback, ignored, timeout);
+    guard.goodbye();
+  } else {
+    guard.release();  // a stop signal: drives off and Goodbye, as at a normal end
+  }
+  log.finish();
   const RunFigures figures{s.saturated, law->report(), supervisor.lag()};
   if (!r.opt.summary_json.empty()) writeSummary(r.opt.summary_json, plan, r.program, log, figures);
-  std::fprintf(stderr,
-               "hil-controller: %zu cycles, %llu saturated, feedback lag %.2f periods mean, %llu "
-               "max\n",
-               log.size(), static_cast<unsigned long long>(s.saturated), figures.lag.mean(),
-               static_cast<unsigned long long>(figures.lag.max));
-  return 0;
+  printEnd(log, plan, figures, complete);
+  return complete ? 0 : stopExitCode(stopSignal());
 }
 
 }  // namespace

@@ -1,20 +1,102 @@
 #include "hil/ctl/run/cycle_log.h"
 
-#include <fstream>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
 #include "hil/log/controller_log_columns.h"
 
 namespace hil::ctl {
+namespace {
 
-CycleLog::CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law)
-    : drive_(drive), law_(law), joints_(static_cast<int>(drive.joints.size())) {
+constexpr int64_t kFlushInterval_ns = 1'000'000'000;
+constexpr size_t kFieldBytesMax = 32;  // ',' and an int64 or a double at 12 digits
+constexpr size_t kRowsPerFlushMax = 20'000;
+
+// write(2) until done; EINTR (a stop signal) is not an error. Returns 0 or the errno.
+int writeAll(int fd, const char* data, size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    data += n;
+    size -= static_cast<size_t>(n);
+  }
+  return 0;
+}
+
+// Appends ",value" (no ',' when `first`); the same text as an ostream at precision 12.
+template <typename T>
+char* field(char* out, char* end, T value, bool first = false) {
+  if (!first) *out++ = ',';
+  if constexpr (std::is_floating_point_v<T>) {
+    return std::to_chars(out, end, value, std::chars_format::general, 12).ptr;
+  } else {
+    return std::to_chars(out, end, value).ptr;
+  }
+}
+
+}  // namespace
+
+CycleLog::CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law,
+                   const std::string& csv_path)
+    : drive_(drive), law_(law), joints_(static_cast<int>(drive.joints.size())), path_(csv_path) {
   if (law_ != nullptr && law_->names.size() > static_cast<size_t>(kMaxLawSignals)) {
     throw std::invalid_argument("a law logs at most " + std::to_string(kMaxLawSignals) +
                                 " signals");
   }
   rows_.reserve(capacity);
+  if (path_.empty()) return;
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(errno));
+  size_t fields = 3 + 4 * static_cast<size_t>(joints_) + 3;
+  for (const SensorInfo& s : drive_.sensors) fields += 2 + s.channels.size();
+  fields += law_ == nullptr ? 0 : law_->names.size();
+  row_bytes_max_ = fields * kFieldBytesMax + 1;
+  const int64_t period_ns = std::max<int64_t>(1, drive_.control_period_ns);
+  const auto rows_per_flush =
+      std::min<size_t>(kRowsPerFlushMax, static_cast<size_t>(kFlushInterval_ns / period_ns) + 1);
+  buffer_.resize(row_bytes_max_ * rows_per_flush);
+  writeHeader();
+}
+
+CycleLog::~CycleLog() {
+  try {
+    finish();
+  } catch (...) {  // a destructor reports nothing; finish() on the normal way out does
+  }
+}
+
+void CycleLog::writeHeader() {
+  std::string h;
+  const char* sep = "";
+  for (const char* c : log::kCycleColumns) h.append(std::exchange(sep, ",")).append(c);
+  const bool digital = drive_.command_interface == CommandInterface::kDigitalTorque;
+  for (const char* q : {log::kJointReferenceAndMeasured[0], log::kJointReferenceAndMeasured[1],
+                        log::commandQuantity(digital), log::kJointTorque}) {
+    for (int i = 0; i < joints_; ++i) h.append(",").append(log::jointColumn(q, i));
+  }
+  for (const char* c : log::kCartesianColumns) h.append(",").append(c);
+  for (const SensorInfo& s : drive_.sensors) {
+    h.append(",").append(log::sensorColumn(s.name, "valid"));
+    h.append(",").append(log::sensorColumn(s.name, "time_ns"));
+    for (const std::string& ch : s.channels) h.append(",").append(log::sensorColumn(s.name, ch));
+  }
+  const size_t signals = law_ == nullptr ? 0 : law_->names.size();
+  for (size_t k = 0; k < signals; ++k) h.append(",").append(log::lawColumn(law_->names[k]));
+  h.push_back('\n');
+  write_errno_ = writeAll(fd_, h.data(), h.size());
+  if (write_errno_ != 0) {
+    throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(write_errno_));
+  }
 }
 
 void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
@@ -34,42 +116,54 @@ void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
   row.cartesian_ref = {ref.cartesian.x(), ref.cartesian.y(), ref.cartesian.z()};
   row.sensors = fb.sensors;
   if (law_ != nullptr) row.law = law_->values;
+  if (fd_ < 0) return;
+  if (buffer_.size() - used_ < row_bytes_max_) flush();
+  formatRow(row);
+  if (row.time_ns - flushed_at_ns_ >= kFlushInterval_ns) {
+    flush();
+    flushed_at_ns_ = row.time_ns;
+  }
 }
 
-void CycleLog::write(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write log " + path);
-  const char* sep = "";
-  for (const char* c : log::kCycleColumns) out << std::exchange(sep, ",") << c;
-  const bool digital = drive_.command_interface == CommandInterface::kDigitalTorque;
-  for (const char* q : {log::kJointReferenceAndMeasured[0], log::kJointReferenceAndMeasured[1],
-                        log::commandQuantity(digital), log::kJointTorque}) {
-    for (int i = 0; i < joints_; ++i) out << ',' << log::jointColumn(q, i);
+void CycleLog::formatRow(const CycleRow& r) {
+  char* out = buffer_.data() + used_;
+  char* const end = buffer_.data() + buffer_.size();
+  out = field(out, end, r.time_ns, true);
+  out = field(out, end, r.sequence);
+  out = field(out, end, r.segment);
+  for (const auto* a : {&r.q_ref, &r.q_motor, &r.command, &r.torque}) {
+    for (int i = 0; i < joints_; ++i) out = field(out, end, (*a)[static_cast<size_t>(i)]);
   }
-  for (const char* c : log::kCartesianColumns) out << ',' << c;
-  for (const SensorInfo& s : drive_.sensors) {
-    out << ',' << log::sensorColumn(s.name, "valid") << ',' << log::sensorColumn(s.name, "time_ns");
-    for (const std::string& ch : s.channels) out << ',' << log::sensorColumn(s.name, ch);
+  for (const double c : r.cartesian_ref) out = field(out, end, c);
+  for (size_t k = 0; k < drive_.sensors.size(); ++k) {
+    const SensorSample& s = r.sensors[k];
+    out = field(out, end, s.valid ? 1 : 0);
+    out = field(out, end, s.sample_time_ns);
+    for (size_t v = 0; v < drive_.sensors[k].channels.size(); ++v) {
+      out = field(out, end, s.values[v]);
+    }
   }
   const size_t signals = law_ == nullptr ? 0 : law_->names.size();
-  for (size_t k = 0; k < signals; ++k) out << ',' << log::lawColumn(law_->names[k]);
-  out << '\n';
-  out.precision(12);
-  for (const CycleRow& r : rows_) {
-    out << r.time_ns << ',' << r.sequence << ',' << r.segment;
-    for (const auto* a : {&r.q_ref, &r.q_motor, &r.command, &r.torque}) {
-      for (int i = 0; i < joints_; ++i) out << ',' << (*a)[static_cast<size_t>(i)];
-    }
-    out << ',' << r.cartesian_ref[0] << ',' << r.cartesian_ref[1] << ',' << r.cartesian_ref[2];
-    for (size_t k = 0; k < drive_.sensors.size(); ++k) {
-      const SensorSample& s = r.sensors[k];
-      out << ',' << (s.valid ? 1 : 0) << ',' << s.sample_time_ns;
-      for (size_t v = 0; v < drive_.sensors[k].channels.size(); ++v) out << ',' << s.values[v];
-    }
-    for (size_t k = 0; k < signals; ++k) out << ',' << r.law[k];
-    out << '\n';
+  for (size_t k = 0; k < signals; ++k) out = field(out, end, r.law[k]);
+  *out++ = '\n';
+  used_ = static_cast<size_t>(out - buffer_.data());
+}
+
+void CycleLog::flush() {
+  if (fd_ < 0 || used_ == 0) return;
+  const int e = writeAll(fd_, buffer_.data(), used_);
+  if (write_errno_ == 0) write_errno_ = e;
+  used_ = 0;
+}
+
+void CycleLog::finish() {
+  if (fd_ < 0) return;
+  flush();
+  if (::close(fd_) != 0 && write_errno_ == 0) write_errno_ = errno;
+  fd_ = -1;
+  if (write_errno_ != 0) {
+    throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(write_errno_));
   }
-  if (!out) throw std::runtime_error("cannot write log " + path);
 }
 
 }  // namespace hil::ctl

@@ -1,7 +1,9 @@
 #pragma once
 // Everything a run measured and commanded, one row per cycle, kept in memory (room for
 // every planned cycle is made before the drives enable, so the cycle does not allocate)
-// and written as CSV (hil/log/controller_log_columns.h) at the end, also after a stop.
+// and streamed as CSV (hil/log/controller_log_columns.h) while the run goes on: each row
+// is formatted into a fixed buffer as it is added, and the buffer goes to the file once
+// per emulated second (or when full), so a crash loses at most the last second.
 #include <array>
 #include <string>
 #include <vector>
@@ -26,20 +28,39 @@ struct CycleRow {
 
 class CycleLog {
  public:
-  // `law`: the law's signals (null: it has none), read at every add.
-  CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law = nullptr);
+  // `law`: the law's signals (null: it has none), read at every add. `csv_path`
+  // non-empty: the CSV is created now (header written; throws std::runtime_error naming
+  // the file if it cannot be) and streamed.
+  CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law = nullptr,
+           const std::string& csv_path = {});
+  ~CycleLog();  // what is buffered goes to the file
+  CycleLog(const CycleLog&) = delete;
+  CycleLog& operator=(const CycleLog&) = delete;
   void add(const DriveFeedbackFrame& fb, const ReferenceSample& ref, const JointVector& q_motor,
            const DriveCommandFrame& cmd, const JointVector& torque);
   size_t size() const { return rows_.size(); }
   const CycleRow& operator[](size_t k) const { return rows_[k]; }
-  // Throws std::runtime_error if the file cannot be written.
-  void write(const std::string& path) const;
+  // Writes what is buffered and closes the file; throws std::runtime_error naming it if
+  // any write failed (the cycle itself never throws for the log). Idempotent.
+  void finish();
+  const std::string& path() const { return path_; }
 
  private:
+  void writeHeader();
+  void formatRow(const CycleRow& row);
+  void flush();
+
   const HandshakeInfo& drive_;
   const LawSignals* law_;
   int joints_;
   std::vector<CycleRow> rows_;
+  std::string path_;
+  int fd_ = -1;
+  int write_errno_ = 0;        // the first failed write's errno, 0: none
+  std::vector<char> buffer_;   // fixed size: formatted rows not yet written
+  size_t used_ = 0;            // bytes of buffer_ in use
+  size_t row_bytes_max_ = 0;   // the longest row formatting can give
+  int64_t flushed_at_ns_ = 0;  // emulated time of the last flush
 };
 
 }  // namespace hil::ctl

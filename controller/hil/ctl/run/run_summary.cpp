@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 namespace hil::ctl {
 namespace {
@@ -29,14 +30,16 @@ void writeSummary(const std::string& path, const Plan& plan, const PathProgram& 
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write summary " + path);
   out.precision(12);
-  out << "{\"cycles\":" << log.size() << ",\"saturated_cycles\":" << f.saturated;
+  out << "{\"cycles\":" << log.size() << ",\"planned_cycles\":" << plan.samples.size()
+      << ",\"saturated_cycles\":" << f.saturated;
   for (const auto& [name, value] : f.law) out << ",\"" << name << "\":" << value;
   out << ",\"feedback_lag_periods\":{\"mean\":" << f.lag.mean() << ",\"max\":" << f.lag.max
       << "},\"windows\":[";
-  for (size_t w = 0; w < plan.windows.size(); ++w) {
-    const PlannedWindow& win = plan.windows[w];
+  const char* sep = "";
+  for (const PlannedWindow& win : plan.windows) {
+    if (win.last_sample >= log.size()) break;  // a stopped run: the windows it completed
     const Segment& s = program.segments[static_cast<size_t>(win.segment)];
-    out << (w ? "," : "") << "{\"tag\":\"" << win.tag << "\",\"segment\":" << win.segment
+    out << std::exchange(sep, ",") << "{\"tag\":\"" << win.tag << "\",\"segment\":" << win.segment
         << ",\"t_start_ns\":" << log[win.first_sample].time_ns
         << ",\"t_end_ns\":" << log[win.last_sample].time_ns << ",\"type\":\"" << typeName(s.type)
         << "\",\"center_m\":[" << s.center.x() << ',' << s.center.y() << ',' << s.center.z()

@@ -1,7 +1,8 @@
 #pragma once
 // The run's summary (JSON): cycles, saturation, the law's own figures, how far the
 // feedback trailed, and the time windows of the program's tagged segments (what the
-// experiments evaluate).
+// experiments evaluate). A stopped run has fewer cycles than planned and only the
+// windows it completed.
 #include <string>
 
 #include "hil/ctl/control/control_law.h"

@@ -1,6 +1,7 @@
 #include "hil/ctl/trajectory/path_program.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 
 #include <cmath>
@@ -223,6 +224,52 @@ Plan planProgram(const PathProgram& program, const InverseKinematics& ik,
     plan.windows.push_back({s.tag, static_cast<int>(i), first + lag, end - 1});
   }
   return plan;
+}
+
+namespace {
+
+std::string millimetres(const Eigen::Vector3d& p_m) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.1f, %.1f, %.1f) mm", p_m.x() * 1e3, p_m.y() * 1e3,
+                p_m.z() * 1e3);
+  return text;
+}
+
+}  // namespace
+
+void preflightProgram(const PathProgram& program, const RobotDescription& robot) {
+  if (robot.joints.empty()) return;
+  // The first joint's rotation does not move its own origin; every later offset and the
+  // flange's turn with the joints before them, so the flange stays within their sum.
+  const Eigen::Vector3d shoulder = robot.joints.front().origin.translation();
+  double reach_m = robot.flange.translation().norm();
+  for (size_t j = 1; j < robot.joints.size(); ++j)
+    reach_m += robot.joints[j].origin.translation().norm();
+  for (size_t i = 0; i < program.segments.size(); ++i) {
+    const Segment& s = program.segments[i];
+    Eigen::Vector3d point;
+    double distance_m = 0.0;
+    if (s.type == Segment::Type::kLinear || s.type == Segment::Type::kQuintic) {
+      point = s.to;
+      distance_m = (s.to - shoulder).norm();
+    } else if (s.type == Segment::Type::kCircle) {
+      point = s.center;
+      distance_m = (s.center - shoulder).norm() + s.radius;
+    } else {
+      continue;
+    }
+    if (distance_m <= reach_m + 1e-9) continue;
+    char figures[160];
+    std::snprintf(figures, sizeof figures,
+                  " lies %.3f m from the first joint of %s, which reaches %.3f m at most",
+                  distance_m, robot.name.c_str(), reach_m);
+    throw std::runtime_error(where(i) + ": " +
+                             (s.type == Segment::Type::kCircle
+                                  ? "the circle about " + millimetres(point) + " of radius " +
+                                        std::to_string(s.radius * 1e3) + " mm"
+                                  : "target " + millimetres(point)) +
+                             figures + " (pre-flight: the drive interface was not contacted)");
+  }
 }
 
 }  // namespace hil::ctl

@@ -10,6 +10,7 @@
 
 #include "hil/ctl/kinematics/inverse_kinematics.h"
 #include "hil/ctl/model/joint_vector.h"
+#include "hil/robot/robot_description.h"
 
 namespace hil::ctl {
 
@@ -67,5 +68,13 @@ struct Plan {
 // a target is out of reach or a circle does not start on its circle.
 Plan planProgram(const PathProgram& program, const InverseKinematics& kinematics,
                  const JointVector& q_start, int profiler_samples, double period_s);
+
+// The pre-flight, before the drive interface is contacted (it needs no joint angles):
+// every absolute target (a linear or quintic move's end, a circle's farthest point) must
+// lie within the arm's reach, the distance from its first joint that the links span when
+// stretched out. Throws std::runtime_error naming the segment, the point (mm), its
+// distance and the reach (m). Passing it is necessary, not sufficient: planProgram
+// checks every sample after the handshake.
+void preflightProgram(const PathProgram& program, const RobotDescription& robot);
 
 }  // namespace hil::ctl
