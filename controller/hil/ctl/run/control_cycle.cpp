@@ -27,8 +27,8 @@ void clearLatchedFaults(DriveLink& link, const HandshakeInfo& hs, bool reset, Cy
   if (hs.fault_word == 0) return;
   if (!reset) {
     throw std::runtime_error(
-        "the drive interface has latched faults: " + faultWordText(hs.fault_word) +
-        "; once their cause is gone, run again with --fault-reset");
+        "the drive interface has latched faults: " + faultWordText(hs.fault_word) + "; " +
+        howToClear(hs.fault_word) + " (run again with --fault-reset)");
   }
   DriveCommandFrame c;
   c.joint_count = static_cast<int>(hs.joints.size());
@@ -39,8 +39,11 @@ void clearLatchedFaults(DriveLink& link, const HandshakeInfo& hs, bool reset, Cy
     receiveOrThrow(link, s.feedback, timeout, s.sequence);
   }
   if (s.feedback.fault_word != 0) {
-    throw std::runtime_error("fault reset refused: " + faultWordText(s.feedback.fault_word) +
-                             " is still latched (its cause persists)");
+    throw std::runtime_error(
+        "fault reset refused: " + faultWordText(s.feedback.fault_word) +
+        " is still latched (its cause persists; " +
+        (s.feedback.fault_word & fault_bit::kEstop ? "an e-stop stays until released: " : "") +
+        "`hilctl reset` starts the testbed anew without latches)");
   }
   std::fprintf(stderr, "hil-controller: latched %s cleared by a fault reset\n",
                faultWordText(hs.fault_word).c_str());

@@ -49,5 +49,7 @@ class Supervisor {
 
 // "fault word 2 (drive fault)"
 std::string faultWordText(uint32_t word);
+// The command that clears a latched fault word, and when it may.
+std::string howToClear(uint32_t word);
 
 }  // namespace hil::ctl
