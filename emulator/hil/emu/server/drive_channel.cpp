@@ -1,5 +1,7 @@
 #include "hil/emu/server/drive_channel.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <cstring>
 
 #include "hil/net/router_peer.h"
@@ -27,6 +29,17 @@ bool DriveChannel::isLeaseHolder(const zmq::message_t& id) const {
 void DriveChannel::dropLease() {
   lease_size_ = 0;
   lease_name_.clear();
+}
+
+std::string DriveChannel::leaseHeldText(std::chrono::steady_clock::time_point now) const {
+  const double idle_s = std::chrono::duration<double>(now - lease_seen_).count();
+  const double left_s = std::max(0.0, std::chrono::duration<double>(kLeaseIdle).count() - idle_s);
+  char when[160];
+  std::snprintf(when, sizeof when,
+                "; it frees at that controller's Goodbye, or after %.1f s without its commands "
+                "(in %.2f s if it stays silent)",
+                std::chrono::duration<double>(kLeaseIdle).count(), left_s);
+  return "the drive channel is leased to controller '" + lease_name_ + "'" + when;
 }
 
 void DriveChannel::reply(const zmq::message_t& id, std::span<const uint8_t> bytes,
@@ -91,10 +104,7 @@ void DriveChannel::handleHello(const zmq::message_t& id, bool req_envelope) {
                       req_envelope);
   }
   if (lease_size_ > 0 && !isLeaseHolder(id) && now - lease_seen_ < kLeaseIdle) {
-    return replyError(
-        id,
-        {ErrorCode::kLeaseHeld, "the drive channel is leased to controller '" + lease_name_ + "'"},
-        req_envelope);
+    return replyError(id, {ErrorCode::kLeaseHeld, leaseHeldText(now)}, req_envelope);
   }
   if (id.size() > lease_id_.size()) {
     return replyError(id, {ErrorCode::kInvalidArgument, "peer identity too long"}, req_envelope);
@@ -114,12 +124,11 @@ void DriveChannel::handleHello(const zmq::message_t& id, bool req_envelope) {
 void DriveChannel::handleCommand(const zmq::message_t& id, const zmq::message_t& body,
                                  bool req_envelope) {
   if (!isLeaseHolder(id)) {
-    return replyError(
-        id,
-        {lease_size_ > 0 ? ErrorCode::kLeaseHeld : ErrorCode::kNotConnected,
-         lease_size_ > 0 ? "the drive channel is leased to controller '" + lease_name_ + "'"
-                         : "send a Hello before drive commands"},
-        req_envelope);
+    return replyError(id,
+                      {lease_size_ > 0 ? ErrorCode::kLeaseHeld : ErrorCode::kNotConnected,
+                       lease_size_ > 0 ? leaseHeldText(std::chrono::steady_clock::now())
+                                       : "send a Hello before drive commands"},
+                      req_envelope);
   }
   lease_seen_ = std::chrono::steady_clock::now();
   if (!core_.validate(command_, error_)) {

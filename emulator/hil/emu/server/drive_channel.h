@@ -43,6 +43,8 @@ class DriveChannel {
   void replyError(const zmq::message_t& id, const WireError& e, bool req_envelope);
   bool isLeaseHolder(const zmq::message_t& id) const;
   void dropLease();
+  // A lease-held refusal: who holds it and when it frees.
+  std::string leaseHeldText(std::chrono::steady_clock::time_point now) const;
   void endLeaseIfTripped();
   bool endLeaseIfRestarted(const zmq::message_t& id, bool req_envelope);
 
