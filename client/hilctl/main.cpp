@@ -4,7 +4,29 @@
 #include <cstdio>
 
 #include "hil/net/session_client.h"
+#include "hil/util/child_process.h"
 #include "hilctl/session_verbs.h"
+
+namespace {
+
+// One line for a failure, the exit code: 1, or 128 + the stop signal that caused it.
+int failed(const std::exception& e) {
+  if (const int sig = hil::stopSignal(); sig != 0) {
+    std::fprintf(stderr,
+                 "hilctl: stopped by signal %d; the daemons and controllers it started have "
+                 "ended (%s)\n",
+                 sig, e.what());
+    return 128 + sig;
+  }
+  if (const auto* refused = dynamic_cast<const hil::net::SessionRefused*>(&e)) {
+    std::fprintf(stderr, "hilctl: refused (%s): %s\n", hil::toString(refused->code()), e.what());
+  } else {
+    std::fprintf(stderr, "hilctl: %s\n", e.what());
+  }
+  return 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using hil::client::GlobalOptions;
@@ -29,18 +51,19 @@ int main(int argc, char** argv) {
     v->options(*sub);
     commands.emplace_back(sub, v.get());
   }
+  app.footer(
+      "Exit codes: 0 done; 1 failed or refused (one line on stderr); 130 SIGINT, 143 SIGTERM "
+      "(passed on to the daemons and controllers hilctl started, which it waits for); "
+      "replay: 1 unless every frame is bit-identical");
   CLI11_PARSE(app, argc, argv);
   g.endpoint_given = emulator->count() > 0;
+  hil::forwardStopSignals();
   try {
     for (const auto& [sub, verb] : commands) {
       if (*sub) return verb->run(g);
     }
     return 2;
-  } catch (const hil::net::SessionRefused& e) {
-    std::fprintf(stderr, "hilctl: refused (%s): %s\n", hil::toString(e.code()), e.what());
-    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hilctl: %s\n", e.what());
-    return 1;
+    return failed(e);
   }
 }

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -12,10 +14,56 @@
 #include <thread>
 
 namespace hil {
+namespace {
+
+// The children to pass a stop signal on to: pids, 0 for a free slot. Fixed and lock-free
+// so that the handler may read it.
+constexpr size_t kTrackedChildren = 64;
+std::array<std::atomic<pid_t>, kTrackedChildren> g_children{};
+std::atomic<int> g_stop_signal{0};
+
+void track(pid_t pid) {
+  for (auto& slot : g_children) {
+    pid_t free_slot = 0;
+    if (slot.compare_exchange_strong(free_slot, pid)) return;
+  }  // more than kTrackedChildren at once: the rest are not forwarded to
+}
+
+void untrack(pid_t pid) {
+  for (auto& slot : g_children) {
+    pid_t mine = pid;
+    if (slot.compare_exchange_strong(mine, 0)) return;
+  }
+}
+
+void onStopSignal(int sig) {
+  g_stop_signal.store(sig);
+  for (auto& slot : g_children) {
+    const pid_t pid = slot.load();
+    if (pid > 0) kill(pid, sig);
+  }
+}
+
+}  // namespace
+
+void forwardStopSignals() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  for (const int sig : {SIGINT, SIGTERM}) sigaction(sig, &action, nullptr);
+}
+
+int stopSignal() {
+  return g_stop_signal.load();
+}
 
 ChildProcess ChildProcess::start(const std::vector<std::string>& argv,
                                  const std::string& log_path) {
   if (argv.empty()) throw std::runtime_error("no program to start");
+  if (const int sig = stopSignal(); sig != 0) {
+    throw std::runtime_error("not starting " + argv[0] + ": stopped by signal " +
+                             std::to_string(sig));
+  }
   if (access(argv[0].c_str(), X_OK) != 0) throw std::runtime_error("cannot execute " + argv[0]);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -34,6 +82,7 @@ ChildProcess ChildProcess::start(const std::vector<std::string>& argv,
     execv(args[0], args.data());
     _exit(127);
   }
+  track(pid);
   ChildProcess c;
   c.pid_ = pid;
   return c;
@@ -54,9 +103,13 @@ ChildProcess& ChildProcess::operator=(ChildProcess&& o) noexcept {
 }
 
 ChildProcess::~ChildProcess() {
+  // After a stop signal the child has it too: give it time to end on its own (a
+  // controller disables its drives, a daemon closes its recording) before SIGKILL.
+  if (pid_ > 0 && !exit_code_ && stopSignal() != 0) (void)wait(std::chrono::seconds(10));
   if (pid_ > 0 && !exit_code_) {
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);
+    untrack(pid_);
   }
 }
 
@@ -71,10 +124,12 @@ std::optional<int> ChildProcess::wait(std::chrono::milliseconds timeout) {
     int status = 0;
     const pid_t r = waitpid(pid_, &status, WNOHANG);
     if (r == pid_) {
+      untrack(pid_);
       exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       return exit_code_;
     }
     if (r < 0 && errno != EINTR) {
+      untrack(pid_);
       exit_code_ = -1;
       return exit_code_;
     }

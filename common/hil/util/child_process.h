@@ -18,7 +18,7 @@ class ChildProcess {
   ChildProcess() = default;
   ChildProcess(ChildProcess&& o) noexcept;
   ChildProcess& operator=(ChildProcess&& o) noexcept;
-  ~ChildProcess();  // SIGKILLs a process still running
+  ~ChildProcess();  // SIGKILLs a process still running (after a stop signal: 10 s on)
 
   bool running();
   // The exit code (128 + signal if killed), or nothing if still running after `timeout`.
@@ -32,6 +32,15 @@ class ChildProcess {
   pid_t pid_ = -1;
   std::optional<int> exit_code_;
 };
+
+// SIGINT and SIGTERM to this process are passed on to every child still running that
+// ChildProcess started (the handler only calls kill(2)); the caller then sees its
+// children end (a controller disables its drives first, a daemon removes its sockets),
+// stops as after a failure and asks stopSignal() for its own exit code. After a stop
+// signal ChildProcess::start refuses to start more.
+void forwardStopSignals();
+// The stop signal received (SIGINT, SIGTERM), 0 while none has been.
+int stopSignal();
 
 // Folder of the running executable (to find its sibling binaries).
 std::string executableDir();
