@@ -14,6 +14,7 @@ add_library(hil_common STATIC
   hil/net/endpoint_address.cpp
   hil/net/session_client.cpp
   hil/net/router_peer.cpp
+  hil/net/ipc_socket_files.cpp
   hil/net/handshake_watch.cpp
   hil/session/session_convert.cpp
   hil/robot/robot_description.cpp

@@ -10,6 +10,12 @@
 #include "hil/net/session_client.h"
 
 namespace {
+const char* const kExitCodes =
+    "Exit codes: 0 stopped by SIGTERM or SIGINT (a recording closed complete, its own socket "
+    "files removed); 2 refused at start (a config or key file, an endpoint off loopback "
+    "without CURVE, an endpoint in use: the message names it and its holder); 3 a daemon "
+    "already answers on the session endpoint";
+
 std::atomic<bool> g_stop{false};
 void onSignal(int) {
   g_stop.store(true);
@@ -62,6 +68,7 @@ int main(int argc, char** argv) {
   app.add_option("--allow", opt.allow_path,
                  "allow-list of client public keys (one per line); others are refused")
       ->check(CLI::ExistingFile);
+  app.footer(kExitCodes);
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGTERM, onSignal);

@@ -5,7 +5,6 @@
 #include <time.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 
 #include "hil/emu/server/daemon_stats.h"
@@ -16,6 +15,7 @@
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/net/curve_keys.h"
 #include "hil/net/endpoint_address.h"
+#include "hil/net/ipc_socket_files.h"
 #include "hil/net/socket_factory.h"
 
 namespace hil::emu {
@@ -46,13 +46,6 @@ void raisePriority() {
   }
 }
 
-// A stale socket file from a killed daemon would make bind fail; a live daemon on the
-// same path is detected by the session status probe in main before we get here.
-void removeStaleIpc(const std::string& endpoint) {
-  const std::string path = net::ipcPath(endpoint);
-  if (!path.empty()) std::filesystem::remove(path);
-}
-
 // What a scenario consists of while it is served: the core and the channels bound to it.
 struct Scenario {
   std::unique_ptr<EmulatorCore> core;
@@ -67,8 +60,6 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
   Scenario s;
   s.config_path = config_path;
   s.core = std::make_unique<EmulatorCore>(config);
-  removeStaleIpc(opt.drive_endpoint);
-  removeStaleIpc(opt.telemetry_endpoint);
   s.telemetry = std::make_unique<Telemetry>(ctx, opt.telemetry_endpoint, *s.core, config_path,
                                             config.watchdog_periods, opt.telemetry_batch, security);
   s.drive =
@@ -140,6 +131,8 @@ class Daemon {
     scenario_ = serveScenario(ctx_, config, opt.config_path, opt, security_);
     if (!opt.record_path.empty()) scenario_.telemetry->startRecording(opt.record_path);
     session_ = std::make_unique<SessionChannel>(ctx_, opt.session_endpoint, security_);
+    files_.bound(opt.session_endpoint);
+    noteScenarioFiles();
     service_ = std::make_unique<SessionService>(*scenario_.core, *scenario_.drive, stats_,
                                                 *scenario_.telemetry, session_->counters());
     service_->setScenarioLoader([this](const std::string& path) { loadScenario(path); });
@@ -175,6 +168,12 @@ class Daemon {
     return security;
   }
 
+  // The socket files the scenario's endpoints now have: the ones to remove at exit.
+  void noteScenarioFiles() {
+    files_.bound(opt_.drive_endpoint);
+    files_.bound(opt_.telemetry_endpoint);
+  }
+
   // Clients that fail the handshake before ZAP (no CURVE at all) are counted too.
   void watchScenario() {
     if (!zap_) return;
@@ -204,6 +203,7 @@ class Daemon {
     scenario_ = serveScenario(ctx_, next, path, opt_, security_);
     service_->rebind(*scenario_.core, *scenario_.drive, *scenario_.telemetry);
     watchScenario();
+    noteScenarioFiles();
     reloaded_ = true;
   }
 
@@ -248,9 +248,7 @@ class Daemon {
     session_.reset();  // its thread first: it may still hand a request to the loop
     scenario_.drive.reset();
     scenario_.telemetry.reset();
-    for (const auto* e : {&opt_.drive_endpoint, &opt_.session_endpoint, &opt_.telemetry_endpoint}) {
-      removeStaleIpc(*e);
-    }
+    files_.removeOwn();  // only the files this daemon created, if still there
     std::fprintf(stderr, "hil-emulator: stopped after %llu steps\n",
                  static_cast<unsigned long long>(steps));
     return 0;
@@ -265,13 +263,15 @@ class Daemon {
   Scenario scenario_;
   std::unique_ptr<SessionChannel> session_;
   std::unique_ptr<SessionService> service_;
+  net::IpcSocketFiles files_;
   bool reloaded_ = false;
 };
 
 }  // namespace
 
 int runDaemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop) {
-  removeStaleIpc(opt.session_endpoint);
+  // Every endpoint checked before any is bound: one in use is refused with its holder.
+  net::IpcSocketFiles::claim({opt.drive_endpoint, opt.session_endpoint, opt.telemetry_endpoint});
   Daemon daemon(config, opt, stop);
   return daemon.run();
 }

@@ -34,7 +34,9 @@ EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& option
 // Refuses an endpoint off loopback without CURVE keys, and half a key configuration.
 void checkAccessControl(const DaemonOptions& options);
 
-// Returns the process exit code.
+// Returns the process exit code. Throws std::runtime_error before binding anything when
+// an ipc endpoint's socket file is in use (naming the pid that holds it); a stale one is
+// replaced. At exit only the socket files this daemon created are removed.
 int runDaemon(const EmulatorConfig& config, const DaemonOptions& options, std::atomic<bool>& stop);
 
 }  // namespace hil::emu
