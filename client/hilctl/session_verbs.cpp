@@ -1,7 +1,9 @@
 // The verbs that talk to a running daemon's session channel.
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -138,6 +140,16 @@ class ScenarioVerb : public Verb {
   std::string path_;
 };
 
+// Faults a schedule set now can no longer fire: triggered by emulated time, once, with
+// their whole window before `now_ns` (the time runs from the last reset).
+size_t faultsInThePast(const FaultScheduleText& text, int64_t now_ns) {
+  return static_cast<size_t>(
+      std::count_if(text.faults.begin(), text.faults.end(), [now_ns](const FaultSpecText& f) {
+        return f.at_sequence == 0 && f.period_s <= 0.0 &&
+               f.at_time_ns + static_cast<int64_t>(f.duration_s * 1e9) < now_ns;
+      }));
+}
+
 class FaultsVerb : public Verb {
  public:
   const char* name() const override { return "faults"; }
@@ -157,8 +169,23 @@ class FaultsVerb : public Verb {
     const FaultScheduleText text = clear_ ? FaultScheduleText{} : loadFaultSchedule(path_);
     v1::SessionRequest req;
     toProto(text, req.mutable_set_fault_schedule());
-    const uint32_t n = DaemonLink(g)->call(req).fault_schedule().scheduled();
-    print(g, {{"scheduled", n}}, std::to_string(n) + " faults scheduled");
+    DaemonLink daemon(g);
+    const uint32_t n = daemon->call(req).fault_schedule().scheduled();
+    const int64_t now_ns = daemon->status().emulator_time_ns;
+    const size_t past = faultsInThePast(text, now_ns);
+    if (past > 0) {
+      std::fprintf(stderr,
+                   "hilctl: warning: %zu of the %u faults lie before the emulated time, %.3f s, "
+                   "and will not fire; `hilctl reset` starts the time at 0 and re-arms the "
+                   "schedule (or shift their at_s past now)\n",
+                   past, n, static_cast<double>(now_ns) * 1e-9);
+    }
+    print(g,
+          {{"scheduled", n},
+           {"in_the_past", past},
+           {"emulator_time_s", static_cast<double>(now_ns) * 1e-9}},
+          std::to_string(n) + " faults scheduled" +
+              (past > 0 ? ", " + std::to_string(past) + " of them in the past" : ""));
     return 0;
   }
 

@@ -319,3 +319,33 @@ TEST_F(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
 
 }  // namespace
 }  // namespace hil::test
+
+namespace hil::test {
+namespace {
+
+// A schedule loaded late (the emulated time is past its faults) says so, and how to
+// re-arm it; one whose faults lie ahead says nothing of the kind.
+TEST_F(Faults, AScheduleWhoseFaultsLieInThePastIsWarnedWithHowToReArmIt) {
+  ASSERT_EQ(controller(dir() + "/" + name() + "-controller.log"), 0);  // ~1.3 s emulated
+  const std::string file = dir() + "/" + name() + ".yaml";
+  std::ofstream(file)
+      << "faults:\n"
+         "  - {kind: channel.loss, at_s: 0.1, duration_s: 0.2, probability: 0.5}\n"
+         "  - {kind: drive.fault, at_s: 0.5, joint: 1}\n"
+         "  - {kind: channel.loss, at_s: 1000, duration_s: 0.2, probability: 0.5}\n";
+  const std::string out = dir() + "/" + name() + "-hilctl.out";
+  ASSERT_EQ(hilctl({"faults", file}, out), 0) << slurp(out);
+  const std::string text = slurp(out);
+  EXPECT_NE(text.find("2 of the 3 faults lie before the emulated time"), std::string::npos) << text;
+  EXPECT_NE(text.find("hilctl reset"), std::string::npos) << text;
+  const auto json = nlohmann::json::parse(text.substr(text.find('{')));
+  EXPECT_EQ(json.at("in_the_past"), 2);
+  EXPECT_EQ(json.at("scheduled"), 3);
+  // After a reset the time starts at 0: nothing in the past.
+  ASSERT_EQ(hilctl({"reset"}, out), 0) << slurp(out);
+  ASSERT_EQ(hilctl({"faults", file}, out), 0) << slurp(out);
+  EXPECT_EQ(slurp(out).find("warning"), std::string::npos) << slurp(out);
+}
+
+}  // namespace
+}  // namespace hil::test
