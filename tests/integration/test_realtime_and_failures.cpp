@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "daemon_fixture.h"
 #include "hil/net/socket_factory.h"
@@ -87,6 +88,41 @@ TEST_F(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFi
   EXPECT_GT(added, 2.0);
   EXPECT_LT(added, 5.0);
   EXPECT_GE(late["max"].get<int>(), 4);
+}
+
+// Ctrl-C in realtime: the controller, not the watchdog (20 s here), turns the drives off,
+// and its Goodbye ends the lease at once.
+class RealtimeDaemonSlowWatchdog : public DaemonFixture {
+ protected:
+  std::vector<std::string> extraArgs() const override {
+    return {"--timing", "realtime", "--watchdog-periods", "20000"};
+  }
+};
+
+TEST_F(RealtimeDaemonSlowWatchdog, SigintTurnsTheDrivesOffBeforeTheWatchdogWould) {
+  const std::string base = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-sigint";
+  std::ofstream(base + ".yaml") << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
+                                   "    - {type: dwell, duration_s: 60}\n";
+  auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
+                                base + ".yaml", "--log", base + ".csv"},
+                               base + ".log");
+  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(5000));
+  bool running = false;
+  for (int i = 0; i < 6000 && !running; ++i) {
+    running = session.status().commands_applied > 1500;  // more than a second: rows on disk
+    if (!running) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(running) << slurp(base + ".log");
+  c.signal(SIGINT);
+  ASSERT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 130) << slurp(base + ".log");
+  const auto s = session.status();
+  EXPECT_FALSE(s.drives_enabled);
+  EXPECT_FALSE(s.controller_connected);
+  EXPECT_EQ(s.watchdog_trips, 0u) << "the watchdog did the controller's job";
+  std::ifstream csv(base + ".csv");
+  size_t rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_GT(rows, 1000u) << "the log so far is written";
 }
 
 TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
