@@ -9,14 +9,16 @@ class ControllerFailed(RuntimeError):
     pass
 
 
-def run_controller(drive_endpoint, config, program, log_csv=None, name="hil_arm",
+def run_controller(drive_endpoint, config, program, log_csv=None, name=None,
                    extra_args=(), timeout_s=600, binary=None, curve_key_file=None,
                    server_key_file=None):
     """Blocks until the controller is done; raises ControllerFailed with its last words.
-    The key files (as for SessionClient) go to hil-controller for a CURVE daemon."""
+    The key files (as for SessionClient) go to hil-controller for a CURVE daemon. Without
+    a name the controller calls itself hil-controller@HOST:PID (unique per run)."""
     binary = binary or os.path.join(BUILD_DIR, "bin", "hil-controller")
-    argv = [binary, "--drive", drive_endpoint, "--config", config, "--program", program,
-            "--name", name]
+    argv = [binary, "--drive", drive_endpoint, "--config", config, "--program", program]
+    if name:
+        argv += ["--name", name]
     if curve_key_file or server_key_file:
         argv += ["--curve-key", curve_key_file, "--server-key", server_key_file]
     if log_csv:
