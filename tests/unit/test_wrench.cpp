@@ -108,6 +108,7 @@ TEST(WrenchProfile, TheCoreRefusesALinkTheRobotDoesNotHaveAndMovesAPastStartToNo
   WireError error;
   EXPECT_EQ(core.setWrench(w, error), -1);
   EXPECT_EQ(error.code, ErrorCode::kOutOfRange);
+  EXPECT_NE(error.message.find("link 6"), std::string::npos) << "what was asked: " << error.message;
   EXPECT_EQ(core.wrench().shape, WrenchProfile::Shape::kNone) << "nothing was set";
   DriveCommandFrame off;
   off.joint_count = 5;
@@ -120,6 +121,29 @@ TEST(WrenchProfile, TheCoreRefusesALinkTheRobotDoesNotHaveAndMovesAPastStartToNo
   w.start_ns = 0;  // in the past by now
   EXPECT_EQ(core.setWrench(w, error), core.state().time_ns);
   EXPECT_GT(core.wrench().start_ns, 0);
+}
+
+}  // namespace
+}  // namespace hil::emu
+
+namespace hil::emu {
+namespace {
+
+// A refused request names what was asked, the limit and its unit.
+TEST(EmulatorCoreErrors, ARefusedResetOrPayloadNamesTheValueAskedAndTheLimitWithItsUnit) {
+  EmulatorCore core(
+      loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml"));
+  std::vector<double> q(static_cast<size_t>(core.dof()), 0.0);
+  q[1] = 7.5;
+  WireError error;
+  EXPECT_FALSE(core.validateJointPositions(q, error));
+  EXPECT_EQ(error.code, ErrorCode::kOutOfRange);
+  EXPECT_NE(error.message.find("joint 2"), std::string::npos) << error.message;
+  EXPECT_NE(error.message.find("7.5"), std::string::npos) << error.message;
+  EXPECT_NE(error.message.find("] rad"), std::string::npos) << error.message;
+  EXPECT_FALSE(core.setPayload(60.0, &error));
+  EXPECT_NE(error.message.find("payload 60"), std::string::npos) << error.message;
+  EXPECT_NE(error.message.find("50.000000] kg"), std::string::npos) << error.message;
 }
 
 }  // namespace

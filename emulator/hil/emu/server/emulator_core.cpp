@@ -98,8 +98,10 @@ bool EmulatorCore::validateJointPositions(const std::vector<double>& q, WireErro
   for (size_t i = 0; i < q.size(); ++i) {
     const auto& j = config_.plant.robot.joints[i];
     if (!std::isfinite(q[i]) || q[i] < j.lower || q[i] > j.upper) {
-      error = {ErrorCode::kOutOfRange, "joint position " + std::to_string(i + 1) +
-                                           " is not finite or outside the limits of " + j.name};
+      error = {ErrorCode::kOutOfRange, "reset asks joint " + std::to_string(i + 1) + " (" + j.name +
+                                           ") for " + std::to_string(q[i]) +
+                                           " rad, outside its limits [" + std::to_string(j.lower) +
+                                           ", " + std::to_string(j.upper) + "] rad"};
       return false;
     }
   }
@@ -109,7 +111,9 @@ bool EmulatorCore::validateJointPositions(const std::vector<double>& q, WireErro
 bool EmulatorCore::setPayload(double mass_kg, WireError* error) {
   if (!std::isfinite(mass_kg) || mass_kg < 0.0 || mass_kg > kMaxPayloadKg) {
     if (error)
-      *error = {ErrorCode::kOutOfRange, "payload mass must be finite and within [0, 50] kg"};
+      *error = {ErrorCode::kOutOfRange, "payload " + std::to_string(mass_kg) +
+                                            " kg asked: the mass must be finite and within [0, " +
+                                            std::to_string(kMaxPayloadKg) + "] kg"};
     return false;
   }
   state_.payload_kg = mass_kg;
@@ -291,8 +295,9 @@ void EmulatorCore::measure(const FlangeTruth& f) {
 
 int64_t EmulatorCore::setWrench(WrenchProfile profile, WireError& error) {
   if (profile.link < -1 || profile.link >= dof()) {
-    error = {ErrorCode::kOutOfRange,
-             "wrench link must be 0 (flange) or 1-" + std::to_string(dof())};
+    error = {ErrorCode::kOutOfRange, "wrench asks for link " + std::to_string(profile.link + 1) +
+                                         ": the link must be 0 (flange) or 1-" +
+                                         std::to_string(dof())};
     return -1;
   }
   profile.start_ns = std::max(profile.start_ns, state_.time_ns);
