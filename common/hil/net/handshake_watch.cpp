@@ -30,12 +30,15 @@ std::string HandshakeWatch::explain() {
     uint32_t value = 0;
     std::memcpy(&id, event.data(), 2);
     std::memcpy(&value, static_cast<const uint8_t*>(event.data()) + 2, 4);
-    if (id == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL &&
-        value == ZMQ_PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH) {
-      seen_ = curve_ ? "the daemon does not use CURVE: connect without --curve-key and "
-                       "--server-key"
-                     : "the daemon requires CURVE: give --curve-key (your key pair) and "
-                       "--server-key (its public key)";
+    // Without keys a handshake can only fail on the mechanism: the mismatch is reported as
+    // such, or (when the daemon hangs up first) as a failure without detail.
+    if (!curve_) {
+      seen_ =
+          "the daemon requires CURVE: give --curve-key (your key pair) and "
+          "--server-key (its public key)";
+    } else if (id == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL &&
+               value == ZMQ_PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH) {
+      seen_ = "the daemon does not use CURVE: connect without --curve-key and --server-key";
     } else if (id == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
       seen_ = "the daemon refused your CURVE key (not on its --allow list)";
     } else if (seen_.empty()) {
