@@ -1,7 +1,11 @@
-// Drive: +-10 V linear in the rated torque, saturation, enable. Encoder: counts and gear.
+// Drive: +-10 V linear in the rated torque, saturation, enable. Encoder: counts and gear,
+// the disc's interpolation error and eccentricity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "hil/emu/drives/drive.h"
 #include "hil/emu/sensors/encoder.h"
@@ -82,6 +86,117 @@ TEST(Encoder, OffsetShiftsTheZero) {
   EncoderParams p;
   p.offset_rad = 2 * M_PI / 1048576.0 * 10;  // ten counts at the motor
   EXPECT_EQ(Encoder(p).counts(0.0), 10);
+}
+
+constexpr double kArcsec = M_PI / (180.0 * 3600.0);
+
+// The counts of an ideal disc, as the encoder computed them before it had errors.
+int64_t idealCounts(const EncoderParams& p, double phi) {
+  return std::llround((p.gear_ratio * phi + p.offset_rad) / (2.0 * M_PI) *
+                      static_cast<double>(p.counts_per_rev));
+}
+
+// a sin(theta) + b cos(theta) + c fitted to `error` over theta = 2 pi k / n (least squares
+// on a full period: the projections), k = 0..n-1.
+std::array<double, 3> fitOncePerPeriod(const std::vector<double>& error) {
+  std::array<double, 3> f{0.0, 0.0, 0.0};
+  const double n = static_cast<double>(error.size());
+  for (size_t k = 0; k < error.size(); ++k) {
+    const double theta = 2.0 * M_PI * static_cast<double>(k) / n;
+    f[0] += 2.0 / n * error[k] * std::sin(theta);
+    f[1] += 2.0 / n * error[k] * std::cos(theta);
+    f[2] += error[k] / n;
+  }
+  return f;
+}
+
+TEST(Encoder, WithoutDiscErrorsTheCountsAreExactlyThoseOfAnIdealDisc) {
+  EncoderParams p;
+  p.offset_rad = 0.0123;
+  EncoderParams with_lines = p;
+  with_lines.lines_per_rev = 2048;  // a period, but no amplitude
+  for (const EncoderParams& q : {p, with_lines}) {
+    const Encoder e(q);
+    for (int k = -5000; k <= 5000; ++k) {
+      const double phi = 1.234567e-4 * k + 1e-9 * (k % 7);
+      ASSERT_EQ(e.counts(phi), idealCounts(q, phi)) << phi;
+      ASSERT_EQ(e.discError(q.gear_ratio * phi), 0.0);
+    }
+  }
+}
+
+TEST(Encoder, EccentricityGivesAOncePerRevolutionErrorOfItsAmplitudeWithZeroMean) {
+  EncoderParams p;
+  p.eccentricity_rad = 20.0 * kArcsec;
+  p.eccentricity_phase_rad = 0.7;
+  const Encoder e(p);
+  // Counts minus the true motor angle in counts, over one motor revolution.
+  const int n = 4096;
+  const double cpr = static_cast<double>(p.counts_per_rev);
+  std::vector<double> error;
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * M_PI * k / n;
+    error.push_back(static_cast<double>(e.counts(theta / p.gear_ratio)) - theta / (2 * M_PI) * cpr);
+  }
+  const auto [a, b, mean] = fitOncePerPeriod(error);
+  const double amplitude_counts = p.eccentricity_rad / (2.0 * M_PI) * cpr;  // 16.2 counts
+  EXPECT_NEAR(std::hypot(a, b), amplitude_counts, 0.05);
+  EXPECT_NEAR(std::atan2(b, a), p.eccentricity_phase_rad, 0.01);
+  EXPECT_NEAR(mean, 0.0, 0.05);
+  // Nothing else: what the once-per-revolution term leaves is the quantisation.
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * M_PI * k / n;
+    EXPECT_LE(std::abs(error[static_cast<size_t>(k)] - a * std::sin(theta) - b * std::cos(theta)),
+              0.5 + 0.05)
+        << k;
+  }
+  // At the joint the gear divides it: the same count error is 1/100 of the angle there.
+  const double at_joint_rad = amplitude_counts / cpr * 2.0 * M_PI / p.gear_ratio;
+  EXPECT_NEAR(at_joint_rad, 0.2 * kArcsec, 1e-12);
+}
+
+TEST(Encoder, InterpolationErrorIsPeriodicInTheLinePeriodWithItsTwoHarmonics) {
+  EncoderParams p;
+  p.lines_per_rev = 2048;
+  p.interpolation_rad[0] = 4.0 * kArcsec;
+  p.interpolation_rad[1] = 2.0 * kArcsec;
+  p.interpolation_phase_rad[0] = 0.3;
+  p.interpolation_phase_rad[1] = 1.1;
+  const Encoder e(p);
+  const double line = 2.0 * M_PI / 2048.0;
+  // One line period later the error repeats, anywhere on the disc.
+  for (int k = 0; k < 1000; ++k) {
+    const double theta = 0.0061 * k;
+    ASSERT_NEAR(e.discError(theta + line), e.discError(theta), 1e-16) << theta;
+  }
+  // Its spectrum over one line period: the 1st and 2nd harmonic at their amplitudes.
+  for (int h = 1; h <= 3; ++h) {
+    const int n = 512;
+    std::vector<double> error;
+    for (int k = 0; k < n; ++k) {
+      const double theta = 5.0 + line * k / n;
+      error.push_back(e.discError(theta));
+    }
+    double s = 0.0, c = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double x = 2.0 * M_PI * h * k / n;
+      s += 2.0 / n * error[static_cast<size_t>(k)] * std::sin(x);
+      c += 2.0 / n * error[static_cast<size_t>(k)] * std::cos(x);
+    }
+    const double expect = h <= 2 ? p.interpolation_rad[h - 1] : 0.0;
+    EXPECT_NEAR(std::hypot(s, c), expect, 1e-3 * kArcsec) << "harmonic " << h;
+  }
+  // In counts: every line period is 512 counts later and bent the same way.
+  const double count_rad = 2.0 * M_PI / static_cast<double>(p.counts_per_rev);
+  double largest = 0.0;
+  for (int k = 0; k < 512; ++k) {
+    const double phi = (3.0 + (k + 0.37) * count_rad) / p.gear_ratio;
+    ASSERT_EQ(e.counts(phi + line / p.gear_ratio) - e.counts(phi), 512) << k;
+    largest = std::max(largest, std::abs(static_cast<double>(e.counts(phi) - idealCounts(p, phi))));
+  }
+  // 4" and 2" (3.2 and 1.6 counts) add up to 3.2 to 4.8 counts at the peak, depending on
+  // their phases; less half a count of rounding.
+  EXPECT_GE(largest, 2.7);
 }
 
 }  // namespace

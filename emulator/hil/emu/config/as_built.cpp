@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 
 #include "hil/util/rng.h"
 
@@ -44,6 +45,13 @@ AsBuilt applyAsBuilt(const EmulatorConfig& c) {
     a.encoders[i].offset_rad = s.encoder_offset_rad * rng.normal();
     a.drives[i].gain = factor(s.drive_gain_rel);
     a.drives[i].offset_v = s.drive_offset_v * rng.normal();
+  }
+  // The encoder discs' error phases, mounted as they came: a stream of their own, so
+  // that the deviations above are drawn as they always were.
+  Rng phases(s.seed ^ 0x656e636f64657273ull);
+  for (EncoderParams& e : a.encoders) {
+    e.eccentricity_phase_rad = 2.0 * M_PI * phases.uniform();
+    for (double& p : e.interpolation_phase_rad) p = 2.0 * M_PI * phases.uniform();
   }
   return a;
 }

@@ -76,11 +76,32 @@ void readPayload(const YamlReader& p, PayloadGeometry& g) {
   g.length = p.number("length_m", 0.0, 2.0, g.length);
 }
 
+// A joint's motor encoder: its resolution and, optionally, its disc's errors at the motor
+// (interpolation error in the line period, eccentricity once per revolution).
+EncoderParams readEncoder(const YamlReader& j) {
+  EncoderParams e;
+  e.counts_per_rev =
+      static_cast<uint64_t>(j.integer("encoder_counts_per_rev", 4, int64_t{1} << 40));
+  e.lines_per_rev = static_cast<uint64_t>(
+      j.integer("encoder_lines_per_rev", 1, static_cast<int64_t>(e.counts_per_rev), 0));
+  if (j.has("encoder_interpolation_rad")) {
+    if (e.lines_per_rev == 0) {
+      j.fail("encoder_interpolation_rad", "needs encoder_lines_per_rev (its period)");
+    }
+    const auto a = j.numbers("encoder_interpolation_rad", 2, 0.0, 1e-3);
+    e.interpolation_rad[0] = a[0];
+    e.interpolation_rad[1] = a[1];
+  }
+  e.eccentricity_rad = j.number("encoder_eccentricity_rad", 0.0, 1e-2, 0.0);
+  return e;
+}
+
 // One joint's drive train, drive and encoder. `drive` holds the settings all drives share.
 void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, EmulatorConfig& c) {
   j.onlyKeys({"drive_train", "gear_ratio", "rated_torque_nm", "rotor_inertia_kgm2",
               "stiffness_nm_per_rad", "spring_damping_nms_per_rad", "coulomb_friction_nm",
-              "viscous_friction_nms_per_rad", "encoder_counts_per_rev", "brake",
+              "viscous_friction_nms_per_rad", "encoder_counts_per_rev", "encoder_lines_per_rev",
+              "encoder_interpolation_rad", "encoder_eccentricity_rad", "brake",
               "end_stop_stiffness_nm_per_rad", "end_stop_damping_nms_per_rad"});
   JointDriveTrain t;
   const std::string train = j.text("drive_train", "elastic");
@@ -106,9 +127,7 @@ void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, Emul
   DriveParams d = drive;
   d.rated_torque = j.number("rated_torque_nm", 1e-6, 1e4);
   c.drives.push_back(d);
-  EncoderParams e;
-  e.counts_per_rev =
-      static_cast<uint64_t>(j.integer("encoder_counts_per_rev", 4, int64_t{1} << 40));
+  EncoderParams e = readEncoder(j);
   e.gear_ratio = t.gear_ratio;
   c.encoders.push_back(e);
 }
