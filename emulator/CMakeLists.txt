@@ -7,6 +7,7 @@ add_library(hil_emulator_core STATIC
   hil/emu/plant/arm_plant.cpp
   hil/emu/plant/rigid_joints.cpp
   hil/emu/sensors/tracker.cpp
+  hil/emu/sensors/field_distortion.cpp
   hil/emu/sensors/sensor_factory.cpp
   hil/emu/sensors/accelerometer.cpp
   hil/emu/faults/sensor_fault_stage.cpp

@@ -4,12 +4,20 @@
 // Gaussian noise on the position, delivered `latency` after it was taken. Trackers sit
 // on the flange (T1 of the DOB-DPF paper's Fig. 8) or fixed in the world (T2-T4 on the
 // worktable). Sample times are on the emulator clock.
+// Beyond white noise, each optional (0 is off): the sample set is taken at its stamp plus
+// a Gaussian jitter (the sweeps' timing), the flange pose then extrapolated from the last
+// two control periods; the position noise grows with the distance d from the station,
+//   sigma = noise_m (d / noise_reference_distance_m)^2 per axis
+// (a sweep measures angles, so an angle's noise is a position error growing as d, and
+// the light a photodiode receives falls with d, so the angle's noise grows too: faster
+// than linear, modelled as the square); and a fixed warp of the field (field_distortion.h).
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "hil/emu/sensors/field_distortion.h"
 #include "hil/emu/sensors/sensor.h"
 #include "hil/util/rng.h"
 #include "hil/util/yaml_reader.h"
@@ -26,7 +34,12 @@ struct TrackedBody {
 struct TrackerParams {
   int64_t period_ns = 4'000'000;  // 250 Hz
   int64_t latency_ns = 4'000'000;
-  double noise_m = 1e-4;                                           // standard deviation per axis
+  double noise_m = 1e-4;  // standard deviation per axis
+  //! m: distance from the station at which the noise is noise_m; 0: the same everywhere
+  double noise_reference_distance_m = 0.0;
+  //! s: standard deviation of the true sample time about its stamp; 0: none
+  double jitter_s = 0.0;
+  FieldDistortionParams distortion;  //!< the field's warp (all trackers)
   Eigen::Isometry3d base_station = Eigen::Isometry3d::Identity();  // station pose in robot base
   std::vector<TrackedBody> bodies;  // at most kMaxSensors, in the order they are reported
   uint64_t seed = 1;
@@ -51,9 +64,17 @@ class Tracker : public Sensor {
   static constexpr int kQueue = 64;
   using SampleSet = std::array<TrackerFrame, kMaxSensors>;
   TrackerFrame measureBody(int64_t t, const Eigen::Vector3d& world, const Eigen::Matrix3d& rot);
+  void takeSampleSet(int64_t t, const Eigen::Vector3d& flange_pos,
+                     const Eigen::Quaterniond& flange_rot);
   TrackerParams p_;
   Eigen::Isometry3d station_inv_;
+  FieldDistortion distortion_;
   Rng rng_;
+  // The flange pose of the previous period, to place a jittered sample in time.
+  bool has_previous_ = false;
+  int64_t previous_ns_ = 0;
+  Eigen::Vector3d previous_pos_ = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond previous_rot_ = Eigen::Quaterniond::Identity();
   int64_t next_sample_ns_ = 0;
   std::array<SampleSet, kQueue> pending_{};
   int head_ = 0, count_ = 0;
