@@ -58,6 +58,17 @@ joints:
     coulomb_friction_nm: 4.0
     viscous_friction_nms_per_rad: 2.0
     encoder_counts_per_rev: 1048576   # 20 bit
+    # The disc's errors at the motor (absent or 0: an ideal disc). The 20-bit serial
+    # encoder interpolates a 2048-line disc 512 times; its sin/cos signals' offset and
+    # gain/phase mismatch leave an interpolation error in the line period, 1st harmonic
+    # 4" and 2nd 2" (1.9e-5, 9.7e-6 rad; one count is 1.24"). The disc sits 20" (9.7e-5
+    # rad) eccentric on its hub: once per motor revolution. Phases are as built. Through
+    # the 1/100 reducer they are 0.04", 0.02" and 0.2" at the joint: about 0.1, 0.05 and
+    # 0.5 um at 0.5 m reach, far below the joints' elastic deflection. They are here so
+    # that a direct-drive or low-ratio joint can have them.
+    encoder_lines_per_rev: 2048
+    encoder_interpolation_rad: [1.9e-5, 9.7e-6]
+    encoder_eccentricity_rad: 9.7e-5
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 2.39             # SGMAV-08A
@@ -67,6 +78,9 @@ joints:
     coulomb_friction_nm: 4.0
     viscous_friction_nms_per_rad: 2.0
     encoder_counts_per_rev: 1048576
+    encoder_lines_per_rev: 2048
+    encoder_interpolation_rad: [1.9e-5, 9.7e-6]
+    encoder_eccentricity_rad: 9.7e-5
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 1.27             # SGMAV-04A
@@ -76,6 +90,9 @@ joints:
     coulomb_friction_nm: 2.0
     viscous_friction_nms_per_rad: 1.0
     encoder_counts_per_rev: 1048576
+    encoder_lines_per_rev: 2048
+    encoder_interpolation_rad: [1.9e-5, 9.7e-6]
+    encoder_eccentricity_rad: 9.7e-5
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 0.159            # SGMAV-A5A class (DESIGN.md: the 0.159 N m figure)
@@ -85,6 +102,9 @@ joints:
     coulomb_friction_nm: 0.3
     viscous_friction_nms_per_rad: 0.1
     encoder_counts_per_rev: 1048576
+    encoder_lines_per_rev: 2048
+    encoder_interpolation_rad: [1.9e-5, 9.7e-6]
+    encoder_eccentricity_rad: 9.7e-5
     brake: true
   - gear_ratio: 100
     rated_torque_nm: 0.159
@@ -94,6 +114,9 @@ joints:
     coulomb_friction_nm: 0.3
     viscous_friction_nms_per_rad: 0.1
     encoder_counts_per_rev: 1048576
+    encoder_lines_per_rev: 2048
+    encoder_interpolation_rad: [1.9e-5, 9.7e-6]
+    encoder_eccentricity_rad: 9.7e-5
     brake: true
 
 # Sensors besides the motor encoders, in the order the handshake lists them and every
@@ -104,7 +127,21 @@ sensors:
   - kind: tracker
     rate_hz: 250
     latency_s: 0.004
+    # Per-axis noise, 0.1 mm at 2 m from the station, growing as the square of the
+    # distance: sigma = noise_m (d / noise_reference_distance_m)^2 (the sweeps measure
+    # angles: their noise is a position error growing as d, and the light received falls
+    # with d). The circle is 1.78-1.91 m off (0.079-0.092 mm), T2-T4 1.80-2.18 m
+    # (0.081-0.118 mm): the paper's 0.1 mm where the arm works.
     noise_m: 1.0e-4
+    noise_reference_distance_m: 2.0
+    # Each sample set is taken 0.2 ms (1 sigma, Gaussian) off its stamp: the sweeps'
+    # timing. On the 50 mm/s circle that is 0.01 mm along the path.
+    jitter_s: 0.0002
+    # The field's systematic warp, the same for all trackers: a seeded quadratic in the
+    # station frame, at most 0.2 mm over a 0.5 m ball round the worktable and the arm's
+    # workspace (seed 7: 0.04-0.08 mm at T2-T4; along the table1 circle 0.028 mm on
+    # average, departing from that by at most 0.02 mm): within the paper's 0.1 mm accuracy.
+    distortion: {peak_m: 2.0e-4, radius_m: 0.5, centre_m: [0.4, 0.0, 0.1], seed: 7}
     base_station:                       # on a tripod 1.5 m off, looking at the worktable
       xyz_m: [1.2, -0.9, 1.6]
       rpy_deg: [0.0, 30.0, 143.0]

@@ -65,6 +65,47 @@ TEST(ConfigErrors, NameTheFileAndTheKey) {
                     "drive.voltage_limit_v");
 }
 
+// The sensors' error sources: out of range, malformed, misspelt, or without what they
+// need, each refused by its key.
+TEST(ConfigErrors, SensorErrorSourcesAreCheckedByKey) {
+  const std::pair<std::string, std::string> bad[] = {
+      {"encoder_eccentricity_rad: 9.7e-5", "encoder_eccentricity_rad: -1.0e-5"},
+      {"encoder_eccentricity_rad: 9.7e-5", "encoder_eccentricity_rad: 0.5"},
+      {"encoder_interpolation_rad: \\[1.9e-5, 9.7e-6\\]", "encoder_interpolation_rad: [1.9e-5]"},
+      {"encoder_lines_per_rev: 2048", "encoder_lines_per_rev: 0"},
+      {"encoder_lines_per_rev: 2048", "encoder_lines_per_rev: 2000000"},  // beyond the counts
+  };
+  for (const auto& [pattern, replacement] : bad) {
+    const std::string key = "joints[0]." + replacement.substr(0, replacement.find(':'));
+    expectConfigError(brokenEmulatorConfig(pattern, replacement), key);
+  }
+  expectConfigError(brokenEmulatorConfig("encoder_interpolation_rad: \\[1.9e-5, 9.7e-6\\]",
+                                         "encoder_interpolation_rad: [1.0, 0]"),
+                    "joints[0].encoder_interpolation_rad[0]");
+  // An interpolation error has the line period: without it, it has none.
+  expectConfigError(brokenEmulatorConfig("    encoder_lines_per_rev: 2048\n", ""),
+                    "joints[0].encoder_interpolation_rad");
+  const std::pair<std::string, std::string> tracker[] = {
+      {"jitter_s: 0.0002", "jitter_s: 0.01"},
+      {"jitter_s: 0.0002", "jitter_s: -0.0002"},
+      {"noise_reference_distance_m: 2.0", "noise_reference_distance_m: 0"},
+      {"noise_reference_distance_m: 2.0", "noise_reference_distance_m: .inf"},
+  };
+  for (const auto& [pattern, replacement] : tracker) {
+    const std::string key = "sensors[0]." + replacement.substr(0, replacement.find(':'));
+    expectConfigError(brokenEmulatorConfig(pattern, replacement), key);
+  }
+  expectConfigError(brokenEmulatorConfig("peak_m: 2.0e-4", "peak_m: 0.5"),
+                    "sensors[0].distortion.peak_m");
+  expectConfigError(brokenEmulatorConfig("radius_m: 0.5, centre", "radius_m: 0, centre"),
+                    "sensors[0].distortion.radius_m");
+  expectConfigError(brokenEmulatorConfig("centre_m: \\[0.4, 0.0, 0.1\\]", "centre_m: [0.4, 0.0]"),
+                    "sensors[0].distortion.centre_m");
+  expectConfigError(brokenEmulatorConfig("peak_m: 2.0e-4", "peek_m: 2.0e-4"),
+                    "sensors[0].distortion.peek_m");
+  expectConfigError(brokenEmulatorConfig("peak_m: 2.0e-4, ", ""), "sensors[0].distortion.peak_m");
+}
+
 TEST(ConfigErrors, AMissingFileIsNamed) {
   EXPECT_THROW(emu::loadEmulatorConfig("/nonexistent/emulator.yaml"), ConfigError);
   try {
