@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "hil/emu/config/as_built.h"
 #include "hil/emu/drives/drive.h"
 #include "hil/emu/sensors/encoder.h"
 
@@ -197,6 +198,32 @@ TEST(Encoder, InterpolationErrorIsPeriodicInTheLinePeriodWithItsTwoHarmonics) {
   // 4" and 2" (3.2 and 1.6 counts) add up to 3.2 to 4.8 counts at the peak, depending on
   // their phases; less half a count of rounding.
   EXPECT_GE(largest, 2.7);
+}
+
+TEST(Encoder, TheDiscsPhasesAreSeededAsBuiltAndSwitchingTheErrorsOffChangesNoOtherDeviation) {
+  EmulatorConfig c =
+      loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml");
+  ASSERT_EQ(c.encoders[0].lines_per_rev, 2048u);  // as the shipped config reads
+  EXPECT_EQ(c.encoders[4].eccentricity_rad, 9.7e-5);
+  const AsBuilt a = applyAsBuilt(c), again = applyAsBuilt(c);
+  EmulatorConfig ideal = c;
+  for (EncoderParams& e : ideal.encoders) e = EncoderParams{e.counts_per_rev, e.gear_ratio};
+  const AsBuilt b = applyAsBuilt(ideal);
+  c.as_built.seed += 1;
+  const AsBuilt other = applyAsBuilt(c);
+  for (size_t k = 0; k < a.encoders.size(); ++k) {
+    const EncoderParams& e = a.encoders[k];
+    EXPECT_EQ(e.offset_rad, b.encoders[k].offset_rad) << k;
+    EXPECT_EQ(a.drives[k].gain, b.drives[k].gain) << k;
+    EXPECT_EQ(a.drives[k].offset_v, b.drives[k].offset_v) << k;
+    EXPECT_EQ(e.eccentricity_phase_rad, again.encoders[k].eccentricity_phase_rad) << k;
+    EXPECT_NE(e.eccentricity_phase_rad, other.encoders[k].eccentricity_phase_rad) << k;
+    EXPECT_GE(e.eccentricity_phase_rad, 0.0);
+    EXPECT_LT(e.eccentricity_phase_rad, 2.0 * M_PI);
+    if (k > 0) {
+      EXPECT_NE(e.eccentricity_phase_rad, a.encoders[k - 1].eccentricity_phase_rad);
+    }
+  }
 }
 
 }  // namespace
