@@ -127,13 +127,14 @@ sensors:
   - kind: tracker
     rate_hz: 250
     latency_s: 0.004
-    # Per-axis noise, 0.1 mm at 2 m from the station, growing as the square of the
-    # distance: sigma = noise_m (d / noise_reference_distance_m)^2 (the sweeps measure
-    # angles: their noise is a position error growing as d, and the light received falls
-    # with d). The circle is 1.78-1.91 m off (0.079-0.092 mm), T2-T4 1.80-2.18 m
-    # (0.081-0.118 mm): the paper's 0.1 mm where the arm works.
+    # Per-axis noise, growing as the square of the distance from the station:
+    # sigma = noise_m (d / noise_reference_distance_m)^2 (the sweeps measure angles: their
+    # noise is a position error growing as d, and the light received falls with d). The
+    # paper's 0.1 mm at T1's distance in the rest pose (1.94 m), where the calibration
+    # rests and the tau sweep holds; T1 is 1.76-1.94 m off over the table1 moves
+    # (0.082-0.1 mm), T2-T4 1.80-2.18 m (0.086-0.126 mm).
     noise_m: 1.0e-4
-    noise_reference_distance_m: 2.0
+    noise_reference_distance_m: 1.94
     # Each sample set is taken 0.2 ms (1 sigma, Gaussian) off its stamp: the sweeps'
     # timing. On the 50 mm/s circle that is 0.01 mm along the path.
     jitter_s: 0.0002

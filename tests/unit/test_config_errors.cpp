@@ -88,8 +88,8 @@ TEST(ConfigErrors, SensorErrorSourcesAreCheckedByKey) {
   const std::pair<std::string, std::string> tracker[] = {
       {"jitter_s: 0.0002", "jitter_s: 0.01"},
       {"jitter_s: 0.0002", "jitter_s: -0.0002"},
-      {"noise_reference_distance_m: 2.0", "noise_reference_distance_m: 0"},
-      {"noise_reference_distance_m: 2.0", "noise_reference_distance_m: .inf"},
+      {"noise_reference_distance_m: 1.94", "noise_reference_distance_m: 0"},
+      {"noise_reference_distance_m: 1.94", "noise_reference_distance_m: .inf"},
   };
   for (const auto& [pattern, replacement] : tracker) {
     const std::string key = "sensors[0]." + replacement.substr(0, replacement.find(':'));
