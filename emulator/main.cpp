@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
   app.add_option("--timing", mode, "override timing.mode of the config")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_flag("--rt-priority", opt.realtime_priority, "realtime: SCHED_FIFO and mlockall");
-  uint32_t watchdog = 0;
-  app.add_option("--watchdog-periods", watchdog, "override watchdog_periods of the config")
+  app.add_option("--watchdog-periods", opt.watchdog_override,
+                 "override watchdog_periods of the config")
       ->check(CLI::Range(1, 100000));
   app.add_option("--substeps", opt.substeps_override,
                  "override timing.substeps of the config (plant substeps per control period)")
@@ -79,7 +79,6 @@ int main(int argc, char** argv) {
   try {
     if (mode == "lockstep") opt.timing_override = hil::TimingMode::kLockstep;
     if (mode == "realtime") opt.timing_override = hil::TimingMode::kRealtime;
-    opt.watchdog_override = watchdog;
     opt.config_path = config_path;
     hil::emu::checkAccessControl(opt);
     const hil::emu::EmulatorConfig config =

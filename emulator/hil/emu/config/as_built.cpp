@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 
 #include "hil/util/rng.h"
 
@@ -75,6 +76,13 @@ AsBuilt applyAsBuilt(const EmulatorConfig& c) {
   Rng geometry(s.seed ^ 0x6765'6f6d'6574'7279ull);
   perturbGeometry(a.plant.robot, s, geometry);
   drawPhases(a.plant.joints, geometry);
+  // The encoder discs' error phases, mounted as they came: a stream of their own, so
+  // that the deviations above are drawn as they always were.
+  Rng phases(s.seed ^ 0x656e636f64657273ull);
+  for (EncoderParams& e : a.encoders) {
+    e.eccentricity_phase_rad = 2.0 * M_PI * phases.uniform();
+    for (double& p : e.interpolation_phase_rad) p = 2.0 * M_PI * phases.uniform();
+  }
   return a;
 }
 
