@@ -6,7 +6,7 @@ description: >
   the DPF fed by tracker T1 (calibrated first, as in section 4.2), on the emulated arm. The disturbance frequency is not
   in the paper; 1 Hz is low enough for the DPF (its bandwidth is 1/(2 pi tau)) and high
   enough to excite the loop within a few seconds.
-emulator_config: ../emulator/dobdpf.yaml
+emulator_config: ../emulator/dobdpf_simulation.yaml   # the paper simulated Figs. 6-7
 tracker_calibration: calibrate.yaml
 controller: ../controller/dobdpf_tracker_dpf.yaml
 taus_s: [0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5]

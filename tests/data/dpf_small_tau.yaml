@@ -1,6 +1,6 @@
 # The DPF's limits under a constant 20 N at the flange: with a very small tau it is the
 # fully closed loop (the reference here).
-emulator_config: ../../configs/emulator/dobdpf.yaml
+emulator_config: ../../configs/emulator/dobdpf_simulation.yaml
 tracker_calibration: ../../configs/experiments/calibrate.yaml
 controller: ../../configs/controller/dobdpf_tracker_dpf.yaml
 reference_controller: ../../configs/controller/dobdpf_fully_closed.yaml

@@ -1,5 +1,5 @@
 # The tau sweep at its two ends only, for the integration test: the DPF fed by the tracker.
-emulator_config: ../../configs/emulator/dobdpf.yaml
+emulator_config: ../../configs/emulator/dobdpf_simulation.yaml
 tracker_calibration: ../../configs/experiments/calibrate.yaml
 controller: ../../configs/controller/dobdpf_tracker_dpf.yaml
 reference_controller: ../../configs/controller/dobdpf_conventional.yaml

@@ -183,6 +183,23 @@ TEST(AsBuiltGeometry, JointFramesMoveByTheirSpreadAndTheOtherDrawsStayAsTheyWere
   EXPECT_LT(turn_rms, 2.0 * std::sqrt(3.0) * 2e-3);
 }
 
+TEST(AsBuiltGeometry, TheSimulationModelIsTheUnitWithIdealReducersMotorsAndGeometry) {
+  const std::string dir = std::string(HIL_SOURCE_DIR) + "/configs/emulator/";
+  const EmulatorConfig real = loadEmulatorConfig(dir + "dobdpf.yaml");
+  const EmulatorConfig ideal = loadEmulatorConfig(dir + "dobdpf_simulation.yaml");
+  ASSERT_EQ(real.plant.joints.size(), ideal.plant.joints.size());
+  for (size_t i = 0; i < real.plant.joints.size(); ++i) {
+    EXPECT_GT(real.plant.joints[i].errors.backlash, 0.0);
+    EXPECT_GT(real.plant.joints[i].errors.cogging.amplitude, 0.0);
+    EXPECT_EQ(ideal.plant.joints[i].errors.backlash, 0.0);
+    EXPECT_EQ(ideal.plant.joints[i].errors.output_friction, 0.0);
+    EXPECT_EQ(ideal.plant.joints[i].errors.cogging.amplitude, 0.0);
+    EXPECT_EQ(ideal.plant.joints[i].stiffness, real.plant.joints[i].stiffness);
+  }
+  EXPECT_EQ(ideal.as_built.joint_origin_m, 0.0);
+  EXPECT_GT(real.as_built.joint_origin_m, 0.0);
+}
+
 // A rotor B and a free link J on a spring k, released with the spring wound by d0: the
 // relative angle swings as d0 cos(omega t), omega^2 = k (1/B + 1/J), and momentum holds
 // the link at q = B (d0 - x) / (B + J). The largest error of q over 50 ms at substep h.

@@ -241,7 +241,8 @@ EmulatorConfig loadEmulatorConfig(const std::string& path) {
   const YamlReader root = YamlReader::load(path);
   root.onlyKeys({"robot", "timing", "gravity_mps2", "watchdog_periods", "watchdog_reaction",
                  "quick_stop_s", "latency", "faults", "command_range_v", "history_samples",
-                 "home_rad", "payload", "joints", "drive", "sensors", "as_built"});
+                 "home_rad", "payload", "joints", "drive", "sensors", "as_built",
+                 "drive_train_errors"});
   EmulatorConfig c;
   c.file = path;
   const YamlReader robot = root.child("robot");
@@ -262,6 +263,11 @@ EmulatorConfig loadEmulatorConfig(const std::string& path) {
   readHome(root, c);
   if (root.has("payload")) readPayload(root.child("payload"), c.plant.payload);
   readJoints(root, c);
+  // `drive_train_errors: false`: the same unit with ideal reducers and motors (a model
+  // like the one a paper simulates), its other settings kept.
+  if (!root.boolean("drive_train_errors", true)) {
+    for (JointDriveTrain& j : c.plant.joints) j.errors = {};
+  }
   if (root.has("sensors")) {
     for (const YamlReader& s : root.list("sensors"))
       c.sensors.push_back(readSensor(s, c.plant.robot));
