@@ -71,3 +71,6 @@ gtest_discover_tests(hil_realtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERI
 add_test(NAME python.ClientEndToEnd COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_client.py)
 set_tests_properties(python.ClientEndToEnd PROPERTIES TIMEOUT 900
   ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")
+# The experiments' plots on made-up results (no daemon).
+add_test(NAME python.Plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
+set_tests_properties(python.Plots PROPERTIES TIMEOUT 120)

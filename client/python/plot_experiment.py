@@ -26,14 +26,16 @@ def label(case):
     return f"{case['controller']}, {case['payload_kg']:.1f} kg"
 
 
-def plot_circle(result, out):
-    """Like the DOB-DPF paper's Fig. 9: 3-D path, XZ path, contour error against time."""
+def plot_circle(result, out, every_case=False):
+    """Like the DOB-DPF paper's Fig. 9: 3-D path, XZ path, contour error against time.
+
+    every_case: all the result's cases (Table 1), not only the controllers of Fig. 9."""
     fig = plt.figure(figsize=(15, 4.8))
     ax3 = fig.add_subplot(1, 3, 1, projection="3d")
     axz = fig.add_subplot(1, 3, 2)
     axe = fig.add_subplot(1, 3, 3)
     # The controllers the paper compares (its Fig. 9); the reference rows stay in the table.
-    shown = {p["controller"] for p in result.get("paper", [])}
+    shown = set() if every_case else {p["controller"] for p in result.get("paper", [])}
     cases = [c for c in result["cases"] if not shown or c["controller"] in shown]
     for case in cases:
         truth = read_csv(case["files"] + "-contour.csv")
@@ -46,7 +48,7 @@ def plot_circle(result, out):
         if "tracker_contour_error_mm" in case:
             trk = read_csv(case["files"] + "-tracker-contour.csv")
             axe.plot([t - t0 for t in trk["time_s"]], trk["contour_error_mm"], lw=0.5, ls=":",
-                     color=line.get_color())
+                     color=line.get_color(), label=lab + " (tracker)")
     ax3.set_xlabel("x (mm)")
     ax3.set_ylabel("y (mm)")
     ax3.set_zlabel("z (mm)")
@@ -70,9 +72,11 @@ def plot_tau_sweep(result, out):
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     for s in series:
         taus = [p["tau_s"] for p in s["points"]]
-        axes[0].semilogx(taus, [p["peak_error_mm"] for p in s["points"]], "o-",
-                         label=s["disturbance"])
-        axes[0].axhline(s["reference"]["peak_error_mm"], ls=":", lw=0.8)
+        line = axes[0].semilogx(taus, [p["peak_error_mm"] for p in s["points"]], "o-",
+                                label=s["disturbance"])[0]
+        # axhline does not take the next colour of the cycle: each reference its series'.
+        axes[0].axhline(s["reference"]["peak_error_mm"], ls=":", lw=0.8, color=line.get_color(),
+                        label=f"{s['disturbance']}, semi-closed loop")
         axes[1].semilogx(taus, [p["peak_accel_band_m_s2"] for p in s["points"]], "o-",
                          label=f"{s['disturbance']}, below {result['accel_band_hz']:.0f} Hz")
     axes[0].set_xlabel("DPF time constant tau (s)")
@@ -173,18 +177,21 @@ def plot_dff_ctc(result, out):
     fig.savefig(out, dpi=110)
 
 
+PLOTS = {"circle": plot_circle,
+         "table1": lambda r, o: plot_circle(r, o, every_case=True),
+         "tau-sweep": plot_tau_sweep, "stiffness": plot_stiffness, "abdob": plot_abdob,
+         "dff-ctc": plot_dff_ctc}
+
+
 def main(argv):
     if len(argv) != 4:
         raise SystemExit(__doc__)
     name, result_path, out = argv[1:]
     with open(result_path) as f:
         result = json.load(f)
-    plots = {"circle": plot_circle, "table1": plot_circle, "tau-sweep": plot_tau_sweep,
-             "stiffness": plot_stiffness, "abdob": plot_abdob,
-             "dff-ctc": plot_dff_ctc}
-    if name not in plots:
+    if name not in PLOTS:
         raise SystemExit(f"plot_experiment: no plot for '{name}'")
-    plots[name](result, out)
+    PLOTS[name](result, out)
 
 
 if __name__ == "__main__":
