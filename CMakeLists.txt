@@ -36,6 +36,22 @@ target_compile_options(hil_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 
 add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# `--version` of the three programs: the project version and, when the source is a git
+# checkout, `git describe` at configure time. Only the mains include it (hil_version).
+set(HIL_VERSION_STRING "${PROJECT_VERSION}")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --tags --dirty
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE HIL_GIT_DESCRIBE
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_rc)
+  if(git_rc EQUAL 0 AND HIL_GIT_DESCRIBE)
+    string(APPEND HIL_VERSION_STRING " (git ${HIL_GIT_DESCRIBE})")
+  endif()
+endif()
+configure_file(common/hil/version.h.in ${CMAKE_BINARY_DIR}/generated/hil/version.h @ONLY)
+add_library(hil_version INTERFACE)
+target_include_directories(hil_version INTERFACE ${CMAKE_BINARY_DIR}/generated)
+
 # The libFuzzer build (scripts/fuzz.sh): clang, coverage on everything it compiles, only
 # the protocol, the shared library and the fuzz target.
 option(HIL_FUZZ "Build only the libFuzzer target of the decode-and-validate path (clang)" OFF)

@@ -32,4 +32,4 @@ target_include_directories(hil_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(hil_controller_core PUBLIC hil_common PRIVATE hil_warnings)
 
 add_executable(hil-controller main.cpp)
-target_link_libraries(hil-controller PRIVATE hil_controller_core CLI11::CLI11 hil_warnings)
+target_link_libraries(hil-controller PRIVATE hil_controller_core hil_version CLI11::CLI11 hil_warnings)

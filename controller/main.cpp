@@ -5,9 +5,11 @@
 
 #include "hil/ctl/run/controller_run.h"
 #include "hil/ctl/run/stop_signal.h"
+#include "hil/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-controller: runs a program on a robot arm through its drive interface"};
+  app.set_version_flag("--version", std::string(hil::kVersion));
   hil::ctl::RunOptions opt;
   opt.config_path = std::string(HIL_SOURCE_DIR) + "/configs/controller/dobdpf_conventional.yaml";
   app.add_option("--drive", opt.drive_endpoint, "drive endpoint, e.g. ipc:///tmp/hil-drive")

@@ -29,4 +29,4 @@ target_link_libraries(hil_emulator_core
   PRIVATE hil_warnings)
 
 add_executable(hil-emulator main.cpp)
-target_link_libraries(hil-emulator PRIVATE hil_emulator_core CLI11::CLI11 hil_warnings)
+target_link_libraries(hil-emulator PRIVATE hil_emulator_core hil_version CLI11::CLI11 hil_warnings)

@@ -8,6 +8,7 @@
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/daemon.h"
 #include "hil/net/session_client.h"
+#include "hil/version.h"
 
 namespace {
 const char* const kExitCodes =
@@ -36,10 +37,11 @@ bool sessionEndpointAnswers(const std::string& endpoint) {
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-emulator: hardware-in-the-loop plant emulator daemon for robot arms"};
-  std::string config_path = std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml";
+  app.set_version_flag("--version", std::string(hil::kVersion));
   hil::emu::DaemonOptions opt;
+  opt.config_path = std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml";
   std::string mode;
-  app.add_option("-c,--config", config_path, "emulator YAML (robot URDF, drives, sensors)")
+  app.add_option("-c,--config", opt.config_path, "emulator YAML (robot URDF, drives, sensors)")
       ->capture_default_str();
   app.add_option("--drive", opt.drive_endpoint, "drive channel endpoint (ZeroMQ ROUTER)")
       ->capture_default_str();
@@ -79,10 +81,9 @@ int main(int argc, char** argv) {
   try {
     if (mode == "lockstep") opt.timing_override = hil::TimingMode::kLockstep;
     if (mode == "realtime") opt.timing_override = hil::TimingMode::kRealtime;
-    opt.config_path = config_path;
     hil::emu::checkAccessControl(opt);
     const hil::emu::EmulatorConfig config =
-        hil::emu::applyOverrides(hil::emu::loadEmulatorConfig(config_path), opt);
+        hil::emu::applyOverrides(hil::emu::loadEmulatorConfig(opt.config_path), opt);
     if (sessionEndpointAnswers(opt.session_endpoint)) {
       std::fprintf(stderr, "hil-emulator: a daemon already serves %s\n",
                    opt.session_endpoint.c_str());

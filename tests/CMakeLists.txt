@@ -50,7 +50,8 @@ add_executable(hil_integration_tests
   integration/test_abdob_experiment.cpp
   integration/test_dff_ctc_experiment.cpp
   integration/test_interruption.cpp
-  integration/test_endpoint_claims.cpp)
+  integration/test_endpoint_claims.cpp
+  integration/test_command_line.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

@@ -5,25 +5,39 @@
 
 #include "hil/net/session_client.h"
 #include "hil/util/child_process.h"
+#include "hil/version.h"
 #include "hilctl/session_verbs.h"
+#include "hilctl/verb.h"
 
 namespace {
 
-// One line for a failure, the exit code: 1, or 128 + the stop signal that caused it.
-int failed(const std::exception& e) {
+// One line for a failure (a JSON object with --json), the exit code: 1, or 128 + the
+// stop signal that caused it.
+int failed(const hil::client::GlobalOptions& g, const std::exception& e) {
+  using hil::client::printError;
   if (const int sig = hil::stopSignal(); sig != 0) {
-    std::fprintf(stderr,
-                 "hilctl: stopped by signal %d; the daemons and controllers it started have "
-                 "ended (%s)\n",
-                 sig, e.what());
+    printError(g, "stopped",
+               "stopped by signal " + std::to_string(sig) +
+                   "; the daemons and controllers it started have ended (" + e.what() + ")");
     return 128 + sig;
   }
   if (const auto* refused = dynamic_cast<const hil::net::SessionRefused*>(&e)) {
-    std::fprintf(stderr, "hilctl: refused (%s): %s\n", hil::toString(refused->code()), e.what());
+    printError(g, "refused",
+               std::string("refused (") + hil::toString(refused->code()) + "): " + e.what());
   } else {
-    std::fprintf(stderr, "hilctl: %s\n", e.what());
+    printError(g, "failed", e.what());
   }
   return 1;
+}
+
+// The global options for a verb's --help: CLI11 lists only the verb's own.
+std::string globalOptionsFooter(const CLI::App& app) {
+  std::string text = "Global options (before or after the verb):";
+  for (const CLI::Option* o : app.get_options()) {
+    if (o == app.get_help_ptr()) continue;
+    text += "\n  " + o->get_name(false, true) + "  " + o->get_description();
+  }
+  return text;
 }
 
 }  // namespace
@@ -31,6 +45,7 @@ int failed(const std::exception& e) {
 int main(int argc, char** argv) {
   using hil::client::GlobalOptions;
   CLI::App app{"hilctl: control and script the hil-arm emulator daemon"};
+  app.set_version_flag("--version", std::string(hil::kVersion));
   app.require_subcommand(1);
   app.fallthrough();  // --json, --emulator, --timeout-ms also after the verb
   GlobalOptions g;
@@ -51,11 +66,23 @@ int main(int argc, char** argv) {
     v->options(*sub);
     commands.emplace_back(sub, v.get());
   }
-  app.footer(
+  const std::string exit_codes =
       "Exit codes: 0 done; 1 failed or refused (one line on stderr); 130 SIGINT, 143 SIGTERM "
       "(passed on to the daemons and controllers hilctl started, which it waits for); "
-      "replay: 1 unless every frame is bit-identical");
-  CLI11_PARSE(app, argc, argv);
+      "replay: 1 unless every frame is bit-identical, 3 a truncated recording without "
+      "--allow-truncated; 100-114 a command-line error (CLI11's codes). With --json a failure "
+      "is one object on stderr: {\"error\": {\"code\", \"message\"}}";
+  app.footer(exit_codes);
+  const std::string globals = globalOptionsFooter(app);
+  for (const auto& [sub, verb] : commands) sub->footer(globals + "\n\n" + exit_codes);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0 as text; a command-line error with --json is an object.
+    if (!g.json || e.get_exit_code() == 0) return app.exit(e);
+    hil::client::printError(g, "usage", e.what());
+    return e.get_exit_code();
+  }
   g.endpoint_given = emulator->count() > 0;
   hil::forwardStopSignals();
   try {
@@ -64,6 +91,6 @@ int main(int argc, char** argv) {
     }
     return 2;
   } catch (const std::exception& e) {
-    return failed(e);
+    return failed(g, e);
   }
 }

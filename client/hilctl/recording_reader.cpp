@@ -63,4 +63,12 @@ bool RecordingReader::next(v1::RecordingEntry& entry) {
   return true;
 }
 
+bool recordingTruncated(const std::string& path) {
+  RecordingReader r(path);
+  v1::RecordingEntry e;
+  while (r.next(e)) {
+  }
+  return r.truncated();
+}
+
 }  // namespace hil::client

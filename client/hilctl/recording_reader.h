@@ -29,4 +29,7 @@ class RecordingReader {
   uint64_t entries_ = 0;
 };
 
+// Whether the recording ends in a partial entry (reads it through).
+bool recordingTruncated(const std::string& path);
+
 }  // namespace hil::client

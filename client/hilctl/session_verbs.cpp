@@ -162,7 +162,7 @@ class FaultsVerb : public Verb {
     s.add_flag("--list", list_, "print the fault catalogue and exit");
   }
   int run(const GlobalOptions& g) override {
-    if (list_) return listCatalogue();
+    if (list_) return listCatalogue(g);
     if (path_.empty() == !clear_) {
       throw std::runtime_error("faults: give a schedule file or --clear (or --list)");
     }
@@ -190,15 +190,31 @@ class FaultsVerb : public Verb {
   }
 
  private:
-  static int listCatalogue() {
+  // The catalogue: one line per kind, or {"faults": [{name, what, params: [...]}]}.
+  static int listCatalogue(const GlobalOptions& g) {
+    nlohmann::json kinds = nlohmann::json::array();
+    std::string text;
+    char part[256];
     for (const auto& k : faultCatalogue()) {
-      std::printf("%-24s %s", k.name, k.what);
+      nlohmann::json params = nlohmann::json::array();
+      std::snprintf(part, sizeof part, "%-24s %s", k.name, k.what);
+      text += part;
       for (int i = 0; i < k.param_count; ++i) {
         const auto& p = k.params[static_cast<size_t>(i)];
-        std::printf("%s %s=%g [%g..%g]", i == 0 ? ";" : ",", p.name, p.fallback, p.lo, p.hi);
+        params.push_back({{"name", p.name},
+                          {"default", p.fallback},
+                          {"min", p.lo},
+                          {"max", p.hi},
+                          {"integer", p.integer}});
+        std::snprintf(part, sizeof part, "%s %s=%g [%g..%g]", i == 0 ? ";" : ",", p.name,
+                      p.fallback, p.lo, p.hi);
+        text += part;
       }
-      std::printf("\n");
+      text += "\n";
+      kinds.push_back({{"name", k.name}, {"what", k.what}, {"params", params}});
     }
+    if (!text.empty()) text.pop_back();
+    print(g, {{"faults", kinds}}, text);
     return 0;
   }
   std::string path_;
@@ -232,6 +248,11 @@ DaemonLink::DaemonLink(const GlobalOptions& g)
 
 void print(const GlobalOptions& g, const nlohmann::json& j, const std::string& text) {
   std::printf("%s\n", g.json ? j.dump().c_str() : text.c_str());
+}
+
+void printError(const GlobalOptions& g, const std::string& code, const std::string& message) {
+  const nlohmann::json j{{"error", {{"code", code}, {"message", message}}}};
+  std::fprintf(stderr, "%s\n", g.json ? j.dump().c_str() : ("hilctl: " + message).c_str());
 }
 
 std::string keyValueLines(const nlohmann::json& j) {

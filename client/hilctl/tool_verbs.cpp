@@ -6,6 +6,7 @@
 #include "hil/net/curve_keys.h"
 #include "hil/session/session_convert.h"
 #include "hil/util/child_process.h"
+#include "hilctl/recording_reader.h"
 #include "hilctl/recording_tools.h"
 #include "hilctl/session_verbs.h"
 
@@ -64,13 +65,24 @@ class ReplayVerb : public Verb {
   const char* name() const override { return "replay"; }
   const char* help() const override {
     return "feed a lockstep recording's commands to a fresh daemon; exit 1 unless every "
-           "feedback frame is bit-identical";
+           "feedback frame is bit-identical, 3 if the recording is cut short (without "
+           "--allow-truncated)";
   }
   void options(CLI::App& s) override {
     s.add_option("recording", path_, "recording file")->required()->check(CLI::ExistingFile);
     s.add_option("--out", dir_, "folder for the replay daemon's log");
+    s.add_flag("--allow-truncated", allow_truncated_,
+               "replay a recording whose tail was cut (by a SIGKILL) up to its last whole entry");
   }
   int run(const GlobalOptions& g) override {
+    // A cut recording replays only its prefix: a bit-identical verdict on it would say
+    // less than it seems to, so it takes a choice.
+    if (!allow_truncated_ && recordingTruncated(path_)) {
+      printError(g, "truncated_recording",
+                 path_ + " ends in a partial entry (cut short); --allow-truncated replays it " +
+                     "up to its last whole entry");
+      return kExitTruncated;
+    }
     if (dir_.empty()) {
       dir_ =
           (std::filesystem::temp_directory_path() / ("hilctl-replay-" + std::to_string(::getpid())))
@@ -97,7 +109,9 @@ class ReplayVerb : public Verb {
   }
 
  private:
+  static constexpr int kExitTruncated = 3;
   std::string path_, dir_;
+  bool allow_truncated_ = false;
 };
 
 class KeygenVerb : public Verb {

@@ -36,6 +36,9 @@ std::vector<std::unique_ptr<Verb>> allVerbs();
 
 // One line of JSON with --json, else the text.
 void print(const GlobalOptions& g, const nlohmann::json& j, const std::string& text);
+// A failure on stderr: {"error": {"code": CODE, "message": MESSAGE}} with --json, else
+// "hilctl: MESSAGE".
+void printError(const GlobalOptions& g, const std::string& code, const std::string& message);
 // "key  value" lines of a JSON object.
 std::string keyValueLines(const nlohmann::json& j);
 

@@ -71,7 +71,13 @@ void tamper(const std::string& in, const std::string& out, uint64_t at_sequence)
   }
 }
 
-TEST_F(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOneDoesNot) {
+// A copy of a recording without its last `cut_bytes` bytes, as a SIGKILL leaves it.
+void cutShort(const std::string& in, const std::string& out, uintmax_t cut_bytes) {
+  std::filesystem::copy_file(in, out, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(out, std::filesystem::file_size(in) - cut_bytes);
+}
+
+TEST_F(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOrCutOneDoesNot) {
   const std::string d = dir(), rec = d + "/run.hilrec", out = d + "/hilctl.out";
   ASSERT_EQ(hilctl({"record", "start", rec}, out), 0);
   ASSERT_EQ(hilctl({"payload", "2.2"}, out), 0);
@@ -94,6 +100,16 @@ TEST_F(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOneDoesNot) {
   const auto t = lastJson(out);
   EXPECT_EQ(t.at("first_mismatch"), "encoder 2") << t.dump();
   EXPECT_EQ(t.at("first_mismatch_sequence").get<int>(), 300);
+
+  // A recording cut short: exit 3 and a JSON error (on stderr), unless --allow-truncated.
+  cutShort(rec, d + "/cut.hilrec", 5);
+  EXPECT_EQ(hilctl({"replay", d + "/cut.hilrec", "--out", d + "/replay3"}, out), 3);
+  EXPECT_EQ(lastJson(out).at("error").at("code"), "truncated_recording") << lastJson(out).dump();
+  ASSERT_EQ(
+      hilctl({"replay", d + "/cut.hilrec", "--allow-truncated", "--out", d + "/replay4"}, out), 0)
+      << lastJson(out).dump();
+  EXPECT_TRUE(lastJson(out).at("truncated").get<bool>());
+  EXPECT_GT(lastJson(out).at("periods").get<int>(), 500);
 
   ASSERT_EQ(hilctl({"record", "export", rec, "--csv", d + "/run.csv"}, out), 0);
   const auto x = lastJson(out);

@@ -1,0 +1,71 @@
+// The three programs' command lines without a daemon: --version, a verb's --help with the
+// global options, --json output of `faults --list`, and failures as JSON objects.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hil/util/child_process.h"
+#include "slurp.h"
+
+namespace hil::test {
+namespace {
+
+const std::string kBin = HIL_BIN_DIR;
+
+// The exit code of `argv`, its stdout and stderr together in `text`.
+int runProgram(const std::vector<std::string>& argv, std::string& text) {
+  const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-command-line.txt";
+  const int code = ChildProcess::start(argv, out).wait(std::chrono::seconds(10)).value_or(-1);
+  text = slurp(out);
+  return code;
+}
+
+TEST(CommandLine, EveryProgramPrintsTheProjectVersion) {
+  for (const char* program : {"hil-emulator", "hil-controller", "hilctl"}) {
+    std::string text;
+    EXPECT_EQ(runProgram({kBin + "/" + program, "--version"}, text), 0) << program;
+    EXPECT_EQ(text.rfind("0.", 0), 0u) << program << ": " << text;
+  }
+}
+
+TEST(CommandLine, AVerbsHelpListsTheGlobalOptionsAndTheExitCodes) {
+  std::string text;
+  EXPECT_EQ(runProgram({kBin + "/hilctl", "replay", "--help"}, text), 0);
+  EXPECT_NE(text.find("--allow-truncated"), std::string::npos) << text;  // its own
+  EXPECT_NE(text.find("Global options"), std::string::npos) << text;
+  for (const char* global : {"--emulator", "--json", "--timeout-ms", "--curve-key"}) {
+    EXPECT_NE(text.find(global), std::string::npos) << global << " missing in:\n" << text;
+  }
+  EXPECT_NE(text.find("Exit codes"), std::string::npos) << text;
+}
+
+TEST(CommandLine, TheFaultCatalogueComesAsJsonWithJson) {
+  std::string text;
+  ASSERT_EQ(runProgram({kBin + "/hilctl", "--json", "faults", "--list"}, text), 0);
+  const auto j = nlohmann::json::parse(text);  // one object, nothing else
+  ASSERT_GT(j.at("faults").size(), 3u) << text;
+  EXPECT_TRUE(j.at("faults").at(0).contains("params")) << text;
+  ASSERT_EQ(runProgram({kBin + "/hilctl", "faults", "--list"}, text), 0);
+  EXPECT_FALSE(nlohmann::json::accept(text));  // text, not JSON
+}
+
+TEST(CommandLine, WithJsonAFailureIsOneErrorObject) {
+  std::string text;
+  EXPECT_EQ(runProgram({kBin + "/hilctl", "--json", "--emulator", "ipc:///tmp/hil-test-nobody",
+                        "--timeout-ms", "300", "status"},
+                       text),
+            1);
+  const auto j = nlohmann::json::parse(text);
+  EXPECT_EQ(j.at("error").at("code"), "failed") << text;
+  EXPECT_FALSE(j.at("error").at("message").get<std::string>().empty());
+  // A command-line error: CLI11's exit code, and the object.
+  const int code = runProgram({kBin + "/hilctl", "--json", "payload", "--no-such-option"}, text);
+  EXPECT_GE(code, 100);
+  EXPECT_LE(code, 114);
+  EXPECT_EQ(nlohmann::json::parse(text).at("error").at("code"), "usage") << text;
+}
+
+}  // namespace
+}  // namespace hil::test
