@@ -50,7 +50,8 @@ add_executable(hil_integration_tests
   integration/test_abdob_experiment.cpp
   integration/test_dff_ctc_experiment.cpp
   integration/test_interruption.cpp
-  integration/test_endpoint_claims.cpp)
+  integration/test_endpoint_claims.cpp
+  integration/test_command_line.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE
@@ -71,3 +72,6 @@ gtest_discover_tests(hil_realtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERI
 add_test(NAME python.ClientEndToEnd COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_client.py)
 set_tests_properties(python.ClientEndToEnd PROPERTIES TIMEOUT 900
   ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")
+# The experiments' plots on made-up results (no daemon).
+add_test(NAME python.Plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
+set_tests_properties(python.Plots PROPERTIES TIMEOUT 120)
