@@ -15,6 +15,7 @@ add_library(hil_emulator_core STATIC
   hil/emu/faults/fault_injector.cpp
   hil/emu/server/emulator_core.cpp
   hil/emu/server/drive_channel.cpp
+  hil/emu/server/event_log.cpp
   hil/emu/server/session_channel.cpp
   hil/emu/server/session_service.cpp
   hil/emu/server/daemon.cpp

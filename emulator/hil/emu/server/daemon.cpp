@@ -10,6 +10,7 @@
 #include "hil/emu/server/daemon_stats.h"
 #include "hil/emu/server/drive_channel.h"
 #include "hil/emu/server/emulator_core.h"
+#include "hil/emu/server/event_log.h"
 #include "hil/emu/server/session_channel.h"
 #include "hil/emu/server/zap_handler.h"
 #include "hil/faults/fault_schedule_file.h"
@@ -140,6 +141,8 @@ class Daemon {
     noteScenarioFiles();
     service_ = std::make_unique<SessionService>(*scenario_.core, *scenario_.drive, stats_,
                                                 *scenario_.telemetry, session_->counters());
+    service_->setEventLog(&events_);
+    scenario_.drive->setEventLog(&events_);
     service_->setScenarioLoader([this](const std::string& path) { loadScenario(path); });
     if (zap_) zap_->watch(session_->socket(), "session");
     watchScenario();
@@ -207,6 +210,9 @@ class Daemon {
     scenario_.telemetry.reset();
     scenario_ = serveScenario(ctx_, next, path, opt_, security_);
     service_->rebind(*scenario_.core, *scenario_.drive, *scenario_.telemetry);
+    scenario_.drive->setEventLog(&events_);
+    fault_word_ = scenario_.core->faultWord();
+    events_.post(EventKind::kScenario, 0, "loaded " + path);
     watchScenario();
     noteScenarioFiles();
     reloaded_ = true;
@@ -220,6 +226,7 @@ class Daemon {
       session_->serveWaiting(*service_);
       // 10 ms without a command: hold nothing back.
       if (handled == 0 && !reloaded_) scenario_.telemetry->flush();
+      logEvents();
     }
   }
 
@@ -240,13 +247,28 @@ class Daemon {
       const int64_t slack_end = deadline + period * 6 / 10;
       while (!reloaded_ && monotonicNs() < slack_end && session_->serveWaiting(*service_)) {
       }
+      logEvents();
       deadline += period;
       // After a long stall, start the clock again rather than run a burst of periods.
       if (now > deadline + 100 * period) deadline = now + period;
     }
   }
 
+  // After the cycle: a change of the fault word is an event; the events posted are
+  // printed (the loop only copied them into the log's ring).
+  void logEvents() {
+    const uint32_t word = scenario_.core->faultWord();
+    if (word != fault_word_) {
+      const EventKind kind =
+          (word & ~fault_word_) != 0 ? EventKind::kFaultLatched : EventKind::kFaultReset;
+      events_.post(kind, scenario_.core->state().step, {}, word);
+      fault_word_ = word;
+    }
+    events_.flush(stderr, monotonicNs());
+  }
+
   int shutDown() {
+    events_.flush(stderr, monotonicNs());
     scenario_.telemetry->flush();
     scenario_.telemetry->stopRecording();  // SIGTERM: everything recorded is on disk
     const uint64_t steps = scenario_.core->state().step;
@@ -263,6 +285,7 @@ class Daemon {
   const DaemonOptions& opt_;
   std::atomic<bool>& stop_;
   DaemonStats stats_;
+  EventLog events_;  // before the scenario and the service, which post to it
   std::unique_ptr<ZapHandler> zap_;
   net::Security security_;
   Scenario scenario_;
@@ -270,6 +293,7 @@ class Daemon {
   std::unique_ptr<SessionService> service_;
   net::IpcSocketFiles files_;
   bool reloaded_ = false;
+  uint32_t fault_word_ = 0;
 };
 
 }  // namespace

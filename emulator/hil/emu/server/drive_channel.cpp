@@ -26,6 +26,10 @@ bool DriveChannel::isLeaseHolder(const zmq::message_t& id) const {
          std::memcmp(id.data(), lease_id_.data(), lease_size_) == 0;
 }
 
+void DriveChannel::post(EventKind kind) {
+  if (events_) events_->post(kind, core_.state().step, lease_name_);
+}
+
 void DriveChannel::dropLease() {
   lease_size_ = 0;
   lease_name_.clear();
@@ -53,7 +57,9 @@ void DriveChannel::reply(const zmq::message_t& id, std::span<const uint8_t> byte
       ++dropped_replies_;
       break;
     case net::ReplyStatus::kPeerGone:
-      if (isLeaseHolder(id)) dropLease();
+      if (!isLeaseHolder(id)) break;
+      post(EventKind::kLeaseReleased);
+      dropLease();
       break;
   }
 }
@@ -86,6 +92,7 @@ void DriveChannel::handle(const zmq::message_t& id, const zmq::message_t& body, 
       if (isLeaseHolder(id)) {
         core_.beginSession();  // drives off
         telemetry_.onDrive(DriveEventKind::kGoodbye, lease_name_, nullptr, {});
+        post(EventKind::kLeaseReleased);
         dropLease();
       }
       return;
@@ -109,6 +116,7 @@ void DriveChannel::handleHello(const zmq::message_t& id, bool req_envelope) {
   if (id.size() > lease_id_.size()) {
     return replyError(id, {ErrorCode::kInvalidArgument, "peer identity too long"}, req_envelope);
   }
+  if (lease_size_ > 0 && !isLeaseHolder(id)) post(EventKind::kLeaseExpired);
   std::memcpy(lease_id_.data(), id.data(), id.size());
   lease_size_ = id.size();
   lease_req_envelope_ = req_envelope;
@@ -116,6 +124,7 @@ void DriveChannel::handleHello(const zmq::message_t& id, bool req_envelope) {
   lease_seen_ = now;
   core_.beginSession();
   telemetry_.onDrive(DriveEventKind::kHello, lease_name_, nullptr, {});
+  post(EventKind::kLeaseGranted);
   reply(id, codec_.encodeHandshake(core_.handshake()), req_envelope);
   // The first feedback (sequence 0) lets every controller loop start with a read.
   if (!req_envelope) reply(id, codec_.encodeFeedback(core_.feedback()), req_envelope);
@@ -163,6 +172,7 @@ void DriveChannel::publishFeedback() {
 bool DriveChannel::endLeaseIfRestarted(const zmq::message_t& id, bool req_envelope) {
   if (!core_.takeRestart() || lease_size_ == 0) return false;
   telemetry_.onDrive(DriveEventKind::kRestart, lease_name_, nullptr, {});
+  post(EventKind::kRestart);
   replyError(id,
              {ErrorCode::kNotConnected,
               "the drive interface restarted (emulator.restart): drives off, send Hello"},
@@ -177,6 +187,7 @@ bool DriveChannel::endLeaseIfRestarted(const zmq::message_t& id, bool req_envelo
 void DriveChannel::endLeaseIfTripped() {
   if (!core_.takeWatchdogTrip() || lease_size_ == 0) return;
   telemetry_.onDrive(DriveEventKind::kWatchdog, lease_name_, nullptr, {});
+  post(EventKind::kWatchdog);
   dropLease();
 }
 

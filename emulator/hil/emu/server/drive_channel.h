@@ -8,6 +8,7 @@
 #include <zmq.hpp>
 
 #include "hil/emu/server/emulator_core.h"
+#include "hil/emu/server/event_log.h"
 #include "hil/emu/server/telemetry.h"
 #include "hil/net/router_peer.h"
 #include "hil/net/socket_factory.h"
@@ -20,6 +21,8 @@ class DriveChannel {
   DriveChannel(zmq::context_t& ctx, const std::string& endpoint, EmulatorCore& core,
                Telemetry& telemetry, const net::Security& security = {});
 
+  // Lease, watchdog and restart events are posted here (null: not logged).
+  void setEventLog(EventLog* events) { events_ = events; }
   zmq::socket_t& socket() { return socket_; }
   const std::string& endpoint() const { return endpoint_; }
   // Handles every message waiting. In lockstep a valid command advances the emulator
@@ -43,6 +46,7 @@ class DriveChannel {
   void replyError(const zmq::message_t& id, const WireError& e, bool req_envelope);
   bool isLeaseHolder(const zmq::message_t& id) const;
   void dropLease();
+  void post(EventKind kind);
   // A lease-held refusal: who holds it and when it frees.
   std::string leaseHeldText(std::chrono::steady_clock::time_point now) const;
   void endLeaseIfTripped();
@@ -58,6 +62,7 @@ class DriveChannel {
   bool lease_req_envelope_ = false;
   std::string lease_name_;
   std::chrono::steady_clock::time_point lease_seen_{};
+  EventLog* events_ = nullptr;
   uint64_t malformed_ = 0;
   uint64_t dropped_replies_ = 0;
   std::array<uint64_t, kErrorCodeCount> errors_sent_{};

@@ -120,6 +120,7 @@ void SessionService::serveReset(const v1::ResetRequest& req, v1::SessionReply& r
   WireError e;
   if (!core_->validateJointPositions(q, e)) return setError(rep, e.code, e.message);
   for (double v : core_->reset(q)) rep.mutable_reset()->add_joint_position_rad(v);
+  if (events_) events_->post(EventKind::kScenario, core_->state().step, "reset");
 }
 
 // The page is copied here as plain samples (the loop's share: a memcpy); the session

@@ -11,6 +11,7 @@
 #include "hil/emu/server/daemon_stats.h"
 #include "hil/emu/server/drive_channel.h"
 #include "hil/emu/server/emulator_core.h"
+#include "hil/emu/server/event_log.h"
 #include "hil/emu/server/session_job.h"
 #include "hil/emu/server/telemetry.h"
 
@@ -41,6 +42,8 @@ class SessionService {
                  Telemetry& telemetry, const SessionCounters& counters)
       : core_(&core), drive_(&drive), stats_(stats), telemetry_(&telemetry), counters_(counters) {}
   // Loads the scenario at a path or throws ScenarioRefused; the daemon provides it.
+  // Scenario resets are posted here (null: not logged).
+  void setEventLog(EventLog* events) { events_ = events; }
   void setScenarioLoader(std::function<void(const std::string&)> loader) {
     loader_ = std::move(loader);
   }
@@ -71,6 +74,7 @@ class SessionService {
   Telemetry* telemetry_;
   const SessionCounters& counters_;
   std::function<void(const std::string&)> loader_;
+  EventLog* events_ = nullptr;
 };
 
 }  // namespace hil::emu

@@ -1,0 +1,105 @@
+#include "hil/emu/server/event_log.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace hil::emu {
+namespace {
+constexpr int64_t kWindowNs = 1'000'000'000;
+constexpr size_t kindIndex(EventKind kind) {
+  return static_cast<size_t>(kind);
+}
+}  // namespace
+
+const char* eventName(EventKind kind) {
+  switch (kind) {
+    case EventKind::kLeaseGranted:
+      return "lease granted";
+    case EventKind::kLeaseReleased:
+      return "lease released";
+    case EventKind::kLeaseExpired:
+      return "lease expired";
+    case EventKind::kWatchdog:
+      return "watchdog tripped";
+    case EventKind::kFaultLatched:
+      return "fault latched";
+    case EventKind::kFaultReset:
+      return "fault reset";
+    case EventKind::kScenario:
+      return "scenario";
+    case EventKind::kRestart:
+      return "restart";
+    case EventKind::kCount:
+      break;
+  }
+  return "event";
+}
+
+void EventLog::post(EventKind kind, uint64_t step, std::string_view text, uint32_t word) {
+  if (count_ == kCapacity) {
+    ++suppressed_[kindIndex(kind)];
+    return;
+  }
+  EventRecord& r = ring_[(head_ + count_) % kCapacity];
+  r.kind = kind;
+  r.step = step;
+  r.word = word;
+  const size_t n = std::min(text.size(), r.text.size() - 1);
+  std::memcpy(r.text.data(), text.data(), n);
+  r.text[n] = '\0';
+  ++count_;
+}
+
+void EventLog::print(std::FILE* out, const EventRecord& r) {
+  const auto steps = static_cast<unsigned long long>(r.step);
+  switch (r.kind) {
+    case EventKind::kFaultLatched:
+    case EventKind::kFaultReset:
+      std::fprintf(out, "hil-emulator: %s: fault word 0x%08x (step %llu)\n", eventName(r.kind),
+                   r.word, steps);
+      return;
+    case EventKind::kScenario:
+      std::fprintf(out, "hil-emulator: scenario %s (step %llu)\n", r.text.data(), steps);
+      return;
+    default:
+      std::fprintf(out, "hil-emulator: %s: controller '%s' (step %llu)\n", eventName(r.kind),
+                   r.text.data(), steps);
+      return;
+  }
+}
+
+// At the end of a window, one line per kind that lost lines in it.
+int EventLog::reportSuppressed(std::FILE* out, int64_t now_ns) {
+  if (now_ns - window_start_ns_ < kWindowNs) return 0;
+  int lines = 0;
+  for (size_t k = 0; k < suppressed_.size(); ++k) {
+    if (suppressed_[k] == 0) continue;
+    std::fprintf(out, "hil-emulator: (%llu more '%s' lines suppressed)\n",
+                 static_cast<unsigned long long>(suppressed_[k]),
+                 eventName(static_cast<EventKind>(k)));
+    ++lines;
+  }
+  suppressed_.fill(0);
+  printed_.fill(0);
+  window_start_ns_ = now_ns;
+  return lines;
+}
+
+int EventLog::flush(std::FILE* out, int64_t now_ns) {
+  int lines = reportSuppressed(out, now_ns);
+  for (; count_ > 0; --count_, head_ = (head_ + 1) % kCapacity) {
+    const EventRecord& r = ring_[head_];
+    int& printed = printed_[kindIndex(r.kind)];
+    if (printed >= lines_per_s_) {
+      ++suppressed_[kindIndex(r.kind)];
+      continue;
+    }
+    print(out, r);
+    ++printed;
+    ++lines;
+  }
+  if (lines > 0) std::fflush(out);
+  return lines;
+}
+
+}  // namespace hil::emu

@@ -1,0 +1,61 @@
+#pragma once
+// The daemon's event log: one stderr line per lease, watchdog, fault and scenario event.
+// The clock loop posts fixed-size records (no allocation, no I/O); `flush`, called after
+// the cycle, prints them, at most `lines_per_s` lines per kind and second, and one
+// "(k more suppressed)" line for the rest once the second is over.
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <string_view>
+
+namespace hil::emu {
+
+enum class EventKind : uint8_t {
+  kLeaseGranted,
+  kLeaseReleased,  // Goodbye, or the peer went away
+  kLeaseExpired,   // taken over after the holder's silence
+  kWatchdog,
+  kFaultLatched,
+  kFaultReset,
+  kScenario,  // reset or loaded
+  kRestart,   // emulator.restart fault
+  kCount
+};
+
+//! One event as posted; `text` is cut at its capacity.
+struct EventRecord {
+  EventKind kind = EventKind::kScenario;
+  uint64_t step = 0;            //!< the emulator's period count when it happened
+  uint32_t word = 0;            //!< fault events: the fault word
+  std::array<char, 96> text{};  //!< a controller's name or a path, NUL-terminated
+};
+
+class EventLog {
+ public:
+  explicit EventLog(int lines_per_s = 5) : lines_per_s_(lines_per_s) {}
+
+  // From the clock loop: copies into the ring; when it is full the record is counted
+  // as suppressed.
+  void post(EventKind kind, uint64_t step, std::string_view text = {}, uint32_t word = 0);
+  // Prints what was posted, rate-limited by `now_ns` (a monotonic clock). Returns the
+  // lines written.
+  int flush(std::FILE* out, int64_t now_ns);
+  bool pending() const { return count_ > 0; }
+
+ private:
+  void print(std::FILE* out, const EventRecord& r);
+  int reportSuppressed(std::FILE* out, int64_t now_ns);
+
+  static constexpr size_t kCapacity = 64;
+  std::array<EventRecord, kCapacity> ring_{};
+  size_t head_ = 0, count_ = 0;
+  int lines_per_s_;
+  int64_t window_start_ns_ = 0;
+  std::array<int, static_cast<size_t>(EventKind::kCount)> printed_{};
+  std::array<uint64_t, static_cast<size_t>(EventKind::kCount)> suppressed_{};
+};
+
+// The event a kind is printed as ("lease granted", ...).
+const char* eventName(EventKind kind);
+
+}  // namespace hil::emu
