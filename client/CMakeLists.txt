@@ -14,12 +14,14 @@ add_library(hil_client_core STATIC
   hilctl/tau_sweep_experiment.cpp
   hilctl/path_samples.cpp
   hilctl/abdob_experiment.cpp
-  hilctl/dff_ctc_experiment.cpp)
+  hilctl/dff_ctc_experiment.cpp
+  hilctl/watch_frame.cpp)
 target_include_directories(hil_client_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_client_core PUBLIC hil_common nlohmann_json::nlohmann_json PRIVATE hil_warnings)
 
 add_executable(hilctl hilctl/main.cpp hilctl/verbs.cpp hilctl/session_verbs.cpp
-  hilctl/wrench_verb.cpp hilctl/tool_verbs.cpp hilctl/experiment_verb.cpp)
+  hilctl/wrench_verb.cpp hilctl/tool_verbs.cpp hilctl/experiment_verb.cpp
+  hilctl/watch_verb.cpp)
 target_link_libraries(hilctl PRIVATE hil_client_core CLI11::CLI11 hil_warnings)
 # GCC 12 reports false maybe-uninitialized warnings inside nlohmann::json's iterators
 # when they are inlined into main (a known GCC 12 issue); not in our code.

@@ -27,7 +27,8 @@ add_executable(hil_unit_tests
   unit/test_accelerometer.cpp
   unit/test_control_cycle.cpp
   unit/test_emulator_parts.cpp
-  unit/test_event_log.cpp)
+  unit/test_event_log.cpp
+  unit/test_watch_frame.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
                                              GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -52,7 +53,8 @@ add_executable(hil_integration_tests
   integration/test_dff_ctc_experiment.cpp
   integration/test_interruption.cpp
   integration/test_endpoint_claims.cpp
-  integration/test_event_log.cpp)
+  integration/test_event_log.cpp
+  integration/test_watch.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

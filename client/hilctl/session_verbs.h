@@ -8,6 +8,7 @@
 namespace hil::client {
 
 std::unique_ptr<Verb> statusVerb();
+std::unique_ptr<Verb> watchVerb();
 std::unique_ptr<Verb> resetVerb();
 std::unique_ptr<Verb> payloadVerb();
 std::unique_ptr<Verb> truthVerb();

@@ -6,6 +6,7 @@ namespace hil::client {
 std::vector<std::unique_ptr<Verb>> allVerbs() {
   std::vector<std::unique_ptr<Verb>> v;
   v.push_back(statusVerb());
+  v.push_back(watchVerb());
   v.push_back(resetVerb());
   v.push_back(payloadVerb());
   v.push_back(truthVerb());
