@@ -15,7 +15,8 @@ add_library(hil_client_core STATIC
   hilctl/path_samples.cpp
   hilctl/abdob_experiment.cpp
   hilctl/dff_ctc_experiment.cpp
-  hilctl/watch_frame.cpp)
+  hilctl/watch_frame.cpp
+  hilctl/run_progress.cpp)
 target_include_directories(hil_client_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_client_core PUBLIC hil_common nlohmann_json::nlohmann_json PRIVATE hil_warnings)
 

@@ -28,7 +28,8 @@ add_executable(hil_unit_tests
   unit/test_control_cycle.cpp
   unit/test_emulator_parts.cpp
   unit/test_event_log.cpp
-  unit/test_watch_frame.cpp)
+  unit/test_watch_frame.cpp
+  unit/test_run_progress.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
                                              GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -128,6 +128,7 @@ AbdobResult runAbdobExperiment(const ExperimentOptions& opt) {
     run.session().reset();
     const std::string stem =
         result.out_dir + "/case" + std::to_string(index) + "-" + law + "-" + plane;
+    run.setCase({index, static_cast<int>(spec.cases.size()), law + " (" + plane + ")"});
     const std::vector<TruthPoint> truth = run.runController(
         stem, {"--config", spec.controllers.at(law).at(plane), "--program", opt.experiment_file,
                "--log", stem + ".csv", "--summary", stem + ".json", "--name", "hilctl-" + law});

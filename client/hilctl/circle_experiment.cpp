@@ -162,6 +162,7 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
                                   "--summary", stem + ".json",
                                   "--name",    "hilctl-" + c.controller};
     if (cal) args.insert(args.end(), {"--tracker-calibration", cal->file});
+    run.setCase({index, static_cast<int>(cases.size()), c.controller});
     const std::vector<TruthPoint> truth = run.runController(stem, args);
     const Window w = readContourWindow(stem + ".json");
     const std::vector<ContourPoint> from_truth = truthContour(truth, w);

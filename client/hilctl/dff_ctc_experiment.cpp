@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -134,6 +135,8 @@ DffCtcResult runDffCtcExperiment(const ExperimentOptions& opt) {
     std::snprintf(name, sizeof name, "/case%zu-%s-%.1fkg-%s", i + 1, c.controller.c_str(),
                   c.payload_kg, c.period.c_str());
     const std::string stem = result.out_dir + name;
+    run.setCase(
+        {static_cast<int>(i + 1), static_cast<int>(spec.cases.size()), std::strchr(name, '-') + 1});
     const std::vector<TruthPoint> truth =
         run.runController(stem, {"--config", spec.controllers.at(c.controller), "--program",
                                  opt.experiment_file, "--log", stem + ".csv", "--summary",

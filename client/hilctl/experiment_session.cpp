@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -51,10 +52,26 @@ std::vector<TruthPoint> ExperimentSession::runController(const std::string& stem
   std::vector<std::string> argv{bin_dir_ + "/hil-controller", "--drive", drive_endpoint_};
   argv.insert(argv.end(), curve_args_.begin(), curve_args_.end());
   argv.insert(argv.end(), args.begin(), args.end());
+  const uint64_t start_step = session_->status().step;
+  RunProgress progress(
+      label_.value_or(RunLabel{0, 0, std::filesystem::path(stem).filename().string()}), stderr,
+      isatty(STDERR_FILENO) != 0);
+  label_.reset();
   ChildProcess controller = ChildProcess::start(argv, stem + ".log");
   std::optional<int> code;
-  while (!(code = controller.wait(std::chrono::milliseconds(50)))) truth.poll();
-  truth.poll();
+  std::optional<uint64_t> cycles;
+  for (;;) {
+    const bool ended = (code = controller.wait(std::chrono::milliseconds(50))).has_value();
+    truth.poll();
+    if (!cycles) cycles = programCycles(stem + ".log");
+    // Lockstep: one step per cycle (a few more before the program's first).
+    if (cycles && !truth.points().empty() && (!ended || *code == 0)) {
+      progress.update(truth.points().back().step - std::min(start_step, truth.points().back().step),
+                      *cycles, RunProgress::Clock::now());
+    }
+    if (ended) break;
+  }
+  progress.finish();
   if (*code != 0) {
     std::ifstream log(stem + ".log");
     std::string last, line;

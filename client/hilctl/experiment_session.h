@@ -3,12 +3,14 @@
 // one that lives as long as this object), a session to it, and a way to run
 // hil-controller for one case while paging the ground truth out of the daemon.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 #include <zmq.hpp>
 
 #include "hil/net/session_client.h"
 #include "hilctl/private_daemon.h"
+#include "hilctl/run_progress.h"
 #include "hilctl/truth_recorder.h"
 
 namespace hil::client {
@@ -34,9 +36,11 @@ class ExperimentSession {
   const std::string& outDir() const { return out_dir_; }
   bool quiet() const { return quiet_; }
 
+  // What the next runController's progress line calls the run (else its log's name).
+  void setCase(RunLabel label) { label_ = std::move(label); }
   // Runs hil-controller against the daemon's drive endpoint with `args`, its output in
-  // `stem`.log. Returns the ground truth recorded from the start of the run (also written
-  // to `stem`-truth.csv); throws with the controller's last words if it fails.
+  // `stem`.log, its progress on stderr. Returns the ground truth recorded from the start of the run
+  // (also written to `stem`-truth.csv); throws with the controller's last words if it fails.
   std::vector<TruthPoint> runController(const std::string& stem,
                                         const std::vector<std::string>& args);
 
@@ -48,6 +52,7 @@ class ExperimentSession {
   std::unique_ptr<net::SessionClient> session_;
   std::string drive_endpoint_;
   std::vector<std::string> curve_args_;  // passed on to every hil-controller
+  std::optional<RunLabel> label_;        // taken by the next run
 };
 
 }  // namespace hil::client

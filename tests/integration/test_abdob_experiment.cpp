@@ -45,6 +45,12 @@ TEST(AbdobExperiment, PdAsCalibratedInBothPlanesAndTheObserverBetterThanPd) {
     EXPECT_GT(slurp(ab.at("files").get<std::string>() + "-errors.csv").size(), 2400u * 60u);
   }
   EXPECT_TRUE(std::filesystem::exists(run.dir + "/abdob.png"));
+  // With --json too, the progress of every case is on stderr, to its end.
+  const std::string out = slurp(run.dir + "/hilctl.out");
+  EXPECT_NE(out.find("hilctl: case 1 of 4, pd (vertical): "), std::string::npos) << out;
+  EXPECT_NE(out.find("hilctl: case 4 of 4, abdob (horizontal): 100 % of the path, 0.0 s left"),
+            std::string::npos)
+      << out;
 }
 
 }  // namespace

@@ -127,6 +127,12 @@ void stopCycles(const std::exception& e, DriveGuard& guard, CycleLog& log, const
   throw;
 }
 
+// The program's length, before its first cycle: what hilctl's progress line counts against.
+void printStart(const Plan& plan, double period_s) {
+  std::fprintf(stderr, "hil-controller: program of %zu cycles (%.3f s)\n", plan.samples.size(),
+               static_cast<double>(plan.samples.size()) * period_s);
+}
+
 void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures, bool complete) {
   if (!complete) {
     const int sig = stopSignal();
@@ -166,6 +172,7 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   const Measurement m0{s.feedback.emulator_time_ns, q0, s.feedback};
   const Plan plan =
       planProgram(r.program, *kinematics, law->linkAngles(m0), r.cfg.profiler_samples, T);
+  printStart(plan, T);
   law->prepare(plan);
   law->reset(m0);
   Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
