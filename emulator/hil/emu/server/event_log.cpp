@@ -45,7 +45,7 @@ void EventLog::post(EventKind kind, uint64_t step, std::string_view text, uint32
   r.step = step;
   r.word = word;
   const size_t n = std::min(text.size(), r.text.size() - 1);
-  std::memcpy(r.text.data(), text.data(), n);
+  if (n > 0) std::memcpy(r.text.data(), text.data(), n);  // an empty view may hold no pointer
   r.text[n] = '\0';
   ++count_;
 }
