@@ -33,6 +33,8 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   build=build-asan
   options=(-DCMAKE_BUILD_TYPE=Debug -DHIL_SANITIZE=ON)
 fi
+# A compiler cache, when the machine has one, makes rebuilds in other checkouts cheap.
+if command -v ccache >/dev/null; then options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 if [[ ! -f "$build/CMakeCache.txt" ]]; then
   cmake -S . -B "$build" "${options[@]}" >/dev/null
 fi
