@@ -68,9 +68,9 @@ struct PathPoint {
 // which a Cartesian law's reference does not have), with the law's forward kinematics.
 std::vector<PathPoint> pathPoints(const ControllerLog& log, const std::vector<TruthPoint>& truth,
                                   const SummaryWindow& w) {
-  const std::vector<double>& x = log.lawSignal("x_fk");
-  const std::vector<double>& y = log.lawSignal("y_fk");
-  const std::vector<double>& z = log.lawSignal("z_fk");
+  const std::vector<double>& x = log.lawSignal("x_fk", "m");
+  const std::vector<double>& y = log.lawSignal("y_fk", "m");
+  const std::vector<double>& z = log.lawSignal("z_fk", "m");
   std::vector<PathPoint> out;
   for (const PathSample& p : pathSamples(log, truth, w.segment)) {
     out.push_back({p.time_ns, p.ref, Eigen::Vector3d(x[p.row], y[p.row], z[p.row]), p.truth});

@@ -94,10 +94,11 @@ const std::vector<double>& ControllerLog::scalar(const std::string& name) const 
   return it->second;
 }
 
-const std::vector<double>& ControllerLog::lawSignal(const std::string& name) const {
-  const auto it = law.find(name);
-  if (it == law.end())
-    throw std::runtime_error(file + ": no column '" + log::lawColumn(name) + "'");
+const std::vector<double>& ControllerLog::lawSignal(const std::string& name,
+                                                    const std::string& unit) const {
+  const std::string column = log::lawColumn(name, unit);
+  const auto it = law.find(column.substr(log::lawColumn("", "").size()));
+  if (it == law.end()) throw std::runtime_error(file + ": no column '" + column + "'");
   return it->second;
 }
 
@@ -116,18 +117,19 @@ ControllerLog readControllerLog(const std::string& path) {
   };
   ControllerLog log;
   log.file = path;
-  while (log.joints < kMaxJoints && col.count(log::jointColumn("q_motor", log.joints)))
+  while (log.joints < kMaxJoints && col.count(log::jointColumn(log::kJointMeasured, log.joints)))
     ++log.joints;
-  const size_t c_time = need("time_ns"), c_seg = need("segment"), c_x = need("x_ref");
+  const size_t c_time = need("time_ns"), c_seg = need("segment"),
+               c_x = need(log::kCartesianColumns[0]);
   std::array<size_t, kMaxJoints> c_t{}, c_qr{}, c_qm{};
   for (int j = 0; j < log.joints; ++j) {
-    c_t[static_cast<size_t>(j)] = need(log::jointColumn("tau_cmd", j));
-    c_qr[static_cast<size_t>(j)] = need(log::jointColumn("q_ref", j));
-    c_qm[static_cast<size_t>(j)] = need(log::jointColumn("q_motor", j));
+    c_t[static_cast<size_t>(j)] = need(log::jointColumn(log::kJointTorque, j));
+    c_qr[static_cast<size_t>(j)] = need(log::jointColumn(log::kJointReference, j));
+    c_qm[static_cast<size_t>(j)] = need(log::jointColumn(log::kJointMeasured, j));
   }
   const std::vector<SensorColumns> sensors = sensorColumns(header);
   std::vector<std::pair<size_t, std::vector<double>*>> law;
-  const std::string prefix = log::lawColumn("");
+  const std::string prefix = log::lawColumn("", "");
   for (size_t i = 0; i < header.size(); ++i) {
     if (header[i].rfind(prefix, 0) == 0)
       law.emplace_back(i, &log.law[header[i].substr(prefix.size())]);

@@ -32,14 +32,15 @@ struct ControllerLog {
   std::map<std::string, std::vector<TrackerPoint>> poses;
   // Each one-value sensor's value per cycle, NaN where it had no valid reading.
   std::map<std::string, std::vector<double>> scalars;
-  // What the law published (its law_NAME columns) per cycle, by NAME.
+  // What the law published (its law_NAME_UNIT columns) per cycle, by NAME_UNIT.
   std::map<std::string, std::vector<double>> law;
 
   // The samples of pose sensor `name`; throws naming the file if the log has none.
   const std::vector<TrackerPoint>& pose(const std::string& name) const;
   const std::vector<double>& scalar(const std::string& name) const;
-  // Throws naming the file if the law published no such signal.
-  const std::vector<double>& lawSignal(const std::string& name) const;
+  // Signal `name` in `unit` (as a handshake spells it); throws naming the file and the
+  // column if the law published no such signal.
+  const std::vector<double>& lawSignal(const std::string& name, const std::string& unit) const;
 };
 
 // Throws std::runtime_error naming the file and the line on a malformed log.

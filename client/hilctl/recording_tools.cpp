@@ -101,6 +101,31 @@ class ReplayDrive {
   WireError error_;
 };
 
+// The export's columns; units as in the controller log (hil/log/controller_log_columns.h).
+void writeExportHeader(const v1::RecordingHeader& h, int joints, std::ostream& out) {
+  const bool digital = h.command_interface() == v1::COMMAND_INTERFACE_DIGITAL_TORQUE;
+  const log::JointQuantity command = log::commandQuantity(digital);
+  const log::JointQuantity columns[] = {{"encoder", "counts"}, {"status", ""}};
+  out << "sequence,step,time_ns,command_sequence,enable";
+  for (const log::JointQuantity& q : {command, columns[0], columns[1]}) {
+    for (int i = 0; i < joints; ++i) out << ',' << log::jointColumn(q, i);
+  }
+  for (const auto& info : h.sensors()) {
+    out << ',' << log::sensorColumn(info.name(), "valid") << ','
+        << log::sensorColumn(info.name(), "time_ns");
+    for (int k = 0; k < info.channels_size(); ++k) {
+      out << ','
+          << log::sensorColumn(info.name(), info.channels(k),
+                               k < info.units_size() ? info.units(k) : "");
+    }
+  }
+  const log::JointQuantity link{"q", "rad"}, motor{"motor", "rad"};
+  for (const log::JointQuantity& q : {link, motor}) {
+    for (int i = 0; i < joints; ++i) out << ',' << log::jointColumn(q, i);
+  }
+  out << ",flange_x_m,flange_y_m,flange_z_m\n";
+}
+
 }  // namespace
 
 ExportResult exportCsv(const std::string& recording, const std::string& csv) {
@@ -119,18 +144,7 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
     const v1::PeriodRecord& p = e.period();
     if (n < 0) {
       n = p.feedback().encoder_counts_size();
-      out << "sequence,step,time_ns,command_sequence,enable";
-      for (int i = 1; i <= n; ++i) out << (digital ? ",torque_permille" : ",voltage") << i;
-      for (int i = 1; i <= n; ++i) out << ",encoder" << i;
-      for (int i = 1; i <= n; ++i) out << ",status" << i;
-      for (const auto& info : r.header().sensors()) {
-        out << ',' << log::sensorColumn(info.name(), "valid") << ','
-            << log::sensorColumn(info.name(), "time_ns");
-        for (const auto& ch : info.channels()) out << ',' << log::sensorColumn(info.name(), ch);
-      }
-      for (int i = 1; i <= n; ++i) out << ",q" << i;
-      for (int i = 1; i <= n; ++i) out << ",motor" << i;
-      out << ",flange_x,flange_y,flange_z\n";
+      writeExportHeader(r.header(), n, out);
     }
     const auto& c = p.command();
     const auto& f = p.feedback();

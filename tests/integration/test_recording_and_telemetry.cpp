@@ -117,8 +117,8 @@ TEST_F(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOrCutOneDoesNot) {
   std::ifstream csv(d + "/run.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_NE(header.find("encoder5"), std::string::npos) << header;
-  EXPECT_NE(header.find("flange_z"), std::string::npos) << header;
+  EXPECT_NE(header.find("encoder5_counts,status1"), std::string::npos) << header;
+  EXPECT_NE(header.find("flange_x_m,flange_y_m,flange_z_m"), std::string::npos) << header;
 }
 
 TEST_F(Recording, SurvivesSigtermInTheMiddleOfARun) {

@@ -99,7 +99,8 @@ TEST_F(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGr
   std::ifstream in(dir + "/run.csv");
   std::string header;
   std::getline(in, header);
-  EXPECT_NE(header.find("tip_valid,tip_time_ns,tip_x,tip_z"), std::string::npos) << header;
+  EXPECT_NE(header.find("tip_valid,tip_time_ns,tip_x_m_s2,tip_z_m_s2"), std::string::npos)
+      << header;
   std::string first;
   std::getline(in, first);
   std::vector<double> cells;

@@ -44,8 +44,15 @@ AbdobLaw::AbdobLaw(const AbdobConfig& c, const LawSetup& s)
     }
   }
   signals_.names = {"x_fk", "y_fk", "z_fk"};
-  for (int i = 0; i < s.model.dof(); ++i) signals_.names.push_back("d_hat" + std::to_string(i + 1));
-  for (const char* n : {"acc_x", "acc_y", "acc_z"}) signals_.names.push_back(n);
+  signals_.units = {"m", "m", "m"};
+  for (int i = 0; i < s.model.dof(); ++i) {
+    signals_.names.push_back("d_hat" + std::to_string(i + 1));  // a joint torque
+    signals_.units.push_back("N m");
+  }
+  for (const char* n : {"acc_x", "acc_y", "acc_z"}) {
+    signals_.names.push_back(n);
+    signals_.units.push_back("m/s^2");
+  }
 }
 
 bool AbdobLaw::ready(const Measurement& m) {

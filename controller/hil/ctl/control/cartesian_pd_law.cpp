@@ -5,6 +5,7 @@ namespace hil::ctl {
 CartesianPdLaw::CartesianPdLaw(const CartesianPdConfig& c, const LawSetup& s)
     : pd_(c, s.model, s.period_s), torque_(JointVector::Zero(s.model.dof())) {
   signals_.names = {"x_fk", "y_fk", "z_fk"};
+  signals_.units = {"m", "m", "m"};
 }
 
 void CartesianPdLaw::reset(const Measurement& m) {

@@ -40,7 +40,8 @@ using LawReport = std::vector<std::pair<std::string, double>>;
 // thinks the tool is): named once before the run, their values read after each update.
 inline constexpr int kMaxLawSignals = 16;
 struct LawSignals {
-  std::vector<std::string> names;  // log columns law_NAME, at most kMaxLawSignals
+  std::vector<std::string> names;  // log columns law_NAME_UNIT, at most kMaxLawSignals
+  std::vector<std::string> units;  // one per name, as a handshake spells them ("m", "N m")
   std::array<double, kMaxLawSignals> values{};
 };
 

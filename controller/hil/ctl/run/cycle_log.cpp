@@ -53,6 +53,9 @@ CycleLog::CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals
     throw std::invalid_argument("a law logs at most " + std::to_string(kMaxLawSignals) +
                                 " signals");
   }
+  if (law_ != nullptr && law_->units.size() != law_->names.size()) {
+    throw std::invalid_argument("a law's signals need one unit each");
+  }
   rows_.reserve(capacity);
   if (path_.empty()) return;
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -80,18 +83,23 @@ void CycleLog::writeHeader() {
   const char* sep = "";
   for (const char* c : log::kCycleColumns) h.append(std::exchange(sep, ",")).append(c);
   const bool digital = drive_.command_interface == CommandInterface::kDigitalTorque;
-  for (const char* q : {log::kJointReferenceAndMeasured[0], log::kJointReferenceAndMeasured[1],
-                        log::commandQuantity(digital), log::kJointTorque}) {
+  for (const log::JointQuantity& q : {log::kJointReference, log::kJointMeasured,
+                                      log::commandQuantity(digital), log::kJointTorque}) {
     for (int i = 0; i < joints_; ++i) h.append(",").append(log::jointColumn(q, i));
   }
   for (const char* c : log::kCartesianColumns) h.append(",").append(c);
   for (const SensorInfo& s : drive_.sensors) {
     h.append(",").append(log::sensorColumn(s.name, "valid"));
     h.append(",").append(log::sensorColumn(s.name, "time_ns"));
-    for (const std::string& ch : s.channels) h.append(",").append(log::sensorColumn(s.name, ch));
+    for (size_t k = 0; k < s.channels.size(); ++k) {
+      const std::string unit = k < s.units.size() ? s.units[k] : "";
+      h.append(",").append(log::sensorColumn(s.name, s.channels[k], unit));
+    }
   }
   const size_t signals = law_ == nullptr ? 0 : law_->names.size();
-  for (size_t k = 0; k < signals; ++k) h.append(",").append(log::lawColumn(law_->names[k]));
+  for (size_t k = 0; k < signals; ++k) {
+    h.append(",").append(log::lawColumn(law_->names[k], law_->units[k]));
+  }
   h.push_back('\n');
   write_errno_ = writeAll(fd_, h.data(), h.size());
   if (write_errno_ != 0) {
