@@ -75,6 +75,16 @@ drive:
 #    revolution: 4 pole pairs, 6 per electrical period). 1 % cogging on the wrist
 #    (0.16 N m at the joint against 1 N m load steps) spoilt the stiffness
 #    identification of joint 5 by 11 %; 0.5 % leaves it within 2 %.
+#  - static_friction_nm / stribeck_speed_rad_s: stiction of the motor side (motor
+#    bearings, the planetary's input stage and seal). Geared servo joints break away at
+#    1.2-1.5 times their Coulomb level and fall to it within a few per cent of their
+#    working speed (Armstrong-Helouvry's survey); here 1.4 times Coulomb and
+#    0.01 rad/s at the joint (1 rad/s at the motor, a tenth of the circle's joint speeds).
+#    Typical values, not calibrated: the velocity loops' integrators ride through it. Even
+#    2 times Coulomb with a 0.05 rad/s Stribeck speed moved the conventional controller's
+#    unloaded peak only from 1.13 to 1.23 mm through the tracker (Table 1: 1.80), and 6
+#    times the output friction of joints 1-2 to 1.23 mm with RMS 0.60 -> 0.75 mm: the
+#    paper's peak is not a friction effect this unit reproduces.
 #  - The encoders' own errors (interpolation, eccentricity) divide by the gear ratio at
 #    the joint (the encoder_* keys below, per joint): negligible on this arm.
 joints:
@@ -88,6 +98,8 @@ joints:
     encoder_counts_per_rev: 1048576   # 20 bit
     backlash_arcmin: 5.0
     output_friction_nm: 0.5
+    static_friction_nm: 5.6
+    stribeck_speed_rad_s: 0.01
     transmission_error_arcmin: [1.0, 0.3]
     cogging_nm: 0.012
     cogging_cycles_per_rev: 36
@@ -115,6 +127,8 @@ joints:
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 5.0
     output_friction_nm: 0.5
+    static_friction_nm: 5.6
+    stribeck_speed_rad_s: 0.01
     transmission_error_arcmin: [1.0, 0.3]
     cogging_nm: 0.012
     cogging_cycles_per_rev: 36
@@ -134,6 +148,8 @@ joints:
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 5.0
     output_friction_nm: 0.5
+    static_friction_nm: 2.8
+    stribeck_speed_rad_s: 0.01
     transmission_error_arcmin: [1.0, 0.3]
     cogging_nm: 0.0064
     cogging_cycles_per_rev: 36
@@ -153,6 +169,8 @@ joints:
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 8.0
     output_friction_nm: 0.05
+    static_friction_nm: 0.42
+    stribeck_speed_rad_s: 0.01
     transmission_error_arcmin: [1.5, 0.5]
     cogging_nm: 0.0008
     cogging_cycles_per_rev: 36
@@ -172,6 +190,8 @@ joints:
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 8.0
     output_friction_nm: 0.05
+    static_friction_nm: 0.42
+    stribeck_speed_rad_s: 0.01
     transmission_error_arcmin: [1.5, 0.5]
     cogging_nm: 0.0008
     cogging_cycles_per_rev: 36

@@ -119,6 +119,45 @@ TEST(OutputFriction, ALinkCoastingInTheDeadBandStopsAfterItsMomentumOverTheFrict
   EXPECT_NEAR(s.q[0], 0.5 * 0.05 * expected_s, 0.03 * 0.5 * 0.05 * expected_s);
 }
 
+TEST(Stiction, TheFrictionLevelFallsFromBreakawayAtRestToCoulombWithTheStribeckSpeed) {
+  JointDriveTrain j;
+  j.coulomb_friction = 1.0;
+  j.errors.static_friction = 1.5;
+  j.errors.stribeck_speed = 0.01;
+  EXPECT_DOUBLE_EQ(j.frictionLevel(0.0), 1.5);
+  EXPECT_NEAR(j.frictionLevel(0.01), 1.0 + 0.5 / M_E, 1e-12);
+  EXPECT_NEAR(j.frictionLevel(0.1), 1.0, 1e-12);
+  j.errors.static_friction = 0.0;  // off: Coulomb at every speed
+  EXPECT_DOUBLE_EQ(j.frictionLevel(0.0), 1.0);
+}
+
+// The speed of a free link after its motor pushed it with `torque` for `seconds` from
+// speed `v0` (link and motor together).
+double linkSpeedAfter(double torque, double v0, double seconds) {
+  DriveTrainErrors e;
+  e.static_friction = 1.5;
+  e.stribeck_speed = 0.01;
+  PlantModel m = freeLink(1e4, 0.01, 20.0, e);
+  m.joints[0].coulomb_friction = 1.0;
+  ArmPlant plant(m);
+  PlantState s;
+  s.phid[0] = s.qd[0] = v0;
+  PlantInput in{};
+  in.motor_torque_target[0] = torque;
+  const auto periods = static_cast<int>(seconds * 1e9 / static_cast<double>(m.period_ns));
+  for (int i = 0; i < periods; ++i) plant.step(in, s);
+  return s.qd[0];  // the link's: the light rotor may stick and slip against the spring
+}
+
+TEST(Stiction, AtRestAPushBetweenCoulombAndBreakawayDoesNotStartTheMotorButKeepsItGoing) {
+  EXPECT_EQ(linkSpeedAfter(1.3, 0.0, 0.2), 0.0) << "stuck below the breakaway level";
+  EXPECT_GT(linkSpeedAfter(1.6, 0.0, 0.2), 0.0) << "breaks away above it";
+  // Already sliding, the same push beats the Coulomb level: the arm speeds up, by about
+  // (1.3 - 1.0) N m over the link and rotor inertia.
+  const double gain = linkSpeedAfter(1.3, 0.5, 0.2) - 0.5;
+  EXPECT_NEAR(gain, 0.3 / (kLinkInertia + 0.01) * 0.2, 0.05 * gain);
+}
+
 TEST(Cogging, AtRestTheRotorFeelsTheCoggingTorqueOfItsAngle) {
   JointDriveTrain j;
   j.gear_ratio = 100.0;

@@ -88,11 +88,16 @@ constexpr double kArcmin = M_PI / (180.0 * 60.0);
 DriveTrainErrors readDriveTrainErrors(const YamlReader& j, const JointDriveTrain& t) {
   DriveTrainErrors e;
   if (t.kind == JointDriveTrain::Kind::kRigid) {
-    for (const char* key : {"backlash_arcmin", "output_friction_nm", "transmission_error_arcmin"})
-      if (j.has(key)) j.fail(key, "is a property of an elastic drive train's reducer");
+    for (const char* key : {"backlash_arcmin", "output_friction_nm", "transmission_error_arcmin",
+                            "static_friction_nm", "stribeck_speed_rad_s"})
+      if (j.has(key)) j.fail(key, "is modelled for an elastic drive train only");
   } else {
     e.backlash = j.number("backlash_arcmin", 0.0, 600.0, 0.0) * kArcmin;
     e.output_friction = j.number("output_friction_nm", 0.0, 1e4, 0.0);
+    if (j.has("static_friction_nm") != j.has("stribeck_speed_rad_s"))
+      j.fail("static_friction_nm", "goes with stribeck_speed_rad_s (both or neither)");
+    e.static_friction = j.number("static_friction_nm", t.coulomb_friction, 1e4, 0.0);
+    e.stribeck_speed = j.number("stribeck_speed_rad_s", 1e-6, 100.0, 0.0);
     if (j.has("transmission_error_arcmin")) {
       // Once per output revolution and once per input (motor) revolution.
       const std::vector<double> a = j.numbers("transmission_error_arcmin", 2, 0.0, 60.0);
@@ -146,6 +151,8 @@ void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, Emul
               "end_stop_damping_nms_per_rad",
               "backlash_arcmin",
               "output_friction_nm",
+              "static_friction_nm",
+              "stribeck_speed_rad_s",
               "transmission_error_arcmin",
               "cogging_nm",
               "cogging_cycles_per_rev",

@@ -2,7 +2,7 @@
 // One substep of a joint's motor side (semi-implicit Euler). Viscous friction is taken
 // implicitly and Coulomb friction as a velocity-level stick/slip impulse, so both are
 // stable at any substep and the motor truly sticks when the net torque is below the
-// Coulomb level.
+// Coulomb level (the breakaway level from rest, when the joint has stiction).
 #include <algorithm>
 #include <cmath>
 
@@ -23,8 +23,9 @@ inline MotorSideResult stepMotorSide(const JointDriveTrain& j, double phi, doubl
   // Free velocity with the drive, the spring and (implicit) viscous friction.
   double v = (phid + h / b * (j.gear_ratio * motor_torque - spring_torque)) /
              (1.0 + h * j.viscous_friction / b);
-  // Coulomb: the largest velocity change friction can cause in one substep.
-  const double dv_max = h * j.coulomb_friction / b;
+  // Coulomb: the largest velocity change friction can cause in one substep, at the
+  // level of the speed the substep starts from (the breakaway level from rest).
+  const double dv_max = h * j.frictionLevel(std::abs(phid)) / b;
   if (std::abs(v) <= dv_max) {
     v = 0.0;
   } else {
@@ -43,7 +44,7 @@ inline double motorKick(const JointDriveTrain& j, double phid, double accel, dou
   const double b = j.reflectedInertia();
   double v = second_half ? (phid + dt * accel) / (1.0 + dt * j.viscous_friction / b)
                          : phid + dt * (accel - j.viscous_friction / b * phid);
-  const double dv_max = dt * j.coulomb_friction / b;
+  const double dv_max = dt * j.frictionLevel(std::abs(phid)) / b;
   if (std::abs(v) <= dv_max) return 0.0;
   return v - std::copysign(dv_max, v);
 }

@@ -46,8 +46,13 @@ struct DriveTrainErrors {
   // the output revolution (carrier, output bearing) and the input revolution (sun shaft).
   // rad at the joint, `cycles` per joint revolution.
   std::array<Harmonic, 2> transmission{};
-  Harmonic cogging{};  // N m at the motor shaft, cycles per motor revolution
-  Harmonic ripple{};   // relative ripple of the motor torque, cycles per motor revolution
+  // Stiction of the motor side (bearings, seals, the reducer's input stage): near rest
+  // the friction rises from the Coulomb level to this breakaway level, falling off with
+  // the speed as exp(-(v / stribeck_speed)^2) (Stribeck). N m at the joint; 0 = none.
+  double static_friction = 0.0;
+  double stribeck_speed = 0.0;  // rad/s at the joint
+  Harmonic cogging{};           // N m at the motor shaft, cycles per motor revolution
+  Harmonic ripple{};            // relative ripple of the motor torque, cycles per motor revolution
 };
 
 struct JointDriveTrain {
@@ -68,6 +73,14 @@ struct JointDriveTrain {
   DriveTrainErrors errors{};
 
   double reflectedInertia() const { return rotor_inertia * gear_ratio * gear_ratio; }
+  // The motor side's friction level at joint-side speed |v| (Coulomb, Stribeck near rest).
+  double frictionLevel(double speed) const {
+    if (errors.static_friction <= coulomb_friction || errors.stribeck_speed <= 0.0) {
+      return coulomb_friction;
+    }
+    const double r = speed / errors.stribeck_speed;
+    return coulomb_friction + (errors.static_friction - coulomb_friction) * std::exp(-r * r);
+  }
 };
 
 struct PayloadGeometry {
