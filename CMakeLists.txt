@@ -34,7 +34,19 @@ add_library(hil_warnings INTERFACE)
 target_compile_options(hil_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                               -Wno-sign-conversion -Werror)
 
-add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The programs find their configs and Python files at run time (common/hil/util/data_dir.h)
+# in <bin>/../share/hil-arm: in the build tree that folder links to the source tree with
+# relative links (a moved or copied tree keeps using its own files); `cmake --install`
+# copies them. Only tests and benchmarks know the source folder (HIL_SOURCE_DIR).
+set(HIL_DATA_DIR ${CMAKE_BINARY_DIR}/share/hil-arm)
+file(MAKE_DIRECTORY ${HIL_DATA_DIR})
+foreach(link configs:configs python:client/python)
+  string(REPLACE ":" ";" pair ${link})
+  list(GET pair 0 name)
+  list(GET pair 1 target)
+  file(RELATIVE_PATH rel ${HIL_DATA_DIR} ${CMAKE_SOURCE_DIR}/${target})
+  file(CREATE_LINK ${rel} ${HIL_DATA_DIR}/${name} SYMBOLIC)
+endforeach()
 
 # `--version` of the three programs: the project version and, when the source is a git
 # checkout, `git describe` at configure time. Only the mains include it (hil_version).
@@ -75,3 +87,9 @@ add_subdirectory(controller)
 add_subdirectory(client)
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+install(TARGETS hil-emulator hil-controller hilctl RUNTIME DESTINATION bin)
+install(DIRECTORY configs/ DESTINATION share/hil-arm/configs)
+install(DIRECTORY client/python/ DESTINATION share/hil-arm/python
+        PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY ${CMAKE_BINARY_DIR}/python/hil DESTINATION share/hil-arm/python)

@@ -1,2 +1,3 @@
+add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(hil-bench hil_bench.cpp bench_support.cpp session_load.cpp)
 target_link_libraries(hil-bench PRIVATE hil_emulator_core hil_controller_core CLI11::CLI11 hil_warnings)

@@ -22,6 +22,7 @@ target_link_libraries(hil_client_core PUBLIC hil_common nlohmann_json::nlohmann_
 
 add_executable(hilctl hilctl/main.cpp hilctl/verbs.cpp hilctl/session_verbs.cpp
   hilctl/wrench_verb.cpp hilctl/tool_verbs.cpp hilctl/experiment_verb.cpp
+  hilctl/output_folder.cpp
   hilctl/watch_verb.cpp)
 target_link_libraries(hilctl PRIVATE hil_client_core hil_version CLI11::CLI11 hil_warnings)
 # GCC 12 reports false maybe-uninitialized warnings inside nlohmann::json's iterators

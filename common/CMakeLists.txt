@@ -21,6 +21,7 @@ add_library(hil_common STATIC
   hil/robot/tracker_calibration.cpp
   hil/util/config_error.cpp
   hil/util/child_process.cpp
+  hil/util/data_dir.cpp
   hil/util/yaml_reader.cpp
   hil/util/yaml_shapes.cpp)
 target_include_directories(hil_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,24 +5,28 @@
 
 #include "hil/ctl/run/controller_run.h"
 #include "hil/ctl/run/stop_signal.h"
+#include "hil/util/data_dir.h"
 #include "hil/version.h"
+
+namespace {
+constexpr const char* kDefaultConfig = "configs/controller/dobdpf_conventional.yaml";
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-controller: runs a program on a robot arm through its drive interface"};
   app.set_version_flag("--version", std::string(hil::kVersion));
   hil::ctl::RunOptions opt;
-  opt.config_path = std::string(HIL_SOURCE_DIR) + "/configs/controller/dobdpf_conventional.yaml";
   app.add_option("--drive", opt.drive_endpoint, "drive endpoint, e.g. ipc:///tmp/hil-drive")
       ->required();
-  app.add_option("-c,--config", opt.config_path, "controller YAML (model, law, gains)")
-      ->capture_default_str();
+  app.add_option("-c,--config", opt.config_path,
+                 hil::withDefaultHelp("controller YAML (model, law, gains)", kDefaultConfig));
   app.add_option("-p,--program", opt.program_path, "program YAML (segments)")->required();
   app.add_option("--log", opt.log_csv, "write a per-cycle CSV log here");
   app.add_option("--summary", opt.summary_json, "write a JSON summary (tagged windows) here");
   app.add_option("--name", opt.name,
                  "name shown to the drive interface (default: hil-controller@HOST:PID)");
   app.add_option("--dpf-tau", opt.dpf_tau_s,
-                 "override the DPF time constant (s) of a dob-dpf config")
+                 "override the DPF time constant (s) of a dob-dpf or tracker-dpf config")
       ->check(CLI::Range(1e-4, 1e3));
   app.add_option("--tracker-calibration", opt.tracker_calibration,
                  "tracker HTMs (from `hilctl experiment calibrate`) for the tracker-fed laws")
@@ -44,6 +48,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   hil::ctl::installStopSignals();
   try {
+    if (opt.config_path.empty()) opt.config_path = hil::dataPath(kDefaultConfig);
     return hil::ctl::runController(opt);
   } catch (const std::exception& e) {
     if (const int sig = hil::ctl::stopSignal(); sig != 0) {

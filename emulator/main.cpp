@@ -8,6 +8,7 @@
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/daemon.h"
 #include "hil/net/session_client.h"
+#include "hil/util/data_dir.h"
 #include "hil/version.h"
 
 namespace {
@@ -33,16 +34,13 @@ bool sessionEndpointAnswers(const std::string& endpoint) {
     return false;
   }
 }
-}  // namespace
+constexpr const char* kDefaultConfig = "configs/emulator/dobdpf.yaml";
 
-int main(int argc, char** argv) {
-  CLI::App app{"hil-emulator: hardware-in-the-loop plant emulator daemon for robot arms"};
-  app.set_version_flag("--version", std::string(hil::kVersion));
-  hil::emu::DaemonOptions opt;
-  opt.config_path = std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml";
-  std::string mode;
-  app.add_option("-c,--config", opt.config_path, "emulator YAML (robot URDF, drives, sensors)")
-      ->capture_default_str();
+// The command line: every option of the daemon (--help lists them with their defaults).
+void addOptions(CLI::App& app, hil::emu::DaemonOptions& opt, std::string& mode) {
+  app.add_option(
+      "-c,--config", opt.config_path,
+      hil::withDefaultHelp("emulator YAML (robot URDF, drives, sensors)", kDefaultConfig));
   app.add_option("--drive", opt.drive_endpoint, "drive channel endpoint (ZeroMQ ROUTER)")
       ->capture_default_str();
   app.add_option("--session", opt.session_endpoint, "session channel endpoint (ZeroMQ ROUTER)")
@@ -73,12 +71,22 @@ int main(int argc, char** argv) {
   app.add_option("--allow", opt.allow_path,
                  "allow-list of client public keys (one per line); others are refused")
       ->check(CLI::ExistingFile);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hil-emulator: hardware-in-the-loop plant emulator daemon for robot arms"};
+  app.set_version_flag("--version", std::string(hil::kVersion));
+  hil::emu::DaemonOptions opt;
+  std::string mode;
+  addOptions(app, opt, mode);
   app.footer(kExitCodes);
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGTERM, onSignal);
   std::signal(SIGINT, onSignal);
   try {
+    if (opt.config_path.empty()) opt.config_path = hil::dataPath(kDefaultConfig);
     if (mode == "lockstep") opt.timing_override = hil::TimingMode::kLockstep;
     if (mode == "realtime") opt.timing_override = hil::TimingMode::kRealtime;
     hil::emu::checkAccessControl(opt);

@@ -1,3 +1,4 @@
+add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
 
 # Unit tests: components without sockets.
@@ -56,11 +57,13 @@ add_executable(hil_integration_tests
   integration/test_endpoint_claims.cpp
   integration/test_command_line.cpp
   integration/test_event_log.cpp
-  integration/test_watch.cpp)
+  integration/test_watch.cpp
+  integration/test_installed_tree.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE
-  HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HIL_BUILD_DIR="${CMAKE_BINARY_DIR}" HIL_CMAKE="${CMAKE_COMMAND}")
 add_dependencies(hil_integration_tests hil-emulator hil-controller hilctl)
 gtest_discover_tests(hil_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
@@ -69,7 +72,8 @@ add_executable(hil_realtime_tests integration/test_realtime_and_failures.cpp)
 target_link_libraries(hil_realtime_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_include_directories(hil_realtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_compile_definitions(hil_realtime_tests PRIVATE
-  HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HIL_BUILD_DIR="${CMAKE_BINARY_DIR}" HIL_CMAKE="${CMAKE_COMMAND}")
 add_dependencies(hil_realtime_tests hil-emulator hil-controller hilctl)
 gtest_discover_tests(hil_realtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
 

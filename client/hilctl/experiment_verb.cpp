@@ -4,9 +4,11 @@
 #include <fstream>
 
 #include "hil/util/child_process.h"
+#include "hil/util/data_dir.h"
 #include "hilctl/abdob_experiment.h"
 #include "hilctl/circle_experiment.h"
 #include "hilctl/dff_ctc_experiment.h"
+#include "hilctl/output_folder.h"
 #include "hilctl/session_verbs.h"
 #include "hilctl/stiffness_experiment.h"
 #include "hilctl/tau_sweep_experiment.h"
@@ -58,17 +60,23 @@ class ExperimentVerb : public Verb {
         ->check(CLI::IsMember(
             {"circle", "table1", "tau-sweep", "calibrate", "stiffness", "abdob", "dff-ctc"}));
     s.add_option("--file", opt_.experiment_file,
-                 "experiment YAML (default: configs/experiments/NAME.yaml)");
-    s.add_option("--out", opt_.out_dir, "folder for controller logs (default: a temp folder)");
+                 withDefaultHelp("experiment YAML", "configs/experiments/NAME.yaml"));
+    s.add_option("--out", opt_.out_dir,
+                 "folder for controller logs, result.json and the plot (default: a new hilctl-PID "
+                 "folder in the temp directory, which nothing removes: see --clean)");
     s.add_option("--substeps", opt_.substeps,
                  "plant substeps per control period of the private daemon (convergence checks)")
         ->check(CLI::Range(1, 1000));
     s.add_flag("--no-plot", no_plot_, "skip the PNG plot (it needs python3-matplotlib)");
+    auto* keep = s.add_flag("--keep", keep_, "keep the controller and daemon logs (the default)");
+    s.add_flag("--clean", clean_,
+               "after the run delete the logs from the output folder, keeping result.json "
+               "and the plot")
+        ->excludes(keep);
   }
   int run(const GlobalOptions& g) override {
     if (opt_.experiment_file.empty()) {
-      opt_.experiment_file =
-          std::string(HIL_SOURCE_DIR) + "/configs/experiments/" + name_ + ".yaml";
+      opt_.experiment_file = dataPath("configs/experiments/" + name_ + ".yaml");
     }
     // An explicit --emulator means "that daemon"; without it hilctl starts its own.
     if (g.endpoint_given) opt_.emulator_endpoint = g.endpoint;
@@ -82,6 +90,7 @@ class ExperimentVerb : public Verb {
     const std::string plot = no_plot_ || name_ == "calibrate" ? "" : plotResult(r, result);
     std::printf("%s", g.json ? (r.json + "\n").c_str() : r.text.c_str());
     if (!g.json && !plot.empty()) std::printf("plot: %s\n", plot.c_str());
+    reportOutput(r.out_dir, plot, g.json);
     return 0;
   }
 
@@ -89,8 +98,7 @@ class ExperimentVerb : public Verb {
   std::string plotResult(const Outcome& r, const std::string& result) const {
     const std::string plot = r.out_dir + "/" + name_ + ".png";
     ChildProcess p = ChildProcess::start(
-        {"/usr/bin/python3", std::string(HIL_SOURCE_DIR) + "/client/python/plot_experiment.py",
-         name_, result, plot},
+        {"/usr/bin/python3", dataPath("python/plot_experiment.py"), name_, result, plot},
         r.out_dir + "/plot.log");
     const int code = p.wait(std::chrono::minutes(2)).value_or(-1);
     if (code != 0) {
@@ -99,9 +107,25 @@ class ExperimentVerb : public Verb {
     }
     return plot;
   }
+  // Says how much the run left behind (a default folder in the temp directory is not
+  // removed by anything else) or, with --clean, removes all but the result and its plot.
+  void reportOutput(const std::string& out_dir, const std::string& plot, bool json) const {
+    const char* where = opt_.out_dir.empty() ? " (default: a new folder per run)" : "";
+    if (clean_) {
+      std::vector<std::string> keep{"result.json"};
+      if (!plot.empty()) keep.push_back(std::filesystem::path(plot).filename().string());
+      const CleanResult c = cleanFolder(out_dir, keep);
+      std::fprintf(json ? stderr : stdout, "output: %s%s, removed %llu log files (%s)\n",
+                   out_dir.c_str(), where, static_cast<unsigned long long>(c.removed_files),
+                   formatBytes(c.removed_bytes).c_str());
+      return;
+    }
+    std::fprintf(json ? stderr : stdout, "output: %s%s, %s kept (--clean removes the logs)\n",
+                 out_dir.c_str(), where, formatBytes(folderBytes(out_dir)).c_str());
+  }
   std::string name_;
   ExperimentOptions opt_;
-  bool no_plot_ = false;
+  bool no_plot_ = false, keep_ = false, clean_ = false;
 };
 
 }  // namespace

@@ -83,12 +83,16 @@ class ReplayVerb : public Verb {
                      "up to its last whole entry");
       return kExitTruncated;
     }
-    if (dir_.empty()) {
+    const bool temp_dir = dir_.empty();
+    if (temp_dir) {
       dir_ =
           (std::filesystem::temp_directory_path() / ("hilctl-replay-" + std::to_string(::getpid())))
               .string();
     }
     const auto r = replay(path_, executableDir(), dir_);
+    // A default folder holds only the replaying daemon's log: kept where it may tell why.
+    std::error_code ec;
+    if (temp_dir && r.ok()) std::filesystem::remove_all(dir_, ec);
     const nlohmann::json j{{"periods", r.periods},
                            {"identical", r.identical},
                            {"bit_identical", r.ok()},
@@ -103,6 +107,7 @@ class ReplayVerb : public Verb {
               (r.periods == 0 ? "no reset before the drive traffic (start recording, then "
                                 "reset: a replay starts from the state a reset defines)"
                               : r.first_mismatch);
+      text += " (the replaying daemon's log is in " + dir_ + ")";
     }
     print(g, j, text);
     return r.ok() ? 0 : 1;

@@ -36,9 +36,9 @@ def main():
     ap.add_argument("--emulator", default="ipc:///tmp/hil-session", help="session endpoint")
     ap.add_argument("--out", required=True, help="folder for CSV, PNG and recordings")
     ap.add_argument("--controller", default=os.path.join(
-        hil_arm.SOURCE_DIR, "configs/controller/dobdpf_dob_dpf.yaml"))
+        hil_arm.DATA_DIR, "configs/controller/dobdpf_dob_dpf.yaml"))
     ap.add_argument("--program", default=os.path.join(
-        hil_arm.SOURCE_DIR, "configs/experiments/circle.yaml"))
+        hil_arm.DATA_DIR, "configs/experiments/circle.yaml"))
     ap.add_argument("--payloads", default="0,2.2", help="kg, comma separated")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)

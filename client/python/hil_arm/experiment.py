@@ -2,7 +2,7 @@
 import os
 import subprocess
 
-from hil_arm import BUILD_DIR
+from hil_arm import BIN_DIR
 
 
 class ControllerFailed(RuntimeError):
@@ -15,7 +15,7 @@ def run_controller(drive_endpoint, config, program, log_csv=None, name=None,
     """Blocks until the controller is done; raises ControllerFailed with its last words.
     The key files (as for SessionClient) go to hil-controller for a CURVE daemon. Without
     a name the controller calls itself hil-controller@HOST:PID (unique per run)."""
-    binary = binary or os.path.join(BUILD_DIR, "bin", "hil-controller")
+    binary = binary or os.path.join(BIN_DIR, "hil-controller")
     argv = [binary, "--drive", drive_endpoint, "--config", config, "--program", program]
     if name:
         argv += ["--name", name]

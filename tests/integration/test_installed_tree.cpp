@@ -1,0 +1,135 @@
+// The programs find their configs at run time: an installed tree (cmake --install) runs
+// from its own share/hil-arm, not from the source tree it was built from; a missing data
+// folder is a clear error. The controller log names every column's unit; an
+// experiment's --clean leaves only its result. Real processes over real sockets.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "daemon_fixture.h"
+#include "hil/util/child_process.h"
+#include "slurp.h"
+
+namespace hil::test {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kBin = HIL_BIN_DIR;
+const std::string kData = HIL_TEST_DATA;
+
+std::string scratch(const std::string& what) {
+  const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + what;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int run(const std::vector<std::string>& argv, const std::string& out,
+        const std::vector<std::string>& env = {}) {
+  std::vector<std::string> with_env = argv;
+  if (!env.empty()) {
+    with_env = {"/usr/bin/env"};
+    with_env.insert(with_env.end(), env.begin(), env.end());
+    with_env.insert(with_env.end(), argv.begin(), argv.end());
+  }
+  return ChildProcess::start(with_env, out).wait(std::chrono::minutes(5)).value_or(-1);
+}
+
+// The header line of a CSV file, split at commas.
+std::vector<std::string> headerOf(const std::string& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  return cells;
+}
+
+TEST(InstalledTree, RunsItsDefaultsFromItsOwnShareFolder) {
+  const std::string prefix = scratch("prefix");
+  ASSERT_EQ(run({HIL_CMAKE, "--install", HIL_BUILD_DIR, "--prefix", prefix}, prefix + ".log"), 0)
+      << slurp(prefix + ".log");
+  const std::string share = prefix + "/share/hil-arm";
+  ASSERT_TRUE(fs::is_regular_file(share + "/configs/emulator/dobdpf.yaml"));
+  ASSERT_TRUE(fs::is_regular_file(share + "/python/hil/v1/drive_pb2.py"));
+
+  // The installed daemon's default config is the installed one: spoil it, and the
+  // daemon names that file (not the source tree's, which is intact).
+  const std::string config = share + "/configs/emulator/dobdpf.yaml";
+  const std::string good = slurp(config);
+  std::ofstream(config) << "robot_urdf: [not, a, path]\n";
+  const std::string out = scratch("installed") + "/emulator.out";
+  EXPECT_EQ(run({prefix + "/bin/hil-emulator", "--drive", uniqueEndpoint("drive"), "--session",
+                 uniqueEndpoint("session"), "--telemetry", ""},
+                out),
+            2);
+  EXPECT_NE(slurp(out).find(fs::weakly_canonical(config).string()), std::string::npos)
+      << slurp(out);
+  std::ofstream(config) << good;
+
+  // The installed Python client finds the installed programs and protocol modules.
+  const std::string py = prefix + "/python.out";
+  ASSERT_EQ(run({"/usr/bin/python3", "-c",
+                 "import sys; sys.path.insert(0, '" + share +
+                     "/python'); import hil_arm; print(hil_arm.BIN_DIR)"},
+                py),
+            0)
+      << slurp(py);
+  EXPECT_NE(slurp(py).find(prefix + "/bin"), std::string::npos) << slurp(py);
+}
+
+TEST(InstalledTree, WithoutADataFolderTheProgramsSaySoAndWhere) {
+  const std::string out = scratch("nodata") + "/controller.out";
+  EXPECT_EQ(run({kBin + "/hil-controller", "--drive", uniqueEndpoint("drive"), "--program",
+                 kData + "/short_move.yaml"},
+                out, {"HIL_ARM_DATA_DIR=/nonexistent/hil"}),
+            1);
+  EXPECT_NE(slurp(out).find("no hil-arm data folder at /nonexistent/hil ($HIL_ARM_DATA_DIR)"),
+            std::string::npos)
+      << slurp(out);
+}
+
+class ControllerLogUnits : public DaemonFixture {};
+
+TEST_F(ControllerLogUnits, EveryColumnEndsInItsUnitOrIsACountOrAFlag) {
+  const std::string d = scratch("units");
+  ASSERT_EQ(run({kBin + "/hil-controller", "--drive", drive_, "--program",
+                 kData + "/short_move.yaml", "--log", d + "/run.csv"},
+                d + "/run.log"),
+            0)
+      << slurp(d + "/run.log");
+  const std::vector<std::string> header = headerOf(d + "/run.csv");
+  ASSERT_GT(header.size(), 30u);
+  const std::regex unit(".*_(rad|v|permille|nm|m|m_s2|ns|counts)");
+  const std::regex unitless("sequence|segment|.*_valid|.*_q[wxyz]");
+  for (const std::string& c : header) {
+    EXPECT_TRUE(std::regex_match(c, unit) || std::regex_match(c, unitless)) << c;
+  }
+  for (const char* c : {"q_ref1_rad", "q_motor5_rad", "voltage1_v", "tau_cmd3_nm", "x_ref_m",
+                        "t1_x_m", "t1_qw", "t1_time_ns"}) {
+    EXPECT_NE(std::find(header.begin(), header.end(), c), header.end()) << c;
+  }
+}
+
+TEST(ExperimentOutput, CleanKeepsTheResultAndSaysWhatItRemoved) {
+  const std::string d = scratch("clean");
+  const std::string out = d + ".out";
+  ASSERT_EQ(run({kBin + "/hilctl", "experiment", "dff-ctc", "--file", kData + "/dff_ctc_short.yaml",
+                 "--out", d, "--no-plot", "--clean"},
+                out),
+            0)
+      << slurp(out);
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(d)) left.push_back(e.path().filename().string());
+  EXPECT_EQ(left, std::vector<std::string>{"result.json"});
+  EXPECT_NE(slurp(out).find("output: " + d + ", removed "), std::string::npos) << slurp(out);
+  EXPECT_EQ(slurp(out).find("removed 0 log files"), std::string::npos) << slurp(out);
+}
+
+}  // namespace
+}  // namespace hil::test
