@@ -10,7 +10,8 @@ packages=(build-essential cmake pkg-config
   libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev libgtest-dev libgmock-dev libcli11-dev
   nlohmann-json3-dev clang-format universal-ctags
   python3-matplotlib python3-numpy  # the experiments' plots, on /usr/bin/python3
-  python3-zmq python3-protobuf)     # client/python (hil_arm)
+  python3-zmq python3-protobuf      # client/python (hil_arm)
+  python3-yaml python3-dask python3-distributed)  # hil_arm.campaign (hilctl campaign)
 
 missing=()
 for p in "${packages[@]}"; do

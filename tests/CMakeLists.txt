@@ -80,3 +80,12 @@ set_tests_properties(python.ClientEndToEnd PROPERTIES TIMEOUT 900
 # The experiments' plots on made-up results (no daemon).
 add_test(NAME python.Plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
 set_tests_properties(python.Plots PROPERTIES TIMEOUT 120)
+# Campaigns (hil_arm.campaign) on Dask: sequential against a LocalCluster of 2, against a
+# dask-scheduler and two dask-worker processes on loopback, a killed worker, --resume.
+foreach(case SequentialReference LocalClusterOfTwo SchedulerAndWorkersOnLoopback
+        ResumeAfterAnInterrupt RefusedCampaigns)
+  add_test(NAME python.Campaign.${case}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign.py ${case})
+  set_tests_properties(python.Campaign.${case} PROPERTIES TIMEOUT 900
+    ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endforeach()

@@ -1,3 +1,4 @@
+#include "hilctl/campaign_verb.h"
 #include "hilctl/session_verbs.h"
 
 namespace hil::client {
@@ -17,6 +18,7 @@ std::vector<std::unique_ptr<Verb>> allVerbs() {
   v.push_back(keygenVerb());
   v.push_back(replayVerb());
   v.push_back(experimentVerb());
+  v.push_back(campaignVerb());
   return v;
 }
 
