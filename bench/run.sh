@@ -26,3 +26,6 @@ stats=build-fuzz/fuzz.log
   echo "| executions per second | $(grep -oE 'average_exec_per_sec: *[0-9]+' "$stats" | grep -oE '[0-9]+$') |"
   echo "| wall time (build included) | ${seconds} s |"
 } >> bench/RESULTS.md
+
+# Campaign throughput (2 workers against sequential) and overhead per run (issue 16).
+/usr/bin/python3 bench/campaign_bench.py

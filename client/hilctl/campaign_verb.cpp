@@ -27,7 +27,8 @@ class CampaignVerb : public Verb {
     s.add_option("file", file_, "campaign YAML")->required()->check(CLI::ExistingFile);
     s.add_option("--out", out_, "results folder (default: a new temp folder)");
     s.add_option("--scheduler", scheduler_,
-                 "a Dask scheduler's address (tcp://HOST:8786); default: a LocalCluster");
+                 "a Dask scheduler's address (tcp://HOST:8786) or its --scheduler-file; "
+                 "default: a LocalCluster");
     s.add_option("--workers", workers_, "LocalCluster workers (default: the cores)")
         ->check(CLI::Range(1, 1024));
     s.add_flag("--sequential", sequential_, "no Dask: the runs one after another");

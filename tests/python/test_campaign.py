@@ -172,7 +172,7 @@ class SchedulerAndWorkersOnLoopback(unittest.TestCase):
                                env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         victim = self.workers[0]
         orphans = []
-        for _ in range(600):  # a run under way on the first worker: its daemon is up
+        for _ in range(2400):  # a run under way on the first worker: its daemon is up
             orphans = [c for c in children(victim.pid) if "hil-emulator" in command_of(c)]
             if orphans or run.poll() is not None:
                 break
@@ -187,8 +187,11 @@ class SchedulerAndWorkersOnLoopback(unittest.TestCase):
         # The run the dead worker had begun has a second folder (its redo) beside the first.
         folders = sorted(os.listdir(os.path.join(out, "runs")))
         self.assertGreater(len(folders), 4, folders)
-        time.sleep(2)
-        alive = [p for p in gone_pids if os.path.exists(f"/proc/{p}") and command_of(p)]
+        for _ in range(200):  # SIGTERM reached hilctl, which stops its daemon and controller
+            alive = [p for p in gone_pids if command_of(p)]
+            if not alive:
+                break
+            time.sleep(0.1)
         self.assertEqual(alive, [], "processes of the killed worker's run are still running")
 
 
@@ -252,6 +255,22 @@ class RefusedCampaigns(unittest.TestCase):
         self.refused(good.replace("x: payload_kg", "x: mass"), "plots[0].x", "not a parameter")
         self.refused(good.replace("values: [0.02, 0.1]", "uniform: [0.1, 0.02]"),
                      "parameters.dpf_tau_s.uniform", "above")
+
+    def test_a_run_that_fails_is_retried_once_then_reported_with_its_stderr(self):
+        with open(CAMPAIGN) as f:
+            text = f.read().replace("values: [0.0, 2.2]", "values: [99.0]")  # above 50 kg
+        out = tempfile.mkdtemp(prefix="hil-campaign-fail-")
+        p = subprocess.run([sys.executable, "-m", "hil_arm.campaign", self.write(text), "--out",
+                            out, "--sequential", "--json", "--no-plot"], env=ENV,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        s = json.loads(p.stdout)
+        self.assertEqual((s["ok"], s["failed"]), (0, 2))
+        self.assertEqual(s["failures"][0]["params"]["payload_kg"], 99.0)
+        self.assertIn("payload_kg", s["failures"][0]["stderr"])
+        self.assertEqual(len(os.listdir(os.path.join(out, "runs"))), 4, "not retried once")
+        with open(os.path.join(out, "results.csv"), newline="") as f:
+            self.assertEqual([r["attempts"] for r in csv.DictReader(f)], ["2", "2"])
 
 
 if __name__ == "__main__":

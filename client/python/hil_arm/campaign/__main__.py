@@ -25,8 +25,8 @@ def _arguments(argv):
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("file", help="campaign YAML (configs/campaigns/)")
     ap.add_argument("--out", help="results folder (default: a new temp folder)")
-    ap.add_argument("--scheduler", help="a Dask scheduler's address (tcp://HOST:8786); "
-                    "default: a LocalCluster on this machine")
+    ap.add_argument("--scheduler", help="a Dask scheduler's address (tcp://HOST:8786) or "
+                    "the JSON file of its --scheduler-file; default: a LocalCluster here")
     ap.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores)")
     ap.add_argument("--sequential", action="store_true",
                     help="no Dask: the runs one after another in this process")

@@ -29,7 +29,8 @@ class Progress:
         left = self.total - self.already - self.finished
         eta = f", about {left / rate:.0f} s left" if rate > 0 and left > 0 else ""
         n = store.counts()
-        what = outcome["status"] + (f" ({outcome['reason']})" if outcome["reason"] else "")
+        reason = outcome["reason"].split(":")[0][:80]  # its first clause; all of it in the CSV
+        what = outcome["status"] + (f" ({reason})" if reason else "")
         print(f"campaign: {self.already + self.finished}/{self.total} runs ({n['ok']} ok, "
               f"{n['stopped']} stopped, {n['failed']} failed), {rate:.2f} runs/s{eta}; "
               f"run {outcome['index']} {what}", file=self.stream, flush=True)
@@ -66,10 +67,13 @@ def worker_environment():
 
 
 def connect(scheduler=None, workers=None):
-    """A Dask client: to `scheduler`, or to a new LocalCluster of `workers` processes
+    """A Dask client: to `scheduler` (an address, or the file dask-scheduler's
+    --scheduler-file wrote), or to a new LocalCluster of `workers` processes
     (default: the cores), one thread each (a run is a daemon and a controller: two busy
     processes that take turns in lockstep, about one core)."""
     from dask.distributed import Client, LocalCluster
+    if scheduler and os.path.isfile(scheduler):  # a --scheduler-file of dask-scheduler
+        return Client(scheduler_file=scheduler, timeout=30), None
     if scheduler:
         return Client(scheduler, timeout=30), None
     worker_environment()

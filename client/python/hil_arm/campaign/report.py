@@ -3,6 +3,7 @@ each figure's mean, with its spread over the runs of the row) and its plots."""
 import math
 import os
 import statistics
+import textwrap
 
 
 def _fmt(v):
@@ -55,7 +56,8 @@ def format_table(c, rows, summary):
                 line += [_fmt(r[f]["std"]), _fmt(r[f]["max"])]
         body.append(line)
     widths = [max(len(x) for x in col) for col in zip(head, *body)]
-    text = [os.path.basename(c["file"]) + ": " + " ".join(c["description"].split())[:300]]
+    text = textwrap.wrap(os.path.basename(c["file"]) + ": " + " ".join(c["description"].split()),
+                         100)
     for line in [head] + body:
         text.append("  ".join(x.rjust(w) for x, w in zip(line, widths)))
     n = summary
