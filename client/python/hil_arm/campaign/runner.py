@@ -3,8 +3,8 @@ its own folder, then `hilctl experiment NAME` on them, which starts a private lo
 daemon and the controller and writes result.json; the figures are read from that.
 
 Outcomes: "ok"; "stopped" (hil-controller stopped the arm safely: drives disabled on a
-fault word, lost feedback or a supervisor limit; its reason is kept; not a failure);
-"failed" (anything else: the caller retries once, then reports it)."""
+fault word or a supervisor limit; its reason is kept; not a failure); "failed"
+(anything else, lost feedback included: the caller retries once, then reports it)."""
 import json
 import os
 import secrets
@@ -17,6 +17,10 @@ from hil_arm import BUILD_DIR
 from hil_arm.campaign import configs
 
 SAFE_STOP = "hil-controller: drives disabled: "
+# The one stop that wall time decides, not the emulation: no feedback for the controller's
+# feedback_timeout_s. In lockstep the daemon answers every command, so this means the host
+# starved the run (a loaded machine): a failure, retried, never an outcome.
+WALL_CLOCK_STOP = "feedback lost"
 RUN_TIMEOUT_S = 3600
 
 
@@ -105,8 +109,13 @@ def run_one(c, run, out_dir, attempt=1):
             out["status"], out["reason"] = "failed", f"reading result.json: {e}"
         return out
     reason = _stop_reason(folder)
-    if code == 1 and reason:
+    if code == 1 and reason and not reason.startswith(WALL_CLOCK_STOP):
         out["status"], out["reason"] = "stopped", reason
+        return out
+    if code == 1 and reason:
+        out["status"] = "failed"
+        out["reason"] = f"{reason} (in lockstep: the host stalled the run, not the emulated arm)"
+        out["stderr"] = _tail(os.path.join(folder, "hilctl.err"))
         return out
     out["status"] = "failed"
     out["stderr"] = _tail(os.path.join(folder, "hilctl.err"))
