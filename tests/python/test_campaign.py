@@ -203,7 +203,7 @@ class ResumeAfterAnInterrupt(unittest.TestCase):
         run = subprocess.Popen([sys.executable, "-m", "hil_arm.campaign", CAMPAIGN, "--sequential",
                                 "--out", out, "--no-plot"], env=ENV, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
-        for _ in range(1200):
+        for _ in range(4800):  # under the sanitizers a run takes several times as long
             if os.path.exists(csv_path) and len(figures_of(csv_path)) >= 2:
                 break
             time.sleep(0.05)
@@ -255,6 +255,9 @@ class RefusedCampaigns(unittest.TestCase):
         self.refused(good.replace("x: payload_kg", "x: mass"), "plots[0].x", "not a parameter")
         self.refused(good.replace("values: [0.02, 0.1]", "uniform: [0.1, 0.02]"),
                      "parameters.dpf_tau_s.uniform", "above")
+        self.refused(good.replace('set: "controller:dob.dpf_tau_s", values: [0.02, 0.1]',
+                                  'scale: "controller:dob.dpf_tau_s", values: [2, x]'),
+                     "parameters.dpf_tau_s.values", "a scale takes numbers")
 
     def test_a_run_that_fails_is_retried_once_then_reported_with_its_stderr(self):
         with open(CAMPAIGN) as f:

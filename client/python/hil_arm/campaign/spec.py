@@ -131,6 +131,8 @@ def _parameter(r):
             r.fail("range", "an empty range")
     elif source == "choice":
         p["draw"] = ("choice", r.get("choice", list))
+        if not p["draw"][1]:
+            r.fail("choice", "an empty list")
     else:
         lo, hi = _numbers(r, source, 2)
         if source != "normal" and lo > hi:
@@ -138,6 +140,10 @@ def _parameter(r):
         if source == "integers" and not (isinstance(lo, int) and isinstance(hi, int)):
             r.fail(source, "expected integer bounds")
         p["draw"] = (source, lo, hi)
+    numbers = p.get("values") or (p["draw"][1] if p.get("draw", ("",))[0] == "choice" else [])
+    if p["action"] == "scale" and any(isinstance(v, bool) or not isinstance(v, (int, float))
+                                      for v in numbers):
+        r.fail(source, "a scale takes numbers")
     return p
 
 
