@@ -44,11 +44,13 @@ class Interruption : public DaemonFixture {
     std::filesystem::create_directories(d);
     return d;
   }
-  // A program that holds for ten emulated minutes: still running when signalled.
+  // A program that holds for 200 emulated seconds: still running when signalled (about
+  // 30 s of lockstep), and planned quickly on a loaded host (the controller plans the
+  // whole program before it enables the drives).
   std::string longHold() {
     const std::string path = dir() + "/long_hold.yaml";
     std::ofstream(path) << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
-                           "    - {type: dwell, duration_s: 600}\n";
+                           "    - {type: dwell, duration_s: 200}\n";
     return path;
   }
   ChildProcess controller(const std::string& program, const std::string& stem,
@@ -177,7 +179,7 @@ TEST(HilctlInterruption, SigintToAnExperimentStopsItsPrivateDaemonAndController)
          "    - {type: linear, to_mm: [500, 0, 200], feed_mm_s: 50}\n"
          "    - {type: circle, center_mm: [400, 0, 200], radius_mm: 100, feed_mm_s: 50, "
          "tag: contour}\n"
-         "    - {type: dwell, duration_s: 600}\n";
+         "    - {type: dwell, duration_s: 200}\n";
   ChildProcess h = ChildProcess::start(
       {kBin + "/hilctl", "experiment", "circle", "--file", experiment, "--out", d, "--no-plot"},
       d + "/hilctl.out");
