@@ -219,7 +219,7 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
   std::ofstream out(result.written);
   out << "# Identified by `hilctl experiment stiffness` (" << opt.experiment_file << "),\n# "
       << repeats << " repeats of loads " << step_kg << "-" << steps * step_kg
-      << " kg; joints not tested keep their data-sheet figure below.\n";
+      << " kg; a joint not tested is null (a controller keeps its config's figure for it).\n";
   out << "identified_by: hilctl experiment stiffness\nstiffness_nm_per_rad: [";
   for (int j = 1; j <= n; ++j) {
     out << (j > 1 ? ", " : "");
