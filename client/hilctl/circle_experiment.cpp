@@ -123,6 +123,7 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
   ExperimentResult result;
   if (exp.has("paper")) {
     for (const YamlReader& p : exp.list("paper")) {
+      p.onlyKeys({"controller", "payload_kg", "peak", "rms", "std"});
       PaperRow row;
       row.controller = p.text("controller");
       row.payload_kg = p.number("payload_kg", 0.0, 50.0);

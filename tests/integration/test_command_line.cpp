@@ -1,6 +1,9 @@
 // The three programs' command lines without a daemon: --version, a verb's --help with the
 // global options, --json output of `faults --list`, and failures as JSON objects.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -65,6 +68,24 @@ TEST(CommandLine, WithJsonAFailureIsOneErrorObject) {
   EXPECT_GE(code, 100);
   EXPECT_LE(code, 114);
   EXPECT_EQ(nlohmann::json::parse(text).at("error").at("code"), "usage") << text;
+}
+
+// A typo in an experiment's reference rows is refused with the key, before any run.
+TEST(CommandLine, AnUnknownKeyInAnExperimentsPaperRowsIsNamed) {
+  const std::string file = "/tmp/hil-test-" + std::to_string(getpid()) + "-paper-typo.yaml";
+  std::ofstream(file)
+      << "emulator_config: " << HIL_SOURCE_DIR << "/configs/emulator/dobdpf.yaml\n"
+      << "controllers: {conventional: " << HIL_SOURCE_DIR
+      << "/configs/controller/dobdpf_conventional.yaml}\n"
+      << "cases: [{controller: conventional, payload_kg: 0.0}]\n"
+      << "paper: [{controller: conventional, payload_kg: 0.0, peak: 1.8, rsm: 0.59, "
+         "std: 0.31}]\n"
+      << "program: {segments: [{type: dwell, duration_s: 0.1, tag: contour}]}\n";
+  std::string text;
+  EXPECT_EQ(
+      runProgram({kBin + "/hilctl", "experiment", "circle", "--file", file, "--no-plot"}, text), 1);
+  EXPECT_NE(text.find("rsm"), std::string::npos) << text;
+  EXPECT_NE(text.find(file), std::string::npos) << text;
 }
 
 }  // namespace
