@@ -86,10 +86,13 @@ add_test(NAME python.Plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
 set_tests_properties(python.Plots PROPERTIES TIMEOUT 120)
 # Campaigns (hil_arm.campaign) on Dask: sequential against a LocalCluster of 2, against a
 # dask-scheduler and two dask-worker processes on loopback, a killed worker, --resume.
+# Label `orchestration`: Python (or node) driving many whole experiments; the sanitizer run
+# leaves them out (they add no C++ path the integration tests do not run, at many times
+# the cost under ASan).
 foreach(case SequentialReference LocalClusterOfTwo SchedulerAndWorkersOnLoopback
         ResumeAfterAnInterrupt RefusedCampaigns)
   add_test(NAME python.Campaign.${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign.py ${case})
   set_tests_properties(python.Campaign.${case} PROPERTIES TIMEOUT 900
-    ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")
+    ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}" LABELS orchestration)
 endforeach()
