@@ -10,7 +10,11 @@ packages=(build-essential cmake pkg-config
   libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev libgtest-dev libgmock-dev libcli11-dev
   nlohmann-json3-dev clang-format universal-ctags
   python3-matplotlib python3-numpy  # the experiments' plots, on /usr/bin/python3
-  python3-zmq python3-protobuf)     # client/python (hil_arm)
+  python3-zmq python3-protobuf      # client/python (hil_arm)
+  python3-aiohttp python3-yaml chromium)  # client/web (hil-web; the page's browser tests)
+# node and npm (client/web: the page's bundle, MCAP export, tests): Debian's unless the
+# machine already has a node (another distribution's nodejs package bundles npm).
+command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -25,6 +29,14 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# client/web's npm packages, pinned by its package-lock.json (the registry only: none of
+# them downloads anything at install time; install scripts are not run).
+lock=client/web/package-lock.json
+if [[ ! -f client/web/node_modules/.package-lock.json || $lock -nt client/web/node_modules/.package-lock.json ]]; then
+  echo "setup: npm ci in client/web" >&2
+  (cd client/web && npm ci --ignore-scripts --no-audit --no-fund --loglevel=error >/dev/null)
 fi
 
 build=build

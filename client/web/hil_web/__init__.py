@@ -1,0 +1,20 @@
+"""hil-web: the live view of a running hil-emulator daemon.
+
+A separate process that only subscribes to the daemon's telemetry and talks to its
+session channel like any other client: it serves a page (HTTP) and the Foxglove
+WebSocket protocol (foxglove.websocket.v1) on one port. Runs on Debian's /usr/bin/python3
+(python3-zmq, python3-protobuf, python3-websockets, python3-yaml).
+"""
+import os
+import sys
+
+_HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE_DIR = os.path.normpath(os.path.join(_HERE, "..", "..", ".."))
+BUILD_DIR = os.environ.get("HIL_BUILD_DIR", os.path.join(SOURCE_DIR, "build"))
+WEB_BUILD_DIR = os.path.join(BUILD_DIR, "web")
+
+# hil_arm (the Python client) and the generated protocol modules of both schemas.
+for path in (os.path.join(SOURCE_DIR, "client", "python"), os.path.join(BUILD_DIR, "python"),
+             os.path.join(WEB_BUILD_DIR, "python")):
+    if path not in sys.path:
+        sys.path.insert(0, path)

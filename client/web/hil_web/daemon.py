@@ -1,0 +1,121 @@
+"""hil-web's side of the daemon: the telemetry SUB socket (asyncio) and a session client
+(hil_arm's, in a worker thread) for status and the control actions."""
+import asyncio
+import concurrent.futures
+import time
+
+import zmq
+import zmq.asyncio
+
+import hil_web  # noqa: F401  (sys.path)
+from hil.v1 import telemetry_pb2
+from hil_arm.session import SessionClient, SessionError, SessionTimeout, read_curve_key_file
+from hil_web import channels
+from hil_web.scenario import Scenario, ScenarioError
+
+STATUS_PERIOD_S = 0.5
+TF_MAX_RATE_HZ = 30.0  # /tf is computed at most this often (its clients decimate further)
+
+
+class Curve:
+    def __init__(self, key_file=None, server_key_file=None):
+        if bool(key_file) != bool(server_key_file):
+            raise ValueError("CURVE needs both --curve-key and --server-key")
+        self.key_file, self.server_key_file = key_file, server_key_file
+
+    def apply(self, socket):
+        if self.key_file:
+            public, secret = read_curve_key_file(self.key_file)
+            socket.curve_serverkey = read_curve_key_file(self.server_key_file)[0]
+            socket.curve_publickey, socket.curve_secretkey = public, secret
+
+
+class Daemon:
+    def __init__(self, hub, session_endpoint, telemetry_endpoint, curve):
+        self.hub = hub
+        self.session_endpoint = session_endpoint
+        self.telemetry_endpoint = telemetry_endpoint
+        self.curve = curve
+        self.scenario = None
+        self.status = None
+        self.periods = 0
+        self.last_sequence = 0
+        self.lost = 0
+        self._last_tf = 0.0
+        self._executor = concurrent.futures.ThreadPoolExecutor(1, "hil-web-session")
+        kwargs = {}
+        if curve.key_file:
+            kwargs = {"curve_key_file": curve.key_file, "server_key_file": curve.server_key_file}
+        self._session = SessionClient(session_endpoint, timeout_s=2.0, **kwargs)
+
+    async def call(self, fn):
+        """A session call (fn takes the SessionClient) in the worker thread."""
+        loop = asyncio.get_running_loop()
+        return await loop.run_in_executor(self._executor, fn, self._session)
+
+    # --- telemetry ---
+    def _subscriber(self, ctx):
+        s = ctx.socket(zmq.SUB)
+        self.curve.apply(s)
+        s.setsockopt(zmq.LINGER, 0)
+        s.setsockopt(zmq.MAXMSGSIZE, 64 << 10)
+        s.setsockopt(zmq.RCVHWM, 10000)
+        s.setsockopt(zmq.SUBSCRIBE, b"")
+        s.connect(self.telemetry_endpoint)
+        return s
+
+    async def read_telemetry(self):
+        ctx = zmq.asyncio.Context()  # not .instance(): that may be the sync one
+        sock = self._subscriber(ctx)
+        batch = telemetry_pb2.TelemetryBatch()
+        while True:
+            data = await sock.recv()
+            batch.ParseFromString(data)
+            self.on_batch(batch)
+            await asyncio.sleep(0)  # a ready recv does not yield: let the senders run
+
+    def on_batch(self, batch):
+        now = time.monotonic()
+        stamp = time.time_ns()
+        hub = self.hub
+        for r in batch.records:
+            if self.last_sequence and r.sequence > self.last_sequence + 1:
+                self.lost += r.sequence - self.last_sequence - 1
+            self.last_sequence = r.sequence
+            self.periods += 1
+            if hub.any_wants(channels.PERIOD.id, now):
+                hub.publish(channels.PERIOD, stamp, r.SerializeToString(), now)
+        if not batch.records or self.scenario is None:
+            return
+        if now - self._last_tf >= 1.0 / TF_MAX_RATE_HZ and hub.any_wants(channels.TF.id, now):
+            self._last_tf = now
+            tf = channels.frame_transforms(self.scenario, batch.records[-1], stamp)
+            hub.publish(channels.TF, stamp, tf, now)
+
+    # --- status and scenario ---
+    def _load_scenario(self, status):
+        try:
+            self.scenario = Scenario(status.emulator_config_path)
+        except (ScenarioError, ValueError) as e:
+            self.scenario = None
+            self.hub.set_status(1, f"no arm to show: {e}")
+            return
+        self.hub.publish(channels.ROBOT, time.time_ns(),
+                         channels.robot_description(self.scenario, self.scenario.sensors))
+
+    async def poll_status(self):
+        while True:
+            try:
+                status = await self.call(lambda s: s.status())
+            except (SessionTimeout, SessionError) as e:
+                self.hub.set_status(2, f"daemon at {self.session_endpoint} not answering: {e}")
+                self.status = None
+                await asyncio.sleep(STATUS_PERIOD_S)
+                continue
+            if self.scenario is None or status.emulator_config_path != self.scenario.config_path:
+                self._load_scenario(status)
+            if self.scenario is not None:
+                self.hub.set_status(0, f"connected to {status.robot_name}")
+            self.status = status
+            self.hub.publish(channels.STATUS, time.time_ns(), status.SerializeToString())
+            await asyncio.sleep(STATUS_PERIOD_S)
