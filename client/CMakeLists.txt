@@ -22,7 +22,7 @@ target_link_libraries(hil_client_core PUBLIC hil_common nlohmann_json::nlohmann_
 
 add_executable(hilctl hilctl/main.cpp hilctl/verbs.cpp hilctl/session_verbs.cpp
   hilctl/wrench_verb.cpp hilctl/tool_verbs.cpp hilctl/experiment_verb.cpp
-  hilctl/watch_verb.cpp)
+  hilctl/watch_verb.cpp hilctl/mcap_export.cpp)
 target_link_libraries(hilctl PRIVATE hil_client_core hil_version CLI11::CLI11 hil_warnings)
 # GCC 12 reports false maybe-uninitialized warnings inside nlohmann::json's iterators
 # when they are inlined into main (a known GCC 12 issue); not in our code.

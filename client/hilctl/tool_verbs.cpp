@@ -6,6 +6,7 @@
 #include "hil/net/curve_keys.h"
 #include "hil/session/session_convert.h"
 #include "hil/util/child_process.h"
+#include "hilctl/mcap_export.h"
 #include "hilctl/recording_reader.h"
 #include "hilctl/recording_tools.h"
 #include "hilctl/session_verbs.h"
@@ -26,9 +27,13 @@ class RecordVerb : public Verb {
     start_ = s.add_subcommand("start", "record everything from now to a file");
     start_->add_option("path", path_, "file on the daemon's machine")->required();
     stop_ = s.add_subcommand("stop", "stop and close the recording");
-    export_ = s.add_subcommand("export", "a recording's periods as CSV");
+    export_ = s.add_subcommand("export", "a recording's periods as CSV, or all of it as MCAP");
     export_->add_option("recording", path_, "recording file")->required()->check(CLI::ExistingFile);
-    export_->add_option("--csv", csv_, "CSV file to write")->required();
+    auto* out = export_->add_option_group("output", "one of");
+    out->add_option("--csv", csv_, "CSV file to write");
+    out->add_option("--mcap", mcap_,
+                    "MCAP file to write: hil-web's channels and schemas (Foxglove)");
+    out->require_option(1);
   }
   int run(const GlobalOptions& g) override {
     if (*export_) return exportRecording(g);
@@ -45,6 +50,12 @@ class RecordVerb : public Verb {
 
  private:
   int exportRecording(const GlobalOptions& g) {
+    if (!mcap_.empty()) {
+      const auto j = exportMcap(path_, mcap_, executableDir());
+      print(g, j,
+            "exported " + j.value("periods", nlohmann::json(0)).dump() + " periods to " + mcap_);
+      return 0;
+    }
     const auto r = exportCsv(path_, csv_);
     const nlohmann::json j{{"periods", r.periods},
                            {"drive_events", r.drive_events},
@@ -57,7 +68,7 @@ class RecordVerb : public Verb {
     return 0;
   }
   CLI::App *start_ = nullptr, *stop_ = nullptr, *export_ = nullptr;
-  std::string path_, csv_;
+  std::string path_, csv_, mcap_;
 };
 
 class ReplayVerb : public Verb {

@@ -37,3 +37,11 @@ foreach(launcher hil-web hil-mcap-export)
                  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                                   WORLD_READ WORLD_EXECUTE)
 endforeach()
+
+# Tests (node's test runner): the Foxglove protocol with @foxglove/ws-protocol, the page
+# in Debian's chromium through playwright-core, the MCAP export round trip.
+foreach(t protocol page mcap)
+  add_test(NAME web.${t} COMMAND ${HIL_NODE} --test ${WEB_SRC}/test/${t}.test.mjs WORKING_DIRECTORY ${WEB_SRC})
+  set_tests_properties(web.${t} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "HIL_SOURCE_DIR=${CMAKE_SOURCE_DIR};HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endforeach()

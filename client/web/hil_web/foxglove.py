@@ -98,6 +98,10 @@ class Hub:
         for c in self.clients:
             c.send_json({"op": "status", "level": level, "message": message})
 
+    async def close_all(self):
+        for c in list(self.clients):
+            await c.ws.close(code=1001, message=b"hil-web is stopping")
+
     def _welcome(self, client):
         client.send_json({"op": "serverInfo", "name": self.server_name,
                           "capabilities": ["parameters"], "supportedEncodings": [],

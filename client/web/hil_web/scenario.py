@@ -20,13 +20,18 @@ def _merge(base, over):
     return out
 
 
-def load_config(path):
-    """The emulator config as the daemon reads it: `based_on` files merged key by key."""
+def load_config(path, text=None):
+    """The emulator config as the daemon reads it: `based_on` files merged key by key
+    (`text`: the file's content, as a recording holds it)."""
     try:
-        with open(path) as f:
-            doc = yaml.safe_load(f) or {}
+        if text is None:
+            with open(path) as f:
+                text = f.read()
+        doc = yaml.safe_load(text) or {}
     except OSError as e:
         raise ScenarioError(f"{path}: {e.strerror}") from e
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"{path}: {e}") from e
     bases = doc.pop("based_on", [])
     merged = {}
     for b in [bases] if isinstance(bases, str) else bases:
@@ -35,9 +40,9 @@ def load_config(path):
 
 
 class Scenario:
-    def __init__(self, config_path):
+    def __init__(self, config_path, config_text=None):
         self.config_path = config_path
-        cfg = load_config(config_path)
+        cfg = load_config(config_path, config_text)
         urdf = (cfg.get("robot") or {}).get("urdf")
         if not urdf:
             raise ScenarioError(f"{config_path}: no robot.urdf")

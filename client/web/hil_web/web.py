@@ -173,7 +173,7 @@ async def run(args):
     application = App(args)
     runner = web.AppRunner(application.make(), access_log=None, handle_signals=False)
     await runner.setup()
-    site = web.TCPSite(runner, args.host, args.port, reuse_address=True)
+    site = web.TCPSite(runner, args.host, args.port, reuse_address=True, shutdown_timeout=1.0)
     try:
         await site.start()
     except OSError as e:
@@ -192,6 +192,7 @@ async def run(args):
     await stop.wait()
     for t in tasks:
         t.cancel()
+    await application.hub.close_all()
     await runner.cleanup()
     return 0
 

@@ -40,7 +40,7 @@ export class ArmView {
     this.world = new THREE.Group();
     this.world.rotation.x = -Math.PI / 2;  // URDF z up, three.js y up
     this.scene.add(this.world);
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ antialias: false });
     this.renderer.setSize(element.clientWidth, element.clientHeight);
     element.appendChild(this.renderer.domElement);
     this.truth = null;
@@ -69,7 +69,7 @@ export class ArmView {
     if (!this.pending || !this.truth) return;
     const { qTrue, qEncoder } = this.pending;
     this.pending = null;
-    this.joint_names.forEach((name, i) => {
+    this.jointNames.forEach((name, i) => {
       if (qTrue[i] !== undefined) this.truth.setJointValue(name, qTrue[i]);
       if (qEncoder && qEncoder[i] !== undefined) this.encoder.setJointValue(name, qEncoder[i]);
     });

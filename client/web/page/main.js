@@ -135,11 +135,11 @@ function connect() {
 }
 
 function frame() {
+  requestAnimationFrame(frame);  // first: an error below must not stop the view
   if (arm) arm.draw();
   if (charts) for (const c of [charts.error, charts.torque, charts.flange, charts.health]) c.draw();
   if (arm) view.armFrames = arm.frames;
   if (charts) view.chartSamples = Object.fromEntries(["error", "torque", "flange", "health"].map((k) => [k, charts[k].drawnSamples]));
-  requestAnimationFrame(frame);
 }
 
 async function controlRequest(body) {

@@ -42,10 +42,10 @@ export class Emulator {
 
 export class Web {
   // Starts hil-web for the emulator; resolves once it prints the address it serves on.
-  static async start(emulator, extra = []) {
+  static async start(emulator, extra = [], port = 0) {
     const w = new Web();
     w.child = spawn(join(BIN, "hil-web"),
-      ["--emulator", emulator.session, "--telemetry", emulator.telemetry, "--port", "0", ...extra],
+      ["--emulator", emulator.session, "--telemetry", emulator.telemetry, "--port", String(port), ...extra],
       { stdio: ["ignore", "pipe", "pipe"] });
     w.stderr = "";
     w.child.stderr.on("data", (d) => (w.stderr += d));
@@ -62,7 +62,7 @@ export class Web {
   }
 
   async stop() {
-    this.child.kill("SIGTERM");
+    if (this.child.exitCode === null && this.child.signalCode === null) this.child.kill("SIGTERM");
     return exited(this.child);
   }
 

@@ -1,0 +1,85 @@
+// The page in a real headless browser (Debian's chromium, driven by playwright-core)
+// while hil-controller runs the DOB-DPF circle: the 3D view and the charts receive data
+// (counted samples, not pixels); a screenshot is kept as a test artefact; the page
+// reconnects when hil-web comes back.
+import { test, after } from "node:test";
+import assert from "node:assert/strict";
+import { mkdirSync } from "node:fs";
+import { join } from "node:path";
+import { chromium } from "playwright-core";
+import { Emulator, Web, runController, tempDir, BUILD } from "./fixture.mjs";
+
+const CHROMIUM = process.env.HIL_CHROMIUM || "/usr/bin/chromium";
+const ARTEFACTS = join(BUILD, "test-artefacts");
+
+async function launch() {
+  return chromium.launch({
+    executablePath: CHROMIUM,
+    // root in a container: no sandbox; WebGL on the CPU (SwiftShader)
+    args: ["--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"],
+  });
+}
+
+const emulator = new Emulator(tempDir("hil-web-page-"));
+after(async () => assert.equal(await emulator.stop(), 0));
+
+async function waitFor(page, fn, arg, timeoutMs = 60000) {
+  try {
+    await page.waitForFunction(fn, arg, { timeout: timeoutMs, polling: 100 });
+  } catch (e) {
+    const state = await page.evaluate(() => JSON.stringify({ ...window.hilView, charts: undefined, status: undefined }));
+    throw new Error(`${e.message}: waiting for ${fn}; the page's state: ${state}`);
+  }
+}
+
+test("the page draws the arm and the charts from a running controller", async () => {
+  mkdirSync(ARTEFACTS, { recursive: true });
+  const web = await Web.start(emulator);
+  const browser = await launch();
+  try {
+    await web.waitForDaemon();
+    const page = await browser.newPage({ viewport: { width: 1200, height: 1000 } });
+    const errors = [];
+    page.on("pageerror", (e) => errors.push(e.message));
+    await page.goto(web.url);
+    await waitFor(page, () => window.hilView && window.hilView.connected && window.hilView.robot);
+    const run = runController(emulator, "configs/experiments/circle.yaml");
+    await waitFor(page, () => {
+      const v = window.hilView;
+      return v.chartSamples && v.chartSamples.error >= 100 && v.chartSamples.torque >= 100 && v.armFrames >= 5;
+    });
+    assert.equal(await run, 0);
+    const v = await page.evaluate(() => ({
+      periods: window.hilView.periods, chartSamples: window.hilView.chartSamples,
+      armFrames: window.hilView.armFrames, errors: window.hilView.errors,
+      status: window.hilView.status && window.hilView.status.robot_name,
+      rows: document.querySelectorAll("#status-table tr").length,
+    }));
+    await page.screenshot({ path: join(ARTEFACTS, "hil-web-page.png") });
+    assert.deepEqual(v.errors, []);
+    assert.deepEqual(errors, []);
+    assert.ok(v.periods >= 100, `the page received ${v.periods} periods`);
+    for (const [chart, n] of Object.entries(v.chartSamples)) assert.ok(n >= 100, `${chart}: ${n} samples drawn`);
+    assert.ok(v.armFrames >= 5, `${v.armFrames} arm frames`);
+    assert.equal(v.status, "dobdpf_5dof");
+    assert.ok(v.rows >= 10);
+    const info = await web.info();
+    const pageClient = info.clients.find((c) => c.max_rate_hz === 60);
+    assert.ok(pageClient, "the page is not a decimated client");
+    assert.ok(pageClient.sent < info.periods, "the page got every period: no decimation");
+
+    // hil-web goes away and comes back on the same port: the page reconnects by itself.
+    const port = new URL(web.url).port;
+    assert.equal(await web.stop(), 0);
+    await waitFor(page, () => !window.hilView.connected);
+    const again = await Web.start(emulator, [], port);
+    try {
+      await waitFor(page, () => window.hilView.connected && window.hilView.connects >= 2);
+    } finally {
+      assert.equal(await again.stop(), 0);
+    }
+  } finally {
+    await browser.close();
+    await web.stop();
+  }
+});
