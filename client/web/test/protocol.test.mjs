@@ -153,3 +153,32 @@ test("control actions are refused without --allow-control, carried out with it",
     assert.equal(await web.stop(), 0);
   }
 });
+
+test("hil-web follows a daemon that stops and comes back: an error status, then periods again", async () => {
+  const dir = tempDir("hil-web-restart-");
+  let daemon = new Emulator(dir);
+  const web = await Web.start(daemon);
+  try {
+    await web.waitForDaemon();
+    const client = connect(web.wsUrl);
+    const statuses = [];
+    let periods = 0;
+    client.on("status", (s) => statuses.push(s));
+    client.on("advertise", (chs) => client.subscribe(chs.find((c) => c.topic === "/hil/period").id));
+    client.on("message", () => periods++);
+    const until = async (fn, what) => {
+      for (let i = 0; i < 300 && !fn(); i++) await new Promise((r) => setTimeout(r, 100));
+      assert.ok(fn(), what);
+    };
+    assert.equal(await daemon.stop(), 0);
+    await until(() => statuses.some((s) => s.level === 2 && /not answering/.test(s.message)), "no error status");
+    daemon = new Emulator(dir);
+    await until(() => statuses.at(-1).level === 0, "no status back to normal");
+    assert.equal(await runController(daemon, "tests/data/short_move.yaml"), 0);
+    await until(() => periods >= 1000, `${periods} periods after the restart`);
+    client.close();
+  } finally {
+    assert.equal(await web.stop(), 0);
+    assert.equal(await daemon.stop(), 0);
+  }
+});
