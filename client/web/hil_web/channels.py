@@ -5,6 +5,7 @@ the live stream and a recording carry the same topics, schemas and messages.
   /hil/status          hil.v1.StatusReply, the daemon's status (live only: polled)
   /tf                  foxglove.FrameTransforms, the true arm and the encoders' arm
   /robot_description   hil.web.v1.RobotDescription, the URDF (latched)
+  /hil/contour_error   hil.web.v1.ContourError, with --program (live only)
   /hil/drive_event     hil.v1.DriveEvent (recordings only)
   /hil/session_event   hil.v1.SessionEvent (recordings only)
 """
@@ -60,8 +61,9 @@ TF = Channel(3, "/tf", FrameTransforms_pb2.FrameTransforms)
 ROBOT = Channel(4, "/robot_description", robot_description_pb2.RobotDescription, latched=True)
 DRIVE_EVENT = Channel(5, "/hil/drive_event", telemetry_pb2.DriveEvent)
 SESSION_EVENT = Channel(6, "/hil/session_event", telemetry_pb2.SessionEvent)
+CONTOUR = Channel(7, "/hil/contour_error", robot_description_pb2.ContourError)
 
-LIVE = [PERIOD, STATUS, TF, ROBOT]
+LIVE = [PERIOD, STATUS, TF, ROBOT, CONTOUR]
 RECORDED = [PERIOD, TF, ROBOT, DRIVE_EVENT, SESSION_EVENT]
 
 
@@ -98,4 +100,13 @@ def frame_transforms(scenario, record, stamp_ns):
             tf.child_frame_id = child
             tf.translation.x, tf.translation.y, tf.translation.z = t
             tf.rotation.x, tf.rotation.y, tf.rotation.z, tf.rotation.w = r
+    return m.SerializeToString()
+
+
+def contour_error(path, record):
+    m = robot_description_pb2.ContourError()
+    m.sequence = record.sequence
+    m.emulator_time_ns = record.feedback.emulator_time_ns
+    f = record.flange_position_m
+    m.error_m = path.distance((f.x, f.y, f.z))
     return m.SerializeToString()

@@ -31,8 +31,9 @@ class Curve:
 
 
 class Daemon:
-    def __init__(self, hub, session_endpoint, telemetry_endpoint, curve):
+    def __init__(self, hub, session_endpoint, telemetry_endpoint, curve, path=None):
         self.hub = hub
+        self.path = path  # hil_web.path.Path: the contour error's commanded path
         self.session_endpoint = session_endpoint
         self.telemetry_endpoint = telemetry_endpoint
         self.curve = curve
@@ -85,6 +86,8 @@ class Daemon:
             self.periods += 1
             if hub.any_wants(channels.PERIOD.id, now):
                 hub.publish(channels.PERIOD, stamp, r.SerializeToString(), now)
+            if self.path and hub.any_wants(channels.CONTOUR.id, now):
+                hub.publish(channels.CONTOUR, stamp, channels.contour_error(self.path, r), now)
         if not batch.records or self.scenario is None:
             return
         if now - self._last_tf >= 1.0 / TF_MAX_RATE_HZ and hub.any_wants(channels.TF.id, now):

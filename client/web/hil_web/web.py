@@ -24,6 +24,7 @@ import hil_web
 from hil_arm.session import SessionError, SessionTimeout
 from hil_web import channels, control, foxglove
 from hil_web.daemon import Curve, Daemon
+from hil_web.path import Path, PathError
 
 EXIT_REFUSED = 2
 COOKIE = "hil_web_token"
@@ -52,6 +53,8 @@ def parse_args(argv):
     p.add_argument("--port", type=int, default=8765, help="port (0: any free one; printed)")
     p.add_argument("--token", help="access token: required of every request (page, WebSocket, API)")
     p.add_argument("--token-file", help="read the token from this file")
+    p.add_argument("--program", help="the program (or experiment YAML) a controller runs: "
+                   "/hil/contour_error is the flange's distance to its lines and circles")
     p.add_argument("--allow-control", action="store_true",
                    help="let clients reset, set payload, wrench, fault schedule and recording")
     p.add_argument("--curve-key", help="this client's key (hilctl keygen) for a CURVE daemon")
@@ -71,7 +74,15 @@ class App:
         self.hub = foxglove.Hub(channels.LIVE, "hil-web",
                                 {"/robot_description": self._urdf})
         self.daemon = Daemon(self.hub, args.emulator, args.telemetry,
-                             Curve(args.curve_key, args.server_key))
+                             Curve(args.curve_key, args.server_key),
+                             Path(args.program) if args.program else None)
+
+    @staticmethod
+    def check(args):
+        """The options' files, before anything is served (refused: exit 2)."""
+        if args.program:
+            Path(args.program)
+        Curve(args.curve_key, args.server_key)
 
     def _urdf(self):
         return self.daemon.scenario.urdf_text if self.daemon.scenario else ""
@@ -198,10 +209,19 @@ async def run(args):
 
 
 def main(argv=None):
-    args = parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        args = parse_args(sys.argv[1:] if argv is None else argv)
+    except OSError as e:
+        print(f"hil-web: {e.filename}: {e.strerror}", file=sys.stderr)
+        return EXIT_REFUSED
     if not args.token and not is_loopback(args.host):
         print(f"hil-web: refusing to serve on {args.host} (off loopback) without an access "
               "token (--token or --token-file)", file=sys.stderr)
+        return EXIT_REFUSED
+    try:
+        App.check(args)
+    except (PathError, ValueError, OSError) as e:
+        print(f"hil-web: {e}", file=sys.stderr)
         return EXIT_REFUSED
     try:
         os.nice(5)  # below the daemon's loop: the view never competes with it

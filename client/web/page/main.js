@@ -34,6 +34,7 @@ function makeCharts(desc, firstRecord) {
     flange: new Chart(chartsDiv, "flange, ground truth (mm)", ["x", "y", "z"]),
     health: new Chart(chartsDiv, "tracker valid / fault word", [...trackers.map(([, n]) => `${n} valid`), "fault word"]),
   };
+  charts.all = [charts.error, charts.torque, charts.flange, charts.health];
   charts.trackers = trackers.map(([, , i]) => i);
   charts.digital = digital;
   view.charts = charts;
@@ -59,6 +60,16 @@ function onPeriod(record) {
   charts.flange.push(t, [f.x * 1e3, f.y * 1e3, f.z * 1e3]);
   const sensors = r.feedback.sensors || [];
   charts.health.push(t, [...charts.trackers.map((i) => (sensors[i] && sensors[i].valid ? 1 : 0)), r.feedback.fault_word]);
+}
+
+// /hil/contour_error (hil-web --program): a chart of its own from the first sample on.
+function onContour(c) {
+  if (!charts) return;
+  if (!charts.contour) {
+    charts.contour = new Chart(chartsDiv, "contour error: flange to the commanded path (mm)", ["contour error"]);
+    charts.all.push(charts.contour);
+  }
+  charts.contour.push(c.emulator_time_ns / 1e9, [c.error_m * 1e3]);
 }
 
 function faultNames(word) {
@@ -95,7 +106,8 @@ function onDescription(d) {
   view.robot = d.robot_name;
 }
 
-const handlers = { "/hil/period": onPeriod, "/hil/status": onStatus, "/robot_description": onDescription };
+const handlers = { "/hil/period": onPeriod, "/hil/status": onStatus, "/robot_description": onDescription,
+  "/hil/contour_error": onContour };
 
 function setConnection(ok, text) {
   const el = document.getElementById("connection");
@@ -137,9 +149,12 @@ function connect() {
 function frame() {
   requestAnimationFrame(frame);  // first: an error below must not stop the view
   if (arm) arm.draw();
-  if (charts) for (const c of [charts.error, charts.torque, charts.flange, charts.health]) c.draw();
+  if (charts) for (const c of charts.all) c.draw();
   if (arm) view.armFrames = arm.frames;
-  if (charts) view.chartSamples = Object.fromEntries(["error", "torque", "flange", "health"].map((k) => [k, charts[k].drawnSamples]));
+  if (charts) {
+    view.chartSamples = Object.fromEntries(["error", "torque", "flange", "health", "contour"]
+      .filter((k) => charts[k]).map((k) => [k, charts[k].drawnSamples]));
+  }
 }
 
 async function controlRequest(body) {

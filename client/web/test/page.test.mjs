@@ -7,7 +7,7 @@ import assert from "node:assert/strict";
 import { mkdirSync } from "node:fs";
 import { join } from "node:path";
 import { chromium } from "playwright-core";
-import { Emulator, Web, runController, tempDir, BUILD } from "./fixture.mjs";
+import { Emulator, Web, runController, tempDir, BUILD, SOURCE } from "./fixture.mjs";
 
 const CHROMIUM = process.env.HIL_CHROMIUM || "/usr/bin/chromium";
 const ARTEFACTS = join(BUILD, "test-artefacts");
@@ -34,7 +34,7 @@ async function waitFor(page, fn, arg, timeoutMs = 60000) {
 
 test("the page draws the arm and the charts from a running controller", async () => {
   mkdirSync(ARTEFACTS, { recursive: true });
-  const web = await Web.start(emulator);
+  const web = await Web.start(emulator, ["--program", join(SOURCE, "configs/experiments/circle.yaml")]);
   const browser = await launch();
   try {
     await web.waitForDaemon();
@@ -46,7 +46,7 @@ test("the page draws the arm and the charts from a running controller", async ()
     const run = runController(emulator, "configs/experiments/circle.yaml");
     await waitFor(page, () => {
       const v = window.hilView;
-      return v.chartSamples && v.chartSamples.error >= 100 && v.chartSamples.torque >= 100 && v.armFrames >= 5;
+      return v.chartSamples && v.chartSamples.error >= 100 && v.chartSamples.contour >= 100 && v.armFrames >= 5;
     });
     assert.equal(await run, 0);
     const v = await page.evaluate(() => ({
@@ -55,11 +55,14 @@ test("the page draws the arm and the charts from a running controller", async ()
       status: window.hilView.status && window.hilView.status.robot_name,
       rows: document.querySelectorAll("#status-table tr").length,
     }));
-    await page.screenshot({ path: join(ARTEFACTS, "hil-web-page.png") });
+    await page.screenshot({ path: join(ARTEFACTS, "hil-web-page.png"), fullPage: true });
     assert.deepEqual(v.errors, []);
     assert.deepEqual(errors, []);
     assert.ok(v.periods >= 100, `the page received ${v.periods} periods`);
+    assert.deepEqual(Object.keys(v.chartSamples).sort(), ["contour", "error", "flange", "health", "torque"]);
     for (const [chart, n] of Object.entries(v.chartSamples)) assert.ok(n >= 100, `${chart}: ${n} samples drawn`);
+    const contourMm = await page.evaluate(() => window.hilView.charts.contour.data[1].slice(-50));
+    assert.ok(Math.max(...contourMm) < 5, `a contour error of ${Math.max(...contourMm)} mm on the circle`);
     assert.ok(v.armFrames >= 5, `${v.armFrames} arm frames`);
     assert.equal(v.status, "dobdpf_5dof");
     assert.ok(v.rows >= 10);

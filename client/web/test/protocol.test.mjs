@@ -7,7 +7,8 @@ import WebSocket from "ws";
 import wsProtocol from "@foxglove/ws-protocol";
 const { FoxgloveClient } = wsProtocol;
 import { channelType, decode } from "../page/schemas.js";
-import { Emulator, Web, runController, run, tempDir, BIN } from "./fixture.mjs";
+import { join } from "node:path";
+import { Emulator, Web, runController, run, tempDir, BIN, SOURCE } from "./fixture.mjs";
 
 let emulator;
 before(async () => {
@@ -23,7 +24,7 @@ function connect(url) {
 }
 
 test("a Foxglove client decodes every channel with its advertised schema; periods arrive in sequence", async () => {
-  const web = await Web.start(emulator);
+  const web = await Web.start(emulator, ["--program", join(SOURCE, "tests/data/short_move.yaml")]);
   try {
     await web.waitForDaemon();
     const client = connect(web.wsUrl);
@@ -45,7 +46,8 @@ test("a Foxglove client decodes every channel with its advertised schema; period
       e.messages.push({ timestamp, value: decode(e.type, data) });
     });
     const channels = await advertised;
-    assert.deepEqual(channels.map((c) => c.topic).sort(), ["/hil/period", "/hil/status", "/robot_description", "/tf"]);
+    assert.deepEqual(channels.map((c) => c.topic).sort(),
+      ["/hil/contour_error", "/hil/period", "/hil/status", "/robot_description", "/tf"]);
     assert.equal(serverInfo.name, "hil-web");
     client.getParameters(["/robot_description"], "p1");
 
@@ -81,6 +83,12 @@ test("a Foxglove client decodes every channel with its advertised schema; period
       const q = t.rotation;
       assert.ok(Math.abs(Math.hypot(q.x, q.y, q.z, q.w) - 1) < 1e-9, "a rotation that is no unit quaternion");
     }
+
+    const contour = byTopic.get("/hil/contour_error").messages.map((m) => m.value);
+    assert.equal(contour.length, periods.length);
+    assert.deepEqual(contour.map((c) => c.sequence), periods.map((r) => r.sequence));
+    // on the way out and back the flange keeps within a few mm of the commanded line
+    assert.ok(Math.max(...contour.slice(-300).map((c) => c.error_m)) < 0.005);
 
     const p = await params;
     assert.equal(p.id, "p1");
