@@ -6,6 +6,7 @@
 // gets with the advertised schemas. With --browser, a third setting: two headless
 // chromium pages (software WebGL on this machine's CPU).
 //   node bench/loop-ratio.mjs [--rounds N] [--browser]     prints a Markdown section
+import { spawn } from "node:child_process";
 import { readFileSync } from "node:fs";
 import { join } from "node:path";
 import { cpus, loadavg, release } from "node:os";
@@ -33,11 +34,19 @@ function pageClient(url) {
   return client;
 }
 
-async function timedRun(emulator) {
+let failedRuns = 0;
+
+// One run's cycles/s; a run that fails (on a loaded shared machine the controller may
+// see no feedback for its 1 s limit) is counted and run again, at most twice.
+async function timedRun(emulator, tries = 3) {
   const start = process.hrtime.bigint();
   const code = await runController(emulator, PROGRAM);
   const seconds = Number(process.hrtime.bigint() - start) / 1e9;
-  if (code !== 0) throw new Error(`hil-controller exited ${code}`);
+  if (code !== 0) {
+    failedRuns++;
+    if (tries > 1) return timedRun(emulator, tries - 1);
+    throw new Error(`hil-controller exited ${code} (${join(emulator.dir, "controller.log")})`);
+  }
   const log = readFileSync(join(emulator.dir, "controller.log"), "utf8");
   const cycles = Number([...log.matchAll(/program of (\d+) cycles/g)].at(-1)[1]);
   return cycles / seconds;
@@ -69,7 +78,19 @@ const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 const emulator = new Emulator(tempDir("hil-web-bench-"));
 await new Promise((r) => setTimeout(r, 500));
-const rates = { plain: [], clients: [], browser: [] };
+const rates = { plain: [], clients: [], busy: [], browser: [] };
+
+// The control setting: the daemon alone beside a process that only burns CPU at nice 5
+// (on this VM any busy process makes the lockstep ping-pong faster: an idle vCPU's
+// wake-up costs more than sharing a core).
+async function besideBusyProcess(fn) {
+  const busy = spawn("nice", ["-n", "5", "/usr/bin/python3", "-c", "while True: pass"], { stdio: "ignore" });
+  try {
+    return await fn();
+  } finally {
+    busy.kill();
+  }
+}
 let lastInfo = null;
 try {
   await timedRun(emulator);  // warm-up
@@ -80,9 +101,10 @@ try {
     rates.clients.push(r.rate);
     lastInfo = r.info;
     if (i % 2 === 1) rates.plain.push(await timedRun(emulator));
+    rates.busy.push(await besideBusyProcess(() => timedRun(emulator)));
     if (withBrowser) rates.browser.push((await withObservers(emulator, "browser", () => timedRun(emulator))).rate);
     console.error(`round ${i + 1}/${rounds}: plain ${rates.plain.at(-1).toFixed(0)}, ` +
-      `hil-web + 2 page clients ${rates.clients.at(-1).toFixed(0)}` +
+      `hil-web + 2 page clients ${rates.clients.at(-1).toFixed(0)}, beside a busy process ${rates.busy.at(-1).toFixed(0)}` +
       (withBrowser ? `, hil-web + 2 chromium pages ${rates.browser.at(-1).toFixed(0)}` : "") + " cycles/s");
   }
 } finally {
@@ -101,13 +123,16 @@ daemon, hil-controller running the DOB-DPF circle (${PROGRAM}) to its end in eac
 round; rounds alternate between the daemon alone and with hil-web (at nice 5) and two
 page clients attached (each a @foxglove/ws-protocol client at \`?max_rate=60\` decoding
 every message it gets, as the page does). Medians of ${rounds} rounds, in ABBA order.
-Load average at the end (other work on the shared machine): ${load}.
+Load average at the end (other work on the shared machine): ${load}; runs that failed
+and were run again: ${failedRuns}.
 
 | setting | cycles/s | ratio to alone | ratio per round |
 |---|---|---|---|
 | daemon alone | ${plain.toFixed(0)} | 1.00 | |
 ${row("hil-web + 2 page clients", rates.clients)}
+${row("control: alone beside a CPU-burning process at nice 5", rates.busy)}
 ${withBrowser ? row("hil-web + 2 headless chromium pages (software WebGL on the same 2 cores)", rates.browser) + "\n" : ""}
+hil-web with two page clients against the control setting: ${(median(rates.clients) / median(rates.busy)).toFixed(2)}.
 In the last round hil-web read ${lastInfo.periods} periods (${lastInfo.lost} lost) and sent
 ${sent.join(" and ")} messages to the two page clients (decimated to 60 a second and channel).
 `);
