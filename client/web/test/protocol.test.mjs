@@ -8,6 +8,7 @@ import wsProtocol from "@foxglove/ws-protocol";
 const { FoxgloveClient } = wsProtocol;
 import { channelType, decode } from "../page/schemas.js";
 import { join } from "node:path";
+import { copyFile } from "node:fs/promises";
 import { Emulator, Web, runController, run, tempDir, BIN, SOURCE } from "./fixture.mjs";
 
 let emulator;
@@ -187,6 +188,36 @@ test("hil-web follows a daemon that stops and comes back: an error status, then 
     client.close();
   } finally {
     assert.equal(await web.stop(), 0);
+    assert.equal(await daemon.stop(), 0);
+  }
+});
+
+test("against a CURVE daemon hil-web reads status and telemetry with its keys, nothing without", async () => {
+  const dir = tempDir("hil-web-curve-");
+  for (const who of ["server", "web"]) {
+    assert.equal((await run(join(BIN, "hilctl"), ["keygen", join(dir, who)])).code, 0);
+  }
+  await copyFile(join(dir, "web.pub"), join(dir, "allow.txt"));
+  const daemon = new Emulator(dir, ["--curve-key", join(dir, "server.key"), "--allow", join(dir, "allow.txt")]);
+  const keys = ["--curve-key", join(dir, "web.key"), "--server-key", join(dir, "server.pub")];
+  const open = await Web.start(daemon);
+  const web = await Web.start(daemon, keys);
+  try {
+    await web.waitForDaemon();
+    const client = connect(web.wsUrl);
+    let periods = 0;
+    client.on("advertise", (chs) => client.subscribe(chs.find((c) => c.topic === "/hil/period").id));
+    client.on("message", () => periods++);
+    assert.equal(await runController(daemon, "tests/data/short_move.yaml", keys), 0);
+    for (let i = 0; i < 100 && periods < 1000; i++) await new Promise((r) => setTimeout(r, 100));
+    assert.ok(periods >= 1000, `${periods} periods through CURVE`);
+    client.close();
+    const refused = await open.info();
+    assert.equal(refused.daemon_up, false);
+    assert.equal(refused.periods, 0);
+  } finally {
+    assert.equal(await web.stop(), 0);
+    assert.equal(await open.stop(), 0);
     assert.equal(await daemon.stop(), 0);
   }
 });
