@@ -66,6 +66,7 @@ test("the page draws the arm and the charts from a running controller", async ()
     assert.ok(v.armFrames >= 5, `${v.armFrames} arm frames`);
     assert.equal(v.status, "dobdpf_5dof");
     assert.ok(v.rows >= 10);
+    assert.equal(await page.isHidden("#controls"), true, "the Control panel without --allow-control");
     const info = await web.info();
     const pageClient = info.clients.find((c) => c.max_rate_hz === 60);
     assert.ok(pageClient, "the page is not a decimated client");
@@ -84,5 +85,30 @@ test("the page draws the arm and the charts from a running controller", async ()
   } finally {
     await browser.close();
     await web.stop();
+  }
+});
+
+test("with --allow-control the page's Control panel acts through the session channel and shows typed errors", async () => {
+  const web = await Web.start(emulator, ["--allow-control"]);
+  const browser = await launch();
+  try {
+    await web.waitForDaemon();
+    const page = await browser.newPage({ viewport: { width: 1200, height: 1000 } });
+    await page.goto(web.url);
+    await page.waitForSelector("#controls:not([hidden])", { timeout: 30000 });
+    await page.fill("#payload-kg", "-1");
+    await page.click("button[data-action=payload]");
+    await page.waitForSelector("#control-result.error", { timeout: 30000 });
+    assert.match(await page.textContent("#control-result"), /^ERROR_CODE_OUT_OF_RANGE: /);
+    await page.fill("#payload-kg", "1.25");
+    await page.click("button[data-action=payload]");
+    await waitFor(page, () => window.hilView.lastControl && window.hilView.lastControl.action === "payload" &&
+      !window.hilView.lastControl.error);
+    await waitFor(page, () => window.hilView.status && window.hilView.status.payload_kg === 1.25);
+    await page.click("button[data-action=reset]");
+    await waitFor(page, () => window.hilView.lastControl && window.hilView.lastControl.action === "reset");
+  } finally {
+    await browser.close();
+    assert.equal(await web.stop(), 0);
   }
 });
