@@ -16,6 +16,12 @@ add_library(hil_common STATIC
   hil/net/router_peer.cpp
   hil/net/ipc_socket_files.cpp
   hil/net/handshake_watch.cpp
+  hil/net/zap_handler.cpp
+  hil/net/server_access.cpp
+  hil/drive/event_log.cpp
+  hil/drive/drive_server.cpp
+  hil/drive/zmq_drive_channel.cpp
+  hil/drive/loop_clock.cpp
   hil/session/session_convert.cpp
   hil/robot/robot_description.cpp
   hil/robot/tracker_calibration.cpp

@@ -14,14 +14,11 @@ add_library(hil_emulator_core STATIC
   hil/emu/server/command_channel.cpp
   hil/emu/faults/fault_injector.cpp
   hil/emu/server/emulator_core.cpp
-  hil/emu/server/drive_channel.cpp
-  hil/emu/server/event_log.cpp
   hil/emu/server/session_channel.cpp
   hil/emu/server/session_service.cpp
   hil/emu/server/daemon.cpp
   hil/emu/server/recorder.cpp
-  hil/emu/server/telemetry.cpp
-  hil/emu/server/zap_handler.cpp)
+  hil/emu/server/telemetry.cpp)
 target_include_directories(hil_emulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hil_emulator_core SYSTEM PUBLIC ${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR})
 target_compile_definitions(hil_emulator_core PUBLIC ${BULLET_DEFINITIONS})

@@ -3,14 +3,18 @@
 // (SensorFaultStage) and the sensor latency (FeedbackDelayLine).
 #include <gtest/gtest.h>
 
-#include "hil/emu/drives/drive_watchdog.h"
-#include "hil/emu/drives/fault_latch.h"
+#include "hil/drive/drive_watchdog.h"
+#include "hil/drive/fault_latch.h"
 #include "hil/emu/faults/sensor_fault_stage.h"
 #include "hil/emu/server/command_channel.h"
 #include "hil/emu/server/feedback_delay_line.h"
 
 namespace hil::emu {
 namespace {
+
+using drive::DriveWatchdog;
+using drive::FaultLatch;
+using drive::WatchdogReaction;
 
 DriveCommandFrame command(uint64_t sequence, bool reset = false) {
   DriveCommandFrame c;

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <string>
 
-#include "hil/emu/server/event_log.h"
+#include "hil/drive/event_log.h"
 
-namespace hil::emu {
+namespace hil::drive {
 namespace {
 
 constexpr int64_t kSecondNs = 1'000'000'000;
@@ -66,4 +66,4 @@ TEST(EventLog, ALongSubjectIsCutNotOverrun) {
 }
 
 }  // namespace
-}  // namespace hil::emu
+}  // namespace hil::drive

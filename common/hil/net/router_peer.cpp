@@ -22,8 +22,12 @@ bool receiveFromPeer(zmq::socket_t& router, PeerMessage& m, zmq::recv_flags flag
 }
 
 ReplyStatus beginReply(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope) {
+  return beginReply(router, id.data(), id.size(), req_envelope);
+}
+
+ReplyStatus beginReply(zmq::socket_t& router, const void* id, size_t id_size, bool req_envelope) {
   try {
-    zmq::message_t to(id.data(), id.size());
+    zmq::message_t to(id, id_size);
     if (!router.send(to, zmq::send_flags::sndmore | zmq::send_flags::dontwait)) {
       return ReplyStatus::kQueueFull;
     }
@@ -43,7 +47,12 @@ void endReply(zmq::socket_t& router, const void* data, size_t size) {
 
 ReplyStatus replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
                         const void* data, size_t size) {
-  const ReplyStatus s = beginReply(router, id, req_envelope);
+  return replyToPeer(router, id.data(), id.size(), req_envelope, data, size);
+}
+
+ReplyStatus replyToPeer(zmq::socket_t& router, const void* id, size_t id_size, bool req_envelope,
+                        const void* data, size_t size) {
+  const ReplyStatus s = beginReply(router, id, id_size, req_envelope);
   if (s == ReplyStatus::kSent) endReply(router, data, size);
   return s;
 }

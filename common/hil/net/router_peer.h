@@ -24,11 +24,15 @@ enum class ReplyStatus {
 
 ReplyStatus replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
                         const void* data, size_t size);
+// The same to a peer identity kept as bytes.
+ReplyStatus replyToPeer(zmq::socket_t& router, const void* id, size_t id_size, bool req_envelope,
+                        const void* data, size_t size);
 
 // A reply in two steps, so that nothing is built for a peer that cannot take it: the
 // routing part first (kQueueFull, kPeerGone: nothing was sent), then, after kSent, the
 // body, which must follow before anything else is sent on the socket.
 ReplyStatus beginReply(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope);
+ReplyStatus beginReply(zmq::socket_t& router, const void* id, size_t id_size, bool req_envelope);
 void endReply(zmq::socket_t& router, const void* data, size_t size);
 
 }  // namespace hil::net

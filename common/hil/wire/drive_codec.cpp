@@ -115,6 +115,10 @@ std::span<const uint8_t> DriveCodec::encodeHandshake(const HandshakeInfo& h) {
   hs->set_watchdog_periods(h.watchdog_periods);
   hs->set_fault_word(h.fault_word);
   for (const SensorInfo& s : h.sensors) toProto(s, hs->add_sensors());
+  hs->set_server_kind(h.server_kind == ServerKind::kBridge     ? v1::SERVER_KIND_BRIDGE
+                      : h.server_kind == ServerKind::kEmulator ? v1::SERVER_KIND_EMULATOR
+                                                               : v1::SERVER_KIND_UNSPECIFIED);
+  hs->set_drive_interface(h.drive_interface);
   return impl_->serialize(msg);
 }
 
@@ -179,6 +183,11 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
       handshake.fault_word = hs.fault_word();
       handshake.sensors.clear();
       for (const auto& w : hs.sensors()) handshake.sensors.push_back(fromProto(w));
+      handshake.server_kind = hs.server_kind() == v1::SERVER_KIND_BRIDGE ? ServerKind::kBridge
+                              : hs.server_kind() == v1::SERVER_KIND_EMULATOR
+                                  ? ServerKind::kEmulator
+                                  : ServerKind::kUnspecified;
+      handshake.drive_interface = hs.drive_interface();
       return EmulatorMessageKind::kHandshake;
     }
     case v1::EmulatorMessage::kError:

@@ -103,6 +103,9 @@ struct JointDriveInfo {
   uint32_t max_torque_permille = 0;  // digital: the drive's limit
 };
 
+// Who serves the drive channel (mirror hil.v1.ServerKind).
+enum class ServerKind { kUnspecified, kEmulator, kBridge };
+
 struct HandshakeInfo {
   uint32_t protocol_version = kProtocolVersion;
   std::string robot_name;
@@ -113,6 +116,8 @@ struct HandshakeInfo {
   uint32_t fault_word = 0;          // fault_bit latched now: a new controller must reset them
   std::vector<SensorInfo> sensors;  // what DriveFeedbackFrame::sensors holds, in order
   CommandInterface command_interface = CommandInterface::kAnalogVoltage;
+  ServerKind server_kind = ServerKind::kUnspecified;
+  std::string drive_interface;  // what the drives are, for people ("comedi /dev/comedi0 (...)")
 };
 
 }  // namespace hil

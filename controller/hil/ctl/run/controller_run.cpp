@@ -80,6 +80,22 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
 
 }  // namespace
 
+namespace {
+// What the controller talks to: it runs the same against either, the line is for the
+// operator (and the log it goes into).
+void printServer(const HandshakeInfo& hs) {
+  const char* kind = hs.server_kind == ServerKind::kBridge     ? "hil-bridge"
+                     : hs.server_kind == ServerKind::kEmulator ? "hil-emulator"
+                                                               : "a drive server";
+  std::string sensors;
+  for (const SensorInfo& s : hs.sensors) sensors += (sensors.empty() ? "" : ", ") + s.name;
+  std::fprintf(stderr, "hil-controller: drives of %s by %s%s%s, %zu joints, sensors: %s\n",
+               hs.robot_name.c_str(), kind, hs.drive_interface.empty() ? "" : ": ",
+               hs.drive_interface.c_str(), hs.joints.size(),
+               sensors.empty() ? "encoders only" : sensors.c_str());
+}
+}  // namespace
+
 std::string defaultControllerName() {
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "unknown-host");
@@ -99,6 +115,7 @@ int runController(const RunOptions& opt) {
       std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
   const HandshakeInfo hs =
       link.connect(opt.name.empty() ? defaultControllerName() : opt.name, timeout);
+  printServer(hs);
   return runConnected({cfg, program, opt, link}, hs, timeout);
 }
 

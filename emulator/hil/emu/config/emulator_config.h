@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "hil/drive/drive_watchdog.h"
 #include "hil/emu/drives/drive.h"
-#include "hil/emu/drives/drive_watchdog.h"
 #include "hil/emu/faults/fault_injector.h"
 #include "hil/emu/plant/plant_model.h"
 #include "hil/emu/plant/plant_state.h"
@@ -17,6 +17,8 @@
 #include "hil/wire/frames.h"
 
 namespace hil::emu {
+
+using drive::WatchdogReaction;  // the shared drive server's (hil/drive)
 
 struct AsBuiltSpread {
   uint64_t seed = 1;

@@ -1,57 +1,35 @@
 #include "hil/emu/server/daemon.h"
 
-#include <sched.h>
-#include <sys/mman.h>
-#include <time.h>
-
 #include <cstdio>
 #include <memory>
 
+#include "hil/drive/event_log.h"
+#include "hil/drive/loop_clock.h"
+#include "hil/drive/zmq_drive_channel.h"
 #include "hil/emu/server/daemon_stats.h"
-#include "hil/emu/server/drive_channel.h"
 #include "hil/emu/server/emulator_core.h"
-#include "hil/emu/server/event_log.h"
 #include "hil/emu/server/session_channel.h"
-#include "hil/emu/server/zap_handler.h"
 #include "hil/faults/fault_schedule_file.h"
-#include "hil/net/curve_keys.h"
-#include "hil/net/endpoint_address.h"
 #include "hil/net/ipc_socket_files.h"
+#include "hil/net/server_access.h"
 #include "hil/net/socket_factory.h"
+#include "hil/net/zap_handler.h"
 
 namespace hil::emu {
 namespace {
 
-int64_t monotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
-
-void sleepUntil(int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = t_ns / 1'000'000'000;
-  ts.tv_nsec = t_ns % 1'000'000'000;
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
+using drive::monotonicNs;
+using drive::sleepUntil;
 
 void raisePriority() {
-  sched_param p{};
-  p.sched_priority = 80;
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-    std::fprintf(stderr, "hil-emulator: SCHED_FIFO not available, running at normal priority\n");
-  }
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    std::fprintf(stderr, "hil-emulator: mlockall failed, pages may fault in the loop\n");
-  }
+  (void)drive::raiseLoopPriority("hil-emulator");
 }
 
 // What a scenario consists of while it is served: the core and the channels bound to it.
 struct Scenario {
   std::unique_ptr<EmulatorCore> core;
   std::unique_ptr<Telemetry> telemetry;
-  std::unique_ptr<DriveChannel> drive;
+  std::unique_ptr<drive::ZmqDriveChannel> drive;
   std::string config_path;
 };
 
@@ -63,12 +41,12 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
   s.core = std::make_unique<EmulatorCore>(config);
   s.telemetry = std::make_unique<Telemetry>(ctx, opt.telemetry_endpoint, *s.core, config_path,
                                             config.watchdog_periods, opt.telemetry_batch, security);
-  s.drive =
-      std::make_unique<DriveChannel>(ctx, opt.drive_endpoint, *s.core, *s.telemetry, security);
+  s.drive = std::make_unique<drive::ZmqDriveChannel>(ctx, opt.drive_endpoint, *s.core, security);
+  s.drive->server.setObserver(s.telemetry.get());
   // Block on the drive socket in lockstep (a poll over both sockets costs more system
   // calls per cycle); session requests are then served between drive messages, or
   // within 10 ms when no controller runs.
-  s.drive->socket().set(zmq::sockopt::rcvtimeo, 10);
+  s.drive->transport.socket().set(zmq::sockopt::rcvtimeo, 10);
   std::fprintf(stderr, "hil-emulator: %s (%s), %d joints, %s, drive %s, telemetry %s\n",
                config.plant.robot.name.c_str(), config_path.c_str(), s.core->dof(),
                config.timing_mode == TimingMode::kLockstep ? "lockstep" : "realtime",
@@ -80,13 +58,13 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
 // Lockstep: waits up to 10 ms for the next drive message (the fast path, a blocking
 // receive, while a controller holds the lease) or, without one, for a drive message or
 // a session request, whichever comes first. Returns the drive messages handled.
-size_t waitLockstep(DriveChannel& drive, const SessionChannel& session) {
+size_t waitLockstep(drive::ZmqDriveChannel& drive, const SessionChannel& session) {
   try {
-    if (drive.connected()) return drive.drain(true);
-    zmq::pollitem_t items[] = {{drive.socket().handle(), 0, ZMQ_POLLIN, 0},
+    if (drive.server.connected()) return drive.server.drain(true);
+    zmq::pollitem_t items[] = {{drive.transport.socket().handle(), 0, ZMQ_POLLIN, 0},
                                {nullptr, session.wakeFd(), ZMQ_POLLIN, 0}};
     zmq::poll(items, 2, std::chrono::milliseconds(10));
-    return drive.drain(false);
+    return drive.server.drain(false);
   } catch (const zmq::error_t& e) {
     if (e.num() != EINTR) throw;
     return 0;
@@ -96,22 +74,8 @@ size_t waitLockstep(DriveChannel& drive, const SessionChannel& session) {
 }  // namespace
 
 void checkAccessControl(const DaemonOptions& opt) {
-  if (!opt.curve_key_path.empty() && opt.allow_path.empty()) {
-    throw std::runtime_error("--curve-key needs --allow (the clients' public keys)");
-  }
-  if (opt.curve_key_path.empty() && !opt.allow_path.empty()) {
-    throw std::runtime_error("--allow needs --curve-key (the daemon's own key pair)");
-  }
-  if (!opt.curve_key_path.empty()) return;
-  for (const auto* e : {&opt.drive_endpoint, &opt.session_endpoint, &opt.telemetry_endpoint}) {
-    if (e->empty()) continue;
-    const net::EndpointReach reach = net::classifyEndpoint(*e);
-    if (!reach.on_loopback) {
-      throw std::runtime_error("endpoint " + *e + " would listen on " + reach.why +
-                               ", which is not on loopback: strangers could reach the drives. "
-                               "Give --curve-key and --allow (hilctl keygen makes the keys)");
-    }
-  }
+  net::checkServerAccess({opt.curve_key_path, opt.allow_path},
+                         {opt.drive_endpoint, opt.session_endpoint, opt.telemetry_endpoint});
 }
 
 EmulatorConfig applyOverrides(EmulatorConfig config, const DaemonOptions& opt) {
@@ -142,7 +106,7 @@ class Daemon {
     service_ = std::make_unique<SessionService>(*scenario_.core, *scenario_.drive, stats_,
                                                 *scenario_.telemetry, session_->counters());
     service_->setEventLog(&events_);
-    scenario_.drive->setEventLog(&events_);
+    scenario_.drive->server.setEventLog(&events_);
     service_->setScenarioLoader([this](const std::string& path) { loadScenario(path); });
     if (zap_) zap_->watch(session_->socket(), "session");
     watchScenario();
@@ -165,15 +129,10 @@ class Daemon {
  private:
   // CURVE with an allow-list, or open on loopback only.
   net::Security accessControl() {
-    net::Security security;
-    if (opt_.curve_key_path.empty()) return security;
-    const net::CurveKeyPair keys = net::loadCurveKeyFile(opt_.curve_key_path);
-    zap_ = std::make_unique<ZapHandler>(ctx_, net::loadCurveAllowList(opt_.allow_path),
-                                        stats_.auth_refused);
-    security.server = net::CurveServer{keys.secret_z85};
-    std::fprintf(stderr, "hil-emulator: CURVE on every endpoint, server key %s\n",
-                 keys.public_z85.c_str());
-    return security;
+    net::ServerAccess access = net::makeServerAccess(ctx_, {opt_.curve_key_path, opt_.allow_path},
+                                                     stats_.auth_refused, "hil-emulator");
+    zap_ = std::move(access.zap);
+    return access.security;
   }
 
   // The socket files the scenario's endpoints now have: the ones to remove at exit.
@@ -185,16 +144,16 @@ class Daemon {
   // Clients that fail the handshake before ZAP (no CURVE at all) are counted too.
   void watchScenario() {
     if (!zap_) return;
-    zap_->watch(scenario_.drive->socket(), "drive");
+    zap_->watch(scenario_.drive->transport.socket(), "drive");
     if (scenario_.telemetry->socket()) zap_->watch(*scenario_.telemetry->socket(), "telemetry");
   }
 
   // A new scenario: checked completely before anything of the old one is let go, so that
   // a broken config leaves the daemon serving the old one. Only without a controller.
   void loadScenario(const std::string& path) {
-    if (scenario_.drive->connected()) {
+    if (scenario_.drive->server.connected()) {
       throw ScenarioRefused(ErrorCode::kLeaseHeld,
-                            "controller '" + scenario_.drive->controllerName() +
+                            "controller '" + scenario_.drive->server.controllerName() +
                                 "' holds the drive channel; a scenario loads only without one");
     }
     EmulatorConfig next;
@@ -210,7 +169,7 @@ class Daemon {
     scenario_.telemetry.reset();
     scenario_ = serveScenario(ctx_, next, path, opt_, security_);
     service_->rebind(*scenario_.core, *scenario_.drive, *scenario_.telemetry);
-    scenario_.drive->setEventLog(&events_);
+    scenario_.drive->server.setEventLog(&events_);
     fault_word_ = scenario_.core->faultWord();
     events_.post(EventKind::kScenario, 0, "loaded " + path);
     watchScenario();
@@ -238,9 +197,9 @@ class Daemon {
       sleepUntil(deadline);
       const int64_t now = monotonicNs();
       if (now >= deadline + period) ++stats_.late_periods;
-      scenario_.drive->drain();
+      scenario_.drive->server.drain();
       scenario_.core->advance();
-      scenario_.drive->publishFeedback();
+      scenario_.drive->server.publishFeedback();
       scenario_.telemetry->onPeriod();
       // Session requests in what is left of the period, never past 60 % of it: the next
       // deadline belongs to the drives.
@@ -286,7 +245,7 @@ class Daemon {
   std::atomic<bool>& stop_;
   DaemonStats stats_;
   EventLog events_;  // before the scenario and the service, which post to it
-  std::unique_ptr<ZapHandler> zap_;
+  std::unique_ptr<net::ZapHandler> zap_;
   net::Security security_;
   Scenario scenario_;
   std::unique_ptr<SessionChannel> session_;

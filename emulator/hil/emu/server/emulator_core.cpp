@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -137,6 +138,9 @@ HandshakeInfo EmulatorCore::handshake() const {
   h.watchdog_periods = config_.watchdog_periods;
   h.fault_word = latch_.word();  // a new controller must see what it has to reset
   h.sensors = sensor_infos_;
+  h.server_kind = ServerKind::kEmulator;
+  h.drive_interface =
+      "emulated plant (" + std::filesystem::path(config_.file).filename().string() + ")";
   return h;
 }
 

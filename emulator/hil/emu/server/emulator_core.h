@@ -9,12 +9,13 @@
 #include <memory>
 #include <vector>
 
+#include "hil/drive/drive_backend.h"
+#include "hil/drive/drive_watchdog.h"
+#include "hil/drive/fault_latch.h"
 #include "hil/emu/config/as_built.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/disturbances/wrench_profile.h"
 #include "hil/emu/drives/drive.h"
-#include "hil/emu/drives/drive_watchdog.h"
-#include "hil/emu/drives/fault_latch.h"
 #include "hil/emu/faults/fault_injector.h"
 #include "hil/emu/faults/sensor_fault_stage.h"
 #include "hil/emu/plant/arm_plant.h"
@@ -28,6 +29,9 @@
 #include "hil/wire/frames.h"
 
 namespace hil::emu {
+
+using drive::DriveWatchdog;
+using drive::FaultLatch;
 
 struct CoreCounters {
   uint64_t commands_applied = 0;
@@ -57,7 +61,8 @@ class SuccessWindow {
   int head_ = 0, count_ = 0, ok_count_ = 0;
 };
 
-class EmulatorCore {
+// The emulator plant as a back end of the shared drive server (hil/drive).
+class EmulatorCore : public drive::DriveBackend {
  public:
   // Throws ConfigError (naming the config file) if the unit cannot be built from it.
   explicit EmulatorCore(const EmulatorConfig& config);
@@ -65,22 +70,24 @@ class EmulatorCore {
   const EmulatorConfig& config() const { return config_; }
   // The unit as built (the configuration with its seeded deviations): for evaluation.
   const PlantModel& plantModel() const { return plant_.model(); }
-  HandshakeInfo handshake() const;
+  HandshakeInfo handshake() const override;
+  TimingMode timingMode() const override { return config_.timing_mode; }
+  uint64_t periodCount() const override { return state_.step; }
   int dof() const { return plant_.dof(); }
   CommandInterface commandInterface() const { return config_.command_interface; }
 
   // Checks a command before anything of it reaches the physics: joint count, finite
   // voltages within the accepted range, a sequence number newer than the last one.
-  bool validate(const DriveCommandFrame& command, WireError& error) const;
+  bool validate(const DriveCommandFrame& command, WireError& error) const override;
   // Takes a validated command into the drive channel: it reaches the drives in the
   // coming period, or later, or never, as the channel's latency and faults decide.
-  void latch(const DriveCommandFrame& command);
+  void latch(const DriveCommandFrame& command) override;
   // A rejected command in lockstep: a period without a valid command, for the watchdog.
-  void countRejected();
+  void countRejected() override;
   // One control period. Returns the feedback frame for it.
-  const DriveFeedbackFrame& advance();
+  const DriveFeedbackFrame& advance() override;
   // What the controller gets for the last period (after any feedback latency).
-  const DriveFeedbackFrame& feedback() const { return *delivered_; }
+  const DriveFeedbackFrame& feedback() const override { return *delivered_; }
   // The command the drives follow (the last one delivered).
   const DriveCommandFrame& appliedCommand() const { return command_; }
   // The command that arrived for the last period, if one did.
@@ -95,7 +102,7 @@ class EmulatorCore {
   size_t faultCount() const { return faults_.size(); }
   // True once after a period in which an emulator.restart fault struck: the channel
   // ends the lease.
-  bool takeRestart() {
+  bool takeRestart() override {
     const bool r = restart_pending_;
     restart_pending_ = false;
     return r;
@@ -105,7 +112,7 @@ class EmulatorCore {
 
   // A new controller session: drives off, sequence numbering starts again. Latched
   // faults stay (FaultLatch): only a command with fault_reset clears them.
-  void beginSession();
+  void beginSession() override;
   bool validateJointPositions(const std::vector<double>& q, WireError& error) const;
   // Back to rest at `q` (the configured home if empty) in static equilibrium, with no
   // external force (the payload stays attached).
@@ -126,7 +133,7 @@ class EmulatorCore {
   bool drivesEnabled() const { return enabled_; }
   bool watchdogTripped() const { return latch_.watchdog(); }
   // True once after the period in which the watchdog tripped: the channel ends the lease.
-  bool takeWatchdogTrip() { return watchdog_.takeTrip(); }
+  bool takeWatchdogTrip() override { return watchdog_.takeTrip(); }
 
   const PlantState& state() const { return state_; }
   FlangeTruth flange() { return plant_.flange(state_); }

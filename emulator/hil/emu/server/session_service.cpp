@@ -82,13 +82,13 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   s.joint_count = static_cast<uint32_t>(core_->dof());
   s.timing_mode = cfg.timing_mode;
   s.control_period_ns = cfg.control_period_ns;
-  s.drive_endpoint = drive_->endpoint();
+  s.drive_endpoint = drive_->transport.endpoint();
   s.telemetry_endpoint = telemetry_->endpoint();
   s.emulator_config_path = telemetry_->configPath();
   s.step = core_->state().step;
   s.emulator_time_ns = core_->state().time_ns;
-  s.controller_connected = drive_->connected();
-  s.controller_name = drive_->controllerName();
+  s.controller_connected = drive_->server.connected();
+  s.controller_name = drive_->server.controllerName();
   s.drives_enabled = core_->drivesEnabled();
   s.payload_kg = core_->payload();
   s.commands_applied = c.commands_applied;
@@ -99,8 +99,9 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   s.commands_lost = core_->commandsLost();
   s.stale_deliveries = core_->staleDeliveries();
   s.command_success_rate = core_->commandSuccessRate();
-  s.malformed_messages = counters_.malformed.load(std::memory_order_relaxed) + drive_->malformed();
-  s.dropped_feedback = drive_->droppedReplies();
+  s.malformed_messages =
+      counters_.malformed.load(std::memory_order_relaxed) + drive_->server.malformed();
+  s.dropped_feedback = drive_->server.droppedReplies();
   s.recording = telemetry_->recorder().active();
   s.recording_path = telemetry_->recorder().path();
   s.fault_word = core_->faultWord();
@@ -108,7 +109,7 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   s.restarts = c.restarts;
   for (size_t code = 0; code < kErrorCodeCount; ++code) {
     s.errors[code] =
-        counters_.errors[code].load(std::memory_order_relaxed) + drive_->errorsSent()[code];
+        counters_.errors[code].load(std::memory_order_relaxed) + drive_->server.errorsSent()[code];
   }
   s.auth_refused = stats_.auth_refused.load(std::memory_order_relaxed);
   s.session_replies_dropped = counters_.replies_dropped.load(std::memory_order_relaxed);

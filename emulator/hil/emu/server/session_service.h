@@ -8,14 +8,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "hil/drive/event_log.h"
+#include "hil/drive/zmq_drive_channel.h"
 #include "hil/emu/server/daemon_stats.h"
-#include "hil/emu/server/drive_channel.h"
 #include "hil/emu/server/emulator_core.h"
-#include "hil/emu/server/event_log.h"
 #include "hil/emu/server/session_job.h"
 #include "hil/emu/server/telemetry.h"
 
 namespace hil::emu {
+
+using drive::EventKind;
+using drive::EventLog;
 
 // A scenario the daemon would not load, with the reason (a config error names the file
 // and the key).
@@ -38,7 +41,7 @@ struct SessionCounters {
 
 class SessionService {
  public:
-  SessionService(EmulatorCore& core, const DriveChannel& drive, const DaemonStats& stats,
+  SessionService(EmulatorCore& core, const drive::ZmqDriveChannel& drive, const DaemonStats& stats,
                  Telemetry& telemetry, const SessionCounters& counters)
       : core_(&core), drive_(&drive), stats_(stats), telemetry_(&telemetry), counters_(counters) {}
   // Loads the scenario at a path or throws ScenarioRefused; the daemon provides it.
@@ -48,7 +51,7 @@ class SessionService {
     loader_ = std::move(loader);
   }
   // After a scenario load: the new core and channels.
-  void rebind(EmulatorCore& core, const DriveChannel& drive, Telemetry& telemetry) {
+  void rebind(EmulatorCore& core, const drive::ZmqDriveChannel& drive, Telemetry& telemetry) {
     core_ = &core, drive_ = &drive, telemetry_ = &telemetry;
   }
   // Carries out the request and fills the reply (or its error); what changes the
@@ -69,7 +72,7 @@ class SessionService {
   void fillRecording(v1::RecordingReply& r) const;
 
   EmulatorCore* core_;
-  const DriveChannel* drive_;
+  const drive::ZmqDriveChannel* drive_;
   const DaemonStats& stats_;
   Telemetry* telemetry_;
   const SessionCounters& counters_;

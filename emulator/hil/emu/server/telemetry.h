@@ -11,6 +11,7 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "hil/drive/drive_backend.h"
 #include "hil/net/socket_factory.h"
 
 #include "hil/emu/server/emulator_core.h"
@@ -19,9 +20,9 @@
 
 namespace hil::emu {
 
-enum class DriveEventKind { kHello = 1, kGoodbye = 2, kRejected = 3, kWatchdog = 4, kRestart = 5 };
+using drive::DriveEventKind;
 
-class Telemetry {
+class Telemetry : public drive::DriveObserver {
  public:
   // `endpoint` empty: no stream (recording and snapshots still work).
   Telemetry(zmq::context_t& ctx, const std::string& endpoint, const EmulatorCore& core,
@@ -30,12 +31,12 @@ class Telemetry {
   ~Telemetry();
 
   // After every period (lockstep and realtime alike).
-  void onPeriod();
+  void onPeriod() override;
   // Sends what the stream holds back (at most `batch` periods are held; lockstep calls
   // this when the drive channel goes quiet, so that the last periods are not kept).
   void flush();
   void onDrive(DriveEventKind kind, const std::string& client, const WireError* error,
-               std::span<const uint8_t> raw);
+               std::span<const uint8_t> raw) override;
   // A session request that changes the emulator, as received, and its outcome.
   void onSession(std::span<const uint8_t> request, bool ok, const std::string& error);
 

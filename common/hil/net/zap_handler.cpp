@@ -1,4 +1,4 @@
-#include "hil/emu/server/zap_handler.h"
+#include "hil/net/zap_handler.h"
 
 #include <zmq.h>
 
@@ -9,11 +9,12 @@
 
 #include "hil/net/socket_factory.h"
 
-namespace hil::emu {
+namespace hil::net {
 
 ZapHandler::ZapHandler(zmq::context_t& ctx, const std::vector<std::string>& allowed_z85,
-                       std::atomic<uint64_t>& refused)
+                       std::atomic<uint64_t>& refused, std::string program)
     : ctx_(ctx),
+      program_(std::move(program)),
       socket_(ctx, zmq::socket_type::rep),
       allowed_(allowed_z85.begin(), allowed_z85.end()),
       refused_(refused) {
@@ -71,9 +72,9 @@ void ZapHandler::readMonitor(Monitor& m) {
   if (now - m.logged < std::chrono::seconds(1)) return;
   m.logged = now;
   std::fprintf(stderr,
-               "hil-emulator: refused a client without CURVE (or with a broken handshake) on the "
+               "%s: refused a client without CURVE (or with a broken handshake) on the "
                "%s endpoint %s (protocol error 0x%x)\n",
-               m.name.c_str(), endpoint.to_string().c_str(), value);
+               program_.c_str(), m.name.c_str(), endpoint.to_string().c_str(), value);
 }
 
 void ZapHandler::serve() {
@@ -146,9 +147,9 @@ void ZapHandler::countRefusal(const std::string& mechanism, const std::string& a
   auto& last = last_logged_[key + "@" + address];
   if (now - last < std::chrono::seconds(1)) return;
   last = now;
-  std::fprintf(stderr, "hil-emulator: refused a %s client from %s: %s\n",
+  std::fprintf(stderr, "%s: refused a %s client from %s: %s\n", program_.c_str(),
                mechanism.empty() ? "?" : mechanism.c_str(), address.c_str(),
                key.empty() ? "no CURVE key" : ("key " + key + " is not allowed").c_str());
 }
 
-}  // namespace hil::emu
+}  // namespace hil::net

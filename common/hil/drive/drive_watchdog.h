@@ -6,10 +6,10 @@
 // kept, not what arrives later). Only a fault reset, or a new session, ends the holding.
 #include <cstdint>
 
-#include "hil/emu/drives/fault_latch.h"
+#include "hil/drive/fault_latch.h"
 #include "hil/wire/frames.h"
 
-namespace hil::emu {
+namespace hil::drive {
 
 enum class WatchdogReaction {
   kTorqueOff,  // torque off and brakes on at once (the default; an STO)
@@ -72,4 +72,4 @@ class DriveWatchdog {
   bool holding_ = false;
 };
 
-}  // namespace hil::emu
+}  // namespace hil::drive

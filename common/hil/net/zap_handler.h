@@ -1,10 +1,10 @@
 #pragma once
 // The ZAP handler (ZeroMQ RFC 27) that admits CURVE clients by their public key: every
-// connection to a CURVE endpoint of the daemon is checked against the allow-list; an
-// unknown key is refused, counted and logged. A client without CURVE never reaches ZAP
-// (libzmq drops it at the greeting); the handler sees those through a socket monitor on
-// each endpoint it watches. It runs on its own thread, because libzmq asks it from its
-// I/O threads during the handshake, whatever the clock loop is doing.
+// connection to a CURVE endpoint of the server (hil-emulator, hil-bridge) is checked against the
+// allow-list; an unknown key is refused, counted and logged. A client without CURVE never reaches
+// ZAP (libzmq drops it at the greeting); the handler sees those through a socket monitor on each
+// endpoint it watches. It runs on its own thread, because libzmq asks it from its I/O threads
+// during the handshake, whatever the clock loop is doing.
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -16,13 +16,13 @@
 #include <vector>
 #include <zmq.hpp>
 
-namespace hil::emu {
+namespace hil::net {
 
 class ZapHandler {
  public:
   // Binds inproc://zeromq.zap.01 on `ctx`: before any CURVE socket binds.
   ZapHandler(zmq::context_t& ctx, const std::vector<std::string>& allowed_z85,
-             std::atomic<uint64_t>& refused);
+             std::atomic<uint64_t>& refused, std::string program = "hil-emulator");
   ~ZapHandler();
   ZapHandler(const ZapHandler&) = delete;
   ZapHandler& operator=(const ZapHandler&) = delete;
@@ -43,6 +43,7 @@ class ZapHandler {
   void readMonitor(Monitor& m);
 
   zmq::context_t& ctx_;
+  std::string program_;  // starts every log line
   zmq::socket_t socket_;
   std::mutex pending_mutex_;
   std::vector<std::pair<std::string, std::string>> pending_;  // address, name
@@ -55,4 +56,4 @@ class ZapHandler {
   std::thread thread_;
 };
 
-}  // namespace hil::emu
+}  // namespace hil::net

@@ -11,7 +11,7 @@
 
 #include "hil/wire/frames.h"
 
-namespace hil::emu {
+namespace hil::drive {
 
 class FaultLatch {
  public:
@@ -44,4 +44,4 @@ class FaultLatch {
   bool estop_ = false;
 };
 
-}  // namespace hil::emu
+}  // namespace hil::drive

@@ -1,14 +1,14 @@
 #pragma once
-// The daemon's event log: one stderr line per lease, watchdog, fault and scenario event.
-// The clock loop posts fixed-size records (no allocation, no I/O); `flush`, called after
-// the cycle, prints them, at most `lines_per_s` lines per kind and second, and one
+// A drive server's event log (hil-emulator, hil-bridge): one stderr line per lease, watchdog, fault
+// and scenario event. The clock loop posts fixed-size records (no allocation, no I/O); `flush`,
+// called after the cycle, prints them, at most `lines_per_s` lines per kind and second, and one
 // "(k more suppressed)" line for the rest once the second is over.
 #include <array>
 #include <cstdint>
 #include <cstdio>
 #include <string_view>
 
-namespace hil::emu {
+namespace hil::drive {
 
 enum class EventKind : uint8_t {
   kLeaseGranted,
@@ -32,7 +32,9 @@ struct EventRecord {
 
 class EventLog {
  public:
-  explicit EventLog(int lines_per_s = 5) : lines_per_s_(lines_per_s) {}
+  // `program` starts every line ("hil-emulator", "hil-bridge").
+  explicit EventLog(int lines_per_s = 5, const char* program = "hil-emulator")
+      : lines_per_s_(lines_per_s), program_(program) {}
 
   // From the clock loop: copies into the ring; when it is full the record is counted
   // as suppressed.
@@ -50,6 +52,7 @@ class EventLog {
   std::array<EventRecord, kCapacity> ring_{};
   size_t head_ = 0, count_ = 0;
   int lines_per_s_;
+  const char* program_;
   int64_t window_start_ns_ = 0;
   std::array<int, static_cast<size_t>(EventKind::kCount)> printed_{};
   std::array<uint64_t, static_cast<size_t>(EventKind::kCount)> suppressed_{};
@@ -58,4 +61,4 @@ class EventLog {
 // The event a kind is printed as ("lease granted", ...).
 const char* eventName(EventKind kind);
 
-}  // namespace hil::emu
+}  // namespace hil::drive

@@ -1,9 +1,9 @@
-#include "hil/emu/server/event_log.h"
+#include "hil/drive/event_log.h"
 
 #include <algorithm>
 #include <cstring>
 
-namespace hil::emu {
+namespace hil::drive {
 namespace {
 constexpr int64_t kWindowNs = 1'000'000'000;
 constexpr size_t kindIndex(EventKind kind) {
@@ -55,14 +55,14 @@ void EventLog::print(std::FILE* out, const EventRecord& r) {
   switch (r.kind) {
     case EventKind::kFaultLatched:
     case EventKind::kFaultReset:
-      std::fprintf(out, "hil-emulator: %s: fault word 0x%08x (step %llu)\n", eventName(r.kind),
+      std::fprintf(out, "%s: %s: fault word 0x%08x (step %llu)\n", program_, eventName(r.kind),
                    r.word, steps);
       return;
     case EventKind::kScenario:
-      std::fprintf(out, "hil-emulator: scenario %s (step %llu)\n", r.text.data(), steps);
+      std::fprintf(out, "%s: scenario %s (step %llu)\n", program_, r.text.data(), steps);
       return;
     default:
-      std::fprintf(out, "hil-emulator: %s: controller '%s' (step %llu)\n", eventName(r.kind),
+      std::fprintf(out, "%s: %s: controller '%s' (step %llu)\n", program_, eventName(r.kind),
                    r.text.data(), steps);
       return;
   }
@@ -74,7 +74,7 @@ int EventLog::reportSuppressed(std::FILE* out, int64_t now_ns) {
   int lines = 0;
   for (size_t k = 0; k < suppressed_.size(); ++k) {
     if (suppressed_[k] == 0) continue;
-    std::fprintf(out, "hil-emulator: (%llu more '%s' lines suppressed)\n",
+    std::fprintf(out, "%s: (%llu more '%s' lines suppressed)\n", program_,
                  static_cast<unsigned long long>(suppressed_[k]),
                  eventName(static_cast<EventKind>(k)));
     ++lines;
@@ -102,4 +102,4 @@ int EventLog::flush(std::FILE* out, int64_t now_ns) {
   return lines;
 }
 
-}  // namespace hil::emu
+}  // namespace hil::drive
