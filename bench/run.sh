@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 build/bin/hil-bench all "$@"
+build/bin/hil-bridge-bench >> bench/RESULTS.md
 start=$(date +%s)
 bash scripts/fuzz.sh --runs 1000000 | tee /tmp/hil-bench-fuzz.out
 seconds=$(( $(date +%s) - start ))

@@ -9,6 +9,7 @@ packages=(build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler
   libyaml-cpp-dev liburdfdom-dev liburdfdom-headers-dev libgtest-dev libgmock-dev libcli11-dev
   nlohmann-json3-dev clang-format universal-ctags
+  libcomedi-dev  # hil-bridge's Comedi back end (DAQ boards)
   python3-matplotlib python3-numpy  # the experiments' plots, on /usr/bin/python3
   python3-zmq python3-protobuf)     # client/python (hil_arm)
 

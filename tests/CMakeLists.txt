@@ -56,12 +56,13 @@ add_executable(hil_integration_tests
   integration/test_endpoint_claims.cpp
   integration/test_command_line.cpp
   integration/test_event_log.cpp
-  integration/test_watch.cpp)
+  integration/test_watch.cpp
+  integration/test_bridge.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE
   HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-add_dependencies(hil_integration_tests hil-emulator hil-controller hilctl)
+add_dependencies(hil_integration_tests hil-emulator hil-controller hilctl hil-bridge)
 gtest_discover_tests(hil_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # Realtime runs on the wall clock: alone, so that other tests do not starve them.
@@ -80,3 +81,19 @@ set_tests_properties(python.ClientEndToEnd PROPERTIES TIMEOUT 900
 # The experiments' plots on made-up results (no daemon).
 add_test(NAME python.Plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
 set_tests_properties(python.Plots PROPERTIES TIMEOUT 120)
+
+# hil-bridge without a board: its drive interface, loop and config on the fake back end.
+add_executable(hil_bridge_tests
+  bridge/test_hardware_drive.cpp
+  bridge/test_bridge_config.cpp
+  bridge/test_bridge_loop.cpp
+  bridge/test_drive_server.cpp)
+target_include_directories(hil_bridge_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+target_link_libraries(hil_bridge_tests PRIVATE hil_bridge_core GTest::gtest_main hil_warnings)
+gtest_discover_tests(hil_bridge_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The Comedi back end against the fake of comedilib's C API (the link seam: this binary
+# links bridge/fake_comedi.cpp where hil-bridge links libcomedi).
+add_executable(hil_comedi_tests bridge/test_comedi_backend.cpp bridge/fake_comedi.cpp)
+target_link_libraries(hil_comedi_tests PRIVATE hil_bridge_comedi GTest::gtest_main hil_warnings)
+gtest_discover_tests(hil_comedi_tests DISCOVERY_TIMEOUT 60)

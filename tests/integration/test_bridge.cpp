@@ -1,0 +1,132 @@
+// The same hil-controller binary against hil-bridge on the fake back end and against
+// hil-emulator, as processes over real sockets: a dwell and a circle program, what the
+// Hello says each time, a law that needs a sensor the bridge does not have, --check.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "daemon_fixture.h"
+#include "hil/util/child_process.h"
+#include "slurp.h"
+
+namespace hil::test {
+namespace {
+
+const std::string kBin = HIL_BIN_DIR;
+const std::string kSrc = HIL_SOURCE_DIR;
+
+class BridgeRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = "/tmp/hil-test-bridge-" + std::to_string(getpid());
+    std::filesystem::create_directories(dir_);
+    drive_ = uniqueEndpoint("bridge-drive");
+    bridge_ = ChildProcess::start(
+        {kBin + "/hil-bridge", kSrc + "/configs/bridge/fake_lockstep.yaml", "--drive", drive_},
+        dir_ + "/bridge.log");
+  }
+  void TearDown() override {
+    if (bridge_.pid() > 0) {
+      EXPECT_EQ(bridge_.stop(), 0) << slurp(dir_ + "/bridge.log");
+    }
+    EXPECT_NE(slurp(dir_ + "/bridge.log").find("outputs safe"), std::string::npos);
+  }
+  // hil-controller with `config` and `program` against `drive`; its exit code.
+  int controller(const std::string& drive, const std::string& config, const std::string& program,
+                 const std::string& name) {
+    return ChildProcess::start(
+               {kBin + "/hil-controller", "--drive", drive, "--config",
+                kSrc + "/configs/controller/" + config, "--program", program, "--log",
+                dir_ + "/" + name + ".csv", "--summary", dir_ + "/" + name + ".json"},
+               dir_ + "/" + name + ".log")
+        .wait(std::chrono::minutes(3))
+        .value_or(-1);
+  }
+  std::string dir_, drive_;
+  ChildProcess bridge_;
+};
+
+TEST_F(BridgeRun, TheControllerRunsADwellAndACircleOnTheFakeBackEndAndSaysItTalksToTheBridge) {
+  for (const std::string program : {"bridge_dwell", "bridge_circle"}) {
+    const int code = controller(drive_, "dobdpf_bridge_fake.yaml",
+                                kSrc + "/tests/data/" + program + ".yaml", program);
+    const std::string log = slurp(dir_ + "/" + program + ".log");
+    ASSERT_EQ(code, 0) << log << slurp(dir_ + "/bridge.log");
+    EXPECT_NE(log.find("drives of dobdpf_5dof by hil-bridge: fake plant, 5 joints, sensors: "
+                       "encoders only"),
+              std::string::npos)
+        << log;
+    const std::string csv = slurp(dir_ + "/" + program + ".csv");
+    EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), program == "bridge_circle" ? 4000 : 400);
+  }
+  const std::string events = slurp(dir_ + "/bridge.log");
+  EXPECT_NE(events.find("hil-bridge: lease granted"), std::string::npos) << events;
+  EXPECT_NE(events.find("hil-bridge: lease released"), std::string::npos) << events;
+}
+
+TEST_F(BridgeRun, ALawThatNeedsATrackerIsRefusedBeforeEnablingBecauseTrackersAreOptionalSensors) {
+  const int code =
+      controller(drive_, "dobdpf_tracker_dpf.yaml", kSrc + "/tests/data/bridge_dwell.yaml", "dpf");
+  EXPECT_NE(code, 0);
+  EXPECT_NE(slurp(dir_ + "/dpf.log").find("lists no tracker"), std::string::npos)
+      << slurp(dir_ + "/dpf.log");
+  // The conventional law needs none: the same bridge serves it straight after.
+  EXPECT_EQ(controller(drive_, "dobdpf_bridge_fake.yaml", kSrc + "/tests/data/bridge_dwell.yaml",
+                       "after"),
+            0)
+      << slurp(dir_ + "/after.log");
+}
+
+class EmulatorForBridgeComparison : public DaemonFixture {
+  std::vector<std::string> extraArgs() const override {
+    return {"--config", kSrc + "/configs/emulator/dobdpf.yaml", "--timing", "lockstep"};
+  }
+};
+
+TEST_F(EmulatorForBridgeComparison, TheSameControllerBinaryRunsTheDwellOnTheEmulatorAndSaysSo) {
+  const std::string dir = "/tmp/hil-test-bridge-emu-" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const int code = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--config",
+                                        kSrc + "/configs/controller/dobdpf_conventional.yaml",
+                                        "--program", kSrc + "/tests/data/bridge_dwell.yaml"},
+                                       dir + "/run.log")
+                       .wait(std::chrono::minutes(2))
+                       .value_or(-1);
+  const std::string log = slurp(dir + "/run.log");
+  ASSERT_EQ(code, 0) << log;
+  EXPECT_NE(log.find("by hil-emulator: emulated plant (dobdpf.yaml)"), std::string::npos) << log;
+}
+
+TEST(BridgeCommandLine, CheckReportsEveryJointAtZeroVoltsAndHelpListsTheExitCodes) {
+  const std::string out = "/tmp/hil-test-bridge-check-" + std::to_string(getpid()) + ".log";
+  const int code = ChildProcess::start({kBin + "/hil-bridge", kSrc + "/configs/bridge/fake.yaml",
+                                        "--check", "--check-periods", "20"},
+                                       out)
+                       .wait(std::chrono::seconds(30))
+                       .value_or(-1);
+  const std::string text = slurp(out);
+  EXPECT_EQ(code, 0) << text;
+  for (int j = 1; j <= 5; ++j) {
+    EXPECT_NE(text.find("joint" + std::to_string(j) + "     analog out 1/" + std::to_string(j - 1) +
+                        " at 0 V"),
+              std::string::npos)
+        << text;
+  }
+  EXPECT_NE(text.find("e-stop 2/15: closed"), std::string::npos) << text;
+  EXPECT_NE(text.find("outputs left safe"), std::string::npos) << text;
+  EXPECT_EQ(
+      ChildProcess::start({kBin + "/hil-bridge", "--help"}, out).wait(std::chrono::seconds(30)), 0);
+  EXPECT_NE(slurp(out).find("Exit codes"), std::string::npos);
+  // A config error names the file and the key, exit 2.
+  EXPECT_EQ(ChildProcess::start({kBin + "/hil-bridge", kSrc + "/tests/data/bridge_dwell.yaml"}, out)
+                .wait(std::chrono::seconds(30)),
+            2);
+  EXPECT_NE(slurp(out).find("bridge_dwell.yaml: program"), std::string::npos) << slurp(out);
+}
+
+}  // namespace
+}  // namespace hil::test
