@@ -85,10 +85,11 @@ add_subdirectory(common)
 add_subdirectory(emulator)
 add_subdirectory(controller)
 add_subdirectory(client)
+add_subdirectory(bridge)
 add_subdirectory(tests)
 add_subdirectory(bench)
 
-install(TARGETS hil-emulator hil-controller hilctl RUNTIME DESTINATION bin)
+install(TARGETS hil-emulator hil-controller hilctl hil-bridge RUNTIME DESTINATION bin)
 install(DIRECTORY configs/ DESTINATION share/hil-arm/configs)
 install(DIRECTORY client/python/ DESTINATION share/hil-arm/python
         PATTERN "__pycache__" EXCLUDE)
