@@ -38,6 +38,7 @@
 #include "hil/util/child_process.h"
 #include "hil/v1/telemetry.pb.h"
 #include "session_load.h"
+#include "soak.h"
 
 namespace {
 
@@ -547,6 +548,25 @@ int main(int argc, char** argv) {
   client->add_option("--depth", depth, "requests in flight");
   client->add_flag("--silent", silent, "send --requests and never read");
   client->add_option("--requests", requests);
+  hil::bench::SoakOptions soak_opt;
+  auto* soak = app.add_subcommand(
+      "soak", "hours of lockstep and minutes of realtime with every client; memory over time");
+  soak->add_option("--hours", soak_opt.lockstep_hours, "lockstep: emulated hours (0: skip)")
+      ->capture_default_str();
+  soak->add_option("--realtime-min", soak_opt.realtime_min, "realtime at 1 kHz: minutes (0: skip)")
+      ->capture_default_str();
+  soak->add_option("--program-s", soak_opt.program_s, "the hold of one controller run")
+      ->capture_default_str();
+  soak->add_option("--sample-s", soak_opt.sample_s, "wall seconds between samples")
+      ->capture_default_str();
+  soak->add_option("--part-mb", soak_opt.max_part_mb, "the recording's part size")
+      ->capture_default_str();
+  auto* soak_observer = app.add_subcommand("soak-observer", "observer until SIGTERM (soak)");
+  soak_observer->add_option("--endpoint", endpoint)->required();
+  auto* poller = app.add_subcommand("soak-poller", "status poller until SIGTERM (soak)");
+  double hz = 5;
+  poller->add_option("--endpoint", endpoint)->required();
+  poller->add_option("--hz", hz);
   auto* observe = app.add_subcommand("observe", "telemetry observer (used by 'all')");
   std::string observe_ep;
   observe->add_option("--endpoint", observe_ep)->required();
@@ -558,6 +578,12 @@ int main(int argc, char** argv) {
   try {
     if (*pong) return runPong(endpoint, reply_bytes);
     if (*observe) return runObserver(observe_ep);
+    if (*soak_observer) return hil::bench::runSoakObserver(endpoint);
+    if (*poller) return hil::bench::runStatusPoller(endpoint, hz);
+    if (*soak) {
+      std::printf("%s", hil::bench::soak(soak_opt).c_str());
+      return 0;
+    }
     if (*client) return runSessionClient(endpoint, depth, silent, requests);
     if (*isolation) {
       std::fprintf(stderr, "%s", sessionIsolation(cycles, realtime_s).c_str());

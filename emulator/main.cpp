@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <zmq.hpp>
 
 #include "hil/emu/config/emulator_config.h"
@@ -53,6 +54,14 @@ void addOptions(CLI::App& app, hil::emu::DaemonOptions& opt, std::string& mode) 
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_option("--record", opt.record_path, "record from the start to this file");
+  app.add_option("--max-size", opt.record_limits.max_part_bytes,
+                 "--record: a part ends at this size (bytes; 64MB, 1GB...; 0: no limit)")
+      ->transform(CLI::AsSizeValue(false));
+  app.add_flag("--rotate", opt.record_limits.rotate,
+               "--record: at --max-size go on in a new part (run.1.hilrec, ...) instead of "
+               "stopping");
+  app.add_option("--keep-parts", opt.record_limits.keep_parts,
+                 "--rotate: keep only the newest N parts (0: all)");
   app.add_option("--timing", mode, "override timing.mode of the config")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_flag("--rt-priority", opt.realtime_priority, "realtime: SCHED_FIFO and mlockall");
@@ -87,6 +96,9 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   try {
     if (opt.config_path.empty()) opt.config_path = hil::dataPath(kDefaultConfig);
+    if (const char* v = std::getenv("HIL_TEST_RECORDING_FAIL_AFTER_BYTES")) {
+      opt.record_fail_after_bytes = std::strtoull(v, nullptr, 10);
+    }
     if (mode == "lockstep") opt.timing_override = hil::TimingMode::kLockstep;
     if (mode == "realtime") opt.timing_override = hil::TimingMode::kRealtime;
     hil::emu::checkAccessControl(opt);

@@ -30,7 +30,8 @@ add_executable(hil_unit_tests
   unit/test_emulator_parts.cpp
   unit/test_event_log.cpp
   unit/test_watch_frame.cpp
-  unit/test_run_progress.cpp)
+  unit/test_run_progress.cpp
+  unit/test_recorder.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
                                              GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -47,6 +48,7 @@ add_executable(hil_integration_tests
   integration/test_daemon_bad_input.cpp
   integration/test_circle_experiment.cpp
   integration/test_recording_and_telemetry.cpp
+  integration/test_recording_limits.cpp
   integration/test_fault_injection.cpp
   integration/test_access_control.cpp
   integration/test_session_isolation.cpp
@@ -81,6 +83,10 @@ gtest_discover_tests(hil_realtime_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERI
 # The Python client (client/python/hil_arm) against a real daemon, on Debian's python3.
 add_test(NAME python.ClientEndToEnd COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_client.py)
 set_tests_properties(python.ClientEndToEnd PROPERTIES TIMEOUT 900
+  ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")
+# Telemetry captures of any length in bounded memory (a publisher of its own, and a daemon).
+add_test(NAME python.Capture COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_capture.py)
+set_tests_properties(python.Capture PROPERTIES TIMEOUT 300
   ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}")
 # The experiments' plots on made-up results (no daemon).
 add_test(NAME python.Plots COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)

@@ -200,6 +200,8 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
   session.setPayload(h.payload_kg());
 
   ReplayResult res;
+  res.part = h.part();
+  res.first_step = h.first_step();
   bool started = false;  // from the first reset on, the state is known
   std::unique_ptr<ReplayDrive> drive;
   v1::RecordingEntry e;
@@ -234,10 +236,13 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
       continue;
     }
     if (!e.has_period()) continue;
-    if (!started || !drive) {
+    if (!started) {
       ++res.skipped_before_reset;
       continue;
     }
+    // A part of a rotated recording may hold a reset under a controller whose hello is in
+    // an earlier part: its commands come on a lease of our own.
+    if (!drive) drive = std::make_unique<ReplayDrive>(ctx, daemon.driveEndpoint(), "replay");
     const v1::PeriodRecord& p = e.period();
     // What the controller sent; the drive channel's faults act on it again, the same way.
     const v1::DriveCommand& sent = p.command_received() ? p.received() : p.command();

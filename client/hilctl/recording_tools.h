@@ -19,12 +19,15 @@ struct ReplayResult {
   std::string first_mismatch;  // what differed
   uint64_t skipped_before_reset = 0;
   bool truncated = false;
+  uint32_t part = 0;        // of a rotated recording (0: its first part, or not rotated)
+  uint64_t first_step = 0;  // the step the recording (or part) starts at
   bool ok() const { return periods > 0 && identical == periods; }
 };
 
 // Starts a private lockstep daemon from the recording's own config, re-issues the
 // recording's session events in order and, from its first reset on (the state is known
 // from there), its drive traffic, comparing every feedback frame with the recorded one.
+// Any part of a rotated recording replays alone the same way: from its first reset on.
 ReplayResult replay(const std::string& recording, const std::string& bin_dir,
                     const std::string& work_dir);
 

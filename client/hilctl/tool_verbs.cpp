@@ -15,7 +15,13 @@ namespace hil::client {
 namespace {
 
 nlohmann::json recordingJson(const RecordingState& r) {
-  return {{"recording", r.recording}, {"path", r.path}, {"entries", r.entries}, {"bytes", r.bytes}};
+  return {{"recording", r.recording},
+          {"path", r.path},
+          {"entries", r.entries},
+          {"bytes", r.bytes},
+          {"part", r.part},
+          {"part_path", r.part_path},
+          {"stop_reason", r.stop_reason}};
 }
 
 class RecordVerb : public Verb {
@@ -26,6 +32,15 @@ class RecordVerb : public Verb {
     s.require_subcommand(1);
     start_ = s.add_subcommand("start", "record everything from now to a file");
     start_->add_option("path", path_, "file on the daemon's machine")->required();
+    start_
+        ->add_option("--max-size", max_size_,
+                     "a part ends at this size (bytes; 64MB, 1GB...; 0: no limit); without "
+                     "--rotate the recording then stops")
+        ->transform(CLI::AsSizeValue(false));
+    start_->add_flag("--rotate", rotate_,
+                     "at --max-size go on in a new part (run.hilrec, run.1.hilrec, ...), each "
+                     "with its own header");
+    start_->add_option("--keep-parts", keep_parts_, "--rotate: keep only the newest N parts");
     stop_ = s.add_subcommand("stop", "stop and close the recording");
     export_ = s.add_subcommand("export", "a recording's periods as CSV, or all of it as MCAP");
     export_->add_option("recording", path_, "recording file")->required()->check(CLI::ExistingFile);
@@ -39,7 +54,11 @@ class RecordVerb : public Verb {
     if (*export_) return exportRecording(g);
     v1::SessionRequest req;
     if (*start_) {
-      req.mutable_start_recording()->set_path(std::filesystem::absolute(path_).string());
+      auto* start = req.mutable_start_recording();
+      start->set_path(std::filesystem::absolute(path_).string());
+      start->set_max_size_bytes(max_size_);
+      start->set_rotate(rotate_);
+      start->set_keep_parts(keep_parts_);
     } else {
       req.mutable_stop_recording();
     }
@@ -69,7 +88,22 @@ class RecordVerb : public Verb {
   }
   CLI::App *start_ = nullptr, *stop_ = nullptr, *export_ = nullptr;
   std::string path_, csv_, mcap_;
+  uint64_t max_size_ = 0;
+  bool rotate_ = false;
+  uint32_t keep_parts_ = 0;
 };
+
+// Why nothing replayed: the state a replay starts from is the one a reset defines.
+std::string noResetText(const ReplayResult& r) {
+  if (r.part > 0) {
+    return "part " + std::to_string(r.part) + " starts mid-run at step " +
+           std::to_string(r.first_step) +
+           " and holds no reset (a part replays from its first reset on: the plant's state "
+           "before it is not in the file)";
+  }
+  return "no reset before the drive traffic (start recording, then reset: a replay starts "
+         "from the state a reset defines)";
+}
 
 class ReplayVerb : public Verb {
  public:
@@ -110,14 +144,14 @@ class ReplayVerb : public Verb {
                            {"first_mismatch", r.first_mismatch},
                            {"first_mismatch_sequence", r.first_mismatch_sequence},
                            {"skipped_before_reset", r.skipped_before_reset},
-                           {"truncated", r.truncated}};
+                           {"truncated", r.truncated},
+                           {"part", r.part},
+                           {"first_step", r.first_step}};
     std::string text = "replay: " + std::to_string(r.identical) + " of " +
                        std::to_string(r.periods) + " feedback frames bit-identical";
     if (!r.ok()) {
       text += "; first difference at period " + std::to_string(r.first_mismatch_sequence) + ": " +
-              (r.periods == 0 ? "no reset before the drive traffic (start recording, then "
-                                "reset: a replay starts from the state a reset defines)"
-                              : r.first_mismatch);
+              (r.periods == 0 ? noResetText(r) : r.first_mismatch);
       text += " (the replaying daemon's log is in " + dir_ + ")";
     }
     print(g, j, text);

@@ -39,6 +39,15 @@ std::string jointText(const WatchFrame& f, const char* separator) {
   return out;
 }
 
+// The recording: where it goes, or why it stopped by itself (a full disk, its size limit).
+std::string recordingText(const DaemonStatus& s) {
+  if (s.recording) return s.recording_path;
+  if (!s.recording_stop_reason.empty()) {
+    return (s.recording_failed ? "FAILED: " : "stopped: ") + s.recording_stop_reason;
+  }
+  return "off";
+}
+
 }  // namespace
 
 std::string faultBitNames(uint32_t word) {
@@ -73,6 +82,7 @@ std::string watchBlock(const WatchFrame& f) {
                 static_cast<unsigned long long>(s.watchdog_trips),
                 static_cast<unsigned long long>(s.missed_periods));
   out += format("fault word  0x%08x (%s)\n", s.fault_word, faultBitNames(s.fault_word).c_str());
+  out += "recording   " + recordingText(s) + "\n";
   out += "flange mm   " + flangeText(f, ", ") + "\n";
   out += "joints deg  " + jointText(f, ", ") + "\n";
   return out;
@@ -87,7 +97,7 @@ std::string watchLine(const WatchFrame& f) {
                 static_cast<unsigned long long>(s.commands_applied),
                 static_cast<unsigned long long>(s.watchdog_trips), s.fault_word) +
          faultBitNames(s.fault_word) + ") flange_mm=" + flangeText(f, ",") +
-         " joints_deg=" + jointText(f, ",");
+         " joints_deg=" + jointText(f, ",") + " recording=" + recordingText(s);
 }
 
 }  // namespace hil::client

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <new>
 
@@ -20,6 +21,7 @@
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/emulator_core.h"
+#include "hil/emu/server/recorder.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/robot/robot_description.h"
 #include "hil/wire/drive_codec.h"
@@ -237,6 +239,30 @@ TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
   EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 1005 solves";
   EXPECT_EQ(solved, 1003);  // the paths above ran: the circle, the cold start, the escape
   EXPECT_EQ(refused, 2);
+}
+
+// A recording of any length: every period's entry is copied into the recorder's fixed
+// buffer, which is written out when full (1.4 MB here: five write-outs).
+TEST(NoAllocation, RecordingPeriodsAllocatesNothing) {
+  emu::Recorder r;
+  const std::string path = "/tmp/hil-test-" + std::to_string(getpid()) + "-alloc.hilrec";
+  r.open(path, [](uint32_t) { return std::vector<std::string>{std::string(100, 'h')}; });
+  const std::vector<uint8_t> entry(700, 0x12);
+  g_allocations = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  g_counting_malloc = true;
+  bool ok = true;
+  for (int k = 0; k < 2000; ++k) ok = r.write(entry) && ok;
+  r.flushIfDue();
+  g_counting = false;
+  g_counting_malloc = false;
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new in 2000 entries";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 2000 entries";
+  r.close();
+  EXPECT_GT(std::filesystem::file_size(path), 2000u * 700u);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -51,5 +51,19 @@ TEST(WatchFrame, ABlockWithoutGroundTruthSaysSoAndAFreeLeaseIsFree) {
   EXPECT_NE(block.find("fault word  0x00000005 (watchdog|e-stop)"), std::string::npos) << block;
 }
 
+TEST(WatchFrame, ARecordingThatTheDiskRefusedShowsAsFailedWithItsReason) {
+  WatchFrame f = frame();
+  EXPECT_NE(watchBlock(f).find("recording   off\n"), std::string::npos) << watchBlock(f);
+  f.status.recording = true;
+  f.status.recording_path = "/data/run.hilrec";
+  EXPECT_NE(watchLine(f).find("recording=/data/run.hilrec"), std::string::npos) << watchLine(f);
+  f.status.recording = false;
+  f.status.recording_failed = true;
+  f.status.recording_stop_reason = "write failed: No space left on device";
+  EXPECT_NE(watchBlock(f).find("recording   FAILED: write failed: No space left on device\n"),
+            std::string::npos)
+      << watchBlock(f);
+}
+
 }  // namespace
 }  // namespace hil::client

@@ -32,3 +32,4 @@ if _PROTO not in sys.path:
 from hil_arm.session import SessionClient, SessionError, SessionTimeout  # noqa: E402,F401
 from hil_arm.telemetry import TelemetrySubscriber  # noqa: E402,F401
 from hil_arm.experiment import run_controller, ControllerFailed  # noqa: E402,F401
+from hil_arm.capture import TelemetryCapture, read_capture  # noqa: E402,F401

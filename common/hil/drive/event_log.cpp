@@ -29,6 +29,8 @@ const char* eventName(EventKind kind) {
       return "scenario";
     case EventKind::kRestart:
       return "restart";
+    case EventKind::kRecording:
+      return "recording stopped";
     case EventKind::kCount:
       break;
   }
@@ -60,6 +62,9 @@ void EventLog::print(std::FILE* out, const EventRecord& r) {
       return;
     case EventKind::kScenario:
       std::fprintf(out, "%s: scenario %s (step %llu)\n", program_, r.text.data(), steps);
+      return;
+    case EventKind::kRecording:
+      std::fprintf(out, "%s: recording stopped: %s (step %llu)\n", program_, r.text.data(), steps);
       return;
     default:
       std::fprintf(out, "%s: %s: controller '%s' (step %llu)\n", program_, eventName(r.kind),

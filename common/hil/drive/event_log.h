@@ -17,8 +17,9 @@ enum class EventKind : uint8_t {
   kWatchdog,
   kFaultLatched,
   kFaultReset,
-  kScenario,  // reset or loaded
-  kRestart,   // emulator.restart fault
+  kScenario,   // reset or loaded
+  kRestart,    // emulator.restart fault
+  kRecording,  // a recording stopped by itself (a write the disk refused, its size limit)
   kCount
 };
 

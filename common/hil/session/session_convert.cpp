@@ -36,6 +36,8 @@ void toProto(const DaemonStatus& s, v1::StatusReply* o) {
   o->set_dropped_feedback(s.dropped_feedback);
   o->set_recording(s.recording);
   o->set_recording_path(s.recording_path);
+  o->set_recording_stop_reason(s.recording_stop_reason);
+  o->set_recording_failed(s.recording_failed);
   o->set_fault_word(s.fault_word);
   o->set_faults_scheduled(s.faults_scheduled);
   o->set_restarts(s.restarts);
@@ -78,6 +80,8 @@ DaemonStatus fromProto(const v1::StatusReply& o) {
   s.dropped_feedback = o.dropped_feedback();
   s.recording = o.recording();
   s.recording_path = o.recording_path();
+  s.recording_stop_reason = o.recording_stop_reason();
+  s.recording_failed = o.recording_failed();
   s.fault_word = o.fault_word();
   s.faults_scheduled = o.faults_scheduled();
   s.restarts = o.restarts();
@@ -110,7 +114,8 @@ TruthPage fromProto(const v1::GroundTruthReply& g) {
 }
 
 RecordingState fromProto(const v1::RecordingReply& r) {
-  return {r.recording(), r.path(), r.entries(), r.bytes()};
+  return {r.recording(), r.path(),      r.entries(),    r.bytes(),
+          r.part(),      r.part_path(), r.stop_reason()};
 }
 
 }  // namespace hil

@@ -38,7 +38,9 @@ struct DaemonStatus {
   uint64_t dropped_feedback = 0;  // frames a controller did not read in time
   bool recording = false;
   std::string recording_path;
-  uint32_t fault_word = 0;  // fault_bit, latched until a fault reset
+  std::string recording_stop_reason;  // why the last recording stopped by itself
+  bool recording_failed = false;      // on a write the disk refused
+  uint32_t fault_word = 0;            // fault_bit, latched until a fault reset
   uint32_t faults_scheduled = 0;
   uint64_t restarts = 0;
   std::array<uint64_t, kErrorCodeCount> errors{};  // every typed error sent, by code
@@ -73,6 +75,8 @@ struct RecordingState {
   bool recording = false;
   std::string path;
   uint64_t entries = 0, bytes = 0;
+  uint32_t part = 0;
+  std::string part_path, stop_reason;
 };
 
 }  // namespace hil

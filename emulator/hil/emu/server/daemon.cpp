@@ -1,5 +1,9 @@
 #include "hil/emu/server/daemon.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <memory>
 
@@ -20,6 +24,24 @@ namespace {
 
 using drive::monotonicNs;
 using drive::sleepUntil;
+
+// The test seam of DaemonOptions::record_fail_after_bytes: a disk that fills up.
+uint64_t& failingWriteBudget() {
+  static uint64_t budget = 0;
+  return budget;
+}
+
+ssize_t failingWrite(int fd, const void* data, size_t size) {
+  uint64_t& budget = failingWriteBudget();
+  if (budget == 0) {
+    errno = ENOSPC;
+    return -1;
+  }
+  const size_t n = static_cast<size_t>(std::min<uint64_t>(size, budget));
+  const ssize_t written = ::write(fd, data, n);
+  if (written > 0) budget -= static_cast<uint64_t>(written);
+  return written;
+}
 
 void raisePriority() {
   (void)drive::raiseLoopPriority("hil-emulator");
@@ -43,6 +65,10 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
                                             config.watchdog_periods, opt.telemetry_batch, security);
   s.drive = std::make_unique<drive::ZmqDriveChannel>(ctx, opt.drive_endpoint, *s.core, security);
   s.drive->server.setObserver(s.telemetry.get());
+  if (opt.record_fail_after_bytes > 0) {
+    failingWriteBudget() = opt.record_fail_after_bytes;
+    s.telemetry->recorder().setWriteFn(failingWrite);
+  }
   // Block on the drive socket in lockstep (a poll over both sockets costs more system
   // calls per cycle); session requests are then served between drive messages, or
   // within 10 ms when no controller runs.
@@ -99,7 +125,9 @@ class Daemon {
   Daemon(const EmulatorConfig& config, const DaemonOptions& opt, std::atomic<bool>& stop)
       : opt_(opt), stop_(stop), security_(accessControl()) {
     scenario_ = serveScenario(ctx_, config, opt.config_path, opt, security_);
-    if (!opt.record_path.empty()) scenario_.telemetry->startRecording(opt.record_path);
+    if (!opt.record_path.empty()) {
+      scenario_.telemetry->startRecording(opt.record_path, opt.record_limits);
+    }
     session_ = std::make_unique<SessionChannel>(ctx_, opt.session_endpoint, security_);
     files_.bound(opt.session_endpoint);
     noteScenarioFiles();
@@ -216,6 +244,10 @@ class Daemon {
   // After the cycle: a change of the fault word is an event; the events posted are
   // printed (the loop only copied them into the log's ring).
   void logEvents() {
+    Recorder& rec = scenario_.telemetry->recorder();
+    if (rec.takeStopped()) {
+      events_.post(EventKind::kRecording, scenario_.core->state().step, rec.stopReason());
+    }
     const uint32_t word = scenario_.core->faultWord();
     if (word != fault_word_) {
       const EventKind kind =

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hil/emu/config/emulator_config.h"
+#include "hil/emu/server/recorder.h"
 
 namespace hil::emu {
 
@@ -16,9 +17,13 @@ struct DaemonOptions {
   std::string drive_endpoint = "ipc:///tmp/hil-drive";
   std::string session_endpoint = "ipc:///tmp/hil-session";
   std::string telemetry_endpoint = "ipc:///tmp/hil-telemetry";  // empty: no stream
-  int telemetry_batch = 50;        // periods per telemetry message: 50 ms at 1 kHz
-  std::string config_path;         // for recordings' headers
-  std::string record_path;         // non-empty: record from the start
+  int telemetry_batch = 50;       // periods per telemetry message: 50 ms at 1 kHz
+  std::string config_path;        // for recordings' headers
+  std::string record_path;        // non-empty: record from the start
+  RecordingLimits record_limits;  // its size limit and rotation
+  // Tests only: the recording's writes fail with ENOSPC after this many bytes (0: never),
+  // as on a full disk (HIL_TEST_RECORDING_FAIL_AFTER_BYTES in hil-emulator's environment).
+  uint64_t record_fail_after_bytes = 0;
   bool realtime_priority = false;  // SCHED_FIFO + mlockall when allowed
   // Command-line overrides, applied to every scenario the daemon loads.
   std::optional<TimingMode> timing_override;

@@ -104,6 +104,8 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   s.dropped_feedback = drive_->server.droppedReplies();
   s.recording = telemetry_->recorder().active();
   s.recording_path = telemetry_->recorder().path();
+  s.recording_stop_reason = telemetry_->recorder().stopReason();
+  s.recording_failed = telemetry_->recorder().failed();
   s.fault_word = core_->faultWord();
   s.faults_scheduled = static_cast<uint32_t>(core_->faultCount());
   s.restarts = c.restarts;
@@ -206,7 +208,7 @@ void SessionService::serveStartRecording(const v1::StartRecordingRequest& req,
                     "already recording to " + telemetry_->recorder().path());
   }
   try {
-    telemetry_->startRecording(path);
+    telemetry_->startRecording(path, {req.max_size_bytes(), req.rotate(), req.keep_parts()});
   } catch (const std::exception& e) {
     return setError(rep, ErrorCode::kInvalidArgument, e.what());
   }
@@ -253,6 +255,9 @@ void SessionService::fillRecording(v1::RecordingReply& r) const {
   r.set_path(rec.path());
   r.set_entries(rec.entries());
   r.set_bytes(rec.bytes());
+  r.set_part(rec.part());
+  r.set_part_path(rec.partPath());
+  r.set_stop_reason(rec.stopReason());
 }
 
 }  // namespace hil::emu

@@ -155,14 +155,16 @@ void Telemetry::onSession(std::span<const uint8_t> request, bool ok, const std::
   (void)recorder_.write({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
 }
 
-void Telemetry::startRecording(const std::string& path) {
+// A part's header: what any reader needs to decode it, and what a replay needs to
+// rebuild the emulator (its config, timing, payload, watchdog).
+std::string Telemetry::recordingHeader(uint32_t part) const {
   v1::RecordingEntry e;
   auto* h = e.mutable_header();
   std::set<std::string> seen;
   addFile(v1::RecordingEntry::descriptor()->file(), seen, *h->mutable_schema());
   addFile(v1::SessionRequest::descriptor()->file(), seen, *h->mutable_schema());
   h->set_emulator_config_path(config_path_);
-  h->set_emulator_config_yaml(YamlReader::selfContainedText(config_path_));
+  h->set_emulator_config_yaml(config_yaml_);
   h->set_timing_mode(core_.config().timing_mode == TimingMode::kRealtime
                          ? v1::TIMING_MODE_REALTIME
                          : v1::TIMING_MODE_LOCKSTEP);
@@ -177,16 +179,33 @@ void Telemetry::startRecording(const std::string& path) {
   h->set_command_interface(core_.handshake().command_interface == CommandInterface::kDigitalTorque
                                ? v1::COMMAND_INTERFACE_DIGITAL_TORQUE
                                : v1::COMMAND_INTERFACE_ANALOG_VOLTAGE);
-  const std::string bytes = e.SerializeAsString();
-  recorder_.open(path, {reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
-  // The schedule armed now (from --faults, the config or a session) as the first session
-  // event, so that a replay arms the same faults.
+  h->set_part(part);
+  h->set_first_part_path(recorder_.path());
+  h->set_first_sequence(sequence_ + 1);
+  return e.SerializeAsString();
+}
+
+// What every part starts with: its header, then the schedule armed now (from --faults,
+// the config or a session) as a session event, so that a replay arms the same faults.
+std::vector<std::string> Telemetry::partStart(uint32_t part) const {
+  std::vector<std::string> entries{recordingHeader(part)};
   if (!core_.faultScheduleText().faults.empty()) {
+    v1::RecordingEntry e;
+    auto* s = e.mutable_session();
     v1::SessionRequest req;
     toProto(core_.faultScheduleText(), req.mutable_set_fault_schedule());
-    const std::string r = req.SerializeAsString();
-    onSession({reinterpret_cast<const uint8_t*>(r.data()), r.size()}, true, "");
+    s->set_step(core_.state().step);
+    s->set_request(req.SerializeAsString());
+    s->set_ok(true);
+    entries.push_back(e.SerializeAsString());
   }
+  return entries;
+}
+
+void Telemetry::startRecording(const std::string& path, const RecordingLimits& limits) {
+  config_yaml_ = YamlReader::selfContainedText(config_path_);
+  recorder_.open(
+      path, [this](uint32_t part) { return partStart(part); }, limits);
 }
 
 }  // namespace hil::emu

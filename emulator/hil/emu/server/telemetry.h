@@ -40,9 +40,11 @@ class Telemetry : public drive::DriveObserver {
   // A session request that changes the emulator, as received, and its outcome.
   void onSession(std::span<const uint8_t> request, bool ok, const std::string& error);
 
-  void startRecording(const std::string& path);  // throws std::runtime_error
+  // Throws std::runtime_error naming the file if it cannot be created.
+  void startRecording(const std::string& path, const RecordingLimits& limits = {});
   void stopRecording() { recorder_.close(); }
   const Recorder& recorder() const { return recorder_; }
+  Recorder& recorder() { return recorder_; }
 
   const std::string& endpoint() const { return endpoint_; }
   zmq::socket_t* socket() { return pub_.get(); }  // null without a stream
@@ -52,10 +54,14 @@ class Telemetry : public drive::DriveObserver {
   std::span<const uint8_t> latest() const { return {latest_.data(), latest_size_}; }
 
  private:
+  std::string recordingHeader(uint32_t part) const;
+  std::vector<std::string> partStart(uint32_t part) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   const EmulatorCore& core_;
   std::string endpoint_, config_path_;
+  std::string config_yaml_;  // read when a recording starts: every part carries the same
   uint32_t watchdog_periods_;
   std::unique_ptr<zmq::socket_t> pub_;
   Recorder recorder_;
