@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <climits>
 #include <csignal>
 #include <cstdio>
@@ -153,10 +154,14 @@ Phase runPhase(const std::string& timing, double limit_s, const SoakOptions& o) 
   writeInputs(p.dir, o.program_s);
   const std::string base = "ipc://" + p.dir + "/";
   const auto part_bytes = static_cast<uint64_t>(o.max_part_mb * 1e6);
-  Daemon d = startDaemon(base + "drive", base + "session", timing,
-                         {"--telemetry", base + "telemetry", "--faults", p.dir + "/faults.yaml",
-                          "--record", p.dir + "/soak.hilrec", "--max-size",
-                          std::to_string(part_bytes), "--rotate", "--keep-parts", "2"});
+  std::vector<std::string> extra{
+      "--telemetry", base + "telemetry",     "--faults",   p.dir + "/faults.yaml",
+      "--record",    p.dir + "/soak.hilrec", "--max-size", std::to_string(part_bytes),
+      "--rotate",    "--keep-parts",         "2"};
+  // Realtime: the periods go on while a controller plans its program after the handshake
+  // (until part A's streamed planning), 5 s of them.
+  if (timing == "realtime") extra.insert(extra.end(), {"--watchdog-periods", "5000"});
+  Daemon d = startDaemon(base + "drive", base + "session", timing, extra);
   std::vector<ChildProcess> clients = startClients(p.dir, base + "telemetry", base + "session");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the observers subscribe
   driveThePhase(p, d, clients, limit_s, o);
@@ -305,7 +310,12 @@ int runSoakObserver(const std::string& endpoint) {
   v1::TelemetryBatch batch;
   while (!g_stop) {
     zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
-    if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) != 1) continue;
+    try {
+      if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) != 1) continue;
+    } catch (const zmq::error_t& e) {
+      if (e.num() == EINTR) continue;  // SIGTERM: the loop's condition ends it
+      throw;
+    }
     while (sub.recv(m, zmq::recv_flags::dontwait)) {
       if (!batch.ParseFromArray(m.data(), static_cast<int>(m.size()))) continue;
       for (const v1::PeriodRecord& r : batch.records()) {
