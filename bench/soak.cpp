@@ -286,6 +286,7 @@ std::string report(const Phase& p) {
 }  // namespace
 
 std::string soak(const SoakOptions& o) {
+  forwardStopSignals();  // Ctrl-C: the daemon, controller and clients end with the soak
   std::string out =
       fmt("Hold program %.0f s per controller run (then the next run), 3 telemetry observers, 2 "
           "status pollers at 5 Hz, a recording in %.0f MB parts (rotated, 2 kept), faults every "
