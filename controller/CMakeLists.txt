@@ -5,6 +5,9 @@ add_library(hil_controller_core STATIC
   hil/ctl/kinematics/numeric_ik.cpp
   hil/ctl/trajectory/velocity_profiler.cpp
   hil/ctl/trajectory/path_program.cpp
+  hil/ctl/trajectory/interpolator.cpp
+  hil/ctl/trajectory/pose_solver.cpp
+  hil/ctl/trajectory/reference_stream.cpp
   hil/ctl/control/semi_closed_loop.cpp
   hil/ctl/control/semi_closed_loop_config.cpp
   hil/ctl/control/disturbance_observer.cpp

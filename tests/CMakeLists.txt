@@ -8,6 +8,7 @@ add_executable(hil_unit_tests
   unit/test_numeric_ik.cpp
   unit/test_velocity_profiler.cpp
   unit/test_path_program.cpp
+  unit/test_streamed_plan.cpp
   unit/test_drive_and_encoder.cpp
   unit/test_tracker.cpp
   unit/test_plant_physics.cpp

@@ -4,6 +4,7 @@
 // the whole loop on the emulated arm without processes and sockets.
 #include <chrono>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "core_drive_link.h"
@@ -11,6 +12,7 @@
 #include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/run/control_cycle.h"
+#include "hil/ctl/trajectory/reference_stream.h"
 #include "hil/emu/server/emulator_core.h"
 
 namespace hil::test {
@@ -38,7 +40,8 @@ class ControllerOnCore {
     law_->prepare(plan_);
     law_->reset(m0);
     supervisor_.start(m0);
-    log_ = std::make_unique<ctl::CycleLog>(hs_, plan_.samples.size(), law_->signals(), log_csv);
+    stream_ = std::make_unique<ctl::ReferenceStream>(plan_);
+    log_ = std::make_unique<ctl::CycleLog>(hs_, 0, law_->signals(), log_csv);
     s_.command.joint_count = core.dof();
     s_.command.enable = true;
     s_.torque_applied = ctl::JointVector::Zero(core.dof());
@@ -46,7 +49,10 @@ class ControllerOnCore {
         ctl::CycleParts{link_, *law_, supervisor_, scaling_, *log_, hs_, timeout_});
   }
   double period() const { return static_cast<double>(hs_.control_period_ns) * 1e-9; }
-  void runCycle() { ctl::runCycle(*parts_, plan_.samples[k_], k_, s_), ++k_; }
+  void runCycle() {
+    if (!stream_->next(ref_)) throw std::logic_error("beyond the hold");
+    ctl::runCycle(*parts_, ref_, k_, s_), ++k_;
+  }
   const ctl::ControlLaw& law() const { return *law_; }
   const ctl::RigidBodyModel& model() const { return model_; }
   ctl::CycleLog& log() { return *log_; }
@@ -62,6 +68,8 @@ class ControllerOnCore {
   std::unique_ptr<ctl::ControlLaw> law_;
   ctl::CycleState s_;
   ctl::Plan plan_;
+  std::unique_ptr<ctl::ReferenceStream> stream_;
+  ctl::ReferenceSample ref_;
   ctl::Supervisor supervisor_{100.0, 1.0, period()};
   ctl::DriveScaling scaling_{hs_};
   std::unique_ptr<ctl::CycleLog> log_;

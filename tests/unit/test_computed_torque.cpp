@@ -11,6 +11,7 @@
 #include "hil/ctl/control/dff_law.h"
 #include "hil/ctl/kinematics/numeric_ik.h"
 #include "hil/ctl/trajectory/path_program.h"
+#include "plan_samples.h"
 
 namespace hil::ctl {
 namespace {
@@ -91,12 +92,13 @@ TEST(DynamicFeedforward, ItsTableIsTheModelOnTheDesiredPathAndItsGainsTheLargest
   const Plan plan = r.quinticLine(0.5, 1e-3);
   DffLaw law({300.0, 1.0, 0.0}, {r.hs, r.model, *r.ik, 1e-3});
   law.prepare(plan);
-  ASSERT_EQ(law.table().size(), plan.samples.size());
+  const std::vector<ReferenceSample> samples = test::samplesOf(plan);
+  ASSERT_EQ(samples.size(), plan.cycles);
   const JointVector zero = JointVector::Zero(5);
   JointVector largest = zero;
-  for (size_t k = 0; k < plan.samples.size(); ++k) {
-    const ReferenceSample& s = plan.samples[k];
-    EXPECT_EQ(law.table()[k], r.model.inverseDynamics(s.q, s.qd, s.qdd)) << k;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const ReferenceSample& s = samples[k];
+    EXPECT_EQ(law.feedforward(s), r.model.inverseDynamics(s.q, s.qd, s.qdd)) << k;
     // M_jj by a unit acceleration of joint j alone, less gravity.
     for (int j = 0; j < 5; ++j) {
       JointVector e = zero;
@@ -110,10 +112,10 @@ TEST(DynamicFeedforward, ItsTableIsTheModelOnTheDesiredPathAndItsGainsTheLargest
   // On the planned angles, at rest (the first velocity estimate): the table plus the
   // velocity term, Kv~ = 2 omega D (critically damped).
   const DriveFeedbackFrame fb{};
-  const ReferenceSample& s0 = plan.samples[0];
+  const ReferenceSample& s0 = samples[0];
   law.reset({0, s0.q, fb});
   const JointVector& tau = law.update({{0, s0.q, fb}, s0, zero, 0});
-  const JointVector want = law.table()[0] + 600.0 * s0.qd.cwiseProduct(law.inertia());
+  const JointVector want = law.feedforward(s0) + 600.0 * s0.qd.cwiseProduct(law.inertia());
   EXPECT_LT((tau - want).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT(s0.qd.cwiseAbs().maxCoeff(), 0.0);
 }
@@ -125,7 +127,7 @@ TEST(QuinticLine, StartsAndEndsAtRestOnAStraightLine) {
   const Eigen::Vector3d p1 = Rv2aj::kP1;
   const Eigen::Vector3d p0 = r.model.flangePose(r.home()).translation(), d = p1 - p0;
   EXPECT_LT((p0 - Eigen::Vector3d(0.30, -0.10, 0.30)).norm(), 1e-9);  // home is P0
-  const auto& s = plan.samples;
+  const std::vector<ReferenceSample> s = test::samplesOf(plan);
   ASSERT_GE(s.size(), 2000u);
   EXPECT_LT((s[1999].cartesian - p1).norm(), 1e-12);
   EXPECT_LT((s[0].cartesian - p0).norm(), 1e-5);  // one period in: 10 u^3 of the way

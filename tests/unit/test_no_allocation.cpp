@@ -18,6 +18,7 @@
 #include "hil/ctl/kinematics/numeric_ik.h"
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/run/control_cycle.h"
+#include "hil/ctl/trajectory/reference_stream.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
@@ -30,6 +31,7 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
+std::atomic<long> g_bytes{0};  // what operator new was asked for while counting
 std::atomic<bool> g_counting{false};
 // Eigen takes its heap from malloc, not operator new: counted apart, for the tests that
 // ask (the IK's fixed-size Eigen types must really stay off the heap).
@@ -61,7 +63,10 @@ extern "C" void* malloc(std::size_t n) noexcept {
 #endif
 
 void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1);
+    g_bytes.fetch_add(static_cast<long>(n));
+  }
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
@@ -69,7 +74,10 @@ void* operator new[](std::size_t n) {
   return operator new(n);
 }
 void* operator new(std::size_t n, std::align_val_t a) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1);
+    g_bytes.fetch_add(static_cast<long>(n));
+  }
   if (void* p =
           std::aligned_alloc(static_cast<std::size_t>(a), (n + static_cast<std::size_t>(a) - 1) &
                                                               ~(static_cast<std::size_t>(a) - 1)))
@@ -237,6 +245,91 @@ TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
   EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 1005 solves";
   EXPECT_EQ(solved, 1003);  // the paths above ran: the circle, the cold start, the escape
   EXPECT_EQ(refused, 2);
+}
+
+}  // namespace
+}  // namespace hil
+
+namespace hil {
+namespace {
+
+struct Heap {
+  long allocations, bytes, mallocs;
+};
+
+template <typename F>
+Heap heapOf(F&& f) {
+  g_allocations = 0;
+  g_bytes = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  g_counting_malloc = true;
+  f();
+  g_counting = false;
+  g_counting_malloc = false;
+  return {g_allocations.load(), g_bytes.load(), g_mallocs.load()};
+}
+
+class StreamedPlanHeap : public ::testing::Test {
+ protected:
+  const std::string src = HIL_SOURCE_DIR;
+  const ctl::RigidBodyModel arm{loadRobotDescription(src + "/configs/robots/dobdpf_5dof.urdf")};
+  const ctl::NumericIk ik{arm, ctl::IkTask::kPositionAndDirection};
+  ctl::JointVector home = [this] {
+    const auto cfg = emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml");
+    ctl::JointVector q(5);
+    for (int i = 0; i < 5; ++i) q(i) = cfg.home[static_cast<size_t>(i)];
+    return q;
+  }();
+  // A dwell of `seconds`, then `times` out-and-back strokes of 0.4 s.
+  static ctl::PathProgram holdThenStrokes(double seconds, uint64_t times) {
+    ctl::PathProgram p;
+    ctl::Segment d, c;
+    d.duration_s = seconds;
+    c.type = ctl::Segment::Type::kCosine;
+    c.stroke = {0.0, 0.01, 0.02};
+    c.period_s = 0.4;
+    p.segments = {d, c, d};
+    p.segments[2].duration_s = 0.05;
+    p.repeats.push_back({1, 2, times});
+    return p;
+  }
+};
+
+// The check keeps nothing per sample: a day's hold and a million strokes take the heap
+// that a second's hold and two strokes take, allocation for allocation.
+TEST_F(StreamedPlanHeap, PlanningADayAndAMillionPeriodsTakesTheHeapOfASecondAndTwo) {
+  ctl::Plan short_plan, long_plan;
+  const Heap a =
+      heapOf([&] { short_plan = ctl::planProgram(holdThenStrokes(1.0, 2), ik, home, 100, 1e-3); });
+  const Heap b = heapOf([&] {
+    long_plan = ctl::planProgram(holdThenStrokes(86400.0, 1'000'000), ik, home, 100, 1e-3);
+  });
+  EXPECT_EQ(a.allocations, b.allocations);
+  EXPECT_EQ(a.bytes, b.bytes);
+  EXPECT_LT(b.bytes, 64 * 1024) << "the plan's copy of the program, its windows, the messages";
+  EXPECT_GT(long_plan.cycles, 86'400'000u + 1'000'000u * 450u - 1u);
+  EXPECT_EQ(short_plan.checked_poses, long_plan.checked_poses);
+}
+
+// The stream's next() allocates nothing, whatever it produces: the circle experiment's
+// move and circle with the numeric IK, and hundreds of repetitions of a stroke.
+TEST_F(StreamedPlanHeap, StreamingSamplesAllocatesNothingOverManyPeriods) {
+  const ctl::Plan circle = ctl::planProgram(
+      ctl::loadProgram(src + "/configs/experiments/circle.yaml"), ik, home, 100, 1e-3);
+  const ctl::Plan strokes = ctl::planProgram(holdThenStrokes(0.5, 300), ik, home, 100, 1e-3);
+  for (const ctl::Plan* plan : {&circle, &strokes}) {
+    ctl::ReferenceStream stream(*plan);
+    ctl::ReferenceSample r;
+    size_t n = 0;
+    const Heap h = heapOf([&] {
+      while (stream.next(r)) ++n;
+    });
+    EXPECT_EQ(n, plan->cycles);
+    EXPECT_EQ(h.allocations, 0) << "operator new in " << n << " samples";
+    EXPECT_EQ(h.mallocs, 0) << "malloc in " << n << " samples";
+  }
+  EXPECT_GT(strokes.cycles, 300u * 450u);
 }
 
 }  // namespace

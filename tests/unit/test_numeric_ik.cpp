@@ -19,6 +19,7 @@
 #include "hil/emu/config/emulator_config.h"
 #include "hil/robot/robot_description.h"
 #include "hil/util/rng.h"
+#include "plan_samples.h"
 
 namespace hil::ctl {
 namespace {
@@ -63,8 +64,9 @@ class DobDpfArm : public ::testing::Test {
   std::vector<CartesianTarget> table1Targets() const {
     const PathProgram program = loadProgram(kSrc + "/configs/experiments/table1.yaml");
     const Plan plan = planProgram(program, paper, home, cfg.profiler_samples, 1e-3);
+    const std::vector<ReferenceSample> samples = test::samplesOf(plan);
     std::vector<CartesianTarget> targets;
-    for (const ReferenceSample& s : plan.samples)
+    for (const ReferenceSample& s : samples)
       targets.push_back({s.cartesian, program.segments[static_cast<size_t>(s.segment)].tool_dir});
     return targets;
   }

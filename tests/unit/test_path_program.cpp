@@ -4,6 +4,7 @@
 #include "dobdpf_kinematics.h"
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/trajectory/path_program.h"
+#include "plan_samples.h"
 
 namespace hil::ctl {
 namespace {
@@ -27,6 +28,7 @@ TEST_F(Plan_, TheCircleWindowLiesOnTheCircleAndTakesCircumferenceOverFeed) {
   const PathProgram prog = loadProgram(kSrc + "/configs/experiments/circle.yaml");
   const int m = 100;
   const Plan plan = planProgram(prog, ik, start, m, 1e-3);
+  const std::vector<ReferenceSample> samples = test::samplesOf(plan);
   ASSERT_EQ(plan.windows.size(), 1u);
   const PlannedWindow& w = plan.windows[0];
   const Segment& c = prog.segments[static_cast<size_t>(w.segment)];
@@ -35,14 +37,14 @@ TEST_F(Plan_, TheCircleWindowLiesOnTheCircleAndTakesCircumferenceOverFeed) {
   EXPECT_NEAR(static_cast<double>(w.last_sample - w.first_sample + 1), circle_samples - m, 2.0);
   double worst = 0.0;
   for (size_t k = w.first_sample; k <= w.last_sample; ++k) {
-    const Eigen::Vector3d p = kin.forward(plan.samples[k].q).translation() - c.center;
+    const Eigen::Vector3d p = kin.forward(samples[k].q).translation() - c.center;
     worst = std::max(worst, std::hypot(std::hypot(p.x(), p.y()) - c.radius, p.z()));
   }
   // Averaging m points of the arc pulls the path inwards by about r (m T v / r)^2 / 24.
   const double chord = c.radius * std::pow(m * 1e-3 * c.feed / c.radius, 2) / 24.0;
   EXPECT_LT(worst, chord * 1.5 + 1e-7);
   // The plan ends at rest.
-  EXPECT_LT(plan.samples.back().qd.norm(), 1e-9);
+  EXPECT_LT(samples.back().qd.norm(), 1e-9);
 }
 
 // p(t) = p0 + stroke (1 - cos(2 pi t / T)) / 2: the far end at T/2, back at T, its
@@ -57,21 +59,21 @@ TEST_F(Plan_, ACosineStrokeGoesOutAndBackWithItsAnalyticVelocity) {
   prog.segments = {c};
   const double T = 1e-3;
   const Plan plan = planProgram(prog, ik, start, 20, T);
+  const std::vector<ReferenceSample> samples = test::samplesOf(plan);
   const Eigen::Vector3d p0 = kin.forward(start).translation();
-  ASSERT_GE(plan.samples.size(), 4000u);
-  EXPECT_NEAR((plan.samples[999].cartesian - p0 - c.stroke).norm(), 0.0, 1e-12);  // t = 1 s
-  EXPECT_NEAR((plan.samples[1999].cartesian - p0).norm(), 0.0, 1e-12);            // t = 2 s
-  EXPECT_NEAR((plan.samples[3999].cartesian - p0).norm(), 0.0, 1e-12);
+  ASSERT_GE(samples.size(), 4000u);
+  EXPECT_NEAR((samples[999].cartesian - p0 - c.stroke).norm(), 0.0, 1e-12);  // t = 1 s
+  EXPECT_NEAR((samples[1999].cartesian - p0).norm(), 0.0, 1e-12);            // t = 2 s
+  EXPECT_NEAR((samples[3999].cartesian - p0).norm(), 0.0, 1e-12);
   double worst = 0.0;
   for (size_t k = 1; k + 1 < 4000; ++k) {
-    const Eigen::Vector3d d =
-        (plan.samples[k + 1].cartesian - plan.samples[k - 1].cartesian) / (2.0 * T);
-    worst = std::max(worst, (d - plan.samples[k].cartesian_velocity).norm());
+    const Eigen::Vector3d d = (samples[k + 1].cartesian - samples[k - 1].cartesian) / (2.0 * T);
+    worst = std::max(worst, (d - samples[k].cartesian_velocity).norm());
   }
   // Central differences are off by v_max (w T)^2 / 6 = 0.031 m/s x 1.6e-6 = 5.2e-8 m/s.
   EXPECT_LT(worst, 5.5e-8);
-  EXPECT_NEAR(plan.samples[499].cartesian_velocity.z(), 0.02 * M_PI / 2.0, 1e-12);  // t = 0.5 s
-  EXPECT_LT(plan.samples[3999].cartesian_velocity.norm(), 1e-12);
+  EXPECT_NEAR(samples[499].cartesian_velocity.z(), 0.02 * M_PI / 2.0, 1e-12);  // t = 0.5 s
+  EXPECT_LT(samples[3999].cartesian_velocity.norm(), 1e-12);
 }
 
 TEST_F(Plan_, UnreachableTargetsAndOffCircleStartsAreRefusedWithTheSegment) {
@@ -104,7 +106,8 @@ TEST_F(Plan_, AHoldKeepsAnyPoseAndAMoveRefusesAnotherIkBranch) {
   JointVector up(5);
   up << 0.0, 1.5708, 1.5708, 0.0, 0.0;  // forearm up, tool forward: off the IK's branch
   const Plan plan = planProgram(hold, ik, up, 10, 1e-3);
-  for (const ReferenceSample& r : plan.samples) EXPECT_LT((r.q - up).norm(), 1e-12);
+  const std::vector<ReferenceSample> samples = test::samplesOf(plan);
+  for (const ReferenceSample& r : samples) EXPECT_LT((r.q - up).norm(), 1e-12);
   PathProgram move = hold;
   Segment l;
   l.type = Segment::Type::kLinear;

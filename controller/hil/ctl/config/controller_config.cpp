@@ -103,7 +103,7 @@ namespace {
 void readDwell(const YamlReader& s, Segment& seg) {
   s.onlyKeys({"type", "duration_s", "tag", "dither_rad", "dither_hz"});
   seg.type = Segment::Type::kDwell;
-  seg.duration_s = s.number("duration_s", 0.0, 3600.0);
+  seg.duration_s = s.number("duration_s", 0.0, 7.0 * 86400.0);  // up to a week
   if (!s.has("dither_rad")) return;
   const YAML::Node d = s.node()["dither_rad"];
   if (!d.IsSequence()) s.fail("dither_rad", "expected one amplitude per joint");
@@ -155,6 +155,53 @@ void readCosine(const YamlReader& s, Segment& seg) {
 
 }  // namespace
 
+namespace {
+
+Segment readSegment(const YamlReader& s, const Eigen::Vector3d& dir) {
+  using Reader = void (*)(const YamlReader&, Segment&);
+  static const std::vector<std::pair<std::string, Reader>> kinds{{"dwell", readDwell},
+                                                                 {"linear", readLinear},
+                                                                 {"circle", readCircle},
+                                                                 {"cosine", readCosine},
+                                                                 {"quintic", readQuintic}};
+  Segment seg;
+  seg.tool_dir = dir;
+  const std::string type = s.text("type");
+  seg.tag = s.text("tag", "");
+  const auto kind =
+      std::find_if(kinds.begin(), kinds.end(), [&](const auto& k) { return k.first == type; });
+  if (kind == kinds.end()) {
+    s.fail("type", "unknown segment type '" + type +
+                       "' (dwell, linear, circle, cosine, quintic; or a repeat: block)");
+  }
+  kind->second(s, seg);
+  return seg;
+}
+
+// `- repeat: {times: N, segments: [...]}`: its segments N times over.
+void readRepeat(const YamlReader& item, const Eigen::Vector3d& dir, PathProgram& p) {
+  item.onlyKeys({"repeat"});
+  const YamlReader r = item.child("repeat");
+  r.onlyKeys({"times", "segments"});
+  RepeatBlock block;
+  block.first = p.segments.size();
+  block.times = static_cast<uint64_t>(r.integer("times", 1, 1'000'000'000));
+  for (const YamlReader& s : r.list("segments")) {
+    if (s.has("repeat")) s.fail("repeat", "repeat: blocks do not nest (multiply their times)");
+    if (s.has("tag")) {
+      s.fail("tag",
+             "a segment inside a repeat: block has no window (it would have one per "
+             "repetition); tag a segment outside it");
+    }
+    p.segments.push_back(readSegment(s, dir));
+  }
+  block.count = p.segments.size() - block.first;
+  if (block.count == 0) r.fail("segments", "a repeat: block needs at least one segment");
+  p.repeats.push_back(block);
+}
+
+}  // namespace
+
 PathProgram loadProgram(const std::string& path) {
   const YamlReader root = YamlReader::load(path);
   const YamlReader prog = root.child("program");
@@ -162,25 +209,12 @@ PathProgram loadProgram(const std::string& path) {
   const Eigen::Vector3d dir = prog.has("tool_direction") ? vec3(prog, "tool_direction", 1.0, 10)
                                                          : Eigen::Vector3d(0, 0, -1);
   if (dir.norm() < 1e-6) prog.fail("tool_direction", "must not be zero");
-  using Reader = void (*)(const YamlReader&, Segment&);
-  const std::vector<std::pair<std::string, Reader>> kinds{{"dwell", readDwell},
-                                                          {"linear", readLinear},
-                                                          {"circle", readCircle},
-                                                          {"cosine", readCosine},
-                                                          {"quintic", readQuintic}};
   for (const YamlReader& s : prog.list("segments")) {
-    Segment seg;
-    seg.tool_dir = dir;
-    const std::string type = s.text("type");
-    seg.tag = s.text("tag", "");
-    const auto kind =
-        std::find_if(kinds.begin(), kinds.end(), [&](const auto& k) { return k.first == type; });
-    if (kind == kinds.end()) {
-      s.fail("type",
-             "unknown segment type '" + type + "' (dwell, linear, circle, cosine, quintic)");
+    if (s.has("repeat")) {
+      readRepeat(s, dir, p);
+    } else {
+      p.segments.push_back(readSegment(s, dir));
     }
-    kind->second(s, seg);
-    p.segments.push_back(seg);
   }
   if (p.segments.empty()) prog.fail("segments", "the program is empty");
   return p;

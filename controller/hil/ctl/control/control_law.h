@@ -54,8 +54,9 @@ class ControlLaw {
   // Where the links are now: the program is planned from there (the encoders see the
   // motors; an elastic arm's links hang below them).
   virtual JointVector linkAngles(const Measurement& m) const { return m.q_motor; }
-  // Before the first cycle, the whole planned reference: for a law that computes along
-  // the path beforehand (a feedforward torque table), so that the cycle only reads it.
+  // Before the first cycle, the checked plan: for a law that needs figures along the
+  // whole path beforehand (the largest inertia), from a ReferenceStream of its own; what
+  // it keeps must not grow with the program (the cycle gets each sample as it comes).
   virtual void prepare(const Plan&) {}
   // Filters, integrators and observers from the measured state at the start.
   virtual void reset(const Measurement& m) = 0;

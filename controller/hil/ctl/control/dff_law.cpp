@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "hil/ctl/trajectory/reference_stream.h"
+
 namespace hil::ctl {
 
 DffLaw::DffLaw(const JointServoConfig& c, const LawSetup& s)
@@ -11,14 +13,13 @@ DffLaw::DffLaw(const JointServoConfig& c, const LawSetup& s)
       velocity_(c.velocity_filter_hz, s.period_s),
       d_max_(JointVector::Zero(s.model.dof())) {}
 
-// The table, and the largest diagonal of M(q_d) per joint: M e_j = RNEA(q, 0, e_j) - G(q).
+// The largest diagonal of M(q_d) per joint along the whole reference (one pass over its
+// stream): M e_j = RNEA(q, 0, e_j) - G(q).
 void DffLaw::prepare(const Plan& plan) {
   const int n = model_.dof();
-  table_.clear();
-  table_.reserve(plan.samples.size());
   const JointVector zero = JointVector::Zero(n);
-  for (const ReferenceSample& r : plan.samples) {
-    table_.push_back(model_.inverseDynamics(r.q, r.qd, r.qdd));
+  ReferenceStream stream(plan);
+  for (ReferenceSample r; stream.next(r);) {
     const JointVector g = model_.gravityTorque(r.q);
     for (int j = 0; j < n; ++j) {
       JointVector e = zero;
@@ -28,18 +29,21 @@ void DffLaw::prepare(const Plan& plan) {
   }
 }
 
+JointVector DffLaw::feedforward(const ReferenceSample& r) const {
+  return model_.inverseDynamics(r.q, r.qd, r.qdd);
+}
+
 void DffLaw::reset(const Measurement& m) {
   velocity_.reset(m.q_motor);
   torque_.setZero(m.q_motor.size());
 }
 
 const JointVector& DffLaw::update(const CycleInput& in) {
-  if (in.sample >= table_.size()) throw std::logic_error("dff: a sample beyond its table");
   const JointVector& q = in.measured.q_motor;
   const JointVector& qd = velocity_.update(q);
   const ReferenceSample& r = in.ref;
   torque_ =
-      table_[in.sample] +
+      feedforward(r) +
       (config_.kp() * (r.q - q) + config_.kv() * (r.qd - qd)).cwiseProduct(d_max_);  // eqs. 18-20
   return torque_;
 }

@@ -1,13 +1,12 @@
 #pragma once
 // `law: dff` - the DFF paper's dynamic feedforward (eqs. 18-20, reconstructed in
 // SEEDS-001-002.md A.3 as Craig's section 10.8 form): the nominal model on the desired
-// path only, tau_ff(k) = M(q_d) qdd_d + V(q_d, qd_d) + G(q_d), computed for every sample
-// before the motion and read from the table at run time, plus a joint PD in torque units,
+// path only, tau_ff(k) = M(q_d) qdd_d + V(q_d, qd_d) + G(q_d), computed in the cycle from
+// the desired sample (as the table the paper computes before the motion would give it,
+// without a table that grows with the program), plus a joint PD in torque units,
 // tau = tau_ff(k) + Kp~ E + Kv~ E'. Its gains are the servo's critically damped at each
 // joint's largest nominal inertia along the path: Kp~_j = D_j omega^2, Kv~_j = 2 zeta
 // omega D_j, D_j = max over the path of M_jj(q_d) (A.6 D3, per joint).
-#include <vector>
-
 #include "hil/ctl/control/control_law.h"
 #include "hil/ctl/control/joint_servo.h"
 
@@ -20,14 +19,14 @@ class DffLaw : public ControlLaw {
   void reset(const Measurement& m) override;
   const JointVector& update(const CycleInput& in) override;
   LawReport report() const override;
-  const std::vector<JointVector>& table() const { return table_; }
+  // tau_ff for a desired sample: the paper's table entry.
+  JointVector feedforward(const ReferenceSample& r) const;
   const JointVector& inertia() const { return d_max_; }
 
  private:
   JointServoConfig config_;
   const RigidBodyModel& model_;
   EncoderVelocity velocity_;
-  std::vector<JointVector> table_;  // tau_ff per planned sample
   JointVector d_max_, torque_;
 };
 

@@ -15,6 +15,7 @@
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/ctl/run/run_summary.h"
 #include "hil/ctl/run/stop_signal.h"
+#include "hil/ctl/trajectory/reference_stream.h"
 #include "hil/net/curve_keys.h"
 
 namespace hil::ctl {
@@ -121,12 +122,15 @@ int runController(const RunOptions& opt) {
 
 namespace {
 
-// The program's cycles, the log streamed as they go. Returns false when a stop signal
-// came before the last one.
-bool runCycles(const CycleParts& parts, const Plan& plan, CycleState& s) {
-  for (size_t k = 0; k < plan.samples.size(); ++k) {
+// The program's cycles, its samples streamed from the plan and the log streamed as they
+// go. Returns false when a stop signal came before the last one.
+bool runCycles(const CycleParts& parts, const Plan& plan, WindowClock& clock, CycleState& s) {
+  ReferenceStream stream(plan);
+  ReferenceSample ref;
+  for (size_t k = 0; stream.next(ref); ++k) {
     if (stopSignal() != 0) return false;
-    runCycle(parts, plan.samples[k], k, s);
+    clock.passed(k, s.feedback.emulator_time_ns);
+    runCycle(parts, ref, k, s);
   }
   return true;
 }
@@ -146,8 +150,8 @@ void stopCycles(const std::exception& e, DriveGuard& guard, CycleLog& log, const
 
 // The program's length, before its first cycle: what hilctl's progress line counts against.
 void printStart(const Plan& plan, double period_s) {
-  std::fprintf(stderr, "hil-controller: program of %zu cycles (%.3f s)\n", plan.samples.size(),
-               static_cast<double>(plan.samples.size()) * period_s);
+  std::fprintf(stderr, "hil-controller: program of %zu cycles (%.3f s)\n", plan.cycles,
+               static_cast<double>(plan.cycles) * period_s);
 }
 
 void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures, bool complete) {
@@ -159,8 +163,8 @@ void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures, 
                  sig == SIGINT    ? "SIGINT"
                  : sig == SIGTERM ? "SIGTERM"
                                   : "a signal",
-                 log.size(), plan.samples.size(), log.path().empty() ? "" : ", log ",
-                 log.path().c_str(), stopExitCode(sig));
+                 log.size(), plan.cycles, log.path().empty() ? "" : ", log ", log.path().c_str(),
+                 stopExitCode(sig));
     return;
   }
   std::fprintf(stderr,
@@ -195,14 +199,15 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
   supervisor.start(m0);
   const DriveScaling scaling(hs);
-  CycleLog log(hs, plan.samples.size(), law->signals(), r.opt.log_csv);
+  CycleLog log(hs, 0, law->signals(), r.opt.log_csv);
+  WindowClock clock(plan.windows);
   s.command.joint_count = n;
   s.command.enable = true;
   s.torque_applied = JointVector::Zero(n);
   const CycleParts parts{r.link, *law, supervisor, scaling, log, hs, timeout};
   bool complete = false;
   try {
-    complete = runCycles(parts, plan, s);
+    complete = runCycles(parts, plan, clock, s);
   } catch (const std::exception& e) {
     stopCycles(e, guard, log, s, hs);
   } catch (...) {
@@ -219,7 +224,7 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   }
   log.finish();
   const RunFigures figures{s.saturated, law->report(), supervisor.lag()};
-  if (!r.opt.summary_json.empty()) writeSummary(r.opt.summary_json, plan, r.program, log, figures);
+  if (!r.opt.summary_json.empty()) writeSummary(r.opt.summary_json, plan, log, clock, figures);
   printEnd(log, plan, figures, complete);
   return complete ? 0 : stopExitCode(stopSignal());
 }

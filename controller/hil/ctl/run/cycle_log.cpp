@@ -46,7 +46,7 @@ char* field(char* out, char* end, T value, bool first = false) {
 
 }  // namespace
 
-CycleLog::CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law,
+CycleLog::CycleLog(const HandshakeInfo& drive, size_t keep_rows, const LawSignals* law,
                    const std::string& csv_path)
     : drive_(drive), law_(law), joints_(static_cast<int>(drive.joints.size())), path_(csv_path) {
   if (law_ != nullptr && law_->names.size() > static_cast<size_t>(kMaxLawSignals)) {
@@ -56,7 +56,8 @@ CycleLog::CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals
   if (law_ != nullptr && law_->units.size() != law_->names.size()) {
     throw std::invalid_argument("a law's signals need one unit each");
   }
-  rows_.reserve(capacity);
+  keep_rows_ = keep_rows;
+  rows_.reserve(keep_rows);
   if (path_.empty()) return;
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(errno));
@@ -110,7 +111,7 @@ void CycleLog::writeHeader() {
 void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
                    const JointVector& q_motor, const DriveCommandFrame& cmd,
                    const JointVector& torque) {
-  CycleRow& row = rows_.emplace_back();
+  CycleRow& row = row_;
   row.time_ns = fb.emulator_time_ns;
   row.sequence = cmd.sequence;
   row.segment = ref.segment;
@@ -124,6 +125,8 @@ void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
   row.cartesian_ref = {ref.cartesian.x(), ref.cartesian.y(), ref.cartesian.z()};
   row.sensors = fb.sensors;
   if (law_ != nullptr) row.law = law_->values;
+  ++added_;
+  if (rows_.size() < keep_rows_) rows_.push_back(row);
   if (fd_ < 0) return;
   if (buffer_.size() - used_ < row_bytes_max_) flush();
   formatRow(row);

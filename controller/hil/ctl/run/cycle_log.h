@@ -1,9 +1,9 @@
 #pragma once
-// Everything a run measured and commanded, one row per cycle, kept in memory (room for
-// every planned cycle is made before the drives enable, so the cycle does not allocate)
-// and streamed as CSV (hil/log/controller_log_columns.h) while the run goes on: each row
-// is formatted into a fixed buffer as it is added, and the buffer goes to the file once
-// per emulated second (or when full), so a crash loses at most the last second.
+// Everything a run measured and commanded, one row per cycle, streamed as CSV
+// (hil/log/controller_log_columns.h) while the run goes on: each row is formatted into a
+// fixed buffer as it is added, and the buffer goes to the file once per emulated second
+// (or when full), so a crash loses at most the last second. Rows are not kept: memory
+// does not grow with the run (the first `keep_rows` are, for a test to look at).
 #include <array>
 #include <string>
 #include <vector>
@@ -31,14 +31,15 @@ class CycleLog {
   // `law`: the law's signals (null: it has none), read at every add. `csv_path`
   // non-empty: the CSV is created now (header written; throws std::runtime_error naming
   // the file if it cannot be) and streamed.
-  CycleLog(const HandshakeInfo& drive, size_t capacity, const LawSignals* law = nullptr,
+  CycleLog(const HandshakeInfo& drive, size_t keep_rows, const LawSignals* law = nullptr,
            const std::string& csv_path = {});
   ~CycleLog();  // what is buffered goes to the file
   CycleLog(const CycleLog&) = delete;
   CycleLog& operator=(const CycleLog&) = delete;
   void add(const DriveFeedbackFrame& fb, const ReferenceSample& ref, const JointVector& q_motor,
            const DriveCommandFrame& cmd, const JointVector& torque);
-  size_t size() const { return rows_.size(); }
+  size_t size() const { return added_; }  // rows added
+  // Row k of the first keep_rows.
   const CycleRow& operator[](size_t k) const { return rows_[k]; }
   // Writes what is buffered and closes the file; throws std::runtime_error naming it if
   // any write failed (the cycle itself never throws for the log). Idempotent.
@@ -53,7 +54,9 @@ class CycleLog {
   const HandshakeInfo& drive_;
   const LawSignals* law_;
   int joints_;
-  std::vector<CycleRow> rows_;
+  std::vector<CycleRow> rows_;  // the first keep_rows (room made at construction)
+  CycleRow row_{};              // the row being added
+  size_t added_ = 0, keep_rows_ = 0;
   std::string path_;
   int fd_ = -1;
   int write_errno_ = 0;        // the first failed write's errno, 0: none

@@ -25,25 +25,25 @@ const char* typeName(Segment::Type t) {
 
 }  // namespace
 
-void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
-                  const CycleLog& log, const RunFigures& f) {
+void writeSummary(const std::string& path, const Plan& plan, const CycleLog& log,
+                  const WindowClock& clock, const RunFigures& f) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write summary " + path);
   out.precision(12);
-  out << "{\"cycles\":" << log.size() << ",\"planned_cycles\":" << plan.samples.size()
+  out << "{\"cycles\":" << log.size() << ",\"planned_cycles\":" << plan.cycles
       << ",\"saturated_cycles\":" << f.saturated;
   for (const auto& [name, value] : f.law) out << ",\"" << name << "\":" << value;
   out << ",\"feedback_lag_periods\":{\"mean\":" << f.lag.mean() << ",\"max\":" << f.lag.max
       << "},\"windows\":[";
   const char* sep = "";
-  for (const PlannedWindow& win : plan.windows) {
+  for (size_t i = 0; i < plan.windows.size(); ++i) {
+    const PlannedWindow& win = plan.windows[i];
     if (win.last_sample >= log.size()) break;  // a stopped run: the windows it completed
-    const Segment& s = program.segments[static_cast<size_t>(win.segment)];
+    const Segment& s = plan.program.segments[static_cast<size_t>(win.segment)];
     out << std::exchange(sep, ",") << "{\"tag\":\"" << win.tag << "\",\"segment\":" << win.segment
-        << ",\"t_start_ns\":" << log[win.first_sample].time_ns
-        << ",\"t_end_ns\":" << log[win.last_sample].time_ns << ",\"type\":\"" << typeName(s.type)
-        << "\",\"center_m\":[" << s.center.x() << ',' << s.center.y() << ',' << s.center.z()
-        << "],\"radius_m\":" << s.radius << '}';
+        << ",\"t_start_ns\":" << clock.times(i).first << ",\"t_end_ns\":" << clock.times(i).second
+        << ",\"type\":\"" << typeName(s.type) << "\",\"center_m\":[" << s.center.x() << ','
+        << s.center.y() << ',' << s.center.z() << "],\"radius_m\":" << s.radius << '}';
   }
   out << "]}\n";
 }

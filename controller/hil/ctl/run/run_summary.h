@@ -8,6 +8,7 @@
 #include "hil/ctl/control/control_law.h"
 #include "hil/ctl/run/cycle_log.h"
 #include "hil/ctl/run/supervisor.h"
+#include "hil/ctl/run/window_clock.h"
 #include "hil/ctl/trajectory/path_program.h"
 
 namespace hil::ctl {
@@ -18,7 +19,8 @@ struct RunFigures {
   LagFigures lag;
 };
 
-void writeSummary(const std::string& path, const Plan& plan, const PathProgram& program,
-                  const CycleLog& log, const RunFigures& figures);
+// `log`: how many cycles ran; `clock`: when they passed the plan's windows.
+void writeSummary(const std::string& path, const Plan& plan, const CycleLog& log,
+                  const WindowClock& clock, const RunFigures& figures);
 
 }  // namespace hil::ctl

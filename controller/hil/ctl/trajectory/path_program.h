@@ -1,10 +1,13 @@
 #pragma once
 // The NC kernel's program: dwells, linear moves, circles and cosine strokes in the robot
-// base frame, with the tool direction interpolated along linear moves. Turned into joint targets
-// for every control period at start-up (interpolator + IK + velocity profiler),
-// so that the cycle only reads precomputed references and every sample's IK is known
-// to succeed before the drives are enabled.
+// base frame, with the tool direction interpolated along linear moves, and repeat: blocks.
+// Checked end to end at start-up (every pose's IK known to succeed before the drives are
+// enabled) without keeping its samples; a ReferenceStream (reference_stream.h) turns it
+// into joint targets one control period at a time while the loop runs (interpolator +
+// IK + velocity profiler), so that memory does not grow with the program's length.
 #include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -38,8 +41,15 @@ struct Segment {
   std::string tag;
 };
 
+// Segments first .. first + count - 1, `times` times over (program YAML `repeat:`).
+struct RepeatBlock {
+  size_t first = 0, count = 0;
+  uint64_t times = 1;
+};
+
 struct PathProgram {
   std::vector<Segment> segments;
+  std::vector<RepeatBlock> repeats;  // in order, disjoint, no tagged segment inside
 };
 
 // One sample of the planned reference.
@@ -57,15 +67,27 @@ struct PlannedWindow {
   size_t last_sample = 0;   // from first to last, inclusive
 };
 
+// A checked program: what a ReferenceStream needs to produce its samples, not the samples.
 struct Plan {
-  std::vector<ReferenceSample> samples;
+  PathProgram program;                              // a copy: the streams read it
+  const InverseKinematics* kinematics = nullptr;    // must outlive the plan's streams
+  Eigen::Vector3d start_position, start_direction;  // the flange at q_start
+  JointVector q0;                                   // where the reference starts
+  bool hold_only = false;                           // dwells only: q0 held, no IK
+  int profiler_samples = 1;
+  double period_s = 1e-3;
+  size_t cycles = 0;                   // samples of the whole program
+  size_t checked_poses = 0;            // poses the check solved; it skipped the others
   std::vector<PlannedWindow> windows;  // one per tagged segment
 };
 
 // Plans from the current joint angles `q_start` (flange pose: their forward kinematics).
 // A program of dwells only holds q_start, whatever the pose; any other must start on the
 // kinematics' branch through q_start. Throws std::runtime_error naming the segment when
-// a target is out of reach or a circle does not start on its circle.
+// a target is out of reach or a circle does not start on its circle. The check solves
+// the IK of every pose but those a dwell repeats once its angles are a fixed point and
+// the repetitions of a block after its second (they are the second's, see Interpolator):
+// its work grows with the program's segments, not its duration.
 Plan planProgram(const PathProgram& program, const InverseKinematics& kinematics,
                  const JointVector& q_start, int profiler_samples, double period_s);
 
