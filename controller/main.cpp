@@ -22,6 +22,13 @@ int main(int argc, char** argv) {
                  hil::withDefaultHelp("controller YAML (model, law, gains)", kDefaultConfig));
   app.add_option("-p,--program", opt.program_path, "program YAML (segments)")->required();
   app.add_option("--log", opt.log_csv, "write a per-cycle CSV log here");
+  app.add_option("--max-size", opt.log_limits.max_bytes,
+                 "the log in parts of at most this size (bytes, or with a unit: 100MB, 1GiB): "
+                 "LOG, LOG.1, LOG.2, ..., each with the header")
+      ->transform(CLI::AsSizeValue(true));
+  app.add_option("--rotate", opt.log_limits.rotate,
+                 "with --max-size: keep only the newest N parts of the log")
+      ->check(CLI::Range(1u, 1000000u));
   app.add_option("--summary", opt.summary_json, "write a JSON summary (tagged windows) here");
   app.add_option("--name", opt.name,
                  "name shown to the drive interface (default: hil-controller@HOST:PID)");

@@ -22,7 +22,7 @@ class ControllerOnCore {
   // `controller_config` is a path; the core must have been reset. Holds for `cycles`.
   // `log_csv` non-empty: the log is streamed there, as hil-controller --log does.
   ControllerOnCore(emu::EmulatorCore& core, const std::string& controller_config, size_t cycles,
-                   const std::string& log_csv = {})
+                   const std::string& log_csv = {}, const ctl::LogLimits& limits = {})
       : cfg_(ctl::loadControllerConfig(controller_config)),
         model_(cfg_.robot, cfg_.gravity),
         kinematics_(cfg_.kinematics(model_)),
@@ -41,7 +41,7 @@ class ControllerOnCore {
     law_->reset(m0);
     supervisor_.start(m0);
     stream_ = std::make_unique<ctl::ReferenceStream>(plan_);
-    log_ = std::make_unique<ctl::CycleLog>(hs_, 0, law_->signals(), log_csv);
+    log_ = std::make_unique<ctl::CycleLog>(hs_, 0, law_->signals(), log_csv, limits);
     s_.command.joint_count = core.dof();
     s_.command.enable = true;
     s_.torque_applied = ctl::JointVector::Zero(core.dof());

@@ -3,8 +3,14 @@
 // before the program (latched faults, a law that never gets ready) and during it.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "hil/ctl/run/control_cycle.h"
 
@@ -206,6 +212,70 @@ TEST(ControlCycle, LatchedFaultsAreResetOnlyWhenAskedAndALawThatNeverGetsReadyGi
   EXPECT_THROW(waitUntilReady(r.link, r.law, r.hs, r.s, std::chrono::milliseconds(10)),
                std::runtime_error);
   EXPECT_EQ(r.law.readies, 201);
+}
+
+// Writes `rows` cycles to a log at `path` with `limits`; returns nothing, the files speak.
+void writeLog(const HandshakeInfo& hs, const std::string& path, const LogLimits& limits, int rows) {
+  CycleLog log(hs, 0, nullptr, path, limits);
+  DriveFeedbackFrame fb;
+  fb.joint_count = 1;
+  DriveCommandFrame cmd;
+  cmd.joint_count = 1;
+  ReferenceSample ref;
+  ref.q = ref.qd = ref.qdd = JointVector::Zero(1);
+  ref.cartesian.setZero();
+  const JointVector q = JointVector::Constant(1, 0.25), tau = JointVector::Constant(1, -1.5);
+  for (int k = 1; k <= rows; ++k) {
+    fb.emulator_time_ns = k * 1'000'000;
+    cmd.sequence = static_cast<uint64_t>(k);
+    log.add(fb, ref, q, cmd, tau);
+  }
+  log.finish();
+}
+
+std::vector<std::string> linesOf(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+// --max-size, --rotate: parts of at most the size, each opening with the header, that
+// together are the log written whole; with rotate, only the newest parts are left.
+TEST(CycleLogParts, EachPartHasTheHeaderAndTogetherTheyAreTheWholeLog) {
+  const HandshakeInfo hs = oneJoint();
+  const std::string dir = testing::TempDir() + "/cycle-log-parts-" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  writeLog(hs, dir + "/whole.csv", {}, 500);
+  const std::vector<std::string> whole = linesOf(dir + "/whole.csv");
+  ASSERT_EQ(whole.size(), 501u);
+  const uint64_t max = 2048;
+  writeLog(hs, dir + "/parts.csv", {max, 0}, 500);
+  std::vector<std::string> joined{whole[0]};
+  size_t parts = 0;
+  for (;; ++parts) {
+    const std::string p = dir + "/parts.csv" + (parts ? "." + std::to_string(parts) : "");
+    if (!std::filesystem::exists(p)) break;
+    EXPECT_LE(std::filesystem::file_size(p), max) << p;
+    const std::vector<std::string> lines = linesOf(p);
+    ASSERT_GE(lines.size(), 2u) << p;
+    EXPECT_EQ(lines[0], whole[0]) << p << ": its own header";
+    joined.insert(joined.end(), lines.begin() + 1, lines.end());
+  }
+  EXPECT_GE(parts, 8u);
+  EXPECT_EQ(joined, whole);
+  writeLog(hs, dir + "/rotated.csv", {max, 3}, 500);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/rotated.csv"));
+  size_t kept = 0;
+  for (size_t i = 1; i < parts; ++i) {
+    const bool here = std::filesystem::exists(dir + "/rotated.csv." + std::to_string(i));
+    EXPECT_EQ(here, i + 3 >= parts) << i;
+    kept += here ? 1 : 0;
+  }
+  EXPECT_EQ(kept, 3u);
+  EXPECT_EQ(linesOf(dir + "/rotated.csv." + std::to_string(parts - 1)).back(), whole.back());
+  EXPECT_THROW(writeLog(hs, dir + "/tiny.csv", {64, 0}, 1), std::invalid_argument);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

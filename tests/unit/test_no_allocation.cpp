@@ -176,6 +176,35 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   std::remove(csv.c_str());
 }
 
+// A log in parts (--max-size, --rotate): a new part every 100 kB, opened, named and the
+// oldest removed in the cycle, allocates nothing either.
+TEST(NoAllocation, ALogInRotatedPartsAllocatesNothing) {
+  const std::string src = HIL_SOURCE_DIR;
+  emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
+  core.reset({});
+  const std::string csv = "/tmp/hil-test-" + std::to_string(getpid()) + "-parts.csv";
+  test::ControllerOnCore run(core, src + "/configs/controller/dobdpf_conventional.yaml", 2050, csv,
+                             {100'000, 2});
+  for (size_t k = 0; k < 50; ++k) run.runCycle();
+  g_allocations = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  g_counting_malloc = true;
+  for (size_t k = 50; k < 2050; ++k) run.runCycle();
+  g_counting = false;
+  g_counting_malloc = false;
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new in 2000 cycles";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 2000 cycles";
+  run.log().finish();
+  size_t parts = 0;
+  for (int i = 1; i < 1000; ++i) {
+    const std::string p = csv + "." + std::to_string(i);
+    if (std::ifstream(p).good()) ++parts, std::remove(p.c_str());
+  }
+  EXPECT_EQ(parts, 2u) << "the newest two of more than 5 parts";
+  EXPECT_FALSE(std::ifstream(csv).good());
+}
+
 TEST(NoAllocation, TheDffPapersLawsOnTheRv2ajAllocateNothing) {
   for (const char* law : {"ctc", "dff"}) {
     expectCyclesAllocateNothing("/configs/emulator/rv2aj.yaml",

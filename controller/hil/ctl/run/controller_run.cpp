@@ -199,7 +199,7 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   Supervisor supervisor(r.cfg.max_joint_speed_rad_s, r.cfg.max_following_error_rad, T);
   supervisor.start(m0);
   const DriveScaling scaling(hs);
-  CycleLog log(hs, 0, law->signals(), r.opt.log_csv);
+  CycleLog log(hs, 0, law->signals(), r.opt.log_csv, r.opt.log_limits);
   WindowClock clock(plan.windows);
   s.command.joint_count = n;
   s.command.enable = true;

@@ -6,6 +6,8 @@
 // propagates (libfranka's ControlLoop).
 #include <string>
 
+#include "hil/ctl/run/cycle_log.h"
+
 namespace hil::ctl {
 
 struct RunOptions {
@@ -13,6 +15,7 @@ struct RunOptions {
   std::string config_path;
   std::string program_path;
   std::string log_csv;              // per-cycle log, streamed (at most the last second unwritten)
+  LogLimits log_limits;             // --max-size, --rotate: the log in parts
   std::string summary_json;         // windows of tagged segments, cycle counts
   std::string name;                 // shown to the drive interface; empty: hil-controller@HOST:PID
   double dpf_tau_s = 0.0;           // > 0: overrides the law's DPF time constant (tau sweeps)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <utility>
@@ -47,8 +48,12 @@ char* field(char* out, char* end, T value, bool first = false) {
 }  // namespace
 
 CycleLog::CycleLog(const HandshakeInfo& drive, size_t keep_rows, const LawSignals* law,
-                   const std::string& csv_path)
-    : drive_(drive), law_(law), joints_(static_cast<int>(drive.joints.size())), path_(csv_path) {
+                   const std::string& csv_path, const LogLimits& limits)
+    : drive_(drive),
+      law_(law),
+      joints_(static_cast<int>(drive.joints.size())),
+      path_(csv_path),
+      limits_(limits) {
   if (law_ != nullptr && law_->names.size() > static_cast<size_t>(kMaxLawSignals)) {
     throw std::invalid_argument("a law logs at most " + std::to_string(kMaxLawSignals) +
                                 " signals");
@@ -69,6 +74,13 @@ CycleLog::CycleLog(const HandshakeInfo& drive, size_t keep_rows, const LawSignal
   const auto rows_per_flush =
       std::min<size_t>(kRowsPerFlushMax, static_cast<size_t>(kFlushInterval_ns / period_ns) + 1);
   buffer_.resize(row_bytes_max_ * rows_per_flush);
+  buildHeader();
+  if (limits_.max_bytes > 0 && limits_.max_bytes < header_.size() + row_bytes_max_) {
+    throw std::invalid_argument("log " + path_ + ": a part of at most " +
+                                std::to_string(limits_.max_bytes) + " bytes holds no row (" +
+                                std::to_string(header_.size() + row_bytes_max_) + " at least)");
+  }
+  if (path_.size() + 24 > part_path_.size()) throw std::invalid_argument("log path too long");
   writeHeader();
 }
 
@@ -79,8 +91,8 @@ CycleLog::~CycleLog() {
   }
 }
 
-void CycleLog::writeHeader() {
-  std::string h;
+void CycleLog::buildHeader() {
+  std::string& h = header_;
   const char* sep = "";
   for (const char* c : log::kCycleColumns) h.append(std::exchange(sep, ",")).append(c);
   const bool digital = drive_.command_interface == CommandInterface::kDigitalTorque;
@@ -102,10 +114,42 @@ void CycleLog::writeHeader() {
     h.append(",").append(log::lawColumn(law_->names[k], law_->units[k]));
   }
   h.push_back('\n');
-  write_errno_ = writeAll(fd_, h.data(), h.size());
+}
+
+void CycleLog::writeHeader() {
+  write_errno_ = writeAll(fd_, header_.data(), header_.size());
+  part_bytes_ = header_.size();
   if (write_errno_ != 0) {
     throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(write_errno_));
   }
+}
+
+// The next part, PATH.N, with its header; the oldest beyond `rotate` removed. In the
+// cycle: the names are formatted into a fixed buffer, a failure is kept for finish().
+void CycleLog::nextPart() {
+  flush();
+  if (::close(fd_) != 0 && write_errno_ == 0) write_errno_ = errno;
+  ++part_;
+  if (limits_.rotate > 0 && part_ >= limits_.rotate) {
+    const uint64_t oldest = part_ - limits_.rotate;
+    if (oldest == 0) {
+      ::unlink(path_.c_str());
+    } else {
+      std::snprintf(part_path_.data(), part_path_.size(), "%s.%llu", path_.c_str(),
+                    static_cast<unsigned long long>(oldest));
+      ::unlink(part_path_.data());
+    }
+  }
+  std::snprintf(part_path_.data(), part_path_.size(), "%s.%llu", path_.c_str(),
+                static_cast<unsigned long long>(part_));
+  fd_ = ::open(part_path_.data(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    if (write_errno_ == 0) write_errno_ = errno;
+    return;
+  }
+  const int e = writeAll(fd_, header_.data(), header_.size());
+  if (write_errno_ == 0) write_errno_ = e;
+  part_bytes_ = header_.size();
 }
 
 void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
@@ -128,6 +172,10 @@ void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
   ++added_;
   if (rows_.size() < keep_rows_) rows_.push_back(row);
   if (fd_ < 0) return;
+  if (limits_.max_bytes > 0 && part_bytes_ + used_ + row_bytes_max_ > limits_.max_bytes) {
+    nextPart();
+    if (fd_ < 0) return;
+  }
   if (buffer_.size() - used_ < row_bytes_max_) flush();
   formatRow(row);
   if (row.time_ns - flushed_at_ns_ >= kFlushInterval_ns) {
@@ -164,13 +212,15 @@ void CycleLog::flush() {
   if (fd_ < 0 || used_ == 0) return;
   const int e = writeAll(fd_, buffer_.data(), used_);
   if (write_errno_ == 0) write_errno_ = e;
+  part_bytes_ += used_;
   used_ = 0;
 }
 
 void CycleLog::finish() {
-  if (fd_ < 0) return;
+  if (path_.empty() || finished_) return;
+  finished_ = true;
   flush();
-  if (::close(fd_) != 0 && write_errno_ == 0) write_errno_ = errno;
+  if (fd_ >= 0 && ::close(fd_) != 0 && write_errno_ == 0) write_errno_ = errno;
   fd_ = -1;
   if (write_errno_ != 0) {
     throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(write_errno_));

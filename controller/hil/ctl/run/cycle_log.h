@@ -5,6 +5,7 @@
 // (or when full), so a crash loses at most the last second. Rows are not kept: memory
 // does not grow with the run (the first `keep_rows` are, for a test to look at).
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,13 +27,21 @@ struct CycleRow {
   std::array<double, kMaxLawSignals> law;         // the law's own signals
 };
 
+// A size limit for the log: past `max_bytes` (0: none) it goes on in a new part, PATH.1,
+// PATH.2, ..., each with the header (readable on its own); with `rotate` > 0 only the
+// newest `rotate` parts are kept (the oldest removed as a new one opens).
+struct LogLimits {
+  uint64_t max_bytes = 0;
+  uint32_t rotate = 0;
+};
+
 class CycleLog {
  public:
   // `law`: the law's signals (null: it has none), read at every add. `csv_path`
   // non-empty: the CSV is created now (header written; throws std::runtime_error naming
   // the file if it cannot be) and streamed.
   CycleLog(const HandshakeInfo& drive, size_t keep_rows, const LawSignals* law = nullptr,
-           const std::string& csv_path = {});
+           const std::string& csv_path = {}, const LogLimits& limits = {});
   ~CycleLog();  // what is buffered goes to the file
   CycleLog(const CycleLog&) = delete;
   CycleLog& operator=(const CycleLog&) = delete;
@@ -47,7 +56,9 @@ class CycleLog {
   const std::string& path() const { return path_; }
 
  private:
+  void buildHeader();
   void writeHeader();
+  void nextPart();
   void formatRow(const CycleRow& row);
   void flush();
 
@@ -64,6 +75,11 @@ class CycleLog {
   size_t used_ = 0;            // bytes of buffer_ in use
   size_t row_bytes_max_ = 0;   // the longest row formatting can give
   int64_t flushed_at_ns_ = 0;  // emulated time of the last flush
+  std::string header_;
+  LogLimits limits_;
+  uint64_t part_ = 0, part_bytes_ = 0;  // the part being written (0: path_), its bytes
+  std::array<char, 4096> part_path_{};  // formatted in place: a new part allocates nothing
+  bool finished_ = false;
 };
 
 }  // namespace hil::ctl
