@@ -8,7 +8,7 @@
 
 namespace hil::ctl {
 
-void runCycle(const CycleParts& p, const ReferenceSample& ref, size_t k, CycleState& s) {
+void sendCycle(const CycleParts& p, const ReferenceSample& ref, size_t k, CycleState& s) {
   const JointVector q_motor = jointAngles(s.feedback, p.drive);  // read
   const Measurement m{s.feedback.emulator_time_ns, q_motor, s.feedback};
   p.supervisor.checkMeasurement(m, ref);
@@ -18,8 +18,16 @@ void runCycle(const CycleParts& p, const ReferenceSample& ref, size_t k, CycleSt
   s.command.controller_time_ns = static_cast<int64_t>(k) * p.drive.control_period_ns;
   p.log.add(s.feedback, ref, q_motor, s.command, s.torque_applied);
   if (!p.link.send(s.command)) throw std::runtime_error("drive endpoint does not accept commands");
-  receiveOrThrow(p.link, s.feedback, p.timeout, s.sequence);  // write, and the next read
+}
+
+void finishCycle(const CycleParts& p, CycleState& s) {
+  receiveOrThrow(p.link, s.feedback, p.timeout, s.sequence);  // the next read
   p.supervisor.checkFeedback(s.feedback, s.sequence);
+}
+
+void runCycle(const CycleParts& p, const ReferenceSample& ref, size_t k, CycleState& s) {
+  sendCycle(p, ref, k, s);
+  finishCycle(p, s);
 }
 
 void clearLatchedFaults(DriveLink& link, const HandshakeInfo& hs, bool reset, CycleState& s,

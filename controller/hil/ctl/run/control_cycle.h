@@ -32,8 +32,12 @@ struct CycleState {
   uint64_t saturated = 0;  // cycles with a command clipped at the drives' limit
 };
 
-// One cycle for reference sample `ref` (the k-th of the plan).
+// One cycle for reference sample `ref` (the k-th of the plan): sendCycle, finishCycle.
 void runCycle(const CycleParts& parts, const ReferenceSample& ref, size_t k, CycleState& state);
+// Its halves: read the feedback, supervise, the law, log, send the command; then wait for
+// the next feedback and check it. Between them the caller may work (the next sample).
+void sendCycle(const CycleParts& parts, const ReferenceSample& ref, size_t k, CycleState& state);
+void finishCycle(const CycleParts& parts, CycleState& state);
 
 // Before the program: latched faults in the handshake stay until a command with
 // fault_reset clears them after their cause is gone; with `reset`, such commands are

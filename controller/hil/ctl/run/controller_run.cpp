@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -122,15 +123,20 @@ int runController(const RunOptions& opt) {
 
 namespace {
 
-// The program's cycles, its samples streamed from the plan and the log streamed as they
-// go. Returns false when a stop signal came before the last one.
+// The program's cycles, the log streamed as they go, and the plan's samples: each the
+// cycle before it is needed, while the drive interface works on the command just sent
+// (the IK is off the path from feedback to command). Returns false when a stop signal
+// came before the last one.
 bool runCycles(const CycleParts& parts, const Plan& plan, WindowClock& clock, CycleState& s) {
   ReferenceStream stream(plan);
-  ReferenceSample ref;
-  for (size_t k = 0; stream.next(ref); ++k) {
+  std::array<ReferenceSample, 2> refs;
+  bool more = stream.next(refs[0]);
+  for (size_t k = 0; more; ++k) {
     if (stopSignal() != 0) return false;
     clock.passed(k, s.feedback.emulator_time_ns);
-    runCycle(parts, ref, k, s);
+    sendCycle(parts, refs[k % 2], k, s);
+    more = stream.next(refs[(k + 1) % 2]);
+    finishCycle(parts, s);
   }
   return true;
 }
