@@ -18,7 +18,8 @@ sleep 1.5
 if [ "$mode" = rss ]; then
   err=/tmp/hil-bench-memory-$$.controller.log
   start=$(date +%s.%N)
-  /usr/bin/time -v "$bin/hil-controller" --drive "$ep-drive" --program "$prog" "$@" 2>"$err"
+  /usr/bin/time -v "$bin/hil-controller" --drive "$ep-drive" --program "$prog" "$@" 2>"$err" \
+    || echo "hil-controller failed: $(head -n 3 "$err")"
   end=$(date +%s.%N)
   grep -h "program of\|cycles,\|Maximum resident" "$err"
   echo "wall $(echo "$end - $start" | bc) s"
