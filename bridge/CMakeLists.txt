@@ -10,6 +10,8 @@ add_library(hil_bridge_core STATIC
   hil/bridge/io/fake_backend.cpp
   hil/bridge/hardware_drive.cpp
   hil/bridge/channel_check.cpp
+  hil/bridge/bridge_session.cpp
+  hil/bridge/bridge_cycle.cpp
   hil/bridge/bridge_loop.cpp)
 target_include_directories(hil_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_bridge_core PUBLIC hil_common PRIVATE hil_warnings)

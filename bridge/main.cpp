@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--drive", opt.drive_endpoint, "drive channel endpoint (ZeroMQ ROUTER)")
       ->capture_default_str();
+  app.add_option("--session", opt.session_endpoint,
+                 "session endpoint for hilctl status and watch (default: the config's "
+                 "session_endpoint, ipc:///tmp/hil-bridge-session)");
   app.add_flag("--check", check,
                "write the safe state, read every encoder and the e-stop, report, exit");
   app.add_option("--check-periods", check_periods, "periods the check reads over")

@@ -23,6 +23,8 @@ add_library(hil_common STATIC
   hil/drive/zmq_drive_channel.cpp
   hil/drive/loop_clock.cpp
   hil/session/session_convert.cpp
+  hil/session/session_channel.cpp
+  hil/session/server_status.cpp
   hil/robot/robot_description.cpp
   hil/robot/tracker_calibration.cpp
   hil/util/config_error.cpp

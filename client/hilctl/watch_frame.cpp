@@ -39,6 +39,26 @@ std::string jointText(const WatchFrame& f, const char* separator) {
   return out;
 }
 
+const char* serverText(const DaemonStatus& s) {
+  return s.server_kind == ServerKind::kBridge     ? "hil-bridge"
+         : s.server_kind == ServerKind::kEmulator ? "hil-emulator"
+                                                  : "unknown";
+}
+
+std::string lastEventText(const WatchFrame& f) {
+  if (!f.last_event) return "-";
+  return format("#%llu ", static_cast<unsigned long long>(f.last_event->sequence)) +
+         f.last_event->text;
+}
+
+// ` event="..."` per event posted since the last frame (quotes in the text left as they are:
+// the text never holds one but a controller's name).
+std::string eventFields(const WatchFrame& f) {
+  std::string out;
+  for (const ServerEvent& e : f.new_events) out += " event=\"" + e.text + "\"";
+  return out;
+}
+
 }  // namespace
 
 std::string faultBitNames(uint32_t word) {
@@ -59,8 +79,8 @@ std::string faultBitNames(uint32_t word) {
 std::string watchBlock(const WatchFrame& f) {
   const DaemonStatus& s = f.status;
   std::string out;
-  out += format("%s (%u joints)  %s  %s\n", s.robot_name.c_str(), s.joint_count, timingText(s),
-                s.emulator_config_path.c_str());
+  out += format("%s (%u joints)  %s  %s  [%s]\n", s.robot_name.c_str(), s.joint_count,
+                timingText(s), s.emulator_config_path.c_str(), serverText(s));
   out += format("lease       %s, drives %s\n", leaseText(s).c_str(),
                 s.drives_enabled ? "enabled" : "off");
   out += format("sim time    %.3f s  (step %llu)\n", static_cast<double>(s.emulator_time_ns) * 1e-9,
@@ -75,6 +95,7 @@ std::string watchBlock(const WatchFrame& f) {
   out += format("fault word  0x%08x (%s)\n", s.fault_word, faultBitNames(s.fault_word).c_str());
   out += "flange mm   " + flangeText(f, ", ") + "\n";
   out += "joints deg  " + jointText(f, ", ") + "\n";
+  out += "last event  " + lastEventText(f) + "\n";
   return out;
 }
 
@@ -87,7 +108,7 @@ std::string watchLine(const WatchFrame& f) {
                 static_cast<unsigned long long>(s.commands_applied),
                 static_cast<unsigned long long>(s.watchdog_trips), s.fault_word) +
          faultBitNames(s.fault_word) + ") flange_mm=" + flangeText(f, ",") +
-         " joints_deg=" + jointText(f, ",");
+         " joints_deg=" + jointText(f, ",") + " server=" + serverText(s) + eventFields(f);
 }
 
 }  // namespace hil::client

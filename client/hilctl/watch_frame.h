@@ -1,9 +1,11 @@
 #pragma once
 // What `hilctl watch` shows of a running daemon, one frame per poll: its status and,
-// when the daemon has one, the latest ground-truth sample. Plain text, as a block for a
-// terminal or as one line for a pipe.
+// when the daemon has one, the latest ground-truth sample (hil-bridge has none), and the
+// events its log posted since the last frame. Plain text, as a block for a terminal or as
+// one line for a pipe.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hil/session/session_types.h"
 
@@ -11,7 +13,9 @@ namespace hil::client {
 
 struct WatchFrame {
   DaemonStatus status;
-  std::optional<TruthState> truth;  // none before the first period
+  std::optional<TruthState> truth;        // none before the first period, none from a bridge
+  std::vector<ServerEvent> new_events;    // posted since the last frame, oldest first
+  std::optional<ServerEvent> last_event;  // the newest one seen so far
 };
 
 // The fault word's latched bits by name ("watchdog|drive fault"), "none" when clear.

@@ -1,10 +1,12 @@
-// hilctl watch: the daemon's status, the flange and the fault word, redrawn a few times a
-// second until Ctrl-C (or --count frames).
+// hilctl watch: the daemon's status, the flange, the fault word and the event log,
+// redrawn a few times a second until Ctrl-C (or --count frames). Against hil-bridge too:
+// it has no ground truth, so none is asked for.
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <thread>
 
 #include "hil/util/child_process.h"
@@ -16,11 +18,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-WatchFrame poll(net::SessionClient& session) {
+// One frame; `last_event` carries the newest event seen from frame to frame.
+WatchFrame poll(net::SessionClient& session, std::optional<ServerEvent>& last_event) {
   WatchFrame f;
   f.status = session.status();
-  TruthPage page = session.groundTruth(false, 0, 1);
-  if (!page.samples.empty()) f.truth = std::move(page.samples.back());
+  if (f.status.server_kind != ServerKind::kBridge) {
+    TruthPage page = session.groundTruth(false, 0, 1);
+    if (!page.samples.empty()) f.truth = std::move(page.samples.back());
+  }
+  EventPage events = session.events(last_event ? last_event->sequence : 0);
+  f.new_events = std::move(events.events);
+  if (!f.new_events.empty()) last_event = f.new_events.back();
+  f.last_event = last_event;
   return f;
 }
 
@@ -38,7 +47,8 @@ class WatchVerb : public Verb {
  public:
   const char* name() const override { return "watch"; }
   const char* help() const override {
-    return "show the daemon's lease, clock, watchdog, fault word and flange live (until Ctrl-C)";
+    return "show a daemon's (hil-emulator, hil-bridge) lease, clock, watchdog, fault word, flange "
+           "and events live (until Ctrl-C)";
   }
   void options(CLI::App& s) override {
     s.add_option("--rate", rate_hz_, "frames per second")
@@ -62,7 +72,7 @@ class WatchVerb : public Verb {
       next += period;
       WatchFrame f;
       try {
-        f = poll(*d);
+        f = poll(*d, last_event_);
       } catch (const std::exception& e) {
         if (stopSignal() != 0) return 0;  // Ctrl-C within a request
         if (dynamic_cast<const net::SessionTimeout*>(&e) == nullptr) throw;
@@ -90,6 +100,7 @@ class WatchVerb : public Verb {
   double rate_hz_ = 4.0;
   int count_ = 0;
   int shown_lines_ = 0;
+  std::optional<ServerEvent> last_event_;
 };
 
 }  // namespace

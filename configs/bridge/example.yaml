@@ -25,7 +25,11 @@ estop: {subdevice: 2, channel: 15, active: low}
 # the board range to select, at least voltage_limit_v). encoder: the counter on the
 # amplifier's A/B pulse output (counts_per_rev after X4 decoding of its pulse output,
 # direction -1 if the count runs against the joint's positive sense, index: reload on
-# the Z pulse). enable: the servo-on input; brake_release: the relay that releases the
+# the Z pulse, zero_counts: what the counter reads with the joint at its zero pose; the
+# counters count from wherever the arm was at power-up, so put the arm at its zero pose,
+# run `hil-bridge YOURS.yaml --check` and copy each joint's "counter reads N" here. Without
+# zero_counts, as below until you have measured them, the pose the bridge starts in is the
+# zero). enable: the servo-on input; brake_release: the relay that releases the
 # holding brake when active (the brake holds when the line is off).
 joints:
   - name: joint1
@@ -34,6 +38,7 @@ joints:
     voltage_limit_v: 10.0
     analog_out: {subdevice: 1, channel: 0, range_v: 10.0}
     encoder: {subdevice: 11, channel: 0, counts_per_rev: 1048576, direction: 1, index: false}
+    # encoder: {..., zero_counts: 1234567}   # after --check at the zero pose (README)
     enable: {subdevice: 2, channel: 0, active: high}
     brake_release: {subdevice: 2, channel: 8, active: high}
   - name: joint2

@@ -53,6 +53,20 @@ class BridgeConfigRefusal : public ::testing::Test {
   std::filesystem::path path_;
 };
 
+TEST_F(BridgeConfigRefusal, ZeroCountsAndTheSessionEndpointAreReadWhenGivenAndDefaultedWhenNot) {
+  EXPECT_EQ(refusal("counts_per_rev: 1048576, direction: 1, index: false}",
+                    "counts_per_rev: 1048576, direction: 1, index: false, zero_counts: -42}"),
+            "(accepted)");
+  const BridgeConfig c = loadBridgeConfig(path_.string());
+  EXPECT_EQ(c.joints[0].zero_counts, -42);
+  EXPECT_FALSE(c.joints[1].zero_counts.has_value()) << "without it the start pose is the zero";
+  EXPECT_EQ(refusal("watchdog_periods: 20 ",
+                    "session_endpoint: tcp://127.0.0.1:5599\nwatchdog_periods: 20 "),
+            "(accepted)");
+  EXPECT_EQ(loadBridgeConfig(path_.string()).session_endpoint, "tcp://127.0.0.1:5599");
+  EXPECT_EQ(fakeConfig("example.yaml").session_endpoint, "ipc:///tmp/hil-bridge-session");
+}
+
 TEST_F(BridgeConfigRefusal, EachMistakeNamesTheFileAndTheKey) {
   const std::string file = "hil-bridge-config-";
   const struct {
@@ -71,6 +85,14 @@ TEST_F(BridgeConfigRefusal, EachMistakeNamesTheFileAndTheKey) {
       {"rated_torque_nm: 2.39           # SGMAV-08A: 2.39 N m at +10 V", "rated_torque_nm: -1",
        "joints[0].rated_torque_nm"},
       {"robot_name: dobdpf_5dof", "robot_name: dobdpf_5dof\nsped: 3", "sped"},
+      {"counts_per_rev: 1048576, direction: 1, index: false}",
+       "counts_per_rev: 1048576, direction: 1, index: false, zero_counts: 1.5}",
+       "joints[0].encoder.zero_counts"},
+      {"counts_per_rev: 1048576, direction: 1, index: false}",
+       "counts_per_rev: 1048576, direction: 1, index: false, zero_counts: 999999999999999}",
+       "joints[0].encoder.zero_counts"},
+      {"watchdog_periods: 20 ", "session_endpoint: /tmp/s\nwatchdog_periods: 20 ",
+       "session_endpoint"},
   };
   for (const auto& c : cases) {
     const std::string why = refusal(c.from, c.to);

@@ -4,6 +4,7 @@
 #include <comedilib.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -109,6 +110,47 @@ TEST_F(ComediBackendTest,
   EXPECT_EQ(in.counts[0], 0x20) << "across the 32-bit wrap";
   EXPECT_EQ(in.counts[2], 60) << "counting down is the joint's positive sense";
   EXPECT_TRUE(in.estop_pressed);
+}
+
+// The joint angle the controller computes from the counts (hil-controller's
+// jointAngles: q = counts / CPR * 2 pi / N), for the paper checks below.
+double jointAngle(const BridgeJoint& j, int64_t counts) {
+  return static_cast<double>(counts) / static_cast<double>(j.counts_per_rev) * 2.0 * M_PI /
+         j.gear_ratio;
+}
+
+TEST_F(ComediBackendTest, ZeroCountsMakeTheCounterReadingAtTheZeroPoseTheJointsZeroInItsSense) {
+  // example.yaml: 1048576 counts per motor revolution, gear ratio 100, so a quarter of a
+  // joint revolution is 26214400 counts.
+  const int64_t quarter = 1048576LL * 100 / 4;
+  config_.joints[0].zero_counts = 5000;
+  config_.joints[1].zero_counts = -7000;  // the zero pose lies below the power-up pose
+  config_.joints[1].direction = -1;
+  config_.joints[3].zero_counts = 0;
+  // At the bridge's start the counters read: joint 1 at its zero, joint 2 a quarter turn
+  // in its positive sense (the counter counts down: 2^32 - k reads as -k), joint 4 where
+  // it powered up; joint 3 has no zero_counts: its start pose is the zero.
+  fakeComedi().counter_value = {
+      {0, 5000u}, {1, static_cast<uint32_t>(-7000 - quarter)}, {2, 123456u}, {3, 0u}};
+  ComediBackend io(config_);
+  IoInputs in;
+  ASSERT_TRUE(io.readInputs(in));
+  EXPECT_EQ(in.counts[0], 0);
+  EXPECT_DOUBLE_EQ(jointAngle(config_.joints[1], in.counts[1]), M_PI / 2);
+  EXPECT_EQ(in.counter[1], -7000 - quarter) << "read as signed";
+  EXPECT_EQ(in.counts[2], 0) << "without zero_counts the start pose is the zero";
+  EXPECT_EQ(in.counter[2], 123456) << "what --check tells the operator to put in zero_counts";
+  // Joint 1 turns back a quarter (across the counter's wrap below 0); joint 4 a quarter
+  // the negative way from its zero, joint 3 moves 10 counts.
+  fakeComedi().counter_value = {{0, static_cast<uint32_t>(5000 - quarter)},
+                                {1, static_cast<uint32_t>(-7000)},
+                                {2, 123466u},
+                                {3, static_cast<uint32_t>(-quarter)}};
+  ASSERT_TRUE(io.readInputs(in));
+  EXPECT_DOUBLE_EQ(jointAngle(config_.joints[0], in.counts[0]), -M_PI / 2);
+  EXPECT_EQ(in.counts[1], 0);
+  EXPECT_EQ(in.counts[2], 10);
+  EXPECT_DOUBLE_EQ(jointAngle(config_.joints[3], in.counts[3]), -M_PI / 2);
 }
 
 TEST_F(ComediBackendTest, AFailedWriteLatchesADriveFaultAndGoesToTheSafeStateInThatPeriod) {

@@ -1,6 +1,8 @@
 // The same hil-controller binary against hil-bridge on the fake back end and against
 // hil-emulator, as processes over real sockets: a dwell and a circle program, what the
-// Hello says each time, a law that needs a sensor the bridge does not have, --check.
+// Hello says each time, a law that needs a sensor the bridge does not have, --check;
+// hilctl status and watch against the bridge's session channel, and a request only an
+// emulator serves refused with a typed error while the bridge goes on serving.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -25,9 +27,11 @@ class BridgeRun : public ::testing::Test {
     dir_ = "/tmp/hil-test-bridge-" + std::to_string(getpid());
     std::filesystem::create_directories(dir_);
     drive_ = uniqueEndpoint("bridge-drive");
-    bridge_ = ChildProcess::start(
-        {kBin + "/hil-bridge", kSrc + "/configs/bridge/fake_lockstep.yaml", "--drive", drive_},
-        dir_ + "/bridge.log");
+    session_ = uniqueEndpoint("bridge-session");
+    bridge_ =
+        ChildProcess::start({kBin + "/hil-bridge", kSrc + "/configs/bridge/fake_lockstep.yaml",
+                             "--drive", drive_, "--session", session_},
+                            dir_ + "/bridge.log");
   }
   void TearDown() override {
     if (bridge_.pid() > 0) {
@@ -46,9 +50,50 @@ class BridgeRun : public ::testing::Test {
         .wait(std::chrono::minutes(3))
         .value_or(-1);
   }
-  std::string dir_, drive_;
+  // hilctl against the bridge's session endpoint: its exit code, its output in `out`.
+  int hilctl(const std::vector<std::string>& args, std::string& out) {
+    std::vector<std::string> argv = {kBin + "/hilctl", "--emulator", session_};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const std::string log = dir_ + "/hilctl-" + std::to_string(++hilctl_runs_) + ".log";
+    const int code = ChildProcess::start(argv, log).wait(std::chrono::minutes(1)).value_or(-1);
+    out = slurp(log);
+    return code;
+  }
+  std::string dir_, drive_, session_;
   ChildProcess bridge_;
+  int hilctl_runs_ = 0;
 };
+
+TEST_F(BridgeRun, HilctlStatusAndWatchWorkAgainstTheBridgeAndEmulatorOnlyRequestsAreRefused) {
+  std::string out;
+  ASSERT_EQ(hilctl({"status", "--json"}, out), 0) << out << slurp(dir_ + "/bridge.log");
+  EXPECT_NE(out.find("\"server_kind\":\"SERVER_KIND_BRIDGE\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"robot_name\":\"dobdpf_5dof\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"joint_count\":5"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"drive_interface\":\"fake plant\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"controller_connected\":false"), std::string::npos) << out;
+  // A dwell leaves its lease events in the bridge's log, and its periods in the status.
+  ASSERT_EQ(controller(drive_, "dobdpf_bridge_fake.yaml", kSrc + "/tests/data/bridge_dwell.yaml",
+                       "dwell"),
+            0)
+      << slurp(dir_ + "/dwell.log");
+  ASSERT_EQ(hilctl({"status", "--json"}, out), 0) << out;
+  EXPECT_EQ(out.find("\"step\":0,"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"watchdog_periods\":20"), std::string::npos) << out;
+  for (const std::string verb : {"reset", "truth"}) {
+    ASSERT_EQ(hilctl({verb}, out), 1) << out;
+    EXPECT_NE(out.find("refused (unimplemented)"), std::string::npos) << out;
+    EXPECT_NE(out.find("is not served by a bridge"), std::string::npos) << out;
+  }
+  // Still serving; a watch into a pipe: one line per frame, the lease events of the dwell.
+  ASSERT_EQ(hilctl({"watch", "--count", "2", "--rate", "20"}, out), 0) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 2) << out;
+  EXPECT_NE(out.find("server=hil-bridge"), std::string::npos) << out;
+  EXPECT_NE(out.find("lease=free"), std::string::npos) << out;
+  EXPECT_NE(out.find("flange_mm=-"), std::string::npos) << out;
+  EXPECT_NE(out.find("event=\"lease granted: controller '"), std::string::npos) << out;
+  EXPECT_NE(out.find("event=\"lease released: controller '"), std::string::npos) << out;
+}
 
 TEST_F(BridgeRun, TheControllerRunsADwellAndACircleOnTheFakeBackEndAndSaysItTalksToTheBridge) {
   for (const std::string program : {"bridge_dwell", "bridge_circle"}) {
@@ -126,6 +171,49 @@ TEST(BridgeCommandLine, CheckReportsEveryJointAtZeroVoltsAndHelpListsTheExitCode
                 .wait(std::chrono::seconds(30)),
             2);
   EXPECT_NE(slurp(out).find("bridge_dwell.yaml: program"), std::string::npos) << slurp(out);
+}
+
+// SCHED_FIFO and mlockall really refused: as root without CAP_SYS_NICE and CAP_IPC_LOCK
+// (setpriv), and for anyone with RLIMIT_RTPRIO and RLIMIT_MEMLOCK at 0 (prlimit). The
+// bridge warns once each, in one line that says what it costs, and serves on.
+TEST(BridgeRealtimePriority, RefusedPriorityAndLockingAreOneWarningEachAndTheBridgeServesOn) {
+  const std::string dir = "/tmp/hil-test-bridge-nort-" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  const std::string session = uniqueEndpoint("bridge-nort-session");
+  std::vector<std::string> argv;
+  if (geteuid() == 0) argv = {"/usr/bin/setpriv", "--bounding-set", "-sys_nice,-ipc_lock", "--"};
+  const std::vector<std::string> bridge = {"/usr/bin/prlimit",
+                                           "--rtprio=0",
+                                           "--memlock=0",
+                                           kBin + "/hil-bridge",
+                                           kSrc + "/configs/bridge/fake.yaml",
+                                           "--drive",
+                                           uniqueEndpoint("bridge-nort-drive"),
+                                           "--session",
+                                           session};
+  argv.insert(argv.end(), bridge.begin(), bridge.end());
+  ChildProcess process = ChildProcess::start(argv, dir + "/bridge.log");
+  // Serving: status answers (the realtime loop runs its periods) until SIGTERM.
+  const std::string status = dir + "/status.log";
+  int code = -1;
+  for (int attempt = 0; attempt < 50 && code != 0; ++attempt) {
+    code = ChildProcess::start({kBin + "/hilctl", "--emulator", session, "--timeout-ms", "2000",
+                                "--json", "status"},
+                               status)
+               .wait(std::chrono::seconds(30))
+               .value_or(-1);
+  }
+  EXPECT_EQ(code, 0) << slurp(status) << slurp(dir + "/bridge.log");
+  EXPECT_NE(slurp(status).find("\"timing_mode\":\"TIMING_MODE_REALTIME\""), std::string::npos)
+      << slurp(status);
+  EXPECT_EQ(process.stop(), 0) << slurp(dir + "/bridge.log");
+  const std::string log = slurp(dir + "/bridge.log");
+  EXPECT_NE(log.find("hil-bridge: SCHED_FIFO not available (Operation not permitted), running "
+                     "at normal priority"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("hil-bridge: mlockall failed"), std::string::npos) << log;
+  EXPECT_NE(log.find("outputs safe"), std::string::npos) << log;
 }
 
 }  // namespace

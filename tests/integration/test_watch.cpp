@@ -57,7 +57,7 @@ TEST_F(Watch, OnATerminalTheBlockIsRedrawnInPlace) {
        at = text.find("fault word  0x00000000 (none)", at + 1))
     ++blocks;
   EXPECT_EQ(blocks, 3u) << text;
-  EXPECT_NE(text.find("\x1b[8F\x1b[J"), std::string::npos) << "no redraw in place: " << text;
+  EXPECT_NE(text.find("\x1b[9F\x1b[J"), std::string::npos) << "no redraw in place: " << text;
   EXPECT_NE(text.find("lease       free"), std::string::npos) << text;
 }
 

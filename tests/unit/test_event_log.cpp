@@ -2,6 +2,7 @@
 // and second, the rest counted in one "(k more suppressed)" line after the second.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <string>
 
@@ -63,6 +64,40 @@ TEST(EventLog, ALongSubjectIsCutNotOverrun) {
   const std::string text = flushed(log, kSecondNs);
   EXPECT_EQ(lines(text), 1u);
   EXPECT_NE(text.find(std::string(95, 'x') + "'"), std::string::npos) << text;
+}
+
+TEST(EventLog, TheLastEventsStayNumberedForTheSessionChannelEvenWhenTheirLinesWereSuppressed) {
+  EventLog log(1);
+  std::array<NumberedEvent, EventLog::kHistory> out;
+  EXPECT_EQ(log.since(0, out), 0u);
+  EXPECT_EQ(log.lastSequence(), 0u);
+  for (uint64_t i = 0; i < 3; ++i) log.post(EventKind::kWatchdog, 10 + i, "ctl-a");
+  (void)flushed(log, kSecondNs);  // one line printed, two suppressed: all three are held
+  ASSERT_EQ(log.since(0, out), 3u);
+  EXPECT_EQ(out[0].sequence, 1u);
+  EXPECT_EQ(out[2].sequence, 3u);
+  EXPECT_EQ(out[2].record.step, 12u);
+  ASSERT_EQ(log.since(2, out), 1u);
+  EXPECT_EQ(out[0].sequence, 3u);
+  EXPECT_EQ(log.since(3, out), 0u);
+  std::array<char, 96> text{};
+  formatEvent(out[0].record, text);
+  EXPECT_STREQ(text.data(), "watchdog tripped: controller 'ctl-a' (step 12)");
+}
+
+TEST(EventLog, OnlyTheLastSixtyFourAreHeldAndANarrowBufferTakesTheOldestFirst) {
+  EventLog log;
+  for (uint64_t i = 1; i <= 100; ++i) log.post(EventKind::kScenario, i, "reset");
+  std::array<NumberedEvent, EventLog::kHistory> out;
+  ASSERT_EQ(log.since(0, out), EventLog::kHistory);
+  EXPECT_EQ(out.front().sequence, 100 - EventLog::kHistory + 1);  // 37: the oldest held
+  EXPECT_EQ(out.back().sequence, 100u);
+  EXPECT_EQ(out.back().record.step, 100u);
+  std::array<NumberedEvent, 2> two;
+  ASSERT_EQ(log.since(90, two), 2u);
+  EXPECT_EQ(two[0].sequence, 91u);
+  EXPECT_EQ(two[1].sequence, 92u);
+  EXPECT_EQ(log.lastSequence(), 100u);
 }
 
 }  // namespace

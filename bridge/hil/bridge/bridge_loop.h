@@ -1,10 +1,11 @@
 #pragma once
 // hil-bridge's loop: the shared drive server (hil/drive) on its drive endpoint over a
-// HardwareDrive on an IoBackend. Realtime: one period every control period on the
-// monotonic clock (SCHED_FIFO and mlockall when permitted): messages in, one period of
-// the drives, feedback out. Lockstep (the fake back end only): a valid command runs a
-// period. When `stop` is set (SIGTERM, SIGINT) the outputs go to the safe state before
-// anything else, within the period the loop is in.
+// HardwareDrive on an IoBackend, and the shared session channel (hil/session) on its
+// session endpoint for status and the event log (BridgeSession), served between periods. Realtime:
+// one period every control period on the monotonic clock (SCHED_FIFO and mlockall when permitted):
+// messages in, one period of the drives, feedback out. Lockstep (the fake back end only): a valid
+// command runs a period. When `stop` is set (SIGTERM, SIGINT) the outputs go to the safe state
+// before anything else, within the period the loop is in.
 #include <atomic>
 #include <string>
 
@@ -16,6 +17,7 @@ namespace hil::bridge {
 
 struct BridgeOptions {
   std::string drive_endpoint = "ipc:///tmp/hil-bridge-drive";
+  std::string session_endpoint;     //!< empty: the config's session_endpoint
   net::ServerAccessOptions access;  //!< CURVE: required when the endpoint is off loopback
   bool realtime_priority = true;    //!< ask for SCHED_FIFO and mlockall (warns when refused)
 };

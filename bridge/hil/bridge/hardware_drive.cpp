@@ -54,7 +54,7 @@ void HardwareDrive::latch(const DriveCommandFrame& c) {
 void HardwareDrive::countRejected() {
   ++counters_.commands_rejected;
   if (config_.timing_mode != TimingMode::kLockstep) return;
-  watchdog_.missed(enabled_, feedback_.emulator_time_ns, command_, latch_);
+  missPeriod();
   if (latch_.watchdog() && outputs_live_) {
     enabled_ = false;
     safeState();  // no period will pass until the next command: off now
@@ -64,6 +64,7 @@ void HardwareDrive::countRejected() {
 void HardwareDrive::beginSession() {
   last_sequence_ = 0;
   watchdog_.restart();  // latched faults stay
+  success_.clear();
   command_ = DriveCommandFrame{};
   fresh_ = false;
   enabled_ = false;
@@ -96,6 +97,7 @@ const DriveFeedbackFrame& HardwareDrive::advance() {
 // The watchdog sees the period; a fault reset clears what no longer has a cause (an
 // I/O error that the last read no longer had, a released e-stop).
 void HardwareDrive::takeCommand(bool estop_pressed) {
+  success_.push(fresh_);
   if (fresh_) {
     watchdog_.fresh();
     ++counters_.commands_applied;
@@ -106,10 +108,17 @@ void HardwareDrive::takeCommand(bool estop_pressed) {
       latch_.reset(still, estop_pressed);
     }
   } else {
-    watchdog_.missed(enabled_, feedback_.emulator_time_ns, command_, latch_);
+    missPeriod();
   }
   fresh_ = false;
   enabled_ = command_.enable && latch_.word() == 0;
+}
+
+void HardwareDrive::missPeriod() {
+  ++counters_.missed_periods;
+  const bool tripped = latch_.watchdog();
+  watchdog_.missed(enabled_, feedback_.emulator_time_ns, command_, latch_);
+  if (!tripped && latch_.watchdog()) ++counters_.watchdog_trips;
 }
 
 void HardwareDrive::writeOutputs() {

@@ -15,6 +15,7 @@
 #include "hil/drive/drive_backend.h"
 #include "hil/drive/drive_watchdog.h"
 #include "hil/drive/fault_latch.h"
+#include "hil/drive/success_window.h"
 
 namespace hil::bridge {
 
@@ -24,6 +25,8 @@ struct HardwareCounters {
   uint64_t commands_rejected = 0;
   uint64_t io_errors = 0;
   uint64_t safe_state_writes = 0;  //!< periods in which the safe state was written
+  uint64_t missed_periods = 0;     //!< periods without a valid command (what the watchdog counts)
+  uint64_t watchdog_trips = 0;
 };
 
 class HardwareDrive : public drive::DriveBackend {
@@ -51,9 +54,12 @@ class HardwareDrive : public drive::DriveBackend {
   bool enabled() const { return enabled_; }
   uint32_t faultWord() const { return latch_.word(); }
   const HardwareCounters& counters() const { return counters_; }
+  //! Periods with a fresh command, of the last 100 (while a controller holds the lease).
+  double commandSuccessRate() const { return success_.rate(); }
 
  private:
   void takeCommand(bool estop_pressed);
+  void missPeriod();
   void writeOutputs();
   void measure(const IoInputs& in);
 
@@ -71,6 +77,7 @@ class HardwareDrive : public drive::DriveBackend {
   IoInputs inputs_;
   DriveFeedbackFrame feedback_;
   HardwareCounters counters_;
+  drive::SuccessWindow success_;
 };
 
 }  // namespace hil::bridge

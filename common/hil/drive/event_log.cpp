@@ -36,36 +36,54 @@ const char* eventName(EventKind kind) {
 }
 
 void EventLog::post(EventKind kind, uint64_t step, std::string_view text, uint32_t word) {
+  EventRecord& h = history_[posted_ % kHistory];
+  h.kind = kind;
+  h.step = step;
+  h.word = word;
+  const size_t n = std::min(text.size(), h.text.size() - 1);
+  if (n > 0) std::memcpy(h.text.data(), text.data(), n);  // an empty view may hold no pointer
+  h.text[n] = '\0';
+  ++posted_;
   if (count_ == kCapacity) {
     ++suppressed_[kindIndex(kind)];
     return;
   }
-  EventRecord& r = ring_[(head_ + count_) % kCapacity];
-  r.kind = kind;
-  r.step = step;
-  r.word = word;
-  const size_t n = std::min(text.size(), r.text.size() - 1);
-  if (n > 0) std::memcpy(r.text.data(), text.data(), n);  // an empty view may hold no pointer
-  r.text[n] = '\0';
+  ring_[(head_ + count_) % kCapacity] = h;
   ++count_;
 }
 
-void EventLog::print(std::FILE* out, const EventRecord& r) {
+size_t EventLog::since(uint64_t after_sequence, std::span<NumberedEvent> out) const {
+  const uint64_t oldest = posted_ > kHistory ? posted_ - kHistory + 1 : 1;
+  size_t written = 0;
+  for (uint64_t n = std::max(after_sequence + 1, oldest); n <= posted_ && written < out.size();
+       ++n) {
+    out[written++] = {n, history_[(n - 1) % kHistory]};
+  }
+  return written;
+}
+
+void formatEvent(const EventRecord& r, std::span<char> out) {
   const auto steps = static_cast<unsigned long long>(r.step);
   switch (r.kind) {
     case EventKind::kFaultLatched:
     case EventKind::kFaultReset:
-      std::fprintf(out, "%s: %s: fault word 0x%08x (step %llu)\n", program_, eventName(r.kind),
-                   r.word, steps);
+      std::snprintf(out.data(), out.size(), "%s: fault word 0x%08x (step %llu)", eventName(r.kind),
+                    r.word, steps);
       return;
     case EventKind::kScenario:
-      std::fprintf(out, "%s: scenario %s (step %llu)\n", program_, r.text.data(), steps);
+      std::snprintf(out.data(), out.size(), "scenario %s (step %llu)", r.text.data(), steps);
       return;
     default:
-      std::fprintf(out, "%s: %s: controller '%s' (step %llu)\n", program_, eventName(r.kind),
-                   r.text.data(), steps);
+      std::snprintf(out.data(), out.size(), "%s: controller '%s' (step %llu)", eventName(r.kind),
+                    r.text.data(), steps);
       return;
   }
+}
+
+void EventLog::print(std::FILE* out, const EventRecord& r) {
+  std::array<char, 192> line{};
+  formatEvent(r, line);
+  std::fprintf(out, "%s: %s\n", program_, line.data());
 }
 
 // At the end of a window, one line per kind that lost lines in it.

@@ -19,10 +19,10 @@ void SessionClient::connect() {
 }
 
 std::string SessionClient::timeoutText() {
-  std::string text = "no reply from the emulator at " + endpoint_ + " within " +
+  std::string text = "no reply from the server at " + endpoint_ + " within " +
                      std::to_string(timeout_.count()) + " ms";
   if (const std::string why = handshake_.explain(); !why.empty()) return text + ": " + why;
-  return text + " (is hil-emulator running" +
+  return text + " (is hil-emulator or hil-bridge running" +
          (isLoopback(endpoint_) && !security_.client ? std::string("?)")
                                                      : ", and does it allow your CURVE key?)");
 }
@@ -49,7 +49,7 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
     if (!socket_.recv(msg, zmq::recv_flags::dontwait)) continue;
     v1::SessionReply reply;
     if (!reply.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) {
-      throw SessionRefused(ErrorCode::kMalformed, "the emulator's reply did not parse");
+      throw SessionRefused(ErrorCode::kMalformed, "the server's reply did not parse");
     }
     if (reply.request_id() != id) continue;  // a late reply to an earlier, timed-out request
     if (reply.has_error()) {
@@ -106,6 +106,12 @@ TruthPage SessionClient::groundTruth(bool history, uint64_t from_step, uint32_t 
   g->set_from_step(from_step);
   g->set_max_samples(max_samples);
   return fromProto(call(r).ground_truth());
+}
+
+EventPage SessionClient::events(uint64_t after_sequence) {
+  v1::SessionRequest r;
+  r.mutable_events()->set_after_sequence(after_sequence);
+  return fromProto(call(r).events());
 }
 
 }  // namespace hil::net

@@ -54,6 +54,8 @@ class SessionClient {
   // The emulator time the force starts at.
   int64_t setWrench(const v1::WrenchProfile& profile);
   TruthPage groundTruth(bool history, uint64_t from_step, uint32_t max_samples);
+  // The server's event log after `after_sequence` (the last 64 events it holds).
+  EventPage events(uint64_t after_sequence);
 
   const std::string& endpoint() const { return endpoint_; }
 

@@ -7,6 +7,18 @@ v1::TimingMode toWire(TimingMode m) {
   return m == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME : v1::TIMING_MODE_LOCKSTEP;
 }
 
+v1::ServerKind toWire(ServerKind k) {
+  return k == ServerKind::kBridge     ? v1::SERVER_KIND_BRIDGE
+         : k == ServerKind::kEmulator ? v1::SERVER_KIND_EMULATOR
+                                      : v1::SERVER_KIND_UNSPECIFIED;
+}
+
+ServerKind fromWire(v1::ServerKind k) {
+  return k == v1::SERVER_KIND_BRIDGE     ? ServerKind::kBridge
+         : k == v1::SERVER_KIND_EMULATOR ? ServerKind::kEmulator
+                                         : ServerKind::kUnspecified;
+}
+
 }  // namespace
 
 void toProto(const DaemonStatus& s, v1::StatusReply* o) {
@@ -47,6 +59,10 @@ void toProto(const DaemonStatus& s, v1::StatusReply* o) {
   }
   o->set_auth_refused(s.auth_refused);
   o->set_session_replies_dropped(s.session_replies_dropped);
+  o->set_server_kind(toWire(s.server_kind));
+  o->set_drive_interface(s.drive_interface);
+  o->set_watchdog_periods(s.watchdog_periods);
+  o->set_io_errors(s.io_errors);
 }
 
 DaemonStatus fromProto(const v1::StatusReply& o) {
@@ -87,6 +103,10 @@ DaemonStatus fromProto(const v1::StatusReply& o) {
   }
   s.auth_refused = o.auth_refused();
   s.session_replies_dropped = o.session_replies_dropped();
+  s.server_kind = fromWire(o.server_kind());
+  s.drive_interface = o.drive_interface();
+  s.watchdog_periods = o.watchdog_periods();
+  s.io_errors = o.io_errors();
   return s;
 }
 
@@ -111,6 +131,14 @@ TruthPage fromProto(const v1::GroundTruthReply& g) {
 
 RecordingState fromProto(const v1::RecordingReply& r) {
   return {r.recording(), r.path(), r.entries(), r.bytes()};
+}
+
+EventPage fromProto(const v1::EventsReply& e) {
+  EventPage p;
+  p.last_sequence = e.last_sequence();
+  p.events.reserve(static_cast<size_t>(e.events_size()));
+  for (const auto& x : e.events()) p.events.push_back({x.sequence(), x.step(), x.text()});
+  return p;
 }
 
 }  // namespace hil

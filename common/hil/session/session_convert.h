@@ -9,5 +9,6 @@ void toProto(const DaemonStatus& s, v1::StatusReply* out);
 DaemonStatus fromProto(const v1::StatusReply& s);
 TruthPage fromProto(const v1::GroundTruthReply& g);
 RecordingState fromProto(const v1::RecordingReply& r);
+EventPage fromProto(const v1::EventsReply& e);
 
 }  // namespace hil

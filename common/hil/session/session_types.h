@@ -41,9 +41,25 @@ struct DaemonStatus {
   uint32_t fault_word = 0;  // fault_bit, latched until a fault reset
   uint32_t faults_scheduled = 0;
   uint64_t restarts = 0;
-  std::array<uint64_t, kErrorCodeCount> errors{};  // every typed error sent, by code
-  uint64_t auth_refused = 0;                       // connections refused by the CURVE allow-list
-  uint64_t session_replies_dropped = 0;            // requests of clients that did not read
+  std::array<uint64_t, kErrorCodeCount> errors{};     // every typed error sent, by code
+  uint64_t auth_refused = 0;                          // connections refused by the CURVE allow-list
+  uint64_t session_replies_dropped = 0;               // requests of clients that did not read
+  ServerKind server_kind = ServerKind::kUnspecified;  // hil-emulator or hil-bridge
+  std::string drive_interface;                        // what the drives are (the Hello's)
+  uint32_t watchdog_periods = 0;
+  uint64_t io_errors = 0;  // hil-bridge: failed board reads and writes
+};
+
+// One line of a server's event log (lease, watchdog, fault, scenario).
+struct ServerEvent {
+  uint64_t sequence = 0;  // from 1, in the order posted
+  uint64_t step = 0;
+  std::string text;
+};
+
+struct EventPage {
+  std::vector<ServerEvent> events;
+  uint64_t last_sequence = 0;  // ask after it next time
 };
 
 // One period of ground truth (for evaluation only).

@@ -26,13 +26,16 @@ DigitalLine readLine(const YamlReader& parent, const std::string& key) {
 }
 
 void readEncoder(const YamlReader& r, BridgeJoint& j) {
-  r.onlyKeys({"subdevice", "channel", "counts_per_rev", "direction", "index"});
+  r.onlyKeys({"subdevice", "channel", "counts_per_rev", "direction", "index", "zero_counts"});
   j.encoder = {static_cast<int>(r.integer("subdevice", 0, 255)),
                static_cast<int>(r.integer("channel", 0, 1023))};
   j.counts_per_rev = static_cast<uint64_t>(r.integer("counts_per_rev", 4, int64_t{1} << 40));
   j.direction = static_cast<int>(r.integer("direction", -1, 1, 1));
   if (j.direction == 0) r.fail("direction", "must be 1 or -1");
   j.index = r.boolean("index", false);
+  // A counter of up to 48 bits, read as signed: its reading anywhere in the joint's range.
+  constexpr int64_t kCounterRange = int64_t{1} << 47;
+  if (r.has("zero_counts")) j.zero_counts = r.integer("zero_counts", -kCounterRange, kCounterRange);
 }
 
 BridgeJoint readJoint(const YamlReader& r) {
@@ -79,6 +82,15 @@ void readBackend(const YamlReader& root, BridgeConfig& c) {
   }
 }
 
+std::string readEndpoint(const YamlReader& root, const std::string& key,
+                         const std::string& fallback) {
+  const std::string e = root.text(key, fallback);
+  for (const char* scheme : {"ipc://", "tcp://", "ws://", "inproc://"}) {
+    if (e.rfind(scheme, 0) == 0 && e.size() > std::string(scheme).size()) return e;
+  }
+  root.fail(key, "must be a ZeroMQ endpoint (ipc://PATH, tcp://ADDRESS:PORT), not '" + e + "'");
+}
+
 // One list per quantity, a value per joint; without the block 1 kg m^2, 1 N m s/rad, 0 rad.
 FakePlant readFake(const YamlReader& root, size_t n) {
   FakePlant f{std::vector<double>(n, 1.0), std::vector<double>(n, 1.0),
@@ -97,13 +109,14 @@ FakePlant readFake(const YamlReader& root, size_t n) {
 BridgeConfig loadBridgeConfig(const std::string& path) {
   const YamlReader root = YamlReader::load(path);
   root.onlyKeys({"robot_name", "backend", "comedi", "timing", "control_period_ms",
-                 "watchdog_periods", "estop", "joints", "fake"});
+                 "watchdog_periods", "session_endpoint", "estop", "joints", "fake"});
   BridgeConfig c;
   c.file = path;
   c.robot_name = root.text("robot_name");
   readBackend(root, c);
   c.control_period_ns = std::llround(root.number("control_period_ms", 0.1, 100.0, 1.0) * 1e6);
   c.watchdog_periods = static_cast<uint32_t>(root.integer("watchdog_periods", 1, 10000, 20));
+  c.session_endpoint = readEndpoint(root, "session_endpoint", c.session_endpoint);
   c.estop = readLine(root, "estop");
   for (const YamlReader& j : root.list("joints")) c.joints.push_back(readJoint(j));
   if (c.joints.empty() || c.joints.size() > static_cast<size_t>(kMaxJoints)) {

@@ -3,6 +3,8 @@
 // and watchdog, and per joint the drive's figures and the board's channels. Read
 // strictly: an unknown key, a missing one or a value out of range is a ConfigError that
 // names the file and the key.
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,9 +34,12 @@ struct BridgeJoint {
   ComediChannel encoder;          //!< a counter subdevice's channel
   uint64_t counts_per_rev = 0;    //!< at the motor shaft, after quadrature decoding
   int direction = 1;              //!< +1, or -1 when the counter counts against the joint
-  bool index = false;             //!< the counter resets on the encoder's index pulse
-  DigitalLine enable;             //!< the amplifier's enable input
-  DigitalLine brake_release;      //!< the line that releases the holding brake when active
+  //! What the counter reads at the joint's zero pose (`hil-bridge --check` shows the
+  //! reading); none: the pose the bridge starts in is the zero. Comedi back end only.
+  std::optional<int64_t> zero_counts;
+  bool index = false;         //!< the counter resets on the encoder's index pulse
+  DigitalLine enable;         //!< the amplifier's enable input
+  DigitalLine brake_release;  //!< the line that releases the holding brake when active
 };
 
 //! The fake back end's plant, per joint, link side.
@@ -55,6 +60,8 @@ struct BridgeConfig {
   TimingMode timing_mode = TimingMode::kRealtime;
   int64_t control_period_ns = 1'000'000;
   uint32_t watchdog_periods = 20;
+  //! Where `hilctl status` and `hilctl watch` reach the bridge (--session overrides it).
+  std::string session_endpoint = "ipc:///tmp/hil-bridge-session";
   DigitalLine estop;  //!< active = pressed (the chain open)
   std::vector<BridgeJoint> joints;
   FakePlant fake;  //!< sized to the joints (defaults when the file has no `fake`)

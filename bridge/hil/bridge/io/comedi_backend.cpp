@@ -109,6 +109,11 @@ void ComediBackend::setUpCounter(Joint& j) {
   if (comedi_data_read(device_, subd, chan, 0, AREF_GROUND, &j.last_raw) < 0) {
     setupFailed("cannot read the counter: " + comediError(), at);
   }
+  // Read as signed, so that a joint below its power-up pose reads negative, not 2^32 - k.
+  const uint64_t span = uint64_t{j.counter_mask} + 1;
+  j.counter = static_cast<int64_t>(j.last_raw);
+  if (j.counter >= static_cast<int64_t>(span / 2)) j.counter -= static_cast<int64_t>(span);
+  j.zero = j.config.zero_counts.value_or(j.counter);
 }
 
 void ComediBackend::setUpLine(const DigitalLine& line, bool output, const std::string& what) {
@@ -146,8 +151,9 @@ bool ComediBackend::readInputs(IoInputs& in) {
     auto step = static_cast<int64_t>((uint64_t{raw} - j.last_raw) & j.counter_mask);
     if (step >= static_cast<int64_t>(span / 2)) step -= static_cast<int64_t>(span);
     j.last_raw = raw;
-    j.count += step * j.config.direction;
-    in.counts[k] = j.count;
+    j.counter += step;
+    in.counter[k] = j.counter;
+    in.counts[k] = (j.counter - j.zero) * j.config.direction;
   }
   unsigned bit = 0;
   if (comedi_dio_read(device_, static_cast<unsigned>(estop_.at.subdevice),

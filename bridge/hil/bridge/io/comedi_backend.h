@@ -4,7 +4,8 @@
 // channel (the range that covers ±range_v, Comedi's software calibration when the board
 // has a calibration file, its hardware calibration otherwise), a counter channel in
 // quadrature X4 with hardware up/down counting (and index reset if asked), widened from
-// the counter's 32 bits to int64 across wraps; digital lines for enable and brake
+// the counter's 32 bits to int64 across wraps, counted from the joint's zero (zero_counts,
+// or the pose at start without it) in the joint's sense; digital lines for enable and brake
 // (configured as outputs) and the e-stop (an input), each with its active level.
 // Opening, configuring and the calibration lookup throw std::runtime_error naming the
 // device, subdevice and channel; the cyclic calls return a status.
@@ -43,7 +44,8 @@ class ComediBackend : public IoBackend {
     comedi_polynomial_t to_code{};  // volts to the DAC code, calibrated
     lsampl_t counter_mask = 0;      // the counter's width
     lsampl_t last_raw = 0;          // the counter's last value
-    int64_t count = 0;              // widened
+    int64_t counter = 0;            // widened from the first reading, read as signed
+    int64_t zero = 0;               // what `counter` reads at the joint's zero
   };
   void openDevice(const BridgeConfig& config);
   void setUpAnalogOut(Joint& j);

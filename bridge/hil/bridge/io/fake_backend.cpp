@@ -35,6 +35,7 @@ bool FakeBackend::readInputs(IoInputs& in) {
       j.phi += h * j.phid;
     }
     in.counts[k] = std::llround(j.phi * j.counts_per_rad);
+    in.counter[k] = in.counts[k];  // the plant's counters read the joint's counts
   }
   in.estop_pressed = estop_.load(std::memory_order_relaxed);
   period_.fetch_add(1, std::memory_order_relaxed);

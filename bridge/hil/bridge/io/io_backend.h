@@ -16,8 +16,11 @@ namespace hil::bridge {
 
 //! What one period reads.
 struct IoInputs {
-  std::array<int64_t, kMaxJoints> counts{};  //!< encoder counts at the motor, signed by direction
-  bool estop_pressed = false;                //!< the e-stop chain is open
+  std::array<int64_t, kMaxJoints> counts{};   //!< encoder counts at the motor from the joint's
+                                              //!< zero, signed by direction
+  std::array<int64_t, kMaxJoints> counter{};  //!< the counter as it reads (widened, signed),
+                                              //!< before the zero and the direction
+  bool estop_pressed = false;                 //!< the e-stop chain is open
 };
 
 class IoBackend {

@@ -8,18 +8,20 @@
 #include "hil/drive/zmq_drive_channel.h"
 #include "hil/emu/server/daemon_stats.h"
 #include "hil/emu/server/emulator_core.h"
-#include "hil/emu/server/session_channel.h"
+#include "hil/emu/server/session_service.h"
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/net/ipc_socket_files.h"
 #include "hil/net/server_access.h"
 #include "hil/net/socket_factory.h"
 #include "hil/net/zap_handler.h"
+#include "hil/session/session_channel.h"
 
 namespace hil::emu {
 namespace {
 
 using drive::monotonicNs;
 using drive::sleepUntil;
+using session::SessionChannel;
 
 void raisePriority() {
   (void)drive::raiseLoopPriority("hil-emulator");
@@ -110,7 +112,7 @@ class Daemon {
     service_->setScenarioLoader([this](const std::string& path) { loadScenario(path); });
     if (zap_) zap_->watch(session_->socket(), "session");
     watchScenario();
-    session_->start();  // after the monitors: the socket is the session thread's from here
+    session_->start(*service_);  // after the monitors: the socket is the session thread's from here
     std::fprintf(stderr, "hil-emulator: session %s\n", opt.session_endpoint.c_str());
   }
 
@@ -182,7 +184,7 @@ class Daemon {
       const size_t handled = waitLockstep(*scenario_.drive, *session_);
       // At most one session request between two periods: a client costs the controller
       // one request's share of the loop (a memcpy of a ground-truth page at most).
-      session_->serveWaiting(*service_);
+      session_->serveWaiting();
       // 10 ms without a command: hold nothing back.
       if (handled == 0 && !reloaded_) scenario_.telemetry->flush();
       logEvents();
@@ -204,7 +206,7 @@ class Daemon {
       // Session requests in what is left of the period, never past 60 % of it: the next
       // deadline belongs to the drives.
       const int64_t slack_end = deadline + period * 6 / 10;
-      while (!reloaded_ && monotonicNs() < slack_end && session_->serveWaiting(*service_)) {
+      while (!reloaded_ && monotonicNs() < slack_end && session_->serveWaiting()) {
       }
       logEvents();
       deadline += period;

@@ -12,6 +12,7 @@
 #include "hil/drive/drive_backend.h"
 #include "hil/drive/drive_watchdog.h"
 #include "hil/drive/fault_latch.h"
+#include "hil/drive/success_window.h"
 #include "hil/emu/config/as_built.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/disturbances/wrench_profile.h"
@@ -41,25 +42,7 @@ struct CoreCounters {
   uint64_t restarts = 0;
 };
 
-// The commands whose fate was decided over the last 100 periods.
-class SuccessWindow {
- public:
-  static constexpr int kPeriods = 100;
-  void push(bool ok) {
-    if (count_ == kPeriods) ok_count_ -= bits_[static_cast<size_t>(head_)] ? 1 : 0;
-    bits_[static_cast<size_t>(head_)] = ok;
-    ok_count_ += ok ? 1 : 0;
-    head_ = (head_ + 1) % kPeriods;
-    count_ = count_ < kPeriods ? count_ + 1 : count_;
-  }
-  void clear() { *this = SuccessWindow{}; }
-  // The share of periods with a fresh command (1 before any period has run).
-  double rate() const { return count_ == 0 ? 1.0 : static_cast<double>(ok_count_) / count_; }
-
- private:
-  std::array<bool, kPeriods> bits_{};
-  int head_ = 0, count_ = 0, ok_count_ = 0;
-};
+using drive::SuccessWindow;
 
 // The emulator plant as a back end of the shared drive server (hil/drive).
 class EmulatorCore : public drive::DriveBackend {

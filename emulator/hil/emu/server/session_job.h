@@ -1,10 +1,10 @@
 #pragma once
-// One session request on its way through the daemon: parsed and prepared (translated to
-// plain types) on the session thread, carried out on the loop thread between periods,
-// its reply finished and sent on the session thread. The expensive parts (parsing a
-// 4 MB table, building and serializing a page of ground truth) stay off the loop.
+// The emulator's share of one session request (the shared session channel carries the
+// request and its reply): prepared (translated to plain types) on the session thread,
+// used on the loop thread between periods, its reply finished on the session thread.
+// The expensive parts (parsing a 4 MB table, building and serializing a page of ground
+// truth) stay off the loop.
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "hil/emu/disturbances/wrench_profile.h"
@@ -19,9 +19,6 @@ namespace hil::emu {
 inline constexpr uint32_t kMaxTruthSamplesPerReply = 2000;
 
 struct SessionJob {
-  v1::SessionRequest request;
-  v1::SessionReply reply;
-  std::span<const uint8_t> body;  // the request as received, for the recording
   // Prepared on the session thread: a wrench profile in plain form, or why it is refused.
   WrenchProfile wrench;
   WireError wrench_error;
@@ -31,6 +28,10 @@ struct SessionJob {
   int truth_joints = 0;
 
   SessionJob() { truth.reserve(kMaxTruthSamplesPerReply); }
+  // Session thread, before the loop: clears the last request's share, translates a wrench.
+  void prepare(const v1::SessionRequest& request);
+  // Session thread, after the loop: the ground-truth page in protobuf, from the plain copy.
+  void finish(v1::SessionReply& reply) const;
 };
 
 }  // namespace hil::emu

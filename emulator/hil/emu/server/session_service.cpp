@@ -2,16 +2,14 @@
 
 #include <algorithm>
 
+#include "hil/session/server_status.h"
 #include "hil/session/session_convert.h"
 #include "hil/wire/fault_convert.h"
 
 namespace hil::emu {
 namespace {
 
-void setError(v1::SessionReply& r, ErrorCode code, const std::string& message) {
-  r.mutable_error()->set_code(static_cast<v1::ErrorCode>(code));
-  r.mutable_error()->set_message(message);
-}
+using session::setError;
 
 bool changesTheEmulator(v1::SessionRequest::RequestCase c) {
   switch (c) {
@@ -28,17 +26,17 @@ bool changesTheEmulator(v1::SessionRequest::RequestCase c) {
 
 }  // namespace
 
-void SessionService::execute(SessionJob& job) {
-  serve(job);
-  if (changesTheEmulator(job.request.request_case())) {
-    const bool ok = !job.reply.has_error();
-    telemetry_->onSession(job.body, ok, ok ? "" : job.reply.error().message());
+void SessionService::execute(SessionExchange& x) {
+  serve(x);
+  if (changesTheEmulator(x.request.request_case())) {
+    const bool ok = !x.reply.has_error();
+    telemetry_->onSession(x.body, ok, ok ? "" : x.reply.error().message());
   }
 }
 
-void SessionService::serve(SessionJob& job) {
-  const v1::SessionRequest& req = job.request;
-  v1::SessionReply& rep = job.reply;
+void SessionService::serve(SessionExchange& x) {
+  const v1::SessionRequest& req = x.request;
+  v1::SessionReply& rep = x.reply;
   switch (req.request_case()) {
     case v1::SessionRequest::kStatus:
       return serveStatus(*rep.mutable_status());
@@ -52,9 +50,9 @@ void SessionService::serve(SessionJob& job) {
       return;
     }
     case v1::SessionRequest::kGroundTruth:
-      return serveGroundTruth(req.ground_truth(), job);
+      return serveGroundTruth(req.ground_truth(), rep);
     case v1::SessionRequest::kSetWrench:
-      return serveWrench(job);
+      return serveWrench(x);
     case v1::SessionRequest::kSetProbe:
       return serveProbe(req.set_probe(), rep);
     case v1::SessionRequest::kStartRecording:
@@ -68,6 +66,9 @@ void SessionService::serve(SessionJob& job) {
       return serveLoadScenario(req.load_scenario(), rep);
     case v1::SessionRequest::kTelemetrySnapshot:
       return serveTelemetrySnapshot(rep);
+    case v1::SessionRequest::kEvents:
+      if (!events_) break;
+      return session::serveEvents(*events_, req.events(), *rep.mutable_events());
     case v1::SessionRequest::REQUEST_NOT_SET:
       break;
   }
@@ -87,8 +88,10 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   s.emulator_config_path = telemetry_->configPath();
   s.step = core_->state().step;
   s.emulator_time_ns = core_->state().time_ns;
-  s.controller_connected = drive_->server.connected();
-  s.controller_name = drive_->server.controllerName();
+  session::fillServerStatus(drive_->server, counters_, s);
+  s.server_kind = ServerKind::kEmulator;
+  s.drive_interface = core_->handshake().drive_interface;
+  s.watchdog_periods = cfg.watchdog_periods;
   s.drives_enabled = core_->drivesEnabled();
   s.payload_kg = core_->payload();
   s.commands_applied = c.commands_applied;
@@ -99,20 +102,12 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   s.commands_lost = core_->commandsLost();
   s.stale_deliveries = core_->staleDeliveries();
   s.command_success_rate = core_->commandSuccessRate();
-  s.malformed_messages =
-      counters_.malformed.load(std::memory_order_relaxed) + drive_->server.malformed();
-  s.dropped_feedback = drive_->server.droppedReplies();
   s.recording = telemetry_->recorder().active();
   s.recording_path = telemetry_->recorder().path();
   s.fault_word = core_->faultWord();
   s.faults_scheduled = static_cast<uint32_t>(core_->faultCount());
   s.restarts = c.restarts;
-  for (size_t code = 0; code < kErrorCodeCount; ++code) {
-    s.errors[code] =
-        counters_.errors[code].load(std::memory_order_relaxed) + drive_->server.errorsSent()[code];
-  }
   s.auth_refused = stats_.auth_refused.load(std::memory_order_relaxed);
-  s.session_replies_dropped = counters_.replies_dropped.load(std::memory_order_relaxed);
   toProto(s, &out);
 }
 
@@ -126,9 +121,10 @@ void SessionService::serveReset(const v1::ResetRequest& req, v1::SessionReply& r
 
 // The page is copied here as plain samples (the loop's share: a memcpy); the session
 // thread builds the protobuf from it.
-void SessionService::serveGroundTruth(const v1::GroundTruthRequest& g, SessionJob& job) const {
+void SessionService::serveGroundTruth(const v1::GroundTruthRequest& g, v1::SessionReply& rep) {
+  SessionJob& job = job_;
   const TruthHistory& h = core_->history();
-  auto* out = job.reply.mutable_ground_truth();
+  auto* out = rep.mutable_ground_truth();
   out->set_oldest_available(h.oldest());
   job.truth_joints = core_->dof();
   for (int i = 0; i < core_->dof(); ++i) {
@@ -141,7 +137,7 @@ void SessionService::serveGroundTruth(const v1::GroundTruthRequest& g, SessionJo
     return;
   }
   if (!h.empty() && g.from_step() < h.oldest()) {
-    return setError(job.reply, ErrorCode::kHistoryLost,
+    return setError(rep, ErrorCode::kHistoryLost,
                     "ground truth from step " + std::to_string(g.from_step()) +
                         " was overwritten; the oldest stored step is " +
                         std::to_string(h.oldest()));
@@ -156,18 +152,18 @@ void SessionService::serveGroundTruth(const v1::GroundTruthRequest& g, SessionJo
   out->set_more(!h.empty() && step <= h.newest());
 }
 
-void SessionService::serveWrench(SessionJob& job) {
-  const auto& p = job.request.set_wrench().profile();
-  if (!job.wrench_ok) return setError(job.reply, job.wrench_error.code, job.wrench_error.message);
-  const auto samples = static_cast<uint32_t>(job.wrench.table.size());
+void SessionService::serveWrench(SessionExchange& x) {
+  const auto& p = x.request.set_wrench().profile();
+  if (!job_.wrench_ok) return setError(x.reply, job_.wrench_error.code, job_.wrench_error.message);
+  const auto samples = static_cast<uint32_t>(job_.wrench.table.size());
   WireError e;
-  const int64_t start = core_->setWrench(std::move(job.wrench), e);
-  if (start < 0) return setError(job.reply, e.code, e.message);
-  auto* out = job.reply.mutable_wrench()->mutable_profile();
+  const int64_t start = core_->setWrench(std::move(job_.wrench), e);
+  if (start < 0) return setError(x.reply, e.code, e.message);
+  auto* out = x.reply.mutable_wrench()->mutable_profile();
   *out = p;
   out->clear_table();  // the client has it; the reply says how many were taken
   out->set_start_time_ns(start);
-  job.reply.mutable_wrench()->set_table_samples(samples);
+  x.reply.mutable_wrench()->set_table_samples(samples);
 }
 
 // Translation only: the core checks the setting.

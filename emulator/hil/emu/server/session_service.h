@@ -1,7 +1,8 @@
 #pragma once
 // What the session requests do to the emulator, on the loop thread, one function per
-// request. It sees the request already parsed and prepared (SessionJob); the socket, the
-// parsing and the serialization are the session channel's.
+// request: the emulator's handler of the shared session channel (hil/session). It sees
+// the request already parsed and prepared (SessionJob); the socket, the parsing and the
+// serialization are the channel's.
 #include <array>
 #include <atomic>
 #include <functional>
@@ -14,6 +15,7 @@
 #include "hil/emu/server/emulator_core.h"
 #include "hil/emu/server/session_job.h"
 #include "hil/emu/server/telemetry.h"
+#include "hil/session/session_channel.h"
 
 namespace hil::emu {
 
@@ -32,14 +34,10 @@ class ScenarioRefused : public std::runtime_error {
   ErrorCode code_;
 };
 
-// What the session channel counts (written by its thread, read for status).
-struct SessionCounters {
-  std::atomic<uint64_t> malformed{0};
-  std::atomic<uint64_t> replies_dropped{0};  // the peer was not reading: nothing was built
-  std::array<std::atomic<uint64_t>, kErrorCodeCount> errors{};
-};
+using session::SessionCounters;
+using session::SessionExchange;
 
-class SessionService {
+class SessionService : public session::SessionHandler {
  public:
   SessionService(EmulatorCore& core, const drive::ZmqDriveChannel& drive, const DaemonStats& stats,
                  Telemetry& telemetry, const SessionCounters& counters)
@@ -54,16 +52,18 @@ class SessionService {
   void rebind(EmulatorCore& core, const drive::ZmqDriveChannel& drive, Telemetry& telemetry) {
     core_ = &core, drive_ = &drive, telemetry_ = &telemetry;
   }
+  void prepare(SessionExchange& x) override { job_.prepare(x.request); }
   // Carries out the request and fills the reply (or its error); what changes the
   // emulator goes into a running recording with its outcome.
-  void execute(SessionJob& job);
+  void execute(SessionExchange& x) override;
+  void finish(SessionExchange& x) override { job_.finish(x.reply); }
 
  private:
-  void serve(SessionJob& job);
+  void serve(SessionExchange& x);
   void serveStatus(v1::StatusReply& out) const;
   void serveReset(const v1::ResetRequest& req, v1::SessionReply& rep);
-  void serveGroundTruth(const v1::GroundTruthRequest& req, SessionJob& job) const;
-  void serveWrench(SessionJob& job);
+  void serveGroundTruth(const v1::GroundTruthRequest& req, v1::SessionReply& rep);
+  void serveWrench(SessionExchange& x);
   void serveProbe(const v1::SetProbeRequest& req, v1::SessionReply& rep);
   void serveStartRecording(const v1::StartRecordingRequest& req, v1::SessionReply& rep);
   void serveFaultSchedule(const v1::SetFaultScheduleRequest& req, v1::SessionReply& rep);
@@ -78,6 +78,7 @@ class SessionService {
   const SessionCounters& counters_;
   std::function<void(const std::string&)> loader_;
   EventLog* events_ = nullptr;
+  SessionJob job_;  // the emulator's share of the request in hand
 };
 
 }  // namespace hil::emu

@@ -1,20 +1,11 @@
-#include "hil/emu/server/session_channel.h"
-
-#include <sys/eventfd.h>
-#include <sys/resource.h>
-#include <unistd.h>
+#include "hil/emu/server/session_job.h"
 
 #include <algorithm>
-
-#include "hil/net/router_peer.h"
+#include <cmath>
+#include <string>
 
 namespace hil::emu {
 namespace {
-
-void setError(v1::SessionReply& r, ErrorCode code, const std::string& message) {
-  r.mutable_error()->set_code(static_cast<v1::ErrorCode>(code));
-  r.mutable_error()->set_message(message);
-}
 
 bool finiteWithin(const v1::Vector3& v, double limit) {
   for (double c : {v.x(), v.y(), v.z()}) {
@@ -129,116 +120,20 @@ void fill(v1::GroundTruthSample& out, const TruthSample& t, int dof) {
 
 }  // namespace
 
-SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint,
-                               const net::Security& security)
-    : socket_(net::makeSocket(ctx, zmq::socket_type::router, net::sessionLimits(), security)),
-      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
-  if (wake_fd_ < 0) throw std::runtime_error("session channel: eventfd failed");
-  net::bindOrThrow(socket_, endpoint, "session", security);
-}
-
-SessionChannel::~SessionChannel() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
-  }
-  done_cv_.notify_all();
-  if (thread_.joinable()) thread_.join();
-  ::close(wake_fd_);
-}
-
-void SessionChannel::start() {
-  thread_ = std::thread([this] { run(); });
-}
-
-void SessionChannel::run() {
-  // Below the loop in the scheduler: on a busy machine the drives' thread goes first.
-  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 5);
-  net::PeerMessage m;
-  for (;;) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (stop_) return;
-    }
-    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-    if (zmq::poll(&item, 1, std::chrono::milliseconds(100)) == 0) continue;
-    if (!net::receiveFromPeer(socket_, m, zmq::recv_flags::dontwait)) continue;
-    // Can the peer take a reply? A peer that does not read its replies gets nothing
-    // built for it until it does (its queue holds sessionLimits().high_water_mark).
-    switch (net::beginReply(socket_, m.id, m.req_envelope)) {
-      case net::ReplyStatus::kSent:
-        handle(m.body);
-        break;
-      case net::ReplyStatus::kQueueFull:
-        counters_.replies_dropped.fetch_add(1, std::memory_order_relaxed);
-        break;
-      case net::ReplyStatus::kPeerGone:
-        break;
-    }
+void SessionJob::prepare(const v1::SessionRequest& request) {
+  truth.clear();
+  wrench = WrenchProfile{};
+  wrench_ok = false;
+  if (request.has_set_wrench()) {
+    wrench_ok = wrenchOf(request.set_wrench().profile(), wrench, wrench_error);
   }
 }
 
-// The peer's reply has begun (its identity is sent): exactly one body must follow.
-void SessionChannel::handle(const zmq::message_t& body) {
-  job_.request.Clear();
-  job_.reply.Clear();
-  job_.truth.clear();
-  job_.wrench = WrenchProfile{};
-  job_.body = {static_cast<const uint8_t*>(body.data()), body.size()};
-  if (!job_.request.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
-    counters_.malformed.fetch_add(1, std::memory_order_relaxed);
-    setError(job_.reply, ErrorCode::kMalformed, "session message is not a hil.v1.SessionRequest");
-  } else {
-    job_.reply.set_request_id(job_.request.request_id());
-    if (job_.request.request_case() == v1::SessionRequest::REQUEST_NOT_SET) {
-      counters_.malformed.fetch_add(1, std::memory_order_relaxed);
-    }
-    if (job_.request.has_set_wrench()) {
-      job_.wrench_ok =
-          wrenchOf(job_.request.set_wrench().profile(), job_.wrench, job_.wrench_error);
-    }
-    if (!waitForLoop()) setError(job_.reply, ErrorCode::kInternal, "the daemon is stopping");
-    finish();
-  }
-  if (job_.reply.has_error()) {
-    const auto code = static_cast<size_t>(job_.reply.error().code());
-    counters_.errors[code < kErrorCodeCount ? code : 0].fetch_add(1, std::memory_order_relaxed);
-  }
-  const std::string out = job_.reply.SerializeAsString();
-  net::endReply(socket_, out.data(), out.size());
-}
-
-bool SessionChannel::waitForLoop() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  posted_ = true;
-  done_ = false;
-  const uint64_t one = 1;
-  (void)::write(wake_fd_, &one, sizeof one);
-  done_cv_.wait(lock, [this] { return done_ || stop_; });
-  posted_ = false;
-  return done_;
-}
-
-// The ground-truth page in protobuf, from the plain copy the loop made.
-void SessionChannel::finish() {
-  if (job_.truth.empty() || !job_.reply.has_ground_truth()) return;
-  auto* out = job_.reply.mutable_ground_truth();
-  out->mutable_samples()->Reserve(static_cast<int>(job_.truth.size()));
-  for (const TruthSample& t : job_.truth) fill(*out->add_samples(), t, job_.truth_joints);
-}
-
-bool SessionChannel::serveWaiting(SessionService& service) {
-  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
-  if (!lock.owns_lock() || !posted_ || done_) return false;
-  uint64_t count = 0;
-  (void)::read(wake_fd_, &count, sizeof count);
-  lock.unlock();  // the session thread waits for done_: the job is ours until then
-  service.execute(job_);
-  lock.lock();
-  done_ = true;
-  lock.unlock();
-  done_cv_.notify_one();
-  return true;
+void SessionJob::finish(v1::SessionReply& reply) const {
+  if (truth.empty() || !reply.has_ground_truth()) return;
+  auto* out = reply.mutable_ground_truth();
+  out->mutable_samples()->Reserve(static_cast<int>(truth.size()));
+  for (const TruthSample& t : truth) fill(*out->add_samples(), t, truth_joints);
 }
 
 }  // namespace hil::emu

@@ -1,0 +1,21 @@
+#pragma once
+// What hil-emulator and hil-bridge answer alike on the session channel: the status the
+// drive server and the session channel know (lease, their counters and typed errors), and
+// the event log (`hilctl watch` follows it). On the loop thread, like the server's state.
+#include "hil/drive/drive_server.h"
+#include "hil/drive/event_log.h"
+#include "hil/session/session_channel.h"
+#include "hil/session/session_types.h"
+#include "hil/v1/session.pb.h"
+
+namespace hil::session {
+
+// Fills the lease, the malformed messages, the dropped feedback and the typed errors (drive
+// and session), the requests dropped; leaves the rest of `status` as it is.
+void fillServerStatus(const drive::DriveServer& server, const SessionCounters& session,
+                      DaemonStatus& status);
+// The events after the request's sequence number, with the newest number.
+void serveEvents(const drive::EventLog& log, const v1::EventsRequest& request,
+                 v1::EventsReply& out);
+
+}  // namespace hil::session
