@@ -37,7 +37,7 @@ target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT
 gtest_discover_tests(hil_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The cyclic path must not allocate: its own binary, because it replaces operator new.
-add_executable(hil_allocation_tests unit/test_no_allocation.cpp)
+add_executable(hil_allocation_tests unit/test_no_allocation.cpp unit/allocation_counter.cpp)
 target_link_libraries(hil_allocation_tests PRIVATE hil_emulator_core hil_controller_core
                                                    GTest::gtest_main hil_warnings)
 gtest_discover_tests(hil_allocation_tests DISCOVERY_TIMEOUT 60)
@@ -107,6 +107,14 @@ add_executable(hil_bridge_tests
 target_include_directories(hil_bridge_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_bridge_tests PRIVATE hil_bridge_core GTest::gtest_main hil_warnings)
 gtest_discover_tests(hil_bridge_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The bridge's cyclic path must not allocate either: its own binary (operator new replaced).
+add_executable(hil_bridge_allocation_tests bridge/test_bridge_no_allocation.cpp
+                                           unit/allocation_counter.cpp)
+target_include_directories(hil_bridge_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+target_link_libraries(hil_bridge_allocation_tests PRIVATE hil_bridge_core GTest::gtest_main
+                                                          hil_warnings)
+gtest_discover_tests(hil_bridge_allocation_tests DISCOVERY_TIMEOUT 60)
 
 # The Comedi back end against the fake of comedilib's C API (the link seam: this binary
 # links bridge/fake_comedi.cpp where hil-bridge links libcomedi).

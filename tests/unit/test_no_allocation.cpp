@@ -12,6 +12,7 @@
 #include <fstream>
 #include <new>
 
+#include "allocation_counter.h"
 #include "controller_on_core.h"
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/drive/joint_angles.h"
@@ -23,77 +24,6 @@
 #include "hil/faults/fault_catalogue.h"
 #include "hil/robot/robot_description.h"
 #include "hil/wire/drive_codec.h"
-
-// The replaced operators pair malloc with free; GCC cannot see that they replace the
-// global ones and warns about the pairing.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-// Eigen takes its heap from malloc, not operator new: counted apart, for the tests that
-// ask (the IK's fixed-size Eigen types must really stay off the heap).
-std::atomic<long> g_mallocs{0};
-std::atomic<bool> g_counting_malloc{false};
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// AddressSanitizer owns malloc (a replacement would hand its free foreign blocks); it
-// calls a hook on every allocation instead (sanitizer/allocator_interface.h, which GCC's
-// packages do not ship).
-extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
-                                                                             std::size_t),
-                                                         void (*free_hook)(const volatile void*));
-namespace {
-void countMalloc(const volatile void*, std::size_t) {
-  if (g_counting_malloc.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
-}
-void ignoreFree(const volatile void*) {}
-// Both hooks are needed: with a null one the call installs nothing (and returns 0).
-const int g_hook_installed = __sanitizer_install_malloc_and_free_hooks(countMalloc, ignoreFree);
-}  // namespace
-#else
-extern "C" void* __libc_malloc(std::size_t n);
-extern "C" void* malloc(std::size_t n) noexcept {
-  if (g_counting_malloc.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1);
-  return __libc_malloc(n);
-}
-#endif
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  return operator new(n);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p =
-          std::aligned_alloc(static_cast<std::size_t>(a), (n + static_cast<std::size_t>(a) - 1) &
-                                                              ~(static_cast<std::size_t>(a) - 1)))
-    return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
 
 namespace hil {
 namespace {
