@@ -1,7 +1,9 @@
 // hil-bridge-bench: the bridge loop's overhead per period, everything but the back end's
 // I/O: the drive server receiving and decoding a command, validating and latching it,
 // HardwareDrive's period (watchdog, fault word, outputs, feedback frame) on a back end
-// whose calls return at once, and the feedback encoded and handed to the transport. The
+// whose calls return at once, the feedback encoded and handed to the transport, the
+// session channel looked at and the event log checked: BridgeCycle::period, the loop's
+// body. The
 // transport is an in-process one (the socket's cost is the transport's, measured by
 // hil-bench's lockstep ping-pong). Prints a Markdown section for bench/RESULTS.md.
 #include <sys/utsname.h>
@@ -14,11 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "hil/bridge/bridge_cycle.h"
 #include "hil/bridge/config/bridge_config.h"
 #include "hil/bridge/hardware_drive.h"
 #include "hil/bridge/io/fake_backend.h"
 #include "hil/drive/drive_server.h"
 #include "hil/drive/loop_clock.h"
+#include "hil/session/session_channel.h"
 
 namespace {
 
@@ -76,6 +80,12 @@ double timePeriods(const bridge::BridgeConfig& config, bridge::IoBackend& io, in
   bridge::HardwareDrive drive(config, io);
   QueueTransport transport;
   drive::DriveServer server(transport, drive, "bridge");
+  drive::EventLog events(5, "hil-bridge");
+  server.setEventLog(&events);
+  zmq::context_t ctx(1);
+  session::SessionChannel session(ctx, "inproc://bridge-bench");  // no client: looked at only
+  std::FILE* log = std::tmpfile();
+  bridge::BridgeCycle cycle(server, drive, session, events, log ? log : stderr);
   DriveCodec client;
   HelloInfo hello;
   hello.client_name = "bench";
@@ -95,11 +105,10 @@ double timePeriods(const bridge::BridgeConfig& config, bridge::IoBackend& io, in
   const int64_t start = drive::monotonicNs();
   for (int k = 0; k < periods; ++k) {
     transport.push(commands[static_cast<size_t>(k)]);
-    server.drain();
-    drive.advance();
-    server.publishFeedback();
+    cycle.period(0);  // the slack is over at once: no request would be served
   }
   const int64_t ns = drive::monotonicNs() - start;
+  if (log) std::fclose(log);
   if (!drive.enabled() || transport.sentBytes() == 0) std::fprintf(stderr, "bench: drives off?\n");
   return static_cast<double>(ns) / periods;
 }
@@ -133,9 +142,10 @@ int main() {
       "`build/bin/hil-bridge-bench` (bench/bridge_overhead.cpp), %s %s, %s UTC: %d rounds of "
       "%d periods of the 5-joint fake.yaml configuration. Per period: the drive server "
       "takes one command (decode, lease check, validation, latch), HardwareDrive runs the "
-      "period (watchdog, fault word, a voltage write per joint, feedback frame) and the feedback "
-      "is "
-      "encoded and handed to an in-process transport. The back end is one whose calls "
+      "period (watchdog, fault word, a voltage write per joint, feedback frame), the feedback "
+      "is encoded and handed to an in-process transport, the session channel is looked at and "
+      "the event log checked (BridgeCycle::period, the loop's body). The back end is one whose "
+      "calls "
       "return at once (null), and, for comparison, the fake back end's plant.\n\n"
       "| back end | per period, median (us) | min / max of the rounds (us) | target |\n"
       "|---|---|---|---|\n"
