@@ -64,6 +64,10 @@ TEST_F(HardwareDriveTest, AWatchdogTripWritesTheSafeStateInThePeriodItTripsIn) {
   }
   ASSERT_EQ(trip_period, enabled_in + config_.watchdog_periods) << "the limit's period trips it";
   EXPECT_TRUE(drive_.takeWatchdogTrip());
+  // What status reports: one trip; the periods missed while the drives were on (the limit),
+  // not the ones after it, when they were off.
+  EXPECT_EQ(drive_.counters().watchdog_trips, 1u);
+  EXPECT_EQ(drive_.counters().missed_periods, config_.watchdog_periods);
   const auto t = io_.trace();
   const long at = safeStateAt(t, before, n_);
   ASSERT_GE(at, 0);

@@ -115,7 +115,7 @@ void HardwareDrive::takeCommand(bool estop_pressed) {
 }
 
 void HardwareDrive::missPeriod() {
-  ++counters_.missed_periods;
+  if (enabled_) ++counters_.missed_periods;  // idle periods without a controller are not missed
   const bool tripped = latch_.watchdog();
   watchdog_.missed(enabled_, feedback_.emulator_time_ns, command_, latch_);
   if (!tripped && latch_.watchdog()) ++counters_.watchdog_trips;

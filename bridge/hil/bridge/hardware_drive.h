@@ -25,7 +25,7 @@ struct HardwareCounters {
   uint64_t commands_rejected = 0;
   uint64_t io_errors = 0;
   uint64_t safe_state_writes = 0;  //!< periods in which the safe state was written
-  uint64_t missed_periods = 0;     //!< periods without a valid command (what the watchdog counts)
+  uint64_t missed_periods = 0;     //!< periods without a valid command while the drives were on
   uint64_t watchdog_trips = 0;
 };
 
