@@ -103,7 +103,8 @@ add_executable(hil_bridge_tests
   bridge/test_hardware_drive.cpp
   bridge/test_bridge_config.cpp
   bridge/test_bridge_loop.cpp
-  bridge/test_drive_server.cpp)
+  bridge/test_drive_server.cpp
+  bridge/test_bridge_session.cpp)
 target_include_directories(hil_bridge_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_bridge_tests PRIVATE hil_bridge_core GTest::gtest_main hil_warnings)
 gtest_discover_tests(hil_bridge_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
