@@ -53,7 +53,9 @@ nlohmann::json jsonOf(const google::protobuf::Message& m) {
 class StatusVerb : public Verb {
  public:
   const char* name() const override { return "status"; }
-  const char* help() const override { return "daemon status and counters"; }
+  const char* help() const override {
+    return "a daemon's status and counters (hil-emulator or hil-bridge)";
+  }
   void options(CLI::App&) override {}
   int run(const GlobalOptions& g) override {
     DaemonLink d(g);
