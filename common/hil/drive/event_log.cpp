@@ -76,7 +76,8 @@ void formatEvent(const EventRecord& r, std::span<char> out) {
       std::snprintf(out.data(), out.size(), "scenario %s (step %llu)", r.text.data(), steps);
       return;
     case EventKind::kRecording:
-      std::fprintf(out, "%s: recording stopped: %s (step %llu)\n", program_, r.text.data(), steps);
+      std::snprintf(out.data(), out.size(), "recording stopped: %s (step %llu)", r.text.data(),
+                    steps);
       return;
     default:
       std::snprintf(out.data(), out.size(), "%s: controller '%s' (step %llu)", eventName(r.kind),
