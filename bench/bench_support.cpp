@@ -7,11 +7,12 @@
 #include <zmq.hpp>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/drive/drive_client.h"
+#include "hil/ctl/drive/drive_link_factory.h"
 #include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/run/drive_scaling.h"
 #include "hil/net/session_client.h"
+#include "hil/wire/drive_codec.h"
 
 namespace hil::bench {
 
@@ -78,7 +79,8 @@ ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
   const ctl::RigidBodyModel model(cfg.robot, cfg.gravity);
   const auto kinematics = cfg.kinematics(model);
   zmq::context_t ctx(1);
-  ctl::DriveClient drive(ctx, drive_endpoint);
+  const auto link = ctl::makeDriveLink(ctx, drive_endpoint);
+  ctl::DriveLink& drive = *link;
   const HandshakeInfo hs = drive.connect("hil-bench", std::chrono::milliseconds(2000));
   const double T = static_cast<double>(hs.control_period_ns) * 1e-9;
   const auto law = cfg.law({hs, model, *kinematics, T});

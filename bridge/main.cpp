@@ -43,7 +43,9 @@ int main(int argc, char** argv) {
   app.add_option("config", config_path, "bridge YAML (configs/bridge/example.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  app.add_option("--drive", opt.drive_endpoint, "drive channel endpoint (ZeroMQ ROUTER)")
+  app.add_option(
+         "--drive", opt.drive_endpoint,
+         "drive channel endpoint (ZeroMQ ROUTER: ipc://, tcp://; or shm://NAME, co-located)")
       ->capture_default_str();
   app.add_flag("--check", check,
                "write the safe state, read every encoder and the e-stop, report, exit");

@@ -21,6 +21,11 @@ add_library(hil_common STATIC
   hil/drive/event_log.cpp
   hil/drive/drive_server.cpp
   hil/drive/zmq_drive_channel.cpp
+  hil/drive/drive_channel.cpp
+  hil/drive/shm_endpoint.cpp
+  hil/drive/shm_ring.cpp
+  hil/drive/shm_segment.cpp
+  hil/drive/shm_drive_transport.cpp
   hil/drive/loop_clock.cpp
   hil/session/session_convert.cpp
   hil/robot/robot_description.cpp

@@ -41,7 +41,9 @@ void addOptions(CLI::App& app, hil::emu::DaemonOptions& opt, std::string& mode) 
   app.add_option(
       "-c,--config", opt.config_path,
       hil::withDefaultHelp("emulator YAML (robot URDF, drives, sensors)", kDefaultConfig));
-  app.add_option("--drive", opt.drive_endpoint, "drive channel endpoint (ZeroMQ ROUTER)")
+  app.add_option(
+         "--drive", opt.drive_endpoint,
+         "drive channel endpoint (ZeroMQ ROUTER: ipc://, tcp://; or shm://NAME, co-located)")
       ->capture_default_str();
   app.add_option("--session", opt.session_endpoint, "session channel endpoint (ZeroMQ ROUTER)")
       ->capture_default_str();

@@ -30,7 +30,8 @@ add_executable(hil_unit_tests
   unit/test_emulator_parts.cpp
   unit/test_event_log.cpp
   unit/test_watch_frame.cpp
-  unit/test_run_progress.cpp)
+  unit/test_run_progress.cpp
+  unit/test_shm_transport.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
                                              GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -38,6 +39,7 @@ gtest_discover_tests(hil_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The cyclic path must not allocate: its own binary, because it replaces operator new.
 add_executable(hil_allocation_tests unit/test_no_allocation.cpp)
+target_include_directories(hil_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 target_link_libraries(hil_allocation_tests PRIVATE hil_emulator_core hil_controller_core
                                                    GTest::gtest_main hil_warnings)
 gtest_discover_tests(hil_allocation_tests DISCOVERY_TIMEOUT 60)
@@ -59,7 +61,8 @@ add_executable(hil_integration_tests
   integration/test_event_log.cpp
   integration/test_watch.cpp
   integration/test_installed_tree.cpp
-  integration/test_bridge.cpp)
+  integration/test_bridge.cpp
+  integration/test_shm_drive.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

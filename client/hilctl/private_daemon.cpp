@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <thread>
 #include <zmq.hpp>
@@ -10,13 +11,23 @@
 
 namespace hil::client {
 
+std::string privateDriveEndpoint(const std::string& base) {
+  const char* env = std::getenv("HIL_PRIVATE_DRIVE");
+  const std::string choice = env == nullptr ? "" : env;
+  if (choice == "ipc") return base + "-drive";
+  if (!choice.empty() && choice != "shm") {
+    throw std::runtime_error("HIL_PRIVATE_DRIVE=" + choice + ": give shm (the default) or ipc");
+  }
+  return "shm://" + base.substr(base.rfind('/') + 1) + "-drive";
+}
+
 PrivateDaemon::PrivateDaemon(const std::string& binary, const std::string& config,
                              const std::string& log_path,
-                             const std::vector<std::string>& extra_args) {
+                             const std::vector<std::string>& extra_args, PrivateDrive drive) {
   static int count = 0;  // a process may run more than one, one after the other
   const std::string base =
       "ipc:///tmp/hilctl-" + std::to_string(getpid()) + "-" + std::to_string(++count);
-  drive_ = base + "-drive";
+  drive_ = drive == PrivateDrive::kIpc ? base + "-drive" : privateDriveEndpoint(base);
   session_ = base + "-session";
   telemetry_ = base + "-telemetry";
   std::vector<std::string> argv{binary,      "--config", config,        "--drive", drive_,

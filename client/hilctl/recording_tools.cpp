@@ -193,8 +193,9 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
   if (h.watchdog_periods() > 0) {
     extra.insert(extra.end(), {"--watchdog-periods", std::to_string(h.watchdog_periods())});
   }
+  // ZeroMQ ipc: ReplayDrive is a raw DEALER (it resends rejected commands byte for byte).
   PrivateDaemon daemon(bin_dir + "/hil-emulator", configFor(h, work_dir),
-                       work_dir + "/replay-emulator.log", extra);
+                       work_dir + "/replay-emulator.log", extra, PrivateDrive::kIpc);
   zmq::context_t ctx(1);
   net::SessionClient session(ctx, daemon.sessionEndpoint(), std::chrono::milliseconds(5000));
   session.setPayload(h.payload_kg());

@@ -1,5 +1,6 @@
 #pragma once
-// Starts a real hil-emulator process on private ipc endpoints for one test.
+// Starts a real hil-emulator process on private endpoints for one test: ipc for the
+// session and telemetry, ipc or shm:// for the drive channel (shmDrive()).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -19,10 +20,18 @@ inline std::string uniqueEndpoint(const std::string& what) {
          what;
 }
 
+inline std::string uniqueShmDriveEndpoint() {
+  static int counter = 0;
+  return "shm://hil-test-" + std::to_string(getpid()) + "-" + std::to_string(++counter) + "-drive";
+}
+
+//! The drive transports the controller-facing tests run over (TEST_P's parameter).
+inline const char* const kDriveTransports[] = {"ipc", "shm"};
+
 class DaemonFixture : public ::testing::Test {
  protected:
   void SetUp() override {
-    drive_ = uniqueEndpoint("drive");
+    drive_ = shmDrive() ? uniqueShmDriveEndpoint() : uniqueEndpoint("drive");
     session_ = uniqueEndpoint("session");
     telemetry_ = uniqueEndpoint("telemetry");
     log_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-emulator.log";
@@ -46,6 +55,8 @@ class DaemonFixture : public ::testing::Test {
     FAIL() << "hil-emulator did not come up (log: " << log_ << ")";
   }
   virtual std::vector<std::string> extraArgs() const { return {}; }
+  //! The drive channel on the co-located fast path (shm://) instead of ZeroMQ ipc.
+  virtual bool shmDrive() const { return false; }
   // hilctl against this daemon, --json, its output to `out`; the exit code.
   int hilctl(const std::vector<std::string>& args, const std::string& out) {
     std::vector<std::string> argv{std::string(HIL_BIN_DIR) + "/hilctl", "--emulator", session_,

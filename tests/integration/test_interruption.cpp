@@ -37,8 +37,10 @@ bool pollUntil(F done, int tries = 6000) {
   return false;
 }
 
-class Interruption : public DaemonFixture {
+// Over both drive transports: ZeroMQ ipc and the co-located fast path.
+class Interruption : public DaemonFixture, public ::testing::WithParamInterface<const char*> {
  protected:
+  bool shmDrive() const override { return std::string(GetParam()) == "shm"; }
   std::string dir() {
     const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-interruption";
     std::filesystem::create_directories(d);
@@ -62,7 +64,7 @@ class Interruption : public DaemonFixture {
   }
 };
 
-TEST_F(Interruption, SigintMidRunDisablesTheDrivesEndsTheLeaseAndKeepsTheStreamedLog) {
+TEST_P(Interruption, SigintMidRunDisablesTheDrivesEndsTheLeaseAndKeepsTheStreamedLog) {
   const std::string stem = dir() + "/sigint";
   ChildProcess c =
       controller(longHold(), stem, {"--log", stem + ".csv", "--summary", stem + ".json"});
@@ -92,7 +94,7 @@ TEST_F(Interruption, SigintMidRunDisablesTheDrivesEndsTheLeaseAndKeepsTheStreame
   EXPECT_EQ(next.wait(std::chrono::minutes(2)).value_or(-1), 0) << slurp(stem + "-next.log");
 }
 
-TEST_F(Interruption, SigtermMidRunExits143WithTheDrivesOff) {
+TEST_P(Interruption, SigtermMidRunExits143WithTheDrivesOff) {
   const std::string stem = dir() + "/sigterm";
   ChildProcess c = controller(longHold(), stem, {"--log", stem + ".csv"});
   net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
@@ -105,7 +107,7 @@ TEST_F(Interruption, SigtermMidRunExits143WithTheDrivesOff) {
   EXPECT_GT(lineCount(stem + ".csv"), 1000u);
 }
 
-TEST_F(Interruption, ALeaseHeldRefusalSaysWhenTheLeaseFreesAndNamesTheHolder) {
+TEST_P(Interruption, ALeaseHeldRefusalSaysWhenTheLeaseFreesAndNamesTheHolder) {
   const std::string stem = dir() + "/lease";
   ChildProcess holder = controller(longHold(), stem + "-holder");
   net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
@@ -124,7 +126,7 @@ TEST_F(Interruption, ALeaseHeldRefusalSaysWhenTheLeaseFreesAndNamesTheHolder) {
   EXPECT_EQ(holder.wait(std::chrono::minutes(2)).value_or(-1), 130);
 }
 
-TEST_F(Interruption, ATargetOutOfReachIsRefusedBeforeTheHello) {
+TEST_P(Interruption, ATargetOutOfReachIsRefusedBeforeTheHello) {
   const std::string stem = dir() + "/unreachable";
   const std::string program = dir() + "/unreachable.yaml";
   std::ofstream(program) << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
@@ -143,7 +145,7 @@ TEST_F(Interruption, ATargetOutOfReachIsRefusedBeforeTheHello) {
 
 // A program that fails only once the arm's pose is known (after the handshake) still
 // ends the lease with a Goodbye: the next controller is not refused as lease-held.
-TEST_F(Interruption, AProgramRefusedAfterTheHandshakeEndsTheLeaseAtOnce) {
+TEST_P(Interruption, AProgramRefusedAfterTheHandshakeEndsTheLeaseAtOnce) {
   const std::string stem = dir() + "/off-circle";
   const std::string program = dir() + "/off_circle.yaml";
   std::ofstream(program) << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
@@ -161,6 +163,8 @@ TEST_F(Interruption, AProgramRefusedAfterTheHandshakeEndsTheLeaseAtOnce) {
 
 // `kill -INT` of hilctl alone (not its process group): it passes the signal on to its
 // private daemon and its controller and waits for them; nothing is left listening.
+INSTANTIATE_TEST_SUITE_P(Transports, Interruption, ::testing::ValuesIn(kDriveTransports));
+
 TEST(HilctlInterruption, SigintToAnExperimentStopsItsPrivateDaemonAndController) {
   const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-hilctl-sigint";
   std::filesystem::remove_all(d);

@@ -15,6 +15,7 @@
 #include "controller_on_core.h"
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/drive/joint_angles.h"
+#include "hil/ctl/drive/shm_drive_link.h"
 #include "hil/ctl/kinematics/numeric_ik.h"
 #include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/run/control_cycle.h"
@@ -23,6 +24,7 @@
 #include "hil/faults/fault_catalogue.h"
 #include "hil/robot/robot_description.h"
 #include "hil/wire/drive_codec.h"
+#include "shm_pair.h"
 
 // The replaced operators pair malloc with free; GCC cannot see that they replace the
 // global ones and warns about the pairing.
@@ -192,6 +194,50 @@ TEST(NoAllocation, EveryLawsCycleOnTheElasticArmAllocatesNothing) {
     expectCyclesAllocateNothing("/configs/emulator/dobdpf.yaml",
                                 std::string("/configs/controller/dobdpf_") + law + ".yaml");
   }
+}
+
+// The co-located transport's cycle, both ends (ShmDriveLink and ShmDriveTransport under
+// the DriveServer): connected on the server's thread, then driven from this one, so that
+// every call is counted. Then a controller that stops reading: the server overwrites its
+// ring, allocates nothing, and the reader sees the gap.
+TEST(NoAllocation, TheShmDrivePathAllocatesNothingEitherWay) {
+  using namespace std::chrono_literals;
+  const std::string ep = test::uniqueShmEndpoint("no-allocation");
+  test::ShmServer s(ep);
+  s.start();
+  ctl::ShmDriveLink link(ep);
+  const HandshakeInfo hs = link.connect("no-allocation", 2000ms);
+  DriveFeedbackFrame fb;
+  WireError err;
+  ASSERT_EQ(link.receive(fb, err, 2000ms), ctl::ReceiveStatus::kFeedback);
+  s.halt();
+  DriveCommandFrame cmd;
+  cmd.joint_count = static_cast<int>(hs.joints.size());
+  cmd.interface = hs.command_interface;
+  auto cycle = [&](uint64_t k) {
+    cmd.sequence = k;
+    if (!link.send(cmd) || s.server.drain(false) != 1) return false;
+    return link.receive(fb, err, 0ms) == ctl::ReceiveStatus::kFeedback;
+  };
+  for (uint64_t k = 1; k <= 50; ++k) ASSERT_TRUE(cycle(k)) << err.message;
+  const uint64_t before = fb.sequence;
+  g_allocations = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  g_counting_malloc = true;
+  bool all = true;
+  for (uint64_t k = 51; k <= 2050; ++k) all = cycle(k) && all;
+  for (int k = 0; k < 1000; ++k) s.server.publishFeedback();  // nobody reads these
+  g_counting = false;
+  g_counting_malloc = false;
+  EXPECT_TRUE(all) << err.message;
+  EXPECT_EQ(fb.sequence, before + 2000);
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new on the shm drive path";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc on the shm drive path";
+  EXPECT_EQ(s.server.droppedReplies(), 0u);
+  ASSERT_EQ(link.receive(fb, err, 0ms), ctl::ReceiveStatus::kFeedback);
+  EXPECT_GE(link.skippedFeedback(), 1000u - drive::kShmRingSlots);
+  EXPECT_TRUE(s.server.connected());  // a controller that does not read keeps its lease
 }
 
 TEST(NoAllocation, TheMallocCounterSeesEigensHeap) {

@@ -3,9 +3,9 @@
 #include <cstdio>
 
 #include "hil/bridge/hardware_drive.h"
+#include "hil/drive/drive_channel.h"
 #include "hil/drive/event_log.h"
 #include "hil/drive/loop_clock.h"
-#include "hil/drive/zmq_drive_channel.h"
 #include "hil/net/ipc_socket_files.h"
 
 namespace hil::bridge {
@@ -22,8 +22,8 @@ class Bridge {
         channel_(ctx_, opt.drive_endpoint, drive_, access_.security, "bridge") {
     files_.bound(opt.drive_endpoint);
     channel_.server.setEventLog(&events_);
-    if (access_.zap) access_.zap->watch(channel_.transport.socket(), "drive");
-    channel_.transport.socket().set(zmq::sockopt::rcvtimeo, 10);
+    if (access_.zap && channel_.zmqSocket()) access_.zap->watch(*channel_.zmqSocket(), "drive");
+    channel_.setReceiveTimeout(std::chrono::milliseconds(10));
     std::fprintf(stderr, "hil-bridge: %s, %zu joints, %s, %.3f ms period, drive %s\n",
                  io.describe().c_str(), config.joints.size(),
                  config.timing_mode == TimingMode::kLockstep ? "lockstep" : "realtime",
@@ -94,7 +94,7 @@ class Bridge {
   net::ServerAccess access_;  // the ZAP handler before any socket binds
   drive::EventLog events_{5, "hil-bridge"};
   HardwareDrive drive_;
-  drive::ZmqDriveChannel channel_;
+  drive::DriveChannel channel_;  // ZeroMQ or shm://, by the endpoint
   net::IpcSocketFiles files_;
   uint64_t late_periods_ = 0;
   uint32_t fault_word_ = 0;

@@ -84,7 +84,8 @@ std::vector<std::string> resolveOnThisMachine(const std::string& name) {
 }
 
 EndpointReach classifyEndpoint(const std::string& endpoint, const AddressResolver& resolve) {
-  if (startsWith(endpoint, "ipc://") || startsWith(endpoint, "inproc://")) {
+  if (startsWith(endpoint, "ipc://") || startsWith(endpoint, "inproc://") ||
+      startsWith(endpoint, "shm://")) {
     return {true, "this machine only (" + endpoint.substr(0, endpoint.find(':')) + ")"};
   }
   const bool tcp = startsWith(endpoint, "tcp://");

@@ -10,7 +10,7 @@
 #include <zmq.hpp>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/drive/drive_client.h"
+#include "hil/ctl/drive/drive_link_factory.h"
 #include "hil/ctl/drive/joint_angles.h"
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/ctl/run/run_summary.h"
@@ -110,7 +110,10 @@ int runController(const RunOptions& opt) {
   const PathProgram program = loadProgram(opt.program_path);
   preflightProgram(program, cfg.robot);  // before the Hello: a refusal holds no lease
   zmq::context_t ctx(1);
-  DriveClient link(ctx, opt.drive_endpoint, net::curveClient(opt.curve_key, opt.server_key));
+  // ZeroMQ, or the co-located fast path for shm:// (same protocol, lease and watchdog).
+  const std::unique_ptr<DriveLink> owned =
+      makeDriveLink(ctx, opt.drive_endpoint, net::curveClient(opt.curve_key, opt.server_key));
+  DriveLink& link = *owned;
   const auto timeout =
       std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));
   const HandshakeInfo hs =

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "hil/drive/drive_channel.h"
 #include "hil/drive/event_log.h"
 #include "hil/drive/loop_clock.h"
-#include "hil/drive/zmq_drive_channel.h"
 #include "hil/emu/server/daemon_stats.h"
 #include "hil/emu/server/emulator_core.h"
 #include "hil/emu/server/session_channel.h"
@@ -29,7 +29,7 @@ void raisePriority() {
 struct Scenario {
   std::unique_ptr<EmulatorCore> core;
   std::unique_ptr<Telemetry> telemetry;
-  std::unique_ptr<drive::ZmqDriveChannel> drive;
+  std::unique_ptr<drive::DriveChannel> drive;
   std::string config_path;
 };
 
@@ -41,12 +41,12 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
   s.core = std::make_unique<EmulatorCore>(config);
   s.telemetry = std::make_unique<Telemetry>(ctx, opt.telemetry_endpoint, *s.core, config_path,
                                             config.watchdog_periods, opt.telemetry_batch, security);
-  s.drive = std::make_unique<drive::ZmqDriveChannel>(ctx, opt.drive_endpoint, *s.core, security);
+  s.drive = std::make_unique<drive::DriveChannel>(ctx, opt.drive_endpoint, *s.core, security);
   s.drive->server.setObserver(s.telemetry.get());
-  // Block on the drive socket in lockstep (a poll over both sockets costs more system
-  // calls per cycle); session requests are then served between drive messages, or
-  // within 10 ms when no controller runs.
-  s.drive->transport.socket().set(zmq::sockopt::rcvtimeo, 10);
+  // Block on the drive channel in lockstep (a poll over both costs more system calls per
+  // cycle); session requests are then served between drive messages, or within 10 ms
+  // when no controller runs.
+  s.drive->setReceiveTimeout(std::chrono::milliseconds(10));
   std::fprintf(stderr, "hil-emulator: %s (%s), %d joints, %s, drive %s, telemetry %s\n",
                config.plant.robot.name.c_str(), config_path.c_str(), s.core->dof(),
                config.timing_mode == TimingMode::kLockstep ? "lockstep" : "realtime",
@@ -58,11 +58,10 @@ Scenario serveScenario(zmq::context_t& ctx, const EmulatorConfig& config,
 // Lockstep: waits up to 10 ms for the next drive message (the fast path, a blocking
 // receive, while a controller holds the lease) or, without one, for a drive message or
 // a session request, whichever comes first. Returns the drive messages handled.
-size_t waitLockstep(drive::ZmqDriveChannel& drive, const SessionChannel& session) {
+size_t waitLockstep(drive::DriveChannel& drive, const SessionChannel& session) {
   try {
     if (drive.server.connected()) return drive.server.drain(true);
-    zmq::pollitem_t items[] = {{drive.transport.socket().handle(), 0, ZMQ_POLLIN, 0},
-                               {nullptr, session.wakeFd(), ZMQ_POLLIN, 0}};
+    zmq::pollitem_t items[] = {drive.pollItem(), {nullptr, session.wakeFd(), ZMQ_POLLIN, 0}};
     zmq::poll(items, 2, std::chrono::milliseconds(10));
     return drive.server.drain(false);
   } catch (const zmq::error_t& e) {
@@ -144,7 +143,7 @@ class Daemon {
   // Clients that fail the handshake before ZAP (no CURVE at all) are counted too.
   void watchScenario() {
     if (!zap_) return;
-    zap_->watch(scenario_.drive->transport.socket(), "drive");
+    if (zmq::socket_t* drive = scenario_.drive->zmqSocket()) zap_->watch(*drive, "drive");
     if (scenario_.telemetry->socket()) zap_->watch(*scenario_.telemetry->socket(), "telemetry");
   }
 

@@ -82,7 +82,7 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   s.joint_count = static_cast<uint32_t>(core_->dof());
   s.timing_mode = cfg.timing_mode;
   s.control_period_ns = cfg.control_period_ns;
-  s.drive_endpoint = drive_->transport.endpoint();
+  s.drive_endpoint = drive_->endpoint();
   s.telemetry_endpoint = telemetry_->endpoint();
   s.emulator_config_path = telemetry_->configPath();
   s.step = core_->state().step;

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "hil/drive/drive_channel.h"
 #include "hil/drive/event_log.h"
-#include "hil/drive/zmq_drive_channel.h"
 #include "hil/emu/server/daemon_stats.h"
 #include "hil/emu/server/emulator_core.h"
 #include "hil/emu/server/session_job.h"
@@ -41,7 +41,7 @@ struct SessionCounters {
 
 class SessionService {
  public:
-  SessionService(EmulatorCore& core, const drive::ZmqDriveChannel& drive, const DaemonStats& stats,
+  SessionService(EmulatorCore& core, const drive::DriveChannel& drive, const DaemonStats& stats,
                  Telemetry& telemetry, const SessionCounters& counters)
       : core_(&core), drive_(&drive), stats_(stats), telemetry_(&telemetry), counters_(counters) {}
   // Loads the scenario at a path or throws ScenarioRefused; the daemon provides it.
@@ -51,7 +51,7 @@ class SessionService {
     loader_ = std::move(loader);
   }
   // After a scenario load: the new core and channels.
-  void rebind(EmulatorCore& core, const drive::ZmqDriveChannel& drive, Telemetry& telemetry) {
+  void rebind(EmulatorCore& core, const drive::DriveChannel& drive, Telemetry& telemetry) {
     core_ = &core, drive_ = &drive, telemetry_ = &telemetry;
   }
   // Carries out the request and fills the reply (or its error); what changes the
@@ -72,7 +72,7 @@ class SessionService {
   void fillRecording(v1::RecordingReply& r) const;
 
   EmulatorCore* core_;
-  const drive::ZmqDriveChannel* drive_;
+  const drive::DriveChannel* drive_;
   const DaemonStats& stats_;
   Telemetry* telemetry_;
   const SessionCounters& counters_;

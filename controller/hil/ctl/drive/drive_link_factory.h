@@ -1,0 +1,18 @@
+#pragma once
+// The controller's drive link for an endpoint: shm://NAME the co-located fast path
+// (ShmDriveLink), anything else ZeroMQ (DriveClient).
+#include <memory>
+#include <string>
+#include <zmq.hpp>
+
+#include "hil/ctl/drive/drive_link.h"
+#include "hil/net/socket_factory.h"
+
+namespace hil::ctl {
+
+//! Throws std::runtime_error naming the endpoint for CURVE on shm:// (local only: the
+//! server admits by user id) and for an shm:// endpoint that does not parse.
+std::unique_ptr<DriveLink> makeDriveLink(zmq::context_t& ctx, const std::string& endpoint,
+                                         const net::Security& security = {});
+
+}  // namespace hil::ctl
