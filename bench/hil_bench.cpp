@@ -38,6 +38,7 @@
 #include "hil/util/child_process.h"
 #include "hil/v1/telemetry.pb.h"
 #include "session_load.h"
+#include "shm_ping_pong.h"
 
 namespace {
 
@@ -407,6 +408,122 @@ std::string formatOutputs(const OutputFigures& f) {
   return line;
 }
 
+// ---- drive transports: ZeroMQ ipc against the co-located fast path --------------------
+
+struct TransportRow {
+  const char* name = "";
+  std::string drive;          // the endpoint, daemon and controller alike
+  int64_t bare_spin_ns = -1;  // -1: the bare limit is ZeroMQ's ping-pong
+  std::vector<double> loop, bare;
+  Percentiles rtt{}, bare_rtt{};
+};
+
+double medianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// One round of one transport: the closed loop against a fresh daemon, then the bare
+// round trip of the same message sizes plus one emulator period.
+void transportRound(TransportRow& t, const std::string& session, int n) {
+  Daemon d = startDaemon(t.drive, session, "lockstep", {"--telemetry", ""});
+  const ClosedLoop loop = closedLoop(t.drive, n, false);
+  d.process.stop();
+  const LoopFigures bare =
+      t.bare_spin_ns < 0 ? pingPong(session + "-pp", loop.request_bytes, loop.reply_bytes, n)
+                         : shmPingPong(loop.request_bytes, loop.reply_bytes, n, t.bare_spin_ns);
+  const double core_us = plantCost(2000).core_period_us;
+  t.loop.push_back(loop.figures.cycles_per_s);
+  t.bare.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
+  t.rtt = loop.figures.rtt_us;
+  t.bare_rtt = bare.rtt_us;
+}
+
+std::string lockstepTransports(int cycles) {
+  const std::string base = "ipc:///tmp/hil-bench-" + std::to_string(getpid()) + "-tr";
+  const std::string shm = "shm://hil-bench-" + std::to_string(getpid());
+  std::vector<TransportRow> rows(3);
+  rows[0].name = "ZeroMQ ipc", rows[0].drive = base + "-drive";
+  rows[1].name = "shm", rows[1].drive = shm, rows[1].bare_spin_ns = 0;
+  rows[2].name = "shm, 50 us spin", rows[2].drive = shm + "?spin_us=50";
+  rows[2].bare_spin_ns = 50'000;
+  constexpr int kRounds = 5;
+  for (int round = 0; round < kRounds; ++round) {
+    for (TransportRow& t : rows) transportRound(t, base + "-session", cycles / kRounds);
+  }
+  std::ostringstream md;
+  md << "\n## Drive transports, lockstep\n\n"
+     << "The closed loop over ZeroMQ ipc and over the co-located fast path (shm://: a memfd\n"
+     << "ring each way, futex wake-ups; with and without a 50 us spin before sleeping), " << cycles
+     << "\ncycles each in " << kRounds
+     << " alternating rounds (medians), beside the bare limit of each: its round trip\n"
+     << "alone (ZeroMQ DEALER/ROUTER ping-pong, or the two rings between two processes) plus "
+        "one\nemulator period. Ratios against ZeroMQ ipc in the same run.\n\n"
+     << "| transport | closed loop cycles/s | vs ZeroMQ ipc | round trip p50 / p90 / p99 / max "
+        "(us) | bare round trip p50 / p99 (us) | bare limit cycles/s |\n"
+     << "|---|---|---|---|---|---|\n";
+  const double zmq_rate = medianOf(rows[0].loop);
+  char line[512];
+  for (const TransportRow& t : rows) {
+    const double rate = medianOf(t.loop);
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %s | %.1f / %.1f | %.0f |\n", t.name,
+                  rate, rate / zmq_rate, fmtP(t.rtt).c_str(), t.bare_rtt.p50, t.bare_rtt.p99,
+                  medianOf(t.bare));
+    md << line;
+    std::fprintf(stderr, "%s: closed loop %.0f/s (%.2fx ZeroMQ ipc)\n", t.name, rate,
+                 rate / zmq_rate);
+  }
+  return md.str();
+}
+
+struct RealtimeFigures {
+  double late_share;
+  uint64_t late, periods;
+  Percentiles latency_us;
+};
+
+RealtimeFigures realtimeOver(const std::string& drive, const std::string& session, int periods) {
+  Daemon d = startDaemon(drive, session, "realtime",
+                         {"--telemetry", session + "-telemetry", "--watchdog-periods", "2000"});
+  const ClosedLoop rt = closedLoop(drive, periods, true);
+  zmq::context_t ctx(1);
+  hil::net::SessionClient sc(ctx, session);
+  const auto st = sc.status();
+  d.process.stop();
+  return {
+      static_cast<double>(st.late_periods) / static_cast<double>(std::max<uint64_t>(1, st.step)),
+      st.late_periods, st.step, rt.figures.rtt_us};
+}
+
+// Realtime at 1 kHz over each transport, alternating halves: the late-period share and
+// the command-to-feedback latency (the fast path must be no worse).
+std::string realtimeTransports(int realtime_s) {
+  const std::string base = "ipc:///tmp/hil-bench-" + std::to_string(getpid()) + "-rtt";
+  const std::string drives[2] = {base + "-drive", "shm://hil-bench-rt-" + std::to_string(getpid())};
+  std::vector<RealtimeFigures> got[2];
+  for (int half = 0; half < 2; ++half) {
+    for (int t = 0; t < 2; ++t)
+      got[t].push_back(realtimeOver(drives[t], base + "-session", realtime_s * 500));
+  }
+  std::ostringstream md;
+  md << "\n## Drive transports, realtime 1 kHz (" << realtime_s
+     << " s each, in two alternating halves)\n\n"
+     << "| transport | late periods | command-to-feedback p50 / p90 / p99 / max (us), last half "
+        "|\n|---|---|---|\n";
+  char line[256];
+  for (int t = 0; t < 2; ++t) {
+    const uint64_t late = got[t][0].late + got[t][1].late;
+    const uint64_t periods = got[t][0].periods + got[t][1].periods;
+    std::snprintf(
+        line, sizeof line, "| %s | %.3f %% (%llu of %llu) | %s |\n", t == 0 ? "ZeroMQ ipc" : "shm",
+        100.0 * static_cast<double>(late) / static_cast<double>(std::max<uint64_t>(1, periods)),
+        static_cast<unsigned long long>(late), static_cast<unsigned long long>(periods),
+        fmtP(got[t][1].latency_us).c_str());
+    md << line;
+  }
+  return md.str();
+}
+
 int runAll(int cycles, int realtime_s, const std::string& out_path) {
   std::ostringstream md;
   char line[512];
@@ -465,6 +582,8 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
     std::fprintf(stderr, "%s: closed loop %.0f/s, ping-pong %.0f/s (%zu B / %zu B), bare %.0f/s\n",
                  transport.c_str(), rate, pp, loop.request_bytes, loop.reply_bytes, bare);
   }
+  md << lockstepTransports(cycles);
+  md << realtimeTransports(realtime_s / 3);
   const OutputFigures outputs = outputCost(cycles);
   md << formatOutputs(outputs);
   md << faultCost(4000);
@@ -535,6 +654,12 @@ int main(int argc, char** argv) {
   auto* outputs = app.add_subcommand("outputs", "telemetry and recording cost only");
   outputs->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
   auto* faults = app.add_subcommand("faults", "the cost of fault injection only");
+  auto* transports = app.add_subcommand(
+      "transports", "the drive channel over ZeroMQ ipc and shm:// (with and without spin)");
+  transports->add_option("--cycles", cycles, "lockstep cycles per transport")
+      ->capture_default_str();
+  transports->add_option("--realtime-s", realtime_s, "realtime seconds per transport")
+      ->capture_default_str();
   auto* isolation = app.add_subcommand(
       "session", "the lease holder's feedback delay under session load, and memory");
   isolation->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
@@ -565,6 +690,11 @@ int main(int argc, char** argv) {
     }
     if (*plant) {
       std::fprintf(stderr, "%s", plantKinds(5000).c_str());
+      return 0;
+    }
+    if (*transports) {
+      std::fprintf(stderr, "%s%s", lockstepTransports(cycles).c_str(),
+                   realtimeTransports(realtime_s).c_str());
       return 0;
     }
     if (*faults) {

@@ -28,14 +28,17 @@ class RealtimeDaemon : public DaemonFixture {
 // This machine stalls a process for 20 ms now and then (no RT kernel); the controller
 // run is about running unchanged in realtime, not about the watchdog, so it gets a
 // watchdog that such a stall does not trip.
-class RealtimeDaemonLenientWatchdog : public DaemonFixture {
+// Over both drive transports: ZeroMQ ipc and the co-located fast path.
+class RealtimeDaemonLenientWatchdog : public DaemonFixture,
+                                      public ::testing::WithParamInterface<const char*> {
  protected:
+  bool shmDrive() const override { return std::string(GetParam()) == "shm"; }
   std::vector<std::string> extraArgs() const override {
     return {"--timing", "realtime", "--watchdog-periods", "2000"};
   }
 };
 
-TEST_F(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtimeDaemon) {
+TEST_P(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtimeDaemon) {
   const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-controller.log";
   auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 kData + "/short_move.yaml", "--name", "rt-test"},
@@ -56,7 +59,7 @@ TEST_F(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtime
 // 1 of jitter show in the controller's own loop figure (feedback lag in sequence numbers).
 // (7.5 periods made the conventional loop's 15 Hz velocity loop ring into saturation on
 // a loaded CI machine: 40 degrees of phase. The latency is real; the gains are not for it.)
-TEST_F(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFigures) {
+TEST_P(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFigures) {
   const std::string base = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-latency";
   auto lag = [&](const std::string& tag) {
     auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
@@ -92,6 +95,9 @@ TEST_F(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFi
 
 // Ctrl-C in realtime: the controller, not the watchdog (20 s here), turns the drives off,
 // and its Goodbye ends the lease at once.
+INSTANTIATE_TEST_SUITE_P(Transports, RealtimeDaemonLenientWatchdog,
+                         ::testing::ValuesIn(kDriveTransports));
+
 class RealtimeDaemonSlowWatchdog : public DaemonFixture {
  protected:
   std::vector<std::string> extraArgs() const override {

@@ -21,8 +21,10 @@ namespace {
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
 
-class Recording : public DaemonFixture {
+// Over both drive transports: ZeroMQ ipc and the co-located fast path.
+class Recording : public DaemonFixture, public ::testing::WithParamInterface<const char*> {
  protected:
+  bool shmDrive() const override { return std::string(GetParam()) == "shm"; }
   std::string dir() const {
     const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-recording";
     std::filesystem::create_directories(d);
@@ -77,7 +79,7 @@ void cutShort(const std::string& in, const std::string& out, uintmax_t cut_bytes
   std::filesystem::resize_file(out, std::filesystem::file_size(in) - cut_bytes);
 }
 
-TEST_F(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOrCutOneDoesNot) {
+TEST_P(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOrCutOneDoesNot) {
   const std::string d = dir(), rec = d + "/run.hilrec", out = d + "/hilctl.out";
   ASSERT_EQ(hilctl({"record", "start", rec}, out), 0);
   ASSERT_EQ(hilctl({"payload", "2.2"}, out), 0);
@@ -121,7 +123,7 @@ TEST_F(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOrCutOneDoesNot) {
   EXPECT_NE(header.find("flange_x_m,flange_y_m,flange_z_m"), std::string::npos) << header;
 }
 
-TEST_F(Recording, SurvivesSigtermInTheMiddleOfARun) {
+TEST_P(Recording, SurvivesSigtermInTheMiddleOfARun) {
   const std::string d = dir(), rec = d + "/sigterm.hilrec", out = d + "/hilctl.out";
   ASSERT_EQ(hilctl({"record", "start", rec}, out), 0);
   ASSERT_EQ(hilctl({"reset"}, out), 0);
@@ -151,7 +153,7 @@ TEST_F(Recording, SurvivesSigtermInTheMiddleOfARun) {
 
 // SIGKILL gives the daemon no chance to close the file: what was flushed (every 0.5 s)
 // is there, and the reader stops cleanly before a partial last entry.
-TEST_F(Recording, AfterSigkillTheRecordingReadsUpToItsLastFlush) {
+TEST_P(Recording, AfterSigkillTheRecordingReadsUpToItsLastFlush) {
   const std::string d = dir(), rec = d + "/sigkill.hilrec", out = d + "/hilctl.out";
   ASSERT_EQ(hilctl({"record", "start", rec}, out), 0);
   ASSERT_EQ(hilctl({"reset"}, out), 0);
@@ -171,7 +173,7 @@ TEST_F(Recording, AfterSigkillTheRecordingReadsUpToItsLastFlush) {
   daemon_ = ChildProcess();  // nothing left to stop
 }
 
-TEST_F(Recording, TwoTelemetryObserversFollowAControllerRun) {
+TEST_P(Recording, TwoTelemetryObserversFollowAControllerRun) {
   std::atomic<bool> done{false};
   struct Seen {
     uint64_t frames = 0, last = 0;
@@ -223,6 +225,8 @@ TEST_F(Recording, TwoTelemetryObserversFollowAControllerRun) {
     EXPECT_GT(o.frames, periods / 2) << o.frames << " of " << periods;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, Recording, ::testing::ValuesIn(kDriveTransports));
 
 }  // namespace
 }  // namespace hil::test
