@@ -427,7 +427,12 @@ double medianOf(std::vector<double> v) {
 // round trip of the same message sizes plus one emulator period.
 void transportRound(TransportRow& t, const std::string& session, int n) {
   Daemon d = startDaemon(t.drive, session, "lockstep", {"--telemetry", ""});
-  const ClosedLoop loop = closedLoop(t.drive, n, false);
+  ClosedLoop loop;
+  try {
+    loop = closedLoop(t.drive, n, false);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string(t.name) + ": " + e.what());
+  }
   d.process.stop();
   const LoopFigures bare =
       t.bare_spin_ns < 0 ? pingPong(session + "-pp", loop.request_bytes, loop.reply_bytes, n)
