@@ -128,6 +128,29 @@ TEST(ShmTransport, LockstepRoundTripsAdvanceOnePeriodEach) {
   EXPECT_FALSE(s.server.connected());
 }
 
+// Realtime: feedback goes out every period whether or not the client reads. A server that
+// publishes as fast as it can laps the ring at once; the handshake still arrives (it
+// travels with the segment, not through the ring).
+TEST(ShmTransport, TheHandshakeSurvivesFeedbackThatLapsTheRing) {
+  const std::string ep = test::uniqueShmEndpoint("lapped");
+  test::ShmServer s(ep);
+  std::thread flood([&] {
+    while (!s.stop.load()) {
+      s.server.drain(false);
+      s.server.publishFeedback();
+    }
+  });
+  ctl::ShmDriveLink link(ep);
+  EXPECT_EQ(link.connect("slow reader", 2000ms).joints.size(), 2u);
+  DriveFeedbackFrame fb;
+  WireError err;
+  std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(link.receive(fb, err, 2000ms), ctl::ReceiveStatus::kFeedback) << err.message;
+  EXPECT_GT(link.skippedFeedback(), 0u) << "the flood did not lap the ring";
+  s.stop = true;
+  flood.join();
+}
+
 TEST(ShmTransport, AnEndpointInUseIsRefusedWithItsHolder) {
   const std::string ep = test::uniqueShmEndpoint("in-use");
   drive::ShmDriveTransport first(ep);

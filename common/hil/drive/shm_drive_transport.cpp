@@ -219,13 +219,8 @@ bool ShmDriveTransport::openConnection(Connection& c, long size, Incoming& m) {
   }
   c.mapping = ShmMapping::create();
   c.cursor = {};
-  const ShmConnectHeader ok{kShmMagic, kShmTransportVersion, 0};
-  if (!shmSendPacket(c.fd, {reinterpret_cast<const uint8_t*>(&ok), sizeof ok}, {},
-                     c.mapping.fd())) {
-    close(c);
-    return false;
-  }
   c.open = true;
+  c.reply_pending = true;  // the segment goes with the reply to this Hello (send)
   m = {{{c.id.data(), c.id.size()}, false},
        {rx_.data() + sizeof h, static_cast<size_t>(size) - sizeof h}};
   return true;
@@ -254,6 +249,17 @@ SendStatus ShmDriveTransport::send(const Peer& to, std::span<const uint8_t> byte
   Connection* c = find(to);
   if (c == nullptr) return SendStatus::kPeerGone;
   if (bytes.size() > kShmMaxMessage) return SendStatus::kQueueFull;  // dropped, counted
+  if (c->reply_pending) {
+    // The answer to the connect packet's Hello (handshake or refusal) travels with the
+    // segment over the socket: in realtime, feedback every period would otherwise overwrite
+    // it in the ring before a slow client reads it.
+    c->reply_pending = false;
+    const ShmConnectHeader ok{kShmMagic, kShmTransportVersion, 0};
+    return shmSendPacket(c->fd, {reinterpret_cast<const uint8_t*>(&ok), sizeof ok}, bytes,
+                         c->mapping.fd())
+               ? SendStatus::kSent
+               : SendStatus::kPeerGone;
+  }
   shmWrite(c->mapping.get()->to_client, bytes);
   return SendStatus::kSent;
 }

@@ -47,8 +47,9 @@ class ShmDriveTransport : public DriveTransport {
   static constexpr size_t kMaxConnections = 8;
   struct Connection {
     int fd = -1;
-    bool open = false;     // segment handed over
-    bool closing = false;  // end of file seen: what is left in its ring, then a Goodbye
+    bool open = false;           // connect packet taken, segment made
+    bool reply_pending = false;  // the segment not yet handed over (with the first reply)
+    bool closing = false;        // end of file seen: what is left in its ring, then a Goodbye
     std::array<uint8_t, 8> id{};
     ShmMapping mapping;
     ShmCursor cursor;

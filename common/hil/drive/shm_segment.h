@@ -46,7 +46,8 @@ class ShmMapping {
 
 //! The packets that open a connection: the server's greeting (this header alone) or its
 //! refusal (refused, then the reason's text) on accept; the client's header and its first
-//! drive message (the Hello, served at once); the server's header with the segment's fd.
+//! drive message (the Hello, served at once); the server's header with the segment's fd
+//! and its reply to that Hello (the handshake or a refusal).
 struct ShmConnectHeader {
   uint32_t magic;
   uint16_t version;

@@ -49,9 +49,11 @@ HandshakeInfo ShmDriveLink::connect(const std::string& name, std::chrono::millis
                             codec_.encodeHello(hello), -1)) {
     throw std::runtime_error("drive endpoint " + endpoint_ + " closed the connection");
   }
+  // The reply to the Hello comes with the segment, not through the ring (where realtime
+  // feedback could overwrite it before this reads it).
   mapping_ = drive::ShmMapping::adopt(awaitServerPacket(timeout, true));
   try {
-    return awaitHandshake(timeout);
+    return decodeHandshake(packet_size_ - static_cast<long>(sizeof h));
   } catch (...) {
     goodbye();  // the lease may have been granted: every way out but the handshake ends it
     throw;
@@ -68,6 +70,7 @@ int ShmDriveLink::awaitServerPacket(std::chrono::milliseconds timeout, bool segm
   }
   int fd = -1;
   const long n = drive::shmReceivePacket(fd_, rx_, fd);
+  packet_size_ = n;
   drive::ShmConnectHeader h{};
   if (n >= static_cast<long>(sizeof h)) std::memcpy(&h, rx_.data(), sizeof h);
   const bool expected = h.magic == drive::kShmMagic && (h.refused != 0 || (fd >= 0) == segment);
@@ -85,15 +88,10 @@ int ShmDriveLink::awaitServerPacket(std::chrono::milliseconds timeout, bool segm
   return fd;
 }
 
-HandshakeInfo ShmDriveLink::awaitHandshake(std::chrono::milliseconds timeout) {
-  const long n = next(timeout, false);
-  if (n < 0) {
-    throw std::runtime_error(gone_ ? "drive endpoint " + endpoint_ + " closed the connection"
-                                   : "no handshake from the drive endpoint within " +
-                                         std::to_string(timeout.count()) + " ms");
-  }
+HandshakeInfo ShmDriveLink::decodeHandshake(long n) {
   WireError error;
-  switch (codec_.decodeEmulatorMessage(rx_.data(), static_cast<size_t>(n), scratch_feedback_,
+  switch (codec_.decodeEmulatorMessage(rx_.data() + sizeof(drive::ShmConnectHeader),
+                                       static_cast<size_t>(std::max(0L, n)), scratch_feedback_,
                                        scratch_handshake_, error)) {
     case EmulatorMessageKind::kHandshake:
       drain_backlog_ = scratch_handshake_.timing_mode == TimingMode::kRealtime;

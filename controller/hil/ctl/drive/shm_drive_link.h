@@ -1,7 +1,8 @@
 #pragma once
 // The controller's end of a co-located drive channel (shm://NAME, common/hil/drive/
 // shm_endpoint.h): the server greets (or refuses) the connection, the Hello goes with the
-// connect packet over the SEQPACKET socket, the server hands back the shared segment, and from then
+// connect packet over the SEQPACKET socket, the server answers it with the shared segment
+// and the handshake, and from then
 // on commands and feedback move through its rings. The socket stays open: its end of file is how
 // the drive server's death shows, within a millisecond of a wait (receive then returns kError).
 #include <chrono>
@@ -34,7 +35,8 @@ class ShmDriveLink : public DriveLink {
  private:
   void openSocket();
   int awaitServerPacket(std::chrono::milliseconds timeout, bool segment);
-  HandshakeInfo awaitHandshake(std::chrono::milliseconds timeout);
+  //! The handshake (or refusal) of `n` bytes after the segment packet's header in rx_.
+  HandshakeInfo decodeHandshake(long n);
   //! The next message into rx_ (its size), or -1 on timeout or when the server is gone.
   long next(std::chrono::milliseconds timeout, bool newest);
   bool serverGone();
@@ -44,6 +46,7 @@ class ShmDriveLink : public DriveLink {
   int fd_ = -1;
   bool gone_ = false;
   bool drain_backlog_ = false;
+  long packet_size_ = 0;  // of the last packet from the socket
   drive::ShmMapping mapping_;
   drive::ShmCursor cursor_;
   DriveCodec codec_;
