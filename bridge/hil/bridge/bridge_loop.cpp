@@ -5,9 +5,9 @@
 #include "hil/bridge/bridge_cycle.h"
 #include "hil/bridge/bridge_session.h"
 #include "hil/bridge/hardware_drive.h"
+#include "hil/drive/drive_channel.h"
 #include "hil/drive/event_log.h"
 #include "hil/drive/loop_clock.h"
-#include "hil/drive/zmq_drive_channel.h"
 #include "hil/net/ipc_socket_files.h"
 #include "hil/session/session_channel.h"
 
@@ -34,9 +34,9 @@ class Bridge {
     files_.bound(opt.drive_endpoint);
     files_.bound(sessionEndpoint(config, opt));
     channel_.server.setEventLog(&events_);
-    if (access_.zap) access_.zap->watch(channel_.transport.socket(), "drive");
+    if (access_.zap && channel_.zmqSocket()) access_.zap->watch(*channel_.zmqSocket(), "drive");
     if (access_.zap) access_.zap->watch(session_.socket(), "session");
-    channel_.transport.socket().set(zmq::sockopt::rcvtimeo, 10);
+    channel_.setReceiveTimeout(std::chrono::milliseconds(10));
     session_.start(service_);  // after the monitors: the socket is the session thread's
     std::fprintf(stderr, "hil-bridge: %s, %zu joints, %s, %.3f ms period, drive %s, session %s\n",
                  io.describe().c_str(), config.joints.size(),
@@ -99,8 +99,7 @@ class Bridge {
       channel_.server.drain(true);
       return;
     }
-    zmq::pollitem_t items[] = {{channel_.transport.socket().handle(), 0, ZMQ_POLLIN, 0},
-                               {nullptr, session_.wakeFd(), ZMQ_POLLIN, 0}};
+    zmq::pollitem_t items[] = {channel_.pollItem(), {nullptr, session_.wakeFd(), ZMQ_POLLIN, 0}};
     zmq::poll(items, 2, std::chrono::milliseconds(10));
     channel_.server.drain(false);
   }
@@ -112,7 +111,7 @@ class Bridge {
   net::ServerAccess access_;  // the ZAP handler before any socket binds
   drive::EventLog events_{5, "hil-bridge"};
   HardwareDrive drive_;
-  drive::ZmqDriveChannel channel_;
+  drive::DriveChannel channel_;  // ZeroMQ or shm://, by the endpoint
   session::SessionChannel session_;
   BridgeSession service_;
   BridgeCycle cycle_;
