@@ -337,11 +337,12 @@ TEST_F(StreamedPlanHeap, PlanningADayAndAMillionPeriodsTakesTheHeapOfASecondAndT
 }
 
 // The stream's next() allocates nothing, whatever it produces: the circle experiment's
-// move and circle with the numeric IK, and hundreds of repetitions of a stroke.
+// move and circle with the numeric IK, and 40 repetitions of a stroke (enough to pass
+// through the repeat block many times; 300 took four minutes in the Debug + ASan run).
 TEST_F(StreamedPlanHeap, StreamingSamplesAllocatesNothingOverManyPeriods) {
   const ctl::Plan circle = ctl::planProgram(
       ctl::loadProgram(src + "/configs/experiments/circle.yaml"), ik, home, 100, 1e-3);
-  const ctl::Plan strokes = ctl::planProgram(holdThenStrokes(0.5, 300), ik, home, 100, 1e-3);
+  const ctl::Plan strokes = ctl::planProgram(holdThenStrokes(0.5, 40), ik, home, 100, 1e-3);
   for (const ctl::Plan* plan : {&circle, &strokes}) {
     ctl::ReferenceStream stream(*plan);
     ctl::ReferenceSample r;
@@ -353,7 +354,7 @@ TEST_F(StreamedPlanHeap, StreamingSamplesAllocatesNothingOverManyPeriods) {
     EXPECT_EQ(h.allocations, 0) << "operator new in " << n << " samples";
     EXPECT_EQ(h.mallocs, 0) << "malloc in " << n << " samples";
   }
-  EXPECT_GT(strokes.cycles, 300u * 450u);
+  EXPECT_GT(strokes.cycles, 40u * 450u);
 }
 
 }  // namespace
