@@ -25,6 +25,7 @@ add_library(hil_controller_core STATIC
   hil/ctl/sensing/tracker_joint_sensor.cpp
   hil/ctl/config/controller_config.cpp
   hil/ctl/drive/drive_client.cpp
+  hil/ctl/drive/handshake_reply.cpp
   hil/ctl/drive/drive_link_factory.cpp
   hil/ctl/drive/shm_drive_link.cpp
   hil/ctl/run/supervisor.cpp

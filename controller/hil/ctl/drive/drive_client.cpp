@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "hil/ctl/drive/handshake_reply.h"
 #include "hil/net/socket_factory.h"
 
 namespace hil::ctl {
@@ -39,23 +40,11 @@ HandshakeInfo DriveClient::awaitHandshake(std::chrono::milliseconds timeout) {
                              (why.empty() ? std::string() : ": " + why));
   }
   if (!socket_.recv(msg_, zmq::recv_flags::none)) throw std::runtime_error("drive receive failed");
-  WireError error;
-  switch (codec_.decodeEmulatorMessage(msg_.data(), msg_.size(), scratch_feedback_,
-                                       scratch_handshake_, error)) {
-    case EmulatorMessageKind::kHandshake:
-      drain_backlog_ = scratch_handshake_.timing_mode == TimingMode::kRealtime;
-      if (scratch_handshake_.protocol_version != kProtocolVersion) {
-        throw std::runtime_error("drive endpoint speaks drive protocol " +
-                                 std::to_string(scratch_handshake_.protocol_version) +
-                                 ", this controller " + std::to_string(kProtocolVersion));
-      }
-      return scratch_handshake_;
-    case EmulatorMessageKind::kError:
-      throw std::runtime_error(std::string("drive endpoint refused the handshake (") +
-                               toString(error.code) + "): " + error.message);
-    default:
-      throw std::runtime_error("drive endpoint answered the hello with something else");
-  }
+  const HandshakeInfo& handshake =
+      readHandshakeReply(codec_, static_cast<const uint8_t*>(msg_.data()), msg_.size(),
+                         scratch_handshake_, scratch_feedback_);
+  drain_backlog_ = handshake.timing_mode == TimingMode::kRealtime;
+  return handshake;
 }
 
 ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& error,

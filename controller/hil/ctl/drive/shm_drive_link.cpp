@@ -9,6 +9,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "hil/ctl/drive/handshake_reply.h"
 #include "hil/drive/loop_clock.h"
 
 namespace hil::ctl {
@@ -89,24 +90,11 @@ int ShmDriveLink::awaitServerPacket(std::chrono::milliseconds timeout, bool segm
 }
 
 HandshakeInfo ShmDriveLink::decodeHandshake(long n) {
-  WireError error;
-  switch (codec_.decodeEmulatorMessage(rx_.data() + sizeof(drive::ShmConnectHeader),
-                                       static_cast<size_t>(std::max(0L, n)), scratch_feedback_,
-                                       scratch_handshake_, error)) {
-    case EmulatorMessageKind::kHandshake:
-      drain_backlog_ = scratch_handshake_.timing_mode == TimingMode::kRealtime;
-      if (scratch_handshake_.protocol_version != kProtocolVersion) {
-        throw std::runtime_error("drive endpoint speaks drive protocol " +
-                                 std::to_string(scratch_handshake_.protocol_version) +
-                                 ", this controller " + std::to_string(kProtocolVersion));
-      }
-      return scratch_handshake_;
-    case EmulatorMessageKind::kError:
-      throw std::runtime_error(std::string("drive endpoint refused the handshake (") +
-                               toString(error.code) + "): " + error.message);
-    default:
-      throw std::runtime_error("drive endpoint answered the hello with something else");
-  }
+  const HandshakeInfo& handshake = readHandshakeReply(
+      codec_, rx_.data() + sizeof(drive::ShmConnectHeader), static_cast<size_t>(std::max(0L, n)),
+      scratch_handshake_, scratch_feedback_);
+  drain_backlog_ = handshake.timing_mode == TimingMode::kRealtime;
+  return handshake;
 }
 
 bool ShmDriveLink::serverGone() {
