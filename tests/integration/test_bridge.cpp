@@ -212,7 +212,10 @@ TEST(BridgeRealtimePriority, RefusedPriorityAndLockingAreOneWarningEachAndTheBri
                      "at normal priority"),
             std::string::npos)
       << log;
+#if !defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer intercepts mlockall and returns success without locking anything.
   EXPECT_NE(log.find("hil-bridge: mlockall failed"), std::string::npos) << log;
+#endif
   EXPECT_NE(log.find("outputs safe"), std::string::npos) << log;
 }
 
