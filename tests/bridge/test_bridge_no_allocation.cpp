@@ -5,7 +5,9 @@
 // fault latched by the e-stop posted and printed). operator new and malloc are counted.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <vector>
 #include <zmq.hpp>
 
@@ -130,6 +132,10 @@ TEST(BridgeNoAllocation, TheBridgeLoopsPeriodWithServerSessionChannelAndEventLog
     cycle.period(0);  // the slack is over at once: the channel is only looked at
   };
   for (uint64_t k = 0; k < kWarmUp; ++k) period();
+  // The counters see every thread: ZeroMQ's background threads (started with the
+  // session channel's socket) must have run their own start-up mallocs first, which on a
+  // loaded host they may do only later.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   startCounting();
   for (uint64_t k = 0; k < kPeriods; ++k) {
     if (k == kPeriods / 2) io.pressEstop(true);  // a fault latched: an event printed
