@@ -43,12 +43,21 @@ test("the page draws the arm and the charts from a running controller", async ()
     page.on("pageerror", (e) => errors.push(e.message));
     await page.goto(web.url);
     await waitFor(page, () => window.hilView && window.hilView.connected && window.hilView.robot);
-    const run = runController(emulator, "configs/experiments/circle.yaml");
-    await waitFor(page, () => {
+    // A lockstep run lasts as long as the host makes it (a second on a quiet one) and the
+    // page draws at most 60 Hz: the circle runs again until the page has drawn enough.
+    const enough = () => {
       const v = window.hilView;
       return v.chartSamples && v.chartSamples.error >= 100 && v.chartSamples.contour >= 100 && v.armFrames >= 2;
-    });
-    assert.equal(await run, 0);
+    };
+    for (let runs = 1; ; runs++) {
+      assert.equal(await runController(emulator, "configs/experiments/circle.yaml"), 0, `circle run ${runs}`);
+      try {
+        await waitFor(page, enough, undefined, 5000);
+        break;
+      } catch (e) {
+        if (runs >= 10) throw new Error(`after ${runs} circle runs: ${e.message}`);
+      }
+    }
     const v = await page.evaluate(() => ({
       periods: window.hilView.periods, chartSamples: window.hilView.chartSamples,
       armFrames: window.hilView.armFrames, errors: window.hilView.errors,
