@@ -158,10 +158,11 @@ Phase runPhase(const std::string& timing, double limit_s, const SoakOptions& o) 
       "--telemetry", base + "telemetry",     "--faults",   p.dir + "/faults.yaml",
       "--record",    p.dir + "/soak.hilrec", "--max-size", std::to_string(part_bytes),
       "--rotate",    "--keep-parts",         "2"};
-  // Realtime: the periods go on while a controller plans its program after the handshake
-  // (until part A's streamed planning), 5 s of them.
-  if (timing == "realtime") extra.insert(extra.end(), {"--watchdog-periods", "5000"});
-  Daemon d = startDaemon(base + "drive", base + "session", timing, extra);
+  // The configured watchdog in both phases: a controller's streamed plan is checked in
+  // milliseconds, so no lenient watchdog covers a planning pause any more.
+  // The drive channel on the co-located fast path, as experiments use by default.
+  const std::string drive = "shm://hil-soak-" + std::to_string(getpid()) + "-" + timing;
+  Daemon d = startDaemon(drive, base + "session", timing, extra);
   std::vector<ChildProcess> clients = startClients(p.dir, base + "telemetry", base + "session");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the observers subscribe
   driveThePhase(p, d, clients, limit_s, o);
@@ -288,7 +289,8 @@ std::string report(const Phase& p) {
 std::string soak(const SoakOptions& o) {
   forwardStopSignals();  // Ctrl-C: the daemon, controller and clients end with the soak
   std::string out =
-      fmt("Hold program %.0f s per controller run (then the next run), 3 telemetry observers, 2 "
+      fmt("The drive channel over shm://; a hold program of %.0f s per controller run (then the "
+          "next run), 3 telemetry observers, 2 "
           "status pollers at 5 Hz, a recording in %.0f MB parts (rotated, 2 kept), faults every "
           "emulated minute (a 5 s burst-loss window, a 150 ms tracker occlusion) and a drive "
           "fault every 3 minutes (the run stops; the next clears it with --fault-reset); samples "

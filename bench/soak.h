@@ -11,7 +11,7 @@ namespace hil::bench {
 struct SoakOptions {
   double lockstep_hours = 1.0;  // emulated
   double realtime_min = 10.0;   // wall clock (= emulated)
-  double program_s = 60.0;      // one controller run's hold; then the next run
+  double program_s = 3600.0;    // one controller run's hold (streamed: no planning time)
   double sample_s = 10.0;       // wall clock between samples
   double max_part_mb = 32.0;    // the recording's parts
 };
