@@ -48,7 +48,8 @@ ExperimentSession::ExperimentSession(const ExperimentOptions& opt,
 
 std::vector<TruthPoint> ExperimentSession::runController(const std::string& stem,
                                                          const std::vector<std::string>& args) {
-  TruthRecorder truth(*session_);
+  // The ground truth beside the controller's own log, for plots and checks.
+  TruthRecorder truth(*session_, stem + "-truth.csv");
   std::vector<std::string> argv{bin_dir_ + "/hil-controller", "--drive", drive_endpoint_};
   argv.insert(argv.end(), curve_args_.begin(), curve_args_.end());
   argv.insert(argv.end(), args.begin(), args.end());
@@ -78,15 +79,6 @@ std::vector<TruthPoint> ExperimentSession::runController(const std::string& stem
     while (std::getline(log, line)) last = line;
     throw std::runtime_error("hil-controller failed (exit " + std::to_string(*code) + "): " + last);
   }
-  // The ground truth beside the controller's own log, for plots and checks.
-  std::ofstream csv(stem + "-truth.csv");
-  csv << "step,time_ns,flange_x_m,flange_y_m,flange_z_m\n";
-  csv.precision(12);
-  for (const TruthPoint& p : truth.points()) {
-    csv << p.step << ',' << p.time_ns << ',' << p.flange.x() << ',' << p.flange.y() << ','
-        << p.flange.z() << '\n';
-  }
-  if (!csv) throw std::runtime_error("cannot write " + stem + "-truth.csv");
   return truth.points();
 }
 

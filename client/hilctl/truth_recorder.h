@@ -1,8 +1,12 @@
 #pragma once
 // Pages the daemon's ground-truth history out while a run goes on, so that a run of
 // any length is evaluated without loss; a gap (history overwritten before it was read)
-// is an error, not a silently shorter record.
+// is an error, not a silently shorter record. Each page goes to the CSV as it arrives
+// (flushed per poll: a run stopped half-way leaves what was read on disk); the points
+// stay in memory for the experiment's analysis (40 B per period).
 #include <Eigen/Core>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include "hil/net/session_client.h"
@@ -17,16 +21,21 @@ struct TruthPoint {
 
 class TruthRecorder {
  public:
-  explicit TruthRecorder(net::SessionClient& session, uint64_t from_step = 0)
-      : session_(session), next_(from_step) {}
-  // Fetches everything stored since the last call. Throws SessionRefused(kHistoryLost)
-  // if samples were overwritten before they were read.
+  //! Writes the CSV's header to `csv_path` (throws naming it if it cannot).
+  TruthRecorder(net::SessionClient& session, const std::string& csv_path, uint64_t from_step = 0);
+  // Fetches everything stored since the last call and appends it to the CSV. Throws
+  // SessionRefused(kHistoryLost) if samples were overwritten before they were read, and
+  // std::runtime_error naming the CSV if a write failed.
   void poll();
   const std::vector<TruthPoint>& points() const { return points_; }
 
  private:
+  void write(const TruthPoint& p);
+
   net::SessionClient& session_;
   uint64_t next_;
+  std::string csv_path_;
+  std::ofstream csv_;
   std::vector<TruthPoint> points_;
 };
 
