@@ -486,8 +486,12 @@ struct RealtimeFigures {
   double late_share;
   uint64_t late, periods;
   Percentiles latency_us;
+  long peak_rss_kb;
 };
 
+// A realtime daemon on `drive` and the bench's controller for `periods` of it. A lenient
+// watchdog: this shared machine stalls a process for 20 ms now and then, and a tripped
+// watchdog ends the lease (the measurement, not the watchdog, is the point).
 RealtimeFigures realtimeOver(const std::string& drive, const std::string& session, int periods) {
   Daemon d = startDaemon(drive, session, "realtime",
                          {"--telemetry", session + "-telemetry", "--watchdog-periods", "2000"});
@@ -495,10 +499,11 @@ RealtimeFigures realtimeOver(const std::string& drive, const std::string& sessio
   zmq::context_t ctx(1);
   hil::net::SessionClient sc(ctx, session);
   const auto st = sc.status();
+  const long rss_kb = peakRssKb(d.process.pid());
   d.process.stop();
   return {
       static_cast<double>(st.late_periods) / static_cast<double>(std::max<uint64_t>(1, st.step)),
-      st.late_periods, st.step, rt.figures.rtt_us};
+      st.late_periods, st.step, rt.figures.rtt_us, rss_kb};
 }
 
 // Realtime at 1 kHz over each transport, alternating halves: the late-period share and
@@ -608,32 +613,21 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   const SleepFigures bare = bareSleepLoop(periods);
   const std::string drive = "ipc:///tmp/hil-bench-" + pid + "-rt-drive";
   const std::string session = "ipc:///tmp/hil-bench-" + pid + "-rt-session";
-  // A lenient watchdog: this shared machine stalls a process for 20 ms now and then, and
-  // a tripped watchdog ends the lease (the measurement, not the watchdog, is the point).
-  Daemon d = startDaemon(drive, session, "realtime",
-                         {"--telemetry", session + "-telemetry", "--watchdog-periods", "2000"});
-  const ClosedLoop rt = closedLoop(drive, periods, true);
-  zmq::context_t ctx(1);
-  hil::net::SessionClient sc(ctx, session);
-  const auto st = sc.status();
-  rss_kb = std::max(rss_kb, peakRssKb(d.process.pid()));
-  d.process.stop();
-  const double late_share =
-      static_cast<double>(st.late_periods) / static_cast<double>(std::max<uint64_t>(1, st.step));
+  const RealtimeFigures rt = realtimeOver(drive, session, periods);
+  rss_kb = std::max(rss_kb, rt.peak_rss_kb);
   md << "\n## Realtime, 1 kHz for " << realtime_s << " s\n\n"
      << "A period is late when it starts after the next period's deadline. Command-to-feedback\n"
      << "latency: from sending a command to receiving the first feedback that carries it (the\n"
      << "emulator latches commands at its period boundary, so up to one period plus wake-up).\n\n"
      << "| figure | bare clock_nanosleep loop | emulator daemon |\n|---|---|---|\n";
   std::snprintf(line, sizeof line, "| late periods | %.3f %% | %.3f %% (%llu of %llu) |\n",
-                bare.late_share * 100, late_share * 100,
-                static_cast<unsigned long long>(st.late_periods),
-                static_cast<unsigned long long>(st.step));
+                bare.late_share * 100, rt.late_share * 100,
+                static_cast<unsigned long long>(rt.late),
+                static_cast<unsigned long long>(rt.periods));
   md << line;
   md << "| wake-up after deadline p50 / p90 / p99 / max (us) | " << fmtP(bare.wake_us)
      << " | - |\n";
-  md << "| command-to-feedback p50 / p90 / p99 / max (us) | - | " << fmtP(rt.figures.rtt_us)
-     << " |\n";
+  md << "| command-to-feedback p50 / p90 / p99 / max (us) | - | " << fmtP(rt.latency_us) << " |\n";
   std::snprintf(
       line, sizeof line,
       "\n## Memory\n\n| figure | value |\n|---|---|\n| daemon peak RSS (VmHWM) | %.1f MB |\n",
