@@ -426,8 +426,8 @@ double medianOf(std::vector<double> v) {
 
 // One round of one transport: the closed loop against a fresh daemon, then the bare
 // round trip of the same message sizes plus one emulator period.
-void transportRound(TransportRow& t, const std::string& session, int n) {
-  Daemon d = startDaemon(t.drive, session, "lockstep", {"--telemetry", ""});
+void transportRound(TransportRow& t, const std::string& session, int n, const std::string& config) {
+  Daemon d = startDaemon(t.drive, session, "lockstep", {"--telemetry", "", "--config", config});
   ClosedLoop loop;
   try {
     loop = closedLoop(t.drive, n, false);
@@ -438,14 +438,16 @@ void transportRound(TransportRow& t, const std::string& session, int n) {
   const LoopFigures bare =
       t.bare_spin_ns < 0 ? pingPong(session + "-pp", loop.request_bytes, loop.reply_bytes, n)
                          : shmPingPong(loop.request_bytes, loop.reply_bytes, n, t.bare_spin_ns);
-  const double core_us = plantCost(2000).core_period_us;
+  const double core_us = plantCost(hil::emu::loadEmulatorConfig(config), 2000, 2.2).core_period_us;
   t.loop.push_back(loop.figures.cycles_per_s);
   t.bare.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
   t.rtt = loop.figures.rtt_us;
   t.bare_rtt = bare.rtt_us;
 }
 
-std::string lockstepTransports(int cycles) {
+// `config`: the emulator's (the transport's share of a cycle falls as the plant's cost
+// rises, so the ratios are the plant's too).
+std::string lockstepTransports(int cycles, const std::string& config) {
   const std::string base = "ipc:///tmp/hil-bench-" + std::to_string(getpid()) + "-tr";
   const std::string shm = "shm://hil-bench-" + std::to_string(getpid());
   std::vector<TransportRow> rows(3);
@@ -455,10 +457,12 @@ std::string lockstepTransports(int cycles) {
   rows[2].bare_spin_ns = 50'000;
   constexpr int kRounds = 5;
   for (int round = 0; round < kRounds; ++round) {
-    for (TransportRow& t : rows) transportRound(t, base + "-session", cycles / kRounds);
+    for (TransportRow& t : rows) transportRound(t, base + "-session", cycles / kRounds, config);
   }
   std::ostringstream md;
-  md << "\n## Drive transports, lockstep\n\n"
+  md << "\n## Drive transports, lockstep (" << std::filesystem::path(config).filename().string()
+     << ", emulator period "
+     << plantCost(hil::emu::loadEmulatorConfig(config), 2000, 2.2).core_period_us << " us)\n\n"
      << "The closed loop over ZeroMQ ipc and over the co-located fast path (shm://: a memfd\n"
      << "ring each way, futex wake-ups; with and without a 50 us spin before sleeping), " << cycles
      << "\ncycles each in " << kRounds
@@ -509,6 +513,7 @@ RealtimeFigures realtimeOver(const std::string& drive, const std::string& sessio
 // Realtime at 1 kHz over each transport, alternating halves: the late-period share and
 // the command-to-feedback latency (the fast path must be no worse).
 std::string realtimeTransports(int realtime_s) {
+  if (realtime_s <= 0) return {};  // --realtime-s 0: the lockstep rounds only
   const std::string base = "ipc:///tmp/hil-bench-" + std::to_string(getpid()) + "-rtt";
   const std::string drives[2] = {base + "-drive", "shm://hil-bench-rt-" + std::to_string(getpid())};
   std::vector<RealtimeFigures> got[2];
@@ -593,7 +598,7 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
     std::fprintf(stderr, "%s: closed loop %.0f/s, ping-pong %.0f/s (%zu B / %zu B), bare %.0f/s\n",
                  transport.c_str(), rate, pp, loop.request_bytes, loop.reply_bytes, bare);
   }
-  md << lockstepTransports(cycles);
+  md << lockstepTransports(cycles, kSrc + "/configs/emulator/dobdpf.yaml");
   md << realtimeTransports(realtime_s / 3);
   const OutputFigures outputs = outputCost(cycles);
   md << formatOutputs(outputs);
@@ -660,6 +665,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   transports->add_option("--realtime-s", realtime_s, "realtime seconds per transport")
       ->capture_default_str();
+  std::string transport_config = kSrc + "/configs/emulator/dobdpf.yaml";
+  transports->add_option("--config", transport_config, "the emulator's config (lockstep rounds)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   auto* isolation = app.add_subcommand(
       "session", "the lease holder's feedback delay under session load, and memory");
   isolation->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
@@ -718,7 +727,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*transports) {
-      std::fprintf(stderr, "%s%s", lockstepTransports(cycles).c_str(),
+      std::fprintf(stderr, "%s%s", lockstepTransports(cycles, transport_config).c_str(),
                    realtimeTransports(realtime_s).c_str());
       return 0;
     }
