@@ -25,6 +25,7 @@ add_library(hil_common STATIC
   hil/drive/shm_endpoint.cpp
   hil/drive/shm_ring.cpp
   hil/drive/shm_segment.cpp
+  hil/drive/shm_connect.cpp
   hil/drive/shm_drive_transport.cpp
   hil/drive/loop_clock.cpp
   hil/session/session_convert.cpp

@@ -1,16 +1,15 @@
 #include "hil/ctl/drive/shm_drive_link.h"
 
-#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <stdexcept>
 
 #include "hil/ctl/drive/handshake_reply.h"
 #include "hil/drive/loop_clock.h"
+#include "hil/drive/shm_connect.h"
 
 namespace hil::ctl {
 namespace {
@@ -27,66 +26,27 @@ ShmDriveLink::~ShmDriveLink() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void ShmDriveLink::openSocket() {
-  socklen_t length = 0;
-  const sockaddr_un addr = drive::shmSocketAddress(parsed_.name, length);
-  fd_ = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
-  if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), length) != 0) {
-    throw std::runtime_error("no drive server at " + endpoint_ + " (" + std::strerror(errno) +
-                             "): is hil-emulator or hil-bridge running with --drive " + endpoint_ +
-                             "?");
-  }
-}
-
 HandshakeInfo ShmDriveLink::connect(const std::string& name, std::chrono::milliseconds timeout) {
-  if (fd_ < 0) openSocket();
+  if (fd_ < 0) fd_ = drive::shmConnectSocket(parsed_, endpoint_);
   // The server greets an admitted peer before the peer sends anything, or refuses it
   // (another user, too many peers): a refusal never races the connect packet.
-  (void)awaitServerPacket(timeout, false);
+  long size = 0;
+  (void)drive::shmAwaitServerPacket(fd_, rx_, size, timeout, false, endpoint_);
   HelloInfo hello;
   hello.client_name = name;
-  const drive::ShmConnectHeader h{drive::kShmMagic, drive::kShmTransportVersion, 0};
-  if (!drive::shmSendPacket(fd_, {reinterpret_cast<const uint8_t*>(&h), sizeof h},
-                            codec_.encodeHello(hello), -1)) {
+  if (!drive::shmSendConnectPacket(fd_, codec_.encodeHello(hello))) {
     throw std::runtime_error("drive endpoint " + endpoint_ + " closed the connection");
   }
   // The reply to the Hello comes with the segment, not through the ring (where realtime
   // feedback could overwrite it before this reads it).
-  mapping_ = drive::ShmMapping::adopt(awaitServerPacket(timeout, true));
+  mapping_ = drive::ShmMapping::adopt(
+      drive::shmAwaitServerPacket(fd_, rx_, size, timeout, true, endpoint_));
   try {
-    return decodeHandshake(packet_size_ - static_cast<long>(sizeof h));
+    return decodeHandshake(size - static_cast<long>(sizeof(drive::ShmConnectHeader)));
   } catch (...) {
     goodbye();  // the lease may have been granted: every way out but the handshake ends it
     throw;
   }
-}
-
-// One packet from the server: its greeting, or the segment's fd (`segment`); a refusal
-// throws with the server's reason.
-int ShmDriveLink::awaitServerPacket(std::chrono::milliseconds timeout, bool segment) {
-  pollfd p{fd_, POLLIN, 0};
-  if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) {
-    throw std::runtime_error("no answer from the drive endpoint " + endpoint_ + " within " +
-                             std::to_string(timeout.count()) + " ms");
-  }
-  int fd = -1;
-  const long n = drive::shmReceivePacket(fd_, rx_, fd);
-  packet_size_ = n;
-  drive::ShmConnectHeader h{};
-  if (n >= static_cast<long>(sizeof h)) std::memcpy(&h, rx_.data(), sizeof h);
-  const bool expected = h.magic == drive::kShmMagic && (h.refused != 0 || (fd >= 0) == segment);
-  if (!expected || h.refused != 0) {
-    if (fd >= 0) ::close(fd);
-    if (!expected) {
-      throw std::runtime_error(
-          "drive endpoint " + endpoint_ +
-          (n <= 0 ? " closed the connection" : " answered with something else"));
-    }
-    throw std::runtime_error(
-        "drive endpoint " + endpoint_ + " refused the connection: " +
-        std::string(reinterpret_cast<const char*>(rx_.data()) + sizeof h, n - sizeof h));
-  }
-  return fd;
 }
 
 HandshakeInfo ShmDriveLink::decodeHandshake(long n) {

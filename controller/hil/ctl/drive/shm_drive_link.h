@@ -33,8 +33,6 @@ class ShmDriveLink : public DriveLink {
   uint64_t skippedFeedback() const { return cursor_.skipped; }
 
  private:
-  void openSocket();
-  int awaitServerPacket(std::chrono::milliseconds timeout, bool segment);
   //! The handshake (or refusal) of `n` bytes after the segment packet's header in rx_.
   HandshakeInfo decodeHandshake(long n);
   //! The next message into rx_ (its size), or -1 on timeout or when the server is gone.
@@ -46,7 +44,6 @@ class ShmDriveLink : public DriveLink {
   int fd_ = -1;
   bool gone_ = false;
   bool drain_backlog_ = false;
-  long packet_size_ = 0;  // of the last packet from the socket
   drive::ShmMapping mapping_;
   drive::ShmCursor cursor_;
   DriveCodec codec_;
