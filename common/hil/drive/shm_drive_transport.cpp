@@ -187,6 +187,14 @@ void ShmDriveTransport::refuse(int fd, const std::string& why) {
   ::close(fd);
 }
 
+// A connection not yet open, refused and closed.
+void ShmDriveTransport::refuseAndForget(Connection& c, const std::string& why) {
+  const int fd = c.fd;
+  ::epoll_ctl(epoll_, EPOLL_CTL_DEL, fd, nullptr);
+  c = Connection{};
+  refuse(fd, why);
+}
+
 // The connect packet (a new peer's header and Hello), or the end of a peer.
 bool ShmDriveTransport::onSocket(Connection& c, Incoming& m) {
   if (c.closing) return false;
@@ -194,6 +202,12 @@ bool ShmDriveTransport::onSocket(Connection& c, Incoming& m) {
   const long n = shmReceivePacket(c.fd, rx_, fd);
   if (fd >= 0) ::close(fd);  // peers send none
   if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return false;
+  if (n < 0 && errno == EMSGSIZE) {
+    // A connect packet bigger than a Hello can be: refused, as ZeroMQ drops such a frame.
+    if (!c.open)
+      refuseAndForget(c, "a connect packet bigger than " + std::to_string(rx_.size()) + " bytes");
+    return false;
+  }
   if (n <= 0) {  // end of file or an error: the peer is gone
     if (c.open) {
       c.closing = true;
@@ -210,11 +224,8 @@ bool ShmDriveTransport::openConnection(Connection& c, long size, Incoming& m) {
   ShmConnectHeader h{};
   if (static_cast<size_t>(size) >= sizeof h) std::memcpy(&h, rx_.data(), sizeof h);
   if (h.magic != kShmMagic || h.version != kShmTransportVersion) {
-    const int fd = c.fd;
-    ::epoll_ctl(epoll_, EPOLL_CTL_DEL, fd, nullptr);
-    c.fd = -1;
-    refuse(fd, "shm drive transport version " + std::to_string(kShmTransportVersion) +
-                   " here, the client's " + std::to_string(h.version));
+    refuseAndForget(c, "shm drive transport version " + std::to_string(kShmTransportVersion) +
+                           " here, the client's " + std::to_string(h.version));
     return false;
   }
   c.mapping = ShmMapping::create();

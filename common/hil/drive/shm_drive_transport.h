@@ -63,6 +63,7 @@ class ShmDriveTransport : public DriveTransport {
   bool onSocket(Connection& c, Incoming& m);
   bool openConnection(Connection& c, long size, Incoming& m);
   void refuse(int fd, const std::string& why);
+  void refuseAndForget(Connection& c, const std::string& why);
   void close(Connection& c);
   Connection* find(const Peer& peer);
   Connection* waitTarget();

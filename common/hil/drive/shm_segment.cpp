@@ -99,6 +99,10 @@ long shmReceivePacket(int socket, std::span<uint8_t> out, int& fd) {
       std::memcpy(&fd, CMSG_DATA(c), sizeof(int));
     }
   }
+  if (n >= 0 && (msg.msg_flags & MSG_TRUNC) != 0) {
+    errno = EMSGSIZE;  // bigger than `out`: never handed on cut short
+    return -1;
+  }
   return static_cast<long>(n);
 }
 

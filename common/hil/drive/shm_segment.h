@@ -56,8 +56,8 @@ struct ShmConnectHeader {
 
 //! One packet with an optional fd attached (SCM_RIGHTS); false when the peer is gone.
 bool shmSendPacket(int socket, std::span<const uint8_t> a, std::span<const uint8_t> b, int fd);
-//! One packet into `out`; its size (0: end of file, -1: nothing or an error, see errno)
-//! and the fd that came with it, or -1.
+//! One packet into `out`; its size (0: end of file, -1: nothing or an error, see errno;
+//! EMSGSIZE: bigger than `out`, dropped) and the fd that came with it, or -1.
 long shmReceivePacket(int socket, std::span<uint8_t> out, int& fd);
 
 }  // namespace hil::drive
