@@ -1,28 +1,47 @@
 #pragma once
 // A drive-channel peer for tests: sends raw bytes or encoded frames, decodes replies.
+// Over the endpoint's transport: ZeroMQ for ipc:// and tcp://, the co-located fast path
+// for shm:// (RawShmPeer: there the first message sent is the connect packet).
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <span>
 #include <string>
 #include <zmq.hpp>
 
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
+#include "raw_shm_peer.h"
 
 namespace hil::test {
 
 class RawDrivePeer {
  public:
-  RawDrivePeer(zmq::context_t& ctx, const std::string& endpoint)
-      : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits())) {
+  RawDrivePeer(zmq::context_t& ctx, const std::string& endpoint) {
+    if (drive::isShmEndpoint(endpoint)) {
+      shm_ = std::make_unique<RawShmPeer>(endpoint);
+      return;
+    }
+    socket_ = net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits());
     socket_.connect(endpoint);
   }
   void send(std::span<const uint8_t> bytes) {
+    if (shm_) return shm_->send(bytes);
     socket_.send(zmq::buffer(bytes.data(), bytes.size()));
   }
-  void sendRaw(const std::string& bytes) { socket_.send(zmq::buffer(bytes)); }
+  void sendRaw(const std::string& bytes) {
+    send({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()});
+  }
   // The next message from the emulator, decoded; fails the test on a timeout.
   EmulatorMessageKind receive(DriveFeedbackFrame& f, WireError& e, HandshakeInfo& h) {
+    if (shm_) {
+      const auto bytes = shm_->receive();
+      if (!bytes) {
+        ADD_FAILURE() << "no reply within 3 s " << shm_->refusal();
+        return EmulatorMessageKind::kInvalid;
+      }
+      return codec_.decodeEmulatorMessage(bytes->data(), bytes->size(), f, h, e);
+    }
     zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
     if (zmq::poll(&item, 1, std::chrono::milliseconds(3000)) == 0) {
       ADD_FAILURE() << "no reply within 3 s";
@@ -58,10 +77,15 @@ class RawDrivePeer {
     send(codec_.encodeCommand(c));
     return receive(f, e, h);
   }
+  //! shm:// only: why the server refused the connection (empty while it has not).
+  std::string refusal() { return shm_ ? shm_->refusal() : std::string(); }
+  //! Replies missed (shm:// only: a reader slower than the ring jumps to what is left).
+  uint64_t skipped() const { return shm_ ? shm_->skipped() : 0; }
   DriveCodec codec_;
 
  private:
   zmq::socket_t socket_;
+  std::unique_ptr<RawShmPeer> shm_;
 };
 
 }  // namespace hil::test
