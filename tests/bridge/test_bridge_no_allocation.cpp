@@ -24,18 +24,6 @@ namespace {
 
 constexpr uint64_t kWarmUp = 50, kPeriods = 2000;
 
-void startCounting() {
-  g_allocations = 0;
-  g_mallocs = 0;
-  g_counting = true;
-  g_counting_malloc = true;
-}
-
-void stopCounting() {
-  g_counting = false;
-  g_counting_malloc = false;
-}
-
 TEST(BridgeNoAllocation, TheCounterCountsAnAllocation) {
   startCounting();
   auto* p = new std::vector<int>(100);

@@ -11,3 +11,18 @@ extern std::atomic<bool> g_counting;
 // ask (the IK's fixed-size Eigen types must really stay off the heap).
 extern std::atomic<long> g_mallocs;
 extern std::atomic<bool> g_counting_malloc;
+
+//! Opens the counting window: operator new and malloc, counts (and g_bytes) from 0.
+inline void startCounting() {
+  g_allocations = 0;
+  g_bytes = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  g_counting_malloc = true;
+}
+
+//! Closes the window opened by startCounting(); the counts stay for the test to read.
+inline void stopCounting() {
+  g_counting = false;
+  g_counting_malloc = false;
+}

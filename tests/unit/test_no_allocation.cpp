@@ -84,13 +84,9 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   const std::string csv = "/tmp/hil-test-" + std::to_string(getpid()) + "-no-allocation.csv";
   test::ControllerOnCore run(core, src + controller_config, 2050, csv);
   for (size_t k = 0; k < 50; ++k) run.runCycle();  // warm-up
-  g_allocations = 0;
-  g_mallocs = 0;
-  g_counting = true;
-  g_counting_malloc = true;
+  startCounting();
   for (size_t k = 50; k < 2050; ++k) run.runCycle();
-  g_counting = false;
-  g_counting_malloc = false;
+  stopCounting();
   EXPECT_EQ(g_allocations.load(), 0) << controller_config << ": operator new in 2000 cycles";
   EXPECT_EQ(g_mallocs.load(), 0) << controller_config << ": malloc in 2000 cycles";
   EXPECT_TRUE(core.drivesEnabled());
@@ -113,13 +109,9 @@ TEST(NoAllocation, ALogInRotatedPartsAllocatesNothing) {
   test::ControllerOnCore run(core, src + "/configs/controller/dobdpf_conventional.yaml", 2050, csv,
                              {100'000, 2});
   for (size_t k = 0; k < 50; ++k) run.runCycle();
-  g_allocations = 0;
-  g_mallocs = 0;
-  g_counting = true;
-  g_counting_malloc = true;
+  startCounting();
   for (size_t k = 50; k < 2050; ++k) run.runCycle();
-  g_counting = false;
-  g_counting_malloc = false;
+  stopCounting();
   EXPECT_EQ(g_allocations.load(), 0) << "operator new in 2000 cycles";
   EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 2000 cycles";
   run.log().finish();
@@ -183,15 +175,11 @@ TEST(NoAllocation, TheShmDrivePathAllocatesNothingEitherWay) {
   };
   for (uint64_t k = 1; k <= 50; ++k) ASSERT_TRUE(cycle(k)) << err.message;
   const uint64_t before = fb.sequence;
-  g_allocations = 0;
-  g_mallocs = 0;
-  g_counting = true;
-  g_counting_malloc = true;
+  startCounting();
   bool all = true;
   for (uint64_t k = 51; k <= 2050; ++k) all = cycle(k) && all;
   for (int k = 0; k < 1000; ++k) s.server.publishFeedback();  // nobody reads these
-  g_counting = false;
-  g_counting_malloc = false;
+  stopCounting();
   EXPECT_TRUE(all) << err.message;
   EXPECT_EQ(fb.sequence, before + 2000);
   EXPECT_EQ(g_allocations.load(), 0) << "operator new on the shm drive path";
@@ -223,10 +211,7 @@ TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
   stretched << std::atan2(0.1, 0.3), 0.0;
   int solved = 0, refused = 0;
   auto count = [&](ctl::IkStatus s) { s == ctl::IkStatus::kOk ? ++solved : ++refused; };
-  g_allocations = 0;
-  g_mallocs = 0;
-  g_counting = true;
-  g_counting_malloc = true;
+  startCounting();
   // The paper's circle as the cycle tracks it, then a cold start, an unreachable target,
   // and on the 2-link arm a target behind its elbow limit and one from a singular seed.
   ctl::JointVector seed = home;
@@ -239,8 +224,7 @@ TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
   count(ik.solve({Eigen::Vector3d(1.5, 0.0, 0.2)}, home, q));
   count(ik_planar.solve({Eigen::Vector3d(0.03, 0.0, 0.0)}, stretched, q2));
   count(ik_planar.solve({Eigen::Vector3d(0.3, 0.0, 0.1)}, stretched, q2));
-  g_counting = false;
-  g_counting_malloc = false;
+  stopCounting();
   EXPECT_EQ(g_allocations.load(), 0) << "operator new in 1005 solves";
   EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 1005 solves";
   EXPECT_EQ(solved, 1003);  // the paths above ran: the circle, the cold start, the escape
@@ -254,15 +238,11 @@ TEST(NoAllocation, RecordingPeriodsAllocatesNothing) {
   const std::string path = "/tmp/hil-test-" + std::to_string(getpid()) + "-alloc.hilrec";
   r.open(path, [](uint32_t) { return std::vector<std::string>{std::string(100, 'h')}; });
   const std::vector<uint8_t> entry(700, 0x12);
-  g_allocations = 0;
-  g_mallocs = 0;
-  g_counting = true;
-  g_counting_malloc = true;
+  startCounting();
   bool ok = true;
   for (int k = 0; k < 2000; ++k) ok = r.write(entry) && ok;
   r.flushIfDue();
-  g_counting = false;
-  g_counting_malloc = false;
+  stopCounting();
   EXPECT_TRUE(ok);
   EXPECT_EQ(g_allocations.load(), 0) << "operator new in 2000 entries";
   EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 2000 entries";
@@ -283,14 +263,9 @@ struct Heap {
 
 template <typename F>
 Heap heapOf(F&& f) {
-  g_allocations = 0;
-  g_bytes = 0;
-  g_mallocs = 0;
-  g_counting = true;
-  g_counting_malloc = true;
+  startCounting();
   f();
-  g_counting = false;
-  g_counting_malloc = false;
+  stopCounting();
   return {g_allocations.load(), g_bytes.load(), g_mallocs.load()};
 }
 
