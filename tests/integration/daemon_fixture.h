@@ -25,6 +25,20 @@ inline std::string uniqueShmDriveEndpoint() {
   return "shm://hil-test-" + std::to_string(getpid()) + "-" + std::to_string(++counter) + "-drive";
 }
 
+//! True once a server at `session` answers a status request (10 s at most): it is up,
+//! its drive channel bound before its session channel.
+inline bool sessionAnswers(zmq::context_t& ctx, const std::string& session) {
+  net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
+  for (int i = 0; i < 50; ++i) {
+    try {
+      probe.status();
+      return true;
+    } catch (const net::SessionTimeout&) {
+    }
+  }
+  return false;
+}
+
 //! The drive transports the controller-facing tests run over (TEST_P's parameter).
 inline const char* const kDriveTransports[] = {"ipc", "shm"};
 
@@ -44,15 +58,8 @@ class DaemonFixture : public ::testing::Test {
                                   telemetry_};
     for (const auto& a : extraArgs()) argv.push_back(a);
     daemon_ = ChildProcess::start(argv, log_);
-    net::SessionClient probe(ctx_, session_, std::chrono::milliseconds(200));
-    for (int i = 0; i < 50; ++i) {
-      try {
-        probe.status();
-        return;
-      } catch (const net::SessionTimeout&) {
-      }
-    }
-    FAIL() << "hil-emulator did not come up (log: " << log_ << ")";
+    if (!sessionAnswers(ctx_, session_))
+      FAIL() << "hil-emulator did not come up (log: " << log_ << ")";
   }
   virtual std::vector<std::string> extraArgs() const { return {}; }
   //! The drive channel on the co-located fast path (shm://) instead of ZeroMQ ipc.
@@ -73,6 +80,14 @@ class DaemonFixture : public ::testing::Test {
   zmq::context_t ctx_{1};
   std::string drive_, session_, telemetry_, log_;
   ChildProcess daemon_;
+};
+
+//! `Base` (a DaemonFixture) over each of kDriveTransports: TEST_P, then
+//! INSTANTIATE_TEST_SUITE_P(Transports, Suite, ::testing::ValuesIn(kDriveTransports)).
+template <class Base = DaemonFixture>
+class OverDriveTransports : public Base, public ::testing::WithParamInterface<const char*> {
+ protected:
+  bool shmDrive() const override { return std::string(this->GetParam()) == "shm"; }
 };
 
 }  // namespace hil::test

@@ -21,6 +21,8 @@ namespace {
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
 
+// ZeroMQ only, not over kDriveTransports: CURVE and tcp do not apply to shm:// (ShmDrive
+// covers its credentials and its refusal of CURVE).
 class AccessControl : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -21,17 +21,23 @@ namespace {
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
 
-class BridgeRun : public ::testing::Test {
+// Over both drive transports: hil-bridge's --drive takes shm:// as hil-emulator's does.
+class BridgeRun : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
     dir_ = "/tmp/hil-test-bridge-" + std::to_string(getpid());
     std::filesystem::create_directories(dir_);
-    drive_ = uniqueEndpoint("bridge-drive");
+    drive_ = std::string(GetParam()) == "shm" ? uniqueShmDriveEndpoint()
+                                              : uniqueEndpoint("bridge-drive");
     session_ = uniqueEndpoint("bridge-session");
     bridge_ =
         ChildProcess::start({kBin + "/hil-bridge", kSrc + "/configs/bridge/fake_lockstep.yaml",
                              "--drive", drive_, "--session", session_},
                             dir_ + "/bridge.log");
+    // A shm:// connect finds no server before the bind (ZeroMQ's waits for one); the drive
+    // channel binds before the session channel, so a session answer means both are up.
+    if (!sessionAnswers(ctx_, session_))
+      FAIL() << "hil-bridge did not come up: " << slurp(dir_ + "/bridge.log");
   }
   void TearDown() override {
     if (bridge_.pid() > 0) {
@@ -59,12 +65,13 @@ class BridgeRun : public ::testing::Test {
     out = slurp(log);
     return code;
   }
+  zmq::context_t ctx_{1};
   std::string dir_, drive_, session_;
   ChildProcess bridge_;
   int hilctl_runs_ = 0;
 };
 
-TEST_F(BridgeRun, HilctlStatusAndWatchWorkAgainstTheBridgeAndEmulatorOnlyRequestsAreRefused) {
+TEST_P(BridgeRun, HilctlStatusAndWatchWorkAgainstTheBridgeAndEmulatorOnlyRequestsAreRefused) {
   std::string out;
   ASSERT_EQ(hilctl({"status", "--json"}, out), 0) << out << slurp(dir_ + "/bridge.log");
   EXPECT_NE(out.find("\"server_kind\":\"SERVER_KIND_BRIDGE\""), std::string::npos) << out;
@@ -95,7 +102,7 @@ TEST_F(BridgeRun, HilctlStatusAndWatchWorkAgainstTheBridgeAndEmulatorOnlyRequest
   EXPECT_NE(out.find("event=\"lease released: controller '"), std::string::npos) << out;
 }
 
-TEST_F(BridgeRun, TheControllerRunsADwellAndACircleOnTheFakeBackEndAndSaysItTalksToTheBridge) {
+TEST_P(BridgeRun, TheControllerRunsADwellAndACircleOnTheFakeBackEndAndSaysItTalksToTheBridge) {
   for (const std::string program : {"bridge_dwell", "bridge_circle"}) {
     const int code = controller(drive_, "dobdpf_bridge_fake.yaml",
                                 kSrc + "/tests/data/" + program + ".yaml", program);
@@ -113,7 +120,7 @@ TEST_F(BridgeRun, TheControllerRunsADwellAndACircleOnTheFakeBackEndAndSaysItTalk
   EXPECT_NE(events.find("hil-bridge: lease released"), std::string::npos) << events;
 }
 
-TEST_F(BridgeRun, ALawThatNeedsATrackerIsRefusedBeforeEnablingBecauseTrackersAreOptionalSensors) {
+TEST_P(BridgeRun, ALawThatNeedsATrackerIsRefusedBeforeEnablingBecauseTrackersAreOptionalSensors) {
   const int code =
       controller(drive_, "dobdpf_tracker_dpf.yaml", kSrc + "/tests/data/bridge_dwell.yaml", "dpf");
   EXPECT_NE(code, 0);
@@ -126,13 +133,15 @@ TEST_F(BridgeRun, ALawThatNeedsATrackerIsRefusedBeforeEnablingBecauseTrackersAre
       << slurp(dir_ + "/after.log");
 }
 
-class EmulatorForBridgeComparison : public DaemonFixture {
+INSTANTIATE_TEST_SUITE_P(Transports, BridgeRun, ::testing::ValuesIn(kDriveTransports));
+
+class EmulatorForBridgeComparison : public OverDriveTransports<> {
   std::vector<std::string> extraArgs() const override {
     return {"--config", kSrc + "/configs/emulator/dobdpf.yaml", "--timing", "lockstep"};
   }
 };
 
-TEST_F(EmulatorForBridgeComparison, TheSameControllerBinaryRunsTheDwellOnTheEmulatorAndSaysSo) {
+TEST_P(EmulatorForBridgeComparison, TheSameControllerBinaryRunsTheDwellOnTheEmulatorAndSaysSo) {
   const std::string dir = "/tmp/hil-test-bridge-emu-" + std::to_string(getpid());
   std::filesystem::create_directories(dir);
   const int code = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--config",
@@ -145,6 +154,9 @@ TEST_F(EmulatorForBridgeComparison, TheSameControllerBinaryRunsTheDwellOnTheEmul
   ASSERT_EQ(code, 0) << log;
   EXPECT_NE(log.find("by hil-emulator: emulated plant (dobdpf.yaml)"), std::string::npos) << log;
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, EmulatorForBridgeComparison,
+                         ::testing::ValuesIn(kDriveTransports));
 
 TEST(BridgeCommandLine, CheckReportsEveryJointAtZeroVoltsAndHelpListsTheExitCodes) {
   const std::string out = "/tmp/hil-test-bridge-check-" + std::to_string(getpid()) + ".log";

@@ -29,7 +29,9 @@ DriveCommandFrame cmd(uint64_t seq, int joints = 5) {
   return c;
 }
 
-TEST_F(DaemonFixture, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
+class DriveInput : public OverDriveTransports<> {};
+
+TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   RawDrivePeer peer(ctx_, drive_);
   DriveFeedbackFrame f;
   WireError e;
@@ -81,9 +83,14 @@ TEST_F(DaemonFixture, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   EXPECT_EQ(e2.code, ErrorCode::kLeaseHeld);
   EXPECT_NE(e2.message.find("first"), std::string::npos) << e2.message;
 
-  // An oversized frame is dropped by ZeroMQ (ZMQ_MAXMSGSIZE) with the connection...
+  // An oversized frame is dropped by ZeroMQ (ZMQ_MAXMSGSIZE) with the connection; over
+  // shm:// no message can outgrow a ring slot, but a connect packet can: it is refused...
   RawDrivePeer huge(ctx_, drive_);
   huge.sendRaw(std::string(200 * 1024, 'x'));
+  if (shmDrive()) {
+    EXPECT_NE(huge.refusal().find("a connect packet bigger than"), std::string::npos)
+        << huge.refusal();
+  }
 
   // ...and the first controller is still served.
   peer.send(peer.codec_.encodeCommand(cmd(2)));
@@ -109,6 +116,8 @@ TEST_F(DaemonFixture, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   EXPECT_EQ(s.controller_name, "first");
   EXPECT_EQ(s.step, 2u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, DriveInput, ::testing::ValuesIn(kDriveTransports));
 
 TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   net::SessionClient session(ctx_, session_);
@@ -184,7 +193,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
 
 // A broken scenario is refused with the file and the key, and the daemon goes on
 // serving the old one; a good one replaces it.
-TEST_F(DaemonFixture, ABrokenScenarioIsRefusedAndTheOldOneServed) {
+TEST_P(DriveInput, ABrokenScenarioIsRefusedAndTheOldOneServed) {
   net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
   const std::string before = session.status().emulator_config_path;
   EXPECT_NE(before.find("dobdpf.yaml"), std::string::npos) << before;

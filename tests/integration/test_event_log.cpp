@@ -7,6 +7,7 @@
 #include <fstream>
 #include <thread>
 
+#include "await_output.h"
 #include "daemon_fixture.h"
 #include "slurp.h"
 
@@ -21,16 +22,14 @@ size_t occurrences(const std::string& text, const std::string& what) {
   return n;
 }
 
-// Polls the daemon's log every 20 ms until it holds `what`, at most `tries` times.
-bool logShows(const std::string& log, const std::string& what, int tries = 3000) {
-  for (int i = 0; i < tries; ++i) {
-    if (slurp(log).find(what) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
+// Polls the daemon's log every 20 ms until it holds `what`, for a minute at most.
+bool logShows(const std::string& log, const std::string& what) {
+  return pollUntil([&] { return slurp(log).find(what) != std::string::npos; }, 3000);
 }
 
-TEST_F(DaemonFixture, AControllersRunLeavesALeaseGrantedAndALeaseReleasedLineInTheDaemonLog) {
+class EventLog : public OverDriveTransports<> {};
+
+TEST_P(EventLog, AControllersRunLeavesALeaseGrantedAndALeaseReleasedLineInTheDaemonLog) {
   const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-event-log";
   std::filesystem::create_directories(dir);
   const std::string program = dir + "/short_hold.yaml";
@@ -51,6 +50,8 @@ TEST_F(DaemonFixture, AControllersRunLeavesALeaseGrantedAndALeaseReleasedLineInT
   client.reset({});
   EXPECT_TRUE(logShows(log_, "hil-emulator: scenario reset")) << slurp(log_);
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, EventLog, ::testing::ValuesIn(kDriveTransports));
 
 }  // namespace
 }  // namespace hil::test

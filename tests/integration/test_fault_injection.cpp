@@ -6,6 +6,7 @@
 // an explicit reset), plant (payload drop, restart), and the watchdog's reaction time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -23,7 +24,7 @@ namespace {
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
 
-class Faults : public DaemonFixture {
+class Faults : public OverDriveTransports<> {
  protected:
   std::string dir() const {
     const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-faults";
@@ -33,8 +34,11 @@ class Faults : public DaemonFixture {
   std::vector<std::string> extraArgs() const override {
     return {"--record", dir() + "/" + name() + ".hilrec"};
   }
+  // The test's name as a file name: a parameterised one's "/1" made "-1".
   static std::string name() {
-    return ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::string n = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(n.begin(), n.end(), '/', '-');
+    return n;
   }
   std::string recording() const { return dir() + "/" + name() + ".hilrec"; }
   // The schedule goes in as YAML through hilctl, as a user would.
@@ -84,7 +88,7 @@ class Faults : public DaemonFixture {
   }
 };
 
-TEST_F(Faults, DriveChannelFaultsTheControllerRidesThroughAndTheRunReplaysBitIdentical) {
+TEST_P(Faults, DriveChannelFaultsTheControllerRidesThroughAndTheRunReplaysBitIdentical) {
   net::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(seed: 42
@@ -122,7 +126,7 @@ class FaultsFromTheCommandLine : public Faults {
   }
 };
 
-TEST_F(FaultsFromTheCommandLine, AScheduleFromStartReplaysBitIdentical) {
+TEST_P(FaultsFromTheCommandLine, AScheduleFromStartReplaysBitIdentical) {
   net::SessionClient s(ctx_, session_);
   EXPECT_EQ(s.status().faults_scheduled, 2u);
   s.reset();
@@ -135,7 +139,7 @@ TEST_F(FaultsFromTheCommandLine, AScheduleFromStartReplaysBitIdentical) {
       << slurp(out);
 }
 
-TEST_F(Faults, AnEncoderJumpStopsTheControllerWithItsDrivesDisabled) {
+TEST_P(Faults, AnEncoderJumpStopsTheControllerWithItsDrivesDisabled) {
   net::SessionClient s(ctx_, session_);
   s.reset();
   // 5e6 counts: 0.3 rad at joint 2 in one period, far beyond any motion of the arm.
@@ -155,7 +159,7 @@ faults:
   expectRecordingComplete(s);
 }
 
-TEST_F(Faults, TrackerOcclusionAndStaleSamplesSendTheDpfToTheSemiClosedLoop) {
+TEST_P(Faults, TrackerOcclusionAndStaleSamplesSendTheDpfToTheSemiClosedLoop) {
   net::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
@@ -176,7 +180,7 @@ TEST_F(Faults, TrackerOcclusionAndStaleSamplesSendTheDpfToTheSemiClosedLoop) {
   expectRecordingComplete(s);
 }
 
-TEST_F(Faults, ADriveFaultStopsTheControllerAndStaysLatchedUntilAnExplicitReset) {
+TEST_P(Faults, ADriveFaultStopsTheControllerAndStaysLatchedUntilAnExplicitReset) {
   net::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
@@ -207,7 +211,7 @@ TEST_F(Faults, ADriveFaultStopsTheControllerAndStaysLatchedUntilAnExplicitReset)
   expectRecordingComplete(s);
 }
 
-TEST_F(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
+TEST_P(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
   net::SessionClient s(ctx_, session_);
   s.setPayload(2.2);
   s.reset();
@@ -233,7 +237,7 @@ TEST_F(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
   EXPECT_EQ(restarts, 1);
 }
 
-TEST_F(Faults, WatchdogReactsWithinItsLimitInLockstep) {
+TEST_P(Faults, WatchdogReactsWithinItsLimitInLockstep) {
   net::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
@@ -267,7 +271,7 @@ TEST_F(Faults, WatchdogReactsWithinItsLimitInLockstep) {
 
 // The latched watchdog survives a new session: the next controller is told in the
 // handshake, its enable commands leave the drives off, and only fault_reset clears it.
-TEST_F(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
+TEST_P(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
   net::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
@@ -317,6 +321,10 @@ TEST_F(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
   EXPECT_EQ(s.status().fault_word, 0u);
 }
 
+INSTANTIATE_TEST_SUITE_P(Transports, Faults, ::testing::ValuesIn(kDriveTransports));
+INSTANTIATE_TEST_SUITE_P(Transports, FaultsFromTheCommandLine,
+                         ::testing::ValuesIn(kDriveTransports));
+
 }  // namespace
 }  // namespace hil::test
 
@@ -325,7 +333,7 @@ namespace {
 
 // A schedule loaded late (the emulated time is past its faults) says so, and how to
 // re-arm it; one whose faults lie ahead says nothing of the kind.
-TEST_F(Faults, AScheduleWhoseFaultsLieInThePastIsWarnedWithHowToReArmIt) {
+TEST_P(Faults, AScheduleWhoseFaultsLieInThePastIsWarnedWithHowToReArmIt) {
   ASSERT_EQ(controller(dir() + "/" + name() + "-controller.log"), 0);  // ~1.3 s emulated
   const std::string file = dir() + "/" + name() + ".yaml";
   std::ofstream(file)

@@ -94,9 +94,10 @@ TEST(InstalledTree, WithoutADataFolderTheProgramsSaySoAndWhere) {
       << slurp(out);
 }
 
-class ControllerLogUnits : public DaemonFixture {};
+// The log's columns are the controller's, over either drive transport.
+class ControllerLogUnits : public OverDriveTransports<> {};
 
-TEST_F(ControllerLogUnits, EveryColumnEndsInItsUnitOrIsACountOrAFlag) {
+TEST_P(ControllerLogUnits, EveryColumnEndsInItsUnitOrIsACountOrAFlag) {
   const std::string d = scratch("units");
   ASSERT_EQ(run({kBin + "/hil-controller", "--drive", drive_, "--program",
                  kData + "/short_move.yaml", "--log", d + "/run.csv"},
@@ -115,6 +116,8 @@ TEST_F(ControllerLogUnits, EveryColumnEndsInItsUnitOrIsACountOrAFlag) {
     EXPECT_NE(std::find(header.begin(), header.end(), c), header.end()) << c;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, ControllerLogUnits, ::testing::ValuesIn(kDriveTransports));
 
 TEST(ExperimentOutput, CleanKeepsTheResultAndSaysWhatItRemoved) {
   const std::string d = scratch("clean");

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "await_output.h"
 #include "daemon_fixture.h"
 #include "hil/net/ipc_socket_files.h"
 #include "slurp.h"
@@ -27,20 +28,9 @@ size_t lineCount(const std::string& path) {
   return n;
 }
 
-// Polls `done` every 20 ms, at most `tries` times.
-template <typename F>
-bool pollUntil(F done, int tries = 6000) {
-  for (int i = 0; i < tries; ++i) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
-
 // Over both drive transports: ZeroMQ ipc and the co-located fast path.
-class Interruption : public DaemonFixture, public ::testing::WithParamInterface<const char*> {
+class Interruption : public OverDriveTransports<> {
  protected:
-  bool shmDrive() const override { return std::string(GetParam()) == "shm"; }
   std::string dir() {
     const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-interruption";
     std::filesystem::create_directories(d);

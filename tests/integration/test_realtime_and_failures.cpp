@@ -12,6 +12,7 @@
 #include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
 #include "hil/wire/drive_codec.h"
+#include "raw_drive_peer.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -20,7 +21,7 @@ namespace {
 const std::string kBin = HIL_BIN_DIR;
 const std::string kData = HIL_TEST_DATA;
 
-class RealtimeDaemon : public DaemonFixture {
+class RealtimeDaemon : public OverDriveTransports<> {
  protected:
   std::vector<std::string> extraArgs() const override { return {"--timing", "realtime"}; }
 };
@@ -28,11 +29,8 @@ class RealtimeDaemon : public DaemonFixture {
 // This machine stalls a process for 20 ms now and then (no RT kernel); the controller
 // run is about running unchanged in realtime, not about the watchdog, so it gets a
 // watchdog that such a stall does not trip.
-// Over both drive transports: ZeroMQ ipc and the co-located fast path.
-class RealtimeDaemonLenientWatchdog : public DaemonFixture,
-                                      public ::testing::WithParamInterface<const char*> {
+class RealtimeDaemonLenientWatchdog : public OverDriveTransports<> {
  protected:
-  bool shmDrive() const override { return std::string(GetParam()) == "shm"; }
   std::vector<std::string> extraArgs() const override {
     return {"--timing", "realtime", "--watchdog-periods", "2000"};
   }
@@ -98,14 +96,14 @@ TEST_P(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFi
 INSTANTIATE_TEST_SUITE_P(Transports, RealtimeDaemonLenientWatchdog,
                          ::testing::ValuesIn(kDriveTransports));
 
-class RealtimeDaemonSlowWatchdog : public DaemonFixture {
+class RealtimeDaemonSlowWatchdog : public OverDriveTransports<> {
  protected:
   std::vector<std::string> extraArgs() const override {
     return {"--timing", "realtime", "--watchdog-periods", "20000"};
   }
 };
 
-TEST_F(RealtimeDaemonSlowWatchdog, SigintTurnsTheDrivesOffBeforeTheWatchdogWould) {
+TEST_P(RealtimeDaemonSlowWatchdog, SigintTurnsTheDrivesOffBeforeTheWatchdogWould) {
   const std::string base = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-sigint";
   std::ofstream(base + ".yaml") << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
                                    "    - {type: dwell, duration_s: 60}\n";
@@ -131,27 +129,19 @@ TEST_F(RealtimeDaemonSlowWatchdog, SigintTurnsTheDrivesOffBeforeTheWatchdogWould
   EXPECT_GT(rows, 1000u) << "the log so far is written";
 }
 
-TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
-  zmq::socket_t s = net::makeSocket(ctx_, zmq::socket_type::dealer, net::driveLimits());
-  s.connect(drive_);
-  s.set(zmq::sockopt::rcvtimeo, 2000);
-  DriveCodec codec;
+TEST_P(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
+  RawDrivePeer peer(ctx_, drive_);
   DriveFeedbackFrame f;
   HandshakeInfo h;
   WireError e;
-  zmq::message_t m;
-  auto next = [&] {
-    if (!s.recv(m)) return EmulatorMessageKind::kInvalid;
-    return codec.decodeEmulatorMessage(m.data(), m.size(), f, h, e);
-  };
+  auto next = [&] { return peer.receive(f, e, h); };
   // A stall of the test itself for 20 ms during the enable phase trips the watchdog
   // early; then the attempt is repeated with a new session (the stall is counted, not
   // forbidden).
   for (int attempt = 0; attempt < 3; ++attempt) {
     HelloInfo hello;
     hello.client_name = "stalling";
-    auto bytes = codec.encodeHello(hello);
-    s.send(zmq::buffer(bytes.data(), bytes.size()));
+    peer.send(peer.codec_.encodeHello(hello));
     EmulatorMessageKind kind;
     while ((kind = next()) == EmulatorMessageKind::kFeedback) {
     }
@@ -167,11 +157,11 @@ TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
       stalled = f.sequence >= 1 && (f.status[0] & status_bit::kWatchdog) != 0;
       cmd.sequence = k;
       cmd.fault_reset = k == 1;  // a trip of an earlier attempt stays latched until reset
-      bytes = codec.encodeCommand(cmd);
-      s.send(zmq::buffer(bytes.data(), bytes.size()));
+      peer.send(peer.codec_.encodeCommand(cmd));
     }
     if (stalled) continue;
     // Stop commanding; count the feedback periods until the watchdog bit shows.
+    const uint64_t skipped = peer.skipped();
     uint64_t applied_step = 0, tripped_step = 0;
     for (int k = 0; k < 200 && tripped_step == 0; ++k) {
       ASSERT_EQ(next(), EmulatorMessageKind::kFeedback);
@@ -187,6 +177,8 @@ TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
       }
     }
     ASSERT_GT(tripped_step, 0u) << "the watchdog never tripped";
+    // Over shm:// a stalled reader misses feedback (the ring keeps the newest): a stall too.
+    if (peer.skipped() != skipped) continue;
     // watchdog_periods = 20 in the default config: torque off in the 20th period without
     // a command after the one that applied the last.
     ASSERT_GT(applied_step, 0u);
@@ -200,7 +192,9 @@ TEST_F(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
   FAIL() << "the test peer stalled for 20 ms in every attempt";
 }
 
-TEST_F(DaemonFixture, ControllerDisablesAndExitsWhenItsFeedbackStops) {
+class LostDaemon : public OverDriveTransports<> {};
+
+TEST_P(LostDaemon, ControllerDisablesAndExitsWhenItsFeedbackStops) {
   const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-lost-controller.log";
   auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 std::string(HIL_SOURCE_DIR) + "/configs/experiments/circle.yaml"},
@@ -215,9 +209,17 @@ TEST_F(DaemonFixture, ControllerDisablesAndExitsWhenItsFeedbackStops) {
   const auto code = c.wait(std::chrono::seconds(10));
   ASSERT_TRUE(code.has_value()) << "the controller hangs without feedback";
   EXPECT_EQ(*code, 1);
-  EXPECT_NE(slurp(log).find("feedback lost"), std::string::npos) << slurp(log);
+  // Over ZeroMQ the feedback timeout says so; over shm:// the socket's end of file, at once.
+  EXPECT_NE(slurp(log).find(shmDrive() ? "closed the connection" : "feedback lost"),
+            std::string::npos)
+      << slurp(log);
   daemon_ = ChildProcess();  // already gone: nothing to stop in TearDown
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, RealtimeDaemon, ::testing::ValuesIn(kDriveTransports));
+INSTANTIATE_TEST_SUITE_P(Transports, RealtimeDaemonSlowWatchdog,
+                         ::testing::ValuesIn(kDriveTransports));
+INSTANTIATE_TEST_SUITE_P(Transports, LostDaemon, ::testing::ValuesIn(kDriveTransports));
 
 }  // namespace
 }  // namespace hil::test

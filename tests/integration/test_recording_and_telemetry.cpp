@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "await_output.h"
 #include "daemon_fixture.h"
 #include "hil/net/socket_factory.h"
 #include "hil/v1/telemetry.pb.h"
@@ -22,9 +23,8 @@ const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
 
 // Over both drive transports: ZeroMQ ipc and the co-located fast path.
-class Recording : public DaemonFixture, public ::testing::WithParamInterface<const char*> {
+class Recording : public OverDriveTransports<> {
  protected:
-  bool shmDrive() const override { return std::string(GetParam()) == "shm"; }
   std::string dir() const {
     const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-recording";
     std::filesystem::create_directories(d);
@@ -34,14 +34,6 @@ class Recording : public DaemonFixture, public ::testing::WithParamInterface<con
     return ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 kSrc + "/tests/data/short_move.yaml", "--name", "recorded"},
                                log);
-  }
-  static nlohmann::json lastJson(const std::string& path) {
-    std::ifstream in(path);
-    std::string line, last;
-    while (std::getline(in, line)) {
-      if (!line.empty() && line[0] == '{') last = line;
-    }
-    return last.empty() ? nlohmann::json::object() : nlohmann::json::parse(last);
   }
 };
 

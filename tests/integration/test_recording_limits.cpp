@@ -13,8 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "await_output.h"
 #include "daemon_fixture.h"
 #include "hilctl/recording_reader.h"
+#include "slurp.h"
 
 namespace hil::test {
 namespace {
@@ -26,22 +28,6 @@ std::string testDir(const std::string& what) {
   const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + what;
   std::filesystem::create_directories(d);
   return d;
-}
-
-nlohmann::json lastJson(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] == '{') last = line;
-  }
-  return last.empty() ? nlohmann::json::object() : nlohmann::json::parse(last);
-}
-
-std::string slurpText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 struct PartContents {
@@ -71,7 +57,7 @@ PartContents readPart(const std::string& path) {
   return c;
 }
 
-class RecordingLimits : public DaemonFixture {
+class RecordingLimits : public OverDriveTransports<> {
  protected:
   int runController(const std::string& log) {
     return ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
@@ -85,12 +71,12 @@ class RecordingLimits : public DaemonFixture {
   // its status and its event log, and leave a file that reads to its last whole entry.
   void fillTheDisk(const std::string& rec_dir, const std::string& dir) {
     const std::string rec = rec_dir + "/full.hilrec", out = dir + "/hilctl.out";
-    ASSERT_EQ(hilctl({"record", "start", rec}, out), 0) << slurpText(out);
+    ASSERT_EQ(hilctl({"record", "start", rec}, out), 0) << slurp(out);
     ASSERT_EQ(hilctl({"reset"}, out), 0);
     // The loop goes on: the controller's runs complete (two: ~700 kB, more than the disk
     // takes after the 29 kB header and a 256 kB buffer).
-    ASSERT_EQ(runController(dir + "/controller.log"), 0) << slurpText(dir + "/controller.log");
-    ASSERT_EQ(runController(dir + "/controller1.log"), 0) << slurpText(dir + "/controller1.log");
+    ASSERT_EQ(runController(dir + "/controller.log"), 0) << slurp(dir + "/controller.log");
+    ASSERT_EQ(runController(dir + "/controller1.log"), 0) << slurp(dir + "/controller1.log");
     net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
     const DaemonStatus st = s.status();
     EXPECT_FALSE(st.recording);
@@ -98,10 +84,10 @@ class RecordingLimits : public DaemonFixture {
     EXPECT_NE(st.recording_stop_reason.find("No space left on device"), std::string::npos)
         << st.recording_stop_reason;
     ASSERT_EQ(hilctl({"status"}, out), 0);
-    EXPECT_TRUE(lastJson(out).at("recording_failed").get<bool>()) << slurpText(out);
-    EXPECT_NE(slurpText(log_).find("recording stopped: write failed: No space left on device"),
+    EXPECT_TRUE(lastJson(out).at("recording_failed").get<bool>()) << slurp(out);
+    EXPECT_NE(slurp(log_).find("recording stopped: write failed: No space left on device"),
               std::string::npos)
-        << slurpText(log_);
+        << slurp(log_);
     const PartContents c = readPart(rec);
     EXPECT_FALSE(c.truncated);
     EXPECT_TRUE(c.contiguous);
@@ -122,11 +108,11 @@ class RecordingOnAFailingDisk : public RecordingLimits {
   }
 };
 
-TEST_F(RecordingOnAFailingDisk, AWriteFailureEndsTheRecordingAndTheDaemonServesOn) {
+TEST_P(RecordingOnAFailingDisk, AWriteFailureEndsTheRecordingAndTheDaemonServesOn) {
   fillTheDisk(testDir("seam"), testDir("seam"));
 }
 
-TEST_F(RecordingLimits, ASmallTmpfsFillsUpAndTheDaemonServesOn) {
+TEST_P(RecordingLimits, ASmallTmpfsFillsUpAndTheDaemonServesOn) {
   const std::string dir = testDir("tmpfs");
   if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=300k") != 0) {
     GTEST_SKIP() << "cannot mount a tmpfs on " << dir << " (" << std::strerror(errno)
@@ -140,11 +126,12 @@ TEST_F(RecordingLimits, ASmallTmpfsFillsUpAndTheDaemonServesOn) {
   fillTheDisk(dir, testDir("tmpfs-work"));
 }
 
-TEST_F(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays) {
+TEST_P(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays) {
   const std::string dir = testDir("rotation"), rec = dir + "/rot.hilrec", out = dir + "/out";
-  for (const auto& f : std::filesystem::directory_iterator(dir)) std::filesystem::remove(f);
+  // Emptied of the other transport's run too (its parts and replay folders).
+  for (const auto& f : std::filesystem::directory_iterator(dir)) std::filesystem::remove_all(f);
   ASSERT_EQ(hilctl({"record", "start", rec, "--max-size", "150000", "--rotate"}, out), 0)
-      << slurpText(out);
+      << slurp(out);
   EXPECT_EQ(lastJson(out).at("part").get<int>(), 0);
   ASSERT_EQ(hilctl({"reset"}, out), 0);
   ASSERT_EQ(runController(dir + "/c1.log"), 0);
@@ -152,7 +139,7 @@ TEST_F(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays
   ASSERT_EQ(runController(dir + "/c2.log"), 0);
   ASSERT_EQ(hilctl({"record", "stop"}, out), 0);
   const uint32_t parts = lastJson(out).at("part").get<uint32_t>() + 1;
-  ASSERT_GE(parts, 4u) << slurpText(out);
+  ASSERT_GE(parts, 4u) << slurp(out);
   net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
   const uint64_t periods_run = s.status().commands_applied;
 
@@ -176,8 +163,8 @@ TEST_F(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays
   ASSERT_EQ(with_reset.size(), 2u);
   ASSERT_FALSE(without.empty());
   for (const std::string& p : with_reset) {
-    EXPECT_EQ(hilctl({"replay", p, "--out", dir + "/replay"}, out), 0) << slurpText(out);
-    EXPECT_TRUE(lastJson(out).value("bit_identical", false)) << p << ": " << slurpText(out);
+    EXPECT_EQ(hilctl({"replay", p, "--out", dir + "/replay"}, out), 0) << slurp(out);
+    EXPECT_TRUE(lastJson(out).value("bit_identical", false)) << p << ": " << slurp(out);
     EXPECT_GT(lastJson(out).value("periods", 0), 10) << p;
   }
   // A part that starts mid-run without a reset says so.
@@ -185,6 +172,10 @@ TEST_F(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays
   ASSERT_EQ(hilctl({"record", "export", without.front(), "--csv", dir + "/mid.csv"}, out), 0);
   EXPECT_GT(lastJson(out).at("periods").get<int>(), 10);
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, RecordingLimits, ::testing::ValuesIn(kDriveTransports));
+INSTANTIATE_TEST_SUITE_P(Transports, RecordingOnAFailingDisk,
+                         ::testing::ValuesIn(kDriveTransports));
 
 }  // namespace
 }  // namespace hil::test

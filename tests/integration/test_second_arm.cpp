@@ -19,14 +19,14 @@ namespace {
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
 
-class SecondArm : public DaemonFixture {
+class SecondArm : public OverDriveTransports<> {
  protected:
   std::vector<std::string> extraArgs() const override {
     return {"--config", kSrc + "/configs/emulator/planar_2link.yaml"};
   }
 };
 
-TEST_F(SecondArm, TheHandshakeDescribesItsJointsAndItsAccelerometer) {
+TEST_P(SecondArm, TheHandshakeDescribesItsJointsAndItsAccelerometer) {
   RawDrivePeer peer(ctx_, drive_);
   HandshakeInfo hs;
   ASSERT_TRUE(peer.hello("looker", &hs));
@@ -72,7 +72,7 @@ TEST_F(SecondArm, TheHandshakeDescribesItsJointsAndItsAccelerometer) {
   EXPECT_NE(e.message.find("protocol 2, client 1"), std::string::npos) << e.message;
 }
 
-TEST_F(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGravity) {
+TEST_P(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGravity) {
   const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-planar";
   std::filesystem::create_directories(dir);
   const int code =
@@ -112,6 +112,8 @@ TEST_F(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGr
   EXPECT_EQ(log.joints, 2);
   EXPECT_GT(log.time_ns.size(), 300u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, SecondArm, ::testing::ValuesIn(kDriveTransports));
 
 }  // namespace
 }  // namespace hil::test

@@ -63,7 +63,11 @@ void pipeline(zmq::context_t& ctx, const std::string& endpoint, std::atomic<bool
   }
 }
 
-TEST_F(DaemonFixture, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverRead) {
+// Over both drive transports: the loop that the session load must not stall waits on the
+// drive channel differently over shm:// (its rings and socket) than over ZeroMQ.
+class SessionLoad : public OverDriveTransports<> {};
+
+TEST_P(SessionLoad, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverRead) {
   net::SessionClient session(ctx_, session_);
   session.reset();
   // Ground truth to page: a first run fills the history.
@@ -122,9 +126,14 @@ TEST_F(DaemonFixture, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeve
 #endif
 }
 
+INSTANTIATE_TEST_SUITE_P(Transports, SessionLoad, ::testing::ValuesIn(kDriveTransports));
+
+class Flood : public OverDriveTransports<> {};
+
 // A client that sends more than the daemon takes in and then vanishes leaves it serving
-// (libzmq 4.3.4 aborted on this with heartbeats on: issue #4364).
-TEST_F(DaemonFixture, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServing) {
+// (libzmq 4.3.4 aborted on this with heartbeats on: issue #4364). Over shm:// the drive
+// flood overwrites its own command ring and the socket's end of file ends it.
+TEST_P(Flood, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServing) {
   {  // some history, so that the requests below are slow to answer
     RawDrivePeer peer(ctx_, drive_);
     ASSERT_TRUE(peer.hello("history"));
@@ -141,6 +150,12 @@ TEST_F(DaemonFixture, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServ
   net::SocketLimits deep;
   deep.high_water_mark = 10000;
   for (const std::string& ep : {session_, drive_}) {
+    if (ep == drive_ && shmDrive()) {
+      RawDrivePeer flood(ctx_, drive_);
+      for (int i = 0; i < 3000; ++i) flood.sendRaw(request);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
     zmq::socket_t flood = net::makeSocket(ctx_, zmq::socket_type::dealer, deep);
     flood.set(zmq::sockopt::rcvhwm, 1);
     flood.connect(ep);
@@ -153,6 +168,8 @@ TEST_F(DaemonFixture, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServ
   net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
   EXPECT_EQ(session.status().joint_count, 5u) << slurp(log_);
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, Flood, ::testing::ValuesIn(kDriveTransports));
 
 // The largest legitimate request (a 100000-sample wrench table, 4 MB) fits the inbound
 // limit; one beyond it is not taken, and the daemon goes on serving.
