@@ -1,5 +1,6 @@
 #include "hil/drive/shm_drive_transport.h"
 
+#include <poll.h>
 #include <sys/epoll.h>
 #include <sys/socket.h>
 
@@ -64,6 +65,7 @@ ShmDriveTransport::ShmDriveTransport(const std::string& endpoint, uid_t own_uid)
   const auto bye = codec.encodeGoodbye();
   goodbye_.assign(bye.begin(), bye.end());
   rx_.resize(kShmMaxMessage);
+  pending_refusal_ = "no connect packet within " + std::to_string(kPendingNs / 1'000'000) + " ms";
 }
 
 ShmDriveTransport::~ShmDriveTransport() {
@@ -103,6 +105,7 @@ bool ShmDriveTransport::take(Incoming& m) {
   const int64_t now = monotonicNs();
   if (now < next_socket_check_) return false;
   next_socket_check_ = now + kSocketCheckNs;
+  expirePending(now);  // first: a slot it frees may take a peer waiting to be accepted
   return checkSockets(m);
 }
 
@@ -148,6 +151,15 @@ bool ShmDriveTransport::checkSockets(Incoming& m) {
   return false;
 }
 
+void ShmDriveTransport::expirePending(int64_t now) {
+  for (Connection& c : connections_) {
+    if (c.fd < 0 || c.open || now < c.connect_by) continue;
+    pollfd p{c.fd, POLLIN, 0};
+    if (::poll(&p, 1, 0) > 0) continue;  // its packet (or end) came in time: onSocket's
+    refuseAndForget(c, pending_refusal_);
+  }
+}
+
 void ShmDriveTransport::acceptAll() {
   for (;;) {
     const int fd = ::accept4(listen_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
@@ -173,6 +185,7 @@ void ShmDriveTransport::admit(int fd) {
     const ShmConnectHeader greeting{kShmMagic, kShmTransportVersion, 0};
     (void)shmSendPacket(fd, {reinterpret_cast<const uint8_t*>(&greeting), sizeof greeting}, {}, -1);
     c.fd = fd;
+    c.connect_by = monotonicNs() + kPendingNs;
     const uint64_t id = next_id_++;  // never reused: a new connection is never the old holder
     std::memcpy(c.id.data(), &id, sizeof id);
     return;

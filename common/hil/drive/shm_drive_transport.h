@@ -7,7 +7,9 @@
 // The socket stays open for the connection's life: its end of file (or EPOLLHUP) is how a
 // peer's death shows, and the transport then hands the server a Goodbye from that peer,
 // so a killed controller frees the lease at once. Sockets are looked at every millisecond
-// at most (one epoll_wait), the rings on every receive.
+// at most (one epoll_wait), the rings on every receive. A peer that has not sent its connect
+// packet within kPendingNs of its accept is refused and closed: silent connections cannot
+// hold the peer slots.
 #include <sys/types.h>
 #include <unistd.h>
 
@@ -45,11 +47,13 @@ class ShmDriveTransport : public DriveTransport {
 
  private:
   static constexpr size_t kMaxConnections = 8;
+  static constexpr int64_t kPendingNs = 1'000'000'000;  // accept to connect packet, at most
   struct Connection {
     int fd = -1;
     bool open = false;           // connect packet taken, segment made
     bool reply_pending = false;  // the segment not yet handed over (with the first reply)
     bool closing = false;        // end of file seen: what is left in its ring, then a Goodbye
+    int64_t connect_by = 0;      // monotonicNs by which a pending one sends its connect packet
     std::array<uint8_t, 8> id{};
     ShmMapping mapping;
     ShmCursor cursor;
@@ -59,6 +63,7 @@ class ShmDriveTransport : public DriveTransport {
   bool takeFromRings(Incoming& m);
   bool checkSockets(Incoming& m);
   void acceptAll();
+  void expirePending(int64_t now);
   void admit(int fd);
   bool onSocket(Connection& c, Incoming& m);
   bool openConnection(Connection& c, long size, Incoming& m);
@@ -82,6 +87,7 @@ class ShmDriveTransport : public DriveTransport {
   std::array<uint8_t, 8> gone_id_{};
   std::vector<uint8_t> goodbye_;  // a peer's death reads as its Goodbye
   std::vector<uint8_t> rx_;       // the message handed out, until the next receive
+  std::string pending_refusal_;   // built once: refusing a silent peer allocates nothing
 };
 
 }  // namespace hil::drive
