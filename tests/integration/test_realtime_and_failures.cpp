@@ -9,7 +9,6 @@
 #include <thread>
 
 #include "daemon_fixture.h"
-#include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
 #include "hil/wire/drive_codec.h"
 #include "raw_drive_peer.h"
