@@ -25,7 +25,8 @@ class RawShmPeer {
  public:
   static constexpr std::chrono::milliseconds kTimeout{3000};
 
-  //! Connects and takes the server's greeting (throws on a refusal).
+  //! Connects and takes the server's greeting (throws on a refusal). The first send must
+  //! follow within a second: the server refuses a connection silent for longer.
   explicit RawShmPeer(const std::string& endpoint)
       : endpoint_(endpoint), parsed_(drive::parseShmEndpoint(endpoint)) {
     rx_.resize(sizeof(drive::ShmConnectHeader) + drive::kShmMaxMessage);
