@@ -77,6 +77,13 @@ TEST(ConfigErrors, TheDriveTrainsErrorSourcesAreCheckedWithTheirKeys) {
                     "timing.integrator");
   expectConfigError(brokenEmulatorConfig("axis_tilt_rad: 0.0012", "axis_tilt_rad: 0.5"),
                     "as_built.axis_tilt_rad");
+  // Bristles reach the Coulomb level: without one they have nothing to carry.
+  expectConfigError(brokenEmulatorConfig("coulomb_friction_nm: 4.0",
+                                         "coulomb_friction_nm: 0.0\n    presliding_rad: 1.0e-5"),
+                    "joints[0].presliding_rad");
+  expectConfigError(brokenEmulatorConfig("stribeck_speed_rad_s: 0.01",
+                                         "stribeck_speed_rad_s: 0.01\n    presliding_rad: 0.1"),
+                    "joints[0].presliding_rad");
   // A rigid drive train has no reducer spring: no lost motion to give it.
   expectConfigError(
       brokenEmulatorConfig("stiffness_nm_per_rad: 3900\n    spring_damping_nms_per_rad: 6.0",
@@ -168,17 +175,26 @@ TEST(ConfigErrors, TrackerLawsNeedTheTrackerAndNoDeflectionCompensation) {
 
 // The plant judges it (the coupled rotor-link mode); the unit is refused as it is built,
 // naming the file and the joint.
-TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
-  const std::string path =
-      brokenEmulatorConfig("stiffness_nm_per_rad: 640", "stiffness_nm_per_rad: 5.0e6");
+void expectRefusedForTheSubstep(const std::string& path, const std::string& key) {
   try {
     emu::EmulatorCore core(emu::loadEmulatorConfig(path));
     FAIL() << "built a unit too stiff for its substep";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.file(), path);
-    EXPECT_EQ(e.key(), "joints[3].stiffness_nm_per_rad") << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
     EXPECT_NE(std::string(e.what()).find("substep"), std::string::npos) << e.what();
   }
+}
+
+TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
+  expectRefusedForTheSubstep(
+      brokenEmulatorConfig("stiffness_nm_per_rad: 640", "stiffness_nm_per_rad: 5.0e6"),
+      "joints[3].stiffness_nm_per_rad");
+  // Bristles so short that the rotor rings on them faster than the substep resolves.
+  expectRefusedForTheSubstep(
+      brokenEmulatorConfig("stribeck_speed_rad_s: 0.01",
+                           "stribeck_speed_rad_s: 0.01\n    presliding_rad: 1.0e-9"),
+      "joints[0].presliding_rad");
 }
 
 // based_on: the base's mappings merged key by key, lists and scalars replaced whole, the

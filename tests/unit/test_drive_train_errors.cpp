@@ -4,10 +4,12 @@
 // joint's integration against its analytic solution.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hil/emu/config/as_built.h"
 #include "hil/emu/plant/arm_plant.h"
+#include "hil/emu/plant/bristle_friction.h"
 #include "hil/emu/plant/reducer.h"
 
 namespace hil::emu {
@@ -131,14 +133,24 @@ TEST(Stiction, TheFrictionLevelFallsFromBreakawayAtRestToCoulombWithTheStribeckS
   EXPECT_DOUBLE_EQ(j.frictionLevel(0.0), 1.0);
 }
 
-// The speed of a free link after its motor pushed it with `torque` for `seconds` from
-// speed `v0` (link and motor together).
-double linkSpeedAfter(double torque, double v0, double seconds) {
+// A free link on a motor side with Coulomb friction 1 N m breaking away at 1.5;
+// `presliding` > 0: the bristle model in place of the stick/slip impulse.
+PlantModel stictionLink(double presliding = 0.0, int substeps = 10) {
   DriveTrainErrors e;
   e.static_friction = 1.5;
   e.stribeck_speed = 0.01;
+  e.presliding = presliding;
   PlantModel m = freeLink(1e4, 0.01, 20.0, e);
   m.joints[0].coulomb_friction = 1.0;
+  m.substeps_per_period = substeps;
+  m.substep = 1e-3 / substeps;
+  return m;
+}
+
+// The speed of a free link after its motor pushed it with `torque` for `seconds` from
+// speed `v0` (link and motor together).
+double linkSpeedAfter(double torque, double v0, double seconds, double presliding = 0.0) {
+  const PlantModel m = stictionLink(presliding);
   ArmPlant plant(m);
   PlantState s;
   s.phid[0] = s.qd[0] = v0;
@@ -156,6 +168,78 @@ TEST(Stiction, AtRestAPushBetweenCoulombAndBreakawayDoesNotStartTheMotorButKeeps
   // (1.3 - 1.0) N m over the link and rotor inertia.
   const double gain = linkSpeedAfter(1.3, 0.5, 0.2) - 0.5;
   EXPECT_NEAR(gain, 0.3 / (kLinkInertia + 0.01) * 0.2, 0.05 * gain);
+}
+
+TEST(Bristles, SlidingSteadilyTheyCarryTheCoulombAndStribeckLevel) {
+  const JointDriveTrain j = stictionLink(1e-4).joints[0];
+  for (const double v : {-0.5, -0.01, 0.003, 0.02, 2.0}) {
+    double z = 0.0;
+    for (int i = 0; i < 1000; ++i) z = bristleDrift(j, z, v, 0.01);
+    EXPECT_NEAR(bristleTorque(j, z, v), std::copysign(j.frictionLevel(std::abs(v)), v), 1e-9)
+        << "at " << v << " rad/s";
+  }
+}
+
+struct Push {
+  double phi;  // the motor's angle, rad at the joint
+  double qd;   // the link's speed
+};
+
+// A push on the free link's motor from rest, ramped up over 0.2 s (slowly against the
+// rotor on its bristles) and then held until `seconds`.
+Push bristlePush(double torque, double seconds) {
+  ArmPlant plant(stictionLink(1e-4));
+  PlantState s;
+  PlantInput in{};
+  for (int i = 0; i < static_cast<int>(seconds * 1e3); ++i) {
+    in.motor_torque_target[0] = torque * std::min(1.0, i * 1e-3 / 0.2);
+    plant.step(in, s);
+  }
+  return {s.phi[0], s.qd[0]};
+}
+
+TEST(Bristles, BelowBreakawayAPushOnlyDeflectsThemAboveItTheMotorSlides) {
+  const double p = 1e-4;
+  // Rising monotonically, z' = v (1 - z / p): the motor's pre-sliding angle for a push
+  // tau held by bristles of level g(0) is -p ln(1 - tau / g(0)), 0.41 p at a third.
+  EXPECT_NEAR(bristlePush(0.5, 0.4).phi, -p * std::log(1.0 - 0.5 / 1.5), 0.05 * p);
+  // Between Coulomb (1.0) and breakaway (1.5) it still holds, a few p deflected.
+  const Push held = bristlePush(1.3, 0.4), later = bristlePush(1.3, 0.6);
+  EXPECT_LT(held.phi, 5.0 * p);
+  EXPECT_LT(later.phi - held.phi, 0.5 * p) << "creeps, but does not slide";
+  EXPECT_LT(std::abs(later.qd), 1e-4);
+  EXPECT_GT(bristlePush(1.6, 0.4).phi, 100.0 * p) << "above breakaway it slides";
+}
+
+TEST(Bristles, SlidingAPushBeyondTheCoulombLevelSpeedsTheArmUpAsWithoutThem) {
+  const double gain = linkSpeedAfter(1.3, 0.5, 0.2, 1e-4) - 0.5;
+  EXPECT_NEAR(gain, 0.3 / (kLinkInertia + 0.01) * 0.2, 0.05 * gain);
+}
+
+// The link's angle after 0.4 s of a 5 Hz sine push of 3 N m on the stiction joint: the
+// motor reverses ten times against its friction.
+double reversingLinkAngle(double presliding, int substeps) {
+  ArmPlant plant(stictionLink(presliding, substeps));
+  PlantState s;
+  PlantInput in{};
+  for (int i = 0; i < 400; ++i) {
+    in.motor_torque_target[0] = 3.0 * std::sin(2.0 * M_PI * 5.0 * i * 1e-3);
+    plant.step(in, s);
+  }
+  return s.q[0];
+}
+
+// The order of the errors at 10 and 40 substeps per period against 320.
+double reversalOrder(double presliding) {
+  const double reference = reversingLinkAngle(presliding, 320);
+  const double e1 = std::abs(reversingLinkAngle(presliding, 10) - reference),
+               e4 = std::abs(reversingLinkAngle(presliding, 40) - reference);
+  return std::log2(e1 / e4) / 2.0;
+}
+
+TEST(Bristles, ThroughReversalsTheJointConvergesFasterThanTheStickSlipImpulse) {
+  EXPECT_NEAR(reversalOrder(0.0), 1.0, 0.25) << "the impulse: first order";
+  EXPECT_GT(reversalOrder(1e-4), 1.6);
 }
 
 TEST(Cogging, AtRestTheRotorFeelsTheCoggingTorqueOfItsAngle) {

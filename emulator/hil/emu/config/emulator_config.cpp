@@ -89,7 +89,7 @@ DriveTrainErrors readDriveTrainErrors(const YamlReader& j, const JointDriveTrain
   DriveTrainErrors e;
   if (t.kind == JointDriveTrain::Kind::kRigid) {
     for (const char* key : {"backlash_arcmin", "output_friction_nm", "transmission_error_arcmin",
-                            "static_friction_nm", "stribeck_speed_rad_s"})
+                            "static_friction_nm", "stribeck_speed_rad_s", "presliding_rad"})
       if (j.has(key)) j.fail(key, "is modelled for an elastic drive train only");
   } else {
     e.backlash = j.number("backlash_arcmin", 0.0, 600.0, 0.0) * kArcmin;
@@ -98,6 +98,9 @@ DriveTrainErrors readDriveTrainErrors(const YamlReader& j, const JointDriveTrain
       j.fail("static_friction_nm", "goes with stribeck_speed_rad_s (both or neither)");
     e.static_friction = j.number("static_friction_nm", t.coulomb_friction, 1e4, 0.0);
     e.stribeck_speed = j.number("stribeck_speed_rad_s", 1e-6, 100.0, 0.0);
+    e.presliding = j.number("presliding_rad", 1e-9, 1e-2, 0.0);
+    if (e.presliding > 0.0 && t.coulomb_friction <= 0.0)
+      j.fail("presliding_rad", "needs coulomb_friction_nm > 0 (the level its bristles reach)");
     if (j.has("transmission_error_arcmin")) {
       // Once per output revolution and once per input (motor) revolution.
       const std::vector<double> a = j.numbers("transmission_error_arcmin", 2, 0.0, 60.0);
@@ -153,6 +156,7 @@ void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, Emul
               "output_friction_nm",
               "static_friction_nm",
               "stribeck_speed_rad_s",
+              "presliding_rad",
               "transmission_error_arcmin",
               "cogging_nm",
               "cogging_cycles_per_rev",

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hil/emu/plant/bristle_friction.h"
 #include "hil/emu/plant/motor_side.h"
 #include "hil/emu/plant/reducer.h"
 #include "hil/emu/plant/rigid_joints.h"
@@ -78,6 +79,18 @@ std::string fmt(double x) {
 
 [[noreturn]] void refuse(int joint, const std::string& what) {
   throw std::invalid_argument("joint " + std::to_string(joint + 1) + ": " + what);
+}
+
+// The rotor on its stuck bristles and the spring, stepped explicitly: omega h <= 0.5.
+void checkBristles(int joint, const JointDriveTrain& j, double h) {
+  if (j.errors.presliding <= 0.0) return;
+  const double omega_h = std::sqrt((bristleStiffness(j) + j.stiffness) / j.reflectedInertia()) * h;
+  if (omega_h > kMaxOmegaH) {
+    refuse(joint, "presliding_rad " + fmt(j.errors.presliding) +
+                      " is too small for the substep of " + fmt(h) +
+                      " s (the rotor on its bristles: omega h = " + fmt(omega_h) +
+                      " > 0.5): use more substeps");
+  }
 }
 
 }  // namespace
@@ -243,6 +256,7 @@ void ArmPlant::setUpEndStopsAndCheckStability() {
                       fmt(h) + " s (rotor-link mode omega h = " + fmt(omega_h) +
                       " > 0.5): use more substeps");
       }
+      checkBristles(i, j, h);
     }
     if (j.end_stop_stiffness < 0.0 || j.end_stop_damping < 0.0)
       refuse(i, "end_stop_stiffness and end_stop_damping must be >= 0");
@@ -349,8 +363,11 @@ void ArmPlant::stepElastic(const PlantInput& in, PlantState& s) {
       const auto k = static_cast<size_t>(i);
       e.v_half[k] = mb.getJointVel(i) + half * e.qdd[k];
       mb.setJointVel(i, e.v_half[k]);
-      e.phid_half[k] = motorKick(model_.joints[k], s.phid[k], e.phidd[k], half, false, in.brake[k]);
+      const JointDriveTrain& j = model_.joints[k];
+      e.phid_half[k] = motorKick(j, s.phid[k], e.phidd[k], half, false, in.brake[k]);
       s.phi[k] += h * e.phid_half[k];
+      if (j.errors.presliding > 0.0)
+        s.bristle[k] = bristleDrift(j, s.bristle[k], e.phid_half[k], h);
     }
     mb.stepPositionsMultiDof(h);
     for (int i = 0; i < n; ++i) {
@@ -382,10 +399,13 @@ void ArmPlant::evaluateElastic(const PlantInput& in, const PlantState& s, const 
     double link = spring + outputFriction(j, qd, output_friction_band_[k]);
     if (end_stops_[k].active(q)) link += end_stops_[k].torque(q, qd);
     mb.addJointTorque(i, link);
-    e.phidd[k] = in.brake[k]
-                     ? 0.0
-                     : (j.gear_ratio * shaftTorque(j, s.motor_torque[k], s.phi[k]) - spring) /
-                           j.reflectedInertia();
+    const double friction =
+        j.errors.presliding > 0.0 ? bristleTorque(j, s.bristle[k], phid[k]) : 0.0;
+    e.phidd[k] =
+        in.brake[k]
+            ? 0.0
+            : (j.gear_ratio * shaftTorque(j, s.motor_torque[k], s.phi[k]) - spring - friction) /
+                  j.reflectedInertia();
   }
   applyExternalForce(in);
   const btVector3 g = bt(model_.gravity);
@@ -411,8 +431,11 @@ void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) {
   } else {
     const double spring = springTorque(j, s.phi[k], s.phid[k], q, qd);
     mb.addJointTorque(i, spring + outputFriction(j, qd, output_friction_band_[k]));
-    const MotorSideResult m =
-        stepMotorSide(j, s.phi[k], s.phid[k], shaft, spring, in.brake[k], model_.substep);
+    const bool bristles = j.errors.presliding > 0.0 && !in.brake[k];
+    const double friction = bristles ? bristleTorque(j, s.bristle[k], s.phid[k]) : 0.0;
+    const MotorSideResult m = stepMotorSide(j, s.phi[k], s.phid[k], shaft, spring + friction,
+                                            in.brake[k], model_.substep);
+    if (bristles) s.bristle[k] = bristleDrift(j, s.bristle[k], m.phid, model_.substep);
     s.phi[k] = m.phi;
     s.phid[k] = m.phid;
   }

@@ -51,8 +51,11 @@ struct DriveTrainErrors {
   // the speed as exp(-(v / stribeck_speed)^2) (Stribeck). N m at the joint; 0 = none.
   double static_friction = 0.0;
   double stribeck_speed = 0.0;  // rad/s at the joint
-  Harmonic cogging{};           // N m at the motor shaft, cycles per motor revolution
-  Harmonic ripple{};            // relative ripple of the motor torque, cycles per motor revolution
+  // The motor side's pre-sliding displacement (rad at the joint): > 0 makes its friction
+  // a bristle model (bristle_friction.h) in place of the stick/slip impulse; 0 = impulse.
+  double presliding = 0.0;
+  Harmonic cogging{};  // N m at the motor shaft, cycles per motor revolution
+  Harmonic ripple{};   // relative ripple of the motor torque, cycles per motor revolution
 };
 
 struct JointDriveTrain {

@@ -17,6 +17,7 @@ struct PlantState {
   JointArray phi{};           // motor angle / gear ratio, rad (= q for a rigid joint)
   JointArray phid{};          // its velocity
   JointArray motor_torque{};  // actual motor shaft torque after the current loop, N m
+  JointArray bristle{};  // motor-side friction's bristle deflection (LuGre z), rad at the joint
   double payload_kg = 0.0;
   int64_t time_ns = 0;
   uint64_t step = 0;

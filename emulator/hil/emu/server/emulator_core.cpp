@@ -24,6 +24,7 @@ std::string plantErrorKey(const std::string& what) {
   const std::string key = p == "stiffness"            ? "stiffness_nm_per_rad"
                           : p == "end_stop_stiffness" ? "end_stop_stiffness_nm_per_rad"
                           : p == "end_stop_damping"   ? "end_stop_damping_nms_per_rad"
+                          : p == "presliding_rad"     ? "presliding_rad"
                                                       : "";
   return "joints[" + std::to_string(joint - 1) + "]" + (key.empty() ? "" : "." + key);
 }
