@@ -85,6 +85,14 @@ drive:
 #    unloaded peak only from 1.13 to 1.23 mm through the tracker (Table 1: 1.80), and 6
 #    times the output friction of joints 1-2 to 1.23 mm with RMS 0.60 -> 0.75 mm: the
 #    paper's peak is not a friction effect this unit reproduces.
+#  - presliding_rad (absent: off, as here): the motor side's friction as a bristle
+#    (LuGre) model with this pre-sliding displacement at the joint, in place of the
+#    stick/slip impulse. Bearings and gear meshes creep elastically by some 1-10 um
+#    before they slide (Armstrong-Helouvry, Al-Bender): over a ~1 cm bearing radius
+#    about 1 mrad at the motor, 1e-5 rad at the joint through the 1/100 reducer. It
+#    converges at second order through reversals on a single joint (tests/unit), but on
+#    this arm it did not bring Table 1 within 1 % at a quarter of the substep (README,
+#    Convergence: 2026-12-22), so the impulse stays.
 #  - The encoders' own errors (interpolation, eccentricity) divide by the gear ratio at
 #    the joint (the encoder_* keys below, per joint): negligible on this arm.
 joints:
