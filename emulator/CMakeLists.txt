@@ -14,6 +14,7 @@ add_library(hil_emulator_core STATIC
   hil/emu/server/command_channel.cpp
   hil/emu/faults/fault_injector.cpp
   hil/emu/server/emulator_core.cpp
+  hil/emu/server/emulator_core_snapshot.cpp
   hil/emu/server/session_job.cpp
   hil/emu/server/session_service.cpp
   hil/emu/server/daemon.cpp

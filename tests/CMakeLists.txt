@@ -17,6 +17,7 @@ add_executable(hil_unit_tests
   unit/test_acceleration_observer.cpp
   unit/test_computed_torque.cpp
   unit/test_emulator_core.cpp
+  unit/test_emulator_snapshot.cpp
   unit/test_config_errors.cpp
   unit/test_contour_error.cpp
   unit/test_drive_codec.cpp

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "hil/drive/fault_latch.h"
+#include "hil/util/state_archive.h"
 #include "hil/wire/frames.h"
 
 namespace hil::drive {
@@ -60,6 +61,9 @@ class DriveWatchdog {
   }
   bool holding() const { return holding_; }
   uint32_t limit() const { return limit_; }
+  // For a snapshot. A trip not yet taken is not state: the server takes it in the
+  // same request as the period that tripped, before anything else is served.
+  void visitState(StateArchive& a) { a(missed_), a(trip_ns_), a(held_), a(holding_); }
 
  private:
   uint32_t limit_;

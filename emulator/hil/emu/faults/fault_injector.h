@@ -9,6 +9,7 @@
 
 #include "hil/faults/fault_catalogue.h"
 #include "hil/util/rng.h"
+#include "hil/util/state_archive.h"
 #include "hil/wire/frames.h"
 
 namespace hil::emu {
@@ -71,6 +72,14 @@ class FaultInjector {
   const FaultEffects& effects() const { return effects_; }
   // A standard normal deviate for tracker.noise (its own stream).
   double normal() { return noise_rng_.normal(); }
+  // The progress of the schedule set (its faults come from setSchedule, not from here).
+  void visitState(StateArchive& a) {
+    for (size_t i = 0; i < count_; ++i) {
+      Instance& f = faults_[i];
+      a(f.rng), a(f.triggered), a(f.start_ns), a(f.active), a(f.was_active), a(f.bad_state);
+    }
+    a(latency_rng_), a(noise_rng_), a(last_period_ns_), a(effects_);
+  }
 
  private:
   struct Instance {

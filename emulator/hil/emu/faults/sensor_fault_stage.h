@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hil/emu/faults/fault_injector.h"
+#include "hil/util/state_archive.h"
 #include "hil/wire/frames.h"
 
 namespace hil::emu {
@@ -22,6 +23,10 @@ class SensorFaultStage {
   void reset();
   // `noise` draws the extra tracker noise (one standard normal per call).
   void apply(const FaultEffects& fx, FaultInjector& noise, DriveFeedbackFrame& f);
+  void visitState(StateArchive& a) {
+    a(count_offset_), a(last_true_count_), a(missed_fraction_acc_), a(held_), a(holding_);
+    a(noise_sample_time_), a(noise_offset_);
+  }
 
  private:
   void encoders(const FaultEffects& fx, DriveFeedbackFrame& f);

@@ -40,6 +40,10 @@ class Accelerometer : public Sensor {
   void describe(std::vector<SensorInfo>& out) const override;
   void reset() override;
   void measure(const SensorContext& c, std::span<SensorSample> out) override;
+  void visitState(StateArchive& a) override {
+    a(rng_), a(next_sample_ns_), a(head_), a(count_), a(latest_);
+    a.ring(pending_, static_cast<uint64_t>(head_), static_cast<uint64_t>(count_));
+  }
   // The specific force at the sensor, in its axes, without noise and quantization.
   Eigen::Vector3d specificForce(const SensorContext& c) const;
 

@@ -32,6 +32,11 @@ class DisplacementProbe : public Sensor {
     out.push_back({"probe", name_, "world", "axis", 0.0, {"gap"}, {"m"}});
   }
   void reset() override { remove(); }
+  // The mounting too: a probe is set over the session, not by the config.
+  void visitState(StateArchive& a) override {
+    a(s_.enabled), a(s_.link), a.eigen(s_.point_in_link), a.eigen(s_.axis), a(s_.range_m);
+    a(s_.noise_m), a(s_.seed), a.eigen(zero_), a(rng_), a(valid_), a(gap_m_);
+  }
   void measure(const SensorContext& c, std::span<SensorSample> out) override {
     if (s_.enabled) update(c.plant.pointOnLink(s_.link, s_.point_in_link));
     out[0] = reading(c.time_ns);

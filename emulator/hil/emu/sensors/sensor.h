@@ -12,6 +12,7 @@
 
 #include "hil/emu/plant/arm_plant.h"
 #include "hil/emu/plant/plant_state.h"
+#include "hil/util/state_archive.h"
 #include "hil/wire/frames.h"
 
 namespace hil::emu {
@@ -36,6 +37,9 @@ class Sensor {
   // Its newest samples (those whose latency has passed) into `out` (samples() of them).
   // Called every period; must not allocate.
   virtual void measure(const SensorContext& context, std::span<SensorSample> out) = 0;
+  // Everything reset() restarts and measure() changes (noise stream, sample schedule,
+  // queue), for a snapshot of the emulator (hil/util/state_archive.h).
+  virtual void visitState(StateArchive& a) = 0;
 };
 
 // A sensor as the config describes it, built when the scenario is served.

@@ -52,6 +52,12 @@ class Tracker : public Sensor {
   void describe(std::vector<SensorInfo>& out) const override;
   void reset() override;
   void measure(const SensorContext& c, std::span<SensorSample> out) override;
+  void visitState(StateArchive& a) override {
+    a(rng_), a(has_previous_), a(previous_ns_), a.eigen(previous_pos_);
+    a.eigen(previous_rot_.coeffs());
+    a(next_sample_ns_), a(head_), a(count_), a(latest_);
+    a.ring(pending_, static_cast<uint64_t>(head_), static_cast<uint64_t>(count_));
+  }
 
   // Called once per control period with the time and the true flange pose then.
   void update(int64_t time_ns, const Eigen::Vector3d& flange_pos,

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "hil/emu/faults/fault_injector.h"
+#include "hil/util/state_archive.h"
 #include "hil/wire/frames.h"
 
 namespace hil::emu {
@@ -29,6 +30,13 @@ class CommandChannel {
 
   uint64_t lost() const { return lost_; }
   uint64_t stale() const { return stale_; }
+  void visitState(StateArchive& a) {
+    for (InFlight& f : in_flight_) {  // a free slot's contents are written before use
+      a(f.used);
+      if (f.used) a(f.due), a(f.order), a(f.command);
+    }
+    a(arrivals_), a(last_delivered_sequence_), a(delivered_), a(lost_), a(stale_);
+  }
 
  private:
   struct InFlight {

@@ -7,6 +7,7 @@
 // faults (SensorFaultStage) and the sensor latency (FeedbackDelayLine).
 #include <cmath>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "hil/drive/drive_backend.h"
@@ -26,6 +27,7 @@
 #include "hil/emu/server/command_channel.h"
 #include "hil/emu/server/feedback_delay_line.h"
 #include "hil/emu/server/truth_history.h"
+#include "hil/util/state_archive.h"
 #include "hil/wire/error_code.h"
 #include "hil/wire/frames.h"
 
@@ -125,7 +127,21 @@ class EmulatorCore : public drive::DriveBackend {
   uint64_t commandsLost() const { return channel_.lost(); }
   uint64_t staleDeliveries() const { return channel_.stale(); }
 
+  // Everything the next periods depend on, versioned (emulator_core_snapshot.cpp): the
+  // plant, the drives' and the watchdog's state, the drive channel, the fault schedule's
+  // progress and latched faults, every sensor's noise stream and queue, the delay line,
+  // wrench, probe, step and clock. Restored into a core built from the same config with
+  // the same fault schedule set, the periods that follow are bit-identical to the
+  // original run's. Not in it: the ground-truth history before the snapshot's period.
+  std::vector<uint8_t> snapshot() const;
+  // False (and why) for a snapshot of another format, arm, sensor set or fault schedule,
+  // or one that is damaged; the state is then unchanged.
+  bool restore(std::span<const uint8_t> snapshot, WireError& error);
+  static constexpr uint32_t kSnapshotVersion = 1;
+
  private:
+  void visitState(StateArchive& a);
+  void visitWrench(StateArchive& a);
   void buildSensors();
   void measure(const FlangeTruth& flange);
   void deliverDueCommands();

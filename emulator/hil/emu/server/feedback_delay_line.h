@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hil/util/state_archive.h"
 #include "hil/wire/frames.h"
 
 namespace hil::emu {
@@ -15,6 +16,13 @@ class FeedbackDelayLine {
   // Nothing of an earlier session is sent: latency builds up again from here.
   void restart() { count_ = 0, delivered_index_ = 0; }
   // Takes the frame just measured; returns the one to send, `delay` periods old at most.
+  // The frame the last push() returned when that was not the measured one.
+  const DriveFeedbackFrame& delivered() const { return frames_[delivered_index_ % kDepth]; }
+  // The frames from the last one sent on: no later push returns an older one.
+  void visitState(StateArchive& a) {
+    a(count_), a(delivered_index_);
+    a.ring(frames_, delivered_index_, count_ - delivered_index_);
+  }
   const DriveFeedbackFrame& push(const DriveFeedbackFrame& measured, int delay) {
     frames_[count_ % kDepth] = measured;
     ++count_;
