@@ -11,6 +11,7 @@
 // run make sure each part is at work in it).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -142,6 +143,12 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
   EXPECT_EQ(restored.state(), original.state());
   EXPECT_EQ(restored.snapshot(), snap) << "a restored core snapshots to the same bytes";
 
+  // The recorder's buffer, reserved once: a snapshot in any period fits it.
+  std::vector<uint8_t> buffer;
+  buffer.reserve(original.snapshotCapacity());
+  const uint8_t* const reserved = buffer.data();
+  size_t largest = 0;
+
   const uint64_t window = 600 * 1'000'000 / original.config().control_period_ns;
   std::set<int64_t> sample_times;
   int delayed = 0;
@@ -152,6 +159,9 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
     const DriveFeedbackFrame& b = restored.advance();
     ASSERT_EQ(difference(a, b), "") << "period " << k + 1 << " after the snapshot";
     ASSERT_EQ(restored.state(), original.state()) << "period " << k + 1;
+    original.snapshotInto(buffer);
+    ASSERT_EQ(buffer.data(), reserved) << "period " << k + 1 << ": the buffer grew";
+    largest = std::max(largest, buffer.size());
     sample_times.insert(a.sensors[0].sample_time_ns);
     delayed += a.emulator_time_ns < original.state().time_ns ? 1 : 0;
   }
@@ -162,6 +172,7 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
   EXPECT_GT(sample_times.size(), 20u) << "the first sensor's samples go on";
   EXPECT_EQ(original.payload(), 1.5);
   EXPECT_EQ(restored.flange().position, original.flange().position);
+  EXPECT_GT(largest, snap.size()) << "the queues were fuller than at the snapshot";
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, SnapshotTest,
@@ -185,6 +196,11 @@ TEST(Snapshot, ARestoreThatDoesNotFitIsRefusedAndChangesNothing) {
   WireError e;
   EXPECT_FALSE(other.restore(snap, e)) << "no fault schedule set";
   EXPECT_NE(e.message.find("set the same fault schedule first"), std::string::npos) << e.message;
+  FaultScheduleText reseeded = faults;
+  reseeded.seed += 1;
+  ASSERT_TRUE(other.setFaultSchedule(reseeded, e));
+  EXPECT_FALSE(other.restore(snap, e)) << "the same faults, another seed";
+  EXPECT_NE(e.message.find("another fault schedule"), std::string::npos) << e.message;
   ASSERT_TRUE(other.setFaultSchedule(faults, e));
   const std::vector<uint8_t> armed = other.snapshot();
 

@@ -14,17 +14,32 @@
 
 namespace hil {
 
+// FNV-1a: a snapshot's checksum, and the fingerprint of what it must be restored into.
+inline uint64_t fnv1a(const void* data, size_t size, uint64_t h = 0xcbf29ce484222325ull) {
+  const auto* p = static_cast<const uint8_t*>(data);
+  for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  return h;
+}
+
 class StateArchive {
  public:
   // Appends every visited field to `out`.
   static StateArchive saving(std::vector<uint8_t>& out) { return StateArchive(&out, {}); }
   // Overwrites every visited field from `in`, in the same order.
   static StateArchive loading(std::span<const uint8_t> in) { return StateArchive(nullptr, in); }
+  // Counts the bytes a saving would append with every ring full (offset()): the room a
+  // snapshot can need until a variable-length field (the wrench table) changes.
+  static StateArchive bounding() {
+    StateArchive a(nullptr, {});
+    a.bounding_ = true;
+    return a;
+  }
 
-  bool isLoading() const { return out_ == nullptr; }
+  bool isLoading() const { return out_ == nullptr && !bounding_; }
+  bool isBounding() const { return bounding_; }
   // Loading: false once a field asked for more bytes than were left (it is then untouched).
   bool ok() const { return ok_; }
-  size_t offset() const { return at_; }
+  size_t offset() const { return at_; }  // loading, bounding
   bool atEnd() const { return at_ == in_.size(); }
   size_t remaining() const { return in_.size() - at_; }
   // Loading: a field's value cannot be right (a count larger than the bytes left).
@@ -42,9 +57,14 @@ class StateArchive {
   // are never read before they are written again, so a snapshot leaves them out.
   template <class T, size_t N>
   void ring(std::array<T, N>& r, uint64_t head, uint64_t count) {
+    if (bounding_) count = N;
     for (uint64_t i = 0; i < count && i < N; ++i) (*this)(r[(head + i) % N]);
   }
   void bytes(void* data, size_t size) {
+    if (bounding_) {
+      at_ += size;
+      return;
+    }
     if (out_ != nullptr) {
       const auto* p = static_cast<const uint8_t*>(data);
       out_->insert(out_->end(), p, p + size);
@@ -64,6 +84,7 @@ class StateArchive {
   std::span<const uint8_t> in_;
   size_t at_ = 0;
   bool ok_ = true;
+  bool bounding_ = false;
 };
 
 }  // namespace hil

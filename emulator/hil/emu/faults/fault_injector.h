@@ -72,6 +72,20 @@ class FaultInjector {
   const FaultEffects& effects() const { return effects_; }
   // A standard normal deviate for tracker.noise (its own stream).
   double normal() { return noise_rng_.normal(); }
+  // The schedule set and the channel's latency, field by field (a snapshot fits only
+  // the schedule it was taken with).
+  uint64_t fingerprint() const {
+    uint64_t h = fnv1a(&seed_, sizeof seed_);
+    h = fnv1a(&latency_, sizeof latency_, h);
+    for (size_t i = 0; i < count_; ++i) {
+      const FaultSpec& f = faults_[i].spec;
+      h = fnv1a(&f.kind, sizeof f.kind, h), h = fnv1a(&f.at_time_ns, sizeof f.at_time_ns, h);
+      h = fnv1a(&f.at_sequence, sizeof f.at_sequence, h);
+      h = fnv1a(&f.duration_ns, sizeof f.duration_ns, h);
+      h = fnv1a(&f.period_ns, sizeof f.period_ns, h), h = fnv1a(f.param.data(), sizeof f.param, h);
+    }
+    return h;
+  }
   // The progress of the schedule set (its faults come from setSchedule, not from here).
   void visitState(StateArchive& a) {
     for (size_t i = 0; i < count_; ++i) {

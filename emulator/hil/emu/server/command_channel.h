@@ -33,7 +33,7 @@ class CommandChannel {
   void visitState(StateArchive& a) {
     for (InFlight& f : in_flight_) {  // a free slot's contents are written before use
       a(f.used);
-      if (f.used) a(f.due), a(f.order), a(f.command);
+      if (f.used || a.isBounding()) a(f.due), a(f.order), a(f.command);
     }
     a(arrivals_), a(last_delivered_sequence_), a(delivered_), a(lost_), a(stale_);
   }

@@ -134,6 +134,10 @@ class EmulatorCore : public drive::DriveBackend {
   // the same fault schedule set, the periods that follow are bit-identical to the
   // original run's. Not in it: the ground-truth history before the snapshot's period.
   std::vector<uint8_t> snapshot() const;
+  // The same into `out` (cleared first): no heap allocation while its capacity lasts,
+  // which snapshotCapacity() bounds until the wrench is set again.
+  void snapshotInto(std::vector<uint8_t>& out) const;
+  size_t snapshotCapacity() const;
   // False (and why) for a snapshot of another format, arm, sensor set or fault schedule,
   // or one that is damaged; the state is then unchanged.
   bool restore(std::span<const uint8_t> snapshot, WireError& error);

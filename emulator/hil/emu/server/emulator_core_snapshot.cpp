@@ -18,19 +18,31 @@ struct SnapshotHeader {
   uint32_t faults = 0;
   int64_t period_ns = 0;
   uint64_t step = 0;
-  uint64_t checksum = 0;  // FNV-1a over the state after the header
+  uint64_t faults_fingerprint = 0;  // FaultInjector::fingerprint()
+  uint64_t checksum = 0;            // FNV-1a over the state after the header
 };
-static_assert(sizeof(SnapshotHeader) == 48);
+static_assert(sizeof(SnapshotHeader) == 56);
 
 uint64_t fnv1a(std::span<const uint8_t> bytes) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (uint8_t b : bytes) h = (h ^ b) * 0x100000001b3ull;
-  return h;
+  return hil::fnv1a(bytes.data(), bytes.size());
 }
 
 }  // namespace
 
 std::vector<uint8_t> EmulatorCore::snapshot() const {
+  std::vector<uint8_t> out;
+  snapshotInto(out);
+  return out;
+}
+
+// With the rings at their fullest: the delay line, the drive channel, the sensors' queues.
+size_t EmulatorCore::snapshotCapacity() const {
+  StateArchive a = StateArchive::bounding();
+  const_cast<EmulatorCore*>(this)->visitState(a);  // bounding reads nothing, writes nothing
+  return sizeof(SnapshotHeader) + a.offset();
+}
+
+void EmulatorCore::snapshotInto(std::vector<uint8_t>& out) const {
   SnapshotHeader h;
   std::memcpy(h.magic, kSnapshotMagic, sizeof h.magic);
   h.version = kSnapshotVersion;
@@ -39,13 +51,13 @@ std::vector<uint8_t> EmulatorCore::snapshot() const {
   h.faults = static_cast<uint32_t>(faults_.size());
   h.period_ns = config_.control_period_ns;
   h.step = state_.step;
-  std::vector<uint8_t> out(sizeof h);
+  h.faults_fingerprint = faults_.fingerprint();
+  out.assign(sizeof h, 0);
   StateArchive a = StateArchive::saving(out);
   // Saving reads the fields only; one visit function serves both directions.
   const_cast<EmulatorCore*>(this)->visitState(a);
   h.checksum = fnv1a(std::span<const uint8_t>(out).subspan(sizeof h));
   std::memcpy(out.data(), &h, sizeof h);
-  return out;
 }
 
 bool EmulatorCore::restore(std::span<const uint8_t> bytes, WireError& error) {
@@ -72,6 +84,10 @@ bool EmulatorCore::restore(std::span<const uint8_t> bytes, WireError& error) {
   } else if (h.faults != faults_.size()) {
     why = "snapshot taken with " + std::to_string(h.faults) + " scheduled faults, " +
           std::to_string(faults_.size()) + " are set (set the same fault schedule first)";
+  } else if (h.faults_fingerprint != faults_.fingerprint()) {
+    why =
+        "snapshot taken with another fault schedule or channel latency than the one set "
+        "(set the same fault schedule first)";
   } else if (fnv1a(body) != h.checksum) {
     why = "snapshot damaged (its checksum does not match)";
   }
