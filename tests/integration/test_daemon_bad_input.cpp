@@ -176,6 +176,15 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   }
   faults.mutable_set_fault_schedule()->clear_faults();
   EXPECT_EQ(session.call(faults).fault_schedule().scheduled(), 0u);  // clearing works
+  v1::SessionRequest restore;
+  restore.mutable_restore_snapshot()->set_state(std::string(4096, 'x'));
+  try {
+    session.call(restore);
+    FAIL() << "a restore of bytes that are no snapshot";
+  } catch (const net::SessionRefused& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("not an emulator snapshot"), std::string::npos);
+  }
   // Still serving, with the payload unchanged.
   EXPECT_EQ(session.status().payload_kg, 0.0);
   EXPECT_EQ(session.setPayload(2.2), 2.2);

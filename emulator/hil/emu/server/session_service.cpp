@@ -18,6 +18,7 @@ bool changesTheEmulator(v1::SessionRequest::RequestCase c) {
     case v1::SessionRequest::kSetWrench:
     case v1::SessionRequest::kSetProbe:
     case v1::SessionRequest::kSetFaultSchedule:
+    case v1::SessionRequest::kRestoreSnapshot:
       return true;
     default:
       return false;
@@ -66,6 +67,8 @@ void SessionService::serve(SessionExchange& x) {
       return serveLoadScenario(req.load_scenario(), rep);
     case v1::SessionRequest::kTelemetrySnapshot:
       return serveTelemetrySnapshot(rep);
+    case v1::SessionRequest::kRestoreSnapshot:
+      return serveRestoreSnapshot(req.restore_snapshot(), rep);
     case v1::SessionRequest::kEvents:
       if (!events_) break;
       return session::serveEvents(*events_, req.events(), *rep.mutable_events());
@@ -216,6 +219,18 @@ void SessionService::serveFaultSchedule(const v1::SetFaultScheduleRequest& req,
   WireError e;
   if (!core_->setFaultSchedule(fromProto(req), e)) return setError(rep, e.code, e.message);
   rep.mutable_fault_schedule()->set_scheduled(static_cast<uint32_t>(core_->faultCount()));
+}
+
+// The core checks that the snapshot fits (hil/emu/server/emulator_core_snapshot.cpp).
+void SessionService::serveRestoreSnapshot(const v1::RestoreSnapshotRequest& req,
+                                          v1::SessionReply& rep) {
+  const std::string& s = req.state();
+  WireError e;
+  if (!core_->restore({reinterpret_cast<const uint8_t*>(s.data()), s.size()}, e)) {
+    return setError(rep, e.code, e.message);
+  }
+  if (events_) events_->post(EventKind::kScenario, core_->state().step, "snapshot restored");
+  serveStatus(*rep.mutable_status());
 }
 
 void SessionService::serveLoadScenario(const v1::LoadScenarioRequest& req, v1::SessionReply& rep) {

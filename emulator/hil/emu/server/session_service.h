@@ -68,6 +68,7 @@ class SessionService : public session::SessionHandler {
   void serveStartRecording(const v1::StartRecordingRequest& req, v1::SessionReply& rep);
   void serveFaultSchedule(const v1::SetFaultScheduleRequest& req, v1::SessionReply& rep);
   void serveLoadScenario(const v1::LoadScenarioRequest& req, v1::SessionReply& rep);
+  void serveRestoreSnapshot(const v1::RestoreSnapshotRequest& req, v1::SessionReply& rep);
   void serveTelemetrySnapshot(v1::SessionReply& rep) const;
   void fillRecording(v1::RecordingReply& r) const;
 
