@@ -180,6 +180,132 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
   return res;
 }
 
+namespace {
+
+// Feeds a recording's entries to a private daemon, one by one: its session events, from
+// a reset or a snapshot on its drive traffic, and every period's command, comparing the
+// feedback with the recorded one.
+class Replayer {
+ public:
+  Replayer(const std::string& recording, PrivateDaemon& daemon, zmq::context_t& ctx,
+           net::SessionClient& session)
+      : recording_(recording), daemon_(daemon), ctx_(ctx), session_(session) {}
+
+  void entry(const v1::RecordingEntry& e) {
+    if (skip_next_) {
+      skip_next_ = false;
+      // In the snapshot already; a Goodbye still ends our lease (the same drives-off).
+      if (!(e.has_drive() && e.drive().kind() == v1::DriveEvent::KIND_GOODBYE)) return;
+    }
+    if (e.has_session()) return sessionEvent(e.session());
+    if (e.has_snapshot()) return restore(e.snapshot());
+    if (e.has_drive()) return driveEvent(e.drive());
+    if (e.has_period()) period(e.period());
+  }
+  void finish() {
+    if (drive_) drive_->send(drive_->codec().encodeGoodbye());
+  }
+  ReplayResult& result() { return res_; }
+
+ private:
+  void sessionEvent(const v1::SessionEvent& s) {
+    v1::SessionRequest req;
+    if (!req.ParseFromString(s.request())) {
+      throw std::runtime_error(recording_ + ": a session event does not parse");
+    }
+    // Every change the recorded emulator carried out, in order (a payload set before the
+    // reset stays attached through it).
+    if (req.has_reset()) started_ = true;
+    if (!s.ok()) return;
+    session_.call(req);  // throws if the replayed emulator refuses what the recorded one did
+  }
+
+  // The state where the part begins, on a lease of our own (a Hello after the restore
+  // would turn the drives off again).
+  void restore(const v1::EmulatorSnapshot& snap) {
+    releaseDrive();
+    drive_ = std::make_unique<ReplayDrive>(ctx_, daemon_.driveEndpoint(), "replay");
+    v1::SessionRequest req;
+    req.mutable_restore_snapshot()->set_state(snap.state());
+    try {
+      session_.call(req);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(recording_ + ": its snapshot at step " +
+                               std::to_string(snap.step()) + " does not restore: " + e.what());
+    }
+    started_ = true;
+    skip_next_ = snap.includes_next_entry();
+    res_.restored_from_snapshot = true;
+    res_.snapshot_step = snap.step();
+  }
+
+  void driveEvent(const v1::DriveEvent& d) {
+    if (!started_) return;
+    if (d.kind() == v1::DriveEvent::KIND_HELLO) {
+      releaseDrive();
+      drive_ = std::make_unique<ReplayDrive>(ctx_, daemon_.driveEndpoint(), d.client_name());
+    } else if (d.kind() == v1::DriveEvent::KIND_GOODBYE && drive_) {
+      releaseDrive();
+    } else if (d.kind() == v1::DriveEvent::KIND_REJECTED && drive_) {
+      drive_->send({reinterpret_cast<const uint8_t*>(d.raw().data()), d.raw().size()});
+      (void)drive_->receive(got_);  // the typed error
+    }
+  }
+
+  void period(const v1::PeriodRecord& p) {
+    if (!started_) {
+      ++res_.skipped_before_reset;
+      return;
+    }
+    // A part of a rotated recording may hold a reset under a controller whose hello is in
+    // an earlier part: its commands come on a lease of our own.
+    if (!drive_) drive_ = std::make_unique<ReplayDrive>(ctx_, daemon_.driveEndpoint(), "replay");
+    // What the controller sent; the drive channel's faults act on it again, the same way.
+    const v1::DriveCommand& sent = p.command_received() ? p.received() : p.command();
+    if (!fromProto(sent, cmd_, err_) || !fromProto(p.feedback(), want_, err_)) {
+      throw std::runtime_error(recording_ + ": period " + std::to_string(p.sequence()) + ": " +
+                               err_.message);
+    }
+    drive_->send(drive_->codec().encodeCommand(cmd_));
+    ++res_.periods;
+    const EmulatorMessageKind kind = drive_->receive(got_);
+    const std::string diff =
+        kind == EmulatorMessageKind::kFeedback ? difference(got_, want_) : "no feedback";
+    if (diff.empty()) {
+      ++res_.identical;
+    } else if (res_.first_mismatch.empty()) {
+      res_.first_mismatch = diff;
+      res_.first_mismatch_sequence = p.sequence();
+    }
+  }
+
+  // Lets go of the lease and waits until the daemon has: a command after the Goodbye, on
+  // the same socket, is answered with an error only once the Goodbye was served (a Hello
+  // on another socket could overtake it otherwise). A lease the daemon already ended
+  // (watchdog, restart) answers the same way.
+  void releaseDrive() {
+    if (!drive_) return;
+    drive_->send(drive_->codec().encodeGoodbye());
+    drive_->send(drive_->codec().encodeCommand(DriveCommandFrame{}));
+    (void)drive_->receive(got_);
+    drive_.reset();
+  }
+
+  const std::string& recording_;
+  PrivateDaemon& daemon_;
+  zmq::context_t& ctx_;
+  net::SessionClient& session_;
+  ReplayResult res_;
+  bool started_ = false;    // from the first reset or snapshot on, the state is known
+  bool skip_next_ = false;  // the entry the snapshot already holds
+  std::unique_ptr<ReplayDrive> drive_;
+  DriveFeedbackFrame got_, want_;
+  DriveCommandFrame cmd_;
+  WireError err_;
+};
+
+}  // namespace
+
 ReplayResult replay(const std::string& recording, const std::string& bin_dir,
                     const std::string& work_dir) {
   RecordingReader r(recording);
@@ -200,72 +326,14 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
   net::SessionClient session(ctx, daemon.sessionEndpoint(), std::chrono::milliseconds(5000));
   session.setPayload(h.payload_kg());
 
-  ReplayResult res;
-  res.part = h.part();
-  res.first_step = h.first_step();
-  bool started = false;  // from the first reset on, the state is known
-  std::unique_ptr<ReplayDrive> drive;
+  Replayer replayer(recording, daemon, ctx, session);
+  replayer.result().part = h.part();
+  replayer.result().first_step = h.first_step();
   v1::RecordingEntry e;
-  DriveFeedbackFrame got, want;
-  DriveCommandFrame cmd;
-  WireError err;
-  while (r.next(e)) {
-    if (e.has_session()) {
-      v1::SessionRequest req;
-      if (!req.ParseFromString(e.session().request())) {
-        throw std::runtime_error(recording + ": a session event does not parse");
-      }
-      // Every change the recorded emulator carried out, in order (a payload set before the
-      // reset stays attached through it).
-      if (req.has_reset()) started = true;
-      if (!e.session().ok()) continue;
-      session.call(req);  // throws if the replayed emulator refuses what the recorded one did
-      continue;
-    }
-    if (e.has_drive()) {
-      if (!started) continue;
-      const auto& d = e.drive();
-      if (d.kind() == v1::DriveEvent::KIND_HELLO) {
-        drive = std::make_unique<ReplayDrive>(ctx, daemon.driveEndpoint(), d.client_name());
-      } else if (d.kind() == v1::DriveEvent::KIND_GOODBYE && drive) {
-        drive->send(drive->codec().encodeGoodbye());
-        drive.reset();
-      } else if (d.kind() == v1::DriveEvent::KIND_REJECTED && drive) {
-        drive->send({reinterpret_cast<const uint8_t*>(d.raw().data()), d.raw().size()});
-        (void)drive->receive(got);  // the typed error
-      }
-      continue;
-    }
-    if (!e.has_period()) continue;
-    if (!started) {
-      ++res.skipped_before_reset;
-      continue;
-    }
-    // A part of a rotated recording may hold a reset under a controller whose hello is in
-    // an earlier part: its commands come on a lease of our own.
-    if (!drive) drive = std::make_unique<ReplayDrive>(ctx, daemon.driveEndpoint(), "replay");
-    const v1::PeriodRecord& p = e.period();
-    // What the controller sent; the drive channel's faults act on it again, the same way.
-    const v1::DriveCommand& sent = p.command_received() ? p.received() : p.command();
-    if (!fromProto(sent, cmd, err) || !fromProto(p.feedback(), want, err)) {
-      throw std::runtime_error(recording + ": period " + std::to_string(p.sequence()) + ": " +
-                               err.message);
-    }
-    drive->send(drive->codec().encodeCommand(cmd));
-    ++res.periods;
-    const EmulatorMessageKind kind = drive->receive(got);
-    const std::string diff =
-        kind == EmulatorMessageKind::kFeedback ? difference(got, want) : "no feedback";
-    if (diff.empty()) {
-      ++res.identical;
-    } else if (res.first_mismatch.empty()) {
-      res.first_mismatch = diff;
-      res.first_mismatch_sequence = p.sequence();
-    }
-  }
-  if (drive) drive->send(drive->codec().encodeGoodbye());
-  res.truncated = r.truncated();
-  return res;
+  while (r.next(e)) replayer.entry(e);
+  replayer.finish();
+  replayer.result().truncated = r.truncated();
+  return replayer.result();
 }
 
 }  // namespace hil::client

@@ -21,13 +21,17 @@ struct ReplayResult {
   bool truncated = false;
   uint32_t part = 0;        // of a rotated recording (0: its first part, or not rotated)
   uint64_t first_step = 0;  // the step the recording (or part) starts at
+  bool restored_from_snapshot = false;  // the part's EmulatorSnapshot was restored
+  uint64_t snapshot_step = 0;
   bool ok() const { return periods > 0 && identical == periods; }
 };
 
 // Starts a private lockstep daemon from the recording's own config, re-issues the
-// recording's session events in order and, from its first reset on (the state is known
-// from there), its drive traffic, comparing every feedback frame with the recorded one.
-// Any part of a rotated recording replays alone the same way: from its first reset on.
+// recording's session events in order and, from its snapshot (EmulatorSnapshot) or its
+// first reset on (the state is known from there), its drive traffic, comparing every
+// feedback frame with the recorded one. Any part of a rotated recording replays alone:
+// each starts with a snapshot. A recording from before snapshots replays from its first
+// reset on.
 ReplayResult replay(const std::string& recording, const std::string& bin_dir,
                     const std::string& work_dir);
 

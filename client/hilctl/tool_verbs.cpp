@@ -93,13 +93,14 @@ class RecordVerb : public Verb {
   uint32_t keep_parts_ = 0;
 };
 
-// Why nothing replayed: the state a replay starts from is the one a reset defines.
+// Why nothing replayed: the state a replay starts from is a snapshot's or a reset's, and
+// a recording from before snapshots (or a cut one) holds neither before its traffic.
 std::string noResetText(const ReplayResult& r) {
   if (r.part > 0) {
     return "part " + std::to_string(r.part) + " starts mid-run at step " +
            std::to_string(r.first_step) +
-           " and holds no reset (a part replays from its first reset on: the plant's state "
-           "before it is not in the file)";
+           " and holds neither a snapshot (recordings made before snapshots have none) nor a "
+           "reset: the emulator's state at its start is not in the file";
   }
   return "no reset before the drive traffic (start recording, then reset: a replay starts "
          "from the state a reset defines)";
@@ -138,20 +139,24 @@ class ReplayVerb : public Verb {
     // A default folder holds only the replaying daemon's log: kept where it may tell why.
     std::error_code ec;
     if (temp_dir && r.ok()) std::filesystem::remove_all(dir_, ec);
-    const nlohmann::json j{{"periods", r.periods},
-                           {"identical", r.identical},
-                           {"bit_identical", r.ok()},
-                           {"first_mismatch", r.first_mismatch},
-                           {"first_mismatch_sequence", r.first_mismatch_sequence},
-                           {"skipped_before_reset", r.skipped_before_reset},
-                           {"truncated", r.truncated},
-                           {"part", r.part},
-                           {"first_step", r.first_step}};
+    nlohmann::json j{{"periods", r.periods},
+                     {"identical", r.identical},
+                     {"bit_identical", r.ok()},
+                     {"first_mismatch", r.first_mismatch},
+                     {"first_mismatch_sequence", r.first_mismatch_sequence},
+                     {"skipped_before_reset", r.skipped_before_reset},
+                     {"truncated", r.truncated},
+                     {"part", r.part},
+                     {"first_step", r.first_step},
+                     {"restored_from_snapshot", r.restored_from_snapshot},
+                     {"snapshot_step", r.snapshot_step}};
     std::string text = "replay: " + std::to_string(r.identical) + " of " +
                        std::to_string(r.periods) + " feedback frames bit-identical";
     if (!r.ok()) {
-      text += "; first difference at period " + std::to_string(r.first_mismatch_sequence) + ": " +
-              (r.periods == 0 ? noResetText(r) : r.first_mismatch);
+      const std::string why = r.periods == 0 ? noResetText(r) : r.first_mismatch;
+      j["why"] = why;
+      text +=
+          "; first difference at period " + std::to_string(r.first_mismatch_sequence) + ": " + why;
       text += " (the replaying daemon's log is in " + dir_ + ")";
     }
     print(g, j, text);

@@ -1,7 +1,7 @@
 // Recordings of any length on the real daemon: a disk that fills up (a small tmpfs the
 // test mounts, and a write-failure seam that always runs) ends the recording, never the
 // loop or the daemon, which says why; a size limit with rotation makes parts that each
-// read alone, and a part holding a reset replays bit for bit on its own.
+// read alone and each replay bit for bit on their own (from the snapshot each starts with).
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 
@@ -140,7 +140,32 @@ TEST_F(RecordingLimits, ASmallTmpfsFillsUpAndTheDaemonServesOn) {
   fillTheDisk(dir, testDir("tmpfs-work"));
 }
 
-TEST_F(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays) {
+// A copy of a part without its snapshot: a part as recordings made before snapshots were.
+void writeWithoutSnapshot(const std::string& from, const std::string& to) {
+  client::RecordingReader r(from);
+  std::ofstream out(to, std::ios::binary);
+  out.write("HILREC1\n", 8);
+  v1::RecordingEntry e = [&] {
+    v1::RecordingEntry h;
+    *h.mutable_header() = r.header();
+    return h;
+  }();
+  do {
+    if (e.has_snapshot()) continue;
+    const std::string bytes = e.SerializeAsString();
+    for (uint64_t v = bytes.size();; v >>= 7) {  // the length as a varint
+      out.put(static_cast<char>((v & 0x7f) | (v > 0x7f ? 0x80 : 0)));
+      if (v <= 0x7f) break;
+    }
+    out << bytes;
+  } while (r.next(e));
+}
+
+// Two controller runs recorded with a size limit and rotation: every part reads alone,
+// none loses a period, and every part (those that start mid-run too) replays alone bit
+// for bit from the snapshot it starts with. A part without one (as before snapshots)
+// and without a reset is refused, saying why.
+TEST_F(RecordingLimits, RotationMakesPartsThatEachReplayAloneBitForBit) {
   const std::string dir = testDir("rotation"), rec = dir + "/rot.hilrec", out = dir + "/out";
   for (const auto& f : std::filesystem::directory_iterator(dir)) std::filesystem::remove(f);
   ASSERT_EQ(hilctl({"record", "start", rec, "--max-size", "150000", "--rotate"}, out), 0)
@@ -157,7 +182,7 @@ TEST_F(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays
   const uint64_t periods_run = s.status().commands_applied;
 
   uint64_t periods = 0, next = 0;
-  std::vector<std::string> with_reset, without;
+  std::vector<std::string> mid_run;
   for (uint32_t k = 0; k < parts; ++k) {
     const std::string p = k == 0 ? rec : dir + "/rot." + std::to_string(k) + ".hilrec";
     const PartContents c = readPart(p);
@@ -170,19 +195,24 @@ TEST_F(RecordingLimits, RotationMakesPartsThatReadAloneAndAPartWithAResetReplays
     }
     if (c.periods > 0) next = c.last + 1;
     periods += c.periods;
-    (c.resets > 0 ? with_reset : without).push_back(p);
+    if (c.periods < 2) continue;  // a last part may hold only the end of the run
+    if (c.resets == 0) mid_run.push_back(p);
+    EXPECT_EQ(hilctl({"replay", p, "--out", dir + "/replay"}, out), 0) << p << slurpText(out);
+    const nlohmann::json j = lastJson(out);
+    EXPECT_TRUE(j.value("bit_identical", false)) << p << ": " << slurpText(out);
+    EXPECT_TRUE(j.value("restored_from_snapshot", false)) << p;
+    // All its periods but the one whose size began the part (the snapshot holds it).
+    EXPECT_GE(j.value("periods", uint64_t{0}) + (k > 0 ? 1 : 0), c.periods) << p;
   }
   EXPECT_EQ(periods, periods_run);  // nothing lost between the parts
-  ASSERT_EQ(with_reset.size(), 2u);
-  ASSERT_FALSE(without.empty());
-  for (const std::string& p : with_reset) {
-    EXPECT_EQ(hilctl({"replay", p, "--out", dir + "/replay"}, out), 0) << slurpText(out);
-    EXPECT_TRUE(lastJson(out).value("bit_identical", false)) << p << ": " << slurpText(out);
-    EXPECT_GT(lastJson(out).value("periods", 0), 10) << p;
-  }
-  // A part that starts mid-run without a reset says so.
-  EXPECT_EQ(hilctl({"replay", without.front(), "--out", dir + "/replay-mid"}, out), 1);
-  ASSERT_EQ(hilctl({"record", "export", without.front(), "--csv", dir + "/mid.csv"}, out), 0);
+  ASSERT_GE(mid_run.size(), 1u) << "a part that starts and ends mid-run";
+
+  const std::string old = dir + "/old-style.hilrec";
+  writeWithoutSnapshot(mid_run.front(), old);
+  EXPECT_EQ(hilctl({"replay", old, "--out", dir + "/replay-old"}, out), 1);
+  EXPECT_NE(lastJson(out).value("why", "").find("holds neither a snapshot"), std::string::npos)
+      << slurpText(out);
+  ASSERT_EQ(hilctl({"record", "export", old, "--csv", dir + "/mid.csv"}, out), 0);
   EXPECT_GT(lastJson(out).at("periods").get<int>(), 10);
 }
 

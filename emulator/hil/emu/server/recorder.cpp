@@ -18,10 +18,12 @@ std::string recordingPartPath(const std::string& path, uint32_t part) {
   return (p.parent_path() / (p.stem().string() + "." + k + p.extension().string())).string();
 }
 
-void Recorder::open(const std::string& path, PartStart start, RecordingLimits limits) {
+void Recorder::open(const std::string& path, PartStart start, RecordingLimits limits,
+                    PartState state) {
   close();
   path_ = path;
   start_ = std::move(start);
+  state_ = std::move(state);
   limits_ = limits;
   part_ = 0;
   entries_ = bytes_ = 0;
@@ -42,9 +44,12 @@ void Recorder::openPart() {
   buffered_ = part_bytes_ = 8;
   bytes_ += 8;
   part_entries_ = 0;
+  bool ok = true;
   for (const std::string& e : start_(part_)) {
-    if (!append({reinterpret_cast<const uint8_t*>(e.data()), e.size()})) break;
+    ok = append({reinterpret_cast<const uint8_t*>(e.data()), e.size()});
+    if (!ok) break;
   }
+  if (ok && state_) (void)append(state_(part_));
   if (fd_ < 0 || !flush()) {
     stopped_ = false;  // the caller hears of it
     throw std::runtime_error("cannot write recording " + p + ": " + stop_reason_);

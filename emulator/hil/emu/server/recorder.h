@@ -48,6 +48,9 @@ class Recorder {
  public:
   // The entries a part starts with (its header first), serialized; `part` from 0.
   using PartStart = std::function<std::vector<std::string>(uint32_t part)>;
+  // One more start entry, after those, in the caller's own buffer (the emulator's state:
+  // tens of kB that a part boundary in the cycle should not ask the heap for).
+  using PartState = std::function<std::span<const uint8_t>(uint32_t part)>;
   // The system call the buffer is written out with: a seam for tests (a full disk).
   using WriteFn = ssize_t (*)(int fd, const void* data, size_t size);
 
@@ -57,7 +60,8 @@ class Recorder {
   Recorder& operator=(const Recorder&) = delete;
 
   // Throws std::runtime_error naming the path if it cannot be created or written.
-  void open(const std::string& path, PartStart start, RecordingLimits limits = {});
+  void open(const std::string& path, PartStart start, RecordingLimits limits = {},
+            PartState state = {});
   // Appends one serialized RecordingEntry. False if the recording is not (or no longer)
   // running: the disk refused it or the size limit ended it (see stopReason()).
   bool write(std::span<const uint8_t> entry);
@@ -96,6 +100,7 @@ class Recorder {
   int fd_ = -1;
   std::string path_, stop_reason_;
   PartStart start_;
+  PartState state_;
   RecordingLimits limits_;
   WriteFn write_fn_ = nullptr;
   std::unique_ptr<uint8_t[]> buffer_;

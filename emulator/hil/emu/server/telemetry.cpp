@@ -145,6 +145,7 @@ void Telemetry::onDrive(DriveEventKind kind, const std::string& client, const Wi
 
 void Telemetry::onSession(std::span<const uint8_t> request, bool ok, const std::string& error) {
   if (!recorder_.active()) return;
+  reserveSnapshot();  // a wrench's table may have grown the state
   v1::RecordingEntry e;
   auto* s = e.mutable_session();
   s->set_step(core_.state().step);
@@ -186,7 +187,8 @@ std::string Telemetry::recordingHeader(uint32_t part) const {
 }
 
 // What every part starts with: its header, then the schedule armed now (from --faults,
-// the config or a session) as a session event, so that a replay arms the same faults.
+// the config or a session) as a session event, so that a replay arms the same faults,
+// then the emulator's state (partState), from which a replay goes on.
 std::vector<std::string> Telemetry::partStart(uint32_t part) const {
   std::vector<std::string> entries{recordingHeader(part)};
   if (!core_.faultScheduleText().faults.empty()) {
@@ -202,10 +204,43 @@ std::vector<std::string> Telemetry::partStart(uint32_t part) const {
   return entries;
 }
 
+// RecordingEntry.snapshot (an EmulatorSnapshot) by hand, into the reserved buffers, as
+// the periods are. A later part begins because an entry did not fit the last one: the
+// state already holds that entry's effect (includes_next_entry).
+std::span<const uint8_t> Telemetry::partState(uint32_t part) {
+  core_.snapshotInto(snapshot_state_);
+  uint8_t head[48];
+  size_t n = 0;
+  head[n++] = 0x08;  // format_version
+  n += putVarint(EmulatorCore::kSnapshotVersion, head + n);
+  head[n++] = 0x10;  // step
+  n += putVarint(core_.state().step, head + n);
+  head[n++] = 0x1a;  // state
+  n += putVarint(snapshot_state_.size(), head + n);
+  const uint8_t tail[2] = {0x20, 1};  // includes_next_entry
+  const size_t tail_size = part > 0 ? 2 : 0;
+  uint8_t outer[11];
+  outer[0] = 0x2a;  // RecordingEntry.snapshot
+  const size_t m = 1 + putVarint(n + snapshot_state_.size() + tail_size, outer + 1);
+  snapshot_entry_.assign(outer, outer + m);
+  snapshot_entry_.insert(snapshot_entry_.end(), head, head + n);
+  snapshot_entry_.insert(snapshot_entry_.end(), snapshot_state_.begin(), snapshot_state_.end());
+  snapshot_entry_.insert(snapshot_entry_.end(), tail, tail + tail_size);
+  return snapshot_entry_;
+}
+
+void Telemetry::reserveSnapshot() {
+  const size_t bytes = core_.snapshotCapacity();
+  snapshot_state_.reserve(bytes);
+  snapshot_entry_.reserve(bytes + 64);
+}
+
 void Telemetry::startRecording(const std::string& path, const RecordingLimits& limits) {
   config_yaml_ = YamlReader::selfContainedText(config_path_);
+  reserveSnapshot();
   recorder_.open(
-      path, [this](uint32_t part) { return partStart(part); }, limits);
+      path, [this](uint32_t part) { return partStart(part); }, limits,
+      [this](uint32_t part) { return partState(part); });
 }
 
 }  // namespace hil::emu

@@ -56,6 +56,8 @@ class Telemetry : public drive::DriveObserver {
  private:
   std::string recordingHeader(uint32_t part) const;
   std::vector<std::string> partStart(uint32_t part) const;
+  std::span<const uint8_t> partState(uint32_t part);
+  void reserveSnapshot();
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -71,6 +73,9 @@ class Telemetry : public drive::DriveObserver {
   int batch_, batched_ = 0;
   std::vector<uint8_t> batch_bytes_;  // a TelemetryBatch being filled; reserved up front
   size_t batch_size_ = 0;
+  // A part's EmulatorSnapshot entry, taken in the period that began the part: reserved
+  // while no period runs (a recording's start, a session change) for the largest state.
+  std::vector<uint8_t> snapshot_state_, snapshot_entry_;
 };
 
 }  // namespace hil::emu
