@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -269,6 +270,37 @@ TEST(NoAllocation, RecordingPeriodsAllocatesNothing) {
   r.close();
   EXPECT_GT(std::filesystem::file_size(path), 2000u * 700u);
   std::filesystem::remove(path);
+}
+
+// The snapshot a recording part starts with is taken in the cycle that begins the part,
+// into a buffer reserved beforehand for its largest size (every queue full).
+TEST(NoAllocation, ASnapshotIntoItsReservedBufferAllocatesNothing) {
+  const std::string src = HIL_SOURCE_DIR;
+  emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
+  core.setPayload(2.2);
+  core.reset({});
+  armFaults(core);
+  test::ControllerOnCore run(core, src + "/configs/controller/dobdpf_conventional.yaml", 1050);
+  for (size_t k = 0; k < 50; ++k) run.runCycle();
+  std::vector<uint8_t> buffer;
+  buffer.reserve(core.snapshotCapacity());
+  g_allocations = 0;
+  g_mallocs = 0;
+  g_counting = true;
+  g_counting_malloc = true;
+  size_t bytes = 0;
+  for (size_t k = 50; k < 1050; ++k) {
+    run.runCycle();
+    core.snapshotInto(buffer);
+    bytes = std::max(bytes, buffer.size());
+  }
+  g_counting = false;
+  g_counting_malloc = false;
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new in 1000 snapshots";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 1000 snapshots";
+  EXPECT_GT(bytes, 1000u);
+  WireError e;
+  EXPECT_TRUE(core.restore(buffer, e)) << e.message;  // a whole snapshot
 }
 
 }  // namespace
