@@ -61,6 +61,7 @@ class StateArchive {
     for (uint64_t i = 0; i < count && i < N; ++i) (*this)(r[(head + i) % N]);
   }
   void bytes(void* data, size_t size) {
+    if (size == 0) return;  // an empty container's data() may be null: nothing to copy
     if (bounding_) {
       at_ += size;
       return;
