@@ -25,11 +25,11 @@ inline std::string uniqueShmDriveEndpoint() {
   return "shm://hil-test-" + std::to_string(getpid()) + "-" + std::to_string(++counter) + "-drive";
 }
 
-//! True once a server at `session` answers a status request (10 s at most): it is up,
-//! its drive channel bound before its session channel.
-inline bool sessionAnswers(zmq::context_t& ctx, const std::string& session) {
+//! True once a server at `session` answers a status request (`tries` x 200 ms at most): it
+//! is up, its drive channel bound before its session channel.
+inline bool sessionAnswers(zmq::context_t& ctx, const std::string& session, int tries = 50) {
   net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
-  for (int i = 0; i < 50; ++i) {
+  for (int i = 0; i < tries; ++i) {
     try {
       probe.status();
       return true;

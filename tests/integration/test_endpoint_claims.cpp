@@ -35,18 +35,6 @@ void makeStaleSocketFile(const std::string& path) {
   ASSERT_TRUE(std::filesystem::is_socket(path));
 }
 
-bool sessionAnswers(zmq::context_t& ctx, const std::string& session) {
-  net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
-  for (int i = 0; i < 300; ++i) {
-    try {
-      probe.status();
-      return true;
-    } catch (const net::SessionTimeout&) {
-    }
-  }
-  return false;
-}
-
 using EndpointClaims = DaemonFixture;
 
 TEST_F(EndpointClaims, ASecondDaemonOnTheFirstsDriveEndpointIsRefusedWithTheHolder) {
@@ -86,7 +74,7 @@ TEST(EndpointClaimsAlone, AStaleSocketFileIsReplacedAndOnlyOwnFilesAreRemovedAtE
   ChildProcess d = ChildProcess::start(
       {kBin + "/hil-emulator", "--drive", drive, "--session", session, "--telemetry", telemetry},
       log);
-  ASSERT_TRUE(sessionAnswers(ctx, session)) << slurp(log);
+  ASSERT_TRUE(sessionAnswers(ctx, session, 300)) << slurp(log);
   EXPECT_EQ(net::unixSocketListener(pathOf(drive)), d.pid());
   // Someone else's file where the daemon's telemetry file was: not the daemon's to remove.
   std::filesystem::remove(pathOf(telemetry));
