@@ -6,6 +6,7 @@ import time
 
 import zmq
 import zmq.asyncio
+from zmq.utils.monitor import parse_monitor_message
 
 import hil_web  # noqa: F401  (sys.path)
 from hil.v1 import telemetry_pb2
@@ -42,6 +43,7 @@ class Daemon:
         self.periods = 0
         self.last_sequence = 0
         self.lost = 0
+        self.telemetry_up = False  # the SUB socket's handshake with the daemon's PUB is done
         self._last_tf = 0.0
         self._executor = concurrent.futures.ThreadPoolExecutor(1, "hil-web-session")
         kwargs = {}
@@ -61,13 +63,35 @@ class Daemon:
         s.setsockopt(zmq.LINGER, 0)
         s.setsockopt(zmq.MAXMSGSIZE, 64 << 10)
         s.setsockopt(zmq.RCVHWM, 10000)
+        # after a daemon restart the first periods would go unseen for up to the default 100 ms
+        s.setsockopt(zmq.RECONNECT_IVL, 10)
         s.setsockopt(zmq.SUBSCRIBE, b"")
-        s.connect(self.telemetry_endpoint)
         return s
 
     async def read_telemetry(self):
         ctx = zmq.asyncio.Context()  # not .instance(): that may be the sync one
         sock = self._subscriber(ctx)
+        # the monitor before connect(): a handshake done first would never be reported
+        monitor = sock.get_monitor_socket(zmq.EVENT_HANDSHAKE_SUCCEEDED | zmq.EVENT_DISCONNECTED)
+        watch = asyncio.ensure_future(self._watch_connection(sock, monitor))
+        sock.connect(self.telemetry_endpoint)
+        try:
+            await self._receive(sock)
+        finally:
+            watch.cancel()
+
+    async def _watch_connection(self, sock, monitor):
+        """telemetry_up follows the SUB's connection: status says "connected" only once
+        periods can arrive, so a client started on that word misses none."""
+        try:
+            while True:
+                event = parse_monitor_message(await monitor.recv_multipart())["event"]
+                self.telemetry_up = event == zmq.EVENT_HANDSHAKE_SUCCEEDED
+        finally:
+            sock.disable_monitor()
+            monitor.close(0)
+
+    async def _receive(self, sock):
         batch = telemetry_pb2.TelemetryBatch()
         while True:
             data = await sock.recv()
@@ -117,7 +141,9 @@ class Daemon:
                 continue
             if self.scenario is None or status.emulator_config_path != self.scenario.config_path:
                 self._load_scenario(status)
-            if self.scenario is not None:
+            if not self.telemetry_up:
+                self.hub.set_status(1, f"telemetry at {self.telemetry_endpoint} not connected yet")
+            elif self.scenario is not None:
                 self.hub.set_status(0, f"connected to {status.robot_name}")
             self.status = status
             self.hub.publish(channels.STATUS, time.time_ns(), status.SerializeToString())

@@ -144,7 +144,7 @@ class App:
         d = self.daemon
         return web.json_response({
             "control": self.args.allow_control, "emulator": self.args.emulator,
-            "daemon_up": d.status is not None, "periods": d.periods, "lost": d.lost,
+            "daemon_up": d.status is not None and d.telemetry_up, "periods": d.periods, "lost": d.lost,
             "clients": [{"name": c.name, "sent": c.sent, "dropped": c.dropped,
                          "max_rate_hz": round(1 / c.min_interval_s, 3) if c.min_interval_s else 0}
                         for c in self.hub.clients]})

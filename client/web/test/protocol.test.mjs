@@ -76,8 +76,14 @@ test("a Foxglove client decodes every channel with its advertised schema; period
     assert.equal(status.robot_name, "dobdpf_5dof");
     assert.ok(status.commands_applied > 0);
 
+    // /tf is computed at most 30 times a second of wall-clock time: a lockstep run of about
+    // a thousand periods may last a tenth of a second, so its count is not asserted
     const tfs = byTopic.get("/tf").messages;
-    assert.ok(tfs.length >= 5, `only ${tfs.length} /tf messages`);
+    assert.ok(tfs.length >= 1, "no /tf message");
+    for (let i = 1; i < tfs.length; i++) {
+      const gap = Number(tfs[i].timestamp - tfs[i - 1].timestamp) / 1e9;
+      assert.ok(gap >= 0.99 / 30, `/tf ${gap} s after the one before`);
+    }
     const frames = tfs.at(-1).value.transforms.map((t) => t.child_frame_id);
     for (const link of ["link1", "link5", "encoder/link5"]) assert.ok(frames.includes(link), `no frame ${link} in ${frames}`);
     for (const t of tfs.at(-1).value.transforms) {
