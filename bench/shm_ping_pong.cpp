@@ -18,8 +18,9 @@ constexpr int64_t kWaitNs = 2'000'000'000;
 [[noreturn]] void echo(drive::ShmSegment& seg, size_t reply_bytes, int64_t spin_ns) {
   std::vector<uint8_t> in(drive::kShmMaxMessage), reply(reply_bytes, 'r');
   drive::ShmCursor cursor;
+  drive::ShmSpinner spinner{spin_ns};
   for (;;) {
-    if (!drive::shmWait(seg.to_server, cursor, drive::monotonicNs() + kWaitNs, spin_ns)) _exit(1);
+    if (!drive::shmWait(seg.to_server, cursor, drive::monotonicNs() + kWaitNs, spinner)) _exit(1);
     if (drive::shmRead(seg.to_server, cursor, in, false) == 0) _exit(0);
     drive::shmWrite(seg.to_client, reply);
   }
@@ -35,12 +36,13 @@ LoopFigures shmPingPong(size_t request_bytes, size_t reply_bytes, int n, int64_t
   if (child == 0) echo(seg, reply_bytes, spin_ns);
   std::vector<uint8_t> req(request_bytes, 'q'), in(drive::kShmMaxMessage);
   drive::ShmCursor cursor;
+  drive::ShmSpinner spinner{spin_ns, true};  // the client's, as ShmDriveLink's
   std::vector<double> rtt;
   rtt.reserve(static_cast<size_t>(n));
   auto roundTrip = [&] {
     drive::shmWrite(seg.to_server, req);
     while (drive::shmRead(seg.to_client, cursor, in, false) < 0) {
-      if (!drive::shmWait(seg.to_client, cursor, drive::monotonicNs() + kWaitNs, spin_ns)) {
+      if (!drive::shmWait(seg.to_client, cursor, drive::monotonicNs() + kWaitNs, spinner)) {
         throw std::runtime_error("shm ping-pong: the echo did not answer");
       }
     }

@@ -73,7 +73,8 @@ class RawShmPeer {
       const long n = drive::shmRead(ring, cursor_, rx_, false);
       if (n >= 0) return std::span<const uint8_t>(rx_.data(), static_cast<size_t>(n));
       if (drive::monotonicNs() >= deadline) return std::nullopt;
-      drive::shmWait(ring, cursor_, deadline, 0);
+      drive::ShmSpinner sleep_at_once;
+      drive::shmWait(ring, cursor_, deadline, sleep_at_once);
     }
   }
   uint64_t skipped() const { return cursor_.skipped; }

@@ -4,7 +4,10 @@
 // and either side's death.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <chrono>
+#include <initializer_list>
 #include <thread>
 #include <vector>
 
@@ -86,13 +89,98 @@ TEST(ShmRing, DeliversInOrderAndShowsTheGapWhenLapped) {
 TEST(ShmRing, AWaitEndsAtTheDeadlineOrWhenAMessageComes) {
   auto ring = freshRing();
   drive::ShmCursor cursor;
-  EXPECT_FALSE(drive::shmWait(*ring, cursor, drive::monotonicNs() + 2'000'000, 0));
+  drive::ShmSpinner sleep_at_once;
+  EXPECT_FALSE(drive::shmWait(*ring, cursor, drive::monotonicNs() + 2'000'000, sleep_at_once));
   std::thread writer([&] {
     std::this_thread::sleep_for(5ms);
     drive::shmWrite(*ring, std::vector<uint8_t>{7});
   });
-  EXPECT_TRUE(drive::shmWait(*ring, cursor, drive::monotonicNs() + 10'000'000'000, 0));
+  EXPECT_TRUE(drive::shmWait(*ring, cursor, drive::monotonicNs() + 10'000'000'000, sleep_at_once));
   writer.join();
+}
+
+// A ping-pong of `n` one-byte messages between a server thread (echo, never moves) and
+// the calling thread (client), each spinning up to a second; the server thread runs on
+// `server_cpus`, the client starts on `client_start` and then may use `client_cpus`.
+struct PingPong {
+  drive::ShmSpinner client{1'000'000'000, true};
+  drive::ShmSpinner server{1'000'000'000, false};
+  int client_cpu_at_end = -1;
+};
+
+cpu_set_t cpus(std::initializer_list<int> list) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int c : list) CPU_SET(c, &set);
+  return set;
+}
+
+PingPong pingPong(int n, const cpu_set_t& server_cpus, const cpu_set_t& client_start,
+                  const cpu_set_t& client_cpus) {
+  auto to_server = freshRing(), to_client = freshRing();
+  PingPong out;
+  const cpu_set_t own = [] {
+    cpu_set_t s;
+    sched_getaffinity(0, sizeof s, &s);
+    return s;
+  }();
+  sched_setaffinity(0, sizeof client_start, &client_start);
+  std::thread echo([&] {
+    sched_setaffinity(0, sizeof server_cpus, &server_cpus);
+    drive::ShmCursor cursor;
+    std::vector<uint8_t> in(8);
+    for (int k = 0; k < n; ++k) {
+      if (!drive::shmWait(*to_server, cursor, drive::monotonicNs() + 10'000'000'000, out.server)) {
+        return;
+      }
+      drive::shmRead(*to_server, cursor, in, false);
+      drive::shmWrite(*to_client, std::vector<uint8_t>{1});
+    }
+  });
+  sched_setaffinity(0, sizeof client_cpus, &client_cpus);  // still where it was started
+  drive::ShmCursor cursor;
+  std::vector<uint8_t> in(8);
+  for (int k = 0; k < n; ++k) {
+    drive::shmWrite(*to_server, std::vector<uint8_t>{2});
+    if (!drive::shmWait(*to_client, cursor, drive::monotonicNs() + 10'000'000'000, out.client)) {
+      break;
+    }
+    drive::shmRead(*to_client, cursor, in, false);
+  }
+  out.client_cpu_at_end = sched_getcpu();
+  echo.join();
+  sched_setaffinity(0, sizeof own, &own);
+  return out;
+}
+
+// Two spinners on one CPU: each yields to the other (else a round trip would last a
+// scheduler slice), and the client cannot move: there is nowhere to go.
+TEST(ShmSpinner, YieldsToAWriterOnItsOwnCpu) {
+  const cpu_set_t one = cpus({sched_getcpu()});
+  const PingPong p = pingPong(200, one, one, one);
+  EXPECT_GT(p.client.yields, 0u);
+  EXPECT_GT(p.server.yields, 0u);
+  EXPECT_EQ(p.client.moves, 0u);
+  EXPECT_EQ(p.server.moves, 0u);
+}
+
+// Started on the server's CPU with another one allowed, the client moves there after a
+// few turns and stays (the server never moves).
+TEST(ShmSpinner, TheClientMovesOffTheServersCpu) {
+  cpu_set_t allowed;
+  ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+  if (CPU_COUNT(&allowed) < 2) GTEST_SKIP() << "one CPU: nowhere to move";
+  int a = -1, b = -1;
+  for (int c = 0; c < CPU_SETSIZE && b < 0; ++c) {
+    if (CPU_ISSET(c, &allowed)) (a < 0 ? a : b) = c;
+  }
+  const PingPong p = pingPong(2000, cpus({a}), cpus({a}), cpus({a, b}));
+  EXPECT_EQ(p.server.moves, 0u);
+  // On a loaded host the scheduler may move it first: then it took fewer turns.
+  if (p.client.yields >= 4) {
+    EXPECT_GE(p.client.moves, 1u) << p.client.yields << " turns";
+  }
+  EXPECT_EQ(p.client_cpu_at_end, b);
 }
 
 // Drives off, zero current: valid in every state.

@@ -89,7 +89,7 @@ bool ShmDriveTransport::receive(Incoming& m, bool block) {
     // most, then the sockets: a peer's death wakes no futex.
     const int64_t until = std::min(deadline, now + kSocketCheckNs);
     if (Connection* c = waitTarget()) {
-      shmWait(c->mapping.get()->to_server, c->cursor, until, parsed_.spin_ns);
+      shmWait(c->mapping.get()->to_server, c->cursor, until, spinner_);
     } else {
       epoll_event ev{};
       (void)::epoll_wait(epoll_, &ev, 1, static_cast<int>((until - now + 999'999) / 1'000'000));

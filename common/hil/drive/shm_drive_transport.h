@@ -75,6 +75,7 @@ class ShmDriveTransport : public DriveTransport {
 
   std::string endpoint_;
   ShmEndpoint parsed_;
+  ShmSpinner spinner_{parsed_.spin_ns};
   uid_t own_uid_;
   int listen_ = -1;
   int epoll_ = -1;

@@ -29,6 +29,7 @@ struct ShmRing {
   alignas(64) std::atomic<uint64_t> published;  // messages written so far
   std::atomic<uint32_t> futex_word;             // low 32 bits of published
   std::atomic<uint32_t> waiters;                // readers asleep on futex_word
+  std::atomic<int32_t> writer_cpu;              // where the writer ran at its last write
   alignas(64) ShmSlot slots[kShmRingSlots];
 };
 
@@ -38,13 +39,29 @@ struct ShmCursor {
   uint64_t skipped = 0;
 };
 
+//! How a reader waits before it sleeps on the futex: a spin of `spin_ns` (0: none). While
+//! the writer was last seen on the reader's CPU (the scheduler puts a woken task beside
+//! its waker, and the two then take turns on one core while the other idles) the spinner
+//! yields, and after a few such turns, if `moves_off`, moves itself once to another CPU of
+//! its affinity set (the set itself is left as it was). One side only moves (the client):
+//! the writer's CPU a reader sees is the one of its last write, so two movers would follow
+//! each other. The counters say how often.
+struct ShmSpinner {
+  int64_t spin_ns = 0;
+  bool moves_off = false;
+  uint64_t yields = 0;  // yields in which the writer's message came: it shares the CPU
+  uint64_t moves = 0;   // times it moved itself off the writer's CPU
+  uint32_t turns = 0;   // such yields in a row (since a move, or a message spun for)
+  int64_t last_move_ns = 0;
+};
+
 //! Writes one message (at most kShmMaxMessage bytes) and wakes a sleeping reader.
 void shmWrite(ShmRing& ring, std::span<const uint8_t> bytes);
 //! Copies the next message (the newest with `newest`) into `out`; its size, or -1 when
 //! none is new.
 long shmRead(const ShmRing& ring, ShmCursor& cursor, std::span<uint8_t> out, bool newest);
 //! Waits until the ring holds a message past `cursor` or `deadline_ns` (monotonicNs)
-//! passes: first spinning up to `spin_ns`, then asleep on the futex. True when one came.
-bool shmWait(ShmRing& ring, const ShmCursor& cursor, int64_t deadline_ns, int64_t spin_ns);
+//! passes: first as `spinner` says, then asleep on the futex. True when one came.
+bool shmWait(ShmRing& ring, const ShmCursor& cursor, int64_t deadline_ns, ShmSpinner& spinner);
 
 }  // namespace hil::drive

@@ -15,7 +15,7 @@ namespace hil::drive {
 inline constexpr uint32_t kShmMagic = 0x44494c48;  // "HLID"
 //! The shm transport's own version: the connect packet's layout and the segment's. The
 //! drive protocol version is checked as on every transport, in the Hello.
-inline constexpr uint16_t kShmTransportVersion = 1;
+inline constexpr uint16_t kShmTransportVersion = 2;
 
 struct ShmSegment {
   uint32_t magic;

@@ -74,7 +74,7 @@ long ShmDriveLink::next(std::chrono::milliseconds timeout, bool newest) {
     const int64_t now = drive::monotonicNs();
     if (now >= deadline || serverGone()) return -1;
     // A millisecond asleep at most: the server's death wakes no futex, its socket says it.
-    drive::shmWait(ring, cursor_, std::min(deadline, now + kSocketCheckNs), parsed_.spin_ns);
+    drive::shmWait(ring, cursor_, std::min(deadline, now + kSocketCheckNs), spinner_);
   }
 }
 

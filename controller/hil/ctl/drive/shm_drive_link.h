@@ -41,6 +41,7 @@ class ShmDriveLink : public DriveLink {
 
   std::string endpoint_;
   drive::ShmEndpoint parsed_;
+  drive::ShmSpinner spinner_{parsed_.spin_ns, true};  // the server stays, the client moves
   int fd_ = -1;
   bool gone_ = false;
   bool drain_backlog_ = false;
