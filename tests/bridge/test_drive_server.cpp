@@ -31,10 +31,12 @@ class QueueTransport : public drive::DriveTransport {
     return true;
   }
   drive::SendStatus send(const drive::Peer& to, std::span<const uint8_t> bytes) override {
+    if (to.id[0] == gone) return drive::SendStatus::kPeerGone;
     out.push_back({to.id[0], {bytes.begin(), bytes.end()}});
     return drive::SendStatus::kSent;
   }
   std::vector<Sent> out;
+  uint8_t gone = 0;  // a peer whose connection has ended: replies to it fail
 
  private:
   std::deque<Sent> in_;
@@ -81,6 +83,33 @@ TEST(DriveServer, ServesLeaseHandshakeAndLockstepPeriodsOverAnyTransport) {
   server.drain();
   EXPECT_FALSE(server.connected());
   EXPECT_FALSE(drive.enabled()) << "a Goodbye turns the drives off";
+}
+
+// A controller that vanishes (its process killed: no Goodbye; the transport finds it gone
+// when the next reply goes out) loses its lease with the drives off, as at a Goodbye, and
+// the next one is served at once.
+TEST(DriveServer, ALeaseHolderFoundGoneEndsItsLeaseWithTheDrivesOff) {
+  const BridgeConfig config = fakeConfig("fake_lockstep.yaml");
+  FakeBackend io(config);
+  HardwareDrive drive(config, io);
+  QueueTransport transport;
+  drive::DriveServer server(transport, drive, "bridge");
+  DriveCodec peer;
+  HelloInfo hello;
+  hello.client_name = "a";
+  transport.push(1, peer.encodeHello(hello));
+  transport.push(1, peer.encodeCommand(command(1, 5, true)));
+  server.drain();
+  ASSERT_TRUE(drive.enabled());
+  transport.gone = 1;
+  transport.push(1, peer.encodeCommand(command(2, 5, true)));
+  server.drain();
+  EXPECT_FALSE(server.connected());
+  EXPECT_FALSE(drive.enabled()) << "the drives stayed on without a lease holder";
+  hello.client_name = "b";
+  transport.push(2, peer.encodeHello(hello));
+  server.drain();
+  EXPECT_EQ(server.controllerName(), "b");
 }
 
 }  // namespace

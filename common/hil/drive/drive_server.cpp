@@ -52,11 +52,21 @@ void DriveServer::reply(const Peer& peer, std::span<const uint8_t> bytes) {
       ++dropped_replies_;
       break;
     case SendStatus::kPeerGone:
-      if (!isLeaseHolder(peer)) break;
-      post(EventKind::kLeaseReleased);
-      dropLease();
+      if (isLeaseHolder(peer)) holder_gone_ = true;
       break;
   }
+}
+
+// A lease holder that vanished sent no Goodbye: its lease ends as at one, drives off,
+// after the message being handled (so a recording holds that period, then the Goodbye).
+void DriveServer::endLeaseIfGone() {
+  if (!holder_gone_) return;
+  holder_gone_ = false;
+  if (lease_size_ == 0) return;
+  backend_.beginSession();  // drives off
+  observe(DriveEventKind::kGoodbye);
+  post(EventKind::kLeaseReleased);
+  dropLease();
 }
 
 void DriveServer::replyError(const Peer& peer, const WireError& e) {
@@ -69,6 +79,7 @@ size_t DriveServer::drain(bool block) {
   for (size_t handled = 0;; ++handled) {
     if (!transport_.receive(incoming_, handled == 0 && block)) return handled;
     handle(incoming_);
+    endLeaseIfGone();
   }
 }
 
@@ -154,6 +165,7 @@ void DriveServer::publishFeedback() {
   if (endLeaseIfRestarted(holder)) return;
   reply(holder, codec_.encodeFeedback(backend_.feedback()));
   endLeaseIfTripped();
+  endLeaseIfGone();
 }
 
 // After a restart (the emulator's emulator.restart fault) the drive interface has

@@ -55,6 +55,7 @@ class DriveServer {
   std::string leaseHeldText(std::chrono::steady_clock::time_point now) const;
   void endLeaseIfTripped();
   bool endLeaseIfRestarted(const Peer& peer);
+  void endLeaseIfGone();
 
   DriveTransport& transport_;
   DriveBackend& backend_;
@@ -69,6 +70,7 @@ class DriveServer {
   DriveObserver* observer_ = nullptr;
   uint64_t malformed_ = 0;
   uint64_t dropped_replies_ = 0;
+  bool holder_gone_ = false;  // a reply found the lease holder gone: ended after the message
   std::array<uint64_t, kErrorCodeCount> errors_sent_{};
   // Scratch frames, reused so that the cycle does not allocate.
   Incoming incoming_;

@@ -87,7 +87,7 @@ bool spin(const ShmRing& ring, Ready ready, int64_t spin_end, ShmSpinner& spinne
       cpuRelax();
     }
     const int cpu = ::sched_getcpu();
-    if (ring.writer_cpu.load(std::memory_order_relaxed) == cpu) {
+    if (cpu >= 0 && ring.writer_cpu.load(std::memory_order_relaxed) == cpu) {
       ::sched_yield();
       if (ready()) {
         tookTurn(cpu, spinner);
