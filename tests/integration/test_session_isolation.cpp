@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "await_output.h"
 #include "daemon_fixture.h"
 #include "hil/net/socket_factory.h"
 #include "hil/v1/session.pb.h"
@@ -103,6 +104,11 @@ TEST_P(SessionLoad, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverR
   for (int k = 0; k < 100; ++k) {
     for (auto& s : silent) (void)s.send(zmq::buffer(groundTruthRequest(static_cast<uint64_t>(k))));
   }
+  // With the first run's history whole every reply is a full page, and the silent
+  // clients' queues fill at once (after the reset below pages are short for a while: a
+  // slow daemon, under ASan, had answered all 300 into the sockets' buffers then).
+  ASSERT_TRUE(pollUntil([&] { return session.status().session_replies_dropped > 0; }))
+      << "nothing dropped for clients that do not read";
   // The controller's feedback timeout is 1 s: a loop stalled by the clients stops it.
   session.reset();
   const int code = run();
