@@ -43,14 +43,19 @@ class QueueTransport : public drive::DriveTransport {
   Sent current_;
 };
 
-TEST(DriveServer, ServesLeaseHandshakeAndLockstepPeriodsOverAnyTransport) {
+// A bridge's drive server on the fake back end, over the queue.
+class DriveServerTest : public ::testing::Test {
+ protected:
   const BridgeConfig config = fakeConfig("fake_lockstep.yaml");
-  FakeBackend io(config);
-  HardwareDrive drive(config, io);
+  FakeBackend io{config};
+  HardwareDrive drive{config, io};
   QueueTransport transport;
-  drive::DriveServer server(transport, drive, "bridge");
+  drive::DriveServer server{transport, drive, "bridge"};
   DriveCodec peer;
   HelloInfo hello;
+};
+
+TEST_F(DriveServerTest, ServesLeaseHandshakeAndLockstepPeriodsOverAnyTransport) {
   hello.client_name = "a";
   transport.push(1, peer.encodeHello(hello));
   hello.client_name = "b";
@@ -88,14 +93,7 @@ TEST(DriveServer, ServesLeaseHandshakeAndLockstepPeriodsOverAnyTransport) {
 // A controller that vanishes (its process killed: no Goodbye; the transport finds it gone
 // when the next reply goes out) loses its lease with the drives off, as at a Goodbye, and
 // the next one is served at once.
-TEST(DriveServer, ALeaseHolderFoundGoneEndsItsLeaseWithTheDrivesOff) {
-  const BridgeConfig config = fakeConfig("fake_lockstep.yaml");
-  FakeBackend io(config);
-  HardwareDrive drive(config, io);
-  QueueTransport transport;
-  drive::DriveServer server(transport, drive, "bridge");
-  DriveCodec peer;
-  HelloInfo hello;
+TEST_F(DriveServerTest, ALeaseHolderFoundGoneEndsItsLeaseWithTheDrivesOff) {
   hello.client_name = "a";
   transport.push(1, peer.encodeHello(hello));
   transport.push(1, peer.encodeCommand(command(1, 5, true)));
