@@ -57,16 +57,19 @@ void DriveServer::reply(const Peer& peer, std::span<const uint8_t> bytes) {
   }
 }
 
-// A lease holder that vanished sent no Goodbye: its lease ends as at one, drives off,
-// after the message being handled (so a recording holds that period, then the Goodbye).
-void DriveServer::endLeaseIfGone() {
-  if (!holder_gone_) return;
-  holder_gone_ = false;
-  if (lease_size_ == 0) return;
+void DriveServer::endLeaseAsAtGoodbye() {
   backend_.beginSession();  // drives off
   observe(DriveEventKind::kGoodbye);
   post(EventKind::kLeaseReleased);
   dropLease();
+}
+
+// A lease holder that vanished sent no Goodbye: its lease ends as at one, after the
+// message being handled (so a recording holds that period, then the Goodbye).
+void DriveServer::endLeaseIfGone() {
+  if (!holder_gone_) return;
+  holder_gone_ = false;
+  if (lease_size_ > 0) endLeaseAsAtGoodbye();
 }
 
 void DriveServer::replyError(const Peer& peer, const WireError& e) {
@@ -94,12 +97,7 @@ void DriveServer::handle(const Incoming& m) {
     case ControllerMessageKind::kHello:
       return handleHello(m.peer);
     case ControllerMessageKind::kGoodbye:
-      if (isLeaseHolder(m.peer)) {
-        backend_.beginSession();  // drives off
-        observe(DriveEventKind::kGoodbye);
-        post(EventKind::kLeaseReleased);
-        dropLease();
-      }
+      if (isLeaseHolder(m.peer)) endLeaseAsAtGoodbye();
       return;
     case ControllerMessageKind::kCommand:
       return handleCommand(m);

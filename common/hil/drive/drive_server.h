@@ -56,6 +56,7 @@ class DriveServer {
   void endLeaseIfTripped();
   bool endLeaseIfRestarted(const Peer& peer);
   void endLeaseIfGone();
+  void endLeaseAsAtGoodbye();
 
   DriveTransport& transport_;
   DriveBackend& backend_;
