@@ -84,6 +84,9 @@ TEST(ConfigErrors, TheDriveTrainsErrorSourcesAreCheckedWithTheirKeys) {
   expectConfigError(brokenEmulatorConfig("stribeck_speed_rad_s: 0.01",
                                          "stribeck_speed_rad_s: 0.01\n    presliding_rad: 0.1"),
                     "joints[0].presliding_rad");
+  // A band for a friction that is not there is a typo, not a setting.
+  expectConfigError(brokenEmulatorConfig("output_friction_nm: 0.5", "output_friction_nm: 0.0"),
+                    "joints[0].output_friction_band_rad_s");
   // A rigid drive train has no reducer spring: no lost motion to give it.
   expectConfigError(
       brokenEmulatorConfig("stiffness_nm_per_rad: 3900\n    spring_damping_nms_per_rad: 6.0",

@@ -121,6 +121,42 @@ TEST(OutputFriction, ALinkCoastingInTheDeadBandStopsAfterItsMomentumOverTheFrict
   EXPECT_NEAR(s.q[0], 0.5 * 0.05 * expected_s, 0.03 * 0.5 * 0.05 * expected_s);
 }
 
+// Where the link comes to rest coasting from qd0 in the dead band, with the output
+// friction linear within +-band: constant deceleration F / J down to the band, then an
+// exponential decay: J (qd0^2 + band^2) / (2 F).
+double coastingDistance(double band, int substeps) {
+  DriveTrainErrors e;
+  e.backlash = 1.0;
+  e.output_friction = 0.2;
+  e.output_friction_band = band;
+  PlantModel m = freeLink(2000.0, 0.01, 0.0, e);
+  m.substeps_per_period = substeps;
+  m.substep = 1e-3 / substeps;
+  ArmPlant plant(m);
+  PlantState s;
+  s.qd[0] = 0.02;
+  PlantInput in{};
+  in.brake[0] = true;
+  for (int i = 0; i < 2000; ++i) plant.step(in, s);
+  EXPECT_LT(std::abs(s.qd[0]), 1e-9);
+  return s.q[0];
+}
+
+TEST(OutputFriction, AConfiguredBandIsTheSameFrictionLawAtEverySubstep) {
+  const double band = 0.01, expected = kLinkInertia * (0.02 * 0.02 + band * band) / (2 * 0.2);
+  // The band's share (band^2 against qd0^2) is a fifth of the distance: the law is seen.
+  EXPECT_NEAR(coastingDistance(band, 10), expected, 2e-3 * expected);
+  EXPECT_NEAR(coastingDistance(band, 40), expected, 2e-3 * expected);
+  // A band the substep cannot step stably is refused, naming the key.
+  try {
+    coastingDistance(1e-5, 10);
+    FAIL() << "a band of 1e-5 rad/s was accepted";
+  } catch (const std::invalid_argument& err) {
+    EXPECT_NE(std::string(err.what()).find("output_friction_band_rad_s"), std::string::npos)
+        << err.what();
+  }
+}
+
 TEST(Stiction, TheFrictionLevelFallsFromBreakawayAtRestToCoulombWithTheStribeckSpeed) {
   JointDriveTrain j;
   j.coulomb_friction = 1.0;

@@ -88,12 +88,16 @@ constexpr double kArcmin = M_PI / (180.0 * 60.0);
 DriveTrainErrors readDriveTrainErrors(const YamlReader& j, const JointDriveTrain& t) {
   DriveTrainErrors e;
   if (t.kind == JointDriveTrain::Kind::kRigid) {
-    for (const char* key : {"backlash_arcmin", "output_friction_nm", "transmission_error_arcmin",
-                            "static_friction_nm", "stribeck_speed_rad_s", "presliding_rad"})
+    for (const char* key : {"backlash_arcmin", "output_friction_nm", "output_friction_band_rad_s",
+                            "transmission_error_arcmin", "static_friction_nm",
+                            "stribeck_speed_rad_s", "presliding_rad"})
       if (j.has(key)) j.fail(key, "is modelled for an elastic drive train only");
   } else {
     e.backlash = j.number("backlash_arcmin", 0.0, 600.0, 0.0) * kArcmin;
     e.output_friction = j.number("output_friction_nm", 0.0, 1e4, 0.0);
+    e.output_friction_band = j.number("output_friction_band_rad_s", 1e-9, 10.0, 0.0);
+    if (e.output_friction_band > 0.0 && e.output_friction <= 0.0)
+      j.fail("output_friction_band_rad_s", "needs output_friction_nm > 0");
     if (j.has("static_friction_nm") != j.has("stribeck_speed_rad_s"))
       j.fail("static_friction_nm", "goes with stribeck_speed_rad_s (both or neither)");
     e.static_friction = j.number("static_friction_nm", t.coulomb_friction, 1e4, 0.0);
@@ -154,6 +158,7 @@ void readJoint(const YamlReader& j, const DriveParams& drive, double tau_c, Emul
               "end_stop_damping_nms_per_rad",
               "backlash_arcmin",
               "output_friction_nm",
+              "output_friction_band_rad_s",
               "static_friction_nm",
               "stribeck_speed_rad_s",
               "presliding_rad",

@@ -93,6 +93,21 @@ void checkBristles(int joint, const JointDriveTrain& j, double h) {
   }
 }
 
+// The output friction's linear band: at its slope F / band, h / J_link * slope <= 1/2
+// keeps the explicit step stable; a configured band narrower than that is refused.
+double outputFrictionBand(int joint, const JointDriveTrain& j, double h, double j_link) {
+  const double narrowest = std::max(1e-9, 2.0 * j.errors.output_friction * h / j_link);
+  const double band = j.errors.output_friction_band;
+  if (band <= 0.0) return narrowest;
+  if (band < narrowest) {
+    refuse(joint, "output_friction_band_rad_s " + fmt(band) + " is too narrow for the substep of " +
+                      fmt(h) + " s (output_friction_nm " + fmt(j.errors.output_friction) +
+                      " on a link of " + fmt(j_link) + " kg m^2 needs >= " + fmt(narrowest) +
+                      "): use more substeps or a wider band");
+  }
+  return band;
+}
+
 }  // namespace
 
 // The multibody is stepped directly, as btMultiBodyDynamicsWorld does for a body with
@@ -246,8 +261,6 @@ void ArmPlant::setUpEndStopsAndCheckStability() {
     const JointDriveTrain& j = model_.joints[k];
     const double j_link = std::min(at_home[k], at_zero[k]);
     const bool rigid = j.kind == JointDriveTrain::Kind::kRigid;
-    // The output friction's linear band: its slope F / band times h / J_link = 1/2.
-    output_friction_band_[k] = std::max(1e-9, 2.0 * j.errors.output_friction * h / j_link);
     if (!rigid) {
       const double omega_h =
           std::sqrt(j.stiffness * (1.0 / j.reflectedInertia() + 1.0 / j_link)) * h;
@@ -257,6 +270,7 @@ void ArmPlant::setUpEndStopsAndCheckStability() {
                       " > 0.5): use more substeps");
       }
       checkBristles(i, j, h);
+      output_friction_band_[k] = outputFrictionBand(i, j, h, j_link);
     }
     if (j.end_stop_stiffness < 0.0 || j.end_stop_damping < 0.0)
       refuse(i, "end_stop_stiffness and end_stop_damping must be >= 0");

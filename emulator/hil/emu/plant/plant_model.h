@@ -42,6 +42,10 @@ struct Harmonic {
 struct DriveTrainErrors {
   double backlash = 0.0;         // rad at the joint: the reducer's lost motion, full band
   double output_friction = 0.0;  // N m: Coulomb friction on the link side (output bearing)
+  // rad/s: the output friction is linear within +-this around rest. 0: the narrowest band
+  // the substep allows (which then narrows with the substep: the friction law moves with
+  // it); set, the law is the same at every substep that can step it.
+  double output_friction_band = 0.0;
   // Transmission error: the output lags or leads the ideal phi by these, periodic with
   // the output revolution (carrier, output bearing) and the input revolution (sun shaft).
   // rad at the joint, `cycles` per joint revolution.
