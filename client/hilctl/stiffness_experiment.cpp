@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hil/robot/robot_description.h"
 #include "hil/util/yaml_reader.h"
 #include "hilctl/controller_log.h"
 
@@ -41,6 +42,26 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
     sx += x[i], sy += y[i], sxy += x[i] * y[i], sxx += x[i] * x[i];
   }
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// How far the probed point moves along the probe's axis per radian of each joint, in the
+// test's posture, by the nominal URDF (on the real arm: a ruler): d . (a_j x (p - o_j)).
+// The gap over it is the joint's deflection (section 3.3: stall torque over deflection).
+std::vector<double> geometricLevers(const RobotDescription& robot, const Test& t) {
+  std::vector<Eigen::Isometry3d> frames;
+  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+  for (size_t i = 0; i < robot.dof(); ++i) {
+    const JointDescription& j = robot.joints[i];
+    frame = frame * j.origin * Eigen::AngleAxisd(t.posture[i], j.axis);
+    frames.push_back(frame);
+  }
+  const Eigen::Vector3d p = frames[static_cast<size_t>(t.link - 1)] * t.point;
+  std::vector<double> levers;
+  for (size_t i = 0; i < robot.dof(); ++i) {
+    const Eigen::Vector3d axis = frames[i].linear() * robot.joints[i].axis;
+    levers.push_back(t.direction.dot(axis.cross(p - frames[i].translation())));
+  }
+  return levers;
 }
 
 }  // namespace
@@ -85,6 +106,8 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
     tests.push_back(s);
   }
 
+  const RobotDescription robot =
+      loadRobotDescription(YamlReader::load(exp.path("controller")).path("robot_urdf"));
   ExperimentSession run(opt, exp.path("emulator_config"));
   StiffnessResult result;
   result.out_dir = run.outDir();
@@ -116,7 +139,17 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
     JointStiffness js;
     js.joint = t.joint;
     js.as_built = truth.joint_stiffness_nm_per_rad[static_cast<size_t>(t.joint - 1)];
-    std::vector<double> levers;
+    if (robot.dof() != static_cast<size_t>(n)) {
+      throw std::runtime_error(opt.experiment_file + ": the controller's URDF has " +
+                               std::to_string(robot.dof()) + " joints, the arm " +
+                               std::to_string(n));
+    }
+    const std::vector<double> geometric = geometricLevers(robot, t);
+    // The geometric lever with the sign the stall torque's slope gives it (the torque
+    // command holds the load: its sign convention is the drive's).
+    auto leverOf = [&](int joint, double torque_slope) {
+      return std::copysign(std::abs(geometric[static_cast<size_t>(joint - 1)]), torque_slope);
+    };
     for (int r = 0; r < repeats; ++r) {
       run.session().setPayload(0.0);
       run.session().reset(t.posture);
@@ -184,27 +217,28 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
         }
         return y;
       };
-      // The gap, less what the joints identified before add: lever_j d tau_j / k_j.
+      // The gap, less what the joints identified before add: lever_j tau_j / k_j.
       std::vector<double> corrected(gap.begin() + 1, gap.end());
       for (const auto& [j, k] : identified) {
         if (j == t.joint) continue;
         const std::vector<double> tj = torqueOf(j);
-        const double lever_j = slope(force, tj);
+        const double lever_j = leverOf(j, slope(force, tj));
         for (size_t m = 0; m < corrected.size(); ++m) corrected[m] -= lever_j * tj[m] / k;
       }
-      const double lever = slope(force, torqueOf(t.joint));  // m
-      const double compliance = slope(force, corrected);     // m/N
+      // k = d tau / d theta, theta = gap / lever: the stall torque's slope enters once (it
+      // carries what friction the dither leaves, a few per cent on the wrist's 1 N m steps).
+      const double torque_slope = slope(force, torqueOf(t.joint));  // m
+      const double compliance = slope(force, corrected);            // m/N
       if (!(compliance > 0.0)) {
         throw std::runtime_error(stem + ": the probe saw no deflection under the load");
       }
-      js.repeats.push_back(lever * lever / compliance);
-      levers.push_back(std::abs(lever));
+      js.repeats.push_back(torque_slope * leverOf(t.joint, torque_slope) / compliance);
     }
+    js.lever_m = std::abs(geometric[static_cast<size_t>(t.joint - 1)]);
     double sum = 0.0, sum2 = 0.0;
     for (double k : js.repeats) sum += k, sum2 += k * k;
     js.mean = sum / repeats;
     js.std = std::sqrt(std::max(0.0, sum2 / repeats - js.mean * js.mean));
-    for (double l : levers) js.lever_m += l / repeats;
     identified[t.joint] = js.mean;
     result.joints.push_back(js);
     if (!opt.quiet) {
