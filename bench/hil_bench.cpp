@@ -145,8 +145,11 @@ std::string plantKinds(int n) {
     j.kind = hil::emu::JointDriveTrain::Kind::kRigid;
     j.errors = {};
   }
-  // Issue 13's two changes one at a time: the drive trains' error sources, and velocity
-  // Verlet in place of semi-implicit Euler.
+  // Issue 13's changes one at a time: the motor sides' bristle friction (in place of the
+  // stick/slip impulse), the drive trains' error sources, and velocity Verlet in place of
+  // semi-implicit Euler.
+  EmulatorConfig impulse = elastic;
+  for (auto& j : impulse.plant.joints) j.errors.presliding = 0.0;
   EmulatorConfig ideal = elastic;
   for (auto& j : ideal.plant.joints) j.errors = {};
   EmulatorConfig euler = ideal;
@@ -156,7 +159,8 @@ std::string plantKinds(int n) {
   const EmulatorConfig rv2aj =
       hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/rv2aj_fast.yaml");
   const std::vector<std::pair<const char*, const EmulatorConfig*>> cases = {
-      {"DOB-DPF 5-DOF, elastic (as configured: Verlet, error sources)", &elastic},
+      {"DOB-DPF 5-DOF, elastic (as configured: Verlet, error sources, bristles)", &elastic},
+      {"DOB-DPF 5-DOF, elastic, stick/slip impulse in place of the bristles", &impulse},
       {"DOB-DPF 5-DOF, elastic, Verlet, no drive-train errors", &ideal},
       {"DOB-DPF 5-DOF, elastic, semi-implicit Euler, no errors (before)", &euler},
       {"DOB-DPF 5-DOF, every joint rigid", &rigid},

@@ -57,15 +57,34 @@ drive:
 #
 # The error sources a real unit of this kind has (issue 13), each off when its key is
 # absent; their sizes are data-sheet classes, the overall size of the geometry (as_built
-# below) was calibrated on the conventional controller's unloaded row (0.59 mm RMS):
+# below) was calibrated on the conventional controller's unloaded row (0.59 mm RMS), the
+# link-side friction of joints 2-3 on that row's peak (1.80 mm):
 #  - backlash_arcmin: the lost motion of ATG's two-stage 1/100 PGX planetaries; data
 #    sheets of precision planetaries of this class give <= 3-5 arcmin (PGX90, PGX62) and
 #    more for the smallest frame (PGX44: 8). Where gravity loads a joint (2, 3) it sits
 #    on one flank and shows as a constant offset of half the band; joint 1 (vertical
 #    axis) crosses it at every reversal, which the output friction makes a real lost
 #    motion rather than a free-floating link.
-#  - output_friction_nm: the output bearing and seal (crossed-roller bearing, lip seal)
-#    on the link side of the gear: 0.5 N m for the big joints, 0.05 for the wrist.
+#  - output_friction_nm: Coulomb friction on the link side of the reducer's compliance:
+#    the output bearing and seal (crossed-roller bearing, lip seal), 0.5 N m on the big
+#    joints and 0.05 on the wrist; on joints 2 and 3 also the cable harness. The motor
+#    and encoder cables of the joints beyond run outside the links of a lab-built arm
+#    and bend over joints 2 and 3 as they turn (over joint 1 they twist about its axis,
+#    on a short lever): the sheath's internal friction is a hysteretic, friction-like
+#    torque of a few N m on the link. 5 N m in all there (2 % and 4 % of the PGX90's
+#    and PGX62's rated output torque), calibrated on the unloaded conventional row: its
+#    peak is the quadrant glitch where joints 2-3 reverse (x = 300 mm), which the
+#    semi-closed loop cannot see (the link lags its motor by 2 F / k at a reversal) and
+#    the DOB can (the spring carries it). 5 N m gives 1.60 / 0.60 mm peak / RMS through
+#    the tracker (Table 1: 1.80 / 0.59); 6 N m the paper's peak (1.82) but 0.63 RMS, and
+#    a DOB-DPF peak that moved 1.04 % between substeps; 3 N m 1.46 / 0.58.
+#  - output_friction_band_rad_s: that friction is linear within +-this speed of the link
+#    (a regularised Coulomb law; real bearings creep elastically before they slide).
+#    Set, the law is the same at every substep; absent, it is the narrowest band the
+#    substep allows, which moves the law with the substep (Table 1 then moved by up to
+#    6 % between 10 and 40 substeps with 4 N m). 0.01 rad/s: stable down to the default
+#    0.1 ms substep on every joint (joint 3 needs >= 0.0073 at 5 N m), a tenth of the
+#    circle's joint speeds.
 #  - transmission_error_arcmin: [once per output revolution, once per input revolution]:
 #    carrier/ring eccentricity and the sun shaft's run-out, 1 and 0.3 arcmin (1.5 and
 #    0.5 on PGX44): a precision planetary's few arc-minutes of lost motion come with
@@ -80,19 +99,20 @@ drive:
 #    1.2-1.5 times their Coulomb level and fall to it within a few per cent of their
 #    working speed (Armstrong-Helouvry's survey); here 1.4 times Coulomb and
 #    0.01 rad/s at the joint (1 rad/s at the motor, a tenth of the circle's joint speeds).
-#    Typical values, not calibrated: the velocity loops' integrators ride through it. Even
-#    2 times Coulomb with a 0.05 rad/s Stribeck speed moved the conventional controller's
-#    unloaded peak only from 1.13 to 1.23 mm through the tracker (Table 1: 1.80), and 6
-#    times the output friction of joints 1-2 to 1.23 mm with RMS 0.60 -> 0.75 mm: the
-#    paper's peak is not a friction effect this unit reproduces.
-#  - presliding_rad (absent: off, as here): the motor side's friction as a bristle
-#    (LuGre) model with this pre-sliding displacement at the joint, in place of the
-#    stick/slip impulse. Bearings and gear meshes creep elastically by some 1-10 um
-#    before they slide (Armstrong-Helouvry, Al-Bender): over a ~1 cm bearing radius
-#    about 1 mrad at the motor, 1e-5 rad at the joint through the 1/100 reducer. It
-#    converges at second order through reversals on a single joint (tests/unit), but on
-#    this arm it did not bring Table 1 within 1 % at a quarter of the substep (README,
-#    Convergence: 2026-12-22), so the impulse stays.
+#    Typical values, not calibrated: the velocity loops' integrators ride through it.
+#    (Three times the motor-side Coulomb and breakaway levels of joints 1-3 also reach
+#    Table 1's unloaded peak, but then the stall torques of section 3.3 carry up to
+#    17 N m of friction against 3 N m load steps and the stiffness comes out 9-72 %
+#    wrong: the paper's measurement worked, so its motor sides are not that stiff.)
+#  - presliding_rad (absent: off): the motor side's friction as a bristle (LuGre) model
+#    with this pre-sliding displacement at the joint, in place of the stick/slip impulse.
+#    Bearings and gear meshes creep elastically by some 1-10 um before they slide
+#    (Armstrong-Helouvry, Al-Bender): over a ~1 cm bearing radius about 1 mrad at the
+#    motor, 1e-5 rad at the joint through the 1/100 reducer. It converges at second order
+#    through reversals on a single joint (tests/unit) where the impulse is first order:
+#    with it Table 1 agrees within 0.9 % between 10, 20, 40 and 80 substeps, with the
+#    impulse the loaded DOB-DPF row's STD moved 1.7 % (README, Convergence). It costs
+#    about 6 % more plant time.
 #  - The encoders' own errors (interpolation, eccentricity) divide by the gear ratio at
 #    the joint (the encoder_* keys below, per joint): negligible on this arm.
 joints:
@@ -106,8 +126,10 @@ joints:
     encoder_counts_per_rev: 1048576   # 20 bit
     backlash_arcmin: 5.0
     output_friction_nm: 0.5
+    output_friction_band_rad_s: 0.01
     static_friction_nm: 5.6
     stribeck_speed_rad_s: 0.01
+    presliding_rad: 1.0e-5
     transmission_error_arcmin: [1.0, 0.3]
     cogging_nm: 0.012
     cogging_cycles_per_rev: 36
@@ -134,9 +156,11 @@ joints:
     viscous_friction_nms_per_rad: 2.0
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 5.0
-    output_friction_nm: 0.5
+    output_friction_nm: 5.0
+    output_friction_band_rad_s: 0.01
     static_friction_nm: 5.6
     stribeck_speed_rad_s: 0.01
+    presliding_rad: 1.0e-5
     transmission_error_arcmin: [1.0, 0.3]
     cogging_nm: 0.012
     cogging_cycles_per_rev: 36
@@ -155,9 +179,11 @@ joints:
     viscous_friction_nms_per_rad: 1.0
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 5.0
-    output_friction_nm: 0.5
+    output_friction_nm: 5.0
+    output_friction_band_rad_s: 0.01
     static_friction_nm: 2.8
     stribeck_speed_rad_s: 0.01
+    presliding_rad: 1.0e-5
     transmission_error_arcmin: [1.0, 0.3]
     cogging_nm: 0.0064
     cogging_cycles_per_rev: 36
@@ -177,8 +203,10 @@ joints:
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 8.0
     output_friction_nm: 0.05
+    output_friction_band_rad_s: 0.01
     static_friction_nm: 0.42
     stribeck_speed_rad_s: 0.01
+    presliding_rad: 1.0e-5
     transmission_error_arcmin: [1.5, 0.5]
     cogging_nm: 0.0008
     cogging_cycles_per_rev: 36
@@ -198,8 +226,10 @@ joints:
     encoder_counts_per_rev: 1048576
     backlash_arcmin: 8.0
     output_friction_nm: 0.05
+    output_friction_band_rad_s: 0.01
     static_friction_nm: 0.42
     stribeck_speed_rad_s: 0.01
+    presliding_rad: 1.0e-5
     transmission_error_arcmin: [1.5, 0.5]
     cogging_nm: 0.0008
     cogging_cycles_per_rev: 36

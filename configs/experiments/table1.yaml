@@ -18,10 +18,11 @@ cases:
   - {controller: dob-dpf, payload_kg: 0.0}
   - {controller: dob-dpf, payload_kg: 2.2}
   # For reference, not in the paper's table: the DPF fed by the tracker (Fig. 1c) and
-  # the fully closed loop on the tracker (Fig. 1b). The fully closed loop falls into a
-  # limit cycle (about 20 mm RMS; since the unit has lost motion, also without the weight):
-  # its position loop is closed through the elastic joints and the reducers' backlash on a
-  # sensor 4-8 ms late (the instability of the paper's section 2 that DPF avoids).
+  # the fully closed loop on the tracker (Fig. 1b). With the weight the fully closed loop
+  # falls into a limit cycle (about 25 mm RMS): its position loop is closed through the
+  # elastic joints and the reducers' backlash on a sensor 4-8 ms late (the instability of
+  # the paper's section 2 that DPF avoids). Without it the link-side friction of joints 2-3
+  # keeps the oscillation small (about 1.2 mm RMS through the tracker, up to 3.4 mm).
   - {controller: tracker-dpf, payload_kg: 0.0}
   - {controller: tracker-dpf, payload_kg: 2.2}
   - {controller: fully-closed, payload_kg: 0.0}
