@@ -130,6 +130,10 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
     if (!p) throw std::runtime_error("cannot write " + program);
   }
 
+  if (robot.dof() != static_cast<size_t>(n)) {
+    throw std::runtime_error(opt.experiment_file + ": the controller's URDF has " +
+                             std::to_string(robot.dof()) + " joints, the arm " + std::to_string(n));
+  }
   std::map<int, double> identified;  // joint -> mean k, as the tests go
   for (const Test& t : tests) {
     if (static_cast<int>(t.posture.size()) != n || t.joint > n || t.link > n) {
@@ -139,11 +143,6 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
     JointStiffness js;
     js.joint = t.joint;
     js.as_built = truth.joint_stiffness_nm_per_rad[static_cast<size_t>(t.joint - 1)];
-    if (robot.dof() != static_cast<size_t>(n)) {
-      throw std::runtime_error(opt.experiment_file + ": the controller's URDF has " +
-                               std::to_string(robot.dof()) + " joints, the arm " +
-                               std::to_string(n));
-    }
     const std::vector<double> geometric = geometricLevers(robot, t);
     // The geometric lever with the sign the stall torque's slope gives it (the torque
     // command holds the load: its sign convention is the drive's).
