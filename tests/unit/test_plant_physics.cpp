@@ -207,7 +207,7 @@ TEST(StabilityGuard, AWristJointTooStiffForItsSubstepIsRefusedThoughItsRotorAlon
 
 TEST(StabilityGuard, TheElasticArmIsRefusedAtOneLongSubstepAndAcceptedAtShortOnes) {
   EXPECT_EQ(refusal(dobdpfWithOneSubstep(3.9e-3)).rfind("joint ", 0), 0u);
-  // Its link-side friction's band (0.01 rad/s) is linear enough for 0.137 ms at most.
+  // Its link-side friction's band (0.01 rad/s) is stable up to about 0.13 ms (joint 3).
   EXPECT_NE(refusal(dobdpfWithOneSubstep(5e-4)).find("output_friction_band_rad_s"),
             std::string::npos);
   EXPECT_EQ(refusal(dobdpfWithOneSubstep(1.25e-4)), "");
