@@ -27,6 +27,7 @@ add_executable(hil_unit_tests
   unit/test_fault_injection.cpp
   unit/test_endpoint_address.cpp
   unit/test_socket_factory.cpp
+  unit/test_handshake_refusal.cpp
   unit/test_accelerometer.cpp
   unit/test_control_cycle.cpp
   unit/test_emulator_parts.cpp

@@ -32,9 +32,14 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
   request.set_request_id(id);
   const std::string bytes = request.SerializeAsString();
   const auto deadline = std::chrono::steady_clock::now() + timeout_;
-  if (!socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) {
+  // After a failed security handshake the socket has no pipe until ZeroMQ reconnects:
+  // wait for room within the request's timeout, and say why if none comes.
+  zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
+  if (zmq::poll(&writable, 1, timeout_) == 0 ||
+      !socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) {
+    const std::string text = timeoutText();
     connect();
-    throw SessionTimeout("session endpoint " + endpoint_ + " is not accepting requests");
+    throw SessionTimeout(text);
   }
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(

@@ -1,5 +1,6 @@
 #include "hil/ctl/drive/drive_client.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "hil/ctl/drive/handshake_reply.h"
@@ -18,27 +19,36 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
   HelloInfo hello;
   hello.client_name = name;
   const auto bytes = codec_.encodeHello(hello);
-  if (!socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait)) {
-    throw std::runtime_error("drive endpoint does not accept messages");
+  // A connection whose security handshake failed has no pipe until ZeroMQ reconnects, so
+  // the Hello may not be queued at once: wait for room within the same timeout.
+  const auto start = std::chrono::steady_clock::now();
+  zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
+  if (zmq::poll(&writable, 1, timeout) == 0 ||
+      !socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait)) {
+    throw std::runtime_error(noHandshake(timeout));
   }
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+      timeout - (std::chrono::steady_clock::now() - start));
   // From the Hello on, the drive interface may have granted the lease: every way out but
   // the handshake ends it (a Goodbye from a controller without the lease is ignored).
   try {
-    return awaitHandshake(timeout);
+    return awaitHandshake(std::max(left, std::chrono::milliseconds(0)), timeout);
   } catch (...) {
     goodbye();
     throw;
   }
 }
 
-HandshakeInfo DriveClient::awaitHandshake(std::chrono::milliseconds timeout) {
+std::string DriveClient::noHandshake(std::chrono::milliseconds timeout) {
+  const std::string why = handshake_watch_.explain();
+  return "no handshake from the drive endpoint within " + std::to_string(timeout.count()) + " ms" +
+         (why.empty() ? std::string() : ": " + why);
+}
+
+HandshakeInfo DriveClient::awaitHandshake(std::chrono::milliseconds left,
+                                          std::chrono::milliseconds timeout) {
   zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-  if (zmq::poll(&item, 1, timeout) == 0) {
-    const std::string why = handshake_watch_.explain();
-    throw std::runtime_error("no handshake from the drive endpoint within " +
-                             std::to_string(timeout.count()) + " ms" +
-                             (why.empty() ? std::string() : ": " + why));
-  }
+  if (zmq::poll(&item, 1, left) == 0) throw std::runtime_error(noHandshake(timeout));
   if (!socket_.recv(msg_, zmq::recv_flags::none)) throw std::runtime_error("drive receive failed");
   const HandshakeInfo& handshake =
       readHandshakeReply(codec_, static_cast<const uint8_t*>(msg_.data()), msg_.size(),

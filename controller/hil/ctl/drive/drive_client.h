@@ -26,7 +26,9 @@ class DriveClient : public DriveLink {
 
  private:
   ReceiveStatus decode(DriveFeedbackFrame& feedback, WireError& error);
-  HandshakeInfo awaitHandshake(std::chrono::milliseconds timeout);
+  // `left` of the connect's `timeout` (which the message names).
+  HandshakeInfo awaitHandshake(std::chrono::milliseconds left, std::chrono::milliseconds timeout);
+  std::string noHandshake(std::chrono::milliseconds timeout);
 
   DriveCodec codec_;
   zmq::socket_t socket_;
