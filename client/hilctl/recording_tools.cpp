@@ -44,23 +44,39 @@ std::string difference(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b)
   return {};
 }
 
-// The recorded config if the file at its path still holds the same text; else the
-// recorded text, written beside it (its relative paths, e.g. the URDF, stay valid).
-std::string configFor(const v1::RecordingHeader& h, const std::string& work_dir) {
-  std::ifstream in(h.emulator_config_path());
-  std::stringstream s;
-  s << in.rdbuf();
-  if (in && s.str() == h.emulator_config_yaml()) return h.emulator_config_path();
-  const auto dir = std::filesystem::path(h.emulator_config_path()).parent_path();
-  if (!std::filesystem::is_directory(dir)) {
-    throw std::runtime_error("the recording's config folder " + dir.string() +
-                             " is gone; its relative paths cannot be resolved");
+// The recorded config: the file at its path if that still holds the same text; else the
+// recorded text, written beside it (its relative paths, e.g. the URDF, stay valid) for the
+// replay's daemon and removed when the replay ends.
+class ReplayConfig {
+ public:
+  ReplayConfig(const v1::RecordingHeader& h, const std::string& work_dir)
+      : path_(h.emulator_config_path()) {
+    std::ifstream in(path_);
+    std::stringstream s;
+    s << in.rdbuf();
+    if (in && s.str() == h.emulator_config_yaml()) return;
+    const auto dir = std::filesystem::path(path_).parent_path();
+    if (!std::filesystem::is_directory(dir)) {
+      throw std::runtime_error("the recording's config folder " + dir.string() +
+                               " is gone; its relative paths cannot be resolved");
+    }
+    path_ = (dir / (".replay-" + std::filesystem::path(work_dir).filename().string() + ".yaml"))
+                .string();
+    written_ = true;
+    std::ofstream(path_) << h.emulator_config_yaml();
   }
-  const auto path =
-      dir / (".replay-" + std::filesystem::path(work_dir).filename().string() + ".yaml");
-  std::ofstream(path) << h.emulator_config_yaml();
-  return path.string();
-}
+  ~ReplayConfig() {
+    std::error_code ec;
+    if (written_) std::filesystem::remove(path_, ec);
+  }
+  ReplayConfig(const ReplayConfig&) = delete;
+  ReplayConfig& operator=(const ReplayConfig&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  bool written_ = false;
+};
 
 class ReplayDrive {
  public:
@@ -320,8 +336,9 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
     extra.insert(extra.end(), {"--watchdog-periods", std::to_string(h.watchdog_periods())});
   }
   // ZeroMQ ipc: ReplayDrive is a raw DEALER (it resends rejected commands byte for byte).
-  PrivateDaemon daemon(bin_dir + "/hil-emulator", configFor(h, work_dir),
-                       work_dir + "/replay-emulator.log", extra, PrivateDrive::kIpc);
+  const ReplayConfig config(h, work_dir);  // outlives the daemon
+  PrivateDaemon daemon(bin_dir + "/hil-emulator", config.path(), work_dir + "/replay-emulator.log",
+                       extra, PrivateDrive::kIpc);
   zmq::context_t ctx(1);
   net::SessionClient session(ctx, daemon.sessionEndpoint(), std::chrono::milliseconds(5000));
   session.setPayload(h.payload_kg());

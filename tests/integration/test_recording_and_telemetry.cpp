@@ -1,5 +1,6 @@
 // Recording, replay and telemetry on the real daemon: a run recorded and replayed bit
-// for bit (and a tampered recording caught), its CSV export, a recording intact after
+// for bit (and a tampered recording caught; one whose config was edited since replayed with
+// the recorded config, leaving no file behind), its CSV export, a recording intact after
 // SIGTERM in the middle of a run, and two telemetry observers beside a controller.
 #include <gtest/gtest.h>
 
@@ -37,8 +38,9 @@ class Recording : public OverDriveTransports<> {
   }
 };
 
-// Rewrites a recording with the encoder count of joint 2 changed in one period.
-void tamper(const std::string& in, const std::string& out, uint64_t at_sequence) {
+// Rewrites a recording, passing its header and each entry through `edit`.
+template <class Edit>
+void rewrite(const std::string& in, const std::string& out, Edit edit) {
   client::RecordingReader r(in);
   std::ofstream o(out, std::ios::binary);
   o.write("HILREC1\n", 8);
@@ -54,15 +56,38 @@ void tamper(const std::string& in, const std::string& out, uint64_t at_sequence)
   };
   v1::RecordingEntry h;
   *h.mutable_header() = r.header();
+  edit(h);
   put(h);
   v1::RecordingEntry e;
   while (r.next(e)) {
+    edit(e);
+    put(e);
+  }
+}
+
+// A copy of a recording with the encoder count of joint 2 changed in one period.
+void tamper(const std::string& in, const std::string& out, uint64_t at_sequence) {
+  rewrite(in, out, [&](v1::RecordingEntry& e) {
     if (e.has_period() && e.period().sequence() == at_sequence) {
       auto* f = e.mutable_period()->mutable_feedback();
       f->set_encoder_counts(1, f->encoder_counts(1) + 1);
     }
-    put(e);
-  }
+  });
+}
+
+// A copy of a recording made with the config at `config` (a copy of the recorded one,
+// the robot folder beside it), which has since been edited.
+void withEditedConfig(const std::string& in, const std::string& out, const std::string& config) {
+  client::RecordingReader r(in);
+  const auto folder = std::filesystem::path(config).parent_path();
+  std::filesystem::create_directories(folder);
+  std::filesystem::remove(folder.parent_path() / "robots");
+  std::filesystem::create_directory_symlink(kSrc + "/configs/robots",
+                                            folder.parent_path() / "robots");
+  std::ofstream(config) << r.header().emulator_config_yaml() << "\n# edited after the recording\n";
+  rewrite(in, out, [&](v1::RecordingEntry& e) {
+    if (e.has_header()) e.mutable_header()->set_emulator_config_path(config);
+  });
 }
 
 // A copy of a recording without its last `cut_bytes` bytes, as a SIGKILL leaves it.
@@ -88,6 +113,18 @@ TEST_P(Recording, ARecordedRunReplaysBitIdenticalAndATamperedOrCutOneDoesNot) {
   EXPECT_TRUE(r.at("bit_identical").get<bool>());
   EXPECT_GT(r.at("periods").get<int>(), 500);
   EXPECT_EQ(r.at("periods"), r.at("identical"));
+
+  // With its config file edited since, the recorded config is replayed, from a file
+  // beside the edited one (for its relative paths) that is gone after the replay.
+  const std::string config = d + "/configs/emulator/unit.yaml";
+  withEditedConfig(rec, d + "/edited.hilrec", config);
+  ASSERT_EQ(hilctl({"replay", d + "/edited.hilrec", "--out", d + "/replay-edited"}, out), 0)
+      << lastJson(out).dump();
+  EXPECT_TRUE(lastJson(out).at("bit_identical").get<bool>()) << lastJson(out).dump();
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(d + "/configs/emulator"),
+                          std::filesystem::directory_iterator()),
+            1)
+      << "only the edited config is left";
 
   tamper(rec, d + "/tampered.hilrec", 300);
   EXPECT_EQ(hilctl({"replay", d + "/tampered.hilrec", "--out", d + "/replay2"}, out), 1);
