@@ -32,8 +32,9 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
   request.set_request_id(id);
   const std::string bytes = request.SerializeAsString();
   const auto deadline = std::chrono::steady_clock::now() + timeout_;
-  // After a failed security handshake the socket has no pipe until ZeroMQ reconnects:
-  // wait for room within the request's timeout, and say why if none comes.
+  // A connection ended by a failed security handshake leaves the socket without a pipe
+  // (libzmq does not retry a protocol error): wait for room within the request's timeout,
+  // so that the timeout can say why.
   zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
   if (zmq::poll(&writable, 1, timeout_) == 0 ||
       !socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) {

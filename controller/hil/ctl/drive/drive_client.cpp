@@ -19,8 +19,9 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
   HelloInfo hello;
   hello.client_name = name;
   const auto bytes = codec_.encodeHello(hello);
-  // A connection whose security handshake failed has no pipe until ZeroMQ reconnects, so
-  // the Hello may not be queued at once: wait for room within the same timeout.
+  // A connection ended by a failed security handshake leaves the socket without a pipe
+  // (libzmq does not retry a protocol error): wait for room within the timeout, so that
+  // the timeout can say why.
   const auto start = std::chrono::steady_clock::now();
   zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
   if (zmq::poll(&writable, 1, timeout) == 0 ||
