@@ -23,6 +23,7 @@
 #include "hil/drive/drive_server.h"
 #include "hil/drive/loop_clock.h"
 #include "hil/session/session_channel.h"
+#include "hil/wire/channel_header.h"
 
 namespace {
 
@@ -58,6 +59,7 @@ class QueueTransport : public drive::DriveTransport {
     if (!waiting_) return false;
     waiting_ = false;
     m.peer = {{id_, sizeof id_}, false};
+    m.header = channelHeader(Channel::kDrive);
     m.body = {body_.data(), body_.size()};
     return true;
   }

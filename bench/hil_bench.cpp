@@ -36,7 +36,7 @@
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/util/child_process.h"
-#include "hil/v1/telemetry.pb.h"
+#include "hil/v3/telemetry.pb.h"
 #include "session_load.h"
 #include "shm_ping_pong.h"
 #include "soak.h"
@@ -311,7 +311,7 @@ int runObserver(const std::string& endpoint) {
   sub.connect(endpoint);
   uint64_t frames = 0, last = 0, lost = 0;
   zmq::message_t m;
-  hil::v1::TelemetryBatch batch;
+  hil::v3::TelemetryBatch batch;
   auto idle_since = Clock::now();
   while (frames == 0 || Clock::now() - idle_since < std::chrono::seconds(1)) {
     zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
@@ -321,7 +321,7 @@ int runObserver(const std::string& endpoint) {
     }
     while (sub.recv(m, zmq::recv_flags::dontwait)) {
       if (!batch.ParseFromArray(m.data(), static_cast<int>(m.size()))) continue;
-      for (const hil::v1::PeriodRecord& r : batch.records()) {
+      for (const hil::v3::PeriodRecord& r : batch.records()) {
         if (last && r.sequence() > last + 1) lost += r.sequence() - last - 1;
         last = r.sequence();
         ++frames;

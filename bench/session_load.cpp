@@ -9,9 +9,10 @@
 #include <zmq.hpp>
 
 #include "bench_support.h"
+#include "hil/net/dealer_frames.h"
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 
 namespace hil::bench {
 namespace {
@@ -19,7 +20,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 
 std::string heaviestRead(uint64_t id) {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.set_request_id(id);
   r.mutable_ground_truth()->set_history(true);
   r.mutable_ground_truth()->set_max_samples(1u << 30);  // a whole page, every time
@@ -106,23 +107,22 @@ int runSessionClient(const std::string& endpoint, int depth, bool silent, int re
   uint64_t id = 0;
   if (silent) {
     for (int k = 0; k < requests && !g_stop.load(); ++k)
-      (void)s.send(zmq::buffer(heaviestRead(++id)));
+      (void)net::sendOnChannel(s, Channel::kSession, heaviestRead(++id), zmq::send_flags::none);
     while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     return 0;
   }
   int in_flight = 0;
   while (!g_stop.load()) {
-    while (in_flight < depth &&
-           s.send(zmq::buffer(heaviestRead(++id)), zmq::send_flags::dontwait)) {
+    while (in_flight < depth && net::sendOnChannel(s, Channel::kSession, heaviestRead(++id))) {
       ++in_flight;
     }
-    zmq::message_t m;
-    if (!s.recv(m)) {
+    zmq::message_t header, m;
+    if (!net::receiveOnChannel(s, header, m)) {
       in_flight = 0;  // nothing came back in 200 ms: start a new window
       continue;
     }
     --in_flight;
-    v1::SessionReply rep;
+    v3::SessionReply rep;
     (void)rep.ParseFromArray(m.data(), static_cast<int>(m.size()));  // as a client would
   }
   return 0;

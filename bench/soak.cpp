@@ -18,8 +18,8 @@
 #include "bench_support.h"
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
-#include "hil/v1/session.pb.h"
-#include "hil/v1/telemetry.pb.h"
+#include "hil/v3/session.pb.h"
+#include "hil/v3/telemetry.pb.h"
 #include "proc_sample.h"
 
 namespace hil::bench {
@@ -140,7 +140,7 @@ void driveThePhase(Phase& p, Daemon& d, std::vector<ChildProcess>& clients, doub
   }
   (void)ctl.stop();
   p.last = s.status();
-  v1::SessionRequest stop;
+  v3::SessionRequest stop;
   stop.mutable_stop_recording();
   p.parts = s.call(stop).recording().part() + 1;
 }
@@ -310,7 +310,7 @@ int runSoakObserver(const std::string& endpoint) {
   sub.connect(endpoint);
   uint64_t frames = 0, last = 0, lost = 0;
   zmq::message_t m;
-  v1::TelemetryBatch batch;
+  v3::TelemetryBatch batch;
   while (!g_stop) {
     zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
     try {
@@ -321,7 +321,7 @@ int runSoakObserver(const std::string& endpoint) {
     }
     while (sub.recv(m, zmq::recv_flags::dontwait)) {
       if (!batch.ParseFromArray(m.data(), static_cast<int>(m.size()))) continue;
-      for (const v1::PeriodRecord& r : batch.records()) {
+      for (const v3::PeriodRecord& r : batch.records()) {
         if (last && r.sequence() > last + 1) lost += r.sequence() - last - 1;
         last = r.sequence();
         ++frames;

@@ -6,6 +6,7 @@ add_library(hil_common STATIC
   hil/wire/drive_codec.cpp
   hil/wire/drive_convert.cpp
   hil/wire/error_code.cpp
+  hil/wire/channel_header.cpp
   hil/wire/fault_convert.cpp
   hil/faults/fault_catalogue.cpp
   hil/faults/fault_schedule_file.cpp
@@ -14,6 +15,7 @@ add_library(hil_common STATIC
   hil/net/endpoint_address.cpp
   hil/net/session_client.cpp
   hil/net/router_peer.cpp
+  hil/net/dealer_frames.cpp
   hil/net/ipc_socket_files.cpp
   hil/net/handshake_watch.cpp
   hil/net/zap_handler.cpp

@@ -1,19 +1,19 @@
 # Generated protocol code stays in the build tree; only common/hil/wire includes it.
-add_library(hil_proto STATIC hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto)
+add_library(hil_proto STATIC hil/v3/common.proto hil/v3/drive.proto hil/v3/telemetry.proto hil/v3/session.proto)
 protobuf_generate(TARGET hil_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(hil_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(hil_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(hil_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The descriptor set lets Python clients and recordings carry the schema.
-add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hil_v3.desc
   COMMAND protobuf::protoc --include_imports -I ${CMAKE_CURRENT_SOURCE_DIR}
-          --descriptor_set_out=${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc
-          hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto
-  DEPENDS hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto)
-add_custom_target(hil_proto_descriptor ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/hil_v1.desc)
-# Python modules for client/python (hil_arm), in build/python/hil/v1.
-set(HIL_PROTOS hil/v1/common.proto hil/v1/drive.proto hil/v1/telemetry.proto hil/v1/session.proto)
+          --descriptor_set_out=${CMAKE_CURRENT_BINARY_DIR}/hil_v3.desc
+          hil/v3/common.proto hil/v3/drive.proto hil/v3/telemetry.proto hil/v3/session.proto
+  DEPENDS hil/v3/common.proto hil/v3/drive.proto hil/v3/telemetry.proto hil/v3/session.proto)
+add_custom_target(hil_proto_descriptor ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/hil_v3.desc)
+# Python modules for client/python (hil_arm), in build/python/hil/v3.
+set(HIL_PROTOS hil/v3/common.proto hil/v3/drive.proto hil/v3/telemetry.proto hil/v3/session.proto)
 set(HIL_PY_OUT ${CMAKE_BINARY_DIR}/python)
 set(HIL_PY_FILES)
 foreach(p ${HIL_PROTOS})

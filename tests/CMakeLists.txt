@@ -67,7 +67,10 @@ add_executable(hil_integration_tests
   integration/test_watch.cpp
   integration/test_installed_tree.cpp
   integration/test_bridge.cpp
-  integration/test_shm_drive.cpp)
+  integration/test_shm_drive.cpp
+  integration/test_shm_hostile_peers.cpp
+  integration/test_channel_confusion.cpp
+  integration/test_lease_handover.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE

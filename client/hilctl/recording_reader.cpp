@@ -33,7 +33,7 @@ RecordingReader::RecordingReader(const std::string& path)
   if (!in_ || std::memcmp(magic, "HILREC1\n", 8) != 0) {
     throw std::runtime_error(path + " is not a hil-emulator recording (no HILREC1 magic)");
   }
-  v1::RecordingEntry first;
+  v3::RecordingEntry first;
   if (!next(first) || !first.has_header()) {
     throw std::runtime_error(path + ": the recording has no header");
   }
@@ -41,7 +41,7 @@ RecordingReader::RecordingReader(const std::string& path)
   entries_ = 0;
 }
 
-bool RecordingReader::next(v1::RecordingEntry& entry) {
+bool RecordingReader::next(v3::RecordingEntry& entry) {
   uint64_t size = 0;
   bool partial = false;
   if (!readVarint(in_, size, partial)) {
@@ -65,7 +65,7 @@ bool RecordingReader::next(v1::RecordingEntry& entry) {
 
 bool recordingTruncated(const std::string& path) {
   RecordingReader r(path);
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   while (r.next(e)) {
   }
   return r.truncated();

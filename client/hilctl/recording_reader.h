@@ -6,8 +6,8 @@
 #include <fstream>
 #include <string>
 
-#include "hil/v1/session.pb.h"
-#include "hil/v1/telemetry.pb.h"
+#include "hil/v3/session.pb.h"
+#include "hil/v3/telemetry.pb.h"
 
 namespace hil::client {
 
@@ -15,16 +15,16 @@ class RecordingReader {
  public:
   // Throws std::runtime_error naming the file if it is not a recording.
   explicit RecordingReader(const std::string& path);
-  const v1::RecordingHeader& header() const { return header_; }
+  const v3::RecordingHeader& header() const { return header_; }
   // The next entry after the header; false at the end (or at a truncated tail).
-  bool next(v1::RecordingEntry& entry);
+  bool next(v3::RecordingEntry& entry);
   bool truncated() const { return truncated_; }
   uint64_t entries() const { return entries_; }
 
  private:
   std::string path_;
   std::ifstream in_;
-  v1::RecordingHeader header_;
+  v3::RecordingHeader header_;
   bool truncated_ = false;
   uint64_t entries_ = 0;
 };

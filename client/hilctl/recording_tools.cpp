@@ -8,6 +8,7 @@
 #include <zmq.hpp>
 
 #include "hil/log/controller_log_columns.h"
+#include "hil/net/dealer_frames.h"
 #include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
@@ -49,7 +50,7 @@ std::string difference(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b)
 // replay's daemon and removed when the replay ends.
 class ReplayConfig {
  public:
-  ReplayConfig(const v1::RecordingHeader& h, const std::string& work_dir)
+  ReplayConfig(const v3::RecordingHeader& h, const std::string& work_dir)
       : path_(h.emulator_config_path()) {
     std::ifstream in(path_);
     std::stringstream s;
@@ -95,7 +96,7 @@ class ReplayDrive {
     }
   }
   void send(std::span<const uint8_t> bytes) {
-    if (!socket_.send(zmq::const_buffer(bytes.data(), bytes.size()), zmq::send_flags::none)) {
+    if (!net::sendOnChannel(socket_, Channel::kDrive, bytes, zmq::send_flags::none)) {
       throw std::runtime_error("replay: the drive endpoint does not accept messages");
     }
   }
@@ -104,8 +105,11 @@ class ReplayDrive {
     if (zmq::poll(&item, 1, std::chrono::milliseconds(5000)) != 1) {
       throw std::runtime_error("replay: the daemon did not answer within 5 s");
     }
-    zmq::message_t m;
-    (void)socket_.recv(m);
+    zmq::message_t header, m;
+    (void)net::receiveOnChannel(socket_, header, m);
+    if (net::checkReplyHeader(Channel::kDrive, header) != HeaderCheck::kOk) {
+      return EmulatorMessageKind::kInvalid;
+    }
     return codec_.decodeEmulatorMessage(m.data(), m.size(), fb, handshake_, error_);
   }
   DriveCodec& codec() { return codec_; }
@@ -118,8 +122,8 @@ class ReplayDrive {
 };
 
 // The export's columns; units as in the controller log (hil/log/controller_log_columns.h).
-void writeExportHeader(const v1::RecordingHeader& h, int joints, std::ostream& out) {
-  const bool digital = h.command_interface() == v1::COMMAND_INTERFACE_DIGITAL_TORQUE;
+void writeExportHeader(const v3::RecordingHeader& h, int joints, std::ostream& out) {
+  const bool digital = h.command_interface() == v3::COMMAND_INTERFACE_DIGITAL_TORQUE;
   const log::JointQuantity command = log::commandQuantity(digital);
   const log::JointQuantity columns[] = {{"encoder", "counts"}, {"status", ""}};
   out << "sequence,step,time_ns,command_sequence,enable";
@@ -150,14 +154,14 @@ ExportResult exportCsv(const std::string& recording, const std::string& csv) {
   if (!out) throw std::runtime_error("cannot write " + csv);
   out.precision(17);
   ExportResult res;
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   int n = -1;
-  const bool digital = r.header().command_interface() == v1::COMMAND_INTERFACE_DIGITAL_TORQUE;
+  const bool digital = r.header().command_interface() == v3::COMMAND_INTERFACE_DIGITAL_TORQUE;
   while (r.next(e)) {
     if (e.has_drive()) ++res.drive_events;
     if (e.has_session()) ++res.session_events;
     if (!e.has_period()) continue;
-    const v1::PeriodRecord& p = e.period();
+    const v3::PeriodRecord& p = e.period();
     if (n < 0) {
       n = p.feedback().encoder_counts_size();
       writeExportHeader(r.header(), n, out);
@@ -207,11 +211,11 @@ class Replayer {
            net::SessionClient& session)
       : recording_(recording), daemon_(daemon), ctx_(ctx), session_(session) {}
 
-  void entry(const v1::RecordingEntry& e) {
+  void entry(const v3::RecordingEntry& e) {
     if (skip_next_) {
       skip_next_ = false;
       // In the snapshot already; a Goodbye still ends our lease (the same drives-off).
-      if (!(e.has_drive() && e.drive().kind() == v1::DriveEvent::KIND_GOODBYE)) return;
+      if (!(e.has_drive() && e.drive().kind() == v3::DriveEvent::KIND_GOODBYE)) return;
     }
     if (e.has_session()) return sessionEvent(e.session());
     if (e.has_snapshot()) return restore(e.snapshot());
@@ -224,8 +228,8 @@ class Replayer {
   ReplayResult& result() { return res_; }
 
  private:
-  void sessionEvent(const v1::SessionEvent& s) {
-    v1::SessionRequest req;
+  void sessionEvent(const v3::SessionEvent& s) {
+    v3::SessionRequest req;
     if (!req.ParseFromString(s.request())) {
       throw std::runtime_error(recording_ + ": a session event does not parse");
     }
@@ -238,10 +242,10 @@ class Replayer {
 
   // The state where the part begins, on a lease of our own (a Hello after the restore
   // would turn the drives off again).
-  void restore(const v1::EmulatorSnapshot& snap) {
+  void restore(const v3::EmulatorSnapshot& snap) {
     releaseDrive();
     drive_ = std::make_unique<ReplayDrive>(ctx_, daemon_.driveEndpoint(), "replay");
-    v1::SessionRequest req;
+    v3::SessionRequest req;
     req.mutable_restore_snapshot()->set_state(snap.state());
     try {
       session_.call(req);
@@ -255,20 +259,20 @@ class Replayer {
     res_.snapshot_step = snap.step();
   }
 
-  void driveEvent(const v1::DriveEvent& d) {
+  void driveEvent(const v3::DriveEvent& d) {
     if (!started_) return;
-    if (d.kind() == v1::DriveEvent::KIND_HELLO) {
+    if (d.kind() == v3::DriveEvent::KIND_HELLO) {
       releaseDrive();
       drive_ = std::make_unique<ReplayDrive>(ctx_, daemon_.driveEndpoint(), d.client_name());
-    } else if (d.kind() == v1::DriveEvent::KIND_GOODBYE && drive_) {
+    } else if (d.kind() == v3::DriveEvent::KIND_GOODBYE && drive_) {
       releaseDrive();
-    } else if (d.kind() == v1::DriveEvent::KIND_REJECTED && drive_) {
+    } else if (d.kind() == v3::DriveEvent::KIND_REJECTED && drive_) {
       drive_->send({reinterpret_cast<const uint8_t*>(d.raw().data()), d.raw().size()});
       (void)drive_->receive(got_);  // the typed error
     }
   }
 
-  void period(const v1::PeriodRecord& p) {
+  void period(const v3::PeriodRecord& p) {
     if (!started_) {
       ++res_.skipped_before_reset;
       return;
@@ -277,7 +281,7 @@ class Replayer {
     // an earlier part: its commands come on a lease of our own.
     if (!drive_) drive_ = std::make_unique<ReplayDrive>(ctx_, daemon_.driveEndpoint(), "replay");
     // What the controller sent; the drive channel's faults act on it again, the same way.
-    const v1::DriveCommand& sent = p.command_received() ? p.received() : p.command();
+    const v3::DriveCommand& sent = p.command_received() ? p.received() : p.command();
     if (!fromProto(sent, cmd_, err_) || !fromProto(p.feedback(), want_, err_)) {
       throw std::runtime_error(recording_ + ": period " + std::to_string(p.sequence()) + ": " +
                                err_.message);
@@ -325,8 +329,8 @@ class Replayer {
 ReplayResult replay(const std::string& recording, const std::string& bin_dir,
                     const std::string& work_dir) {
   RecordingReader r(recording);
-  const v1::RecordingHeader& h = r.header();
-  if (h.timing_mode() != v1::TIMING_MODE_LOCKSTEP) {
+  const v3::RecordingHeader& h = r.header();
+  if (h.timing_mode() != v3::TIMING_MODE_LOCKSTEP) {
     throw std::runtime_error("replay needs a lockstep recording (" + recording +
                              " was recorded in realtime)");
   }
@@ -346,7 +350,7 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
   Replayer replayer(recording, daemon, ctx, session);
   replayer.result().part = h.part();
   replayer.result().first_step = h.first_step();
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   while (r.next(e)) replayer.entry(e);
   replayer.finish();
   replayer.result().truncated = r.truncated();

@@ -59,7 +59,7 @@ class StatusVerb : public Verb {
   void options(CLI::App&) override {}
   int run(const GlobalOptions& g) override {
     DaemonLink d(g);
-    v1::SessionRequest req;
+    v3::SessionRequest req;
     req.mutable_status();
     const nlohmann::json j = jsonOf(d->call(req).status());
     print(g, j, keyValueLines(j));
@@ -169,7 +169,7 @@ class FaultsVerb : public Verb {
       throw std::runtime_error("faults: give a schedule file or --clear (or --list)");
     }
     const FaultScheduleText text = clear_ ? FaultScheduleText{} : loadFaultSchedule(path_);
-    v1::SessionRequest req;
+    v3::SessionRequest req;
     toProto(text, req.mutable_set_fault_schedule());
     DaemonLink daemon(g);
     const uint32_t n = daemon->call(req).fault_schedule().scheduled();

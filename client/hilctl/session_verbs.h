@@ -2,7 +2,7 @@
 // The verbs hilctl has (verbs.cpp lists them).
 #include <memory>
 
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hilctl/verb.h"
 
 namespace hil::client {

@@ -26,8 +26,8 @@ struct Test {
   Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  // of the load, and the probe's axis
 };
 
-v1::Vector3 wire(const Eigen::Vector3d& v) {
-  v1::Vector3 w;
+v3::Vector3 wire(const Eigen::Vector3d& v) {
+  v3::Vector3 w;
   w.set_x(v.x());
   w.set_y(v.y());
   w.set_z(v.z());
@@ -152,7 +152,7 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
     for (int r = 0; r < repeats; ++r) {
       run.session().setPayload(0.0);
       run.session().reset(t.posture);
-      v1::SetProbeRequest pr;
+      v3::SetProbeRequest pr;
       pr.set_enabled(true);
       pr.set_link(static_cast<uint32_t>(t.link));
       *pr.mutable_point_in_link_m() = wire(t.point);
@@ -162,8 +162,8 @@ StiffnessResult runStiffnessExperiment(const ExperimentOptions& opt) {
       pr.set_noise_set(true);
       pr.set_seed(static_cast<uint64_t>(1000 * t.joint + r));
       run.session().setProbe(pr);
-      v1::WrenchProfile w;
-      w.set_shape(v1::WrenchProfile::SHAPE_STEPS);
+      v3::WrenchProfile w;
+      w.set_shape(v3::WrenchProfile::SHAPE_STEPS);
       *w.mutable_force_n() = wire(t.direction * step_kg * kG);
       w.set_step_count(static_cast<uint32_t>(steps));
       w.set_step_duration_s(step_s);

@@ -16,7 +16,7 @@ namespace {
 
 struct Disturbance {
   std::string name;
-  v1::WrenchProfile profile;
+  v3::WrenchProfile profile;
 };
 
 // Forward and backward through the low-pass: no phase shift, so no lag in the peaks.
@@ -84,11 +84,11 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
     dist.name = d.text("name");
     const std::string shape = d.text("shape");
     if (shape == "sinusoid") {
-      dist.profile.set_shape(v1::WrenchProfile::SHAPE_SINUSOID);
+      dist.profile.set_shape(v3::WrenchProfile::SHAPE_SINUSOID);
     } else if (shape == "square") {
-      dist.profile.set_shape(v1::WrenchProfile::SHAPE_SQUARE);
+      dist.profile.set_shape(v3::WrenchProfile::SHAPE_SQUARE);
     } else if (shape == "constant") {
-      dist.profile.set_shape(v1::WrenchProfile::SHAPE_CONSTANT);
+      dist.profile.set_shape(v3::WrenchProfile::SHAPE_CONSTANT);
     } else {
       d.fail("shape", "must be sinusoid, square or constant");
     }
@@ -137,8 +137,8 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
     result.series.push_back(s);
   }
   run.session().setWrench([] {
-    v1::WrenchProfile none;
-    none.set_shape(v1::WrenchProfile::SHAPE_NONE);
+    v3::WrenchProfile none;
+    none.set_shape(v3::WrenchProfile::SHAPE_NONE);
     return none;
   }());
   return result;

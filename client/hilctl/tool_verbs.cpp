@@ -52,7 +52,7 @@ class RecordVerb : public Verb {
   }
   int run(const GlobalOptions& g) override {
     if (*export_) return exportRecording(g);
-    v1::SessionRequest req;
+    v3::SessionRequest req;
     if (*start_) {
       auto* start = req.mutable_start_recording();
       start->set_path(std::filesystem::absolute(path_).string());

@@ -9,7 +9,7 @@ namespace hil::client {
 namespace {
 
 // t_s,fx_n,fy_n,fz_n per line; a header line and # comments allowed.
-void readTable(const std::string& file, v1::WrenchProfile& p) {
+void readTable(const std::string& file, v3::WrenchProfile& p) {
   std::ifstream in(file);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
@@ -55,18 +55,18 @@ class WrenchVerb : public Verb {
     s.add_option("--duration", duration_, "s, 0 = until replaced");
   }
   int run(const GlobalOptions& g) override {
-    v1::WrenchProfile p;
-    p.set_shape(shape_ == "none"       ? v1::WrenchProfile::SHAPE_NONE
-                : shape_ == "constant" ? v1::WrenchProfile::SHAPE_CONSTANT
-                : shape_ == "sinusoid" ? v1::WrenchProfile::SHAPE_SINUSOID
-                                       : v1::WrenchProfile::SHAPE_SQUARE);
+    v3::WrenchProfile p;
+    p.set_shape(shape_ == "none"       ? v3::WrenchProfile::SHAPE_NONE
+                : shape_ == "constant" ? v3::WrenchProfile::SHAPE_CONSTANT
+                : shape_ == "sinusoid" ? v3::WrenchProfile::SHAPE_SINUSOID
+                                       : v3::WrenchProfile::SHAPE_SQUARE);
     p.mutable_force_n()->set_x(force_[0]);
     p.mutable_force_n()->set_y(force_[1]);
     p.mutable_force_n()->set_z(force_[2]);
     p.set_frequency_hz(frequency_);
     p.set_duration_s(duration_);
     if (!csv_.empty()) {
-      p.set_shape(v1::WrenchProfile::SHAPE_TABLE);
+      p.set_shape(v3::WrenchProfile::SHAPE_TABLE);
       shape_ = "table";
       readTable(csv_, p);
     }

@@ -17,6 +17,7 @@
 #include "hil/bridge/hardware_drive.h"
 #include "hil/drive/drive_server.h"
 #include "hil/session/session_channel.h"
+#include "hil/wire/channel_header.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil::bridge::test {
@@ -70,6 +71,7 @@ class PrerecordedTransport : public drive::DriveTransport {
     ready_ = false;
     const std::vector<uint8_t>& b = messages_[next_++];
     m.peer = {{&peer_, 1}, false};
+    m.header = channelHeader(Channel::kDrive);
     m.body = {b.data(), b.size()};
     return true;
   }

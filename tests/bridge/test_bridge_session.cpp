@@ -21,7 +21,7 @@ class NoTransport : public drive::DriveTransport {
 
 class BridgeSessionTest : public ::testing::Test {
  protected:
-  v1::SessionReply execute(const v1::SessionRequest& request) {
+  v3::SessionReply execute(const v3::SessionRequest& request) {
     session::SessionExchange x;
     x.request = request;
     service_.execute(x);
@@ -44,13 +44,13 @@ TEST_F(BridgeSessionTest, StatusSaysItIsABridgeWithItsPeriodsFaultWordAndLoopFig
   drive_.advance();
   stats_.late_periods = 2;
   stats_.drive_endpoint = "ipc:///tmp/x";
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.mutable_status();
-  const v1::StatusReply s = execute(r).status();
-  EXPECT_EQ(s.server_kind(), v1::SERVER_KIND_BRIDGE);
+  const v3::StatusReply s = execute(r).status();
+  EXPECT_EQ(s.server_kind(), v3::SERVER_KIND_BRIDGE);
   EXPECT_EQ(s.robot_name(), "dobdpf_5dof");
   EXPECT_EQ(s.joint_count(), 5u);
-  EXPECT_EQ(s.timing_mode(), v1::TIMING_MODE_REALTIME);
+  EXPECT_EQ(s.timing_mode(), v3::TIMING_MODE_REALTIME);
   EXPECT_EQ(s.step(), 4u);
   EXPECT_EQ(s.emulator_time_ns(), 4 * config_.control_period_ns);
   EXPECT_EQ(s.fault_word(), fault_bit::kEstop);
@@ -65,9 +65,9 @@ TEST_F(BridgeSessionTest, StatusSaysItIsABridgeWithItsPeriodsFaultWordAndLoopFig
 TEST_F(BridgeSessionTest, EventsAreReturnedAfterTheSequenceAsked) {
   events_.post(drive::EventKind::kLeaseGranted, 1, "ctl");
   events_.post(drive::EventKind::kFaultLatched, 5, {}, fault_bit::kEstop);
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.mutable_events()->set_after_sequence(1);
-  const v1::EventsReply e = execute(r).events();
+  const v3::EventsReply e = execute(r).events();
   ASSERT_EQ(e.events_size(), 1);
   EXPECT_EQ(e.events(0).sequence(), 2u);
   EXPECT_EQ(e.events(0).step(), 5u);
@@ -76,25 +76,25 @@ TEST_F(BridgeSessionTest, EventsAreReturnedAfterTheSequenceAsked) {
 }
 
 TEST_F(BridgeSessionTest, EveryRequestOnlyAnEmulatorServesIsRefusedUnimplementedByName) {
-  const auto* oneof = v1::SessionRequest::descriptor()->FindOneofByName("request");
+  const auto* oneof = v3::SessionRequest::descriptor()->FindOneofByName("request");
   ASSERT_NE(oneof, nullptr);
   int refused = 0;
   for (int i = 0; i < oneof->field_count(); ++i) {
     const auto* field = oneof->field(i);
     if (field->name() == "status" || field->name() == "events") continue;
-    v1::SessionRequest r;
+    v3::SessionRequest r;
     r.GetReflection()->MutableMessage(&r, field);  // sets the oneof to this request
-    const v1::SessionReply rep = execute(r);
+    const v3::SessionReply rep = execute(r);
     ASSERT_TRUE(rep.has_error()) << field->name();
-    EXPECT_EQ(rep.error().code(), v1::ERROR_CODE_UNIMPLEMENTED) << field->name();
+    EXPECT_EQ(rep.error().code(), v3::ERROR_CODE_UNIMPLEMENTED) << field->name();
     EXPECT_EQ(rep.error().message().rfind(field->name() + " is not served by a bridge", 0), 0u)
         << rep.error().message();
     ++refused;
   }
   EXPECT_EQ(refused, oneof->field_count() - 2);
   EXPECT_GE(refused, 10);  // reset, payload, truth, wrench, probe, recordings, scenario, ...
-  const v1::SessionReply none = execute(v1::SessionRequest{});
-  EXPECT_EQ(none.error().code(), v1::ERROR_CODE_UNKNOWN_MESSAGE);
+  const v3::SessionReply none = execute(v3::SessionRequest{});
+  EXPECT_EQ(none.error().code(), v3::ERROR_CODE_UNKNOWN_MESSAGE);
 }
 
 }  // namespace

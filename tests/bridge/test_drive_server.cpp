@@ -9,6 +9,7 @@
 #include "bridge_test_support.h"
 #include "hil/bridge/hardware_drive.h"
 #include "hil/drive/drive_server.h"
+#include "hil/wire/channel_header.h"
 
 namespace hil::bridge::test {
 namespace {
@@ -27,6 +28,7 @@ class QueueTransport : public drive::DriveTransport {
     current_ = in_.front();
     in_.pop_front();
     m.peer = {{&current_.peer, 1}, false};
+    m.header = channelHeader(Channel::kDrive);
     m.body = {current_.bytes.data(), current_.bytes.size()};
     return true;
   }

@@ -12,7 +12,7 @@
 #include <cstring>
 
 #include "hil/faults/fault_catalogue.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hil/wire/command_check.h"
 #include "hil/wire/drive_codec.h"
 #include "hil/wire/fault_convert.h"
@@ -86,7 +86,7 @@ void driveFeedback(const uint8_t* data, size_t size) {
 }
 
 void sessionFaults(const uint8_t* data, size_t size) {
-  hil::v1::SessionRequest req;
+  hil::v3::SessionRequest req;
   if (!req.ParseFromArray(data, static_cast<int>(size)) || !req.has_set_fault_schedule()) return;
   hil::FaultSchedule s;
   hil::WireError e;

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "hil/faults/fault_catalogue.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hil/wire/drive_codec.h"
 #include "hil/wire/fault_convert.h"
 
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     }
     s.faults.push_back(t);
   }
-  hil::v1::SessionRequest req;
+  hil::v3::SessionRequest req;
   hil::toProto(s, req.mutable_set_fault_schedule());
   const std::string bytes = req.SerializeAsString();
   write(dir, 2, bytes.data(), bytes.size());

@@ -7,8 +7,10 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <zmq.hpp>
 
+#include "hil/net/dealer_frames.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 #include "raw_shm_peer.h"
@@ -27,6 +29,12 @@ class RawDrivePeer {
   }
   void send(std::span<const uint8_t> bytes) {
     if (shm_) return shm_->send(bytes);
+    EXPECT_TRUE(net::sendOnChannel(socket_, Channel::kDrive, bytes, zmq::send_flags::none));
+  }
+  //! ZeroMQ only: `bytes` after `header` (empty: as one frame, without a header).
+  void sendWithHeader(std::string_view header, std::span<const uint8_t> bytes) {
+    if (!header.empty())
+      socket_.send(zmq::buffer(header.data(), header.size()), zmq::send_flags::sndmore);
     socket_.send(zmq::buffer(bytes.data(), bytes.size()));
   }
   void sendRaw(const std::string& bytes) {
@@ -47,10 +55,13 @@ class RawDrivePeer {
       ADD_FAILURE() << "no reply within 3 s";
       return EmulatorMessageKind::kInvalid;
     }
-    zmq::message_t m;
-    (void)socket_.recv(m);
+    zmq::message_t header, m;
+    (void)net::receiveOnChannel(socket_, header, m);
+    last_header_.assign(static_cast<const char*>(header.data()), header.size());
     return codec_.decodeEmulatorMessage(m.data(), m.size(), f, h, e);
   }
+  //! ZeroMQ only: the header frame of the last reply (empty: it had none).
+  const std::string& lastHeader() const { return last_header_; }
   ErrorCode expectError() {
     DriveFeedbackFrame f;
     WireError e;
@@ -86,6 +97,7 @@ class RawDrivePeer {
  private:
   zmq::socket_t socket_;
   std::unique_ptr<RawShmPeer> shm_;
+  std::string last_header_;
 };
 
 }  // namespace hil::test

@@ -4,6 +4,8 @@
 // socket, and from then on messages go into the command ring and come from the feedback
 // ring, one by one (never the newest only: a test reads every reply).
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -48,8 +50,8 @@ class RawShmPeer {
           << "the connect packet (" << bytes.size() << " bytes) was not sent";
       return;
     }
-    if (!awaitSegment()) {
-      ADD_FAILURE() << "no segment to write into: " << refusal_;
+    if (!awaitSegment() || !mapping_.get()) {
+      ADD_FAILURE() << "no segment to write into: " << refusal();
       return;
     }
     if (bytes.size() > drive::kShmMaxMessage) {
@@ -67,6 +69,7 @@ class RawShmPeer {
       pending_.reset();
       return std::span<const uint8_t>(rx_.data() + sizeof(drive::ShmConnectHeader), n);
     }
+    if (!mapping_.get()) return std::nullopt;  // the Hello was refused: the server closed
     drive::ShmRing& ring = mapping_.get()->to_client;
     const int64_t deadline = drive::monotonicNs() + kTimeout.count() * 1'000'000;
     for (;;) {
@@ -79,21 +82,39 @@ class RawShmPeer {
   }
   uint64_t skipped() const { return cursor_.skipped; }
   //! Why the server refused the connection (or said nothing); empty while it has not.
-  const std::string& refusal() {
+  std::string refusal() {
     (void)awaitSegment();
+    if (refusal_.empty() && answered_ && !mapping_.get()) {
+      return "the server refused the Hello (its reply came without a segment) and closed";
+    }
     return refusal_;
+  }
+  //! The server's end of the connection came (it closed it), within `timeout`.
+  bool closedByServer(std::chrono::milliseconds timeout) {
+    pollfd p{fd_, POLLIN, 0};
+    const int64_t deadline = drive::monotonicNs() + timeout.count() * 1'000'000;
+    while (drive::monotonicNs() < deadline) {
+      if (::poll(&p, 1, 10) > 0) {
+        uint8_t byte[256];
+        const ssize_t n = ::recv(fd_, byte, sizeof byte, MSG_DONTWAIT);
+        if (n == 0) return true;
+      }
+    }
+    return false;
   }
 
  private:
-  // The server's answer to the connect packet: the segment and the first reply.
+  // The server's answer to the connect packet: the segment and the first reply, or the
+  // drive server's refusal without a segment.
   bool awaitSegment() {
-    if (mapping_.get()) return true;
+    if (answered_) return true;
     if (!connect_sent_ || !refusal_.empty()) return false;
     try {
       long size = 0;
-      mapping_ = drive::ShmMapping::adopt(
-          drive::shmAwaitServerPacket(fd_, rx_, size, kTimeout, true, endpoint_));
+      const int fd = drive::shmAwaitServerPacket(fd_, rx_, size, kTimeout, true, endpoint_);
+      if (fd >= 0) mapping_ = drive::ShmMapping::adopt(fd);
       pending_ = static_cast<size_t>(size) - sizeof(drive::ShmConnectHeader);
+      answered_ = true;
       return true;
     } catch (const std::exception& e) {
       refusal_ = e.what();
@@ -105,6 +126,7 @@ class RawShmPeer {
   drive::ShmEndpoint parsed_;
   int fd_ = -1;
   bool connect_sent_ = false;
+  bool answered_ = false;
   std::string refusal_;
   drive::ShmMapping mapping_;
   drive::ShmCursor cursor_;

@@ -14,6 +14,7 @@
 #include <fstream>
 
 #include "daemon_fixture.h"
+#include "hil/net/dealer_frames.h"
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 #include "raw_drive_peer.h"
@@ -32,17 +33,31 @@ DriveCommandFrame cmd(uint64_t seq, int joints = 5) {
 class DriveInput : public OverDriveTransports<> {};
 
 TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
-  RawDrivePeer peer(ctx_, drive_);
   DriveFeedbackFrame f;
   WireError e;
   HandshakeInfo h;
-
-  peer.sendRaw(std::string("\xff\xff\xff\xff garbage", 13));
-  EXPECT_EQ(peer.expectError(), ErrorCode::kMalformed);
-  peer.sendRaw("");  // parses as an empty ControllerMessage: nothing set
-  EXPECT_EQ(peer.expectError(), ErrorCode::kUnknownMessage);
-  peer.send(peer.codec_.encodeCommand(cmd(1)));
-  EXPECT_EQ(peer.expectError(), ErrorCode::kNotConnected);
+  // Before a Hello, each from a peer of its own: over shm:// a first message that is not an
+  // accepted Hello is answered and the connection closed.
+  {
+    RawDrivePeer bad(ctx_, drive_);
+    bad.sendRaw(std::string("\xff\xff\xff\xff garbage", 13));
+    EXPECT_EQ(bad.expectError(), ErrorCode::kMalformed);
+  }
+  {
+    RawDrivePeer bad(ctx_, drive_);
+    bad.sendRaw("");   // parses as an empty ControllerMessage: nothing set
+    if (shmDrive()) {  // where it is a connect packet without a Hello, refused by the transport
+      EXPECT_NE(bad.refusal().find("a connect packet without a Hello"), std::string::npos);
+    } else {
+      EXPECT_EQ(bad.expectError(), ErrorCode::kUnknownMessage);
+    }
+  }
+  {
+    RawDrivePeer bad(ctx_, drive_);
+    bad.send(bad.codec_.encodeCommand(cmd(1)));
+    EXPECT_EQ(bad.expectError(), ErrorCode::kNotConnected);
+  }
+  RawDrivePeer peer(ctx_, drive_);
 
   HelloInfo hello;
   hello.client_name = "first";
@@ -101,17 +116,17 @@ TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   const auto s = session.status();
   EXPECT_EQ(s.commands_applied, 2u);
   EXPECT_EQ(s.commands_rejected, 4u);
-  EXPECT_EQ(s.malformed_messages, 2u);
+  EXPECT_EQ(s.malformed_messages, shmDrive() ? 1u : 2u);
   // Every typed error sent is counted by its code.
   const auto& errors = s.errors;
-  EXPECT_EQ(errors[v1::ERROR_CODE_MALFORMED], 1u);
-  EXPECT_EQ(errors[v1::ERROR_CODE_UNKNOWN_MESSAGE], 1u);
-  EXPECT_EQ(errors[v1::ERROR_CODE_NOT_CONNECTED], 1u);
-  EXPECT_EQ(errors[v1::ERROR_CODE_WRONG_JOINT_COUNT], 1u);
-  EXPECT_EQ(errors[v1::ERROR_CODE_NOT_FINITE], 1u);
-  EXPECT_EQ(errors[v1::ERROR_CODE_OUT_OF_RANGE], 1u);
-  EXPECT_EQ(errors[v1::ERROR_CODE_STALE_SEQUENCE], 1u);
-  EXPECT_EQ(errors[v1::ERROR_CODE_LEASE_HELD], 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_MALFORMED], 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_UNKNOWN_MESSAGE], shmDrive() ? 0u : 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_NOT_CONNECTED], 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_WRONG_JOINT_COUNT], 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_NOT_FINITE], 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_OUT_OF_RANGE], 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_STALE_SEQUENCE], 1u);
+  EXPECT_EQ(errors[v3::ERROR_CODE_LEASE_HELD], 1u);
   EXPECT_TRUE(s.controller_connected);
   EXPECT_EQ(s.controller_name, "first");
   EXPECT_EQ(s.step, 2u);
@@ -121,7 +136,7 @@ INSTANTIATE_TEST_SUITE_P(Transports, DriveInput, ::testing::ValuesIn(kDriveTrans
 
 TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   net::SessionClient session(ctx_, session_);
-  v1::SessionRequest empty;
+  v3::SessionRequest empty;
   try {
     session.call(empty);
     FAIL() << "an empty request was answered as if valid";
@@ -130,22 +145,22 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   }
   EXPECT_THROW(session.setPayload(std::nan("")), net::SessionRefused);
   EXPECT_THROW(session.setPayload(-1.0), net::SessionRefused);
-  v1::SessionRequest bad_reset;
+  v3::SessionRequest bad_reset;
   bad_reset.mutable_reset()->add_joint_position_rad(0.0);
   EXPECT_THROW(session.call(bad_reset), net::SessionRefused);
   // Raw garbage on the session socket.
   zmq::socket_t raw = net::makeSocket(ctx_, zmq::socket_type::dealer, net::sessionLimits());
   raw.connect(session_);
-  raw.send(zmq::buffer(std::string("\x0a\xff\xff\xff\xff", 5)));
+  ASSERT_TRUE(net::sendOnChannel(raw, Channel::kSession, std::string("\x0a\xff\xff\xff\xff", 5)));
   zmq::pollitem_t item{raw.handle(), 0, ZMQ_POLLIN, 0};
   ASSERT_EQ(zmq::poll(&item, 1, std::chrono::milliseconds(3000)), 1);
-  zmq::message_t m;
-  (void)raw.recv(m);
-  v1::SessionReply r;
+  zmq::message_t header, m;
+  (void)net::receiveOnChannel(raw, header, m);
+  v3::SessionReply r;
   ASSERT_TRUE(r.ParseFromArray(m.data(), static_cast<int>(m.size())));
-  EXPECT_EQ(r.error().code(), v1::ERROR_CODE_MALFORMED);
-  v1::WrenchProfile w;
-  w.set_shape(v1::WrenchProfile::SHAPE_SINUSOID);
+  EXPECT_EQ(r.error().code(), v3::ERROR_CODE_MALFORMED);
+  v3::WrenchProfile w;
+  w.set_shape(v3::WrenchProfile::SHAPE_SINUSOID);
   w.mutable_force_n()->set_z(-20.0);
   EXPECT_THROW(session.setWrench(w), net::SessionRefused);  // a sinusoid of 0 Hz
   w.set_frequency_hz(2.0);
@@ -159,12 +174,12 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   w.mutable_point_in_link_m()->set_y(std::numeric_limits<double>::infinity());
   EXPECT_THROW(session.setWrench(w), net::SessionRefused);
   w.mutable_point_in_link_m()->set_y(0.0);
-  w.set_shape(v1::WrenchProfile::SHAPE_STEPS);  // no step count, no step duration
+  w.set_shape(v3::WrenchProfile::SHAPE_STEPS);  // no step count, no step duration
   EXPECT_THROW(session.setWrench(w), net::SessionRefused);
   w.set_step_count(5);
   w.set_step_duration_s(1.5);
   EXPECT_GE(session.setWrench(w), 0);
-  v1::SetProbeRequest probe;
+  v3::SetProbeRequest probe;
   probe.set_enabled(true);
   probe.set_link(2);
   probe.mutable_axis()->set_z(std::nan(""));
@@ -174,7 +189,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
   probe.set_link(2);
   EXPECT_TRUE(session.setProbe(probe).allFinite()) << "its zero: the link point now";
-  v1::SessionRequest faults;
+  v3::SessionRequest faults;
   faults.mutable_set_fault_schedule()->add_faults()->set_kind("drive.command_loss");
   try {
     session.call(faults);
@@ -185,7 +200,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   }
   faults.mutable_set_fault_schedule()->clear_faults();
   EXPECT_EQ(session.call(faults).fault_schedule().scheduled(), 0u);  // clearing works
-  v1::SessionRequest restore;
+  v3::SessionRequest restore;
   restore.mutable_restore_snapshot()->set_state(std::string(4096, 'x'));
   try {
     session.call(restore);
@@ -219,7 +234,7 @@ TEST_P(DriveInput, ABrokenScenarioIsRefusedAndTheOldOneServed) {
                                               "watchdog_periods: 20\nwatchdgo: 3");
   std::ofstream(good) << std::regex_replace(good_text, std::regex("payload:"),
                                             "# the same unit, loaded again\npayload:");
-  v1::SessionRequest load;
+  v3::SessionRequest load;
   load.mutable_load_scenario()->set_emulator_config_path(broken);
   try {
     session.call(load);

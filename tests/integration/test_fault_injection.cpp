@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "daemon_fixture.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hilctl/recording_reader.h"
 #include "raw_drive_peer.h"
 #include "slurp.h"
@@ -65,14 +65,14 @@ class Faults : public OverDriveTransports<> {
   }
   // Every period the daemon ran is in the recording, in order, none twice.
   void expectRecordingComplete(net::SessionClient& s, uint64_t at_least = 500) {
-    v1::SessionRequest snap;
+    v3::SessionRequest snap;
     snap.mutable_telemetry_snapshot();
     const uint64_t periods = s.call(snap).telemetry_snapshot().latest().sequence();
-    v1::SessionRequest stop;
+    v3::SessionRequest stop;
     stop.mutable_stop_recording();
     s.call(stop);
     client::RecordingReader r(recording());
-    v1::RecordingEntry e;
+    v3::RecordingEntry e;
     uint64_t last = 0, count = 0;
     bool gap = false;
     while (r.next(e)) {
@@ -231,9 +231,9 @@ TEST_P(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
   EXPECT_FALSE(st.drives_enabled);
   expectRecordingComplete(s);
   client::RecordingReader r(recording());
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   int restarts = 0;
-  while (r.next(e)) restarts += e.has_drive() && e.drive().kind() == v1::DriveEvent::KIND_RESTART;
+  while (r.next(e)) restarts += e.has_drive() && e.drive().kind() == v3::DriveEvent::KIND_RESTART;
   EXPECT_EQ(restarts, 1);
 }
 

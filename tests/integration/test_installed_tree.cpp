@@ -56,7 +56,7 @@ TEST(InstalledTree, RunsItsDefaultsFromItsOwnShareFolder) {
       << slurp(prefix + ".log");
   const std::string share = prefix + "/share/hil-arm";
   ASSERT_TRUE(fs::is_regular_file(share + "/configs/emulator/dobdpf.yaml"));
-  ASSERT_TRUE(fs::is_regular_file(share + "/python/hil/v1/drive_pb2.py"));
+  ASSERT_TRUE(fs::is_regular_file(share + "/python/hil/v3/drive_pb2.py"));
 
   // The installed daemon's default config is the installed one: spoil it, and the
   // daemon names that file (not the source tree's, which is intact).

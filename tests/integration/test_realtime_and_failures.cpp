@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "daemon_fixture.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hil/wire/drive_codec.h"
 #include "raw_drive_peer.h"
 #include "slurp.h"
@@ -67,7 +67,7 @@ TEST_P(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFi
   };
   net::SessionClient session(ctx_, session_);
   const auto clean = lag("-clean");
-  v1::SessionRequest req;
+  v3::SessionRequest req;
   auto* s = req.mutable_set_fault_schedule();
   for (const auto& [kind, params] :
        std::vector<std::pair<std::string, std::map<std::string, double>>>{

@@ -14,7 +14,7 @@
 #include "await_output.h"
 #include "daemon_fixture.h"
 #include "hil/net/socket_factory.h"
-#include "hil/v1/telemetry.pb.h"
+#include "hil/v3/telemetry.pb.h"
 #include "hilctl/recording_reader.h"
 
 namespace hil::test {
@@ -44,7 +44,7 @@ void rewrite(const std::string& in, const std::string& out, Edit edit) {
   client::RecordingReader r(in);
   std::ofstream o(out, std::ios::binary);
   o.write("HILREC1\n", 8);
-  auto put = [&](const v1::RecordingEntry& e) {
+  auto put = [&](const v3::RecordingEntry& e) {
     const std::string bytes = e.SerializeAsString();
     uint64_t v = bytes.size();
     do {
@@ -54,11 +54,11 @@ void rewrite(const std::string& in, const std::string& out, Edit edit) {
     } while (v);
     o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   };
-  v1::RecordingEntry h;
+  v3::RecordingEntry h;
   *h.mutable_header() = r.header();
   edit(h);
   put(h);
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   while (r.next(e)) {
     edit(e);
     put(e);
@@ -67,7 +67,7 @@ void rewrite(const std::string& in, const std::string& out, Edit edit) {
 
 // A copy of a recording with the encoder count of joint 2 changed in one period.
 void tamper(const std::string& in, const std::string& out, uint64_t at_sequence) {
-  rewrite(in, out, [&](v1::RecordingEntry& e) {
+  rewrite(in, out, [&](v3::RecordingEntry& e) {
     if (e.has_period() && e.period().sequence() == at_sequence) {
       auto* f = e.mutable_period()->mutable_feedback();
       f->set_encoder_counts(1, f->encoder_counts(1) + 1);
@@ -85,7 +85,7 @@ void withEditedConfig(const std::string& in, const std::string& out, const std::
   std::filesystem::create_directory_symlink(kSrc + "/configs/robots",
                                             folder.parent_path() / "robots");
   std::ofstream(config) << r.header().emulator_config_yaml() << "\n# edited after the recording\n";
-  rewrite(in, out, [&](v1::RecordingEntry& e) {
+  rewrite(in, out, [&](v3::RecordingEntry& e) {
     if (e.has_header()) e.mutable_header()->set_emulator_config_path(config);
   });
 }
@@ -166,7 +166,7 @@ TEST_P(Recording, SurvivesSigtermInTheMiddleOfARun) {
   ASSERT_EQ(daemon_.wait(std::chrono::seconds(5)).value_or(-1), 0);
   EXPECT_NE(c.wait(std::chrono::seconds(10)).value_or(0), 0);  // its feedback stopped
   client::RecordingReader r(rec);
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   uint64_t periods = 0, last = 0;
   bool gap = false;
   while (r.next(e)) {
@@ -194,7 +194,7 @@ TEST_P(Recording, AfterSigkillTheRecordingReadsUpToItsLastFlush) {
   daemon_.signal(SIGKILL);
   (void)daemon_.wait(std::chrono::seconds(5));
   client::RecordingReader r(rec);
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   uint64_t periods = 0;
   while (r.next(e)) periods += e.has_period() ? 1 : 0;
   // The run ended more than a flush interval before the kill, so all of it is on disk.
@@ -216,13 +216,13 @@ TEST_P(Recording, TwoTelemetryObserversFollowAControllerRun) {
     sub.connect(telemetry_);
     ++ready;
     zmq::message_t m;
-    v1::TelemetryBatch batch;
+    v3::TelemetryBatch batch;
     while (!done.load()) {
       zmq::pollitem_t item{sub.handle(), 0, ZMQ_POLLIN, 0};
       if (zmq::poll(&item, 1, std::chrono::milliseconds(50)) != 1) continue;
       while (sub.recv(m, zmq::recv_flags::dontwait)) {
         if (!batch.ParseFromArray(m.data(), static_cast<int>(m.size()))) continue;
-        for (const v1::PeriodRecord& p : batch.records()) {
+        for (const v3::PeriodRecord& p : batch.records()) {
           out.ordered = out.ordered && p.sequence() > out.last;
           out.last = p.sequence();
           ++out.frames;
@@ -241,7 +241,7 @@ TEST_P(Recording, TwoTelemetryObserversFollowAControllerRun) {
   a.join();
   b.join();
   net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
-  v1::SessionRequest req;
+  v3::SessionRequest req;
   req.mutable_telemetry_snapshot();
   const auto snap = s.call(req).telemetry_snapshot();
   const uint64_t periods = s.status().commands_applied;

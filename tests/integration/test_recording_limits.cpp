@@ -38,10 +38,10 @@ PartContents readPart(const std::string& path) {
   client::RecordingReader r(path);
   PartContents c;
   c.part = r.header().part();
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   while (r.next(e)) {
     if (e.has_session()) {
-      v1::SessionRequest req;
+      v3::SessionRequest req;
       if (req.ParseFromString(e.session().request()) && req.has_reset()) ++c.resets;
     }
     if (!e.has_period()) continue;
@@ -129,8 +129,8 @@ void writeWithoutSnapshot(const std::string& from, const std::string& to) {
   client::RecordingReader r(from);
   std::ofstream out(to, std::ios::binary);
   out.write("HILREC1\n", 8);
-  v1::RecordingEntry e = [&] {
-    v1::RecordingEntry h;
+  v3::RecordingEntry e = [&] {
+    v3::RecordingEntry h;
     *h.mutable_header() = r.header();
     return h;
   }();

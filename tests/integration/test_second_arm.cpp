@@ -69,7 +69,7 @@ TEST_P(SecondArm, TheHandshakeDescribesItsJointsAndItsAccelerometer) {
   HandshakeInfo h;
   ASSERT_EQ(old.receive(f, e, h), EmulatorMessageKind::kError);
   EXPECT_EQ(e.code, ErrorCode::kProtocolMismatch);
-  EXPECT_NE(e.message.find("protocol 2, client 1"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("protocol 3, client 1"), std::string::npos) << e.message;
 }
 
 TEST_P(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGravity) {

@@ -10,8 +10,9 @@
 
 #include "await_output.h"
 #include "daemon_fixture.h"
+#include "hil/net/dealer_frames.h"
 #include "hil/net/socket_factory.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "raw_drive_peer.h"
 #include "slurp.h"
 
@@ -31,7 +32,7 @@ long residentKb(int pid) {
 }
 
 std::string groundTruthRequest(uint64_t id) {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.set_request_id(id);
   r.mutable_ground_truth()->set_history(true);
   r.mutable_ground_truth()->set_max_samples(100000);  // more than any page holds
@@ -48,14 +49,17 @@ void pipeline(zmq::context_t& ctx, const std::string& endpoint, std::atomic<bool
   uint64_t id = 0;
   int in_flight = 0;
   while (!stop.load()) {
-    while (in_flight < 4 && s.send(zmq::buffer(groundTruthRequest(++id)))) ++in_flight;
-    zmq::message_t m;
-    if (!s.recv(m)) {
+    while (in_flight < 4 && net::sendOnChannel(s, Channel::kSession, groundTruthRequest(++id),
+                                               zmq::send_flags::none)) {
+      ++in_flight;
+    }
+    zmq::message_t header, m;
+    if (!net::receiveOnChannel(s, header, m)) {
       in_flight = 0;  // a reply was dropped: start a fresh window
       continue;
     }
     --in_flight;
-    v1::SessionReply rep;
+    v3::SessionReply rep;
     if (rep.ParseFromArray(m.data(), static_cast<int>(m.size())) && rep.has_ground_truth()) {
       replies.fetch_add(1);
       const auto n = static_cast<uint64_t>(rep.ground_truth().samples_size());
@@ -102,7 +106,10 @@ TEST_P(SessionLoad, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverR
     readers.emplace_back([&] { pipeline(ctx_, session_, stop, replies, max_samples); });
   }
   for (int k = 0; k < 100; ++k) {
-    for (auto& s : silent) (void)s.send(zmq::buffer(groundTruthRequest(static_cast<uint64_t>(k))));
+    for (auto& s : silent) {
+      (void)net::sendOnChannel(s, Channel::kSession, groundTruthRequest(static_cast<uint64_t>(k)),
+                               zmq::send_flags::none);
+    }
   }
   // With the first run's history whole every reply is a full page, and the silent
   // clients' queues fill at once (after the reset below pages are short for a while: a
@@ -158,6 +165,7 @@ TEST_P(Flood, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServing) {
   for (const std::string& ep : {session_, drive_}) {
     if (ep == drive_ && shmDrive()) {
       RawDrivePeer flood(ctx_, drive_);
+      ASSERT_TRUE(flood.hello("flood")) << flood.refusal();  // only a leased peer has a ring
       for (int i = 0; i < 3000; ++i) flood.sendRaw(request);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       continue;
@@ -166,8 +174,9 @@ TEST_P(Flood, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServing) {
     flood.set(zmq::sockopt::rcvhwm, 1);
     flood.connect(ep);
     // Faster than the daemon reads them: its queue for this peer fills up.
-    for (int i = 0; i < 3000; ++i)
-      (void)flood.send(zmq::buffer(request), zmq::send_flags::dontwait);
+    for (int i = 0; i < 3000; ++i) {
+      (void)net::sendOnChannel(flood, ep == drive_ ? Channel::kDrive : Channel::kSession, request);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
@@ -177,12 +186,14 @@ TEST_P(Flood, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServing) {
 
 INSTANTIATE_TEST_SUITE_P(Transports, Flood, ::testing::ValuesIn(kDriveTransports));
 
-// The largest legitimate request (a 100000-sample wrench table, 4 MB) fits the inbound
-// limit; one beyond it is not taken, and the daemon goes on serving.
-TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndNothingBigger) {
+// The largest legitimate request (a 100000-sample wrench table, 4 MB) is carried out; a
+// bigger one, up to the socket's hard limit, gets RESOURCE_EXHAUSTED (and nothing else
+// happens); beyond that limit ZeroMQ ends the connection: no reply, and the daemon goes
+// on serving.
+TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndRefusesBiggerOnesInWords) {
   net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
-  v1::WrenchProfile p;
-  p.set_shape(v1::WrenchProfile::SHAPE_TABLE);
+  v3::WrenchProfile p;
+  p.set_shape(v3::WrenchProfile::SHAPE_TABLE);
   for (int i = 0; i < 100000; ++i) {
     auto* s = p.add_table();
     s->set_t_s(1e-3 * i + 1e-7);
@@ -190,18 +201,29 @@ TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndNothingBigger) {
     s->mutable_force_n()->set_y(-2.5);
     s->mutable_force_n()->set_z(0.125 * (i % 13));
   }
-  v1::SessionRequest r0;
+  v3::SessionRequest r0;
   *r0.mutable_set_wrench()->mutable_profile() = p;
   EXPECT_EQ(session.call(r0).wrench().table_samples(), 100000u);
+  const std::string rec = "/tmp/hil-test-" + std::to_string(getpid()) + "-toobig.hilrec";
+  v3::SessionRequest r;
+  r.mutable_start_recording()->set_path(rec + std::string(6 << 20, 'x'));  // 6 MB
+  try {
+    session.call(r);
+    FAIL() << "a 6 MB request was carried out";
+  } catch (const net::SessionRefused& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kResourceExhausted) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 5242880"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(session.status().recording);
   zmq::socket_t big = net::makeSocket(ctx_, zmq::socket_type::dealer, net::SocketLimits{});
   big.set(zmq::sockopt::rcvtimeo, 1000);
   big.connect(session_);
-  v1::SessionRequest r;
   r.set_request_id(7);
-  r.mutable_start_recording()->set_path(std::string(6 << 20, 'x'));  // 6 MB
-  big.send(zmq::buffer(r.SerializeAsString()));
-  zmq::message_t m;
-  EXPECT_FALSE(big.recv(m)) << "a 6 MB message was taken";
+  r.mutable_start_recording()->set_path(std::string(9 << 20, 'x'));  // past the hard limit
+  ASSERT_TRUE(
+      net::sendOnChannel(big, Channel::kSession, r.SerializeAsString(), zmq::send_flags::none));
+  zmq::message_t header, m;
+  EXPECT_FALSE(net::receiveOnChannel(big, header, m)) << "a 9 MB message was taken";
   EXPECT_EQ(session.status().joint_count, 5u);
 }
 

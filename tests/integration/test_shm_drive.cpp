@@ -1,7 +1,7 @@
 // The co-located drive transport (shm://) with real processes: a killed controller frees
 // the lease at once, a killed emulator stops the controller at once with its drives off,
-// an endpoint in use is refused, CURVE is refused on it, connections that never send their
-// connect packet free their slots, and a run recorded over it is the same run, bit for bit,
+// an endpoint in use is refused, CURVE is refused on it (strangers are
+// test_shm_hostile_peers.cpp's), and a run recorded over it is the same run, bit for bit,
 // as one recorded over ZeroMQ ipc. No wall-clock bounds: every wait polls with a generous
 // limit.
 #include <gtest/gtest.h>
@@ -121,50 +121,6 @@ TEST_F(ShmDrive, CurveOnAnShmEndpointIsRefusedSayingWhy) {
   EXPECT_NE(slurp(d + "/curve-emulator.log").find("CURVE does not apply to shm://"),
             std::string::npos)
       << slurp(d + "/curve-emulator.log");
-}
-
-// Eight peers that connect and send nothing hold every slot, but for a second at most
-// (ShmDriveTransport::kPendingNs): then each is refused saying why, and a controller runs.
-TEST_F(ShmDrive, ConnectionsThatNeverSendTheirConnectPacketAreRefusedAndFreeTheirSlots) {
-  const drive::ShmEndpoint parsed = drive::parseShmEndpoint(drive_);
-  std::vector<uint8_t> rx(sizeof(drive::ShmConnectHeader) + drive::kShmMaxMessage);
-  long size = 0;
-  std::vector<int> silent;
-  int64_t first_greeted = 0;
-  for (int i = 0; i < 8; ++i) {
-    silent.push_back(drive::shmConnectSocket(parsed, drive_));
-    // Greeted: admitted, it holds a slot.
-    ASSERT_NO_THROW(drive::shmAwaitServerPacket(silent.back(), rx, size, std::chrono::seconds(5),
-                                                false, drive_));
-    if (i == 0) first_greeted = drive::monotonicNs();
-  }
-  std::string ninth;
-  try {
-    RawShmPeer peer(drive_);
-  } catch (const std::exception& e) {
-    ninth = e.what();
-  }
-  // Unless this test stalled past the deadline, the slots were all taken.
-  if (drive::monotonicNs() - first_greeted < 900'000'000) {
-    EXPECT_NE(ninth.find("too many connections"), std::string::npos) << ninth;
-  }
-  for (const int fd : silent) {
-    try {
-      (void)drive::shmAwaitServerPacket(fd, rx, size, std::chrono::seconds(10), true, drive_);
-      ADD_FAILURE() << "a silent connection was given a segment";
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find("refused the connection: no connect packet within"),
-                std::string::npos)
-          << e.what();
-    }
-  }
-  const std::string log = dir() + "/after-silent.log";
-  EXPECT_EQ(controller(drive_, kData + "/short_move.yaml", log)
-                .wait(std::chrono::minutes(2))
-                .value_or(-1),
-            0)
-      << slurp(log);
-  for (const int fd : silent) ::close(fd);
 }
 
 // The same run recorded by a daemon over shm:// and by one over ZeroMQ ipc: both replay

@@ -17,7 +17,7 @@ sys.path.insert(0, os.path.join(SRC, "client", "python"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hil_arm  # noqa: E402
 import zmq  # noqa: E402
-from hil.v1 import telemetry_pb2  # noqa: E402
+from hil.v3 import telemetry_pb2  # noqa: E402
 from test_client import Daemon, BIN  # noqa: E402
 
 

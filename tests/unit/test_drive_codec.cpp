@@ -1,7 +1,7 @@
 // The convert layer round-trips frames and reports bad bytes instead of guessing.
 #include <gtest/gtest.h>
 
-#include "hil/v1/drive.pb.h"
+#include "hil/v3/drive.pb.h"
 #include "hil/wire/command_check.h"
 #include "hil/wire/drive_codec.h"
 
@@ -79,7 +79,7 @@ TEST(DriveCodec, DigitalTorqueCommandsRoundTripAndAreCheckedAgainstTheDrives) {
   EXPECT_FALSE(checkCommand(out, digital, 0, e));
   EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
 
-  v1::ControllerMessage both;
+  v3::ControllerMessage both;
   both.mutable_command()->add_voltage(1.0);
   both.mutable_command()->add_torque_permille(10);
   const std::string b = both.SerializeAsString();
@@ -121,7 +121,7 @@ TEST(DriveCodec, TheHandshakeDescribesTheSensorsInTheirOrder) {
   WireError e;
   ASSERT_EQ(controller.decodeEmulatorMessage(bytes.data(), bytes.size(), f, out, e),
             EmulatorMessageKind::kHandshake);
-  EXPECT_EQ(out.protocol_version, 2u);
+  EXPECT_EQ(out.protocol_version, 3u);
   EXPECT_EQ(out.fault_word, fault_bit::kWatchdog);
   ASSERT_EQ(out.sensors.size(), 2u);
   EXPECT_EQ(out.sensors[1].kind, "accelerometer");
@@ -133,7 +133,7 @@ TEST(DriveCodec, TheHandshakeDescribesTheSensorsInTheirOrder) {
 }
 
 TEST(DriveCodec, AFeedbackFrameWithMoreSensorsThanItHoldsIsRefused) {
-  v1::EmulatorMessage m;
+  v3::EmulatorMessage m;
   for (int i = 0; i <= kMaxSensors; ++i) m.mutable_feedback()->add_sensors()->set_valid(true);
   const std::string bytes = m.SerializeAsString();
   DriveCodec codec;

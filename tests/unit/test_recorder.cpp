@@ -22,14 +22,14 @@ std::string dir() {
   return d;
 }
 
-std::string serialized(const v1::RecordingEntry& e) {
+std::string serialized(const v3::RecordingEntry& e) {
   return e.SerializeAsString();
 }
 
 // A part's header says which part it is; a part has no other start entries here.
 Recorder::PartStart header() {
   return [](uint32_t part) {
-    v1::RecordingEntry e;
+    v3::RecordingEntry e;
     e.mutable_header()->set_part(part);
     e.mutable_header()->set_emulator_config_yaml(std::string(300, 'c'));
     return std::vector<std::string>{serialized(e)};
@@ -38,7 +38,7 @@ Recorder::PartStart header() {
 
 // A period of about 600 bytes with its sequence number.
 std::string period(uint64_t sequence) {
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   e.mutable_period()->set_sequence(sequence);
   for (int i = 0; i < 70; ++i) e.mutable_period()->add_link_position_rad(0.5 * i);
   return serialized(e);
@@ -53,7 +53,7 @@ std::vector<uint64_t> sequences(const std::string& path, uint32_t expected_part)
   client::RecordingReader reader(path);
   EXPECT_EQ(reader.header().part(), expected_part) << path;
   std::vector<uint64_t> out;
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   while (reader.next(e)) {
     if (e.has_period()) out.push_back(e.period().sequence());
   }

@@ -277,7 +277,9 @@ TEST(ShmTransport, ASecondControllerIsRefusedTheHeldLease) {
   (void)first.connect("first", 2000ms);
   ctl::ShmDriveLink second(ep);
   try {
-    second.connect("second", 2000ms);
+    // Within the lease's second: the first, silent since, still holds it (a longer try
+    // would see its lease lapse and take it, as a restarted controller should).
+    second.connect("second", 500ms);
     FAIL() << "the lease was taken over";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("lease-held"), std::string::npos) << e.what();

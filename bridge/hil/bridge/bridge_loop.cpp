@@ -27,7 +27,7 @@ class Bridge {
         access_(net::makeServerAccess(ctx_, opt.access, stats_.auth_refused, "hil-bridge")),
         drive_(config, io),
         channel_(ctx_, opt.drive_endpoint, drive_, access_.security, "bridge"),
-        session_(ctx_, sessionEndpoint(config, opt), access_.security),
+        session_(ctx_, sessionEndpoint(config, opt), access_.security, "hil-bridge"),
         service_(config, drive_, channel_.server, events_, stats_, session_.counters()),
         cycle_(channel_.server, drive_, session_, events_, stderr) {
     stats_.drive_endpoint = opt.drive_endpoint;

@@ -7,18 +7,18 @@ namespace hil::bridge {
 
 void BridgeSession::execute(session::SessionExchange& x) {
   switch (x.request.request_case()) {
-    case v1::SessionRequest::kStatus:
+    case v3::SessionRequest::kStatus:
       return serveStatus(*x.reply.mutable_status());
-    case v1::SessionRequest::kEvents:
+    case v3::SessionRequest::kEvents:
       return session::serveEvents(events_, x.request.events(), *x.reply.mutable_events());
-    case v1::SessionRequest::REQUEST_NOT_SET:
+    case v3::SessionRequest::REQUEST_NOT_SET:
       return session::setError(x.reply, ErrorCode::kUnknownMessage,
                                "session request carries no known request");
     default:
       break;
   }
   // The oneof's field name: "reset", "set_payload", "ground_truth", ...
-  const auto* field = v1::SessionRequest::descriptor()->FindFieldByNumber(
+  const auto* field = v3::SessionRequest::descriptor()->FindFieldByNumber(
       static_cast<int>(x.request.request_case()));
   session::setError(x.reply, ErrorCode::kUnimplemented,
                     (field ? field->name() : std::string("this request")) +
@@ -26,7 +26,7 @@ void BridgeSession::execute(session::SessionExchange& x) {
                         "serves status and events only");
 }
 
-void BridgeSession::serveStatus(v1::StatusReply& out) const {
+void BridgeSession::serveStatus(v3::StatusReply& out) const {
   const HardwareCounters& c = drive_.counters();
   DaemonStatus s;
   s.server_kind = ServerKind::kBridge;

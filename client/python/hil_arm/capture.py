@@ -9,7 +9,7 @@ capture's length.
 """
 import collections
 
-from hil.v1 import telemetry_pb2
+from hil.v3 import telemetry_pb2
 
 MAGIC = b"HILTEL1\n"
 

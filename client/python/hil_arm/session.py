@@ -7,11 +7,14 @@ import itertools
 
 import zmq
 
-from hil.v1 import session_pb2, telemetry_pb2  # noqa: F401  (telemetry: snapshot replies)
+from hil.v3 import session_pb2, telemetry_pb2  # noqa: F401  (telemetry: snapshot replies)
+
+# The first frame of every session message (docs/PROTOCOL.md): the channel and protocol.
+HEADER = b"hil.session/3"
 
 
 class SessionError(RuntimeError):
-    """The daemon refused a request; `code` is the hil.v1.ErrorCode name."""
+    """The daemon refused a request; `code` is the hil.v3.ErrorCode name."""
 
     def __init__(self, code, message):
         super().__init__(f"{code}: {message}")
@@ -81,11 +84,11 @@ class SessionClient:
         self.close()
 
     def call(self, request):
-        """Sends a hil.v1.SessionRequest; returns the SessionReply or raises."""
+        """Sends a hil.v3.SessionRequest; returns the SessionReply or raises."""
         rid = next(self._ids)
         request.request_id = rid
         try:
-            self._socket.send(request.SerializeToString(), zmq.NOBLOCK)
+            self._socket.send_multipart([HEADER, request.SerializeToString()], zmq.NOBLOCK)
         except zmq.Again:
             self._connect()
             raise SessionTimeout(f"session endpoint {self.endpoint} is not accepting requests")
@@ -96,12 +99,18 @@ class SessionClient:
                 self._connect()
                 raise SessionTimeout(f"no reply from the emulator at {self.endpoint} within "
                                      f"{self.timeout_ms} ms (is hil-emulator running?)")
+            frames = self._socket.recv_multipart()
+            if len(frames) != 2 or frames[0] != HEADER:
+                raise SessionError("ERROR_CODE_WRONG_CHANNEL" if frames[0].startswith(b"hil.drive/")
+                                   else "ERROR_CODE_PROTOCOL_VERSION",
+                                   f"{self.endpoint} is not a hil-arm session endpoint of protocol "
+                                   f"3 (its reply began with {frames[0][:16]!r})")
             reply = session_pb2.SessionReply()
-            reply.ParseFromString(self._socket.recv())
+            reply.ParseFromString(frames[1])
             if reply.request_id != rid:
                 continue  # a late reply to an earlier, timed-out request
             if reply.HasField("error"):
-                from hil.v1 import common_pb2
+                from hil.v3 import common_pb2
                 raise SessionError(common_pb2.ErrorCode.Name(reply.error.code),
                                    reply.error.message)
             return reply

@@ -7,7 +7,7 @@ in PeriodRecord.sequence (counted in `lost`).
 import collections
 import zmq
 
-from hil.v1 import telemetry_pb2
+from hil.v3 import telemetry_pb2
 from hil_arm.session import read_curve_key_file
 
 
@@ -25,7 +25,7 @@ class TelemetrySubscriber:
             self._socket.curve_publickey = public
             self._socket.curve_secretkey = secret
         self._socket.setsockopt(zmq.LINGER, 0)
-        self._socket.setsockopt(zmq.MAXMSGSIZE, 64 << 10)
+        self._socket.setsockopt(zmq.MAXMSGSIZE, 1 << 20)  # as the daemon's PUB (telemetryLimits)
         self._socket.setsockopt(zmq.RCVHWM, 10000)
         self._socket.setsockopt(zmq.SUBSCRIBE, b"")
         self._socket.connect(endpoint)

@@ -1,20 +1,20 @@
 """The channels hil-web serves and hilctl's MCAP export writes: one definition, so that
 the live stream and a recording carry the same topics, schemas and messages.
 
-  /hil/period          hil.v1.PeriodRecord, every period (command, feedback, truth)
-  /hil/status          hil.v1.StatusReply, the daemon's status (live only: polled)
+  /hil/period          hil.v3.PeriodRecord, every period (command, feedback, truth)
+  /hil/status          hil.v3.StatusReply, the daemon's status (live only: polled)
   /tf                  foxglove.FrameTransforms, the true arm and the encoders' arm
   /robot_description   hil.web.v1.RobotDescription, the URDF (latched)
   /hil/contour_error   hil.web.v1.ContourError, with --program (live only)
-  /hil/drive_event     hil.v1.DriveEvent (recordings only)
-  /hil/session_event   hil.v1.SessionEvent (recordings only)
+  /hil/drive_event     hil.v3.DriveEvent (recordings only)
+  /hil/session_event   hil.v3.SessionEvent (recordings only)
 """
 import base64
 
 from google.protobuf import descriptor_pb2, timestamp_pb2  # noqa: F401
 
 import hil_web  # noqa: F401  (sys.path)
-from hil.v1 import session_pb2, telemetry_pb2
+from hil.v3 import session_pb2, telemetry_pb2
 from foxglove import FrameTransforms_pb2
 from hil.web.v1 import robot_description_pb2
 

@@ -9,7 +9,7 @@ import zmq.asyncio
 from zmq.utils.monitor import parse_monitor_message
 
 import hil_web  # noqa: F401  (sys.path)
-from hil.v1 import telemetry_pb2
+from hil.v3 import telemetry_pb2
 from hil_arm.session import SessionClient, SessionError, SessionTimeout, read_curve_key_file
 from hil_web import channels
 from hil_web.scenario import Scenario, ScenarioError
@@ -61,7 +61,7 @@ class Daemon:
         s = ctx.socket(zmq.SUB)
         self.curve.apply(s)
         s.setsockopt(zmq.LINGER, 0)
-        s.setsockopt(zmq.MAXMSGSIZE, 64 << 10)
+        s.setsockopt(zmq.MAXMSGSIZE, 1 << 20)  # as the daemon's PUB (telemetryLimits)
         s.setsockopt(zmq.RCVHWM, 10000)
         # after a daemon restart the first periods would go unseen for up to the default 100 ms
         s.setsockopt(zmq.RECONNECT_IVL, 10)

@@ -18,7 +18,7 @@ import sys
 from google.protobuf.message import DecodeError
 
 import hil_web
-from hil.v1 import telemetry_pb2
+from hil.v3 import telemetry_pb2
 from hil_web import channels
 from hil_web.scenario import Scenario, ScenarioError
 

@@ -16,8 +16,8 @@ const hilctl = (emulator, ...args) => run(join(BIN, "hilctl"), ["--emulator", em
 
 // The recording's entries, decoded: {kind: "header" | "period" | ..., value}.
 async function readRecording(path) {
-  const set = descriptor.FileDescriptorSet.decode(await readFile(join(BUILD, "proto", "hil_v1.desc")));
-  const Entry = protobuf.Root.fromDescriptor(set).lookupType("hil.v1.RecordingEntry");
+  const set = descriptor.FileDescriptorSet.decode(await readFile(join(BUILD, "proto", "hil_v3.desc")));
+  const Entry = protobuf.Root.fromDescriptor(set).lookupType("hil.v3.RecordingEntry");
   const data = new Uint8Array(await readFile(path));  // not a Buffer: bytes fields as in MCAP's
   assert.equal(new TextDecoder().decode(data.subarray(0, 8)), "HILREC1\n");
   const reader = protobuf.Reader.create(data.subarray(8));

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "hil/wire/channel_header.h"
+
 namespace hil::drive {
 namespace {
 constexpr auto kLeaseIdle = std::chrono::seconds(1);
@@ -27,6 +29,7 @@ void DriveServer::observe(DriveEventKind kind, const WireError* error,
 }
 
 void DriveServer::dropLease() {
+  if (lease_size_ > 0) transport_.onLease(leaseHolder(), false);
   lease_size_ = 0;
   lease_name_.clear();
 }
@@ -87,6 +90,16 @@ size_t DriveServer::drain(bool block) {
 }
 
 void DriveServer::handle(const Incoming& m) {
+  // The channel first: a session request is never decoded as a drive message.
+  if (const HeaderCheck h = checkHeader(Channel::kDrive, m.header); h != HeaderCheck::kOk) {
+    ++malformed_;
+    return replyError(m.peer, headerRefusal(Channel::kDrive, h, "hil-" + server_name_));
+  }
+  if (m.extra_frames) {
+    ++malformed_;
+    return replyError(
+        m.peer, {ErrorCode::kMalformed, "a drive message is two frames: the header and the body"});
+  }
   const ControllerMessageKind kind =
       codec_.decodeControllerMessage(m.body.data(), m.body.size(), command_, hello_, error_);
   switch (kind) {
@@ -118,12 +131,16 @@ void DriveServer::handleHello(const Peer& peer) {
   if (peer.id.size() > lease_id_.size()) {
     return replyError(peer, {ErrorCode::kInvalidArgument, "peer identity too long"});
   }
-  if (lease_size_ > 0 && !isLeaseHolder(peer)) post(EventKind::kLeaseExpired);
+  if (lease_size_ > 0 && !isLeaseHolder(peer)) {
+    post(EventKind::kLeaseExpired);
+    transport_.onLease(leaseHolder(), false);
+  }
   std::memcpy(lease_id_.data(), peer.id.data(), peer.id.size());
   lease_size_ = peer.id.size();
   lease_req_envelope_ = peer.req_envelope;
   lease_name_ = hello_.client_name.empty() ? "unnamed" : hello_.client_name;
   lease_seen_ = now;
+  transport_.onLease(peer, true);
   backend_.beginSession();
   observe(DriveEventKind::kHello);
   post(EventKind::kLeaseGranted);

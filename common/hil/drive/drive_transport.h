@@ -13,12 +13,19 @@ namespace hil::drive {
 struct Peer {
   std::span<const uint8_t> id;  //!< the transport's address of the peer (at most 256 bytes)
   bool req_envelope = false;    //!< the transport's routing detail, carried back with replies
+  //! The peer sent no header frame (a client of protocol 2): its replies carry none, so
+  //! that it can read the refusal.
+  bool headerless = false;
 };
 
 //! One whole message as received; its spans stay valid until the next receive.
 struct Incoming {
   Peer peer;
+  //! The channel header it came with (hil/wire/channel_header.h; empty: none). A transport
+  //! that serves the drive channel only (shm://) gives the drive header.
+  std::span<const uint8_t> header;
   std::span<const uint8_t> body;
+  bool extra_frames = false;  //!< more frames than a header and a body: malformed
 };
 
 enum class SendStatus {
@@ -34,6 +41,10 @@ class DriveTransport {
   //! timeout for it. False when none came.
   virtual bool receive(Incoming& message, bool block) = 0;
   virtual SendStatus send(const Peer& to, std::span<const uint8_t> bytes) = 0;
+  //! The server granted `peer` the lease (`held`), or its lease ended, before the reply
+  //! that says so is sent. A transport with connections of its own (shm://) keeps only
+  //! what holds the lease; ZeroMQ's are the peers' business.
+  virtual void onLease(const Peer& /*peer*/, bool /*held*/) {}
 };
 
 }  // namespace hil::drive

@@ -27,7 +27,7 @@ int shmConnectSocket(const ShmEndpoint& parsed, const std::string& endpoint) {
 }
 
 bool shmSendConnectPacket(int socket, std::span<const uint8_t> first) {
-  const ShmConnectHeader h{kShmMagic, kShmTransportVersion, 0};
+  const ShmConnectHeader h{kShmMagic, kShmTransportVersion, kShmAccepted};
   return shmSendPacket(socket, {reinterpret_cast<const uint8_t*>(&h), sizeof h}, first, -1);
 }
 
@@ -44,8 +44,11 @@ int shmAwaitServerPacket(int socket, std::span<uint8_t> rx, long& size,
   size = n;
   ShmConnectHeader h{};
   if (n >= static_cast<long>(sizeof h)) std::memcpy(&h, rx.data(), sizeof h);
-  const bool expected = h.magic == kShmMagic && (h.refused != 0 || (fd >= 0) == segment);
-  if (expected && h.refused == 0) return fd;
+  const bool refused_hello = segment && h.refused == kShmRefusedReply && fd < 0;
+  const bool expected =
+      h.magic == kShmMagic && (h.refused == kShmRefusedText || refused_hello ||
+                               (h.refused == kShmAccepted && (fd >= 0) == segment));
+  if (expected && h.refused != kShmRefusedText) return fd;
   if (fd >= 0) ::close(fd);
   if (!expected) {
     throw std::runtime_error("drive endpoint " + endpoint +

@@ -18,9 +18,10 @@ int shmConnectSocket(const ShmEndpoint& parsed, const std::string& endpoint);
 //! server closed the connection.
 bool shmSendConnectPacket(int socket, std::span<const uint8_t> first);
 //! One packet from the server into `rx` (its size into `size`): its greeting, or with
-//! `segment` the segment's fd (returned) and the reply after the header. Throws
-//! std::runtime_error naming `endpoint` on a timeout, a refusal (with the server's
-//! reason), an end of file or anything else.
+//! `segment` its answer to the Hello: the segment's fd (returned) with the handshake after
+//! the header, or -1 when the drive server refused the Hello (its Error after the header;
+//! the server closes the connection). Throws std::runtime_error naming `endpoint` on a
+//! timeout, a refusal by the transport (with its reason), an end of file or anything else.
 int shmAwaitServerPacket(int socket, std::span<uint8_t> rx, long& size,
                          std::chrono::milliseconds timeout, bool segment,
                          const std::string& endpoint);

@@ -7,9 +7,12 @@
 // The socket stays open for the connection's life: its end of file (or EPOLLHUP) is how a
 // peer's death shows, and the transport then hands the server a Goodbye from that peer,
 // so a killed controller frees the lease at once. Sockets are looked at every millisecond
-// at most (one epoll_wait), the rings on every receive. A peer that has not sent its connect
-// packet within kPendingNs of its accept is refused and closed: silent connections cannot
-// hold the peer slots.
+// at most (one epoll_wait), the rings on every receive. No stranger holds a peer slot: a
+// connection gets its segment only with the handshake to an accepted Hello; one whose
+// connect packet is not a Hello, or whose Hello is refused, is answered and closed at once;
+// one that sends no connect packet within kLeaselessNs of its accept, or holds no lease for
+// that long, is closed; and when every slot is taken, a new connection takes the slot of
+// the oldest one that has not sent its connect packet.
 #include <sys/types.h>
 #include <unistd.h>
 
@@ -44,16 +47,21 @@ class ShmDriveTransport : public DriveTransport {
 
   bool receive(Incoming& message, bool block) override;
   SendStatus send(const Peer& to, std::span<const uint8_t> bytes) override;
+  void onLease(const Peer& peer, bool held) override;
+
+  static constexpr size_t kMaxConnections = 8;
+  //! Accept to connect packet, and any time without the lease, at most.
+  static constexpr int64_t kLeaselessNs = 1'000'000'000;
 
  private:
-  static constexpr size_t kMaxConnections = 8;
-  static constexpr int64_t kPendingNs = 1'000'000'000;  // accept to connect packet, at most
   struct Connection {
     int fd = -1;
-    bool open = false;           // connect packet taken, segment made
-    bool reply_pending = false;  // the segment not yet handed over (with the first reply)
-    bool closing = false;        // end of file seen: what is left in its ring, then a Goodbye
-    int64_t connect_by = 0;      // monotonicNs by which a pending one sends its connect packet
+    bool greeted = false;         // greeting sent, no connect packet yet
+    bool hello_pending = false;   // its Hello handed to the server, the answer not yet sent
+    bool open = false;            // Hello accepted, segment handed over
+    bool leased = false;          // holds the drive server's lease
+    bool closing = false;         // end of file seen: what is left in its ring, then a Goodbye
+    int64_t leaseless_since = 0;  // monotonicNs since which it has had no lease
     std::array<uint8_t, 8> id{};
     ShmMapping mapping;
     ShmCursor cursor;
@@ -63,11 +71,14 @@ class ShmDriveTransport : public DriveTransport {
   bool takeFromRings(Incoming& m);
   bool checkSockets(Incoming& m);
   void acceptAll();
-  void expirePending(int64_t now);
+  void expireLeaseless(int64_t now);
   void admit(int fd);
+  Connection* freeSlot();
   bool onSocket(Connection& c, Incoming& m);
-  bool openConnection(Connection& c, long size, Incoming& m);
+  bool takeHello(Connection& c, long size, Incoming& m);
+  SendStatus answerHello(Connection& c, std::span<const uint8_t> reply);
   void refuse(int fd, const std::string& why);
+  void closeRead(int fd);
   void refuseAndForget(Connection& c, const std::string& why);
   void close(Connection& c);
   Connection* find(const Peer& peer);
@@ -88,7 +99,8 @@ class ShmDriveTransport : public DriveTransport {
   std::array<uint8_t, 8> gone_id_{};
   std::vector<uint8_t> goodbye_;  // a peer's death reads as its Goodbye
   std::vector<uint8_t> rx_;       // the message handed out, until the next receive
-  std::string pending_refusal_;   // built once: refusing a silent peer allocates nothing
+  std::string silent_refusal_;    // built once: refusing a silent peer allocates nothing
+  std::string evicted_refusal_;
 };
 
 }  // namespace hil::drive

@@ -14,8 +14,9 @@ namespace hil::drive {
 
 inline constexpr uint32_t kShmMagic = 0x44494c48;  // "HLID"
 //! The shm transport's own version: the connect packet's layout and the segment's. The
-//! drive protocol version is checked as on every transport, in the Hello.
-inline constexpr uint16_t kShmTransportVersion = 2;
+//! drive protocol version is checked as on every transport, in the Hello. 3: the segment
+//! only for an accepted Hello, a refused one answered without it (kShmRefusedReply).
+inline constexpr uint16_t kShmTransportVersion = 3;
 
 struct ShmSegment {
   uint32_t magic;
@@ -44,14 +45,20 @@ class ShmMapping {
   int fd_ = -1;
 };
 
-//! The packets that open a connection: the server's greeting (this header alone) or its
-//! refusal (refused, then the reason's text) on accept; the client's header and its first
-//! drive message (the Hello, served at once); the server's header with the segment's fd
-//! and its reply to that Hello (the handshake or a refusal).
+//! The packets that open a connection (docs/PROTOCOL.md): the server's greeting (this
+//! header alone) or its refusal (kShmRefusedText, then the reason) on accept; the client's
+//! header and its Hello; the server's answer to that Hello: the segment's fd with the
+//! handshake (kShmAccepted), or the drive server's refusal without an fd
+//! (kShmRefusedReply, an EmulatorMessage with its Error), after which it closes.
 struct ShmConnectHeader {
   uint32_t magic;
   uint16_t version;
-  uint16_t refused;  //!< server to client: nonzero, a refusal text follows instead of an fd
+  uint16_t refused;  //!< server to client: a ShmVerdict
+};
+enum ShmVerdict : uint16_t {
+  kShmAccepted = 0,      //!< the greeting, or the segment with the handshake
+  kShmRefusedText = 1,   //!< the transport refused: the reason's text follows, then it closes
+  kShmRefusedReply = 2,  //!< the Hello was refused: the drive Error follows, then it closes
 };
 
 //! One packet with an optional fd attached (SCM_RIGHTS); false when the peer is gone.

@@ -1,16 +1,21 @@
 #pragma once
 // One whole message from, and one reply to, a peer of a ZeroMQ ROUTER socket. DEALER
-// peers send [identity][body]; REQ peers put an empty delimiter before the body, which
-// the reply must carry back.
+// peers send [identity][header][body]; REQ peers put an empty delimiter before the
+// header, which the reply must carry back. The header frame names the channel and the
+// protocol (hil/wire/channel_header.h); a message of one frame has none.
 #include <cstddef>
+#include <cstdint>
+#include <span>
 #include <zmq.hpp>
 
 namespace hil::net {
 
 struct PeerMessage {
   zmq::message_t id;
+  zmq::message_t header;  // empty when the message was one frame
   zmq::message_t body;
   bool req_envelope = false;
+  bool extra_frames = false;  // more than a header and a body came (the last one is `body`)
 };
 
 // False when nothing arrived (no message waiting, or the socket's receive timeout passed).
@@ -22,17 +27,15 @@ enum class ReplyStatus {
   kPeerGone,   // EHOSTUNREACH (the sockets are ROUTER_MANDATORY)
 };
 
-ReplyStatus replyToPeer(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope,
-                        const void* data, size_t size);
-// The same to a peer identity kept as bytes.
+// A reply: the routing part, the `header` frame (none when empty), then the body.
 ReplyStatus replyToPeer(zmq::socket_t& router, const void* id, size_t id_size, bool req_envelope,
-                        const void* data, size_t size);
+                        std::span<const uint8_t> header, const void* data, size_t size);
 
 // A reply in two steps, so that nothing is built for a peer that cannot take it: the
-// routing part first (kQueueFull, kPeerGone: nothing was sent), then, after kSent, the
-// body, which must follow before anything else is sent on the socket.
-ReplyStatus beginReply(zmq::socket_t& router, const zmq::message_t& id, bool req_envelope);
-ReplyStatus beginReply(zmq::socket_t& router, const void* id, size_t id_size, bool req_envelope);
+// routing part and the header first (kQueueFull, kPeerGone: nothing was sent), then,
+// after kSent, the body, which must follow before anything else is sent on the socket.
+ReplyStatus beginReply(zmq::socket_t& router, const void* id, size_t id_size, bool req_envelope,
+                       std::span<const uint8_t> header);
 void endReply(zmq::socket_t& router, const void* data, size_t size);
 
 }  // namespace hil::net

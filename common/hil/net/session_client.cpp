@@ -1,5 +1,6 @@
 #include "hil/net/session_client.h"
 
+#include "hil/net/dealer_frames.h"
 #include "hil/net/endpoint_address.h"
 #include "hil/net/socket_factory.h"
 #include "hil/session/session_convert.h"
@@ -27,7 +28,7 @@ std::string SessionClient::timeoutText() {
                                                      : ", and does it allow your CURVE key?)");
 }
 
-v1::SessionReply SessionClient::call(v1::SessionRequest request) {
+v3::SessionReply SessionClient::call(v3::SessionRequest request) {
   const uint64_t id = next_id_++;
   request.set_request_id(id);
   const std::string bytes = request.SerializeAsString();
@@ -36,8 +37,7 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
   // (libzmq does not retry a protocol error): wait for room within the request's timeout,
   // so that the timeout can say why.
   zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
-  if (zmq::poll(&writable, 1, timeout_) == 0 ||
-      !socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait)) {
+  if (zmq::poll(&writable, 1, timeout_) == 0 || !sendOnChannel(socket_, Channel::kSession, bytes)) {
     const std::string text = timeoutText();
     connect();
     throw SessionTimeout(text);
@@ -51,9 +51,14 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
       connect();
       throw SessionTimeout(text);
     }
-    zmq::message_t msg;
-    if (!socket_.recv(msg, zmq::recv_flags::dontwait)) continue;
-    v1::SessionReply reply;
+    zmq::message_t header, msg;
+    if (!receiveOnChannel(socket_, header, msg, zmq::recv_flags::dontwait)) continue;
+    if (const HeaderCheck h = checkReplyHeader(Channel::kSession, header); h != HeaderCheck::kOk) {
+      throw SessionRefused(
+          h == HeaderCheck::kOtherChannel ? ErrorCode::kWrongChannel : ErrorCode::kProtocolMismatch,
+          replyHeaderProblem(Channel::kSession, h, endpoint_));
+    }
+    v3::SessionReply reply;
     if (!reply.ParseFromArray(msg.data(), static_cast<int>(msg.size()))) {
       throw SessionRefused(ErrorCode::kMalformed, "the server's reply did not parse");
     }
@@ -66,13 +71,13 @@ v1::SessionReply SessionClient::call(v1::SessionRequest request) {
 }
 
 DaemonStatus SessionClient::status() {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.mutable_status();
   return fromProto(call(r).status());
 }
 
 std::vector<double> SessionClient::reset(const std::vector<double>& q) {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   auto* reset = r.mutable_reset();
   for (double v : q) reset->add_joint_position_rad(v);
   const auto rep = call(r).reset();
@@ -80,33 +85,33 @@ std::vector<double> SessionClient::reset(const std::vector<double>& q) {
 }
 
 double SessionClient::setPayload(double mass_kg) {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.mutable_set_payload()->set_mass_kg(mass_kg);
   return call(r).payload().mass_kg();
 }
 
 ScenarioInfo SessionClient::loadScenario(const std::string& emulator_config_path) {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.mutable_load_scenario()->set_emulator_config_path(emulator_config_path);
-  const v1::ScenarioReply s = call(r).scenario();
+  const v3::ScenarioReply s = call(r).scenario();
   return {s.emulator_config_path(), s.robot_name(), s.joint_count()};
 }
 
-Eigen::Vector3d SessionClient::setProbe(const v1::SetProbeRequest& probe) {
-  v1::SessionRequest r;
+Eigen::Vector3d SessionClient::setProbe(const v3::SetProbeRequest& probe) {
+  v3::SessionRequest r;
   *r.mutable_set_probe() = probe;
   const auto t = call(r).probe().target_m();
   return {t.x(), t.y(), t.z()};
 }
 
-int64_t SessionClient::setWrench(const v1::WrenchProfile& profile) {
-  v1::SessionRequest r;
+int64_t SessionClient::setWrench(const v3::WrenchProfile& profile) {
+  v3::SessionRequest r;
   *r.mutable_set_wrench()->mutable_profile() = profile;
   return call(r).wrench().profile().start_time_ns();
 }
 
 TruthPage SessionClient::groundTruth(bool history, uint64_t from_step, uint32_t max_samples) {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   auto* g = r.mutable_ground_truth();
   g->set_history(history);
   g->set_from_step(from_step);
@@ -115,7 +120,7 @@ TruthPage SessionClient::groundTruth(bool history, uint64_t from_step, uint32_t 
 }
 
 EventPage SessionClient::events(uint64_t after_sequence) {
-  v1::SessionRequest r;
+  v3::SessionRequest r;
   r.mutable_events()->set_after_sequence(after_sequence);
   return fromProto(call(r).events());
 }

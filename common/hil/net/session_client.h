@@ -10,7 +10,7 @@
 #include "hil/net/handshake_watch.h"
 #include "hil/net/socket_factory.h"
 #include "hil/session/session_types.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hil/wire/error_code.h"
 
 namespace hil::net {
@@ -39,20 +39,20 @@ class SessionClient {
 
   // Sends the request (request_id is filled in) and returns the reply as it came; throws
   // SessionTimeout or SessionRefused. For requests the typed calls below do not cover.
-  v1::SessionReply call(v1::SessionRequest request);
+  v3::SessionReply call(v3::SessionRequest request);
 
   // The typed calls return plain types (hil/session/session_types.h).
   DaemonStatus status();
   // The joint angles it rests at (the configured home if `joint_position_rad` is empty).
   std::vector<double> reset(const std::vector<double>& joint_position_rad = {});
   // Where the probed link point is (robot base frame, m): the probe's zero.
-  Eigen::Vector3d setProbe(const v1::SetProbeRequest& probe);
+  Eigen::Vector3d setProbe(const v3::SetProbeRequest& probe);
   double setPayload(double mass_kg);
   // The emulated unit an emulator config on the daemon's machine describes. Refused while
   // a controller holds the drives.
   ScenarioInfo loadScenario(const std::string& emulator_config_path);
   // The emulator time the force starts at.
-  int64_t setWrench(const v1::WrenchProfile& profile);
+  int64_t setWrench(const v3::WrenchProfile& profile);
   TruthPage groundTruth(bool history, uint64_t from_step, uint32_t max_samples);
   // The server's event log after `after_sequence` (the last 64 events it holds).
   EventPage events(uint64_t after_sequence);

@@ -14,12 +14,14 @@ SocketLimits driveLimits() {
 }
 
 // The largest legitimate session message is a set_wrench with a 100000-sample table
-// (4.0 MB); a ground-truth page is at most 2000 samples (~0.35 MB with 8 joints). A
-// queue of 4 messages per peer and direction bounds what a client that does not read
-// can make the daemon hold: 4 replies (~1.4 MB) out, 4 requests (~20 MB) in.
+// (4.0 MB); a ground-truth page is at most 2000 samples (~0.35 MB with 8 joints). The
+// channel carries out requests of at most 5 MB (session_channel.h) and refuses bigger
+// ones in words up to this hard limit, beyond which ZeroMQ ends the connection. A queue
+// of 4 messages per peer and direction bounds what a client that does not read can make
+// the daemon hold: 4 replies (~1.4 MB) out, 4 requests (~32 MB) in.
 SocketLimits sessionLimits() {
   SocketLimits l;
-  l.max_message_bytes = 5 << 20;
+  l.max_message_bytes = 8 << 20;
   l.high_water_mark = 4;
   return l;
 }

@@ -17,8 +17,8 @@ void fillServerStatus(const drive::DriveServer& server, const SessionCounters& s
   s.session_replies_dropped = session.replies_dropped.load(std::memory_order_relaxed);
 }
 
-void serveEvents(const drive::EventLog& log, const v1::EventsRequest& request,
-                 v1::EventsReply& out) {
+void serveEvents(const drive::EventLog& log, const v3::EventsRequest& request,
+                 v3::EventsReply& out) {
   std::array<drive::NumberedEvent, drive::EventLog::kHistory> held;
   const size_t n = log.since(request.after_sequence(), held);
   std::array<char, 192> text{};

@@ -6,7 +6,7 @@
 #include "hil/drive/event_log.h"
 #include "hil/session/session_channel.h"
 #include "hil/session/session_types.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 
 namespace hil::session {
 
@@ -15,7 +15,7 @@ namespace hil::session {
 void fillServerStatus(const drive::DriveServer& server, const SessionCounters& session,
                       DaemonStatus& status);
 // The events after the request's sequence number, with the newest number.
-void serveEvents(const drive::EventLog& log, const v1::EventsRequest& request,
-                 v1::EventsReply& out);
+void serveEvents(const drive::EventLog& log, const v3::EventsRequest& request,
+                 v3::EventsReply& out);
 
 }  // namespace hil::session

@@ -4,20 +4,39 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 
-#include "hil/net/router_peer.h"
+#include "hil/wire/channel_header.h"
 
 namespace hil::session {
+namespace {
 
-void setError(v1::SessionReply& r, ErrorCode code, const std::string& message) {
-  r.mutable_error()->set_code(static_cast<v1::ErrorCode>(code));
+// SessionRequest.request_id without parsing the rest: protobuf writes fields in number
+// order, so a request's first bytes are field 1's tag (0x08) and its varint. 0 if not.
+uint64_t leadingRequestId(const zmq::message_t& body) {
+  const auto* p = static_cast<const uint8_t*>(body.data());
+  const size_t n = std::min<size_t>(body.size(), 11);
+  if (n < 2 || p[0] != 0x08) return 0;
+  uint64_t id = 0;
+  for (size_t k = 1; k < n; ++k) {
+    id |= static_cast<uint64_t>(p[k] & 0x7f) << (7 * (k - 1));
+    if ((p[k] & 0x80) == 0) return id;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void setError(v3::SessionReply& r, ErrorCode code, const std::string& message) {
+  r.mutable_error()->set_code(static_cast<v3::ErrorCode>(code));
   r.mutable_error()->set_message(message);
 }
 
 SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint,
-                               const net::Security& security)
+                               const net::Security& security, std::string server)
     : socket_(net::makeSocket(ctx, zmq::socket_type::router, net::sessionLimits(), security)),
+      server_(std::move(server)),
       wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   if (wake_fd_ < 0) throw std::runtime_error("session channel: eventfd failed");
   net::bindOrThrow(socket_, endpoint, "session", security);
@@ -56,9 +75,12 @@ void SessionChannel::run() {
     if (!net::receiveFromPeer(socket_, m, zmq::recv_flags::dontwait)) continue;
     // Can the peer take a reply? A peer that does not read its replies gets nothing
     // built for it until it does (its queue holds sessionLimits().high_water_mark).
-    switch (net::beginReply(socket_, m.id, m.req_envelope)) {
+    // A client without the header frame (protocol 2) gets its refusal without one too.
+    const auto header =
+        m.header.size() == 0 ? std::span<const uint8_t>() : channelHeader(Channel::kSession);
+    switch (net::beginReply(socket_, m.id.data(), m.id.size(), m.req_envelope, header)) {
       case net::ReplyStatus::kSent:
-        handle(m.body);
+        handle(m);
         break;
       case net::ReplyStatus::kQueueFull:
         counters_.replies_dropped.fetch_add(1, std::memory_order_relaxed);
@@ -69,17 +91,43 @@ void SessionChannel::run() {
   }
 }
 
+// A message that is not a session request of this protocol, or too big to carry out: the
+// typed refusal, and nothing else happens. False when the message may be parsed.
+bool SessionChannel::refuseUnchecked(const net::PeerMessage& m) {
+  const HeaderCheck h = checkHeader(
+      Channel::kSession, {static_cast<const uint8_t*>(m.header.data()), m.header.size()});
+  if (h != HeaderCheck::kOk) {
+    const WireError e = headerRefusal(Channel::kSession, h, server_);
+    setError(job_.reply, e.code, e.message);
+  } else if (m.extra_frames) {
+    setError(job_.reply, ErrorCode::kMalformed,
+             "a session request is two frames: the header and the body");
+  } else if (m.body.size() > kMaxSessionRequestBytes) {
+    setError(job_.reply, ErrorCode::kResourceExhausted,
+             "the request is " + std::to_string(m.body.size()) + " bytes; the session channel " +
+                 "carries out requests of at most " + std::to_string(kMaxSessionRequestBytes));
+  } else {
+    return false;
+  }
+  counters_.malformed.fetch_add(1, std::memory_order_relaxed);
+  job_.reply.set_request_id(leadingRequestId(m.body));
+  return true;
+}
+
 // The peer's reply has begun (its identity is sent): exactly one body must follow.
-void SessionChannel::handle(const zmq::message_t& body) {
+void SessionChannel::handle(const net::PeerMessage& m) {
   job_.request.Clear();
   job_.reply.Clear();
+  const zmq::message_t& body = m.body;
   job_.body = {static_cast<const uint8_t*>(body.data()), body.size()};
-  if (!job_.request.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
+  if (refuseUnchecked(m)) {
+    // Refused before parsing; the reply carries the request id the body leads with.
+  } else if (!job_.request.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
     counters_.malformed.fetch_add(1, std::memory_order_relaxed);
-    setError(job_.reply, ErrorCode::kMalformed, "session message is not a hil.v1.SessionRequest");
+    setError(job_.reply, ErrorCode::kMalformed, "session message is not a hil.v3.SessionRequest");
   } else {
     job_.reply.set_request_id(job_.request.request_id());
-    if (job_.request.request_case() == v1::SessionRequest::REQUEST_NOT_SET) {
+    if (job_.request.request_case() == v3::SessionRequest::REQUEST_NOT_SET) {
       counters_.malformed.fetch_add(1, std::memory_order_relaxed);
     }
     handler_->prepare(job_);

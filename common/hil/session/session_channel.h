@@ -7,6 +7,9 @@
 // periods (serveWaiting, within a time budget), then lets the handler finish the reply
 // and sends it: exactly one per request. One request is in hand at a time; others wait
 // in the socket's bounded queues. What the requests do is the handler's (SessionHandler).
+// Before anything is parsed the header frame is checked (hil/wire/channel_header.h): a
+// drive message is refused WRONG_CHANNEL, one bigger than kMaxSessionRequestBytes
+// RESOURCE_EXHAUSTED, and neither reaches the handler.
 #include <array>
 #include <atomic>
 #include <condition_variable>
@@ -17,11 +20,17 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "hil/net/router_peer.h"
 #include "hil/net/socket_factory.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hil/wire/error_code.h"
 
 namespace hil::session {
+
+//! The largest request the channel carries out (a 100000-sample wrench table is 4 MB).
+//! Bigger ones, up to the socket's hard limit (sessionLimits()), get RESOURCE_EXHAUSTED;
+//! beyond that ZeroMQ ends the connection before the message is whole.
+inline constexpr size_t kMaxSessionRequestBytes = 5 << 20;
 
 // What the session channel counts (written by its thread, read for status).
 struct SessionCounters {
@@ -32,8 +41,8 @@ struct SessionCounters {
 
 // The request in hand and its reply.
 struct SessionExchange {
-  v1::SessionRequest request;
-  v1::SessionReply reply;
+  v3::SessionRequest request;
+  v3::SessionReply reply;
   std::span<const uint8_t> body;  // the request as received (for a recording)
 };
 
@@ -49,12 +58,13 @@ class SessionHandler {
 };
 
 // Sets the reply's typed error.
-void setError(v1::SessionReply& reply, ErrorCode code, const std::string& message);
+void setError(v3::SessionReply& reply, ErrorCode code, const std::string& message);
 
 class SessionChannel {
  public:
+  //! `server` names this side in refusals ("hil-emulator", "hil-bridge").
   SessionChannel(zmq::context_t& ctx, const std::string& endpoint,
-                 const net::Security& security = {});
+                 const net::Security& security = {}, std::string server = "hil-emulator");
   ~SessionChannel();
   zmq::socket_t& socket() { return socket_; }
   const SessionCounters& counters() const { return counters_; }
@@ -70,10 +80,12 @@ class SessionChannel {
 
  private:
   void run();
-  void handle(const zmq::message_t& body);
+  void handle(const net::PeerMessage& m);
+  bool refuseUnchecked(const net::PeerMessage& m);
   bool waitForLoop();
 
   zmq::socket_t socket_;
+  std::string server_;
   SessionCounters counters_;
   int wake_fd_ = -1;
   SessionHandler* handler_ = nullptr;

@@ -3,25 +3,25 @@
 namespace hil {
 namespace {
 
-v1::TimingMode toWire(TimingMode m) {
-  return m == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME : v1::TIMING_MODE_LOCKSTEP;
+v3::TimingMode toWire(TimingMode m) {
+  return m == TimingMode::kRealtime ? v3::TIMING_MODE_REALTIME : v3::TIMING_MODE_LOCKSTEP;
 }
 
-v1::ServerKind toWire(ServerKind k) {
-  return k == ServerKind::kBridge     ? v1::SERVER_KIND_BRIDGE
-         : k == ServerKind::kEmulator ? v1::SERVER_KIND_EMULATOR
-                                      : v1::SERVER_KIND_UNSPECIFIED;
+v3::ServerKind toWire(ServerKind k) {
+  return k == ServerKind::kBridge     ? v3::SERVER_KIND_BRIDGE
+         : k == ServerKind::kEmulator ? v3::SERVER_KIND_EMULATOR
+                                      : v3::SERVER_KIND_UNSPECIFIED;
 }
 
-ServerKind fromWire(v1::ServerKind k) {
-  return k == v1::SERVER_KIND_BRIDGE     ? ServerKind::kBridge
-         : k == v1::SERVER_KIND_EMULATOR ? ServerKind::kEmulator
+ServerKind fromWire(v3::ServerKind k) {
+  return k == v3::SERVER_KIND_BRIDGE     ? ServerKind::kBridge
+         : k == v3::SERVER_KIND_EMULATOR ? ServerKind::kEmulator
                                          : ServerKind::kUnspecified;
 }
 
 }  // namespace
 
-void toProto(const DaemonStatus& s, v1::StatusReply* o) {
+void toProto(const DaemonStatus& s, v3::StatusReply* o) {
   o->set_protocol_version(s.protocol_version);
   o->set_robot_name(s.robot_name);
   o->set_joint_count(s.joint_count);
@@ -56,7 +56,7 @@ void toProto(const DaemonStatus& s, v1::StatusReply* o) {
   for (size_t code = 0; code < kErrorCodeCount; ++code) {
     if (s.errors[code] == 0) continue;
     auto* e = o->add_errors();
-    e->set_code(static_cast<v1::ErrorCode>(code));
+    e->set_code(static_cast<v3::ErrorCode>(code));
     e->set_count(s.errors[code]);
   }
   o->set_auth_refused(s.auth_refused);
@@ -67,13 +67,13 @@ void toProto(const DaemonStatus& s, v1::StatusReply* o) {
   o->set_io_errors(s.io_errors);
 }
 
-DaemonStatus fromProto(const v1::StatusReply& o) {
+DaemonStatus fromProto(const v3::StatusReply& o) {
   DaemonStatus s;
   s.protocol_version = o.protocol_version();
   s.robot_name = o.robot_name();
   s.joint_count = o.joint_count();
   s.timing_mode =
-      o.timing_mode() == v1::TIMING_MODE_REALTIME ? TimingMode::kRealtime : TimingMode::kLockstep;
+      o.timing_mode() == v3::TIMING_MODE_REALTIME ? TimingMode::kRealtime : TimingMode::kLockstep;
   s.control_period_ns = o.control_period_ns();
   s.drive_endpoint = o.drive_endpoint();
   s.telemetry_endpoint = o.telemetry_endpoint();
@@ -114,7 +114,7 @@ DaemonStatus fromProto(const v1::StatusReply& o) {
   return s;
 }
 
-TruthPage fromProto(const v1::GroundTruthReply& g) {
+TruthPage fromProto(const v3::GroundTruthReply& g) {
   TruthPage p;
   p.next_step = g.next_step();
   p.oldest_available = g.oldest_available();
@@ -133,12 +133,12 @@ TruthPage fromProto(const v1::GroundTruthReply& g) {
   return p;
 }
 
-RecordingState fromProto(const v1::RecordingReply& r) {
+RecordingState fromProto(const v3::RecordingReply& r) {
   return {r.recording(), r.path(),      r.entries(),    r.bytes(),
           r.part(),      r.part_path(), r.stop_reason()};
 }
 
-EventPage fromProto(const v1::EventsReply& e) {
+EventPage fromProto(const v3::EventsReply& e) {
   EventPage p;
   p.last_sequence = e.last_sequence();
   p.events.reserve(static_cast<size_t>(e.events_size()));

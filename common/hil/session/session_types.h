@@ -1,6 +1,6 @@
 #pragma once
 // What the session channel's replies say, as plain types: the daemon fills them in its
-// domain, the session client returns them; hil.v1 (session.proto) stays behind
+// domain, the session client returns them; hil.v3 (session.proto) stays behind
 // session_convert.h, as the drive frames stay behind the drive codec.
 #include <Eigen/Core>
 #include <array>

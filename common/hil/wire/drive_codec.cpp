@@ -5,7 +5,7 @@
 #include <array>
 #include <vector>
 
-#include "hil/v1/drive.pb.h"
+#include "hil/v3/drive.pb.h"
 #include "hil/wire/drive_convert.h"
 
 namespace hil {
@@ -34,8 +34,8 @@ class ArenaSlot {
   google::protobuf::Arena arena_;
 };
 
-v1::TimingMode toWire(TimingMode m) {
-  return m == TimingMode::kRealtime ? v1::TIMING_MODE_REALTIME : v1::TIMING_MODE_LOCKSTEP;
+v3::TimingMode toWire(TimingMode m) {
+  return m == TimingMode::kRealtime ? v3::TIMING_MODE_REALTIME : v3::TIMING_MODE_LOCKSTEP;
 }
 
 }  // namespace
@@ -62,23 +62,29 @@ ControllerMessageKind DriveCodec::decodeControllerMessage(const void* data, size
                                                           DriveCommandFrame& command,
                                                           HelloInfo& hello, WireError& error) {
   auto* msg =
-      google::protobuf::Arena::CreateMessage<v1::ControllerMessage>(&impl_->decode_arena.fresh());
-  if (size > kMaxFrameBytes || !msg->ParseFromArray(data, static_cast<int>(size))) {
-    error = {ErrorCode::kMalformed, "drive message is not a hil.v1.ControllerMessage"};
+      google::protobuf::Arena::CreateMessage<v3::ControllerMessage>(&impl_->decode_arena.fresh());
+  if (size > kMaxFrameBytes) {
+    error = {ErrorCode::kResourceExhausted, "a drive message of " + std::to_string(size) +
+                                                " bytes; the drive channel takes at most " +
+                                                std::to_string(kMaxFrameBytes)};
+    return ControllerMessageKind::kInvalid;
+  }
+  if (!msg->ParseFromArray(data, static_cast<int>(size))) {
+    error = {ErrorCode::kMalformed, "drive message is not a hil.v3.ControllerMessage"};
     return ControllerMessageKind::kInvalid;
   }
   switch (msg->msg_case()) {
-    case v1::ControllerMessage::kHello:
+    case v3::ControllerMessage::kHello:
       hello.protocol_version = msg->hello().protocol_version();
       hello.client_name = msg->hello().client_name().substr(0, 64);
       return ControllerMessageKind::kHello;
-    case v1::ControllerMessage::kCommand: {
+    case v3::ControllerMessage::kCommand: {
       if (!fromProto(msg->command(), command, error)) return ControllerMessageKind::kInvalid;
       return ControllerMessageKind::kCommand;
     }
-    case v1::ControllerMessage::kGoodbye:
+    case v3::ControllerMessage::kGoodbye:
       return ControllerMessageKind::kGoodbye;
-    case v1::ControllerMessage::MSG_NOT_SET:
+    case v3::ControllerMessage::MSG_NOT_SET:
       break;
   }
   error = {ErrorCode::kUnknownMessage, "drive message carries no hello, command or goodbye"};
@@ -87,13 +93,13 @@ ControllerMessageKind DriveCodec::decodeControllerMessage(const void* data, size
 
 std::span<const uint8_t> DriveCodec::encodeFeedback(const DriveFeedbackFrame& f) {
   auto* msg =
-      google::protobuf::Arena::CreateMessage<v1::EmulatorMessage>(&impl_->encode_arena.fresh());
+      google::protobuf::Arena::CreateMessage<v3::EmulatorMessage>(&impl_->encode_arena.fresh());
   toProto(f, msg->mutable_feedback());
   return impl_->serialize(*msg);
 }
 
 std::span<const uint8_t> DriveCodec::encodeHandshake(const HandshakeInfo& h) {
-  v1::EmulatorMessage msg;
+  v3::EmulatorMessage msg;
   auto* hs = msg.mutable_handshake();
   hs->set_protocol_version(h.protocol_version);
   hs->set_robot_name(h.robot_name);
@@ -108,29 +114,29 @@ std::span<const uint8_t> DriveCodec::encodeHandshake(const HandshakeInfo& h) {
     w->set_max_torque_permille(j.max_torque_permille);
   }
   hs->set_command_interface(h.command_interface == CommandInterface::kDigitalTorque
-                                ? v1::COMMAND_INTERFACE_DIGITAL_TORQUE
-                                : v1::COMMAND_INTERFACE_ANALOG_VOLTAGE);
+                                ? v3::COMMAND_INTERFACE_DIGITAL_TORQUE
+                                : v3::COMMAND_INTERFACE_ANALOG_VOLTAGE);
   hs->set_control_period_ns(h.control_period_ns);
   hs->set_timing_mode(toWire(h.timing_mode));
   hs->set_watchdog_periods(h.watchdog_periods);
   hs->set_fault_word(h.fault_word);
   for (const SensorInfo& s : h.sensors) toProto(s, hs->add_sensors());
-  hs->set_server_kind(h.server_kind == ServerKind::kBridge     ? v1::SERVER_KIND_BRIDGE
-                      : h.server_kind == ServerKind::kEmulator ? v1::SERVER_KIND_EMULATOR
-                                                               : v1::SERVER_KIND_UNSPECIFIED);
+  hs->set_server_kind(h.server_kind == ServerKind::kBridge     ? v3::SERVER_KIND_BRIDGE
+                      : h.server_kind == ServerKind::kEmulator ? v3::SERVER_KIND_EMULATOR
+                                                               : v3::SERVER_KIND_UNSPECIFIED);
   hs->set_drive_interface(h.drive_interface);
   return impl_->serialize(msg);
 }
 
 std::span<const uint8_t> DriveCodec::encodeError(const WireError& e) {
-  v1::EmulatorMessage msg;
-  msg.mutable_error()->set_code(static_cast<v1::ErrorCode>(e.code));
+  v3::EmulatorMessage msg;
+  msg.mutable_error()->set_code(static_cast<v3::ErrorCode>(e.code));
   msg.mutable_error()->set_message(e.message.substr(0, 1024));
   return impl_->serialize(msg);
 }
 
 std::span<const uint8_t> DriveCodec::encodeHello(const HelloInfo& h) {
-  v1::ControllerMessage msg;
+  v3::ControllerMessage msg;
   msg.mutable_hello()->set_protocol_version(h.protocol_version);
   msg.mutable_hello()->set_client_name(h.client_name);
   return impl_->serialize(msg);
@@ -138,13 +144,13 @@ std::span<const uint8_t> DriveCodec::encodeHello(const HelloInfo& h) {
 
 std::span<const uint8_t> DriveCodec::encodeCommand(const DriveCommandFrame& c) {
   auto* msg =
-      google::protobuf::Arena::CreateMessage<v1::ControllerMessage>(&impl_->encode_arena.fresh());
+      google::protobuf::Arena::CreateMessage<v3::ControllerMessage>(&impl_->encode_arena.fresh());
   toProto(c, msg->mutable_command());
   return impl_->serialize(*msg);
 }
 
 std::span<const uint8_t> DriveCodec::encodeGoodbye() {
-  v1::ControllerMessage msg;
+  v3::ControllerMessage msg;
   msg.mutable_goodbye();
   return impl_->serialize(msg);
 }
@@ -153,17 +159,17 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
                                                       DriveFeedbackFrame& f,
                                                       HandshakeInfo& handshake, WireError& error) {
   auto* msg =
-      google::protobuf::Arena::CreateMessage<v1::EmulatorMessage>(&impl_->decode_arena.fresh());
+      google::protobuf::Arena::CreateMessage<v3::EmulatorMessage>(&impl_->decode_arena.fresh());
   if (size > kMaxFrameBytes || !msg->ParseFromArray(data, static_cast<int>(size))) {
-    error = {ErrorCode::kMalformed, "drive message is not a hil.v1.EmulatorMessage"};
+    error = {ErrorCode::kMalformed, "drive message is not a hil.v3.EmulatorMessage"};
     return EmulatorMessageKind::kInvalid;
   }
   switch (msg->msg_case()) {
-    case v1::EmulatorMessage::kFeedback: {
+    case v3::EmulatorMessage::kFeedback: {
       if (!fromProto(msg->feedback(), f, error)) return EmulatorMessageKind::kInvalid;
       return EmulatorMessageKind::kFeedback;
     }
-    case v1::EmulatorMessage::kHandshake: {
+    case v3::EmulatorMessage::kHandshake: {
       const auto& hs = msg->handshake();
       handshake.protocol_version = hs.protocol_version();
       handshake.robot_name = hs.robot_name();
@@ -173,27 +179,27 @@ EmulatorMessageKind DriveCodec::decodeEmulatorMessage(const void* data, size_t s
                                     j.rated_torque_nm(), j.voltage_limit_v(),
                                     j.max_torque_permille()});
       }
-      handshake.command_interface = hs.command_interface() == v1::COMMAND_INTERFACE_DIGITAL_TORQUE
+      handshake.command_interface = hs.command_interface() == v3::COMMAND_INTERFACE_DIGITAL_TORQUE
                                         ? CommandInterface::kDigitalTorque
                                         : CommandInterface::kAnalogVoltage;
       handshake.control_period_ns = hs.control_period_ns();
-      handshake.timing_mode = hs.timing_mode() == v1::TIMING_MODE_REALTIME ? TimingMode::kRealtime
+      handshake.timing_mode = hs.timing_mode() == v3::TIMING_MODE_REALTIME ? TimingMode::kRealtime
                                                                            : TimingMode::kLockstep;
       handshake.watchdog_periods = hs.watchdog_periods();
       handshake.fault_word = hs.fault_word();
       handshake.sensors.clear();
       for (const auto& w : hs.sensors()) handshake.sensors.push_back(fromProto(w));
-      handshake.server_kind = hs.server_kind() == v1::SERVER_KIND_BRIDGE ? ServerKind::kBridge
-                              : hs.server_kind() == v1::SERVER_KIND_EMULATOR
+      handshake.server_kind = hs.server_kind() == v3::SERVER_KIND_BRIDGE ? ServerKind::kBridge
+                              : hs.server_kind() == v3::SERVER_KIND_EMULATOR
                                   ? ServerKind::kEmulator
                                   : ServerKind::kUnspecified;
       handshake.drive_interface = hs.drive_interface();
       return EmulatorMessageKind::kHandshake;
     }
-    case v1::EmulatorMessage::kError:
+    case v3::EmulatorMessage::kError:
       error = {static_cast<ErrorCode>(msg->error().code()), msg->error().message()};
       return EmulatorMessageKind::kError;
-    case v1::EmulatorMessage::MSG_NOT_SET:
+    case v3::EmulatorMessage::MSG_NOT_SET:
       break;
   }
   error = {ErrorCode::kUnknownMessage, "drive message carries no known payload"};

@@ -4,7 +4,7 @@
 
 namespace hil {
 
-void toProto(const DriveCommandFrame& c, v1::DriveCommand* cmd) {
+void toProto(const DriveCommandFrame& c, v3::DriveCommand* cmd) {
   cmd->set_sequence(c.sequence);
   cmd->set_controller_time_ns(c.controller_time_ns);
   cmd->set_enable(c.enable);
@@ -20,7 +20,7 @@ void toProto(const DriveCommandFrame& c, v1::DriveCommand* cmd) {
   for (int i = 0; i < c.joint_count; ++i) cmd->add_voltage(c.voltage[static_cast<size_t>(i)]);
 }
 
-void toProto(const DriveFeedbackFrame& f, v1::DriveFeedback* fb) {
+void toProto(const DriveFeedbackFrame& f, v3::DriveFeedback* fb) {
   fb->set_sequence(f.sequence);
   fb->set_emulator_time_ns(f.emulator_time_ns);
   fb->mutable_encoder_counts()->Reserve(f.joint_count);
@@ -41,7 +41,7 @@ void toProto(const DriveFeedbackFrame& f, v1::DriveFeedback* fb) {
   fb->set_fault_word(f.fault_word);
 }
 
-void toProto(const SensorInfo& s, v1::SensorInfo* w) {
+void toProto(const SensorInfo& s, v3::SensorInfo* w) {
   w->set_kind(s.kind);
   w->set_name(s.name);
   w->set_mounted_on(s.mounted_on);
@@ -51,7 +51,7 @@ void toProto(const SensorInfo& s, v1::SensorInfo* w) {
   for (const auto& u : s.units) w->add_units(u);
 }
 
-SensorInfo fromProto(const v1::SensorInfo& w) {
+SensorInfo fromProto(const v3::SensorInfo& w) {
   return {w.kind(),
           w.name(),
           w.mounted_on(),
@@ -61,7 +61,7 @@ SensorInfo fromProto(const v1::SensorInfo& w) {
           {w.units().begin(), w.units().end()}};
 }
 
-bool fromProto(const v1::DriveCommand& c, DriveCommandFrame& command, WireError& error) {
+bool fromProto(const v3::DriveCommand& c, DriveCommandFrame& command, WireError& error) {
   if (c.voltage_size() > 0 && c.torque_permille_size() > 0) {
     error = {ErrorCode::kInvalidArgument,
              "command carries both voltages and digital torques; the drives take one"};
@@ -90,7 +90,7 @@ bool fromProto(const v1::DriveCommand& c, DriveCommandFrame& command, WireError&
   return true;
 }
 
-bool fromProto(const v1::DriveFeedback& fb, DriveFeedbackFrame& f, WireError& error) {
+bool fromProto(const v3::DriveFeedback& fb, DriveFeedbackFrame& f, WireError& error) {
   if (fb.encoder_counts_size() > kMaxJoints || fb.status_size() != fb.encoder_counts_size()) {
     error = {ErrorCode::kWrongJointCount, "feedback joint arrays are inconsistent"};
     return false;

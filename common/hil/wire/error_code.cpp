@@ -32,6 +32,10 @@ const char* toString(ErrorCode code) {
       return "history-lost";
     case ErrorCode::kUnimplemented:
       return "unimplemented";
+    case ErrorCode::kWrongChannel:
+      return "wrong-channel";
+    case ErrorCode::kResourceExhausted:
+      return "resource-exhausted";
   }
   return "unknown";
 }

@@ -4,7 +4,7 @@
 
 namespace hil {
 
-// Mirrors hil.v1.ErrorCode; the numeric values are the wire values.
+// Mirrors hil.v3.ErrorCode; the numeric values are the wire values.
 enum class ErrorCode : int {
   kUnspecified = 0,
   kMalformed = 1,
@@ -20,8 +20,10 @@ enum class ErrorCode : int {
   kInternal = 11,
   kHistoryLost = 12,
   kUnimplemented = 13,
+  kWrongChannel = 14,
+  kResourceExhausted = 15,
 };
-inline constexpr size_t kErrorCodeCount = 14;
+inline constexpr size_t kErrorCodeCount = 16;
 
 const char* toString(ErrorCode code);
 

@@ -2,10 +2,10 @@
 
 namespace hil {
 
-void toProto(const FaultScheduleText& s, v1::SetFaultScheduleRequest* req) {
+void toProto(const FaultScheduleText& s, v3::SetFaultScheduleRequest* req) {
   req->set_seed(s.seed);
   for (const auto& f : s.faults) {
-    v1::FaultSpec* p = req->add_faults();
+    v3::FaultSpec* p = req->add_faults();
     p->set_kind(f.kind);
     p->set_at_time_ns(f.at_time_ns);
     p->set_at_sequence(f.at_sequence);
@@ -15,7 +15,7 @@ void toProto(const FaultScheduleText& s, v1::SetFaultScheduleRequest* req) {
   }
 }
 
-FaultScheduleText fromProto(const v1::SetFaultScheduleRequest& req) {
+FaultScheduleText fromProto(const v3::SetFaultScheduleRequest& req) {
   FaultScheduleText s;
   s.seed = req.seed();
   for (const auto& p : req.faults()) {

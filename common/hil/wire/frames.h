@@ -1,6 +1,6 @@
 #pragma once
 // Plain, fixed-size drive-channel frames: what the physics and control cores see.
-// The protobuf types of proto/hil/v1 stay behind drive_codec.h.
+// The protobuf types of proto/hil/v3 stay behind drive_codec.h.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -13,17 +13,18 @@ inline constexpr int kMaxJoints = 8;
 // pose: x, y, z, qw, qx, qy, qz).
 inline constexpr int kMaxSensors = 8;
 inline constexpr int kMaxSensorValues = 7;
-// 2: sensors as a list, described in the handshake (version 1 named them: T1-T4, probe).
-inline constexpr uint32_t kProtocolVersion = 2;
+// 3: every ZeroMQ message begins with its channel's header frame (channel_header.h); 2:
+// sensors as a list, described in the handshake (version 1 named them: T1-T4, probe).
+inline constexpr uint32_t kProtocolVersion = 3;
 
 enum class TimingMode { kLockstep, kRealtime };
 
-// What the drives take as a torque command (mirror hil.v1.CommandInterface): volts, or a
+// What the drives take as a torque command (mirror hil.v3.CommandInterface): volts, or a
 // digital torque in per mille of the rated torque (CiA 402's target torque).
 enum class CommandInterface { kAnalogVoltage, kDigitalTorque };
 inline constexpr int32_t kMaxTorquePermilleWord = 32767;  // the INT16 of a target torque
 
-// Per-joint status word bits (mirror hil.v1.DriveStatusBit).
+// Per-joint status word bits (mirror hil.v3.DriveStatusBit).
 namespace status_bit {
 inline constexpr uint32_t kEnabled = 1;
 inline constexpr uint32_t kSaturated = 2;
@@ -33,7 +34,7 @@ inline constexpr uint32_t kBrake = 16;
 inline constexpr uint32_t kEstop = 32;
 }  // namespace status_bit
 
-// Latched faults of the drive interface (mirror hil.v1.FaultWordBit).
+// Latched faults of the drive interface (mirror hil.v3.FaultWordBit).
 namespace fault_bit {
 inline constexpr uint32_t kWatchdog = 1;
 inline constexpr uint32_t kDriveFault = 2;
@@ -103,7 +104,7 @@ struct JointDriveInfo {
   uint32_t max_torque_permille = 0;  // digital: the drive's limit
 };
 
-// Who serves the drive channel (mirror hil.v1.ServerKind).
+// Who serves the drive channel (mirror hil.v3.ServerKind).
 enum class ServerKind { kUnspecified, kEmulator, kBridge };
 
 struct HandshakeInfo {

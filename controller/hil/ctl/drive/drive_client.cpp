@@ -4,18 +4,26 @@
 #include <stdexcept>
 
 #include "hil/ctl/drive/handshake_reply.h"
+#include "hil/net/dealer_frames.h"
 #include "hil/net/socket_factory.h"
 
 namespace hil::ctl {
 
 DriveClient::DriveClient(zmq::context_t& ctx, const std::string& endpoint,
                          const net::Security& security)
-    : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)),
+    : endpoint_(endpoint),
+      socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)),
       handshake_watch_(ctx, socket_, security.client.has_value()) {
   socket_.connect(endpoint);
 }
 
 HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::milliseconds timeout) {
+  return helloRetryingLease(
+      timeout, [&](std::chrono::milliseconds left) { return hello(name, left, timeout); });
+}
+
+HandshakeInfo DriveClient::hello(const std::string& name, std::chrono::milliseconds left_at_start,
+                                 std::chrono::milliseconds timeout) {
   HelloInfo hello;
   hello.client_name = name;
   const auto bytes = codec_.encodeHello(hello);
@@ -24,12 +32,12 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
   // the timeout can say why.
   const auto start = std::chrono::steady_clock::now();
   zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
-  if (zmq::poll(&writable, 1, timeout) == 0 ||
-      !socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait)) {
+  if (zmq::poll(&writable, 1, left_at_start) == 0 ||
+      !net::sendOnChannel(socket_, Channel::kDrive, bytes)) {
     throw std::runtime_error(noHandshake(timeout));
   }
   const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-      timeout - (std::chrono::steady_clock::now() - start));
+      left_at_start - (std::chrono::steady_clock::now() - start));
   // From the Hello on, the drive interface may have granted the lease: every way out but
   // the handshake ends it (a Goodbye from a controller without the lease is ignored).
   try {
@@ -42,15 +50,21 @@ HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::millise
 
 std::string DriveClient::noHandshake(std::chrono::milliseconds timeout) {
   const std::string why = handshake_watch_.explain();
-  return "no handshake from the drive endpoint within " + std::to_string(timeout.count()) + " ms" +
-         (why.empty() ? std::string() : ": " + why);
+  return "no handshake from the drive endpoint " + endpoint_ + " within " +
+         std::to_string(timeout.count()) + " ms" + (why.empty() ? std::string() : ": " + why);
 }
 
 HandshakeInfo DriveClient::awaitHandshake(std::chrono::milliseconds left,
                                           std::chrono::milliseconds timeout) {
   zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
   if (zmq::poll(&item, 1, left) == 0) throw std::runtime_error(noHandshake(timeout));
-  if (!socket_.recv(msg_, zmq::recv_flags::none)) throw std::runtime_error("drive receive failed");
+  if (!net::receiveOnChannel(socket_, header_, msg_)) {
+    throw std::runtime_error("drive receive failed");
+  }
+  if (const HeaderCheck h = net::checkReplyHeader(Channel::kDrive, header_);
+      h != HeaderCheck::kOk) {
+    throw std::runtime_error(replyHeaderProblem(Channel::kDrive, h, endpoint_));
+  }
   const HandshakeInfo& handshake =
       readHandshakeReply(codec_, static_cast<const uint8_t*>(msg_.data()), msg_.size(),
                          scratch_handshake_, scratch_feedback_);
@@ -66,17 +80,24 @@ ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& erro
     socket_.set(zmq::sockopt::rcvtimeo, static_cast<int>(timeout.count()));
     receive_timeout_ = timeout;
   }
-  if (!socket_.recv(msg_, zmq::recv_flags::none)) return ReceiveStatus::kTimeout;
+  if (!net::receiveOnChannel(socket_, header_, msg_)) return ReceiveStatus::kTimeout;
   for (;;) {
     const ReceiveStatus s = decode(feedback, error);
     if (s != ReceiveStatus::kFeedback) return s;
     // Lockstep never queues more than one frame; skip the extra look there.
-    if (!drain_backlog_ || !socket_.recv(msg_, zmq::recv_flags::dontwait)) return s;
+    if (!drain_backlog_ ||
+        !net::receiveOnChannel(socket_, header_, msg_, zmq::recv_flags::dontwait)) {
+      return s;
+    }
     ++skipped_;
   }
 }
 
 ReceiveStatus DriveClient::decode(DriveFeedbackFrame& feedback, WireError& error) {
+  if (net::checkReplyHeader(Channel::kDrive, header_) != HeaderCheck::kOk) {
+    error = {ErrorCode::kWrongChannel, "a message without the drive channel's header"};
+    return ReceiveStatus::kError;
+  }
   switch (
       codec_.decodeEmulatorMessage(msg_.data(), msg_.size(), feedback, scratch_handshake_, error)) {
     case EmulatorMessageKind::kFeedback:
@@ -92,9 +113,7 @@ ReceiveStatus DriveClient::decode(DriveFeedbackFrame& feedback, WireError& error
 }
 
 bool DriveClient::send(const DriveCommandFrame& command) {
-  const auto bytes = codec_.encodeCommand(command);
-  return socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait)
-      .has_value();
+  return net::sendOnChannel(socket_, Channel::kDrive, codec_.encodeCommand(command));
 }
 
 }  // namespace hil::ctl
@@ -102,8 +121,7 @@ bool DriveClient::send(const DriveCommandFrame& command) {
 namespace hil::ctl {
 
 void DriveClient::goodbye() {
-  const auto bytes = codec_.encodeGoodbye();
-  (void)socket_.send(zmq::buffer(bytes.data(), bytes.size()), zmq::send_flags::dontwait);
+  (void)net::sendOnChannel(socket_, Channel::kDrive, codec_.encodeGoodbye());
   // LINGER 0 would drop this last message when the process exits right after; a short,
   // bounded linger lets it (and the disable command before it) reach the drive.
   socket_.set(zmq::sockopt::linger, 200);

@@ -26,14 +26,18 @@ class DriveClient : public DriveLink {
 
  private:
   ReceiveStatus decode(DriveFeedbackFrame& feedback, WireError& error);
-  // `left` of the connect's `timeout` (which the message names).
+  // One Hello and its answer within `left` of the connect's `timeout` (which the message
+  // names).
+  HandshakeInfo hello(const std::string& name, std::chrono::milliseconds left,
+                      std::chrono::milliseconds timeout);
   HandshakeInfo awaitHandshake(std::chrono::milliseconds left, std::chrono::milliseconds timeout);
   std::string noHandshake(std::chrono::milliseconds timeout);
 
+  std::string endpoint_;
   DriveCodec codec_;
   zmq::socket_t socket_;
   net::HandshakeWatch handshake_watch_;  // why a handshake never came (CURVE)
-  zmq::message_t msg_;
+  zmq::message_t header_, msg_;
   std::chrono::milliseconds receive_timeout_{-1};
   uint64_t skipped_ = 0;
   bool drain_backlog_ = false;

@@ -17,8 +17,8 @@ const HandshakeInfo& readHandshakeReply(DriveCodec& codec, const uint8_t* bytes,
       }
       return handshake;
     case EmulatorMessageKind::kError:
-      throw std::runtime_error(std::string("drive endpoint refused the handshake (") +
-                               toString(error.code) + "): " + error.message);
+      throw HelloRefused(error.code, std::string("drive endpoint refused the handshake (") +
+                                         toString(error.code) + "): " + error.message);
     default:
       throw std::runtime_error("drive endpoint answered the hello with something else");
   }

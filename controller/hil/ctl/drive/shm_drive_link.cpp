@@ -27,7 +27,14 @@ ShmDriveLink::~ShmDriveLink() {
 }
 
 HandshakeInfo ShmDriveLink::connect(const std::string& name, std::chrono::milliseconds timeout) {
-  if (fd_ < 0) fd_ = drive::shmConnectSocket(parsed_, endpoint_);
+  return helloRetryingLease(timeout,
+                            [&](std::chrono::milliseconds left) { return hello(name, left); });
+}
+
+HandshakeInfo ShmDriveLink::hello(const std::string& name, std::chrono::milliseconds timeout) {
+  // A refused Hello ends the connection (the server closes it): each try connects anew.
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = drive::shmConnectSocket(parsed_, endpoint_);
   // The server greets an admitted peer before the peer sends anything, or refuses it
   // (another user, too many peers): a refusal never races the connect packet.
   long size = 0;
@@ -38,9 +45,9 @@ HandshakeInfo ShmDriveLink::connect(const std::string& name, std::chrono::millis
     throw std::runtime_error("drive endpoint " + endpoint_ + " closed the connection");
   }
   // The reply to the Hello comes with the segment, not through the ring (where realtime
-  // feedback could overwrite it before this reads it).
-  mapping_ = drive::ShmMapping::adopt(
-      drive::shmAwaitServerPacket(fd_, rx_, size, timeout, true, endpoint_));
+  // feedback could overwrite it before this reads it); a refusal comes without one.
+  const int segment = drive::shmAwaitServerPacket(fd_, rx_, size, timeout, true, endpoint_);
+  if (segment >= 0) mapping_ = drive::ShmMapping::adopt(segment);
   try {
     return decodeHandshake(size - static_cast<long>(sizeof(drive::ShmConnectHeader)));
   } catch (...) {

@@ -33,6 +33,8 @@ class ShmDriveLink : public DriveLink {
   uint64_t skippedFeedback() const { return cursor_.skipped; }
 
  private:
+  //! One connection and Hello, answered within `timeout`.
+  HandshakeInfo hello(const std::string& name, std::chrono::milliseconds timeout);
   //! The handshake (or refusal) of `n` bytes after the segment packet's header in rx_.
   HandshakeInfo decodeHandshake(long n);
   //! The next message into rx_ (its size), or -1 on timeout or when the server is gone.

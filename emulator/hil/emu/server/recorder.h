@@ -1,5 +1,5 @@
 #pragma once
-// A recording file (hil.v1.RecordingEntry, length-delimited, after the "HILREC1\n" magic):
+// A recording file (hil.v3.RecordingEntry, length-delimited, after the "HILREC1\n" magic):
 // a header with the schema and the emulator config, then every period, drive event and
 // session event. Its memory is one fixed buffer whatever the length: whole entries are
 // written out when it is full and at least every 0.5 s of wall time (a SIGKILL loses at

@@ -7,26 +7,26 @@
 namespace hil::emu {
 namespace {
 
-bool finiteWithin(const v1::Vector3& v, double limit) {
+bool finiteWithin(const v3::Vector3& v, double limit) {
   for (double c : {v.x(), v.y(), v.z()}) {
     if (!std::isfinite(c) || std::abs(c) > limit) return false;
   }
   return true;
 }
 
-bool shapeOf(v1::WrenchProfile::Shape s, WrenchProfile::Shape& out) {
+bool shapeOf(v3::WrenchProfile::Shape s, WrenchProfile::Shape& out) {
   switch (s) {
-    case v1::WrenchProfile::SHAPE_NONE:
+    case v3::WrenchProfile::SHAPE_NONE:
       return out = WrenchProfile::Shape::kNone, true;
-    case v1::WrenchProfile::SHAPE_CONSTANT:
+    case v3::WrenchProfile::SHAPE_CONSTANT:
       return out = WrenchProfile::Shape::kConstant, true;
-    case v1::WrenchProfile::SHAPE_SINUSOID:
+    case v3::WrenchProfile::SHAPE_SINUSOID:
       return out = WrenchProfile::Shape::kSinusoid, true;
-    case v1::WrenchProfile::SHAPE_SQUARE:
+    case v3::WrenchProfile::SHAPE_SQUARE:
       return out = WrenchProfile::Shape::kSquare, true;
-    case v1::WrenchProfile::SHAPE_STEPS:
+    case v3::WrenchProfile::SHAPE_STEPS:
       return out = WrenchProfile::Shape::kSteps, true;
-    case v1::WrenchProfile::SHAPE_TABLE:
+    case v3::WrenchProfile::SHAPE_TABLE:
       return out = WrenchProfile::Shape::kTable, true;
     default:
       return false;
@@ -34,7 +34,7 @@ bool shapeOf(v1::WrenchProfile::Shape s, WrenchProfile::Shape& out) {
 }
 
 // The table of a wrench, checked as it is translated (up to 100000 samples: off the loop).
-bool tableOf(const v1::WrenchProfile& p, WrenchProfile& w, WireError& e) {
+bool tableOf(const v3::WrenchProfile& p, WrenchProfile& w, WireError& e) {
   if (p.table_size() < 1 || p.table_size() > 100'000) {
     e = {ErrorCode::kOutOfRange, "a table wrench needs 1 to 100000 samples"};
     return false;
@@ -58,7 +58,7 @@ bool tableOf(const v1::WrenchProfile& p, WrenchProfile& w, WireError& e) {
 
 // A wrench request in plain form, checked in everything that does not depend on the
 // robot (its link count is checked on the loop thread).
-bool wrenchOf(const v1::WrenchProfile& p, WrenchProfile& w, WireError& e) {
+bool wrenchOf(const v3::WrenchProfile& p, WrenchProfile& w, WireError& e) {
   if (!shapeOf(p.shape(), w.shape)) {
     e = {ErrorCode::kInvalidArgument,
          "wrench shape must be none, constant, sinusoid, square, steps or table"};
@@ -104,7 +104,7 @@ bool wrenchOf(const v1::WrenchProfile& p, WrenchProfile& w, WireError& e) {
   return true;
 }
 
-void fill(v1::GroundTruthSample& out, const TruthSample& t, int dof) {
+void fill(v3::GroundTruthSample& out, const TruthSample& t, int dof) {
   out.set_step(t.step);
   out.set_time_ns(t.time_ns);
   out.mutable_link_position_rad()->Reserve(dof);
@@ -120,7 +120,7 @@ void fill(v1::GroundTruthSample& out, const TruthSample& t, int dof) {
 
 }  // namespace
 
-void SessionJob::prepare(const v1::SessionRequest& request) {
+void SessionJob::prepare(const v3::SessionRequest& request) {
   truth.clear();
   wrench = WrenchProfile{};
   wrench_ok = false;
@@ -129,7 +129,7 @@ void SessionJob::prepare(const v1::SessionRequest& request) {
   }
 }
 
-void SessionJob::finish(v1::SessionReply& reply) const {
+void SessionJob::finish(v3::SessionReply& reply) const {
   if (truth.empty() || !reply.has_ground_truth()) return;
   auto* out = reply.mutable_ground_truth();
   out->mutable_samples()->Reserve(static_cast<int>(truth.size()));

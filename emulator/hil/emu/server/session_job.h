@@ -9,7 +9,7 @@
 
 #include "hil/emu/disturbances/wrench_profile.h"
 #include "hil/emu/server/truth_history.h"
-#include "hil/v1/session.pb.h"
+#include "hil/v3/session.pb.h"
 #include "hil/wire/error_code.h"
 
 namespace hil::emu {
@@ -29,9 +29,9 @@ struct SessionJob {
 
   SessionJob() { truth.reserve(kMaxTruthSamplesPerReply); }
   // Session thread, before the loop: clears the last request's share, translates a wrench.
-  void prepare(const v1::SessionRequest& request);
+  void prepare(const v3::SessionRequest& request);
   // Session thread, after the loop: the ground-truth page in protobuf, from the plain copy.
-  void finish(v1::SessionReply& reply) const;
+  void finish(v3::SessionReply& reply) const;
 };
 
 }  // namespace hil::emu

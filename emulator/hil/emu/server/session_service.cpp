@@ -11,14 +11,14 @@ namespace {
 
 using session::setError;
 
-bool changesTheEmulator(v1::SessionRequest::RequestCase c) {
+bool changesTheEmulator(v3::SessionRequest::RequestCase c) {
   switch (c) {
-    case v1::SessionRequest::kReset:
-    case v1::SessionRequest::kSetPayload:
-    case v1::SessionRequest::kSetWrench:
-    case v1::SessionRequest::kSetProbe:
-    case v1::SessionRequest::kSetFaultSchedule:
-    case v1::SessionRequest::kRestoreSnapshot:
+    case v3::SessionRequest::kReset:
+    case v3::SessionRequest::kSetPayload:
+    case v3::SessionRequest::kSetWrench:
+    case v3::SessionRequest::kSetProbe:
+    case v3::SessionRequest::kSetFaultSchedule:
+    case v3::SessionRequest::kRestoreSnapshot:
       return true;
     default:
       return false;
@@ -36,49 +36,49 @@ void SessionService::execute(SessionExchange& x) {
 }
 
 void SessionService::serve(SessionExchange& x) {
-  const v1::SessionRequest& req = x.request;
-  v1::SessionReply& rep = x.reply;
+  const v3::SessionRequest& req = x.request;
+  v3::SessionReply& rep = x.reply;
   switch (req.request_case()) {
-    case v1::SessionRequest::kStatus:
+    case v3::SessionRequest::kStatus:
       return serveStatus(*rep.mutable_status());
-    case v1::SessionRequest::kReset:
+    case v3::SessionRequest::kReset:
       return serveReset(req.reset(), rep);
-    case v1::SessionRequest::kSetPayload: {
+    case v3::SessionRequest::kSetPayload: {
       WireError e;
       if (!core_->setPayload(req.set_payload().mass_kg(), &e))
         return setError(rep, e.code, e.message);
       rep.mutable_payload()->set_mass_kg(core_->payload());
       return;
     }
-    case v1::SessionRequest::kGroundTruth:
+    case v3::SessionRequest::kGroundTruth:
       return serveGroundTruth(req.ground_truth(), rep);
-    case v1::SessionRequest::kSetWrench:
+    case v3::SessionRequest::kSetWrench:
       return serveWrench(x);
-    case v1::SessionRequest::kSetProbe:
+    case v3::SessionRequest::kSetProbe:
       return serveProbe(req.set_probe(), rep);
-    case v1::SessionRequest::kStartRecording:
+    case v3::SessionRequest::kStartRecording:
       return serveStartRecording(req.start_recording(), rep);
-    case v1::SessionRequest::kStopRecording:
+    case v3::SessionRequest::kStopRecording:
       telemetry_->stopRecording();
       return fillRecording(*rep.mutable_recording());
-    case v1::SessionRequest::kSetFaultSchedule:
+    case v3::SessionRequest::kSetFaultSchedule:
       return serveFaultSchedule(req.set_fault_schedule(), rep);
-    case v1::SessionRequest::kLoadScenario:
+    case v3::SessionRequest::kLoadScenario:
       return serveLoadScenario(req.load_scenario(), rep);
-    case v1::SessionRequest::kTelemetrySnapshot:
+    case v3::SessionRequest::kTelemetrySnapshot:
       return serveTelemetrySnapshot(rep);
-    case v1::SessionRequest::kRestoreSnapshot:
+    case v3::SessionRequest::kRestoreSnapshot:
       return serveRestoreSnapshot(req.restore_snapshot(), rep);
-    case v1::SessionRequest::kEvents:
+    case v3::SessionRequest::kEvents:
       if (!events_) break;
       return session::serveEvents(*events_, req.events(), *rep.mutable_events());
-    case v1::SessionRequest::REQUEST_NOT_SET:
+    case v3::SessionRequest::REQUEST_NOT_SET:
       break;
   }
   setError(rep, ErrorCode::kUnknownMessage, "session request carries no known request");
 }
 
-void SessionService::serveStatus(v1::StatusReply& out) const {
+void SessionService::serveStatus(v3::StatusReply& out) const {
   const auto& cfg = core_->config();
   const CoreCounters& c = core_->counters();
   DaemonStatus s;
@@ -116,7 +116,7 @@ void SessionService::serveStatus(v1::StatusReply& out) const {
   toProto(s, &out);
 }
 
-void SessionService::serveReset(const v1::ResetRequest& req, v1::SessionReply& rep) {
+void SessionService::serveReset(const v3::ResetRequest& req, v3::SessionReply& rep) {
   const std::vector<double> q(req.joint_position_rad().begin(), req.joint_position_rad().end());
   WireError e;
   if (!core_->validateJointPositions(q, e)) return setError(rep, e.code, e.message);
@@ -126,7 +126,7 @@ void SessionService::serveReset(const v1::ResetRequest& req, v1::SessionReply& r
 
 // The page is copied here as plain samples (the loop's share: a memcpy); the session
 // thread builds the protobuf from it.
-void SessionService::serveGroundTruth(const v1::GroundTruthRequest& g, v1::SessionReply& rep) {
+void SessionService::serveGroundTruth(const v3::GroundTruthRequest& g, v3::SessionReply& rep) {
   SessionJob& job = job_;
   const TruthHistory& h = core_->history();
   auto* out = rep.mutable_ground_truth();
@@ -172,7 +172,7 @@ void SessionService::serveWrench(SessionExchange& x) {
 }
 
 // Translation only: the core checks the setting.
-void SessionService::serveProbe(const v1::SetProbeRequest& p, v1::SessionReply& rep) {
+void SessionService::serveProbe(const v3::SetProbeRequest& p, v3::SessionReply& rep) {
   if (!p.enabled()) {
     core_->removeProbe();
     rep.mutable_probe()->set_enabled(false);
@@ -196,8 +196,8 @@ void SessionService::serveProbe(const v1::SetProbeRequest& p, v1::SessionReply& 
   out->mutable_target_m()->set_z(at.z());
 }
 
-void SessionService::serveStartRecording(const v1::StartRecordingRequest& req,
-                                         v1::SessionReply& rep) {
+void SessionService::serveStartRecording(const v3::StartRecordingRequest& req,
+                                         v3::SessionReply& rep) {
   const std::string& path = req.path();
   if (path.empty() || path.size() > 4096) {
     return setError(rep, ErrorCode::kInvalidArgument, "recording needs a file path");
@@ -214,16 +214,16 @@ void SessionService::serveStartRecording(const v1::StartRecordingRequest& req,
   fillRecording(*rep.mutable_recording());
 }
 
-void SessionService::serveFaultSchedule(const v1::SetFaultScheduleRequest& req,
-                                        v1::SessionReply& rep) {
+void SessionService::serveFaultSchedule(const v3::SetFaultScheduleRequest& req,
+                                        v3::SessionReply& rep) {
   WireError e;
   if (!core_->setFaultSchedule(fromProto(req), e)) return setError(rep, e.code, e.message);
   rep.mutable_fault_schedule()->set_scheduled(static_cast<uint32_t>(core_->faultCount()));
 }
 
 // The core checks that the snapshot fits (hil/emu/server/emulator_core_snapshot.cpp).
-void SessionService::serveRestoreSnapshot(const v1::RestoreSnapshotRequest& req,
-                                          v1::SessionReply& rep) {
+void SessionService::serveRestoreSnapshot(const v3::RestoreSnapshotRequest& req,
+                                          v3::SessionReply& rep) {
   const std::string& s = req.state();
   WireError e;
   if (!core_->restore({reinterpret_cast<const uint8_t*>(s.data()), s.size()}, e)) {
@@ -233,7 +233,7 @@ void SessionService::serveRestoreSnapshot(const v1::RestoreSnapshotRequest& req,
   serveStatus(*rep.mutable_status());
 }
 
-void SessionService::serveLoadScenario(const v1::LoadScenarioRequest& req, v1::SessionReply& rep) {
+void SessionService::serveLoadScenario(const v3::LoadScenarioRequest& req, v3::SessionReply& rep) {
   const std::string& path = req.emulator_config_path();
   if (path.empty() || !loader_) {
     return setError(rep, ErrorCode::kInvalidArgument,
@@ -250,7 +250,7 @@ void SessionService::serveLoadScenario(const v1::LoadScenarioRequest& req, v1::S
   out->set_joint_count(static_cast<uint32_t>(core_->dof()));
 }
 
-void SessionService::serveTelemetrySnapshot(v1::SessionReply& rep) const {
+void SessionService::serveTelemetrySnapshot(v3::SessionReply& rep) const {
   auto* out = rep.mutable_telemetry_snapshot();
   out->set_telemetry_endpoint(telemetry_->endpoint());
   const auto bytes = telemetry_->latest();
@@ -260,7 +260,7 @@ void SessionService::serveTelemetrySnapshot(v1::SessionReply& rep) const {
   }
 }
 
-void SessionService::fillRecording(v1::RecordingReply& r) const {
+void SessionService::fillRecording(v3::RecordingReply& r) const {
   const Recorder& rec = telemetry_->recorder();
   r.set_recording(rec.active());
   r.set_path(rec.path());

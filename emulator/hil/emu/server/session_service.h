@@ -60,17 +60,17 @@ class SessionService : public session::SessionHandler {
 
  private:
   void serve(SessionExchange& x);
-  void serveStatus(v1::StatusReply& out) const;
-  void serveReset(const v1::ResetRequest& req, v1::SessionReply& rep);
-  void serveGroundTruth(const v1::GroundTruthRequest& req, v1::SessionReply& rep);
+  void serveStatus(v3::StatusReply& out) const;
+  void serveReset(const v3::ResetRequest& req, v3::SessionReply& rep);
+  void serveGroundTruth(const v3::GroundTruthRequest& req, v3::SessionReply& rep);
   void serveWrench(SessionExchange& x);
-  void serveProbe(const v1::SetProbeRequest& req, v1::SessionReply& rep);
-  void serveStartRecording(const v1::StartRecordingRequest& req, v1::SessionReply& rep);
-  void serveFaultSchedule(const v1::SetFaultScheduleRequest& req, v1::SessionReply& rep);
-  void serveLoadScenario(const v1::LoadScenarioRequest& req, v1::SessionReply& rep);
-  void serveRestoreSnapshot(const v1::RestoreSnapshotRequest& req, v1::SessionReply& rep);
-  void serveTelemetrySnapshot(v1::SessionReply& rep) const;
-  void fillRecording(v1::RecordingReply& r) const;
+  void serveProbe(const v3::SetProbeRequest& req, v3::SessionReply& rep);
+  void serveStartRecording(const v3::StartRecordingRequest& req, v3::SessionReply& rep);
+  void serveFaultSchedule(const v3::SetFaultScheduleRequest& req, v3::SessionReply& rep);
+  void serveLoadScenario(const v3::LoadScenarioRequest& req, v3::SessionReply& rep);
+  void serveRestoreSnapshot(const v3::RestoreSnapshotRequest& req, v3::SessionReply& rep);
+  void serveTelemetrySnapshot(v3::SessionReply& rep) const;
+  void fillRecording(v3::RecordingReply& r) const;
 
   EmulatorCore* core_;
   const drive::DriveChannel* drive_;

@@ -14,8 +14,8 @@
 
 #include "hil/net/socket_factory.h"
 #include "hil/util/yaml_reader.h"
-#include "hil/v1/session.pb.h"
-#include "hil/v1/telemetry.pb.h"
+#include "hil/v3/session.pb.h"
+#include "hil/v3/telemetry.pb.h"
 #include "hil/wire/drive_convert.h"
 #include "hil/wire/fault_convert.h"
 
@@ -70,7 +70,7 @@ Telemetry::~Telemetry() = default;
 void Telemetry::onPeriod() {
   ++sequence_;
   impl_->arena.Reset();
-  auto* r = google::protobuf::Arena::CreateMessage<v1::PeriodRecord>(&impl_->arena);
+  auto* r = google::protobuf::Arena::CreateMessage<v3::PeriodRecord>(&impl_->arena);
   r->set_sequence(sequence_);
   const PlantState& s = core_.state();
   r->set_step(s.step);
@@ -129,13 +129,13 @@ void Telemetry::flush() {
 void Telemetry::onDrive(DriveEventKind kind, const std::string& client, const WireError* error,
                         std::span<const uint8_t> raw) {
   if (!recorder_.active()) return;
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   auto* d = e.mutable_drive();
   d->set_step(core_.state().step);
-  d->set_kind(static_cast<v1::DriveEvent::Kind>(kind));
+  d->set_kind(static_cast<v3::DriveEvent::Kind>(kind));
   d->set_client_name(client);
   if (error) {
-    d->mutable_error()->set_code(static_cast<v1::ErrorCode>(error->code));
+    d->mutable_error()->set_code(static_cast<v3::ErrorCode>(error->code));
     d->mutable_error()->set_message(error->message);
   }
   d->set_raw(raw.data(), raw.size());
@@ -146,7 +146,7 @@ void Telemetry::onDrive(DriveEventKind kind, const std::string& client, const Wi
 void Telemetry::onSession(std::span<const uint8_t> request, bool ok, const std::string& error) {
   if (!recorder_.active()) return;
   reserveSnapshot();  // a wrench's table may have grown the state
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   auto* s = e.mutable_session();
   s->set_step(core_.state().step);
   s->set_request(request.data(), request.size());
@@ -159,16 +159,16 @@ void Telemetry::onSession(std::span<const uint8_t> request, bool ok, const std::
 // A part's header: what any reader needs to decode it, and what a replay needs to
 // rebuild the emulator (its config, timing, payload, watchdog).
 std::string Telemetry::recordingHeader(uint32_t part) const {
-  v1::RecordingEntry e;
+  v3::RecordingEntry e;
   auto* h = e.mutable_header();
   std::set<std::string> seen;
-  addFile(v1::RecordingEntry::descriptor()->file(), seen, *h->mutable_schema());
-  addFile(v1::SessionRequest::descriptor()->file(), seen, *h->mutable_schema());
+  addFile(v3::RecordingEntry::descriptor()->file(), seen, *h->mutable_schema());
+  addFile(v3::SessionRequest::descriptor()->file(), seen, *h->mutable_schema());
   h->set_emulator_config_path(config_path_);
   h->set_emulator_config_yaml(config_yaml_);
   h->set_timing_mode(core_.config().timing_mode == TimingMode::kRealtime
-                         ? v1::TIMING_MODE_REALTIME
-                         : v1::TIMING_MODE_LOCKSTEP);
+                         ? v3::TIMING_MODE_REALTIME
+                         : v3::TIMING_MODE_LOCKSTEP);
   h->set_control_period_ns(core_.config().control_period_ns);
   h->set_started_unix_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch())
@@ -178,8 +178,8 @@ std::string Telemetry::recordingHeader(uint32_t part) const {
   h->set_watchdog_periods(watchdog_periods_);
   for (const SensorInfo& info : core_.handshake().sensors) toProto(info, h->add_sensors());
   h->set_command_interface(core_.handshake().command_interface == CommandInterface::kDigitalTorque
-                               ? v1::COMMAND_INTERFACE_DIGITAL_TORQUE
-                               : v1::COMMAND_INTERFACE_ANALOG_VOLTAGE);
+                               ? v3::COMMAND_INTERFACE_DIGITAL_TORQUE
+                               : v3::COMMAND_INTERFACE_ANALOG_VOLTAGE);
   h->set_part(part);
   h->set_first_part_path(recorder_.path());
   h->set_first_sequence(sequence_ + 1);
@@ -192,9 +192,9 @@ std::string Telemetry::recordingHeader(uint32_t part) const {
 std::vector<std::string> Telemetry::partStart(uint32_t part) const {
   std::vector<std::string> entries{recordingHeader(part)};
   if (!core_.faultScheduleText().faults.empty()) {
-    v1::RecordingEntry e;
+    v3::RecordingEntry e;
     auto* s = e.mutable_session();
-    v1::SessionRequest req;
+    v3::SessionRequest req;
     toProto(core_.faultScheduleText(), req.mutable_set_fault_schedule());
     s->set_step(core_.state().step);
     s->set_request(req.SerializeAsString());
