@@ -10,6 +10,16 @@
 
 namespace {
 constexpr const char* kDefaultConfig = "configs/controller/dobdpf_conventional.yaml";
+constexpr const char* kExitCodes =
+    "Exit codes:\n"
+    "  0    the program ran to its end\n"
+    "  1    stopped (fault word, lost feedback, supervisor limit) or refused (config,\n"
+    "       program, handshake): drives disabled, Goodbye sent, the reason on stderr\n"
+    "  3    the log or the summary could not be written (a full disk, an I/O error): the\n"
+    "       run stopped there, drives disabled, Goodbye sent; stderr names the file and\n"
+    "       the error (and carries the summary instead)\n"
+    "  130  SIGINT, 143 SIGTERM: drives disabled, Goodbye sent, log and summary written\n"
+    "  other  a bad command line (CLI11's codes)";
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -45,13 +55,7 @@ int main(int argc, char** argv) {
   app.add_flag("--fault-reset", opt.fault_reset,
                "clear faults the drive interface has latched (watchdog, drive fault, a released "
                "e-stop) before starting; without it a latched fault stops the run");
-  app.footer(
-      "Exit codes:\n"
-      "  0    the program ran to its end\n"
-      "  1    stopped (fault word, lost feedback, supervisor limit) or refused (config,\n"
-      "       program, handshake): drives disabled, Goodbye sent, the reason on stderr\n"
-      "  130  SIGINT, 143 SIGTERM: drives disabled, Goodbye sent, log and summary written\n"
-      "  other  a bad command line (CLI11's codes)");
+  app.footer(kExitCodes);
   CLI11_PARSE(app, argc, argv);
   hil::ctl::installStopSignals();
   try {
@@ -60,9 +64,10 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     if (const int sig = hil::ctl::stopSignal(); sig != 0) {
       std::fprintf(stderr,
-                   "hil-controller: stopped by signal %d before the program ran: drives "
-                   "disabled, lease released; exit %d\n",
-                   sig, hil::ctl::stopExitCode(sig));
+                   "hil-controller: stopped by signal %d%s: drives disabled, lease released "
+                   "(%s); exit %d\n",
+                   sig, hil::ctl::programStarted() ? "" : " before the program ran", e.what(),
+                   hil::ctl::stopExitCode(sig));
       return hil::ctl::stopExitCode(sig);
     }
     std::fprintf(stderr, "hil-controller: %s\n", e.what());

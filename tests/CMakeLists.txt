@@ -30,6 +30,7 @@ add_executable(hil_unit_tests
   unit/test_handshake_refusal.cpp
   unit/test_accelerometer.cpp
   unit/test_control_cycle.cpp
+  unit/test_cycle_log.cpp
   unit/test_emulator_parts.cpp
   unit/test_event_log.cpp
   unit/test_watch_frame.cpp
@@ -70,6 +71,7 @@ add_executable(hil_integration_tests
   integration/test_shm_drive.cpp
   integration/test_shm_hostile_peers.cpp
   integration/test_channel_confusion.cpp
+  integration/test_log_on_a_full_disk.cpp
   integration/test_lease_handover.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)

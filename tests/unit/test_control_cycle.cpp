@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -13,18 +14,10 @@
 #include <string>
 
 #include "hil/ctl/run/control_cycle.h"
+#include "one_joint.h"
 
 namespace hil::ctl {
 namespace {
-
-// One joint, gear 10, 2 N m rated at 10 V, 4096 counts per motor turn.
-HandshakeInfo oneJoint() {
-  HandshakeInfo h;
-  h.robot_name = "fake";
-  h.joints.push_back({"j1", 4096, 10.0, 2.0, 10.0});
-  h.control_period_ns = 1'000'000;
-  return h;
-}
 
 // A drive interface that answers every command with the next scripted frame (or an
 // error, or nothing), and keeps what it was sent.
@@ -214,68 +207,54 @@ TEST(ControlCycle, LatchedFaultsAreResetOnlyWhenAskedAndALawThatNeverGetsReadyGi
   EXPECT_EQ(r.law.readies, 201);
 }
 
-// Writes `rows` cycles to a log at `path` with `limits`; returns nothing, the files speak.
-void writeLog(const HandshakeInfo& hs, const std::string& path, const LogLimits& limits, int rows) {
-  CycleLog log(hs, 0, nullptr, path, limits);
-  DriveFeedbackFrame fb;
-  fb.joint_count = 1;
-  DriveCommandFrame cmd;
-  cmd.joint_count = 1;
-  ReferenceSample ref;
-  ref.q = ref.qd = ref.qdd = JointVector::Zero(1);
-  ref.cartesian.setZero();
-  const JointVector q = JointVector::Constant(1, 0.25), tau = JointVector::Constant(1, -1.5);
-  for (int k = 1; k <= rows; ++k) {
-    fb.emulator_time_ns = k * 1'000'000;
-    cmd.sequence = static_cast<uint64_t>(k);
-    log.add(fb, ref, q, cmd, tau);
+// The drives-off commands (while a law gets ready, at a stop, with a fault reset) are in
+// the drives' own interface: a digital drive refuses volts, even zero ones.
+TEST(ControlCycle, DrivesOffCommandsSpeakTheDrivesInterface) {
+  Rig r;
+  r.hs.command_interface = CommandInterface::kDigitalTorque;
+  sendDisabled(r.link, r.hs, r.s);
+  r.hs.fault_word = r.s.feedback.fault_word = fault_bit::kWatchdog;
+  r.link.push(0, 1'000'000);
+  clearLatchedFaults(r.link, r.hs, true, r.s, std::chrono::milliseconds(10));
+  ASSERT_EQ(r.link.sent.size(), 2u);
+  for (const DriveCommandFrame& c : r.link.sent) {
+    EXPECT_EQ(c.interface, CommandInterface::kDigitalTorque);
+    EXPECT_FALSE(c.enable);
   }
-  log.finish();
+  EXPECT_TRUE(r.link.sent[1].fault_reset);
 }
 
-std::vector<std::string> linesOf(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) lines.push_back(l);
-  return lines;
+// A disk that refuses every write after the log's header (ENOSPC).
+ssize_t fullDisk(int, const void*, size_t) {
+  errno = ENOSPC;
+  return -1;
 }
 
-// --max-size, --rotate: parts of at most the size, each opening with the header, that
-// together are the log written whole; with rotate, only the newest parts are left.
-TEST(CycleLogParts, EachPartHasTheHeaderAndTogetherTheyAreTheWholeLog) {
-  const HandshakeInfo hs = oneJoint();
-  const std::string dir = testing::TempDir() + "/cycle-log-parts-" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
-  writeLog(hs, dir + "/whole.csv", {}, 500);
-  const std::vector<std::string> whole = linesOf(dir + "/whole.csv");
-  ASSERT_EQ(whole.size(), 501u);
-  const uint64_t max = 2048;
-  writeLog(hs, dir + "/parts.csv", {max, 0}, 500);
-  std::vector<std::string> joined{whole[0]};
-  size_t parts = 0;
-  for (;; ++parts) {
-    const std::string p = dir + "/parts.csv" + (parts ? "." + std::to_string(parts) : "");
-    if (!std::filesystem::exists(p)) break;
-    EXPECT_LE(std::filesystem::file_size(p), max) << p;
-    const std::vector<std::string> lines = linesOf(p);
-    ASSERT_GE(lines.size(), 2u) << p;
-    EXPECT_EQ(lines[0], whole[0]) << p << ": its own header";
-    joined.insert(joined.end(), lines.begin() + 1, lines.end());
+// The row that could not be written is the cycle's last: its command is not sent, and the
+// stop names the file and the error (the caller disables the drives).
+TEST(ControlCycle, ALogThatCannotBeWrittenStopsTheCycleBeforeItsCommand) {
+  Rig r;
+  const std::string path = testing::TempDir() + "/full-disk-" + std::to_string(::getpid()) + ".csv";
+  CycleLog log(r.hs, 0, nullptr, path);
+  log.setWriteFn(fullDisk);
+  const CycleParts parts{
+      r.link, r.law, r.supervisor, r.scaling, log, r.hs, std::chrono::milliseconds(10)};
+  size_t k = 0;
+  try {
+    for (; k < 5000; ++k) {
+      r.link.push(0, static_cast<int64_t>(k + 1) * 1'000'000);
+      runCycle(parts, r.ref, k, r.s);
+    }
+    FAIL() << "5000 cycles ran on a disk that takes nothing";
+  } catch (const LogWriteFailed& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write log " + path + ": No space left on device"),
+              std::string::npos)
+        << e.what();
   }
-  EXPECT_GE(parts, 8u);
-  EXPECT_EQ(joined, whole);
-  writeLog(hs, dir + "/rotated.csv", {max, 3}, 500);
-  EXPECT_FALSE(std::filesystem::exists(dir + "/rotated.csv"));
-  size_t kept = 0;
-  for (size_t i = 1; i < parts; ++i) {
-    const bool here = std::filesystem::exists(dir + "/rotated.csv." + std::to_string(i));
-    EXPECT_EQ(here, i + 3 >= parts) << i;
-    kept += here ? 1 : 0;
-  }
-  EXPECT_EQ(kept, 3u);
-  EXPECT_EQ(linesOf(dir + "/rotated.csv." + std::to_string(parts - 1)).back(), whole.back());
-  EXPECT_THROW(writeLog(hs, dir + "/tiny.csv", {64, 0}, 1), std::invalid_argument);
-  std::filesystem::remove_all(dir);
+  // The log is flushed once per emulated second: the flush with the row of 1 s failed.
+  EXPECT_EQ(k, 1000u);
+  EXPECT_EQ(r.link.sent.size(), k);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ void sendCycle(const CycleParts& p, const ReferenceSample& ref, size_t k, CycleS
   s.command.sequence = ++s.sequence;
   s.command.controller_time_ns = static_cast<int64_t>(k) * p.drive.control_period_ns;
   p.log.add(s.feedback, ref, q_motor, s.command, s.torque_applied);
+  if (p.log.failed()) throw LogWriteFailed(p.log.failure());  // nothing recorded is lost silently
   if (!p.link.send(s.command)) throw std::runtime_error("drive endpoint does not accept commands");
 }
 
@@ -40,7 +41,8 @@ void clearLatchedFaults(DriveLink& link, const HandshakeInfo& hs, bool reset, Cy
   }
   DriveCommandFrame c;
   c.joint_count = static_cast<int>(hs.joints.size());
-  c.fault_reset = true;  // the drives stay disabled: enable comes with the program
+  c.interface = hs.command_interface;  // a digital drive refuses volts, even zero ones
+  c.fault_reset = true;                // the drives stay disabled: enable comes with the program
   for (int k = 0; k < 100 && s.feedback.fault_word != 0; ++k) {
     c.sequence = ++s.sequence;
     if (!link.send(c)) throw std::runtime_error("drive endpoint does not accept commands");
@@ -61,6 +63,7 @@ void sendDisabled(DriveLink& link, const HandshakeInfo& hs, CycleState& s) {
   DriveCommandFrame off;
   off.sequence = ++s.sequence;
   off.joint_count = static_cast<int>(hs.joints.size());
+  off.interface = hs.command_interface;  // a digital drive refuses volts, even zero ones
   (void)link.send(off);
 }
 

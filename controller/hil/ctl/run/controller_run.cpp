@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +22,8 @@
 
 namespace hil::ctl {
 namespace {
+
+std::atomic<bool> g_program_started{false};
 
 // On any way out after the connection: drives off (zero volts, enable false), then the
 // lease ends.
@@ -98,6 +101,10 @@ void printServer(const HandshakeInfo& hs) {
 }
 }  // namespace
 
+bool programStarted() {
+  return g_program_started.load();
+}
+
 std::string defaultControllerName() {
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "unknown-host");
@@ -153,12 +160,17 @@ void stopCycles(const std::exception& e, DriveGuard& guard, CycleLog& log, const
   if (stopSignal() != 0) return;
   std::fprintf(stderr, "hil-controller: drives disabled: %s\n%s", e.what(),
                lastStates(s.feedback, s.command, hs).c_str());
-  log.finish();  // nothing recorded is lost
+  try {
+    log.finish();  // nothing recorded is lost
+  } catch (const std::exception& failed) {
+    std::fprintf(stderr, "hil-controller: %s\n", failed.what());
+  }
   throw;
 }
 
 // The program's length, before its first cycle: what hilctl's progress line counts against.
 void printStart(const Plan& plan, double period_s) {
+  g_program_started.store(true);
   std::fprintf(stderr, "hil-controller: program of %zu cycles (%.3f s)\n", plan.cycles,
                static_cast<double>(plan.cycles) * period_s);
 }
@@ -168,12 +180,12 @@ void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures, 
     const int sig = stopSignal();
     std::fprintf(stderr,
                  "hil-controller: stopped by %s after %zu of %zu cycles: drives disabled, lease "
-                 "released%s%s; exit %d\n",
-                 sig == SIGINT    ? "SIGINT"
+                 "released%s%s\n",
+                 log.failed()     ? "a log that could not be written"
+                 : sig == SIGINT  ? "SIGINT"
                  : sig == SIGTERM ? "SIGTERM"
                                   : "a signal",
-                 log.size(), plan.cycles, log.path().empty() ? "" : ", log ", log.path().c_str(),
-                 stopExitCode(sig));
+                 log.size(), plan.cycles, log.path().empty() ? "" : ", log ", log.path().c_str());
     return;
   }
   std::fprintf(stderr,
@@ -181,6 +193,47 @@ void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures, 
                "max\n",
                log.size(), static_cast<unsigned long long>(figures.saturated), figures.lag.mean(),
                static_cast<unsigned long long>(figures.lag.max));
+}
+
+// The log closed and the summary written, each failure said with its file and error (the
+// summary then goes to stderr, so that it is not lost). Whether both were written.
+bool writeOutputs(CycleLog& log, const RunOptions& opt, const std::string& summary) {
+  bool written = true;
+  try {
+    log.finish();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hil-controller: %s\n", e.what());
+    written = false;
+  }
+  if (opt.summary_json.empty()) return written;
+  try {
+    writeSummary(opt.summary_json, summary);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hil-controller: %s; the summary instead:\n%s\n", e.what(),
+                 summary.c_str());
+    written = false;
+  }
+  return written;
+}
+
+// After the cycles, complete or stopped: drives off, the lease ended, the outputs written.
+// The exit code: 0, 128 + a stop signal, or kExitOutputLost.
+int endRun(const Run& r, const HandshakeInfo& hs, const Plan& plan, bool complete, CycleState& s,
+           DriveGuard& guard, CycleLog& log, const WindowClock& clock, const RunFigures& figures,
+           std::chrono::milliseconds timeout) {
+  if (complete) {
+    sendDisabled(r.link, hs, s);
+    WireError ignored;
+    (void)r.link.receive(s.feedback, ignored, timeout);
+    guard.goodbye();
+  } else {
+    guard.release();  // a stop signal or a failed log: drives off and Goodbye
+  }
+  const bool log_failed = log.failed();
+  const bool written = writeOutputs(log, r.opt, summaryJson(plan, log, clock, figures));
+  printEnd(log, plan, figures, complete);
+  if (log_failed || !written) return kExitOutputLost;
+  return complete ? 0 : stopExitCode(stopSignal());
 }
 
 int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::milliseconds timeout) {
@@ -217,25 +270,17 @@ int runConnected(const Run& r, const HandshakeInfo& hs, std::chrono::millisecond
   bool complete = false;
   try {
     complete = runCycles(parts, plan, clock, s);
+  } catch (const LogWriteFailed& e) {
+    guard.release();  // drives off before anything else
+    std::fprintf(stderr, "hil-controller: drives disabled: %s\n", e.what());
   } catch (const std::exception& e) {
     stopCycles(e, guard, log, s, hs);
   } catch (...) {
     guard.release();  // whatever it was: drives off first
     throw;
   }
-  if (complete) {
-    sendDisabled(r.link, hs, s);
-    WireError ignored;
-    (void)r.link.receive(s.feedback, ignored, timeout);
-    guard.goodbye();
-  } else {
-    guard.release();  // a stop signal: drives off and Goodbye, as at a normal end
-  }
-  log.finish();
   const RunFigures figures{s.saturated, law->report(), supervisor.lag()};
-  if (!r.opt.summary_json.empty()) writeSummary(r.opt.summary_json, plan, log, clock, figures);
-  printEnd(log, plan, figures, complete);
-  return complete ? 0 : stopExitCode(stopSignal());
+  return endRun(r, hs, plan, complete, s, guard, log, clock, figures, timeout);
 }
 
 }  // namespace

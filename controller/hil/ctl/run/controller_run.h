@@ -25,10 +25,17 @@ struct RunOptions {
   bool fault_reset = false;         // clear latched faults (after their cause) before starting
 };
 
-// Returns the exit code (0 complete, 128 + signal after a stop signal); prints the
-// reason of a failure on stderr and throws it. Install the stop signals first
+//! The exit code of a run whose log or summary could not be written (a full disk, an I/O
+//! error): it stopped there with the drives disabled, and stderr names the file and error.
+inline constexpr int kExitOutputLost = 3;
+
+// Returns the exit code (0 complete, 128 + signal after a stop signal, kExitOutputLost);
+// prints the reason of a failure on stderr and throws it. Install the stop signals first
 // (hil/ctl/run/stop_signal.h).
 int runController(const RunOptions& options);
+//! Whether the program's first cycle has come (for the message of a stop that ends in an
+//! exception: "before the program ran" only when it is true).
+bool programStarted();
 // "hil-controller@HOST:PID": unique among the controllers of a drive interface.
 std::string defaultControllerName();
 

@@ -20,16 +20,18 @@ constexpr int64_t kFlushInterval_ns = 1'000'000'000;
 constexpr size_t kFieldBytesMax = 32;  // ',' and an int64 or a double at 12 digits
 constexpr size_t kRowsPerFlushMax = 20'000;
 
-// write(2) until done; EINTR (a stop signal) is not an error. Returns 0 or the errno.
-int writeAll(int fd, const char* data, size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
+// write(2) until done; EINTR (a stop signal) is not an error. Returns 0 or the errno, and
+// how many bytes went out.
+int writeAll(CycleLog::WriteFn write, int fd, const char* data, size_t size, size_t& done) {
+  done = 0;
+  while (done < size) {
+    const ssize_t n = write(fd, data + done, size - done);
     if (n < 0) {
       if (errno == EINTR) continue;
       return errno;
     }
-    data += n;
-    size -= static_cast<size_t>(n);
+    if (n == 0) return EIO;
+    done += static_cast<size_t>(n);
   }
   return 0;
 }
@@ -53,6 +55,7 @@ CycleLog::CycleLog(const HandshakeInfo& drive, size_t keep_rows, const LawSignal
       law_(law),
       joints_(static_cast<int>(drive.joints.size())),
       path_(csv_path),
+      write_(::write),
       limits_(limits) {
   if (law_ != nullptr && law_->names.size() > static_cast<size_t>(kMaxLawSignals)) {
     throw std::invalid_argument("a law logs at most " + std::to_string(kMaxLawSignals) +
@@ -117,7 +120,8 @@ void CycleLog::buildHeader() {
 }
 
 void CycleLog::writeHeader() {
-  write_errno_ = writeAll(fd_, header_.data(), header_.size());
+  size_t done = 0;
+  write_errno_ = writeAll(write_, fd_, header_.data(), header_.size(), done);
   part_bytes_ = header_.size();
   if (write_errno_ != 0) {
     throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(write_errno_));
@@ -128,7 +132,10 @@ void CycleLog::writeHeader() {
 // cycle: the names are formatted into a fixed buffer, a failure is kept for finish().
 void CycleLog::nextPart() {
   flush();
+  if (fd_ < 0) return;  // the flush failed: the log has ended
   if (::close(fd_) != 0 && write_errno_ == 0) write_errno_ = errno;
+  fd_ = -1;
+  if (write_errno_ != 0) return;
   ++part_;
   if (limits_.rotate > 0 && part_ >= limits_.rotate) {
     const uint64_t oldest = part_ - limits_.rotate;
@@ -147,8 +154,10 @@ void CycleLog::nextPart() {
     if (write_errno_ == 0) write_errno_ = errno;
     return;
   }
-  const int e = writeAll(fd_, header_.data(), header_.size());
-  if (write_errno_ == 0) write_errno_ = e;
+  size_t done = 0;
+  if (const int e = writeAll(write_, fd_, header_.data(), header_.size(), done); e != 0) {
+    return fail(e, 0);
+  }
   part_bytes_ = header_.size();
 }
 
@@ -210,10 +219,32 @@ void CycleLog::formatRow(const CycleRow& r) {
 
 void CycleLog::flush() {
   if (fd_ < 0 || used_ == 0) return;
-  const int e = writeAll(fd_, buffer_.data(), used_);
-  if (write_errno_ == 0) write_errno_ = e;
+  size_t done = 0;
+  const int e = writeAll(write_, fd_, buffer_.data(), used_, done);
+  if (e != 0) {
+    // The rows that went out whole stay; a partial last one is cut off.
+    const auto* last = static_cast<const char*>(::memrchr(buffer_.data(), '\n', done));
+    return fail(e, last == nullptr ? 0 : static_cast<size_t>(last - buffer_.data()) + 1);
+  }
   part_bytes_ += used_;
   used_ = 0;
+}
+
+// The log ends: the part is cut back to `whole_bytes` past what earlier flushes wrote, and
+// closed; nothing more is written.
+void CycleLog::fail(int error, size_t whole_bytes) {
+  if (write_errno_ == 0) write_errno_ = error;
+  (void)::ftruncate(fd_, static_cast<off_t>(part_bytes_ + whole_bytes));
+  (void)::close(fd_);
+  fd_ = -1;
+  used_ = 0;
+}
+
+std::string CycleLog::failure() const {
+  if (write_errno_ == 0) return {};
+  const std::string part = part_ == 0 ? path_ : path_ + "." + std::to_string(part_);
+  return "cannot write log " + part + ": " + std::strerror(write_errno_) +
+         " (the log ends at its last whole row)";
 }
 
 void CycleLog::finish() {
@@ -222,9 +253,7 @@ void CycleLog::finish() {
   flush();
   if (fd_ >= 0 && ::close(fd_) != 0 && write_errno_ == 0) write_errno_ = errno;
   fd_ = -1;
-  if (write_errno_ != 0) {
-    throw std::runtime_error("cannot write log " + path_ + ": " + std::strerror(write_errno_));
-  }
+  if (write_errno_ != 0) throw std::runtime_error(failure());
 }
 
 }  // namespace hil::ctl

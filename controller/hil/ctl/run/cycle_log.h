@@ -3,9 +3,14 @@
 // (hil/log/controller_log_columns.h) while the run goes on: each row is formatted into a
 // fixed buffer as it is added, and the buffer goes to the file once per emulated second
 // (or when full), so a crash loses at most the last second. Rows are not kept: memory
-// does not grow with the run (the first `keep_rows` are, for a test to look at).
+// does not grow with the run (the first `keep_rows` are, for a test to look at). A write
+// the disk refuses (ENOSPC, EIO, EFBIG) ends the log: the file is cut back to its last
+// whole row, nothing more is written, and failed() says so for the cycle to stop on.
+#include <sys/types.h>
+
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,6 +20,12 @@
 #include "hil/wire/frames.h"
 
 namespace hil::ctl {
+
+//! The cycle's stop when the log could not be written (CycleLog::failure()).
+class LogWriteFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct CycleRow {
   int64_t time_ns;
@@ -54,6 +65,12 @@ class CycleLog {
   // any write failed (the cycle itself never throws for the log). Idempotent.
   void finish();
   const std::string& path() const { return path_; }
+  //! A write failed: the log ended there (failure() says which file and why).
+  bool failed() const { return write_errno_ != 0; }
+  std::string failure() const;
+  //! For tests: the write(2) the log uses (a disk that fills up).
+  using WriteFn = ssize_t (*)(int fd, const void* data, size_t size);
+  void setWriteFn(WriteFn write) { write_ = write; }
 
  private:
   void buildHeader();
@@ -61,6 +78,7 @@ class CycleLog {
   void nextPart();
   void formatRow(const CycleRow& row);
   void flush();
+  void fail(int error, size_t whole_bytes);
 
   const HandshakeInfo& drive_;
   const LawSignals* law_;
@@ -70,7 +88,8 @@ class CycleLog {
   size_t added_ = 0, keep_rows_ = 0;
   std::string path_;
   int fd_ = -1;
-  int write_errno_ = 0;        // the first failed write's errno, 0: none
+  int write_errno_ = 0;  // the first failed write's errno, 0: none
+  WriteFn write_;
   std::vector<char> buffer_;   // fixed size: formatted rows not yet written
   size_t used_ = 0;            // bytes of buffer_ in use
   size_t row_bytes_max_ = 0;   // the longest row formatting can give

@@ -1,6 +1,9 @@
 #include "hil/ctl/run/run_summary.h"
 
-#include <fstream>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -25,10 +28,9 @@ const char* typeName(Segment::Type t) {
 
 }  // namespace
 
-void writeSummary(const std::string& path, const Plan& plan, const CycleLog& log,
-                  const WindowClock& clock, const RunFigures& f) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write summary " + path);
+std::string summaryJson(const Plan& plan, const CycleLog& log, const WindowClock& clock,
+                        const RunFigures& f) {
+  std::ostringstream out;
   out.precision(12);
   out << "{\"cycles\":" << log.size() << ",\"planned_cycles\":" << plan.cycles
       << ",\"saturated_cycles\":" << f.saturated;
@@ -45,7 +47,22 @@ void writeSummary(const std::string& path, const Plan& plan, const CycleLog& log
         << ",\"type\":\"" << typeName(s.type) << "\",\"center_m\":[" << s.center.x() << ','
         << s.center.y() << ',' << s.center.z() << "],\"radius_m\":" << s.radius << '}';
   }
-  out << "]}\n";
+  out << "]}";
+  return out.str();
+}
+
+void writeSummary(const std::string& path, const std::string& json) {
+  const std::string text = json + "\n";
+  std::FILE* f = std::fopen(path.c_str(), "we");
+  int error = f == nullptr ? errno : 0;
+  if (f != nullptr) {
+    if (std::fwrite(text.data(), 1, text.size(), f) != text.size()) error = errno;
+    if (std::fclose(f) != 0 && error == 0) error = errno;
+    if (error != 0) (void)std::remove(path.c_str());
+  }
+  if (error != 0) {
+    throw std::runtime_error("cannot write summary " + path + ": " + std::strerror(error));
+  }
 }
 
 }  // namespace hil::ctl

@@ -19,8 +19,12 @@ struct RunFigures {
   LagFigures lag;
 };
 
-// `log`: how many cycles ran; `clock`: when they passed the plan's windows.
-void writeSummary(const std::string& path, const Plan& plan, const CycleLog& log,
-                  const WindowClock& clock, const RunFigures& figures);
+// The summary as one line of JSON. `log`: how many cycles ran; `clock`: when they passed
+// the plan's windows.
+std::string summaryJson(const Plan& plan, const CycleLog& log, const WindowClock& clock,
+                        const RunFigures& figures);
+// Writes `json` to `path`; throws std::runtime_error naming the file and the error (a full
+// disk shows at the write or at the close), and leaves no partial file behind.
+void writeSummary(const std::string& path, const std::string& json);
 
 }  // namespace hil::ctl
