@@ -15,8 +15,11 @@ if(HIL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# All binaries in one folder so that hilctl finds hil-emulator and hil-controller beside itself.
+# All binaries in one folder so that hilctl finds hil-emulator and hil-controller beside itself;
+# the SDK's shared library in lib/ beside it, found by the installed programs as $ORIGIN/../lib.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -75,6 +78,7 @@ if(HIL_FUZZ)
   add_link_options(-fsanitize=address,undefined)
   add_subdirectory(proto)
   add_subdirectory(common)
+  add_subdirectory(sdk)
   add_subdirectory(tests/fuzz)
   return()
 endif()
@@ -82,6 +86,7 @@ endif()
 enable_testing()
 add_subdirectory(proto)
 add_subdirectory(common)
+add_subdirectory(sdk)
 add_subdirectory(emulator)
 add_subdirectory(controller)
 add_subdirectory(client)

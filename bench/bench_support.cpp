@@ -7,12 +7,11 @@
 #include <zmq.hpp>
 
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/drive/drive_link_factory.h"
-#include "hil/ctl/drive/joint_angles.h"
-#include "hil/ctl/model/rigid_body_model.h"
-#include "hil/ctl/run/drive_scaling.h"
+#include "hil/ctl/run/control_cycle.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/net/session_client.h"
 #include "hil/wire/drive_codec.h"
+#include "hil_arm/robot.h"
 
 namespace hil::bench {
 
@@ -76,59 +75,54 @@ long residentKb(int pid) {
 ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
   const ctl::ControllerConfig cfg =
       ctl::loadControllerConfig(kSrc + "/configs/controller/dobdpf_conventional.yaml");
-  const ctl::RigidBodyModel model(cfg.robot, cfg.gravity);
+  const RigidBodyModel model(cfg.robot, cfg.gravity);
   const auto kinematics = cfg.kinematics(model);
-  zmq::context_t ctx(1);
-  const auto link = ctl::makeDriveLink(ctx, drive_endpoint);
-  ctl::DriveLink& drive = *link;
-  const HandshakeInfo hs = drive.connect("hil-bench", std::chrono::milliseconds(2000));
-  const double T = static_cast<double>(hs.control_period_ns) * 1e-9;
-  const auto law = cfg.law({hs, model, *kinematics, T});
-  DriveFeedbackFrame fb;
-  WireError err;
-  if (drive.receive(fb, err, std::chrono::milliseconds(2000)) != ctl::ReceiveStatus::kFeedback) {
-    throw std::runtime_error("no first feedback");
-  }
-  const int dof = static_cast<int>(hs.joints.size());
+  hil_arm::ConnectOptions options;
+  options.name = "hil-bench";
+  options.timeout = std::chrono::milliseconds(2000);
+  hil_arm::Robot robot(drive_endpoint, options);  // the SDK, as hil-controller drives
+  const HandshakeInfo& hs = robot.info();
+  const auto law = cfg.law({hs, model, *kinematics, hs.controlPeriodS()});
   ctl::ReferenceSample ref;  // hold the pose it finds
-  ref.q = ctl::jointAngles(fb, hs);
-  ref.qd = ref.qdd = ctl::JointVector::Zero(dof);
-  law->reset({fb.emulator_time_ns, ref.q, fb});
-  const ctl::DriveScaling scaling(hs);
-  ctl::JointVector applied = ctl::JointVector::Zero(dof);
-  DriveCommandFrame cmd;
-  cmd.joint_count = dof;
-  cmd.enable = true;
+  ref.q = robot.read().q;
+  ref.qd = ref.qdd = JointVector::Zero(hs.dof());
+  law->reset(ctl::measurementOf(robot.read()));
   std::vector<double> rtt;
   rtt.reserve(static_cast<size_t>(n));
-  ClosedLoop out;
   const auto t0 = Clock::now();
   for (int k = 1; k <= n; ++k) {
-    const ctl::JointVector q = ctl::jointAngles(fb, hs);
-    const ctl::Measurement m{fb.emulator_time_ns, q, fb};
-    (void)scaling.toCommand(law->update({m, ref, applied, 0}), cmd, applied);
-    cmd.sequence = static_cast<uint64_t>(k);
+    const hil_arm::RobotState& s = robot.read();
+    robot.send(hil_arm::Torques(law->update({ctl::measurementOf(s), ref, s.tau_applied, 0})));
     const auto a = Clock::now();
-    drive.send(cmd);
-    // In realtime the feedback of a period comes whether or not we sent: wait for the
-    // one that follows our command.
-    do {
-      if (drive.receive(fb, err, std::chrono::milliseconds(2000)) !=
-          ctl::ReceiveStatus::kFeedback) {
-        throw std::runtime_error("feedback lost: " + err.message);
-      }
-    } while (realtime && fb.sequence < cmd.sequence);
+    // In realtime the feedback of a period comes whether or not we sent: wait for the one
+    // that follows our command.
+    while (robot.receive().sequence < robot.lastCommand().sequence && realtime) {
+    }
     rtt.push_back(seconds(Clock::now() - a) * 1e6);
   }
   const double total = seconds(Clock::now() - t0);
-  cmd.enable = false;
-  cmd.sequence = static_cast<uint64_t>(n + 1);
-  drive.send(cmd);
-  drive.goodbye();
+  ClosedLoop out;
   DriveCodec codec;
+  const hil_arm::RobotState& last = robot.read();
+  DriveCommandFrame cmd;  // the sizes of the last exchange, for the ping-pong's frames
+  cmd.joint_count = hs.dof();
+  cmd.sequence = robot.lastCommand().sequence;
+  cmd.enable = true;
+  for (int i = 0; i < hs.dof(); ++i) {
+    cmd.voltage[static_cast<size_t>(i)] = robot.lastCommand().setpoint[static_cast<size_t>(i)];
+  }
   out.request_bytes = codec.encodeCommand(cmd).size();
+  DriveFeedbackFrame fb;
+  fb.joint_count = hs.dof();
+  fb.sequence = last.sequence;
+  fb.emulator_time_ns = last.time_ns;
+  fb.encoder_counts = last.encoder_counts;
+  fb.status = last.status;
+  fb.sensor_count = last.sensor_count;
+  fb.sensors = last.sensors;
   out.reply_bytes = codec.encodeFeedback(fb).size();
   out.figures = {n / total, percentiles(rtt)};
+  robot.stop();
   return out;
 }
 

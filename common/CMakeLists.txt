@@ -1,7 +1,9 @@
-# The small library that emulator/, controller/ and client/ share: plain frame types and
-# their protobuf convert layer, socket set-up, the session client, the robot description
-# loader and config/YAML helpers. The three never include each other's headers.
-add_library(hil_common STATIC
+# What emulator/, controller/, client/ and bridge/ share: plain frame types and their
+# protobuf convert layer, socket set-up, the drive and session servers, the session
+# client, the robot description and its model, config/YAML helpers. They never include
+# each other's headers. Compiled once, into the SDK's shared library (sdk/: libhil_arm),
+# which every program links through the `hil_common` target it defines.
+add_library(hil_common_objects OBJECT
   hil/wire/command_check.cpp
   hil/wire/drive_codec.cpp
   hil/wire/drive_convert.cpp
@@ -34,13 +36,16 @@ add_library(hil_common STATIC
   hil/session/session_channel.cpp
   hil/session/server_status.cpp
   hil/robot/robot_description.cpp
+  hil/model/rigid_body_model.cpp
   hil/robot/tracker_calibration.cpp
   hil/util/config_error.cpp
   hil/util/child_process.cpp
   hil/util/data_dir.cpp
   hil/util/yaml_reader.cpp
   hil/util/yaml_shapes.cpp)
-target_include_directories(hil_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hil_common
+set_target_properties(hil_common_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(hil_common_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                                     ${CMAKE_SOURCE_DIR}/sdk/include)
+target_link_libraries(hil_common_objects
   PUBLIC hil_proto cppzmq Eigen3::Eigen yaml-cpp
   PRIVATE hil_warnings urdfdom::urdfdom_model)

@@ -1,7 +1,7 @@
-# The controller never links Bullet and never includes the emulator's headers.
+# The controller never links Bullet and never includes the emulator's headers; its drive
+# side is the SDK (sdk/: hil_arm::Robot).
 add_library(hil_controller_core STATIC
   hil/ctl/kinematics/paper_ik.cpp
-  hil/ctl/model/rigid_body_model.cpp
   hil/ctl/kinematics/numeric_ik.cpp
   hil/ctl/trajectory/velocity_profiler.cpp
   hil/ctl/trajectory/path_program.cpp
@@ -24,15 +24,10 @@ add_library(hil_controller_core STATIC
   hil/ctl/control/law_factory.cpp
   hil/ctl/sensing/tracker_joint_sensor.cpp
   hil/ctl/config/controller_config.cpp
-  hil/ctl/drive/drive_client.cpp
-  hil/ctl/drive/handshake_reply.cpp
-  hil/ctl/drive/drive_link_factory.cpp
-  hil/ctl/drive/shm_drive_link.cpp
   hil/ctl/run/supervisor.cpp
   hil/ctl/run/cycle_log.cpp
   hil/ctl/run/control_cycle.cpp
   hil/ctl/run/run_summary.cpp
-  hil/ctl/run/stop_signal.cpp
   hil/ctl/run/controller_run.cpp)
 target_include_directories(hil_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hil_controller_core PUBLIC hil_common PRIVATE hil_warnings)

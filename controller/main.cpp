@@ -4,9 +4,9 @@
 #include <cstdio>
 
 #include "hil/ctl/run/controller_run.h"
-#include "hil/ctl/run/stop_signal.h"
 #include "hil/util/data_dir.h"
 #include "hil/version.h"
+#include "hil_arm/stop_signals.h"
 
 namespace {
 constexpr const char* kDefaultConfig = "configs/controller/dobdpf_conventional.yaml";
@@ -57,18 +57,18 @@ int main(int argc, char** argv) {
                "e-stop) before starting; without it a latched fault stops the run");
   app.footer(kExitCodes);
   CLI11_PARSE(app, argc, argv);
-  hil::ctl::installStopSignals();
+  hil_arm::StopSignals stop_signals;  // for the whole run: a signal stops it as a normal end
   try {
     if (opt.config_path.empty()) opt.config_path = hil::dataPath(kDefaultConfig);
     return hil::ctl::runController(opt);
   } catch (const std::exception& e) {
-    if (const int sig = hil::ctl::stopSignal(); sig != 0) {
+    if (const int sig = hil_arm::StopSignals::received(); sig != 0) {
       std::fprintf(stderr,
                    "hil-controller: stopped by signal %d%s: drives disabled, lease released "
                    "(%s); exit %d\n",
                    sig, hil::ctl::programStarted() ? "" : " before the program ran", e.what(),
-                   hil::ctl::stopExitCode(sig));
-      return hil::ctl::stopExitCode(sig);
+                   hil_arm::StopSignals::exitCode(sig));
+      return hil_arm::StopSignals::exitCode(sig);
     }
     std::fprintf(stderr, "hil-controller: %s\n", e.what());
     return 1;

@@ -1,5 +1,7 @@
-# Generated protocol code stays in the build tree; only common/hil/wire includes it.
-add_library(hil_proto STATIC hil/v3/common.proto hil/v3/drive.proto hil/v3/telemetry.proto hil/v3/session.proto)
+# Generated protocol code stays in the build tree; only common/hil/wire includes it. Its
+# objects go into libhil_arm (sdk/), once: a second copy in a process would register the
+# same descriptors twice.
+add_library(hil_proto OBJECT hil/v3/common.proto hil/v3/drive.proto hil/v3/telemetry.proto hil/v3/session.proto)
 protobuf_generate(TARGET hil_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(hil_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

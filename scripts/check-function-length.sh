@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fails if a function in emulator/, controller/ or common/ is longer than 60 lines
+# Fails if a function in emulator/, controller/, common/, sdk/ or examples/ is longer than 60 lines
 # (DESIGN.md Style 1: a cycle or a handler fits on a screen). Lengths from universal-ctags
 # (Debian's universal-ctags, which setup.sh installs): from the line of the name to the
 # closing brace.
@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 limit=${1:-60}
 ctags -R --languages=C++ --kinds-C++=f --fields=+ne --output-format=json -o - \
-  emulator controller common |
+  emulator controller common sdk examples |
   /usr/bin/python3 -c '
 import json, sys
 limit = int(sys.argv[1])

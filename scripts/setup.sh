@@ -13,6 +13,7 @@ packages=(build-essential cmake pkg-config
   python3-matplotlib python3-numpy  # the experiments' plots, on /usr/bin/python3
   python3-zmq python3-protobuf      # client/python (hil_arm)
   python3-yaml python3-dask python3-distributed  # hil_arm.campaign (hilctl campaign)
+  python3-dev python3-pybind11      # the drive SDK for Python (hil_arm.drive, _hil_arm)
   python3-aiohttp chromium)  # client/web (hil-web; the page's browser tests)
 # node and npm (client/web: the page's bundle, MCAP export, tests): Debian's unless the
 # machine already has a node (another distribution's nodejs package bundles npm).

@@ -31,6 +31,7 @@ add_executable(hil_unit_tests
   unit/test_accelerometer.cpp
   unit/test_control_cycle.cpp
   unit/test_cycle_log.cpp
+  unit/test_robot.cpp
   unit/test_emulator_parts.cpp
   unit/test_event_log.cpp
   unit/test_watch_frame.cpp
@@ -72,13 +73,14 @@ add_executable(hil_integration_tests
   integration/test_shm_hostile_peers.cpp
   integration/test_channel_confusion.cpp
   integration/test_log_on_a_full_disk.cpp
-  integration/test_lease_handover.cpp)
+  integration/test_lease_handover.cpp
+  integration/test_sdk_examples.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE
   HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HIL_BUILD_DIR="${CMAKE_BINARY_DIR}" HIL_CMAKE="${CMAKE_COMMAND}")
-add_dependencies(hil_integration_tests hil-emulator hil-controller hilctl hil-bridge)
+add_dependencies(hil_integration_tests hil-emulator hil-controller hilctl hil-bridge _hil_arm)
 gtest_discover_tests(hil_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
 # Realtime runs on the wall clock: alone, so that other tests do not starve them.

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
                        "flange",
                        "station",
                        250.0,
+                       0.004,
                        {"x", "y", "z", "qw", "qx", "qy", "qz"},
                        {"m", "m", "m", "1", "1", "1", "1"}});
   b = codec.encodeHandshake(h);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -112,13 +113,13 @@ void expectConsecutive(const std::string& csv, int64_t period_ns) {
     last_seq = seq;
     ++rows;
   }
-  EXPECT_GT(rows, 1000u) << csv;
+  EXPECT_GT(rows, 200u) << csv;
 }
 
 TEST_P(ChannelConfusion, NoMessageOfOneChannelIsValidOnTheOtherAndNothingChanges) {
   const std::string program = dir_ + "/hold.yaml";
   std::ofstream(program) << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
-                            "    - {type: dwell, duration_s: 60}\n";
+                            "    - {type: dwell, duration_s: 100000}\n";
   const std::string csv = dir_ + "/holder.csv", out = dir_ + "/holder.out";
   ChildProcess holder =
       ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program", program,
@@ -175,7 +176,9 @@ TEST_P(ChannelConfusion, NoMessageOfOneChannelIsValidOnTheOtherAndNothingChanges
   for (const auto& e : session.events(0).events) {
     EXPECT_EQ(e.text.find("scenario reset"), std::string::npos) << e.text;
   }
-  ASSERT_EQ(holder.wait(std::chrono::minutes(2)).value_or(-1), 0) << slurp(out);
+  // It runs until told to stop (however fast this machine is): then its log is whole.
+  holder.signal(SIGINT);
+  ASSERT_EQ(holder.wait(std::chrono::minutes(2)).value_or(-1), 130) << slurp(out);
   expectConsecutive(csv, after.control_period_ns);
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// hil-controller's real cycle (drive link, law, supervisor, log) on the emulator core in
-// one process, through both codecs, holding where the arm starts: for tests that need
+// hil-controller's real cycle (the SDK's Robot, law, supervisor, log) on the emulator core
+// in one process, through both codecs, holding where the arm starts: for tests that need
 // the whole loop on the emulated arm without processes and sockets.
 #include <chrono>
 #include <memory>
@@ -9,11 +9,11 @@
 
 #include "core_drive_link.h"
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/drive/joint_angles.h"
-#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/ctl/trajectory/reference_stream.h"
 #include "hil/emu/server/emulator_core.h"
+#include "hil/model/rigid_body_model.h"
+#include "hil/sdk/robot_impl.h"
 
 namespace hil::test {
 
@@ -26,13 +26,11 @@ class ControllerOnCore {
       : cfg_(ctl::loadControllerConfig(controller_config)),
         model_(cfg_.robot, cfg_.gravity),
         kinematics_(cfg_.kinematics(model_)),
-        link_(core),
-        hs_(link_.connect("test", timeout_)),
+        robot_(sdk::connectRobot(makeLink(core), "test", timeout_)),
+        hs_(robot_.info()),
         law_(cfg_.law({hs_, model_, *kinematics_, period()})) {
-    ctl::receiveOrThrow(link_, s_.feedback, timeout_, 0);
-    ctl::waitUntilReady(link_, *law_, hs_, s_, timeout_);
-    const ctl::Measurement m0{s_.feedback.emulator_time_ns, ctl::jointAngles(s_.feedback, hs_),
-                              s_.feedback};
+    ctl::waitUntilReady(robot_, *law_);
+    const ctl::Measurement m0 = ctl::measurementOf(robot_.read());
     ctl::PathProgram hold;
     hold.segments.push_back({});
     hold.segments.back().duration_s = static_cast<double>(cycles + 50) * period();
@@ -42,11 +40,7 @@ class ControllerOnCore {
     supervisor_.start(m0);
     stream_ = std::make_unique<ctl::ReferenceStream>(plan_);
     log_ = std::make_unique<ctl::CycleLog>(hs_, 0, law_->signals(), log_csv, limits);
-    s_.command.joint_count = core.dof();
-    s_.command.enable = true;
-    s_.torque_applied = ctl::JointVector::Zero(core.dof());
-    parts_ = std::make_unique<ctl::CycleParts>(
-        ctl::CycleParts{link_, *law_, supervisor_, scaling_, *log_, hs_, timeout_});
+    parts_ = std::make_unique<ctl::CycleParts>(ctl::CycleParts{robot_, *law_, supervisor_, *log_});
   }
   double period() const { return static_cast<double>(hs_.control_period_ns) * 1e-9; }
   void runCycle() {
@@ -54,24 +48,33 @@ class ControllerOnCore {
     ctl::runCycle(*parts_, ref_, k_, s_), ++k_;
   }
   const ctl::ControlLaw& law() const { return *law_; }
-  const ctl::RigidBodyModel& model() const { return model_; }
+  const RigidBodyModel& model() const { return model_; }
   ctl::CycleLog& log() { return *log_; }
   const ctl::CycleState& state() const { return s_; }
+  const hil_arm::Robot& robot() const { return robot_; }
+  //! The periods the core ran.
+  uint64_t periods() const { return link_->periods(); }
 
  private:
+  std::unique_ptr<sdk::DriveLink> makeLink(emu::EmulatorCore& core) {
+    auto link = std::make_unique<CoreDriveLink>(core);
+    link_ = link.get();
+    return link;
+  }
+
   const std::chrono::milliseconds timeout_{1000};
   ctl::ControllerConfig cfg_;
-  ctl::RigidBodyModel model_;
+  RigidBodyModel model_;
   std::unique_ptr<ctl::InverseKinematics> kinematics_;
-  CoreDriveLink link_;
-  HandshakeInfo hs_;
+  CoreDriveLink* link_ = nullptr;  // owned by robot_
+  hil_arm::Robot robot_;
+  const HandshakeInfo& hs_;
   std::unique_ptr<ctl::ControlLaw> law_;
   ctl::CycleState s_;
   ctl::Plan plan_;
   std::unique_ptr<ctl::ReferenceStream> stream_;
   ctl::ReferenceSample ref_;
   ctl::Supervisor supervisor_{100.0, 1.0, period()};
-  ctl::DriveScaling scaling_{hs_};
   std::unique_ptr<ctl::CycleLog> log_;
   std::unique_ptr<ctl::CycleParts> parts_;
   size_t k_ = 0;

@@ -1,17 +1,17 @@
 #pragma once
-// The emulator core behind the controller's DriveLink, in one process, through both
+// The emulator core behind the SDK's DriveLink, in one process, through both
 // sides' codecs: the whole cycle of controller and emulator, lockstep, without sockets.
 #include <chrono>
 #include <stdexcept>
 #include <string>
 
-#include "hil/ctl/drive/drive_link.h"
 #include "hil/emu/server/emulator_core.h"
+#include "hil/sdk/drive_link.h"
 #include "hil/wire/drive_codec.h"
 
 namespace hil::test {
 
-class CoreDriveLink : public ctl::DriveLink {
+class CoreDriveLink : public sdk::DriveLink {
  public:
   explicit CoreDriveLink(emu::EmulatorCore& core) : core_(core) {}
   HandshakeInfo connect(const std::string&, std::chrono::milliseconds) override {
@@ -19,20 +19,20 @@ class CoreDriveLink : public ctl::DriveLink {
     pending_ = true;  // the first feedback follows the handshake
     return core_.handshake();
   }
-  ctl::ReceiveStatus receive(DriveFeedbackFrame& fb, WireError& error,
+  sdk::ReceiveStatus receive(DriveFeedbackFrame& fb, WireError& error,
                              std::chrono::milliseconds) override {
-    if (!pending_) return ctl::ReceiveStatus::kTimeout;
+    if (!pending_) return sdk::ReceiveStatus::kTimeout;
     pending_ = false;
     if (rejected_) {
       error = error_;
       rejected_ = false;
-      return ctl::ReceiveStatus::kError;
+      return sdk::ReceiveStatus::kError;
     }
     const auto bytes = emulator_.encodeFeedback(core_.feedback());
     return controller_.decodeEmulatorMessage(bytes.data(), bytes.size(), fb, scratch_, error) ==
                    EmulatorMessageKind::kFeedback
-               ? ctl::ReceiveStatus::kFeedback
-               : ctl::ReceiveStatus::kError;
+               ? sdk::ReceiveStatus::kFeedback
+               : sdk::ReceiveStatus::kError;
   }
   bool send(const DriveCommandFrame& c) override {
     const auto bytes = controller_.encodeCommand(c);

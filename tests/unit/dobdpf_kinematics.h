@@ -12,7 +12,7 @@ namespace hil::test {
 struct DobDpfKinematics {
   ctl::ControllerConfig cfg = ctl::loadControllerConfig(
       std::string(HIL_SOURCE_DIR) + "/configs/controller/dobdpf_conventional.yaml");
-  ctl::RigidBodyModel model{cfg.robot};
+  RigidBodyModel model{cfg.robot};
   std::unique_ptr<ctl::InverseKinematics> owned = cfg.kinematics(model);
   const ctl::PaperIk& ik = dynamic_cast<const ctl::PaperIk&>(*owned);
 };

@@ -36,8 +36,8 @@ TEST(AbdobFilter, StartsAtRestAtItsFirstInputWhateverItsGain) {
   // Eq. 16 as printed (a2 = -0.837 in the paper's sign): DC gain 1.0070, not 1.
   const BiquadCoefficients printed{0.0036, 0.0072, 0.0036, -1.8227, 0.837};
   EXPECT_NEAR(printed.dcGain(), 1.0070, 1e-4);
-  ctl::JointVector g = ctl::JointVector::Constant(1, 9.81);
-  Biquad<ctl::JointVector> f(printed, g);
+  JointVector g = JointVector::Constant(1, 9.81);
+  Biquad<JointVector> f(printed, g);
   for (int k = 0; k < 100; ++k) EXPECT_NEAR(f.step(g)(0), 9.81 * printed.dcGain(), 1e-12);
 }
 
@@ -46,11 +46,11 @@ TEST(AbdobFilter, StartsAtRestAtItsFirstInputWhateverItsGain) {
 // tau_bar(k) = -D_hat(k). Returns |D_hat - d| / d after `periods`.
 double innerLoopError(ctl::AccelerationObserver::Form form, double g, int periods) {
   const double mass = 2.0, d = 1.0;
-  ctl::TranslationJacobian j = ctl::TranslationJacobian::Zero(3, 1);
+  TranslationJacobian j = TranslationJacobian::Zero(3, 1);
   j(0, 0) = 1.0;
   ctl::AccelerationObserver obs(form, butterworthLowPass(2.0, 0.01), g * mass, 1);
   obs.reset(Eigen::Vector3d::Zero(), j);
-  ctl::JointVector tau = ctl::JointVector::Zero(1);
+  JointVector tau = JointVector::Zero(1);
   for (int k = 0; k < periods; ++k) {
     const Eigen::Vector3d a((tau(0) + d) / mass, 0.0, 0.0);
     tau = -obs.update(a, j, tau);
@@ -110,8 +110,8 @@ TEST(AccelerationObserver, FindsAConstantForceAtTheHandOfTheEmulatedArm) {
   ASSERT_GE(core.setWrench(w, error), 0) << error.message;
   (void)estimate(400);
   const Eigen::Vector2d after = estimate(100);
-  ctl::FlangeJacobian jac;
-  run.model().flangePose(ctl::jointAngles(run.state().feedback, core.handshake()), jac);
+  FlangeJacobian jac;
+  run.model().flangePose(run.robot().read().q, jac);
   const Eigen::Vector2d expected = jac.topRows<3>().transpose() * Eigen::Vector3d(15.0, 0.0, -10.0);
   for (int i = 0; i < 2; ++i) {
     EXPECT_NEAR(after(i) - before(i), expected(i), 0.02 * std::abs(expected(i)) + 0.02)

@@ -68,7 +68,7 @@ TEST(ComputedTorque, OnAPerfectModelTheErrorDecaysAsDesigned) {
   ref.qd = ref.qdd = JointVector::Zero(5);
   const JointVector e0 = JointVector::Constant(5, 0.01);  // 10 mrad on every joint
   q -= e0;
-  const DriveFeedbackFrame fb{};
+  const hil_arm::RobotState fb{};
   law.reset({0, q, fb});
   const JointVector zero = JointVector::Zero(5);
   // Critically damped: e(t) = e0 (1 + w t) exp(-w t), sampled at w t = 1, 2, 4.
@@ -111,7 +111,7 @@ TEST(DynamicFeedforward, ItsTableIsTheModelOnTheDesiredPathAndItsGainsTheLargest
   EXPECT_GT(law.inertia()(0), 0.1);  // the waist carries the arm
   // On the planned angles, at rest (the first velocity estimate): the table plus the
   // velocity term, Kv~ = 2 omega D (critically damped).
-  const DriveFeedbackFrame fb{};
+  const hil_arm::RobotState fb{};
   const ReferenceSample& s0 = samples[0];
   law.reset({0, s0.q, fb});
   const JointVector& tau = law.update({{0, s0.q, fb}, s0, zero, 0});

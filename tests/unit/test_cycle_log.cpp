@@ -22,18 +22,18 @@ void writeLog(const HandshakeInfo& hs, const std::string& path, const LogLimits&
               CycleLog::WriteFn write = nullptr) {
   CycleLog log(hs, 0, nullptr, path, limits);
   if (write != nullptr) log.setWriteFn(write);
-  DriveFeedbackFrame fb;
-  fb.joint_count = 1;
-  DriveCommandFrame cmd;
+  hil_arm::RobotState st;
+  st.q = JointVector::Constant(1, 0.25);
+  st.tau_applied = JointVector::Constant(1, -1.5);
+  hil_arm::Command cmd;
   cmd.joint_count = 1;
   ReferenceSample ref;
   ref.q = ref.qd = ref.qdd = JointVector::Zero(1);
   ref.cartesian.setZero();
-  const JointVector q = JointVector::Constant(1, 0.25), tau = JointVector::Constant(1, -1.5);
   for (int k = 1; k <= rows; ++k) {
-    fb.emulator_time_ns = k * 1'000'000;
+    st.time_ns = static_cast<int64_t>(k) * 1'000'000;
     cmd.sequence = static_cast<uint64_t>(k);
-    log.add(fb, ref, q, cmd, tau);
+    log.add(st, ref, cmd);
     if (log.failed()) break;
   }
   log.finish();

@@ -19,9 +19,9 @@ namespace {
 const std::string kSrc = HIL_SOURCE_DIR;
 
 TEST(DualPositionFeedback, LargeTauIsTheSemiClosedLoopSmallTauTheFullyClosedLoop) {
-  ctl::JointVector gap = ctl::JointVector::Constant(2, 1e-3);
+  JointVector gap = JointVector::Constant(2, 1e-3);
   ctl::DualPositionFeedback slow(2, 1e3, 1e-3), fast(2, 1e-4, 1e-3), paper(2, 0.05, 1e-3);
-  ctl::JointVector s, f, p;
+  JointVector s, f, p;
   for (int k = 0; k < 1000; ++k) {
     s = slow.update(gap);
     f = fast.update(gap);
@@ -51,7 +51,7 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
 
   const std::string file = kSrc + "/configs/controller/dobdpf_dob_dpf.yaml";
   const YamlReader root = YamlReader::load(file);
-  const ctl::RigidBodyModel model(ctl::loadControllerConfig(file).robot);
+  const RigidBodyModel model(ctl::loadControllerConfig(file).robot);
   const ctl::SemiClosedLoopConfig loop = ctl::readSemiClosedLoop(root, 5);
   double cutoff_hz = 0.0, tau_s = 0.0;
   ctl::LawOverrides none;
@@ -61,14 +61,14 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
   ctl::DisturbanceObserver dob(model, rotor, cutoff_hz, 1e-3);
   ctl::SemiClosedLoop law(model, loop.gains, {100, 100, 100, 100, 100}, loop.options, 1e-3);
   auto encoders = [&] {
-    ctl::JointVector q(5);
+    JointVector q(5);
     for (int i = 0; i < 5; ++i) {
       q(i) = static_cast<double>(core.feedback().encoder_counts[static_cast<size_t>(i)]) /
              1048576.0 * 2 * M_PI / 100.0;
     }
     return q;
   };
-  ctl::JointVector q_ref(5), zero = ctl::JointVector::Zero(5), torque = zero;
+  JointVector q_ref(5), zero = JointVector::Zero(5), torque = zero;
   for (int i = 0; i < 5; ++i) q_ref(i) = ecfg.home[static_cast<size_t>(i)];
   law.reset(encoders());
   dob.reset(encoders());
@@ -76,9 +76,9 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
   cmd.joint_count = 5;
   cmd.enable = true;
   for (uint64_t k = 1; k <= 3000; ++k) {
-    const ctl::JointVector q = encoders();
+    const JointVector q = encoders();
     dob.update(torque, q);
-    const ctl::JointVector& tau = law.update({&q_ref, &zero, &zero}, q);
+    const JointVector& tau = law.update({&q_ref, &zero, &zero}, q);
     for (int i = 0; i < 5; ++i) {
       const double rated = ecfg.drives[static_cast<size_t>(i)].rated_torque;
       cmd.voltage[static_cast<size_t>(i)] =

@@ -111,10 +111,11 @@ TEST(DriveCodec, TheHandshakeDescribesTheSensorsInTheirOrder) {
                        "flange",
                        "station",
                        250.0,
+                       0.004,
                        {"x", "y", "z", "qw", "qx", "qy", "qz"},
                        {"m", "m", "m", "1", "1", "1", "1"}});
   h.sensors.push_back(
-      {"accelerometer", "tip", "link2", "sensor", 100.0, {"x", "z"}, {"m/s^2", "m/s^2"}});
+      {"accelerometer", "tip", "link2", "sensor", 100.0, 0.0, {"x", "z"}, {"m/s^2", "m/s^2"}});
   const auto bytes = emulator.encodeHandshake(h);
   HandshakeInfo out;
   DriveFeedbackFrame f;
@@ -128,6 +129,7 @@ TEST(DriveCodec, TheHandshakeDescribesTheSensorsInTheirOrder) {
   EXPECT_EQ(out.sensors[1].name, "tip");
   EXPECT_EQ(out.sensors[1].mounted_on, "link2");
   EXPECT_EQ(out.sensors[1].rate_hz, 100.0);
+  EXPECT_EQ(out.sensors[0].latency_s, 0.004);
   EXPECT_EQ(out.sensors[1].channels, (std::vector<std::string>{"x", "z"}));
   EXPECT_EQ(out.sensors[0].units.size(), 7u);
 }

@@ -17,8 +17,8 @@
 #include <thread>
 #include <zmq.hpp>
 
-#include "hil/ctl/drive/drive_client.h"
 #include "hil/net/session_client.h"
+#include "hil/sdk/zmq_drive_link.h"
 
 namespace hil::net {
 namespace {
@@ -74,7 +74,7 @@ class HandshakeRefusal : public ::testing::Test {
 // The second attempt on the same client is sure to find no pipe: the first one's wait
 // has let the socket take in the end of its connection.
 TEST_F(HandshakeRefusal, TheDriveClientSaysCurveIsRequiredAtEveryAttempt) {
-  ctl::DriveClient client(ctx_, endpoint_);
+  sdk::ZmqDriveLink client(ctx_, endpoint_);
   letTheHandshakeFail();
   for (int attempt = 1; attempt <= 2; ++attempt) {
     try {

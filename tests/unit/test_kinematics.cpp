@@ -7,7 +7,7 @@
 #include "dobdpf_kinematics.h"
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/kinematics/paper_ik.h"
-#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/util/rng.h"
 
 namespace hil::ctl {

@@ -17,18 +17,18 @@
 #include "allocation_counter.h"
 #include "controller_on_core.h"
 #include "hil/ctl/config/controller_config.h"
-#include "hil/ctl/drive/joint_angles.h"
-#include "hil/ctl/drive/shm_drive_link.h"
 #include "hil/ctl/kinematics/numeric_ik.h"
-#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/ctl/trajectory/reference_stream.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/emulator_core.h"
 #include "hil/emu/server/recorder.h"
 #include "hil/faults/fault_catalogue.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/robot/robot_description.h"
+#include "hil/sdk/shm_drive_link.h"
 #include "hil/wire/drive_codec.h"
+#include "hil_arm/model.h"
 #include "shm_pair.h"
 
 namespace hil {
@@ -100,6 +100,29 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   std::remove(csv.c_str());
 }
 
+// The drive SDK's loop as a user writes it (examples/cpp/joint_pd): Robot::control with
+// a callback that asks hil_arm::Model for gravity, over the emulator core through both
+// codecs: no allocation once warm (the callback's counter says when warm).
+TEST(NoAllocation, TheSdksControlLoopWithAModelInTheCallbackAllocatesNothing) {
+  const std::string src = HIL_SOURCE_DIR;
+  emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
+  core.reset({});
+  const hil_arm::Model model(src + "/configs/robots/dobdpf_5dof.urdf");
+  hil_arm::Robot robot = sdk::connectRobot(std::make_unique<test::CoreDriveLink>(core), "sdk",
+                                           std::chrono::milliseconds(1000));
+  const hil_arm::JointVector goal = robot.read().q;
+  const uint64_t cycles = robot.control([&](const hil_arm::RobotState& s, double) {
+    if (s.cycle == 50) startCounting();
+    hil_arm::Torques t(200.0 * (goal - s.q) + model.gravity(s.q));
+    if (s.cycle + 1 < 2050) return t;
+    stopCounting();
+    return t.finish();
+  });
+  EXPECT_EQ(cycles, 2050u);
+  EXPECT_EQ(g_allocations.load(), 0) << "operator new in 2000 cycles of Robot::control";
+  EXPECT_EQ(g_mallocs.load(), 0) << "malloc in 2000 cycles of Robot::control";
+}
+
 // A log in parts (--max-size, --rotate): a new part every 100 kB, opened, named and the
 // oldest removed in the cycle, allocates nothing either.
 TEST(NoAllocation, ALogInRotatedPartsAllocatesNothing) {
@@ -160,11 +183,11 @@ TEST(NoAllocation, TheShmDrivePathAllocatesNothingEitherWay) {
   const std::string ep = test::uniqueShmEndpoint("no-allocation");
   test::ShmServer s(ep);
   s.start();
-  ctl::ShmDriveLink link(ep);
+  sdk::ShmDriveLink link(ep);
   const HandshakeInfo hs = link.connect("no-allocation", 2000ms);
   DriveFeedbackFrame fb;
   WireError err;
-  ASSERT_EQ(link.receive(fb, err, 2000ms), ctl::ReceiveStatus::kFeedback);
+  ASSERT_EQ(link.receive(fb, err, 2000ms), sdk::ReceiveStatus::kFeedback);
   s.halt();
   DriveCommandFrame cmd;
   cmd.joint_count = static_cast<int>(hs.joints.size());
@@ -172,7 +195,7 @@ TEST(NoAllocation, TheShmDrivePathAllocatesNothingEitherWay) {
   auto cycle = [&](uint64_t k) {
     cmd.sequence = k;
     if (!link.send(cmd) || s.server.drain(false) != 1) return false;
-    return link.receive(fb, err, 0ms) == ctl::ReceiveStatus::kFeedback;
+    return link.receive(fb, err, 0ms) == sdk::ReceiveStatus::kFeedback;
   };
   for (uint64_t k = 1; k <= 50; ++k) ASSERT_TRUE(cycle(k)) << err.message;
   const uint64_t before = fb.sequence;
@@ -186,7 +209,7 @@ TEST(NoAllocation, TheShmDrivePathAllocatesNothingEitherWay) {
   EXPECT_EQ(g_allocations.load(), 0) << "operator new on the shm drive path";
   EXPECT_EQ(g_mallocs.load(), 0) << "malloc on the shm drive path";
   EXPECT_EQ(s.server.droppedReplies(), 0u);
-  ASSERT_EQ(link.receive(fb, err, 0ms), ctl::ReceiveStatus::kFeedback);
+  ASSERT_EQ(link.receive(fb, err, 0ms), sdk::ReceiveStatus::kFeedback);
   EXPECT_GE(link.skippedFeedback(), 1000u - drive::kShmRingSlots);
   EXPECT_TRUE(s.server.connected());  // a controller that does not read keeps its lease
 }
@@ -202,12 +225,12 @@ TEST(NoAllocation, TheMallocCounterSeesEigensHeap) {
 
 TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
   const std::string src = HIL_SOURCE_DIR;
-  const ctl::RigidBodyModel arm(loadRobotDescription(src + "/configs/robots/dobdpf_5dof.urdf"));
-  const ctl::RigidBodyModel planar(loadRobotDescription(src + "/configs/robots/planar_2link.urdf"));
+  const RigidBodyModel arm(loadRobotDescription(src + "/configs/robots/dobdpf_5dof.urdf"));
+  const RigidBodyModel planar(loadRobotDescription(src + "/configs/robots/planar_2link.urdf"));
   const ctl::NumericIk ik(arm, ctl::IkTask::kPositionAndDirection);
   const ctl::NumericIk ik_planar(planar, ctl::IkTask::kPosition);
   const auto emu_cfg = emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml");
-  ctl::JointVector home(5), q(5), q2(2), stretched(2);
+  JointVector home(5), q(5), q2(2), stretched(2);
   for (int i = 0; i < 5; ++i) home(i) = emu_cfg.home[static_cast<size_t>(i)];
   stretched << std::atan2(0.1, 0.3), 0.0;
   int solved = 0, refused = 0;
@@ -215,7 +238,7 @@ TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
   startCounting();
   // The paper's circle as the cycle tracks it, then a cold start, an unreachable target,
   // and on the 2-link arm a target behind its elbow limit and one from a singular seed.
-  ctl::JointVector seed = home;
+  JointVector seed = home;
   for (int k = 0; k <= 1000; ++k) {
     const double a = 2 * M_PI * k / 1000.0;
     count(ik.solve({Eigen::Vector3d(0.4 + 0.1 * std::cos(a), 0.1 * std::sin(a), 0.2)}, seed, q));
@@ -304,11 +327,11 @@ Heap heapOf(F&& f) {
 class StreamedPlanHeap : public ::testing::Test {
  protected:
   const std::string src = HIL_SOURCE_DIR;
-  const ctl::RigidBodyModel arm{loadRobotDescription(src + "/configs/robots/dobdpf_5dof.urdf")};
+  const RigidBodyModel arm{loadRobotDescription(src + "/configs/robots/dobdpf_5dof.urdf")};
   const ctl::NumericIk ik{arm, ctl::IkTask::kPositionAndDirection};
-  ctl::JointVector home = [this] {
+  JointVector home = [this] {
     const auto cfg = emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml");
-    ctl::JointVector q(5);
+    JointVector q(5);
     for (int i = 0; i < 5; ++i) q(i) = cfg.home[static_cast<size_t>(i)];
     return q;
   }();

@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/robot/robot_description.h"
 #include "hil/util/rng.h"
 
@@ -19,7 +19,7 @@ namespace {
 const std::string kUrdf = std::string(HIL_SOURCE_DIR) + "/configs/robots/dobdpf_5dof.urdf";
 const std::string kPlanarUrdf = std::string(HIL_SOURCE_DIR) + "/configs/robots/planar_2link.urdf";
 
-double potentialEnergy(const RobotDescription& d, const ctl::JointVector& q) {
+double potentialEnergy(const RobotDescription& d, const JointVector& q) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   double v = 0.0;
   for (size_t i = 0; i < d.dof(); ++i) {
@@ -30,21 +30,21 @@ double potentialEnergy(const RobotDescription& d, const ctl::JointVector& q) {
   return v;
 }
 
-ctl::JointVector randomQ(Rng& rng) {
-  ctl::JointVector q(5);
+JointVector randomQ(Rng& rng) {
+  JointVector q(5);
   for (int i = 0; i < 5; ++i) q(i) = -1.5 + 3.0 * rng.uniform();
   return q;
 }
 
 TEST(RigidBodyModel, GravityTorqueIsTheGradientOfPotentialEnergy) {
   const RobotDescription d = loadRobotDescription(kUrdf);
-  const ctl::RigidBodyModel m(d);
+  const RigidBodyModel m(d);
   Rng rng(1);
   for (int trial = 0; trial < 50; ++trial) {
-    const ctl::JointVector q = randomQ(rng);
-    const ctl::JointVector g = m.gravityTorque(q);
+    const JointVector q = randomQ(rng);
+    const JointVector g = m.gravityTorque(q);
     for (int i = 0; i < 5; ++i) {
-      ctl::JointVector a = q, b = q;
+      JointVector a = q, b = q;
       a(i) += 1e-6;
       b(i) -= 1e-6;
       EXPECT_NEAR(g(i), (potentialEnergy(d, a) - potentialEnergy(d, b)) / 2e-6, 1e-6);
@@ -54,29 +54,28 @@ TEST(RigidBodyModel, GravityTorqueIsTheGradientOfPotentialEnergy) {
 
 TEST(RigidBodyModel, MassMatrixIsSymmetricPositiveDefiniteAndCoriolisIsPassive) {
   const RobotDescription d = loadRobotDescription(kUrdf);
-  const ctl::RigidBodyModel m(d);
+  const RigidBodyModel m(d);
   Rng rng(2);
-  auto massMatrix = [&](const ctl::JointVector& q) {
+  auto massMatrix = [&](const JointVector& q) {
     Eigen::MatrixXd M(5, 5);
-    const ctl::JointVector zero = ctl::JointVector::Zero(5);
-    const ctl::JointVector g = m.gravityTorque(q);
+    const JointVector zero = JointVector::Zero(5);
+    const JointVector g = m.gravityTorque(q);
     for (int i = 0; i < 5; ++i) {
-      ctl::JointVector e = zero;
+      JointVector e = zero;
       e(i) = 1.0;
       M.col(i) = m.inverseDynamics(q, zero, e) - g;
     }
     return M;
   };
   for (int trial = 0; trial < 50; ++trial) {
-    const ctl::JointVector q = randomQ(rng);
-    ctl::JointVector qd(5);
+    const JointVector q = randomQ(rng);
+    JointVector qd(5);
     for (int i = 0; i < 5; ++i) qd(i) = -1.0 + 2.0 * rng.uniform();
     const Eigen::MatrixXd M = massMatrix(q);
     EXPECT_LT((M - M.transpose()).norm(), 1e-12);
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff(), 0.0);
     // Power balance of the velocity terms: qd' c(q, qd) = 1/2 qd' dM/dt qd.
-    const ctl::JointVector c =
-        m.inverseDynamics(q, qd, ctl::JointVector::Zero(5)) - m.gravityTorque(q);
+    const JointVector c = m.inverseDynamics(q, qd, JointVector::Zero(5)) - m.gravityTorque(q);
     const double h = 1e-6;
     const Eigen::MatrixXd Mdot = (massMatrix(q + h * qd) - massMatrix(q - h * qd)) / (2 * h);
     EXPECT_NEAR(qd.dot(c), 0.5 * qd.dot(Mdot * qd), 1e-6);
@@ -87,14 +86,14 @@ TEST(RigidBodyModel, AgreesWithTheEmulatorPlantOnGravityAndFlangePose) {
   emu::EmulatorConfig cfg =
       emu::loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml");
   emu::ArmPlant plant(cfg.plant);  // nominal: no as-built deviations
-  const ctl::RigidBodyModel m(cfg.plant.robot);
+  const RigidBodyModel m(cfg.plant.robot);
   Rng rng(3);
   for (int trial = 0; trial < 50; ++trial) {
-    const ctl::JointVector q = randomQ(rng);
+    const JointVector q = randomQ(rng);
     emu::PlantState s;
     for (int i = 0; i < 5; ++i) s.q[static_cast<size_t>(i)] = q(i);
     const emu::JointArray g = plant.gravityTorque(s);
-    const ctl::JointVector gm = m.gravityTorque(q);
+    const JointVector gm = m.gravityTorque(q);
     for (int i = 0; i < 5; ++i) EXPECT_NEAR(g[static_cast<size_t>(i)], gm(i), 1e-9);
     EXPECT_LT((plant.flange(s).position - m.flangePose(q).translation()).norm(), 1e-12);
   }
@@ -119,12 +118,12 @@ double worstInverseDynamicsError(const std::string& urdf, uint64_t seed) {
   pm.substeps_per_period = 1;
   pm.period_ns = 100'000;
   emu::ArmPlant plant(pm);
-  const ctl::RigidBodyModel m(pm.robot);
+  const RigidBodyModel m(pm.robot);
   const int n = m.dof();
   Rng rng(seed);
   double worst = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
-    ctl::JointVector q(n), qd(n), qdd(n);
+    JointVector q(n), qd(n), qdd(n);
     emu::PlantState s;
     emu::PlantInput in;
     for (int i = 0; i < n; ++i) {
@@ -136,7 +135,7 @@ double worstInverseDynamicsError(const std::string& urdf, uint64_t seed) {
       s.q[k] = s.phi[k] = q(i);
       s.qd[k] = s.phid[k] = qd(i);
     }
-    const ctl::JointVector tau = m.inverseDynamics(q, qd, qdd);
+    const JointVector tau = m.inverseDynamics(q, qd, qdd);
     for (int i = 0; i < n; ++i) in.motor_torque_target[static_cast<size_t>(i)] = tau(i);
     plant.step(in, s);  // s.qdd: the acceleration of the substep, from its start state
     for (int i = 0; i < n; ++i) {
@@ -162,19 +161,19 @@ TEST(RigidBodyModel, ItsInverseDynamicsAreThePlantsForwardDynamicsOnAllThreeArms
 // Worst difference between the Jacobian and central differences of the flange pose (the
 // angular rows from the rotation R(q + h e_i) R(q - h e_i)^T as a rotation vector).
 double worstJacobianError(const RobotDescription& d, uint64_t seed) {
-  const ctl::RigidBodyModel m(d);
+  const RigidBodyModel m(d);
   const int n = m.dof();
   Rng rng(seed);
   double worst = 0.0;
   for (int trial = 0; trial < 50; ++trial) {
-    ctl::JointVector q(n);
+    JointVector q(n);
     for (int i = 0; i < n; ++i)
       q(i) = m.lowerLimits()(i) + (m.upperLimits()(i) - m.lowerLimits()(i)) * rng.uniform();
-    const ctl::FlangeJacobian j = m.flangeJacobian(q);
+    const FlangeJacobian j = m.flangeJacobian(q);
     EXPECT_EQ(j.cols(), n);
     const double h = 1e-6;
     for (int i = 0; i < n; ++i) {
-      ctl::JointVector a = q, b = q;
+      JointVector a = q, b = q;
       a(i) += h;
       b(i) -= h;
       const Eigen::Isometry3d ta = m.flangePose(a), tb = m.flangePose(b);
@@ -193,11 +192,11 @@ TEST(RigidBodyModel, FlangeJacobianIsTheDerivativeOfTheFlangePoseOnBothArms) {
 }
 
 TEST(RigidBodyModel, PoseWithJacobianIsThePoseAlone) {
-  const ctl::RigidBodyModel m(loadRobotDescription(kUrdf));
+  const RigidBodyModel m(loadRobotDescription(kUrdf));
   Rng rng(6);
   for (int trial = 0; trial < 20; ++trial) {
-    const ctl::JointVector q = randomQ(rng);
-    ctl::FlangeJacobian j;
+    const JointVector q = randomQ(rng);
+    FlangeJacobian j;
     const Eigen::Isometry3d both = m.flangePose(q, j), alone = m.flangePose(q);
     EXPECT_LT((both.matrix() - alone.matrix()).norm(), 1e-15);
     EXPECT_LT((j - m.flangeJacobian(q)).norm(), 1e-15);
@@ -206,7 +205,7 @@ TEST(RigidBodyModel, PoseWithJacobianIsThePoseAlone) {
 
 TEST(RigidBodyModel, JointLimitsAndReachComeFromTheUrdf) {
   const RobotDescription d = loadRobotDescription(kPlanarUrdf);
-  const ctl::RigidBodyModel m(d);
+  const RigidBodyModel m(d);
   ASSERT_EQ(m.lowerLimits().size(), 2);
   ASSERT_EQ(m.upperLimits().size(), 2);
   for (int i = 0; i < 2; ++i) {
@@ -215,7 +214,7 @@ TEST(RigidBodyModel, JointLimitsAndReachComeFromTheUrdf) {
   }
   // l1 + l2; the stretched arm's flange is exactly that far from joint 1.
   EXPECT_NEAR(m.reach(), 0.5, 1e-12);
-  EXPECT_NEAR(m.flangePose(ctl::JointVector::Zero(2)).translation().norm(), m.reach(), 1e-12);
+  EXPECT_NEAR(m.flangePose(JointVector::Zero(2)).translation().norm(), m.reach(), 1e-12);
 }
 
 }  // namespace

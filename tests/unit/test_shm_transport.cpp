@@ -11,10 +11,10 @@
 #include <thread>
 #include <vector>
 
-#include "hil/ctl/drive/shm_drive_link.h"
 #include "hil/drive/loop_clock.h"
 #include "hil/drive/shm_endpoint.h"
 #include "hil/drive/shm_ring.h"
+#include "hil/sdk/shm_drive_link.h"
 #include "shm_pair.h"
 
 namespace hil {
@@ -197,16 +197,16 @@ TEST(ShmTransport, LockstepRoundTripsAdvanceOnePeriodEach) {
   const std::string ep = test::uniqueShmEndpoint("lockstep");
   test::ShmServer s(ep);
   s.start();
-  ctl::ShmDriveLink link(ep);
+  sdk::ShmDriveLink link(ep);
   const HandshakeInfo hs = link.connect("shm-test", 2000ms);
   EXPECT_EQ(hs.joints.size(), 2u);
   DriveFeedbackFrame fb;
   WireError err;
-  ASSERT_EQ(link.receive(fb, err, 2000ms), ctl::ReceiveStatus::kFeedback) << err.message;
+  ASSERT_EQ(link.receive(fb, err, 2000ms), sdk::ReceiveStatus::kFeedback) << err.message;
   const uint64_t step0 = fb.sequence;
   for (uint64_t k = 1; k <= 200; ++k) {
     ASSERT_TRUE(link.send(idleCommand(hs, k)));
-    ASSERT_EQ(link.receive(fb, err, 2000ms), ctl::ReceiveStatus::kFeedback) << err.message;
+    ASSERT_EQ(link.receive(fb, err, 2000ms), sdk::ReceiveStatus::kFeedback) << err.message;
   }
   EXPECT_EQ(fb.sequence, step0 + 200);
   EXPECT_EQ(link.skippedFeedback(), 0u);
@@ -228,12 +228,12 @@ TEST(ShmTransport, TheHandshakeSurvivesFeedbackThatLapsTheRing) {
       s.server.publishFeedback();
     }
   });
-  ctl::ShmDriveLink link(ep);
+  sdk::ShmDriveLink link(ep);
   EXPECT_EQ(link.connect("slow reader", 2000ms).joints.size(), 2u);
   DriveFeedbackFrame fb;
   WireError err;
   std::this_thread::sleep_for(5ms);
-  EXPECT_EQ(link.receive(fb, err, 2000ms), ctl::ReceiveStatus::kFeedback) << err.message;
+  EXPECT_EQ(link.receive(fb, err, 2000ms), sdk::ReceiveStatus::kFeedback) << err.message;
   EXPECT_GT(link.skippedFeedback(), 0u) << "the flood did not lap the ring";
   s.stop = true;
   flood.join();
@@ -256,7 +256,7 @@ TEST(ShmTransport, AnotherUserIsRefusedBeforeAnyMessage) {
   const std::string ep = test::uniqueShmEndpoint("other-user");
   test::ShmServer s(ep, ::getuid() + 1);  // this process is "another user" to it
   s.start();
-  ctl::ShmDriveLink link(ep);
+  sdk::ShmDriveLink link(ep);
   try {
     link.connect("intruder", 2000ms);
     FAIL() << "connected";
@@ -273,9 +273,9 @@ TEST(ShmTransport, ASecondControllerIsRefusedTheHeldLease) {
   const std::string ep = test::uniqueShmEndpoint("lease");
   test::ShmServer s(ep);
   s.start();
-  ctl::ShmDriveLink first(ep);
+  sdk::ShmDriveLink first(ep);
   (void)first.connect("first", 2000ms);
-  ctl::ShmDriveLink second(ep);
+  sdk::ShmDriveLink second(ep);
   try {
     // Within the lease's second: the first, silent since, still holds it (a longer try
     // would see its lease lapse and take it, as a restarted controller should).
@@ -293,13 +293,13 @@ TEST(ShmTransport, AControllerThatVanishesFreesTheLease) {
   test::ShmServer s(ep);
   s.start();
   {
-    ctl::ShmDriveLink link(ep);
+    sdk::ShmDriveLink link(ep);
     (void)link.connect("doomed", 2000ms);
     EXPECT_TRUE(s.server.connected());
   }  // closed without a Goodbye, as a killed process's socket is
   for (int i = 0; i < 400 && s.server.connected(); ++i) std::this_thread::sleep_for(5ms);
   EXPECT_FALSE(s.server.connected());
-  ctl::ShmDriveLink next(ep);
+  sdk::ShmDriveLink next(ep);
   EXPECT_NO_THROW((void)next.connect("next", 2000ms));  // no second of idle lease to wait out
 }
 
@@ -307,19 +307,19 @@ TEST(ShmTransport, AServerThatVanishesIsAnErrorNotATimeout) {
   const std::string ep = test::uniqueShmEndpoint("server-gone");
   auto s = std::make_unique<test::ShmServer>(ep);
   s->start();
-  ctl::ShmDriveLink link(ep);
+  sdk::ShmDriveLink link(ep);
   (void)link.connect("orphan", 2000ms);
   DriveFeedbackFrame fb;
   WireError err;
-  ASSERT_EQ(link.receive(fb, err, 2000ms), ctl::ReceiveStatus::kFeedback);
+  ASSERT_EQ(link.receive(fb, err, 2000ms), sdk::ReceiveStatus::kFeedback);
   s.reset();
-  EXPECT_EQ(link.receive(fb, err, 10000ms), ctl::ReceiveStatus::kError);
+  EXPECT_EQ(link.receive(fb, err, 10000ms), sdk::ReceiveStatus::kError);
   EXPECT_EQ(err.code, ErrorCode::kNotConnected);
   EXPECT_NE(err.message.find("closed the connection"), std::string::npos) << err.message;
 }
 
 TEST(ShmTransport, NoServerIsAClearError) {
-  ctl::ShmDriveLink link(test::uniqueShmEndpoint("nobody"));
+  sdk::ShmDriveLink link(test::uniqueShmEndpoint("nobody"));
   try {
     link.connect("x", 500ms);
     FAIL();

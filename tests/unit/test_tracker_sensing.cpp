@@ -23,7 +23,7 @@ Eigen::Isometry3d someStation() {
 }
 
 // What T1 reports (noise-free) when the links stand at q.
-TrackerFrame t1At(const ctl::PaperIk& kin, const ctl::JointVector& q,
+TrackerFrame t1At(const ctl::PaperIk& kin, const JointVector& q,
                   const Eigen::Isometry3d& robot_in_station, const Eigen::Vector3d& offset,
                   int64_t t) {
   const Eigen::Isometry3d f = robot_in_station * kin.forward(q);
@@ -46,17 +46,17 @@ TEST(TrackerJointSensor, GapIsTheDeflectionAtTheSampleTimeNotAtTheNewestEncoderR
   const Eigen::Vector3d offset(0.0, 0.05, 0.0);
   ctl::TrackerJointSensor sensor(cal, offset, ik, 5);
 
-  ctl::JointVector q_link(5);
+  JointVector q_link(5);
   q_link << -0.13, 1.47, -0.82, 0.0, -2.23;
-  ctl::JointVector deflection(5);
+  JointVector deflection(5);
   deflection << 2e-4, -6e-4, 3e-4, 0.0, 1e-4;
   // The motors move 1 mrad per millisecond; T1 was sampled at 4 ms and arrives at 8 ms.
   const int64_t ms = 1'000'000;
   auto motor = [&](int64_t k) {
-    return ctl::JointVector(q_link + deflection +
-                            ctl::JointVector::Constant(5, 1e-3 * static_cast<double>(k)));
+    return JointVector(q_link + deflection +
+                       JointVector::Constant(5, 1e-3 * static_cast<double>(k)));
   };
-  const ctl::JointVector link_at_4 = motor(4) - deflection;
+  const JointVector link_at_4 = motor(4) - deflection;
   const TrackerFrame none;
   for (int64_t k = 0; k < 8; ++k) {
     EXPECT_EQ(sensor.update(k * ms, none, motor(k)), ctl::TrackerGapStatus::kNoSample);

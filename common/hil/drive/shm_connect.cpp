@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "hil/drive/shm_segment.h"
+#include "hil_arm/errors.h"
 
 namespace hil::drive {
 
@@ -19,9 +20,9 @@ int shmConnectSocket(const ShmEndpoint& parsed, const std::string& endpoint) {
   if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), length) != 0) {
     const int err = errno;
     if (fd >= 0) ::close(fd);
-    throw std::runtime_error("no drive server at " + endpoint + " (" + std::strerror(err) +
-                             "): is hil-emulator or hil-bridge running with --drive " + endpoint +
-                             "?");
+    throw hil_arm::NetworkException("no drive server at " + endpoint + " (" + std::strerror(err) +
+                                    "): is hil-emulator or hil-bridge running with --drive " +
+                                    endpoint + "?");
   }
   return fd;
 }
@@ -36,8 +37,8 @@ int shmAwaitServerPacket(int socket, std::span<uint8_t> rx, long& size,
                          const std::string& endpoint) {
   pollfd p{socket, POLLIN, 0};
   if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) {
-    throw std::runtime_error("no answer from the drive endpoint " + endpoint + " within " +
-                             std::to_string(timeout.count()) + " ms");
+    throw hil_arm::HandshakeTimeout("no answer from the drive endpoint " + endpoint + " within " +
+                                    std::to_string(timeout.count()) + " ms");
   }
   int fd = -1;
   const long n = shmReceivePacket(socket, rx, fd);
@@ -51,10 +52,11 @@ int shmAwaitServerPacket(int socket, std::span<uint8_t> rx, long& size,
   if (expected && h.refused != kShmRefusedText) return fd;
   if (fd >= 0) ::close(fd);
   if (!expected) {
-    throw std::runtime_error("drive endpoint " + endpoint +
-                             (n <= 0 ? " closed the connection" : " answered with something else"));
+    throw hil_arm::NetworkException(
+        "drive endpoint " + endpoint +
+        (n <= 0 ? " closed the connection" : " answered with something else"));
   }
-  throw std::runtime_error(
+  throw hil_arm::NetworkException(
       "drive endpoint " + endpoint + " refused the connection: " +
       std::string(reinterpret_cast<const char*>(rx.data()) + sizeof h, n - sizeof h));
 }

@@ -12,7 +12,8 @@
 
 namespace hil::drive {
 
-//! A socket connected to `parsed`'s name; throws std::runtime_error naming `endpoint`.
+//! A socket connected to `parsed`'s name; throws hil_arm::NetworkException (HandshakeTimeout for a
+//! timeout) naming `endpoint`.
 int shmConnectSocket(const ShmEndpoint& parsed, const std::string& endpoint);
 //! The connect packet: the transport's header, then `first` (the Hello). False when the
 //! server closed the connection.
@@ -20,8 +21,9 @@ bool shmSendConnectPacket(int socket, std::span<const uint8_t> first);
 //! One packet from the server into `rx` (its size into `size`): its greeting, or with
 //! `segment` its answer to the Hello: the segment's fd (returned) with the handshake after
 //! the header, or -1 when the drive server refused the Hello (its Error after the header;
-//! the server closes the connection). Throws std::runtime_error naming `endpoint` on a
-//! timeout, a refusal by the transport (with its reason), an end of file or anything else.
+//! the server closes the connection). Throws hil_arm::NetworkException (HandshakeTimeout for a
+//! timeout) naming `endpoint` on a timeout, a refusal by the transport (with its reason), an end of
+//! file or anything else.
 int shmAwaitServerPacket(int socket, std::span<uint8_t> rx, long& size,
                          std::chrono::milliseconds timeout, bool segment,
                          const std::string& endpoint);

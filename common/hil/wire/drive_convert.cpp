@@ -47,6 +47,7 @@ void toProto(const SensorInfo& s, v3::SensorInfo* w) {
   w->set_mounted_on(s.mounted_on);
   w->set_frame(s.frame);
   w->set_rate_hz(s.rate_hz);
+  w->set_latency_s(s.latency_s);
   for (const auto& c : s.channels) w->add_channels(c);
   for (const auto& u : s.units) w->add_units(u);
 }
@@ -57,6 +58,7 @@ SensorInfo fromProto(const v3::SensorInfo& w) {
           w.mounted_on(),
           w.frame(),
           w.rate_hz(),
+          w.latency_s(),
           {w.channels().begin(), w.channels().end()},
           {w.units().begin(), w.units().end()}};
 }

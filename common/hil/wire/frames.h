@@ -6,40 +6,28 @@
 #include <string>
 #include <vector>
 
+#include "hil_arm/types.h"
+
 namespace hil {
 
-inline constexpr int kMaxJoints = 8;
-// Sensor samples in one feedback frame besides the encoders, and values per sample (a
-// pose: x, y, z, qw, qx, qy, qz).
-inline constexpr int kMaxSensors = 8;
-inline constexpr int kMaxSensorValues = 7;
+// The vocabulary of the drive channel is the SDK's (hil_arm/types.h): what its handshake
+// and feedback carry, shared by every program of the project.
+using hil_arm::kMaxJoints;
+using hil_arm::kMaxSensors;
+using hil_arm::kMaxSensorValues;
+using hil_arm::kMaxTorquePermilleWord;
 // 3: every ZeroMQ message begins with its channel's header frame (channel_header.h); 2:
 // sensors as a list, described in the handshake (version 1 named them: T1-T4, probe).
-inline constexpr uint32_t kProtocolVersion = 3;
-
-enum class TimingMode { kLockstep, kRealtime };
-
-// What the drives take as a torque command (mirror hil.v3.CommandInterface): volts, or a
-// digital torque in per mille of the rated torque (CiA 402's target torque).
-enum class CommandInterface { kAnalogVoltage, kDigitalTorque };
-inline constexpr int32_t kMaxTorquePermilleWord = 32767;  // the INT16 of a target torque
-
-// Per-joint status word bits (mirror hil.v3.DriveStatusBit).
-namespace status_bit {
-inline constexpr uint32_t kEnabled = 1;
-inline constexpr uint32_t kSaturated = 2;
-inline constexpr uint32_t kWatchdog = 4;
-inline constexpr uint32_t kFault = 8;
-inline constexpr uint32_t kBrake = 16;
-inline constexpr uint32_t kEstop = 32;
-}  // namespace status_bit
-
-// Latched faults of the drive interface (mirror hil.v3.FaultWordBit).
-namespace fault_bit {
-inline constexpr uint32_t kWatchdog = 1;
-inline constexpr uint32_t kDriveFault = 2;
-inline constexpr uint32_t kEstop = 4;
-}  // namespace fault_bit
+using hil_arm::CommandInterface;
+using hil_arm::kProtocolVersion;
+using hil_arm::ServerKind;
+using hil_arm::TimingMode;
+namespace status_bit = hil_arm::status_bit;
+namespace fault_bit = hil_arm::fault_bit;
+using SensorSample = hil_arm::SensorSample;
+using SensorInfo = hil_arm::SensorInfo;
+using JointDriveInfo = hil_arm::JointInfo;
+using HandshakeInfo = hil_arm::RobotInfo;
 
 struct DriveCommandFrame {
   uint64_t sequence = 0;
@@ -59,15 +47,6 @@ struct DriveCommandFrame {
   }
 };
 
-// The newest sample of one sensor, its values in the order and units the handshake's
-// SensorInfo gives (MuJoCo's sensordata: a kind and an address in one array).
-struct SensorSample {
-  bool valid = false;          // false before the first sample, when occluded, out of range
-  int64_t sample_time_ns = 0;  // emulator time at which it was taken
-  int value_count = 0;
-  std::array<double, kMaxSensorValues> values{};
-};
-
 struct DriveFeedbackFrame {
   uint64_t sequence = 0;
   int64_t emulator_time_ns = 0;
@@ -79,46 +58,9 @@ struct DriveFeedbackFrame {
   uint32_t fault_word = 0;  // fault_bit
 };
 
-// What the handshake says of a sensor.
-struct SensorInfo {
-  std::string kind;                   // tracker, probe, accelerometer
-  std::string name;                   // unique in the scenario: t1, probe, tip
-  std::string mounted_on;             // a URDF link, "flange", or "world"
-  std::string frame;                  // the frame its values are in: "station", "sensor", ...
-  double rate_hz = 0.0;               // samples per second (0: every period)
-  std::vector<std::string> channels;  // one name per value
-  std::vector<std::string> units;     // one unit per value
-};
-
 struct HelloInfo {
   uint32_t protocol_version = kProtocolVersion;
   std::string client_name;
-};
-
-struct JointDriveInfo {
-  std::string name;
-  uint64_t encoder_counts_per_rev = 0;
-  double gear_ratio = 1.0;
-  double rated_torque_nm = 0.0;  // at +voltage_limit_v (analog) or 1000 per mille (digital)
-  double voltage_limit_v = 10.0;
-  uint32_t max_torque_permille = 0;  // digital: the drive's limit
-};
-
-// Who serves the drive channel (mirror hil.v3.ServerKind).
-enum class ServerKind { kUnspecified, kEmulator, kBridge };
-
-struct HandshakeInfo {
-  uint32_t protocol_version = kProtocolVersion;
-  std::string robot_name;
-  std::vector<JointDriveInfo> joints;
-  int64_t control_period_ns = 1'000'000;
-  TimingMode timing_mode = TimingMode::kLockstep;
-  uint32_t watchdog_periods = 0;
-  uint32_t fault_word = 0;          // fault_bit latched now: a new controller must reset them
-  std::vector<SensorInfo> sensors;  // what DriveFeedbackFrame::sensors holds, in order
-  CommandInterface command_interface = CommandInterface::kAnalogVoltage;
-  ServerKind server_kind = ServerKind::kUnspecified;
-  std::string drive_interface;  // what the drives are, for people ("comedi /dev/comedi0 (...)")
 };
 
 }  // namespace hil

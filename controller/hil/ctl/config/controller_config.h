@@ -9,8 +9,8 @@
 
 #include "hil/ctl/control/control_law.h"
 #include "hil/ctl/kinematics/inverse_kinematics.h"
-#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/trajectory/path_program.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/robot/robot_description.h"
 
 namespace hil::ctl {

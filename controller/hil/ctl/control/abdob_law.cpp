@@ -56,14 +56,14 @@ AbdobLaw::AbdobLaw(const AbdobConfig& c, const LawSetup& s)
 }
 
 bool AbdobLaw::ready(const Measurement& m) {
-  return m.feedback.sensors[static_cast<size_t>(sensor_)].valid;
+  return m.state.sensors[static_cast<size_t>(sensor_)].valid;
 }
 
 // The specific force f in the sensor's axes (zero on axes it lacks) to the acceleration
 // in the base frame: R^T a = f + R^T g on the measured axes. An invalid sample (beyond
 // the range, say) leaves the last one.
 const Eigen::Vector3d& AbdobLaw::acceleration(const Measurement& m) {
-  const SensorSample& s = m.feedback.sensors[static_cast<size_t>(sensor_)];
+  const SensorSample& s = m.state.sensors[static_cast<size_t>(sensor_)];
   if (!s.valid) return acceleration_;
   const Eigen::Matrix3d mount = link_ < 0 ? model_.flangePose(m.q_motor).linear()
                                           : model_.linkPose(m.q_motor, link_).linear();

@@ -10,7 +10,7 @@
 // integrator (time-delay control), stable only for g < 0.163; the Q form to g < 12.8.
 #include <Eigen/Core>
 
-#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/util/biquad.h"
 
 namespace hil::ctl {

@@ -7,8 +7,8 @@
 #include <Eigen/Core>
 
 #include "hil/ctl/control/filtered_difference.h"
-#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/trajectory/path_program.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/util/yaml_reader.h"
 
 namespace hil::ctl {

@@ -12,18 +12,19 @@
 #include <vector>
 
 #include "hil/ctl/kinematics/inverse_kinematics.h"
-#include "hil/ctl/model/joint_vector.h"
-#include "hil/ctl/model/rigid_body_model.h"
 #include "hil/ctl/trajectory/path_program.h"
+#include "hil/model/joint_vector.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/wire/frames.h"
+#include "hil_arm/robot_state.h"
 
 namespace hil::ctl {
 
-// What the drive interface reported this period.
+// What the drive interface reported this period (the SDK's state, hil_arm/robot_state.h).
 struct Measurement {
-  int64_t time_ns;                     // the feedback's emulator time
-  const JointVector& q_motor;          // encoder joint angles: counts / CPR * 2 pi / N
-  const DriveFeedbackFrame& feedback;  // everything else (sensor samples, status)
+  int64_t time_ns;                   // the feedback's emulator time
+  const JointVector& q_motor;        // encoder joint angles: counts / CPR * 2 pi / N
+  const hil_arm::RobotState& state;  // everything else (sensor samples, status)
 };
 
 struct CycleInput {

@@ -6,8 +6,8 @@
 // central differences of the encoder angles, and Q a second-order Butterworth low-pass.
 #include <vector>
 
-#include "hil/ctl/model/joint_vector.h"
-#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/model/joint_vector.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/util/biquad.h"
 
 namespace hil::ctl {

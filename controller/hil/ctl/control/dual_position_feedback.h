@@ -7,7 +7,7 @@
 // position comes from a sensor or, in DOB-DPF, from the DOB (x_ext = x_int - T_d / k).
 #include <cmath>
 
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 
 namespace hil::ctl {
 

@@ -9,7 +9,7 @@ JointPdLaw::JointPdLaw(const JointPdConfig& c, const LawSetup& s)
       model_(s.model),
       gears_(gearRatios(s.drive)),
       velocity_(c.velocity_filter_hz, s.period_s) {
-  reset({0, JointVector::Zero(s.model.dof()), DriveFeedbackFrame{}});
+  reset({0, JointVector::Zero(s.model.dof()), hil_arm::RobotState{}});
 }
 
 void JointPdLaw::reset(const Measurement& m) {

@@ -5,7 +5,7 @@
 // velocity the encoders give: the backward difference of their angles, optionally
 // low-passed (D6).
 #include "hil/ctl/control/filtered_difference.h"
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 #include "hil/util/yaml_reader.h"
 
 namespace hil::ctl {

@@ -7,8 +7,8 @@
 // motor position target. A payload is unknown to it: its sag is what DOB-DPF removes.
 #include <vector>
 
-#include "hil/ctl/model/joint_vector.h"
-#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/model/joint_vector.h"
+#include "hil/model/rigid_body_model.h"
 
 namespace hil::ctl {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "hil/ctl/control/semi_closed_loop.h"
-#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/model/rigid_body_model.h"
 #include "hil/util/yaml_reader.h"
 
 namespace hil::ctl {

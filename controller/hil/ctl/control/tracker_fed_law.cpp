@@ -27,13 +27,13 @@ TrackerFedLaw::TrackerFedLaw(const TrackerFedConfig& c, const LawSetup& s, const
       held_(JointVector::Zero(s.model.dof())),
       stale_ns_(static_cast<int64_t>(c.stale_after_s * 1e9)) {}
 
-const TrackerFrame TrackerFedLaw::t1(const DriveFeedbackFrame& f) const {
+const TrackerFrame TrackerFedLaw::t1(const hil_arm::RobotState& f) const {
   return sensor_index_ < f.sensor_count ? trackerPose(f.sensors[static_cast<size_t>(sensor_index_)])
                                         : TrackerFrame{};
 }
 
 bool TrackerFedLaw::ready(const Measurement& m) {
-  return tracker_.update(m.time_ns, t1(m.feedback), m.q_motor) == TrackerGapStatus::kNewSample;
+  return tracker_.update(m.time_ns, t1(m.state), m.q_motor) == TrackerGapStatus::kNewSample;
 }
 
 void TrackerFedLaw::reset(const Measurement& m) {
@@ -44,7 +44,7 @@ void TrackerFedLaw::reset(const Measurement& m) {
 
 const JointVector& TrackerFedLaw::update(const CycleInput& in) {
   const Measurement& m = in.measured;
-  (void)tracker_.update(m.time_ns, t1(m.feedback), m.q_motor);
+  (void)tracker_.update(m.time_ns, t1(m.state), m.q_motor);
   const bool stale = tracker_.stale(m.time_ns, stale_ns_);
   if (stale != stale_) {
     // Said once per episode: the cycle does not print otherwise.

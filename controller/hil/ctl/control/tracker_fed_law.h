@@ -38,7 +38,7 @@ class TrackerFedLaw : public ControlLaw {
   virtual void resetCorrection(const JointVector& gap) = 0;
 
  private:
-  const TrackerFrame t1(const DriveFeedbackFrame& f) const;
+  const TrackerFrame t1(const hil_arm::RobotState& f) const;
   TrackerFedConfig config_;
   const char* what_;
   int sensor_index_;

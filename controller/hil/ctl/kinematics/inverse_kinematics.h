@@ -5,7 +5,7 @@
 // another; the robot's controller config chooses (kinematics: solver:).
 #include <Eigen/Geometry>
 
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 
 namespace hil::ctl {
 

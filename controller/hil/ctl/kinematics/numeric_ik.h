@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "hil/ctl/kinematics/inverse_kinematics.h"
-#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/model/rigid_body_model.h"
 
 namespace hil::ctl {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "hil/ctl/kinematics/inverse_kinematics.h"
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 
 namespace hil::ctl {
 

@@ -31,7 +31,7 @@ inline constexpr int kExitOutputLost = 3;
 
 // Returns the exit code (0 complete, 128 + signal after a stop signal, kExitOutputLost);
 // prints the reason of a failure on stderr and throws it. Install the stop signals first
-// (hil/ctl/run/stop_signal.h).
+// (a hil_arm::StopSignals held by main).
 int runController(const RunOptions& options);
 //! Whether the program's first cycle has come (for the message of a stop that ends in an
 //! exception: "before the program ran" only when it is true).

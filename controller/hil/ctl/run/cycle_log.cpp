@@ -161,22 +161,21 @@ void CycleLog::nextPart() {
   part_bytes_ = header_.size();
 }
 
-void CycleLog::add(const DriveFeedbackFrame& fb, const ReferenceSample& ref,
-                   const JointVector& q_motor, const DriveCommandFrame& cmd,
-                   const JointVector& torque) {
+void CycleLog::add(const hil_arm::RobotState& st, const ReferenceSample& ref,
+                   const hil_arm::Command& sent) {
   CycleRow& row = row_;
-  row.time_ns = fb.emulator_time_ns;
-  row.sequence = cmd.sequence;
+  row.time_ns = st.time_ns;
+  row.sequence = sent.sequence;
   row.segment = ref.segment;
   for (int i = 0; i < joints_; ++i) {
     const auto u = static_cast<size_t>(i);
     row.q_ref[u] = ref.q(i);
-    row.q_motor[u] = q_motor(i);
-    row.command[u] = cmd.setpoint(u);
-    row.torque[u] = torque(i);
+    row.q_motor[u] = st.q(i);
+    row.command[u] = sent.setpoint[u];
+    row.torque[u] = st.tau_applied(i);
   }
   row.cartesian_ref = {ref.cartesian.x(), ref.cartesian.y(), ref.cartesian.z()};
-  row.sensors = fb.sensors;
+  row.sensors = st.sensors;
   if (law_ != nullptr) row.law = law_->values;
   ++added_;
   if (rows_.size() < keep_rows_) rows_.push_back(row);

@@ -15,9 +15,10 @@
 #include <vector>
 
 #include "hil/ctl/control/control_law.h"
-#include "hil/ctl/model/joint_vector.h"
 #include "hil/ctl/trajectory/path_program.h"
+#include "hil/model/joint_vector.h"
 #include "hil/wire/frames.h"
+#include "hil_arm/robot_state.h"
 
 namespace hil::ctl {
 
@@ -56,8 +57,10 @@ class CycleLog {
   ~CycleLog();  // what is buffered goes to the file
   CycleLog(const CycleLog&) = delete;
   CycleLog& operator=(const CycleLog&) = delete;
-  void add(const DriveFeedbackFrame& fb, const ReferenceSample& ref, const JointVector& q_motor,
-           const DriveCommandFrame& cmd, const JointVector& torque);
+  //! One cycle: the state the law saw, its reference, and the command sent for it (the
+  //! torque the drives take for it is state.tau_applied, after the send).
+  void add(const hil_arm::RobotState& state, const ReferenceSample& ref,
+           const hil_arm::Command& sent);
   size_t size() const { return added_; }  // rows added
   // Row k of the first keep_rows.
   const CycleRow& operator[](size_t k) const { return rows_[k]; }

@@ -1,15 +1,28 @@
 #pragma once
 // The controller's safety layer around the law: an encoder that moves faster than a
-// joint can (a jump), a gross following error, a fault word or a faulted drive in the
-// feedback stop the run (std::runtime_error with the reason; the caller disables the
-// drives first). It also keeps how far the feedback trails the commands.
+// joint can (a jump) or a gross following error stops the run (SupervisorLimit, with the
+// joint; the caller disables the drives first). Latched faults and faulted drives are
+// the SDK's to see (hil_arm::DriveFault). It also keeps how far the feedback trails the
+// commands.
 #include <algorithm>
 #include <cstdint>
 #include <string>
 
 #include "hil/ctl/control/control_law.h"
+#include "hil_arm/errors.h"
 
 namespace hil::ctl {
+
+//! A limit of the controller's own (limits: in its config) stopped the run.
+class SupervisorLimit : public hil_arm::ControlException {
+ public:
+  SupervisorLimit(const std::string& message, int joint)
+      : hil_arm::ControlException(message), joint_(joint) {}
+  int joint() const { return joint_; }  //!< 1-based
+
+ private:
+  int joint_;
+};
 
 // Sequence sent - sequence the feedback follows: 0 in lockstep on a clean channel, the
 // channel's latency otherwise.
@@ -36,8 +49,8 @@ class Supervisor {
   }
   // Before the law: the encoders against what a joint can do and against the reference.
   void checkMeasurement(const Measurement& m, const ReferenceSample& ref);
-  // After the period: the fault word and the drives' status bits.
-  void checkFeedback(const DriveFeedbackFrame& fb, uint64_t sent);
+  // After the period: how far the feedback trails command `sent`.
+  void observe(const hil_arm::RobotState& s, uint64_t sent) { lag_.add(sent, s.sequence); }
   const LagFigures& lag() const { return lag_; }
 
  private:
@@ -46,10 +59,5 @@ class Supervisor {
   int64_t t_prev_ = 0;
   LagFigures lag_;
 };
-
-// "fault word 2 (drive fault)"
-std::string faultWordText(uint32_t word);
-// The command that clears a latched fault word, and when it may.
-std::string howToClear(uint32_t word);
 
 }  // namespace hil::ctl

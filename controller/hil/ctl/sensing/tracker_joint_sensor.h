@@ -9,7 +9,7 @@
 #include <cstdint>
 
 #include "hil/ctl/kinematics/inverse_kinematics.h"
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 #include "hil/robot/tracker_calibration.h"
 #include "hil/wire/sensor_views.h"
 

@@ -5,7 +5,7 @@
 // every velocity step into a linear ramp of m samples (the acceleration section).
 #include <vector>
 
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 
 namespace hil::ctl {
 

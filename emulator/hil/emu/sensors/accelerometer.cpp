@@ -23,6 +23,7 @@ void Accelerometer::describe(std::vector<SensorInfo>& out) const {
                p_.mounted_on,
                "sensor",
                p_.period_ns > 0 ? 1e9 / static_cast<double>(p_.period_ns) : 0.0,
+               static_cast<double>(p_.latency_ns) * 1e-9,
                {},
                {}};
   for (int c : p_.channels) {

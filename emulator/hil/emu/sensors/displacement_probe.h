@@ -29,7 +29,7 @@ class DisplacementProbe : public Sensor {
  public:
   explicit DisplacementProbe(std::string name = "probe") : name_(std::move(name)) {}
   void describe(std::vector<SensorInfo>& out) const override {
-    out.push_back({"probe", name_, "world", "axis", 0.0, {"gap"}, {"m"}});
+    out.push_back({"probe", name_, "world", "axis", 0.0, 0.0, {"gap"}, {"m"}});
   }
   void reset() override { remove(); }
   // The mounting too: a probe is set over the session, not by the config.

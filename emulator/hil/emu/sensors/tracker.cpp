@@ -27,6 +27,7 @@ void Tracker::describe(std::vector<SensorInfo>& out) const {
                    b.on_flange ? "flange" : "world",
                    "station",
                    1e9 / static_cast<double>(p_.period_ns),
+                   static_cast<double>(p_.latency_ns) * 1e-9,
                    {"x", "y", "z", "qw", "qx", "qy", "qz"},
                    {"m", "m", "m", "1", "1", "1", "1"}});
   }

@@ -5,16 +5,17 @@
 #include <string>
 #include <zmq.hpp>
 
-#include "hil/ctl/drive/drive_link.h"
 #include "hil/net/handshake_watch.h"
 #include "hil/net/socket_factory.h"
+#include "hil/sdk/drive_link.h"
 #include "hil/wire/drive_codec.h"
 
-namespace hil::ctl {
+namespace hil::sdk {
 
-class DriveClient : public DriveLink {
+class ZmqDriveLink : public DriveLink {
  public:
-  DriveClient(zmq::context_t& ctx, const std::string& endpoint, const net::Security& security = {});
+  ZmqDriveLink(zmq::context_t& ctx, const std::string& endpoint,
+               const net::Security& security = {});
   HandshakeInfo connect(const std::string& client_name, std::chrono::milliseconds timeout) override;
   // Waits for feedback; in realtime, then takes any newer frames already queued, so that
   // a controller that fell behind works on the newest state, not on a backlog.
@@ -31,7 +32,7 @@ class DriveClient : public DriveLink {
   HandshakeInfo hello(const std::string& name, std::chrono::milliseconds left,
                       std::chrono::milliseconds timeout);
   HandshakeInfo awaitHandshake(std::chrono::milliseconds left, std::chrono::milliseconds timeout);
-  std::string noHandshake(std::chrono::milliseconds timeout);
+  [[noreturn]] void throwNoHandshake(std::chrono::milliseconds timeout);
 
   std::string endpoint_;
   DriveCodec codec_;
@@ -45,4 +46,4 @@ class DriveClient : public DriveLink {
   DriveFeedbackFrame scratch_feedback_;
 };
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk

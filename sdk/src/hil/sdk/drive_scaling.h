@@ -4,10 +4,10 @@
 // or digital torque_permille = round(1000 tau / (N rated)) within +-max_torque_permille.
 #include <cmath>
 
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 #include "hil/wire/frames.h"
 
-namespace hil::ctl {
+namespace hil::sdk {
 
 class DriveScaling {
  public:
@@ -47,4 +47,4 @@ class DriveScaling {
   const HandshakeInfo& hs_;
 };
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk

@@ -1,6 +1,6 @@
 #pragma once
-// The controller's view of a drive interface: the emulator's ZeroMQ drive channel
-// (DriveClient), a hardware bridge behind the same protocol, or a fake in tests. Every
+// The SDK's view of a drive interface: the emulator's ZeroMQ drive channel
+// (ZmqDriveLink), a hardware bridge behind the same protocol, or a fake in tests. Every
 // wait has a timeout.
 #include <chrono>
 #include <string>
@@ -8,14 +8,15 @@
 #include "hil/wire/error_code.h"
 #include "hil/wire/frames.h"
 
-namespace hil::ctl {
+namespace hil::sdk {
 
 enum class ReceiveStatus { kFeedback, kTimeout, kError };
 
 class DriveLink {
  public:
   virtual ~DriveLink() = default;
-  // Hello -> Handshake; throws std::runtime_error on refusal or timeout.
+  // Hello -> Handshake; throws the SDK's typed errors (hil_arm/errors.h) on a refusal
+  // or a timeout.
   virtual HandshakeInfo connect(const std::string& client_name,
                                 std::chrono::milliseconds timeout) = 0;
   // The next feedback frame (the newest, if several are waiting).
@@ -26,4 +27,4 @@ class DriveLink {
   virtual void goodbye() = 0;
 };
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk

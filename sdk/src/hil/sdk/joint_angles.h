@@ -3,10 +3,10 @@
 // interface reported in its handshake: q = counts / CPR * 2 pi / N.
 #include <cmath>
 
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 #include "hil/wire/frames.h"
 
-namespace hil::ctl {
+namespace hil::sdk {
 
 inline JointVector jointAngles(const DriveFeedbackFrame& f, const HandshakeInfo& hs) {
   JointVector q(f.joint_count);
@@ -18,4 +18,4 @@ inline JointVector jointAngles(const DriveFeedbackFrame& f, const HandshakeInfo&
   return q;
 }
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk

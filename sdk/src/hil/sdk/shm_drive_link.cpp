@@ -1,4 +1,4 @@
-#include "hil/ctl/drive/shm_drive_link.h"
+#include "hil/sdk/shm_drive_link.h"
 
 #include <sys/socket.h>
 #include <unistd.h>
@@ -7,11 +7,11 @@
 #include <cerrno>
 #include <stdexcept>
 
-#include "hil/ctl/drive/handshake_reply.h"
 #include "hil/drive/loop_clock.h"
 #include "hil/drive/shm_connect.h"
+#include "hil/sdk/handshake_reply.h"
 
-namespace hil::ctl {
+namespace hil::sdk {
 namespace {
 constexpr int64_t kSocketCheckNs = 1'000'000;  // how soon the server's death is seen
 }
@@ -42,7 +42,7 @@ HandshakeInfo ShmDriveLink::hello(const std::string& name, std::chrono::millisec
   HelloInfo hello;
   hello.client_name = name;
   if (!drive::shmSendConnectPacket(fd_, codec_.encodeHello(hello))) {
-    throw std::runtime_error("drive endpoint " + endpoint_ + " closed the connection");
+    throw hil_arm::ConnectionClosed("drive endpoint " + endpoint_ + " closed the connection");
   }
   // The reply to the Hello comes with the segment, not through the ring (where realtime
   // feedback could overwrite it before this reads it); a refusal comes without one.
@@ -117,4 +117,4 @@ void ShmDriveLink::goodbye() {
   drive::shmWrite(mapping_.get()->to_server, codec_.encodeGoodbye());
 }
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk

@@ -1,29 +1,28 @@
-#include "hil/ctl/drive/drive_client.h"
+#include "hil/sdk/zmq_drive_link.h"
 
 #include <algorithm>
-#include <stdexcept>
 
-#include "hil/ctl/drive/handshake_reply.h"
 #include "hil/net/dealer_frames.h"
 #include "hil/net/socket_factory.h"
+#include "hil/sdk/handshake_reply.h"
 
-namespace hil::ctl {
+namespace hil::sdk {
 
-DriveClient::DriveClient(zmq::context_t& ctx, const std::string& endpoint,
-                         const net::Security& security)
+ZmqDriveLink::ZmqDriveLink(zmq::context_t& ctx, const std::string& endpoint,
+                           const net::Security& security)
     : endpoint_(endpoint),
       socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)),
       handshake_watch_(ctx, socket_, security.client.has_value()) {
   socket_.connect(endpoint);
 }
 
-HandshakeInfo DriveClient::connect(const std::string& name, std::chrono::milliseconds timeout) {
+HandshakeInfo ZmqDriveLink::connect(const std::string& name, std::chrono::milliseconds timeout) {
   return helloRetryingLease(
       timeout, [&](std::chrono::milliseconds left) { return hello(name, left, timeout); });
 }
 
-HandshakeInfo DriveClient::hello(const std::string& name, std::chrono::milliseconds left_at_start,
-                                 std::chrono::milliseconds timeout) {
+HandshakeInfo ZmqDriveLink::hello(const std::string& name, std::chrono::milliseconds left_at_start,
+                                  std::chrono::milliseconds timeout) {
   HelloInfo hello;
   hello.client_name = name;
   const auto bytes = codec_.encodeHello(hello);
@@ -34,7 +33,7 @@ HandshakeInfo DriveClient::hello(const std::string& name, std::chrono::milliseco
   zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
   if (zmq::poll(&writable, 1, left_at_start) == 0 ||
       !net::sendOnChannel(socket_, Channel::kDrive, bytes)) {
-    throw std::runtime_error(noHandshake(timeout));
+    throwNoHandshake(timeout);
   }
   const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
       left_at_start - (std::chrono::steady_clock::now() - start));
@@ -48,22 +47,27 @@ HandshakeInfo DriveClient::hello(const std::string& name, std::chrono::milliseco
   }
 }
 
-std::string DriveClient::noHandshake(std::chrono::milliseconds timeout) {
+void ZmqDriveLink::throwNoHandshake(std::chrono::milliseconds timeout) {
   const std::string why = handshake_watch_.explain();
-  return "no handshake from the drive endpoint " + endpoint_ + " within " +
-         std::to_string(timeout.count()) + " ms" + (why.empty() ? std::string() : ": " + why);
+  const std::string text = "no handshake from the drive endpoint " + endpoint_ + " within " +
+                           std::to_string(timeout.count()) + " ms" +
+                           (why.empty() ? std::string() : ": " + why);
+  if (!why.empty()) throw hil_arm::CurveRefused(text);  // the security handshake failed
+  throw hil_arm::HandshakeTimeout(text);
 }
 
-HandshakeInfo DriveClient::awaitHandshake(std::chrono::milliseconds left,
-                                          std::chrono::milliseconds timeout) {
+HandshakeInfo ZmqDriveLink::awaitHandshake(std::chrono::milliseconds left,
+                                           std::chrono::milliseconds timeout) {
   zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-  if (zmq::poll(&item, 1, left) == 0) throw std::runtime_error(noHandshake(timeout));
+  if (zmq::poll(&item, 1, left) == 0) throwNoHandshake(timeout);
   if (!net::receiveOnChannel(socket_, header_, msg_)) {
-    throw std::runtime_error("drive receive failed");
+    throw hil_arm::NetworkException("drive receive from " + endpoint_ + " failed");
   }
   if (const HeaderCheck h = net::checkReplyHeader(Channel::kDrive, header_);
       h != HeaderCheck::kOk) {
-    throw std::runtime_error(replyHeaderProblem(Channel::kDrive, h, endpoint_));
+    const std::string text = replyHeaderProblem(Channel::kDrive, h, endpoint_);
+    if (h == HeaderCheck::kOtherChannel) throw hil_arm::WrongChannel(text);
+    throw hil_arm::IncompatibleVersion(text);
   }
   const HandshakeInfo& handshake =
       readHandshakeReply(codec_, static_cast<const uint8_t*>(msg_.data()), msg_.size(),
@@ -72,8 +76,8 @@ HandshakeInfo DriveClient::awaitHandshake(std::chrono::milliseconds left,
   return handshake;
 }
 
-ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& error,
-                                   std::chrono::milliseconds timeout) {
+ReceiveStatus ZmqDriveLink::receive(DriveFeedbackFrame& feedback, WireError& error,
+                                    std::chrono::milliseconds timeout) {
   // A blocking receive with a timeout costs fewer system calls per cycle than a poll
   // followed by a receive.
   if (timeout != receive_timeout_) {
@@ -93,7 +97,7 @@ ReceiveStatus DriveClient::receive(DriveFeedbackFrame& feedback, WireError& erro
   }
 }
 
-ReceiveStatus DriveClient::decode(DriveFeedbackFrame& feedback, WireError& error) {
+ReceiveStatus ZmqDriveLink::decode(DriveFeedbackFrame& feedback, WireError& error) {
   if (net::checkReplyHeader(Channel::kDrive, header_) != HeaderCheck::kOk) {
     error = {ErrorCode::kWrongChannel, "a message without the drive channel's header"};
     return ReceiveStatus::kError;
@@ -112,19 +116,19 @@ ReceiveStatus DriveClient::decode(DriveFeedbackFrame& feedback, WireError& error
   return ReceiveStatus::kError;
 }
 
-bool DriveClient::send(const DriveCommandFrame& command) {
+bool ZmqDriveLink::send(const DriveCommandFrame& command) {
   return net::sendOnChannel(socket_, Channel::kDrive, codec_.encodeCommand(command));
 }
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk
 
-namespace hil::ctl {
+namespace hil::sdk {
 
-void DriveClient::goodbye() {
+void ZmqDriveLink::goodbye() {
   (void)net::sendOnChannel(socket_, Channel::kDrive, codec_.encodeGoodbye());
   // LINGER 0 would drop this last message when the process exits right after; a short,
   // bounded linger lets it (and the disable command before it) reach the drive.
   socket_.set(zmq::sockopt::linger, 200);
 }
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk

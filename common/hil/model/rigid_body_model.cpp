@@ -1,8 +1,8 @@
-#include "hil/ctl/model/rigid_body_model.h"
+#include "hil/model/rigid_body_model.h"
 
 #include <stdexcept>
 
-namespace hil::ctl {
+namespace hil {
 
 RigidBodyModel::RigidBodyModel(const RobotDescription& d, const Eigen::Vector3d& gravity)
     : dof_(static_cast<int>(d.dof())), flange_(d.flange), gravity_(gravity) {
@@ -124,4 +124,4 @@ Eigen::Isometry3d RigidBodyModel::flangePose(const JointVector& q, FlangeJacobia
   return t;
 }
 
-}  // namespace hil::ctl
+}  // namespace hil

@@ -5,10 +5,10 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "hil/ctl/model/joint_vector.h"
+#include "hil/model/joint_vector.h"
 #include "hil/robot/robot_description.h"
 
-namespace hil::ctl {
+namespace hil {
 
 // The flange's geometric Jacobian in the robot base frame, one column per joint: rows 0-2
 // the flange origin's linear velocity [m/s per rad/s], rows 3-5 its angular velocity
@@ -58,4 +58,4 @@ class RigidBodyModel {
   JointVector lower_, upper_;
 };
 
-}  // namespace hil::ctl
+}  // namespace hil

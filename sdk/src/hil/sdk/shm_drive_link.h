@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "hil/ctl/drive/drive_link.h"
 #include "hil/drive/shm_endpoint.h"
 #include "hil/drive/shm_segment.h"
+#include "hil/sdk/drive_link.h"
 #include "hil/wire/drive_codec.h"
 
-namespace hil::ctl {
+namespace hil::sdk {
 
 class ShmDriveLink : public DriveLink {
  public:
@@ -55,4 +55,4 @@ class ShmDriveLink : public DriveLink {
   DriveFeedbackFrame scratch_feedback_;
 };
 
-}  // namespace hil::ctl
+}  // namespace hil::sdk
