@@ -1,7 +1,8 @@
 // hil-bench: the vertical slice's speed and memory figures, each beside a bare limit
 // measured in the same run, so that overheads are ratios, not absolute numbers.
 //   lockstep: closed loop (daemon and controller in separate processes) over ipc and tcp,
-//             against a ZeroMQ ping-pong of the same message sizes plus the plant step;
+//             against the bare ZeroMQ limit: minimal lockstep clients (C++ on libzmq,
+//             pyzmq) against the same daemon, the better of the two (zmq_baseline.h);
 //   plant:    one 1 ms control period of the 5-DOF elastic arm; by drive train, elastic
 //             against rigid;
 //   realtime: 1 kHz for N s, late periods and command-to-feedback latency, against a
@@ -40,6 +41,7 @@
 #include "session_load.h"
 #include "shm_ping_pong.h"
 #include "soak.h"
+#include "zmq_baseline.h"
 
 namespace {
 
@@ -418,8 +420,8 @@ std::string formatOutputs(const OutputFigures& f) {
 struct TransportRow {
   const char* name = "";
   std::string drive;          // the endpoint, daemon and controller alike
-  int64_t bare_spin_ns = -1;  // -1: the bare limit is ZeroMQ's ping-pong
-  std::vector<double> loop, bare;
+  int64_t bare_spin_ns = -1;  // -1: ZeroMQ, the bare limit is the minimal clients' (zmqBaseline)
+  std::vector<double> loop, bare, cpp, py;
   Percentiles rtt{}, bare_rtt{};
 };
 
@@ -428,24 +430,32 @@ double medianOf(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// One round of one transport: the closed loop against a fresh daemon, then the bare
-// round trip of the same message sizes plus one emulator period.
+// One round of one transport: the closed loop against a fresh daemon, then its bare
+// limit. ZeroMQ: the minimal lockstep clients against the same daemon (their round trip
+// includes the daemon's period). shm://: the two rings alone plus one emulator period.
 void transportRound(TransportRow& t, const std::string& session, int n, const std::string& config) {
   Daemon d = startDaemon(t.drive, session, "lockstep", {"--telemetry", "", "--config", config});
   ClosedLoop loop;
+  ZmqBaseline zmq;
   try {
     loop = closedLoop(t.drive, n, false);
+    if (t.bare_spin_ns < 0) zmq = zmqBaseline(t.drive, n);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(t.name) + ": " + e.what());
   }
   d.process.stop();
-  const LoopFigures bare =
-      t.bare_spin_ns < 0 ? pingPong(session + "-pp", loop.request_bytes, loop.reply_bytes, n)
-                         : shmPingPong(loop.request_bytes, loop.reply_bytes, n, t.bare_spin_ns);
-  const double core_us = plantCost(hil::emu::loadEmulatorConfig(config), 2000, 2.2).core_period_us;
   t.loop.push_back(loop.figures.cycles_per_s);
-  t.bare.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
   t.rtt = loop.figures.rtt_us;
+  if (t.bare_spin_ns < 0) {
+    t.cpp.push_back(zmq.cpp.cycles_per_s);
+    t.py.push_back(zmq.py);
+    t.bare.push_back(zmq.limit());
+    t.bare_rtt = zmq.cpp.rtt_us;
+    return;
+  }
+  const LoopFigures bare = shmPingPong(loop.request_bytes, loop.reply_bytes, n, t.bare_spin_ns);
+  const double core_us = plantCost(hil::emu::loadEmulatorConfig(config), 2000, 2.2).core_period_us;
+  t.bare.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
   t.bare_rtt = bare.rtt_us;
 }
 
@@ -454,11 +464,12 @@ void transportRound(TransportRow& t, const std::string& session, int n, const st
 std::string lockstepTransports(int cycles, const std::string& config) {
   const std::string base = "ipc:///tmp/hil-bench-" + std::to_string(getpid()) + "-tr";
   const std::string shm = "shm://hil-bench-" + std::to_string(getpid());
-  std::vector<TransportRow> rows(3);
+  std::vector<TransportRow> rows(4);
   rows[0].name = "ZeroMQ ipc", rows[0].drive = base + "-drive";
-  rows[1].name = "shm", rows[1].drive = shm, rows[1].bare_spin_ns = 0;
-  rows[2].name = "shm, 50 us spin", rows[2].drive = shm + "?spin_us=50";
-  rows[2].bare_spin_ns = 50'000;
+  rows[1].name = "ZeroMQ tcp (loopback)", rows[1].drive = "tcp://127.0.0.1:47103";
+  rows[2].name = "shm", rows[2].drive = shm, rows[2].bare_spin_ns = 0;
+  rows[3].name = "shm, 50 us spin", rows[3].drive = shm + "?spin_us=50";
+  rows[3].bare_spin_ns = 50'000;
   constexpr int kRounds = 5;
   for (int round = 0; round < kRounds; ++round) {
     for (TransportRow& t : rows) transportRound(t, base + "-session", cycles / kRounds, config);
@@ -467,25 +478,32 @@ std::string lockstepTransports(int cycles, const std::string& config) {
   md << "\n## Drive transports, lockstep (" << std::filesystem::path(config).filename().string()
      << ", emulator period "
      << plantCost(hil::emu::loadEmulatorConfig(config), 2000, 2.2).core_period_us << " us)\n\n"
-     << "The closed loop over ZeroMQ ipc and over the co-located fast path (shm://: a memfd\n"
-     << "ring each way, futex wake-ups; with and without a 50 us spin before sleeping), " << cycles
-     << "\ncycles each in " << kRounds
-     << " alternating rounds (medians), beside the bare limit of each: its round trip\n"
-     << "alone (ZeroMQ DEALER/ROUTER ping-pong, or the two rings between two processes) plus "
-        "one\nemulator period. Ratios against ZeroMQ ipc in the same run.\n\n"
-     << "| transport | closed loop cycles/s | vs ZeroMQ ipc | round trip p50 / p90 / p99 / max "
-        "(us) | bare round trip p50 / p99 (us) | bare limit cycles/s |\n"
-     << "|---|---|---|---|---|---|\n";
-  const double zmq_rate = medianOf(rows[0].loop);
+     << "The closed loop over ZeroMQ (ipc, tcp on loopback) and over the co-located fast path\n"
+     << "(shm://: a memfd ring each way, futex wake-ups; with and without a 50 us spin before\n"
+     << "sleeping), " << cycles << " cycles each in " << kRounds
+     << " alternating rounds (medians), beside the bare limit of each. ZeroMQ:\n"
+     << "the better of two minimal lockstep clients (C++ on libzmq with the drive channel's\n"
+     << "socket options, pyzmq) against the same daemon, right after the closed loop; its\n"
+     << "round trip is the C++ client's. shm://: the two rings alone plus one emulator period.\n"
+     << "Ratios against the ZeroMQ ipc bare limit of the same run.\n\n"
+     << "| transport | closed loop cycles/s | vs ZeroMQ ipc limit | round trip p50 / p90 / p99 / "
+        "max (us) | bare round trip p50 / p99 (us) | minimal C++ / pyzmq cycles/s | bare limit "
+        "cycles/s | of its limit |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  const double zmq_limit = medianOf(rows[0].bare);
   char line[512];
   for (const TransportRow& t : rows) {
-    const double rate = medianOf(t.loop);
-    std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %s | %.1f / %.1f | %.0f |\n", t.name,
-                  rate, rate / zmq_rate, fmtP(t.rtt).c_str(), t.bare_rtt.p50, t.bare_rtt.p99,
-                  medianOf(t.bare));
+    const double rate = medianOf(t.loop), bare = medianOf(t.bare);
+    char minimal[64] = "-";
+    if (!t.cpp.empty()) {
+      std::snprintf(minimal, sizeof minimal, "%.0f / %.0f", medianOf(t.cpp), medianOf(t.py));
+    }
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %s | %.1f / %.1f | %s | %.0f | %.2f |\n",
+                  t.name, rate, rate / zmq_limit, fmtP(t.rtt).c_str(), t.bare_rtt.p50,
+                  t.bare_rtt.p99, minimal, bare, rate / bare);
     md << line;
-    std::fprintf(stderr, "%s: closed loop %.0f/s (%.2fx ZeroMQ ipc)\n", t.name, rate,
-                 rate / zmq_rate);
+    std::fprintf(stderr, "%s: closed loop %.0f/s (%.2fx the ZeroMQ ipc limit, %.2fx its own)\n",
+                 t.name, rate, rate / zmq_limit, rate / bare);
   }
   return md.str();
 }
@@ -544,6 +562,80 @@ std::string realtimeTransports(int realtime_s) {
   return md.str();
 }
 
+// The drive SDK's examples (examples/cpp/joint_pd, built here as hil-example-joint-pd,
+// and examples/python/joint_pd.py) on a lockstep daemon; their rate from their own last
+// line ("cycles N, rate R cycles/s").
+double exampleRate(const std::vector<std::string>& argv, const std::string& what) {
+  const std::string out = "/tmp/hil-bench-" + std::to_string(getpid()) + "-example.txt";
+  const auto code = hil::ChildProcess::start(argv, out).wait(std::chrono::minutes(10));
+  std::ifstream in(out);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.rfind("rate ");
+  if (code != 0 || at == std::string::npos) {
+    throw std::runtime_error(what + " did not run: " + text);
+  }
+  return std::stod(text.substr(at + 5));
+}
+
+struct SdkRow {
+  const char* name;
+  std::string drive;
+  std::vector<double> cpp, py, bare;
+};
+
+// One round of one transport: the two examples against a fresh daemon, then the bare limit
+// (shm://: the rings alone plus one emulator period; ZeroMQ: the minimal clients).
+void sdkRound(SdkRow& row, const std::string& session, int n) {
+  const std::string config = kSrc + "/configs/emulator/dobdpf.yaml";
+  Daemon d = startDaemon(row.drive, session, "lockstep", {"--telemetry", ""});
+  const std::string cycles = std::to_string(n);
+  row.cpp.push_back(exampleRate({hil::executableDir() + "/hil-example-joint-pd", "--drive",
+                                 row.drive, "--cycles", cycles},
+                                "the C++ example"));
+  row.py.push_back(exampleRate({"/usr/bin/env", "PYTHONPATH=" + kSrc + "/client/python",
+                                "/usr/bin/python3", kSrc + "/examples/python/joint_pd.py",
+                                "--drive", row.drive, "--cycles", cycles},
+                               "the Python example"));
+  if (row.drive.rfind("shm://", 0) == 0) {
+    const ClosedLoop sizes = closedLoop(row.drive, 200, false);
+    d.process.stop();
+    const LoopFigures bare = shmPingPong(sizes.request_bytes, sizes.reply_bytes, n, 0);
+    const double core_us = plantCost(hil::emu::loadEmulatorConfig(config), 2000, 0.0).core_period_us;
+    row.bare.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
+    return;
+  }
+  row.bare.push_back(zmqBaseline(row.drive, n).limit());
+  d.process.stop();
+}
+
+std::string sdkExamples(int cycles) {
+  const std::string pid = std::to_string(getpid());
+  std::vector<SdkRow> rows{{"shm", "shm://hil-bench-" + pid + "-sdk", {}, {}, {}},
+                           {"ZeroMQ ipc", "ipc:///tmp/hil-bench-" + pid + "-sdk-drive", {}, {}, {}}};
+  constexpr int kRounds = 5;
+  for (int round = 0; round < kRounds; ++round) {
+    for (SdkRow& r : rows) sdkRound(r, "ipc:///tmp/hil-bench-" + pid + "-sdk-session", cycles / kRounds);
+  }
+  std::ostringstream md;
+  md << "\n## The drive SDK's examples (issue 28)\n\n"
+     << "`examples/cpp/joint_pd` and `examples/python/joint_pd.py` (a joint PD with gravity\n"
+     << "compensation from hil_arm::Model, Robot::control) holding the DOB-DPF unit's home on a\n"
+     << "lockstep daemon, " << cycles << " cycles each in " << kRounds
+     << " alternating rounds (medians), beside the transport's bare\n"
+     << "limit in the same round: shm://, its two rings alone plus one emulator period; ZeroMQ\n"
+     << "ipc, the better of the minimal lockstep clients (C++ and pyzmq) on the same daemon.\n\n"
+     << "| transport | C++ example cycles/s | of the bare limit | Python example cycles/s | "
+        "Python / C++ | bare limit cycles/s |\n|---|---|---|---|---|---|\n";
+  char line[256];
+  for (const SdkRow& r : rows) {
+    const double cpp = medianOf(r.cpp), py = medianOf(r.py), bare = medianOf(r.bare);
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %.0f | %.2f | %.0f |\n", r.name, cpp,
+                  cpp / bare, py, py / cpp, bare);
+    md << line;
+  }
+  return md.str();
+}
+
 int runAll(int cycles, int realtime_s, const std::string& out_path) {
   std::ostringstream md;
   char line[512];
@@ -560,13 +652,16 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   md << "## Lockstep closed loop\n\n"
      << "Daemon (`hil-emulator`) and controller (the real drive client and semi-closed loop,\n"
      << "holding the home pose) in separate processes, " << cycles
-     << " cycles in all, in 5 rounds\n"
-     << "alternating with the bare limit: one ZeroMQ round trip of the same message sizes (a\n"
-     << "DEALER/ROUTER ping-pong between two processes) plus one emulator period. Rates are the\n"
-     << "medians of the rounds; round-trip percentiles are from the last round.\n\n"
+     << " cycles in all, in 5 rounds,\n"
+     << "each followed on the same daemon by the bare limit: the better of two minimal lockstep\n"
+     << "clients (C++ on libzmq with the drive channel's socket options, and pyzmq), one command\n"
+     << "in flight. A DEALER/ROUTER ping-pong of the same message sizes between two processes\n"
+     << "is shown beside them (no daemon). Rates are the medians of the rounds; round-trip\n"
+     << "percentiles are from the last round.\n\n"
      << "| transport | closed loop cycles/s | round trip p50 / p90 / p99 / max (us) | ping-pong "
-        "cycles/s | bare limit cycles/s | ratio |\n"
-     << "|---|---|---|---|---|---|\n";
+        "cycles/s | minimal C++ cycles/s | minimal pyzmq cycles/s | bare limit cycles/s | ratio "
+        "|\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   long rss_kb = 0;
   // The machines are shared: closed loop and ping-pong alternate over several rounds and
   // the medians are compared, so that a burst of load hits both alike.
@@ -581,23 +676,26 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
     const std::string session = "ipc:///tmp/hil-bench-" + pid + "-session";
     const std::string pp_ep =
         transport == "ipc" ? "ipc:///tmp/hil-bench-" + pid + "-pp" : "tcp://127.0.0.1:47102";
-    std::vector<double> loop_rates, pp_rates, bare_rates;
+    std::vector<double> loop_rates, pp_rates, cpp_rates, py_rates, bare_rates;
     ClosedLoop loop;
     for (int round = 0; round < kRounds; ++round) {
       Daemon d = startDaemon(drive, session, "lockstep");
       loop = closedLoop(drive, cycles / kRounds, false);
+      const ZmqBaseline zmq = zmqBaseline(drive, cycles / kRounds);
       rss_kb = std::max(rss_kb, peakRssKb(d.process.pid()));
       d.process.stop();
       const LoopFigures pp =
           pingPong(pp_ep, loop.request_bytes, loop.reply_bytes, cycles / kRounds);
-      const double core_us = plantCost(2000).core_period_us;
       loop_rates.push_back(loop.figures.cycles_per_s);
       pp_rates.push_back(pp.cycles_per_s);
-      bare_rates.push_back(1.0 / (1.0 / pp.cycles_per_s + core_us * 1e-6));
+      cpp_rates.push_back(zmq.cpp.cycles_per_s);
+      py_rates.push_back(zmq.py);
+      bare_rates.push_back(zmq.limit());
     }
     const double rate = median(loop_rates), pp = median(pp_rates), bare = median(bare_rates);
-    std::snprintf(line, sizeof line, "| %s | %.0f | %s | %.0f | %.0f | %.2f |\n", transport.c_str(),
-                  rate, fmtP(loop.figures.rtt_us).c_str(), pp, bare, rate / bare);
+    std::snprintf(line, sizeof line, "| %s | %.0f | %s | %.0f | %.0f | %.0f | %.0f | %.2f |\n",
+                  transport.c_str(), rate, fmtP(loop.figures.rtt_us).c_str(), pp, median(cpp_rates),
+                  median(py_rates), bare, rate / bare);
     md << line;
     std::fprintf(stderr, "%s: closed loop %.0f/s, ping-pong %.0f/s (%zu B / %zu B), bare %.0f/s\n",
                  transport.c_str(), rate, pp, loop.request_bytes, loop.reply_bytes, bare);
@@ -707,6 +805,9 @@ int main(int argc, char** argv) {
   auto* observe = app.add_subcommand("observe", "telemetry observer (used by 'all')");
   std::string observe_ep;
   observe->add_option("--endpoint", observe_ep)->required();
+  auto* sdk = app.add_subcommand("sdk", "the drive SDK's C++ and Python examples, lockstep");
+  sdk->add_option("--cycles", cycles, "cycles in all, per example and transport")
+      ->capture_default_str();
   auto* pong = app.add_subcommand("pong", "ping-pong echo server (used by 'all')");
   size_t reply_bytes = 150;
   pong->add_option("--endpoint", endpoint)->required();
@@ -733,6 +834,10 @@ int main(int argc, char** argv) {
     if (*transports) {
       std::fprintf(stderr, "%s%s", lockstepTransports(cycles, transport_config).c_str(),
                    realtimeTransports(realtime_s).c_str());
+      return 0;
+    }
+    if (*sdk) {
+      std::fprintf(stderr, "%s", sdkExamples(cycles).c_str());
       return 0;
     }
     if (*faults) {

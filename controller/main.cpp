@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--server-key", opt.server_key, "the drive interface's public key (NAME.pub)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--rt-priority", opt.realtime_priority,
+               "SCHED_FIFO and mlockall (root, or CAP_SYS_NICE and CAP_IPC_LOCK), so that a loaded "
+               "machine does not delay the commands a realtime drive interface's watchdog counts; "
+               "each that is not allowed is one warning");
   app.add_flag("--fault-reset", opt.fault_reset,
                "clear faults the drive interface has latched (watchdog, drive fault, a released "
                "e-stop) before starting; without it a latched fault stops the run");

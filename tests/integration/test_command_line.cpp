@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon_fixture.h"
 #include "hil/util/child_process.h"
 #include "slurp.h"
 
@@ -86,6 +87,36 @@ TEST(CommandLine, AnUnknownKeyInAnExperimentsPaperRowsIsNamed) {
       runProgram({kBin + "/hilctl", "experiment", "circle", "--file", file, "--no-plot"}, text), 1);
   EXPECT_NE(text.find("rsm"), std::string::npos) << text;
   EXPECT_NE(text.find(file), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace hil::test
+
+namespace hil::test {
+namespace {
+
+// hil-controller --rt-priority where SCHED_FIFO and mlockall are refused (as root without
+// CAP_SYS_NICE and CAP_IPC_LOCK, and with RLIMIT_RTPRIO and RLIMIT_MEMLOCK at 0): one
+// warning each, as the daemons give it, and the run goes on to its end.
+TEST_F(DaemonFixture, ControllerRealtimePriorityRefusedIsOneWarningEachAndTheRunGoesOn) {
+  const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-ctl-rt.out";
+  std::vector<std::string> argv;
+  if (geteuid() == 0) argv = {"/usr/bin/setpriv", "--bounding-set", "-sys_nice,-ipc_lock", "--"};
+  const std::vector<std::string> controller = {
+      "/usr/bin/prlimit", "--rtprio=0", "--memlock=0", std::string(HIL_BIN_DIR) + "/hil-controller",
+      "--drive", drive_, "--program", std::string(HIL_TEST_DATA) + "/short_move.yaml",
+      "--rt-priority"};
+  argv.insert(argv.end(), controller.begin(), controller.end());
+  EXPECT_EQ(ChildProcess::start(argv, out).wait(std::chrono::minutes(2)).value_or(-1), 0)
+      << slurp(out);
+  const std::string text = slurp(out);
+  EXPECT_NE(text.find("hil-controller: SCHED_FIFO not available (Operation not permitted), "
+                      "running at normal priority"),
+            std::string::npos)
+      << text;
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_NE(text.find("hil-controller: mlockall failed"), std::string::npos) << text;
+#endif
 }
 
 }  // namespace

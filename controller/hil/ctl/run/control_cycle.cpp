@@ -34,7 +34,7 @@ void clearLatchedFaults(hil_arm::Robot& robot, bool reset) {
   if (!reset) {
     throw hil_arm::DriveFault(
         "the drive interface has latched faults: " + sdk::faultWordText(word) + "; " +
-            sdk::howToClear(word) + " (run again with --fault-reset)",
+            sdk::howToClear(word, robot.info().server_kind) + " (run again with --fault-reset)",
         word);
   }
   robot.resetFaults();

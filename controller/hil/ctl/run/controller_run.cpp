@@ -11,6 +11,7 @@
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/ctl/run/run_summary.h"
 #include "hil/ctl/trajectory/reference_stream.h"
+#include "hil/drive/loop_clock.h"
 #include "hil/sdk/robot_impl.h"
 #include "hil_arm/robot.h"
 #include "hil_arm/stop_signals.h"
@@ -77,6 +78,9 @@ int runController(const RunOptions& opt) {
   const ControllerConfig cfg = loadControllerConfig(opt.config_path, overrides);
   const PathProgram program = loadProgram(opt.program_path);
   preflightProgram(program, cfg.robot);  // before the Hello: a refusal holds no lease
+  // A realtime drive interface's watchdog counts this side's late commands: a loaded
+  // machine needs the controller above the load too (a warning each when not allowed).
+  if (opt.realtime_priority) (void)drive::raiseLoopPriority("hil-controller");
   hil_arm::ConnectOptions connect;
   connect.name = opt.name.empty() ? defaultControllerName() : opt.name;
   connect.timeout = std::chrono::milliseconds(static_cast<int64_t>(cfg.feedback_timeout_s * 1e3));

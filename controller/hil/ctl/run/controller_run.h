@@ -23,6 +23,7 @@ struct RunOptions {
   std::string curve_key;            // CURVE: this controller's key pair and
   std::string server_key;           // the drive interface's public key (off loopback)
   bool fault_reset = false;         // clear latched faults (after their cause) before starting
+  bool realtime_priority = false;   // SCHED_FIFO and mlockall, as the daemons take them
 };
 
 //! The exit code of a run whose log or summary could not be written (a full disk, an I/O

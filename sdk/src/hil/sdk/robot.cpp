@@ -48,7 +48,7 @@ void Robot::Impl::fill() {
 void Robot::Impl::checkFaults() const {
   if (state.fault_word != 0) {
     throw DriveFault("the drive interface reports " + hil::sdk::faultWordText(state.fault_word) +
-                         ", latched: " + hil::sdk::howToClear(state.fault_word),
+                         ", latched: " + hil::sdk::howToClear(state.fault_word, info.server_kind),
                      state.fault_word);
   }
   for (int i = 0; i < state.dof(); ++i) {
@@ -90,7 +90,10 @@ const RobotState& Robot::Impl::awaitState() {
         throw Interrupted("stopped by signal " + std::to_string(sig), sig);
       }
       throw FeedbackLost("feedback lost: nothing for " + std::to_string(timeout.count()) +
-                         " ms after command " + std::to_string(sequence));
+                         " ms after command " + std::to_string(sequence) +
+                         " (the drive interface's feedback was late, not this side's command: " +
+                         (info.server_kind == ServerKind::kBridge ? "hil-bridge" : "the emulator") +
+                         " stalled or is gone)");
     case hil::sdk::ReceiveStatus::kError:
       break;
   }
@@ -220,7 +223,7 @@ void Robot::resetFaults() {
   }
   if (r.state.fault_word != 0) {
     throw DriveFault("fault reset refused: " + hil::sdk::faultWordText(r.state.fault_word) +
-                         " is still latched (" + hil::sdk::whyStillLatched(r.state.fault_word) +
+                         " is still latched (" + hil::sdk::whyStillLatched(r.state.fault_word, r.info.server_kind) +
                          ")",
                      r.state.fault_word);
   }
