@@ -259,6 +259,21 @@ class RefusedCampaigns(unittest.TestCase):
                                   'scale: "controller:dob.dpf_tau_s", values: [2, x]'),
                      "parameters.dpf_tau_s.values", "a scale takes numbers")
 
+    def test_a_copied_campaign_finds_its_files_along_the_search_path_or_names_what_it_tried(self):
+        # A shipped campaign copied to a temp folder: its ../experiments/... paths are not
+        # beside it any more, but the same files in the search path's terms are found.
+        with open(os.path.join(SRC, "configs", "campaigns", "burst-loss.yaml")) as f:
+            shipped = f.read()
+        copy = self.write(shipped.replace("../", ""))
+        c = campaign.load(copy)
+        self.assertTrue(c["experiment_file"].endswith("configs/experiments/circle.yaml"))
+        self.assertTrue(c["controller"].endswith("configs/controller/dobdpf_dob_dpf.yaml"))
+        with self.assertRaises(campaign.CampaignError) as e:
+            campaign.load(self.write(shipped))  # ../experiments/circle.yaml beside /tmp
+        self.assertEqual(e.exception.key, "file")
+        self.assertIn("not found: tried", str(e.exception))
+        self.assertIn("HIL_ARM_CONFIG_PATH", str(e.exception))
+
     def test_a_run_that_fails_is_retried_once_then_reported_with_its_stderr(self):
         with open(CAMPAIGN) as f:
             text = f.read().replace("values: [0.0, 2.2]", "values: [99.0]")  # above 50 kg

@@ -201,8 +201,8 @@ TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
 }
 
 // based_on: the base's mappings merged key by key, lists and scalars replaced whole, the
-// derived file's values winning; only from the same folder; no cycles.
-TEST(ConfigErrors, ABasedOnFileMergesKeyByKeyFromItsFolderOnly) {
+// derived file's values winning; a base from any folder; no cycles.
+TEST(ConfigErrors, ABasedOnFileMergesKeyByKey) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("hil-based-on-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir / "sub");
@@ -234,10 +234,61 @@ TEST(ConfigErrors, ABasedOnFileMergesKeyByKeyFromItsFolderOnly) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
-  refused(write("elsewhere.yaml", "based_on: sub/other.yaml\n"), "same folder");
+  EXPECT_EQ(YamlReader::load(write("elsewhere.yaml", "based_on: sub/other.yaml\n"))
+                .integer("x", 0, 9),
+            1);
+  refused(write("missing.yaml", "based_on: nowhere.yaml\n"), "'nowhere.yaml' not found: tried");
   write("loop_a.yaml", "based_on: loop_b.yaml\n");
   refused(write("loop_b.yaml", "based_on: loop_a.yaml\n"), "cycle");
   refused(write("number.yaml", "based_on: {a: 1}\n"), "file name");
+  std::filesystem::remove_all(dir);
+}
+
+// A config of one's own in any folder: its relative paths are found beside it, beside its
+// based_on files (a shipped base's paths mean what they meant there), then along
+// $HIL_ARM_CONFIG_PATH and the data folder's configs/; what is not found names every
+// place it was looked for.
+TEST(ConfigErrors, RelativePathsAreFoundBesideTheFileItsBasesAndAlongTheSearchPath) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hil-search-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "mine");
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream((dir / name).string()) << text;
+    return (dir / name).string();
+  };
+  // Based on a shipped controller found along the search path: its robot_urdf
+  // (../robots/dobdpf_5dof.urdf) is found beside it, in the shipped configs/controller/.
+  const std::string mine = write("mine/controller.yaml",
+                                 "based_on: controller/dobdpf_conventional.yaml\n");
+  const YamlReader r = YamlReader::load(mine);
+  EXPECT_EQ(std::filesystem::canonical(r.path("robot_urdf")),
+            std::filesystem::canonical(kSrc + "/configs/robots/dobdpf_5dof.urdf"));
+  // A path in the search path's terms, from a file anywhere.
+  EXPECT_EQ(std::filesystem::canonical(
+                YamlReader::load(write("mine/urdf.yaml", "robot_urdf: robots/planar_2link.urdf\n"))
+                    .path("robot_urdf")),
+            std::filesystem::canonical(kSrc + "/configs/robots/planar_2link.urdf"));
+  // $HIL_ARM_CONFIG_PATH comes first.
+  write("mine/robot.urdf", "<robot/>");
+  ::setenv("HIL_ARM_CONFIG_PATH", (dir / "mine").c_str(), 1);
+  EXPECT_EQ(YamlReader::load(write("other.yaml", "robot_urdf: robot.urdf\n")).path("robot_urdf"),
+            (dir / "mine" / "robot.urdf").string());
+  ::unsetenv("HIL_ARM_CONFIG_PATH");
+  try {
+    (void)YamlReader::load(write("lost.yaml", "robot_urdf: ../robots/none.urdf\n")).path("robot_urdf");
+    ADD_FAILURE() << "a missing file was taken";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "robot_urdf");
+    EXPECT_NE(std::string(e.what()).find("'../robots/none.urdf' not found: tried " +
+                                         (dir.parent_path() / "robots" / "none.urdf").string()),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("$HIL_ARM_CONFIG_PATH"), std::string::npos) << e.what();
+  }
+  // And a whole controller config loads from a temp folder, based on the shipped one.
+  write("mine/gains.yaml",
+        "based_on: controller/dobdpf_conventional.yaml\nfeedback_timeout_s: 2.0\n");
+  EXPECT_EQ(ctl::loadControllerConfig((dir / "mine" / "gains.yaml").string()).feedback_timeout_s, 2.0);
   std::filesystem::remove_all(dir);
 }
 

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "hil/util/data_dir.h"
 
 namespace hil {
 
@@ -30,21 +33,21 @@ YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
-YAML::Node resolved(const std::string& path, int depth) {
+YAML::Node resolved(const std::string& path, int depth, std::vector<std::string>& folders) {
   YAML::Node doc = parse(path);
+  folders.push_back(std::filesystem::path(path).parent_path().lexically_normal().string());
   if (!doc.IsMap() || !doc["based_on"].IsDefined()) return doc;
   if (depth > 8) throw ConfigError(path, "based_on", "more than 8 levels (a cycle?)");
   const YAML::Node bases = doc["based_on"];
   if (!bases.IsScalar() && !bases.IsSequence())
     throw ConfigError(path, "based_on", "expected a file name or a list of them");
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  const std::vector<std::string> own{folders.back()};
   YAML::Node out(YAML::NodeType::Map);
   auto take = [&](const YAML::Node& name) {
-    const std::string base = name.as<std::string>();
-    // Same folder: the base's relative paths then mean what they meant in the base.
-    if (std::filesystem::path(base).has_parent_path())
-      throw ConfigError(path, "based_on", "'" + base + "' must be in the same folder");
-    out = merged(out, resolved((dir / base).string(), depth + 1));
+    // Found as any path is: beside this file first, then along the search path; the
+    // base's own relative paths are then looked for beside the base too.
+    const std::string base = YamlReader::find(name.as<std::string>(), own, path, "based_on");
+    out = merged(out, resolved(base, depth + 1, folders));
   };
   if (bases.IsScalar()) take(bases);
   for (const auto& b : bases) take(b);
@@ -52,10 +55,52 @@ YAML::Node resolved(const std::string& path, int depth) {
   return merged(out, doc);
 }
 
+YAML::Node resolved(const std::string& path, int depth) {
+  std::vector<std::string> folders;
+  return resolved(path, depth, folders);
+}
+
 }  // namespace
 
 YamlReader YamlReader::load(const std::string& path) {
-  return YamlReader(resolved(path, 0), path, "");
+  auto folders = std::make_shared<std::vector<std::string>>();
+  YAML::Node doc = resolved(path, 0, *folders);
+  return YamlReader(std::move(doc), path, "", std::move(folders));
+}
+
+std::vector<std::string> YamlReader::searchPath() {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("HIL_ARM_CONFIG_PATH"); env != nullptr) {
+    std::stringstream list(env);
+    for (std::string dir; std::getline(list, dir, ':');) {
+      if (!dir.empty()) dirs.push_back(dir);
+    }
+  }
+  try {
+    dirs.push_back(dataDir() + "/configs");
+  } catch (const std::exception&) {  // no data folder: explicit paths only
+  }
+  return dirs;
+}
+
+std::string YamlReader::find(const std::string& relative, const std::vector<std::string>& folders,
+                             const std::string& file, const std::string& key) {
+  const std::filesystem::path p(relative);
+  if (p.is_absolute()) return p.lexically_normal().string();
+  std::vector<std::string> tried;
+  std::vector<std::string> dirs = folders;
+  for (const std::string& d : searchPath()) dirs.push_back(d);
+  for (const std::string& d : dirs) {
+    const std::string candidate = (std::filesystem::path(d) / p).lexically_normal().string();
+    if (std::filesystem::exists(candidate)) return candidate;
+    if (std::find(tried.begin(), tried.end(), candidate) == tried.end()) tried.push_back(candidate);
+  }
+  std::string where;
+  for (const std::string& t : tried) where += (where.empty() ? "" : ", ") + t;
+  throw ConfigError(file, key,
+                    "'" + relative + "' not found: tried " + where +
+                        " (beside the file that names it and its based_on files, then "
+                        "$HIL_ARM_CONFIG_PATH and the data folder's configs/)");
 }
 
 std::string YamlReader::selfContainedText(const std::string& path) {
@@ -71,8 +116,17 @@ std::string YamlReader::selfContainedText(const std::string& path) {
   return std::string("# ") + path + " with its based_on files merged\n" + e.c_str() + "\n";
 }
 
-YamlReader::YamlReader(YAML::Node node, std::string file, std::string key)
-    : node_(std::move(node)), file_(std::move(file)), key_(std::move(key)) {}
+YamlReader::YamlReader(YAML::Node node, std::string file, std::string key,
+                       std::shared_ptr<const std::vector<std::string>> folders)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      key_(std::move(key)),
+      folders_(folders ? std::move(folders)
+                       : std::make_shared<const std::vector<std::string>>(
+                             std::vector<std::string>{std::filesystem::path(file_)
+                                                          .parent_path()
+                                                          .lexically_normal()
+                                                          .string()})) {}
 
 std::string YamlReader::keyPath(const std::string& key) const {
   return key_.empty() ? key : key_ + "." + key;
@@ -96,7 +150,7 @@ YAML::Node YamlReader::get(const std::string& key) const {
 YamlReader YamlReader::child(const std::string& key) const {
   YAML::Node n = get(key);
   if (!n.IsMap()) fail(key, "expected a mapping");
-  return YamlReader(n, file_, keyPath(key));
+  return YamlReader(n, file_, keyPath(key), folders_);
 }
 
 std::vector<YamlReader> YamlReader::list(const std::string& key) const {
@@ -104,7 +158,7 @@ std::vector<YamlReader> YamlReader::list(const std::string& key) const {
   if (!n.IsSequence()) fail(key, "expected a list");
   std::vector<YamlReader> out;
   for (size_t i = 0; i < n.size(); ++i) {
-    out.emplace_back(n[i], file_, keyPath(key) + "[" + std::to_string(i) + "]");
+    out.emplace_back(n[i], file_, keyPath(key) + "[" + std::to_string(i) + "]", folders_);
   }
   return out;
 }
@@ -197,9 +251,7 @@ std::vector<double> YamlReader::numbers(const std::string& key, size_t count, do
 }
 
 std::string YamlReader::path(const std::string& key) const {
-  std::filesystem::path p(text(key));
-  if (p.is_relative()) p = std::filesystem::path(file_).parent_path() / p;
-  return p.lexically_normal().string();
+  return find(text(key), *folders_, file_, keyPath(key));
 }
 
 void YamlReader::onlyKeys(const std::vector<std::string>& known) const {

@@ -2,6 +2,7 @@
 // Reads a YAML config with errors that name the file and the dotted key.
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,14 +13,25 @@ namespace hil {
 class YamlReader {
  public:
   // Loads a file; throws ConfigError if it is missing or does not parse. A top-level
-  // `based_on: FILE` (or a list of files, merged in order) takes that file from the same
-  // folder as the start: its mappings are merged key by key, this file's values win, and
-  // lists and scalars are replaced whole. Errors then name this file.
+  // `based_on: FILE` (or a list of files, merged in order) takes another file, found as a
+  // path is (below): its mappings are merged key by key, this file's values win, and lists
+  // and scalars are replaced whole. Errors then name this file.
   static YamlReader load(const std::string& path);
+  // Where a relative path in a config is looked for, after the folders of the file that
+  // names it and of its based_on files: each folder of $HIL_ARM_CONFIG_PATH (':'
+  // separated), then the data folder's configs/ (so `robots/dobdpf_5dof.urdf` or
+  // `controller/dobdpf_conventional.yaml` work from anywhere), as ROS's package:// or
+  // MuJoCo's include path.
+  static std::vector<std::string> searchPath();
+  // `relative` in `folders` then the search path: the first that exists. Throws
+  // ConfigError (`file`, `key`) naming every place it tried.
+  static std::string find(const std::string& relative, const std::vector<std::string>& folders,
+                          const std::string& file, const std::string& key);
   // What a recording stores so that a replay needs nothing else: the file's text, or
   // with `based_on` the merged document.
   static std::string selfContainedText(const std::string& path);
-  YamlReader(YAML::Node node, std::string file, std::string key);
+  YamlReader(YAML::Node node, std::string file, std::string key,
+             std::shared_ptr<const std::vector<std::string>> folders = nullptr);
 
   bool has(const std::string& key) const;
   YamlReader child(const std::string& key) const;              // required mapping
@@ -35,7 +47,8 @@ class YamlReader {
   std::string text(const std::string& key, const std::string& fallback) const;
   // A fixed-length list of numbers, each within [lo, hi].
   std::vector<double> numbers(const std::string& key, size_t count, double lo, double hi) const;
-  // A path relative to this file's folder becomes absolute.
+  // A path: absolute as it is, relative ones found in this file's folder, its based_on
+  // files' folders, then searchPath(); throws ConfigError naming what it tried.
   std::string path(const std::string& key) const;
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
@@ -51,6 +64,8 @@ class YamlReader {
   YAML::Node node_;
   std::string file_;
   std::string key_;
+  // The folders a relative path is looked for in first: this file's, then its bases'.
+  std::shared_ptr<const std::vector<std::string>> folders_;
 };
 
 }  // namespace hil

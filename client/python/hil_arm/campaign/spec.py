@@ -24,6 +24,12 @@ FIGURE_KEYS = ("unit", "from")
 PLOT_KINDS = {"lines": ("kind", "x", "y", "series"), "histogram": ("kind", "of", "bins")}
 
 
+def config_search_path():
+    """$HIL_ARM_CONFIG_PATH's folders, then the data folder's configs/."""
+    env = os.environ.get("HIL_ARM_CONFIG_PATH", "")
+    return [d for d in env.split(":") if d] + [os.path.join(DATA_DIR, "configs")]
+
+
 class CampaignError(ValueError):
     """A campaign file refused: `file`, the dotted `key` and what is wrong."""
 
@@ -66,13 +72,19 @@ class _Reader:
         return v
 
     def path(self, key, required=False):
+        """Found as the C++ configs find theirs: beside this file, then in each folder of
+        $HIL_ARM_CONFIG_PATH, then in the data folder's configs/ (docs/CONFIG.md)."""
         v = self.get(key, str, required=required)
         if v is None:
             return None
-        p = os.path.normpath(os.path.join(os.path.dirname(self.file), v))
-        if not os.path.isfile(p):
-            self.fail(key, f"file not found: {p}")
-        return p
+        tried = []
+        for d in [os.path.dirname(self.file)] + config_search_path():
+            p = os.path.normpath(os.path.join(d, v))
+            if os.path.isfile(p):
+                return p
+            tried.append(p)
+        self.fail(key, f"'{v}' not found: tried {', '.join(tried)} (beside the campaign, then "
+                       "$HIL_ARM_CONFIG_PATH and the data folder's configs/)")
 
     def child(self, key):
         return _Reader(self.node[key], self.file, self.where(key))
