@@ -2,6 +2,7 @@
 (hil_arm's, in a worker thread) for status and the control actions."""
 import asyncio
 import concurrent.futures
+import sys
 import time
 
 import zmq
@@ -36,6 +37,8 @@ class Daemon:
         self.hub = hub
         self.path = path  # hil_web.path.Path: the contour error's commanded path
         self.session_endpoint = session_endpoint
+        # None: the endpoint the daemon announces in its status (followed when it changes)
+        self.telemetry_override = telemetry_endpoint
         self.telemetry_endpoint = telemetry_endpoint
         self.curve = curve
         self.scenario = None
@@ -69,16 +72,40 @@ class Daemon:
         return s
 
     async def read_telemetry(self):
+        """Subscribes where the daemon's telemetry is (--telemetry, or what its status
+        announces: waited for, and followed when a restarted daemon announces another)."""
         ctx = zmq.asyncio.Context()  # not .instance(): that may be the sync one
-        sock = self._subscriber(ctx)
-        # the monitor before connect(): a handshake done first would never be reported
-        monitor = sock.get_monitor_socket(zmq.EVENT_HANDSHAKE_SUCCEEDED | zmq.EVENT_DISCONNECTED)
-        watch = asyncio.ensure_future(self._watch_connection(sock, monitor))
-        sock.connect(self.telemetry_endpoint)
-        try:
-            await self._receive(sock)
-        finally:
-            watch.cancel()
+        while True:
+            endpoint = await self._telemetry_endpoint()
+            sock = self._subscriber(ctx)
+            # the monitor before connect(): a handshake done first would never be reported
+            monitor = sock.get_monitor_socket(zmq.EVENT_HANDSHAKE_SUCCEEDED | zmq.EVENT_DISCONNECTED)
+            watch = asyncio.ensure_future(self._watch_connection(sock, monitor))
+            sock.connect(endpoint)
+            print(f"hil-web: telemetry from {endpoint}"
+                  f"{'' if self.telemetry_override else ' (as the daemon announces)'}",
+                  file=sys.stderr, flush=True)
+            receive = asyncio.ensure_future(self._receive(sock))
+            try:
+                while self.telemetry_override or self.telemetry_endpoint == endpoint:
+                    await asyncio.sleep(STATUS_PERIOD_S)
+            finally:
+                receive.cancel()
+                watch.cancel()
+                self.telemetry_up = False
+                sock.close(0)
+
+    async def _telemetry_endpoint(self):
+        if self.telemetry_override:
+            return self.telemetry_override
+        said = False
+        while not self.telemetry_endpoint:
+            if not said:
+                print(f"hil-web: waiting for the daemon at {self.session_endpoint} to announce "
+                      "its telemetry endpoint", file=sys.stderr, flush=True)
+                said = True
+            await asyncio.sleep(0.1)
+        return self.telemetry_endpoint
 
     async def _watch_connection(self, sock, monitor):
         """telemetry_up follows the SUB's connection: status says "connected" only once
@@ -141,7 +168,12 @@ class Daemon:
                 continue
             if self.scenario is None or status.emulator_config_path != self.scenario.config_path:
                 self._load_scenario(status)
-            if not self.telemetry_up:
+            if not self.telemetry_override and status.telemetry_endpoint:
+                self.telemetry_endpoint = status.telemetry_endpoint
+            if not self.telemetry_endpoint:
+                self.hub.set_status(1, f"the daemon at {self.session_endpoint} announces no "
+                                       "telemetry endpoint (started with --telemetry \"\"?)")
+            elif not self.telemetry_up:
                 self.hub.set_status(1, f"telemetry at {self.telemetry_endpoint} not connected yet")
             elif self.scenario is not None:
                 self.hub.set_status(0, f"connected to {status.robot_name}")

@@ -48,7 +48,8 @@ def parse_args(argv):
                                 "start (off loopback without a token, bad options, port in use).",
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--emulator", default="ipc:///tmp/hil-session", help="the daemon's session endpoint")
-    p.add_argument("--telemetry", default="ipc:///tmp/hil-telemetry", help="its telemetry endpoint")
+    p.add_argument("--telemetry", default=None,
+                   help="its telemetry endpoint (default: the one its status announces)")
     p.add_argument("--host", default="127.0.0.1", help="address to serve on (default loopback)")
     p.add_argument("--port", type=int, default=8765, help="port (0: any free one; printed)")
     p.add_argument("--token", help="access token: required of every request (page, WebSocket, API)")

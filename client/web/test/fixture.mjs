@@ -42,10 +42,12 @@ export class Emulator {
 
 export class Web {
   // Starts hil-web for the emulator; resolves once it prints the address it serves on.
-  static async start(emulator, extra = [], port = 0) {
+  // `telemetry` null: hil-web takes the endpoint the daemon announces.
+  static async start(emulator, extra = [], port = 0, telemetry = emulator.telemetry) {
     const w = new Web();
+    const telemetryArgs = telemetry === null ? [] : ["--telemetry", telemetry];
     w.child = spawn(join(BIN, "hil-web"),
-      ["--emulator", emulator.session, "--telemetry", emulator.telemetry, "--port", String(port), ...extra],
+      ["--emulator", emulator.session, ...telemetryArgs, "--port", String(port), ...extra],
       { stdio: ["ignore", "pipe", "pipe"] });
     w.stderr = "";
     w.child.stderr.on("data", (d) => (w.stderr += d));

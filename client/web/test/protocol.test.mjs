@@ -107,6 +107,17 @@ test("a Foxglove client decodes every channel with its advertised schema; period
   }
 });
 
+test("without --telemetry hil-web subscribes where the daemon's status says its telemetry is", async () => {
+  // The emulator's telemetry is on a private endpoint, not the default one.
+  const web = await Web.start(emulator, [], 0, null);
+  try {
+    await web.waitForDaemon();
+    assert.match(web.stderr, new RegExp(`telemetry from ${emulator.telemetry} \\(as the daemon announces\\)`));
+  } finally {
+    assert.equal(await web.stop(), 0);
+  }
+});
+
 test("with a token, a wrong or missing one is refused (HTTP and WebSocket)", async () => {
   const token = "s3cret-token";
   const web = await Web.start(emulator, ["--token", token]);
