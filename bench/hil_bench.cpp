@@ -589,18 +589,19 @@ void sdkRound(SdkRow& row, const std::string& session, int n) {
   const std::string config = kSrc + "/configs/emulator/dobdpf.yaml";
   Daemon d = startDaemon(row.drive, session, "lockstep", {"--telemetry", ""});
   const std::string cycles = std::to_string(n);
-  row.cpp.push_back(exampleRate({hil::executableDir() + "/hil-example-joint-pd", "--drive",
-                                 row.drive, "--cycles", cycles},
-                                "the C++ example"));
-  row.py.push_back(exampleRate({"/usr/bin/env", "PYTHONPATH=" + kSrc + "/client/python",
-                                "/usr/bin/python3", kSrc + "/examples/python/joint_pd.py",
-                                "--drive", row.drive, "--cycles", cycles},
-                               "the Python example"));
+  row.cpp.push_back(exampleRate(
+      {hil::executableDir() + "/hil-example-joint-pd", "--drive", row.drive, "--cycles", cycles},
+      "the C++ example"));
+  row.py.push_back(
+      exampleRate({"/usr/bin/env", "PYTHONPATH=" + kSrc + "/client/python", "/usr/bin/python3",
+                   kSrc + "/examples/python/joint_pd.py", "--drive", row.drive, "--cycles", cycles},
+                  "the Python example"));
   if (row.drive.rfind("shm://", 0) == 0) {
     const ClosedLoop sizes = closedLoop(row.drive, 200, false);
     d.process.stop();
     const LoopFigures bare = shmPingPong(sizes.request_bytes, sizes.reply_bytes, n, 0);
-    const double core_us = plantCost(hil::emu::loadEmulatorConfig(config), 2000, 0.0).core_period_us;
+    const double core_us =
+        plantCost(hil::emu::loadEmulatorConfig(config), 2000, 0.0).core_period_us;
     row.bare.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
     return;
   }
@@ -610,11 +611,13 @@ void sdkRound(SdkRow& row, const std::string& session, int n) {
 
 std::string sdkExamples(int cycles) {
   const std::string pid = std::to_string(getpid());
-  std::vector<SdkRow> rows{{"shm", "shm://hil-bench-" + pid + "-sdk", {}, {}, {}},
-                           {"ZeroMQ ipc", "ipc:///tmp/hil-bench-" + pid + "-sdk-drive", {}, {}, {}}};
+  std::vector<SdkRow> rows{
+      {"shm", "shm://hil-bench-" + pid + "-sdk", {}, {}, {}},
+      {"ZeroMQ ipc", "ipc:///tmp/hil-bench-" + pid + "-sdk-drive", {}, {}, {}}};
   constexpr int kRounds = 5;
   for (int round = 0; round < kRounds; ++round) {
-    for (SdkRow& r : rows) sdkRound(r, "ipc:///tmp/hil-bench-" + pid + "-sdk-session", cycles / kRounds);
+    for (SdkRow& r : rows)
+      sdkRound(r, "ipc:///tmp/hil-bench-" + pid + "-sdk-session", cycles / kRounds);
   }
   std::ostringstream md;
   md << "\n## The drive SDK's examples (issue 28)\n\n"

@@ -15,7 +15,10 @@ nlohmann::json exportMcap(const std::string& recording, const std::string& mcap,
                           const std::string& bin_dir) {
   const auto exporter = std::filesystem::path(bin_dir) / "hil-mcap-export";
   if (!std::filesystem::exists(exporter)) {
-    throw std::runtime_error(exporter.string() + " is missing (bash scripts/setup.sh builds it)");
+    throw std::runtime_error(
+        exporter.string() +
+        " is missing beside hilctl: in a build tree `bash scripts/setup.sh` makes it (with "
+        "node and client/web's packages); an install has it when the build it came from did");
   }
   const auto log = std::filesystem::temp_directory_path() /
                    ("hilctl-mcap-" + std::to_string(::getpid()) + ".log");

@@ -36,6 +36,20 @@ foreach(launcher hil-web hil-mcap-export)
   configure_file(${WEB_SRC}/launcher.sh.in ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${launcher} @ONLY
                  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                                   WORLD_READ WORLD_EXECUTE)
+  configure_file(${WEB_SRC}/launcher-installed.sh.in ${CMAKE_CURRENT_BINARY_DIR}/installed/${launcher}
+                 @ONLY)
+  install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/installed/${launcher} DESTINATION bin)
+endforeach()
+
+# An install is the whole tool: hil_web beside hil_arm, the bundled page, the web schemas'
+# modules, and the MCAP writer with the node packages it runs on (@mcap/core and its own).
+install(DIRECTORY ${WEB_SRC}/hil_web DESTINATION share/hil-arm/python PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY ${WEB_OUT}/page ${WEB_OUT}/python DESTINATION share/hil-arm/web)
+install(FILES ${WEB_SRC}/mcap-writer.mjs ${WEB_SRC}/package.json DESTINATION share/hil-arm/web)
+foreach(package @mcap/core @foxglove/crc heap-js tslib)
+  get_filename_component(scope ${package} DIRECTORY)
+  install(DIRECTORY ${WEB_SRC}/node_modules/${package}
+          DESTINATION share/hil-arm/web/node_modules/${scope})
 endforeach()
 
 # Tests (node's test runner): the Foxglove protocol with @foxglove/ws-protocol, the page

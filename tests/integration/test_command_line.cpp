@@ -103,8 +103,10 @@ TEST_F(DaemonFixture, ControllerRealtimePriorityRefusedIsOneWarningEachAndTheRun
   std::vector<std::string> argv;
   if (geteuid() == 0) argv = {"/usr/bin/setpriv", "--bounding-set", "-sys_nice,-ipc_lock", "--"};
   const std::vector<std::string> controller = {
-      "/usr/bin/prlimit", "--rtprio=0", "--memlock=0", std::string(HIL_BIN_DIR) + "/hil-controller",
-      "--drive", drive_, "--program", std::string(HIL_TEST_DATA) + "/short_move.yaml",
+      "/usr/bin/prlimit", "--rtprio=0",
+      "--memlock=0",      std::string(HIL_BIN_DIR) + "/hil-controller",
+      "--drive",          drive_,
+      "--program",        std::string(HIL_TEST_DATA) + "/short_move.yaml",
       "--rt-priority"};
   argv.insert(argv.end(), controller.begin(), controller.end());
   EXPECT_EQ(ChildProcess::start(argv, out).wait(std::chrono::minutes(2)).value_or(-1), 0)

@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "await_output.h"
 #include "daemon_fixture.h"
 #include "hil/util/child_process.h"
 #include "slurp.h"
@@ -81,6 +82,43 @@ TEST(InstalledTree, RunsItsDefaultsFromItsOwnShareFolder) {
             0)
       << slurp(py);
   EXPECT_NE(slurp(py).find(prefix + "/bin"), std::string::npos) << slurp(py);
+}
+
+// The whole tool installs: the live view and the MCAP export run from the prefix alone
+// (their Python, the bundled page, the MCAP writer and its node packages in share/hil-arm).
+TEST(InstalledTree, TheLiveViewAndTheMcapExportRunFromThePrefix) {
+  const std::string prefix = scratch("prefix-web"), d = scratch("installed-web");
+  ASSERT_EQ(run({HIL_CMAKE, "--install", HIL_BUILD_DIR, "--prefix", prefix}, prefix + ".log"), 0)
+      << slurp(prefix + ".log");
+  const std::string bin = prefix + "/bin", session = uniqueEndpoint("session"),
+                    drive = uniqueEndpoint("drive");
+  ChildProcess daemon = ChildProcess::start({bin + "/hil-emulator", "--drive", drive, "--session",
+                                             session, "--telemetry", uniqueEndpoint("telemetry")},
+                                            d + "/emulator.log");
+  zmq::context_t ctx(1);
+  ASSERT_TRUE(sessionAnswers(ctx, session)) << slurp(d + "/emulator.log");
+  auto ctl = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {bin + "/hilctl", "--emulator", session});
+    return run(args, d + "/hilctl.out");
+  };
+  ASSERT_EQ(ctl({"record", "start", d + "/run.hilrec"}), 0) << slurp(d + "/hilctl.out");
+  ASSERT_EQ(
+      run({bin + "/hil-controller", "--drive", drive, "--program", kData + "/short_move.yaml"},
+          d + "/controller.out"),
+      0)
+      << slurp(d + "/controller.out");
+  ASSERT_EQ(ctl({"record", "stop"}), 0) << slurp(d + "/hilctl.out");
+  ASSERT_EQ(ctl({"record", "export", d + "/run.hilrec", "--mcap", d + "/run.mcap"}), 0)
+      << slurp(d + "/hilctl.out");
+  EXPECT_EQ(slurp(d + "/run.mcap").substr(0, 6), "\x89MCAP0") << "not an MCAP file";
+  // The live view serves (its page from the prefix) until SIGTERM.
+  ChildProcess web =
+      ChildProcess::start({bin + "/hil-web", "--emulator", session, "--port", "0"}, d + "/web.out");
+  EXPECT_TRUE(pollUntil(
+      [&] { return slurp(d + "/web.out").find("serving http://") != std::string::npos; }, 1500))
+      << slurp(d + "/web.out");
+  EXPECT_EQ(web.stop(), 0) << slurp(d + "/web.out");
+  EXPECT_EQ(daemon.stop(), 0);
 }
 
 TEST(InstalledTree, WithoutADataFolderTheProgramsSaySoAndWhere) {

@@ -234,9 +234,9 @@ TEST(ConfigErrors, ABasedOnFileMergesKeyByKey) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
-  EXPECT_EQ(YamlReader::load(write("elsewhere.yaml", "based_on: sub/other.yaml\n"))
-                .integer("x", 0, 9),
-            1);
+  EXPECT_EQ(
+      YamlReader::load(write("elsewhere.yaml", "based_on: sub/other.yaml\n")).integer("x", 0, 9),
+      1);
   refused(write("missing.yaml", "based_on: nowhere.yaml\n"), "'nowhere.yaml' not found: tried");
   write("loop_a.yaml", "based_on: loop_b.yaml\n");
   refused(write("loop_b.yaml", "based_on: loop_a.yaml\n"), "cycle");
@@ -258,8 +258,8 @@ TEST(ConfigErrors, RelativePathsAreFoundBesideTheFileItsBasesAndAlongTheSearchPa
   };
   // Based on a shipped controller found along the search path: its robot_urdf
   // (../robots/dobdpf_5dof.urdf) is found beside it, in the shipped configs/controller/.
-  const std::string mine = write("mine/controller.yaml",
-                                 "based_on: controller/dobdpf_conventional.yaml\n");
+  const std::string mine =
+      write("mine/controller.yaml", "based_on: controller/dobdpf_conventional.yaml\n");
   const YamlReader r = YamlReader::load(mine);
   EXPECT_EQ(std::filesystem::canonical(r.path("robot_urdf")),
             std::filesystem::canonical(kSrc + "/configs/robots/dobdpf_5dof.urdf"));
@@ -275,7 +275,8 @@ TEST(ConfigErrors, RelativePathsAreFoundBesideTheFileItsBasesAndAlongTheSearchPa
             (dir / "mine" / "robot.urdf").string());
   ::unsetenv("HIL_ARM_CONFIG_PATH");
   try {
-    (void)YamlReader::load(write("lost.yaml", "robot_urdf: ../robots/none.urdf\n")).path("robot_urdf");
+    (void)YamlReader::load(write("lost.yaml", "robot_urdf: ../robots/none.urdf\n"))
+        .path("robot_urdf");
     ADD_FAILURE() << "a missing file was taken";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "robot_urdf");
@@ -288,7 +289,8 @@ TEST(ConfigErrors, RelativePathsAreFoundBesideTheFileItsBasesAndAlongTheSearchPa
   // And a whole controller config loads from a temp folder, based on the shipped one.
   write("mine/gains.yaml",
         "based_on: controller/dobdpf_conventional.yaml\nfeedback_timeout_s: 2.0\n");
-  EXPECT_EQ(ctl::loadControllerConfig((dir / "mine" / "gains.yaml").string()).feedback_timeout_s, 2.0);
+  EXPECT_EQ(ctl::loadControllerConfig((dir / "mine" / "gains.yaml").string()).feedback_timeout_s,
+            2.0);
   std::filesystem::remove_all(dir);
 }
 

@@ -9,12 +9,21 @@ import os
 import sys
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
-SOURCE_DIR = os.path.normpath(os.path.join(_HERE, "..", "..", ".."))
-BUILD_DIR = os.environ.get("HIL_BUILD_DIR", os.path.join(SOURCE_DIR, "build"))
-WEB_BUILD_DIR = os.path.join(BUILD_DIR, "web")
-
-# hil_arm (the Python client) and the generated protocol modules of both schemas.
-for path in (os.path.join(SOURCE_DIR, "client", "python"), os.path.join(BUILD_DIR, "python"),
-             os.path.join(WEB_BUILD_DIR, "python")):
+_INSTALLED_WEB = os.path.normpath(os.path.join(_HERE, "..", "..", "web"))
+if os.path.isdir(os.path.join(_INSTALLED_WEB, "page")):
+    # An install: <prefix>/share/hil-arm/python/hil_web, the web files in share/hil-arm/web
+    # (hil_arm and the protocol modules are beside this package on the path).
+    WEB_BUILD_DIR = _INSTALLED_WEB
+    WEB_SCRIPT_DIR = _INSTALLED_WEB
+    _PATHS = (os.path.join(WEB_BUILD_DIR, "python"),)
+else:
+    SOURCE_DIR = os.path.normpath(os.path.join(_HERE, "..", "..", ".."))
+    BUILD_DIR = os.environ.get("HIL_BUILD_DIR", os.path.join(SOURCE_DIR, "build"))
+    WEB_BUILD_DIR = os.path.join(BUILD_DIR, "web")
+    WEB_SCRIPT_DIR = os.path.join(SOURCE_DIR, "client", "web")
+    # hil_arm (the Python client) and the generated protocol modules of both schemas.
+    _PATHS = (os.path.join(SOURCE_DIR, "client", "python"), os.path.join(BUILD_DIR, "python"),
+              os.path.join(WEB_BUILD_DIR, "python"))
+for path in _PATHS:
     if path not in sys.path:
         sys.path.insert(0, path)

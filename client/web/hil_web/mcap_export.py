@@ -66,7 +66,7 @@ class Writer:
     channel id (u16), log time (u64), size (u32) and the bytes."""
 
     def __init__(self, out_path, chans, metadata, attachments):
-        script = os.path.join(hil_web.SOURCE_DIR, "client", "web", "mcap-writer.mjs")
+        script = os.path.join(hil_web.WEB_SCRIPT_DIR, "mcap-writer.mjs")
         self.proc = subprocess.Popen([NODE, script, out_path], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         head = {"channels": [{"id": c.id, "topic": c.topic, "messageEncoding": "protobuf",

@@ -121,12 +121,11 @@ YamlReader::YamlReader(YAML::Node node, std::string file, std::string key,
     : node_(std::move(node)),
       file_(std::move(file)),
       key_(std::move(key)),
-      folders_(folders ? std::move(folders)
-                       : std::make_shared<const std::vector<std::string>>(
-                             std::vector<std::string>{std::filesystem::path(file_)
-                                                          .parent_path()
-                                                          .lexically_normal()
-                                                          .string()})) {}
+      folders_(folders
+                   ? std::move(folders)
+                   : std::make_shared<const std::vector<std::string>>(std::vector<std::string>{
+                         std::filesystem::path(file_).parent_path().lexically_normal().string()})) {
+}
 
 std::string YamlReader::keyPath(const std::string& key) const {
   return key_.empty() ? key : key_ + "." + key;

@@ -41,7 +41,8 @@ std::string howToClear(uint32_t w, ServerKind server) {
                      ", a fault reset clears it (Robot::resetFaults, `hil-controller "
                      "--fault-reset`)" +
                      anew(server);
-  if ((w & fault_bit::kEstop) && server != ServerKind::kBridge) text += std::string("; ") + kEstopWindow;
+  if ((w & fault_bit::kEstop) && server != ServerKind::kBridge)
+    text += std::string("; ") + kEstopWindow;
   if (w & fault_bit::kWatchdog) text = std::string(kWatchdogCause) + "; " + text;
   return text;
 }
@@ -49,7 +50,8 @@ std::string howToClear(uint32_t w, ServerKind server) {
 std::string whyStillLatched(uint32_t w, ServerKind server) {
   std::string text = "its cause persists";
   if (w & fault_bit::kEstop) {
-    text += server == ServerKind::kBridge ? "; release the e-stop" : std::string("; ") + kEstopWindow;
+    text +=
+        server == ServerKind::kBridge ? "; release the e-stop" : std::string("; ") + kEstopWindow;
   }
   return text + anew(server);
 }

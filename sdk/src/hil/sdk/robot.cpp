@@ -223,8 +223,8 @@ void Robot::resetFaults() {
   }
   if (r.state.fault_word != 0) {
     throw DriveFault("fault reset refused: " + hil::sdk::faultWordText(r.state.fault_word) +
-                         " is still latched (" + hil::sdk::whyStillLatched(r.state.fault_word, r.info.server_kind) +
-                         ")",
+                         " is still latched (" +
+                         hil::sdk::whyStillLatched(r.state.fault_word, r.info.server_kind) + ")",
                      r.state.fault_word);
   }
 }
