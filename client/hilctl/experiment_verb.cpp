@@ -62,17 +62,17 @@ class ExperimentVerb : public Verb {
     s.add_option("--file", opt_.experiment_file,
                  withDefaultHelp("experiment YAML", "configs/experiments/NAME.yaml"));
     s.add_option("--out", opt_.out_dir,
-                 "folder for controller logs, result.json and the plot (default: a new hilctl-PID "
-                 "folder in the temp directory, which nothing removes: see --clean)");
+                 "folder for result.json, the plot and (with --keep) the logs (default: a new "
+                 "hilctl-PID folder in the temp directory)");
     s.add_option("--substeps", opt_.substeps,
                  "plant substeps per control period of the private daemon (convergence checks)")
         ->check(CLI::Range(1, 1000));
     s.add_flag("--no-plot", no_plot_, "skip the PNG plot (it needs python3-matplotlib)");
-    auto* keep = s.add_flag("--keep", keep_, "keep the controller and daemon logs (the default)");
-    s.add_flag("--clean", clean_,
-               "after the run delete the logs from the output folder, keeping result.json "
-               "and the plot")
-        ->excludes(keep);
+    auto* keep = s.add_flag("--keep", keep_,
+                            "keep the controller logs, ground truth and daemon logs (.csv, .log: "
+                            "table1 about 160 MB); without it they are removed after a run that "
+                            "ended well, and result.json, the plot, the summaries and configs stay");
+    s.add_flag("--clean", clean_, "remove the logs after the run (the default)")->excludes(keep);
   }
   int run(const GlobalOptions& g) override {
     if (opt_.experiment_file.empty()) {
@@ -90,7 +90,7 @@ class ExperimentVerb : public Verb {
     const std::string plot = no_plot_ || name_ == "calibrate" ? "" : plotResult(r, result);
     std::printf("%s", g.json ? (r.json + "\n").c_str() : r.text.c_str());
     if (!g.json && !plot.empty()) std::printf("plot: %s\n", plot.c_str());
-    reportOutput(r.out_dir, plot, g.json);
+    reportOutput(r.out_dir, g.json);
     return 0;
   }
 
@@ -107,21 +107,21 @@ class ExperimentVerb : public Verb {
     }
     return plot;
   }
-  // Says how much the run left behind (a default folder in the temp directory is not
-  // removed by anything else) or, with --clean, removes all but the result and its plot.
-  void reportOutput(const std::string& out_dir, const std::string& plot, bool json) const {
+  // Removes the logs (unless --keep) and says how much the run left behind: a default
+  // folder in the temp directory is removed by nothing else.
+  void reportOutput(const std::string& out_dir, bool json) const {
     const char* where = opt_.out_dir.empty() ? " (default: a new folder per run)" : "";
-    if (clean_) {
-      std::vector<std::string> keep{"result.json"};
-      if (!plot.empty()) keep.push_back(std::filesystem::path(plot).filename().string());
-      const CleanResult c = cleanFolder(out_dir, keep);
-      std::fprintf(json ? stderr : stdout, "output: %s%s, removed %llu log files (%s)\n",
-                   out_dir.c_str(), where, static_cast<unsigned long long>(c.removed_files),
-                   formatBytes(c.removed_bytes).c_str());
+    FILE* to = json ? stderr : stdout;
+    if (keep_) {
+      std::fprintf(to, "output: %s%s, %s kept with the logs\n", out_dir.c_str(), where,
+                   formatBytes(folderBytes(out_dir)).c_str());
       return;
     }
-    std::fprintf(json ? stderr : stdout, "output: %s%s, %s kept (--clean removes the logs)\n",
-                 out_dir.c_str(), where, formatBytes(folderBytes(out_dir)).c_str());
+    const CleanResult c = cleanFolder(out_dir);
+    std::fprintf(to, "output: %s%s, %s kept; removed %llu log files (%s; --keep keeps them)\n",
+                 out_dir.c_str(), where, formatBytes(folderBytes(out_dir)).c_str(),
+                 static_cast<unsigned long long>(c.removed_files),
+                 formatBytes(c.removed_bytes).c_str());
   }
   std::string name_;
   ExperimentOptions opt_;

@@ -30,18 +30,21 @@ std::string formatBytes(uint64_t bytes) {
   return text;
 }
 
-CleanResult cleanFolder(const std::string& folder, const std::vector<std::string>& keep) {
+bool isBulky(const std::string& name) {
+  const std::string ext = fs::path(name).extension().string();
+  return ext == ".csv" || ext == ".log" || ext == ".hilrec";
+}
+
+CleanResult cleanFolder(const std::string& folder) {
   CleanResult r;
   std::error_code ec;
   std::vector<fs::directory_entry> entries;
   for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) entries.push_back(e);
   for (const fs::directory_entry& e : entries) {
-    const std::string name = e.path().filename().string();
-    if (std::find(keep.begin(), keep.end(), name) != keep.end()) continue;
-    const uint64_t bytes = e.is_directory(ec) ? folderBytes(e.path().string()) : e.file_size(ec);
-    const auto n = fs::remove_all(e.path(), ec);
-    if (ec) throw fs::filesystem_error("cannot remove", e.path(), ec);
-    r.removed_files += n;
+    if (!e.is_regular_file(ec) || !isBulky(e.path().filename().string())) continue;
+    const uint64_t bytes = e.file_size(ec);
+    if (!fs::remove(e.path(), ec) || ec) throw fs::filesystem_error("cannot remove", e.path(), ec);
+    r.removed_files += 1;
     r.removed_bytes += bytes;
   }
   return r;

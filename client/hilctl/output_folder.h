@@ -1,7 +1,8 @@
 #pragma once
-// What an experiment leaves on disk: the size of its output folder and, with --clean,
-// removing the bulky per-run files (controller logs, ground truth, daemon logs) while
-// keeping what the run is for (result.json and its plot).
+// What an experiment leaves on disk: the size of its output folder and, unless --keep,
+// removing the bulky per-run files (controller logs, ground truth, daemon logs,
+// recordings) while keeping what the run is for (result.json, its plot, the controllers'
+// summaries and the configs it ran).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,7 +18,9 @@ std::string formatBytes(uint64_t bytes);
 struct CleanResult {
   uint64_t removed_files = 0, removed_bytes = 0;
 };
-// Removes everything under `folder` except the files named in `keep` (file names).
-CleanResult cleanFolder(const std::string& folder, const std::vector<std::string>& keep);
+// Whether `name` is one of the bulky files: a log or a recording (.csv, .log, .hilrec).
+bool isBulky(const std::string& name);
+// Removes the bulky files under `folder` (not in its subfolders).
+CleanResult cleanFolder(const std::string& folder);
 
 }  // namespace hil::client

@@ -23,7 +23,7 @@ inline ExperimentRun runExperiment(const std::string& name, const std::string& f
   const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + name;
   std::filesystem::create_directories(dir);
   std::vector<std::string> argv{
-      std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", name, "--out", dir};
+      std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", name, "--out", dir, "--keep"};
   if (!file.empty()) {
     argv.push_back("--file");
     argv.push_back(file);

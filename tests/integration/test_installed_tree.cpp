@@ -1,7 +1,7 @@
 // The programs find their configs at run time: an installed tree (cmake --install) runs
 // from its own share/hil-arm, not from the source tree it was built from; a missing data
 // folder is a clear error. The controller log names every column's unit; an
-// experiment's --clean leaves only its result. Real processes over real sockets.
+// experiment keeps its results and removes its logs unless --keep. Real processes over real sockets.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -157,19 +157,32 @@ TEST_P(ControllerLogUnits, EveryColumnEndsInItsUnitOrIsACountOrAFlag) {
 
 INSTANTIATE_TEST_SUITE_P(Transports, ControllerLogUnits, ::testing::ValuesIn(kDriveTransports));
 
-TEST(ExperimentOutput, CleanKeepsTheResultAndSaysWhatItRemoved) {
-  const std::string d = scratch("clean");
-  const std::string out = d + ".out";
-  ASSERT_EQ(run({kBin + "/hilctl", "experiment", "dff-ctc", "--file", kData + "/dff_ctc_short.yaml",
-                 "--out", d, "--no-plot", "--clean"},
-                out),
-            0)
-      << slurp(out);
-  std::vector<std::string> left;
-  for (const auto& e : fs::directory_iterator(d)) left.push_back(e.path().filename().string());
-  EXPECT_EQ(left, std::vector<std::string>{"result.json"});
-  EXPECT_NE(slurp(out).find("output: " + d + ", removed "), std::string::npos) << slurp(out);
-  EXPECT_EQ(slurp(out).find("removed 0 log files"), std::string::npos) << slurp(out);
+// By default a run that ended well keeps what it is for (result.json, the summaries, the
+// configs) and removes its logs, saying what it removed and how much it kept; --keep
+// keeps everything.
+TEST(ExperimentOutput, ARunKeepsItsResultsAndRemovesItsLogsUnlessKept) {
+  for (const bool keep : {false, true}) {
+    const std::string d = scratch(keep ? "kept" : "clean"), out = d + ".out";
+    std::vector<std::string> argv{kBin + "/hilctl", "experiment", "dff-ctc", "--file",
+                                  kData + "/dff_ctc_short.yaml", "--out", d, "--no-plot"};
+    if (keep) argv.push_back("--keep");
+    ASSERT_EQ(run(argv, out), 0) << slurp(out);
+    size_t logs = 0;
+    for (const auto& e : fs::directory_iterator(d)) {
+      const std::string ext = e.path().extension().string();
+      logs += ext == ".csv" || ext == ".log" ? 1 : 0;
+    }
+    EXPECT_TRUE(fs::exists(d + "/result.json"));
+    if (keep) {
+      EXPECT_GT(logs, 0u);
+      EXPECT_NE(slurp(out).find("kept with the logs"), std::string::npos) << slurp(out);
+    } else {
+      EXPECT_EQ(logs, 0u);
+      EXPECT_NE(slurp(out).find("output: " + d + ", "), std::string::npos) << slurp(out);
+      EXPECT_NE(slurp(out).find(" kept; removed "), std::string::npos) << slurp(out);
+      EXPECT_EQ(slurp(out).find("removed 0 log files"), std::string::npos) << slurp(out);
+    }
+  }
 }
 
 }  // namespace

@@ -36,8 +36,17 @@ def _arguments(argv):
                     help="only this run (repeatable): repeats a run alone")
     ap.add_argument("--list", action="store_true", help="print the runs and their parameters")
     ap.add_argument("--no-plot", action="store_true", help="no PNG plots")
+    ap.add_argument("--keep", action="store_true",
+                    help="keep each run's logs (controller CSVs, ground truth: ~20 MB a run); "
+                    "without it a run that ended well keeps its result.json and configs only")
     ap.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     return ap.parse_args(argv)
+
+
+def _size(folder):
+    total = sum(os.path.getsize(os.path.join(d, f)) for d, _, files in os.walk(folder)
+                for f in files if os.path.isfile(os.path.join(d, f)))
+    return f"{total / 1e6:.1f} MB" if total >= 1e6 else f"{total / 1e3:.0f} kB"
 
 
 def _stop(signum, frame):
@@ -57,6 +66,7 @@ def main(argv=None):
             print(json.dumps({"index": r["index"], "key": r["key"], **r["params"]}))
         return 0
     out = a.out or tempfile.mkdtemp(prefix="hil-campaign-")
+    c["keep_logs"] = a.keep
     try:
         store = campaign.run(c, out, a.scheduler, a.workers, a.resume,
                              a.sequential or bool(a.run), quiet=False, only=a.run)
@@ -80,6 +90,8 @@ def main(argv=None):
         sys.stdout.write(report.format_table(c, rows, summary))
         for p in summary.get("plots", []):
             print(f"plot: {p}")
+    note = "" if a.keep else " (the runs' logs removed: --keep keeps them)"
+    print(f"hilctl campaign: output {out}, {_size(out)} kept{note}", file=sys.stderr)
     return 1 if summary["failed"] else 0
 
 

@@ -86,7 +86,7 @@ def run_one(c, run, out_dir, attempt=1):
     folder = run_folder(out_dir, run, attempt)
     exp_file = configs.write_run_files(c, run["params"], folder)
     argv = [hilctl_binary(), "--json", "experiment", c["experiment"], "--file", exp_file,
-            "--out", folder, "--no-plot"]
+            "--out", folder, "--no-plot"] + (["--keep"] if c.get("keep_logs") else [])
     out = {"index": run["index"], "key": run["key"], "params": run["params"],
            "attempt": attempt, "folder": folder, "repeat": shlex.join(argv),
            "host": socket.gethostname(), "worker_pid": os.getpid(), "figures": {},
