@@ -68,10 +68,11 @@ class ExperimentVerb : public Verb {
                  "plant substeps per control period of the private daemon (convergence checks)")
         ->check(CLI::Range(1, 1000));
     s.add_flag("--no-plot", no_plot_, "skip the PNG plot (it needs python3-matplotlib)");
-    auto* keep = s.add_flag("--keep", keep_,
-                            "keep the controller logs, ground truth and daemon logs (.csv, .log: "
-                            "table1 about 160 MB); without it they are removed after a run that "
-                            "ended well, and result.json, the plot, the summaries and configs stay");
+    auto* keep =
+        s.add_flag("--keep", keep_,
+                   "keep the controller logs, ground truth and daemon logs (.csv, .log: "
+                   "table1 about 160 MB); without it they are removed after a run that "
+                   "ended well, and result.json, the plot, the summaries and configs stay");
     s.add_flag("--clean", clean_, "remove the logs after the run (the default)")->excludes(keep);
   }
   int run(const GlobalOptions& g) override {

@@ -1,7 +1,8 @@
 // The programs find their configs at run time: an installed tree (cmake --install) runs
 // from its own share/hil-arm, not from the source tree it was built from; a missing data
 // folder is a clear error. The controller log names every column's unit; an
-// experiment keeps its results and removes its logs unless --keep. Real processes over real sockets.
+// experiment keeps its results and removes its logs unless --keep. Real processes over real
+// sockets.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -163,8 +164,14 @@ INSTANTIATE_TEST_SUITE_P(Transports, ControllerLogUnits, ::testing::ValuesIn(kDr
 TEST(ExperimentOutput, ARunKeepsItsResultsAndRemovesItsLogsUnlessKept) {
   for (const bool keep : {false, true}) {
     const std::string d = scratch(keep ? "kept" : "clean"), out = d + ".out";
-    std::vector<std::string> argv{kBin + "/hilctl", "experiment", "dff-ctc", "--file",
-                                  kData + "/dff_ctc_short.yaml", "--out", d, "--no-plot"};
+    std::vector<std::string> argv{kBin + "/hilctl",
+                                  "experiment",
+                                  "dff-ctc",
+                                  "--file",
+                                  kData + "/dff_ctc_short.yaml",
+                                  "--out",
+                                  d,
+                                  "--no-plot"};
     if (keep) argv.push_back("--keep");
     ASSERT_EQ(run(argv, out), 0) << slurp(out);
     size_t logs = 0;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -22,6 +23,15 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
+
+// Under the sanitizers libhil_arm is instrumented: what links it must be too (the C++
+// example) or load their runtimes first (Python), else it crashes at its first call.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+const std::string kSanitizeFlags = "-fsanitize=address,undefined -fno-omit-frame-pointer";
 
 int run(const std::vector<std::string>& argv, const std::string& out) {
   return ChildProcess::start(argv, out).wait(std::chrono::minutes(5)).value_or(-1);
@@ -48,9 +58,18 @@ Installed& installed() {
     // The example's folder, copied out: it knows only the installed package.
     const std::string src = root + "/joint_pd", build = root + "/joint_pd-build";
     fs::copy(kSrc + "/examples/cpp/joint_pd", src, fs::copy_options::recursive);
-    if (run({HIL_CMAKE, "-S", src, "-B", build, "-DCMAKE_PREFIX_PATH=" + r.prefix,
-             "-DCMAKE_BUILD_TYPE=Release"},
-            root + "/configure.log") != 0 ||
+    std::vector<std::string> configure{HIL_CMAKE,
+                                       "-S",
+                                       src,
+                                       "-B",
+                                       build,
+                                       "-DCMAKE_PREFIX_PATH=" + r.prefix,
+                                       "-DCMAKE_BUILD_TYPE=Release"};
+    if (kSanitized) {
+      configure.push_back("-DCMAKE_CXX_FLAGS=" + kSanitizeFlags);
+      configure.push_back("-DCMAKE_EXE_LINKER_FLAGS=" + kSanitizeFlags);
+    }
+    if (run(configure, root + "/configure.log") != 0 ||
         run({HIL_CMAKE, "--build", build}, root + "/build.log") != 0) {
       r.why = "example: " + slurp(root + "/configure.log") + slurp(root + "/build.log");
       return r;
@@ -149,6 +168,10 @@ TEST_F(DaemonFixture, PkgConfigGivesTheFlagsThatBuildAController) {
       "-DHIL_ARM_DEFAULT_URDF=\"" + kSrc + "/configs/robots/dobdpf_5dof.urdf\""};
   std::istringstream words(text);
   for (std::string w; words >> w;) argv.push_back(w);
+  if (kSanitized) {
+    std::istringstream flags_of(kSanitizeFlags);
+    for (std::string w; flags_of >> w;) argv.push_back(w);
+  }
   ASSERT_EQ(run(argv, dir + "/cc.log"), 0) << slurp(dir + "/cc.log");
   EXPECT_EQ(run({bin, "--drive", drive_, "--cycles", "100"}, dir + "/run.out"), 0)
       << slurp(dir + "/run.out");

@@ -82,8 +82,8 @@ TEST(Robot, TheLoopRunsUntilFinishedThenTheDrivesGoOffAndTheLeaseStays) {
   EXPECT_TRUE(r.link->sent[3].enable);
   EXPECT_FALSE(r.link->sent[4].enable);
   EXPECT_EQ(r.link->goodbyes, 0) << "control() leaves the lease for the next loop";
-  r.robot.reset();
-  EXPECT_EQ(r.link->goodbyes, 1) << "the destructor ends it";
+  r.robot->stop();
+  EXPECT_EQ(r.link->goodbyes, 1) << "stop() (as the destructor) ends it";
 }
 
 TEST(Robot, AnExceptionInTheCallbackTurnsTheDrivesOffAndEndsTheLeaseFirst) {
