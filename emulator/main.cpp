@@ -58,7 +58,7 @@ void addOptions(CLI::App& app, hil::emu::DaemonOptions& opt, std::string& mode) 
   app.add_option("--record", opt.record_path, "record from the start to this file");
   app.add_option("--max-size", opt.record_limits.max_part_bytes,
                  "--record: a part ends at this size (bytes; 64MB, 1GB...; 0: no limit)")
-      ->transform(CLI::AsSizeValue(false));
+      ->transform(CLI::AsSizeValue(true));  // kB = 1000, KiB = 1024, as everywhere
   app.add_flag("--rotate", opt.record_limits.rotate,
                "--record: at --max-size go on in a new part (run.1.hilrec, ...) instead of "
                "stopping");

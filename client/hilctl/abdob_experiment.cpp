@@ -49,9 +49,9 @@ Spec readSpec(const std::string& file) {
   }
   if (exp.has("paper")) {
     for (const YamlReader& p : exp.list("paper")) {
-      p.onlyKeys({"controller", "rms_x", "rms_y"});
-      s.paper.push_back(
-          {p.text("controller"), p.number("rms_x", 0, 1e4), p.number("rms_y", 0, 1e4)});
+      p.onlyKeys({"controller", "rms_x", "rms_y", "tolerance_mm", "remark"});
+      s.paper.push_back({p.text("controller"), p.number("rms_x", 0, 1e4), p.number("rms_y", 0, 1e4),
+                         p.number("tolerance_mm", 0, 1e4, 0.0), p.text("remark", "")});
     }
   }
   s.tag = exp.text("evaluate", "path");
@@ -138,11 +138,25 @@ AbdobResult runAbdobExperiment(const ExperimentOptions& opt) {
     const std::vector<PathPoint> pts = pathPoints(log, truth, w);
     writeErrors(stem + "-errors.csv", pts, log);
     result.cases.push_back(
-        {law, plane, errors(pts, &PathPoint::encoders), errors(pts, &PathPoint::truth), stem});
+        {law, plane, errors(pts, &PathPoint::encoders), errors(pts, &PathPoint::truth), stem, {}});
     if (!opt.quiet) {
       const AbdobCase& c = result.cases.back();
       std::fprintf(stderr, "hilctl: case %d (%s, %s plane): RMS x %.3f y %.3f mm (encoders)\n",
                    index, law.c_str(), plane.c_str(), c.encoders.x.rms, c.encoders.y.rms);
+    }
+  }
+  for (AbdobCase& c : result.cases) {
+    for (const AbdobPaperRow& p : result.paper) {
+      if (p.controller != c.controller || p.tolerance_mm <= 0.0) continue;
+      if (std::abs(c.encoders.x.rms - p.rms_x) <= p.tolerance_mm &&
+          std::abs(c.encoders.y.rms - p.rms_y) <= p.tolerance_mm) {
+        continue;
+      }
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "RMS x / y %.3f / %.3f mm against the paper's %.3f / %.3f +- %.2f: ",
+                    c.encoders.x.rms, c.encoders.y.rms, p.rms_x, p.rms_y, p.tolerance_mm);
+      c.remark = buf + (p.remark.empty() ? "no reason given in the experiment file" : p.remark);
     }
   }
   return result;
@@ -170,6 +184,10 @@ std::string formatAbdobTable(const AbdobResult& r) {
                   paper.c_str());
     s << line;
   }
+  for (const AbdobCase& c : r.cases) {
+    if (!c.remark.empty())
+      s << "remark: " << c.controller << " " << c.plane << ": " << c.remark << "\n";
+  }
   s << "logs: " << r.out_dir << "\n";
   return s.str();
 }
@@ -191,6 +209,7 @@ std::string formatAbdobJson(const AbdobResult& r) {
                             {"peak_error_mm", axes(c.truth, &ErrorStats::peak)}}},
                           {"samples", c.encoders.x.samples},
                           {"files", c.stem}});
+    if (!c.remark.empty()) j["cases"].back()["remark"] = c.remark;
   }
   j["paper"] = nlohmann::json::array();
   for (const AbdobPaperRow& p : r.paper) {

@@ -19,12 +19,15 @@ struct AxisErrors {
 struct AbdobCase {
   std::string controller, plane;
   AxisErrors encoders, truth;
-  std::string stem;  // stem.csv (controller log), stem-errors.csv, ...
+  std::string stem;    // stem.csv (controller log), stem-errors.csv, ...
+  std::string remark;  // the RMS beyond the paper's tolerance, and why (empty: none)
 };
 
 struct AbdobPaperRow {
   std::string controller;
   double rms_x = 0.0, rms_y = 0.0;  // mm
+  double tolerance_mm = 0.0;        // how far each RMS may be from the paper's (0: none stated)
+  std::string remark;               // why a case beyond it is (the README's explanation)
 };
 
 struct AbdobResult {

@@ -101,6 +101,45 @@ std::vector<ContourPoint> trackerContour(const ControllerLog& log, const Window&
   return out;
 }
 
+// The paper's row of `c`, or null.
+const PaperRow* paperRowOf(const ExperimentResult& r, const CaseResult& c) {
+  for (const PaperRow& p : r.paper) {
+    if (p.controller == c.controller && std::abs(p.payload_kg - c.payload_kg) < 1e-9) return &p;
+  }
+  return nullptr;
+}
+
+// What the paper measured is what is compared with it: the calibrated tracker's figures
+// when there are some, else ground truth.
+const ErrorStats& measuredLikeThePaper(const CaseResult& c) {
+  return c.tracker_mm.samples > 0 ? c.tracker_mm : c.contour_mm;
+}
+
+// "peak 2.717 mm against 1.08 +- 0.27" for each figure beyond its stated tolerance, then
+// the row's reason; empty when every figure is within.
+std::string remarkOf(const CaseResult& c, const PaperRow& p) {
+  const ErrorStats& m = measuredLikeThePaper(c);
+  std::string beyond;
+  char buf[96];
+  const auto check = [&](const char* name, double got, double paper, double tol) {
+    if (tol <= 0.0 || std::abs(got - paper) <= tol) return;
+    std::snprintf(buf, sizeof buf, "%s%s %.3f mm against the paper's %.2f +- %.2f",
+                  beyond.empty() ? "" : ", ", name, got, paper, tol);
+    beyond += buf;
+  };
+  check("peak", m.peak, p.stats.peak, p.tolerance.peak);
+  check("RMS", m.rms, p.stats.rms, p.tolerance.rms);
+  check("STD", m.std, p.stats.std, p.tolerance.std);
+  if (beyond.empty()) return {};
+  return beyond + ": " + (p.remark.empty() ? "no reason given in the experiment file" : p.remark);
+}
+
+void addRemarks(ExperimentResult& r) {
+  for (CaseResult& c : r.cases) {
+    if (const PaperRow* p = paperRowOf(r, c)) c.remark = remarkOf(c, *p);
+  }
+}
+
 }  // namespace
 
 ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
@@ -123,13 +162,20 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
   ExperimentResult result;
   if (exp.has("paper")) {
     for (const YamlReader& p : exp.list("paper")) {
-      p.onlyKeys({"controller", "payload_kg", "peak", "rms", "std"});
+      p.onlyKeys({"controller", "payload_kg", "peak", "rms", "std", "tolerance", "remark"});
       PaperRow row;
       row.controller = p.text("controller");
       row.payload_kg = p.number("payload_kg", 0.0, 50.0);
       row.stats.peak = p.number("peak", 0.0, 1e3);
       row.stats.rms = p.number("rms", 0.0, 1e3);
       row.stats.std = p.number("std", 0.0, 1e3);
+      if (p.has("tolerance")) {
+        const YamlReader t = p.child("tolerance");
+        t.onlyKeys({"peak", "rms", "std"});
+        row.tolerance = {t.number("peak", 0.0, 1e3, 0.0), t.number("rms", 0.0, 1e3, 0.0),
+                         t.number("std", 0.0, 1e3, 0.0), 0};
+      }
+      row.remark = p.text("remark", "");
       result.paper.push_back(row);
     }
   }
@@ -168,7 +214,7 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     const Window w = readContourWindow(stem + ".json");
     const std::vector<ContourPoint> from_truth = truthContour(truth, w);
     writeContour(stem + "-contour.csv", from_truth);
-    CaseResult cr{c.controller, c.payload_kg, stats(from_truth), {}, stem};
+    CaseResult cr{c.controller, c.payload_kg, stats(from_truth), {}, stem, {}};
     if (cal) {
       const std::vector<ContourPoint> from_tracker =
           trackerContour(readControllerLog(stem + ".csv"), w, cal->calibration,
@@ -184,6 +230,7 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     }
   }
   run.session().setPayload(0.0);
+  addRemarks(result);
   return result;
 }
 
@@ -191,30 +238,31 @@ std::string formatTable(const ExperimentResult& r) {
   std::ostringstream s;
   char line[400];
   const bool tracker = r.calibration_rest_error_mm >= 0.0;
-  s << "Circle r = 100 mm in the xy plane: contour error (mm), from ground truth"
-    << (tracker ? " | from the tracker" : "") << "\n";
-  std::snprintf(line, sizeof line, "%-14s %8s %7s %7s %7s %s  %-22s\n", "controller", "payload",
-                "peak", "RMS", "STD", tracker ? "|  peak     RMS     STD " : "",
-                "paper peak / RMS / STD");
+  s << "Circle r = 100 mm in the xy plane: contour error (mm), "
+    << (tracker ? "measured as the paper did (the calibrated tracker), beside the paper's; "
+                  "ground truth, which also holds the arm's absolute error, apart\n"
+                : "from ground truth (no tracker calibration in this experiment)\n");
+  std::snprintf(line, sizeof line, "%-14s %8s %s %-22s | %s\n", "controller", "payload",
+                tracker ? "tracker: peak     RMS     STD" : "truth:   peak     RMS     STD",
+                "paper peak / RMS / STD",
+                tracker ? "truth, with the arm's error: peak  RMS  STD" : "");
   s << line;
   for (const CaseResult& c : r.cases) {
     std::string paper = "-";
-    for (const PaperRow& p : r.paper) {
-      if (p.controller == c.controller && std::abs(p.payload_kg - c.payload_kg) < 1e-9) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.2f / %.2f / %.2f", p.stats.peak, p.stats.rms,
-                      p.stats.std);
-        paper = buf;
-      }
+    if (const PaperRow* p = paperRowOf(r, c)) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.2f / %.2f / %.2f", p->stats.peak, p->stats.rms,
+                    p->stats.std);
+      paper = buf;
     }
-    char trk[64] = "";
+    const ErrorStats& m = measuredLikeThePaper(c);
+    char truth[64] = "";
     if (tracker) {
-      std::snprintf(trk, sizeof trk, "| %6.3f %7.3f %7.3f ", c.tracker_mm.peak, c.tracker_mm.rms,
-                    c.tracker_mm.std);
+      std::snprintf(truth, sizeof truth, "%6.3f %7.3f %7.3f", c.contour_mm.peak, c.contour_mm.rms,
+                    c.contour_mm.std);
     }
-    std::snprintf(line, sizeof line, "%-14s %5.1f kg %7.3f %7.3f %7.3f %s  %-22s\n",
-                  c.controller.c_str(), c.payload_kg, c.contour_mm.peak, c.contour_mm.rms,
-                  c.contour_mm.std, trk, paper.c_str());
+    std::snprintf(line, sizeof line, "%-14s %5.1f kg %14.3f %7.3f %7.3f %-22s | %s\n",
+                  c.controller.c_str(), c.payload_kg, m.peak, m.rms, m.std, paper.c_str(), truth);
     s << line;
   }
   // RMS increase under payload, per controller, against its own unloaded case.
@@ -225,7 +273,8 @@ std::string formatTable(const ExperimentResult& r) {
       // As the paper measured it (the tracker) where there is one, and from ground truth.
       const double truth = loaded.contour_mm.rms - base.contour_mm.rms;
       if (tracker) {
-        std::snprintf(line, sizeof line, "RMS increase with %.1f kg, %s: %.3f mm (truth %.3f)",
+        std::snprintf(line, sizeof line,
+                      "RMS increase with %.1f kg, %s: %.3f mm by the tracker (ground truth %.3f)",
                       loaded.payload_kg, loaded.controller.c_str(),
                       loaded.tracker_mm.rms - base.tracker_mm.rms, truth);
       } else {
@@ -255,6 +304,11 @@ std::string formatTable(const ExperimentResult& r) {
                   r.calibration_rest_error_mm, r.calibration_arm_error_mm);
     s << line;
   }
+  for (const CaseResult& c : r.cases) {
+    if (c.remark.empty()) continue;
+    std::snprintf(line, sizeof line, "remark: %s %.1f kg: ", c.controller.c_str(), c.payload_kg);
+    s << line << c.remark << "\n";
+  }
   s << "logs: " << r.out_dir << "\n";
   return s.str();
 }
@@ -271,6 +325,7 @@ std::string formatJson(const ExperimentResult& r) {
                       {"contour_error_mm", stats(c.contour_mm)},
                       {"files", c.stem}};
     if (c.tracker_mm.samples > 0) cj["tracker_contour_error_mm"] = stats(c.tracker_mm);
+    if (!c.remark.empty()) cj["remark"] = c.remark;
     j["cases"].push_back(cj);
   }
   j["paper"] = nlohmann::json::array();

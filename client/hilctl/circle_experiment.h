@@ -15,6 +15,8 @@ struct PaperRow {
   std::string controller;
   double payload_kg = 0.0;
   ErrorStats stats;
+  ErrorStats tolerance;  // how far a figure may be from the paper's (0: none stated)
+  std::string remark;    // why a figure beyond its tolerance is (the README's explanation)
 };
 
 struct CaseResult {
@@ -23,6 +25,7 @@ struct CaseResult {
   ErrorStats contour_mm;  // from ground truth
   ErrorStats tracker_mm;  // from the tracker (samples == 0: not measured)
   std::string stem;       // its files: stem.csv (controller log), stem-contour.csv, ...
+  std::string remark;     // the figures beyond the paper's tolerance, and why (empty: none)
 };
 
 struct ExperimentResult {

@@ -51,9 +51,10 @@ Spec readSpec(const std::string& file) {
   if (s.cases.empty()) exp.fail("cases", "no cases");
   if (exp.has("paper")) {
     for (const YamlReader& p : exp.list("paper")) {
-      p.onlyKeys({"controller", "payload_kg", "max_um"});
-      s.paper.push_back(
-          {p.text("controller"), p.number("payload_kg", 0, 50), p.number("max_um", 0, 1e6)});
+      p.onlyKeys({"controller", "payload_kg", "max_um", "tolerance_um", "remark"});
+      s.paper.push_back({p.text("controller"), p.number("payload_kg", 0, 50),
+                         p.number("max_um", 0, 1e6), p.number("tolerance_um", 0, 1e6, 0.0),
+                         p.text("remark", "")});
     }
   }
   return s;
@@ -102,7 +103,7 @@ DffCtcCase evaluate(const CaseSpec& c, const std::string& stem, const Spec& spec
   const std::vector<SummaryWindow> windows = readSummaryWindows(stem + ".json");
   const SummaryWindow line = findWindow(windows, spec.tag, stem + ".json");
   std::vector<PathSample> pts = pathSamples(log, truth, line.segment);
-  DffCtcCase out{c.controller, c.period, c.payload_kg, pathError(pts), {}, stem};
+  DffCtcCase out{c.controller, c.period, c.payload_kg, pathError(pts), {}, stem, {}};
   for (const SummaryWindow& w : windows) {
     if (w.tag != spec.settle_tag) continue;
     const std::vector<PathSample> hold = pathSamples(log, truth, w.segment);
@@ -150,6 +151,18 @@ DffCtcResult runDffCtcExperiment(const ExperimentOptions& opt) {
     }
   }
   run.session().setPayload(0.0);
+  for (DffCtcCase& c : result.cases) {
+    for (const DffCtcPaperRow& p : result.paper) {
+      if (p.controller != c.controller || std::abs(p.payload_kg - c.payload_kg) > 1e-9) continue;
+      if (p.tolerance_um <= 0.0 || std::abs(c.line.maxAxis() - p.max_um) <= p.tolerance_um)
+        continue;
+      char buf[128];
+      std::snprintf(buf, sizeof buf,
+                    "max axis %.1f um against the paper's %.0f +- %.0f: ", c.line.maxAxis(),
+                    p.max_um, p.tolerance_um);
+      c.remark = buf + (p.remark.empty() ? "no reason given in the experiment file" : p.remark);
+    }
+  }
   return result;
 }
 
@@ -175,6 +188,12 @@ std::string formatDffCtcTable(const DffCtcResult& r) {
         c.line.rms, c.line.max_x, c.line.max_y, c.line.max_z, c.settle.max, paper.c_str());
     s << line;
   }
+  for (const DffCtcCase& c : r.cases) {
+    if (c.remark.empty()) continue;
+    std::snprintf(line, sizeof line, "remark: %s %.1f kg %s: ", c.controller.c_str(), c.payload_kg,
+                  c.period.c_str());
+    s << line << c.remark << "\n";
+  }
   s << "logs: " << r.out_dir << "\n";
   return s.str();
 }
@@ -194,6 +213,7 @@ std::string formatDffCtcJson(const DffCtcResult& r) {
                           {"path_error_um", errors(c.line)},
                           {"settle_error_um", errors(c.settle)},
                           {"files", c.stem}});
+    if (!c.remark.empty()) j["cases"].back()["remark"] = c.remark;
   }
   j["paper"] = nlohmann::json::array();
   for (const DffCtcPaperRow& p : r.paper) {

@@ -22,11 +22,14 @@ struct DffCtcCase {
   double payload_kg = 0.0;
   PathErrorUm line, settle;  // settle: the hold after the line (empty if untagged)
   std::string stem;
+  std::string remark;  // the max beyond the paper's tolerance, and why (empty: none)
 };
 
 struct DffCtcPaperRow {
   std::string controller;
   double payload_kg = 0.0, max_um = 0.0;
+  double tolerance_um = 0.0;  // how far the max axis may be from max_um (0: none stated)
+  std::string remark;         // why a case beyond it is (the README's explanation)
 };
 
 struct DffCtcResult {

@@ -9,6 +9,8 @@
 #include "hilctl/session_verbs.h"
 #include "hilctl/verb.h"
 
+#include <csignal>
+
 namespace {
 
 // One line for a failure (a JSON object with --json), the exit code: 1, or 128 + the
@@ -16,9 +18,16 @@ namespace {
 int failed(const hil::client::GlobalOptions& g, const std::exception& e) {
   using hil::client::printError;
   if (const int sig = hil::stopSignal(); sig != 0) {
+    // The wait the signal interrupted says only that (EINTR): not worth a word.
+    const std::string what = e.what();
+    const bool just_eintr = what.find("Interrupted system call") != std::string::npos;
     printError(g, "stopped",
-               "stopped by signal " + std::to_string(sig) +
-                   "; the daemons and controllers it started have ended (" + e.what() + ")");
+               std::string("stopped by ") +
+                   (sig == SIGINT    ? "SIGINT"
+                    : sig == SIGTERM ? "SIGTERM"
+                                     : "a signal") +
+                   "; the daemons and controllers it started have ended" +
+                   (just_eintr ? std::string() : " (" + what + ")"));
     return 128 + sig;
   }
   if (const auto* refused = dynamic_cast<const hil::net::SessionRefused*>(&e)) {

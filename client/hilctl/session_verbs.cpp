@@ -134,7 +134,9 @@ class ScenarioVerb : public Verb {
     const ScenarioInfo s = DaemonLink(g)->loadScenario(std::filesystem::absolute(path_).string());
     const nlohmann::json j{
         {"emulator_config_path", s.emulator_config_path}, {"robot", s.robot}, {"joints", s.joints}};
-    print(g, j, "scenario " + j.dump());
+    print(g, j,
+          "scenario " + s.emulator_config_path + ": " + s.robot + ", " + std::to_string(s.joints) +
+              " joints");
     return 0;
   }
 

@@ -36,7 +36,7 @@ class RecordVerb : public Verb {
         ->add_option("--max-size", max_size_,
                      "a part ends at this size (bytes; 64MB, 1GB...; 0: no limit); without "
                      "--rotate the recording then stops")
-        ->transform(CLI::AsSizeValue(false));
+        ->transform(CLI::AsSizeValue(true));  // kB = 1000, KiB = 1024, as everywhere
     start_->add_flag("--rotate", rotate_,
                      "at --max-size go on in a new part (run.hilrec, run.1.hilrec, ...), each "
                      "with its own header");

@@ -19,8 +19,11 @@ cases:
   - {controller: pd, plane: horizontal}
   - {controller: abdob, plane: horizontal}
 paper:   # Table 1, RMS, its unit read as cm (E3), in mm; the plane is not stated
-  - {controller: pd, rms_x: 1.537, rms_y: 2.912}
-  - {controller: abdob, rms_x: 1.250, rms_y: 2.342}
+  # tolerance_mm: the PD's is the calibration's (its gains were set on this row), the
+  # ABDOB's a prediction's (a quarter of the figure); beyond it, the remark is printed.
+  - {controller: pd, rms_x: 1.537, rms_y: 2.912, tolerance_mm: 0.15}
+  - {controller: abdob, rms_x: 1.250, rms_y: 2.342, tolerance_mm: 0.4,
+     remark: "the emulated 2-link arm is an ideal rigid arm (no drive compliance, backlash or CAN delay, an ideal accelerometer), so the observer removes nearly all of the disturbance the paper's real arm left (README, The other two papers)"}
 evaluate: path        # the segment the errors are taken over (the 2 s hold is not)
 program:
   tool_direction: [1, 0, 0]

@@ -21,8 +21,11 @@ cases:
   - {controller: ctc, payload_kg: 2.0, period: 1ms}
   - {controller: dff, payload_kg: 2.0, period: 1ms}
 paper:   # Results: the maximum path error; no load stated (D7: read as without)
-  - {controller: ctc, payload_kg: 0.0, max_um: 78}
-  - {controller: dff, payload_kg: 0.0, max_um: 45}
+  # tolerance_um: CTC's is the calibration's (omega was set on this row), DFF's a
+  # prediction's (a quarter of the figure); a case beyond it is printed with its remark.
+  - {controller: ctc, payload_kg: 0.0, max_um: 78, tolerance_um: 8}
+  - {controller: dff, payload_kg: 0.0, max_um: 45, tolerance_um: 11,
+     remark: "the emulated RV-2AJ has the reducer friction and rotor inertia a real one has and the paper's CAD model lacked; the DFF's torque table, from that model, misses them, where CTC's feedback corrects them (README, The other two papers)"}
 evaluate: line        # the quintic; the errors also over the 0.5 s after it (settle)
 program:
   tool_direction: [0, 0, -1]

@@ -28,9 +28,17 @@ cases:
   - {controller: fully-closed, payload_kg: 0.0}
   - {controller: fully-closed, payload_kg: 2.2}
 paper:   # Table 1; the paper gives 0.59 mm RMS for both controllers without the weight
-  - {controller: conventional, payload_kg: 0.0, peak: 1.80, rms: 0.59, std: 0.31}
-  - {controller: conventional, payload_kg: 2.2, peak: 3.60, rms: 2.30, std: 0.55}
-  - {controller: dob-dpf, payload_kg: 2.2, peak: 1.08, rms: 0.71, std: 0.32}
+  # tolerance: how far the emulator's figure (as the paper measured it: the calibrated
+  # tracker) may be from the paper's, the calibration's targets for the conventional rows
+  # (README, "A unit as imperfect as the real one"); a prediction's, a quarter of the figure.
+  # A figure beyond it is printed with its remark.
+  - {controller: conventional, payload_kg: 0.0, peak: 1.80, rms: 0.59, std: 0.31,
+     tolerance: {peak: 0.4, rms: 0.1, std: 0.1}}
+  - {controller: conventional, payload_kg: 2.2, peak: 3.60, rms: 2.30, std: 0.55,
+     tolerance: {peak: 0.4, rms: 0.2, std: 0.15}}
+  - {controller: dob-dpf, payload_kg: 2.2, peak: 1.08, rms: 0.71, std: 0.32,
+     tolerance: {peak: 0.27, rms: 0.18, std: 0.08},
+     remark: "the DOB reads the motor-side friction's reversal, which does not bend the spring, as load and moves the motor by F / k for it: with the motor-side friction off the peak is 2.20 mm (README, A unit as imperfect as the real one)"}
 program:
   tool_direction: [0, 0, -1]
   segments:

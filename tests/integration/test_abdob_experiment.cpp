@@ -40,6 +40,10 @@ TEST(AbdobExperiment, PdAsCalibratedInBothPlanesAndTheObserverBetterThanPd) {
             << plane << a;
       }
     }
+    // The calibrated PD is within the paper's tolerance; the prediction beyond it says why.
+    EXPECT_FALSE(pd.contains("remark")) << pd.dump();
+    ASSERT_TRUE(ab.contains("remark")) << ab.dump();
+    EXPECT_NE(ab.at("remark").get<std::string>().find("ideal rigid arm"), std::string::npos);
     // 24 s of path at 10 ms.
     EXPECT_NEAR(ab.at("samples").get<double>(), 2400, 2) << plane;
     EXPECT_GT(slurp(ab.at("files").get<std::string>() + "-errors.csv").size(), 2400u * 60u);

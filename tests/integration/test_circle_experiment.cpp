@@ -49,6 +49,12 @@ TEST(CircleExperiment, Table1ConventionalAsCalibratedAndDobDpfAsPredicted) {
   EXPECT_GT(arm, 0.5);
   EXPECT_LT(table1.result.at("calibration_rest_error_mm").get<double>(), arm + 0.1);
   EXPECT_GT(rms(cases[0]), trackerRms(cases[0]));
+  // A figure beyond the paper's stated tolerance carries its reason (the DOB-DPF peak);
+  // the calibrated rows, within theirs, carry none.
+  EXPECT_FALSE(cases[0].contains("remark")) << cases[0].dump();
+  EXPECT_FALSE(cases[1].contains("remark")) << cases[1].dump();
+  ASSERT_TRUE(cases[3].contains("remark")) << cases[3].dump();
+  EXPECT_NE(cases[3].at("remark").get<std::string>().find("peak"), std::string::npos);
   // The DPF fed by the tracker removes the sag as well.
   EXPECT_EQ(cases[4].at("controller"), "tracker-dpf");
   EXPECT_LT(trackerRms(cases[5]) - trackerRms(cases[4]), conventional / 3.0);
