@@ -97,10 +97,25 @@ class SdkExamples : public OverDriveTransports<> {
     return {installed().example, "--drive", drive_, "--cycles", std::to_string(cycles)};
   }
   std::vector<std::string> python(int cycles) const {
-    return {"/usr/bin/env",     "PYTHONPATH=" + installed().prefix + "/share/hil-arm/python",
-            "/usr/bin/python3", kSrc + "/examples/python/joint_pd.py",
-            "--drive",          drive_,
-            "--cycles",         std::to_string(cycles)};
+    std::vector<std::string> argv{"/usr/bin/env",
+                                  "PYTHONPATH=" + installed().prefix + "/share/hil-arm/python"};
+    if (kSanitized) {
+      argv.push_back("LD_PRELOAD=" + runtime("libasan.so") + ":" + runtime("libubsan.so"));
+      argv.push_back("ASAN_OPTIONS=detect_leaks=0");  // Python's own allocations stay
+    }
+    const std::vector<std::string> rest{"/usr/bin/python3", kSrc + "/examples/python/joint_pd.py",
+                                        "--drive",          drive_,
+                                        "--cycles",         std::to_string(cycles)};
+    argv.insert(argv.end(), rest.begin(), rest.end());
+    return argv;
+  }
+  // The sanitizer runtime `name` of the compiler, for LD_PRELOAD.
+  static std::string runtime(const std::string& name) {
+    const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-runtime";
+    (void)run({"/usr/bin/g++", "-print-file-name=" + name}, out);
+    std::string path = slurp(out);
+    while (!path.empty() && std::isspace(static_cast<unsigned char>(path.back()))) path.pop_back();
+    return path;
   }
   std::string out(const std::string& what) const {
     return "/tmp/hil-test-" + std::to_string(getpid()) + "-sdk-" + what;
