@@ -90,7 +90,8 @@ AxisErrors errors(const std::vector<PathPoint>& pts, Eigen::Vector3d PathPoint::
 
 void writeErrors(const std::string& path, const std::vector<PathPoint>& pts,
                  const ControllerLog& log) {
-  const bool observer = log.law.count("d_hat1") != 0;
+  // The observer's estimates and the accelerometer's reading, where the law published them.
+  const bool observer = log.hasLawSignal("d_hat1", "N m");
   std::ofstream out(path);
   out << "time_s,x_ref_mm,y_ref_mm,x_mm,y_mm,x_fk_mm,y_fk_mm,error_x_mm,error_y_mm"
       << (observer ? ",d_hat1_nm,d_hat2_nm,acc_x_mps2,acc_y_mps2" : "") << "\n";
@@ -103,8 +104,9 @@ void writeErrors(const std::string& path, const std::vector<PathPoint>& pts,
         << ',' << p.encoders.z() * 1e3 << ',' << (p.encoders.x() - p.ref.x()) * 1e3 << ','
         << (p.encoders.z() - p.ref.z()) * 1e3;
     if (observer) {
-      out << ',' << log.law.at("d_hat1")[row] << ',' << log.law.at("d_hat2")[row] << ','
-          << log.law.at("acc_x")[row] << ',' << log.law.at("acc_z")[row];
+      out << ',' << log.lawSignal("d_hat1", "N m")[row] << ','
+          << log.lawSignal("d_hat2", "N m")[row] << ',' << log.lawSignal("acc_x", "m/s^2")[row]
+          << ',' << log.lawSignal("acc_z", "m/s^2")[row];
     }
     out << '\n';
   }

@@ -94,10 +94,23 @@ const std::vector<double>& ControllerLog::scalar(const std::string& name) const 
   return it->second;
 }
 
+namespace {
+
+// The key of `law` for a signal: its column without the "law_" prefix.
+std::string lawKey(const std::string& name, const std::string& unit) {
+  return log::lawColumn(name, unit).substr(log::lawColumn("", "").size());
+}
+
+}  // namespace
+
+bool ControllerLog::hasLawSignal(const std::string& name, const std::string& unit) const {
+  return law.count(lawKey(name, unit)) != 0;
+}
+
 const std::vector<double>& ControllerLog::lawSignal(const std::string& name,
                                                     const std::string& unit) const {
   const std::string column = log::lawColumn(name, unit);
-  const auto it = law.find(column.substr(log::lawColumn("", "").size()));
+  const auto it = law.find(lawKey(name, unit));
   if (it == law.end()) throw std::runtime_error(file + ": no column '" + column + "'");
   return it->second;
 }

@@ -41,6 +41,7 @@ struct ControllerLog {
   // Signal `name` in `unit` (as a handshake spells it); throws naming the file and the
   // column if the law published no such signal.
   const std::vector<double>& lawSignal(const std::string& name, const std::string& unit) const;
+  bool hasLawSignal(const std::string& name, const std::string& unit) const;
 };
 
 // Throws std::runtime_error naming the file and the line on a malformed log.

@@ -27,28 +27,34 @@ def label(case):
 
 
 def plot_circle(result, out, every_case=False):
-    """Like the DOB-DPF paper's Fig. 9: 3-D path, XZ path, contour error against time.
+    """Like the DOB-DPF paper's Fig. 9: 3-D path, XZ path, contour error against time, for
+    the controllers the paper compares (its Fig. 9: the conventional and the DOB-DPF).
 
-    every_case: all the result's cases (Table 1), not only the controllers of Fig. 9."""
-    fig = plt.figure(figsize=(15, 4.8))
-    ax3 = fig.add_subplot(1, 3, 1, projection="3d")
-    axz = fig.add_subplot(1, 3, 2)
-    axe = fig.add_subplot(1, 3, 3)
-    # The controllers the paper compares (its Fig. 9); the reference rows stay in the table.
-    shown = set() if every_case else {p["controller"] for p in result.get("paper", [])}
-    cases = [c for c in result["cases"] if not shown or c["controller"] in shown]
+    The contour error as the paper measured it (the calibrated tracker, solid) when the
+    result has it, ground truth (which also holds the arm's absolute error) dotted.
+    every_case (Table 1): a fourth panel with every case's RMS beside the paper's, the
+    reference rows (tracker-fed DPF, fully closed loop) apart on the right."""
+    panels = 4 if every_case else 3
+    fig = plt.figure(figsize=(5 * panels, 4.8))
+    ax3 = fig.add_subplot(1, panels, 1, projection="3d")
+    axz = fig.add_subplot(1, panels, 2)
+    axe = fig.add_subplot(1, panels, 3)
+    compared = {p["controller"] for p in result.get("paper", [])}
+    cases = [c for c in result["cases"] if not compared or c["controller"] in compared]
+    tracked = any("tracker_contour_error_mm" in c for c in cases)
     for case in cases:
         truth = read_csv(case["files"] + "-contour.csv")
         lab = label(case)
         line = ax3.plot(truth["x_mm"], truth["y_mm"], truth["z_mm"], lw=0.8, label=lab)[0]
         axz.plot(truth["x_mm"], truth["z_mm"], lw=0.8, color=line.get_color(), label=lab)
         t0 = truth["time_s"][0]
-        axe.plot([t - t0 for t in truth["time_s"]], truth["contour_error_mm"], lw=0.8,
-                 color=line.get_color(), label=lab + " (truth)")
         if "tracker_contour_error_mm" in case:
             trk = read_csv(case["files"] + "-tracker-contour.csv")
-            axe.plot([t - t0 for t in trk["time_s"]], trk["contour_error_mm"], lw=0.5, ls=":",
-                     color=line.get_color(), label=lab + " (tracker)")
+            axe.plot([t - t0 for t in trk["time_s"]], trk["contour_error_mm"], lw=0.9,
+                     color=line.get_color(), label=lab)
+        axe.plot([t - t0 for t in truth["time_s"]], truth["contour_error_mm"],
+                 lw=0.5 if tracked else 0.9, ls=":" if tracked else "-",
+                 color=line.get_color(), label=None if tracked else lab)
     ax3.set_xlabel("x (mm)")
     ax3.set_ylabel("y (mm)")
     ax3.set_zlabel("z (mm)")
@@ -59,11 +65,37 @@ def plot_circle(result, out, every_case=False):
     axz.grid(True)
     axe.set_xlabel("time on the circle (s)")
     axe.set_ylabel("contour error (mm)")
-    axe.set_title("contour error (solid: ground truth, dotted: tracker)")
+    axe.set_title("contour error: tracker (solid), ground truth with the arm's error (dotted)"
+                  if tracked else "contour error (ground truth)", fontsize=9)
     axe.grid(True)
     axe.legend(fontsize=7)
+    if every_case:
+        _rms_bars(fig.add_subplot(1, panels, 4), result, compared)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
+
+
+def _rms_bars(ax, result, compared):
+    """Every case's RMS as the paper measured it, the paper's beside it; the reference rows
+    (controllers the paper's table does not compare) apart, on the right."""
+    order = sorted(result["cases"], key=lambda c: c["controller"] not in compared)
+    paper = {(p["controller"], p["payload_kg"]): p["contour_error_mm"]["rms"]
+             for p in result.get("paper", [])}
+    for i, c in enumerate(order):
+        m = c.get("tracker_contour_error_mm", c["contour_error_mm"])
+        ax.bar(i, m["rms"], 0.6, color="tab:blue" if c["controller"] in compared else "tab:gray")
+        if (c["controller"], c["payload_kg"]) in paper:
+            ax.plot(i, paper[(c["controller"], c["payload_kg"])], "k_", ms=18, mew=2)
+    split = sum(1 for c in order if c["controller"] in compared)
+    if 0 < split < len(order):
+        ax.axvline(split - 0.5, color="k", lw=0.8, ls="--")
+    ax.set_xticks(range(len(order)))
+    ax.set_xticklabels([f"{c['controller']}\n{c['payload_kg']:.1f} kg" for c in order],
+                       fontsize=7, rotation=45, ha="right")
+    ax.set_yscale("log")
+    ax.set_ylabel("RMS contour error (mm, log)")
+    ax.set_title("every case (grey: reference rows); black: the paper", fontsize=9)
+    ax.grid(True, axis="y", which="both")
 
 
 def plot_tau_sweep(result, out):
@@ -93,7 +125,7 @@ def plot_tau_sweep(result, out):
 
 
 def plot_stiffness(result, out):
-    joints = result["joints"]
+    joints = sorted(result["joints"], key=lambda j: j["joint"])
     fig, ax = plt.subplots(figsize=(8, 4.5))
     x = range(len(joints))
     ax.bar([i - 0.2 for i in x], [j["identified_nm_per_rad"] for j in joints], 0.4,
@@ -127,9 +159,10 @@ def plot_abdob(result, out):
             ax_y.plot(t, e["y_mm"], lw=1, label=f"{name}: y")
             ax_e.plot(t, e["error_x_mm"], lw=1, label=f"{name}: x error")
             ax_e.plot(t, e["error_y_mm"], lw=1, label=f"{name}: y error")
-            if "d_hat1_nm" in e:
-                ax_d.plot(t, e["d_hat1_nm"], lw=1, label=f"{name}: D_hat joint 1")
-                ax_d.plot(t, e["d_hat2_nm"], lw=1, label=f"{name}: D_hat joint 2")
+            for j in (1, 2):  # only the ABDOB law has an observer
+                key = f"d_hat{j}_nm"
+                if key in e:
+                    ax_d.plot(t, e[key], lw=1, label=f"{name}: D_hat joint {j}")
         ax_y.set_title(f"{plane} plane: y (the base z) against time")
         ax_y.set_ylabel("y (mm)")
         ax_e.set_ylabel("error (mm), encoders' FK")
