@@ -10,7 +10,10 @@ import sys
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
 _INSTALLED_WEB = os.path.normpath(os.path.join(_HERE, "..", "..", "web"))
-if os.path.isdir(os.path.join(_INSTALLED_WEB, "page")):
+# Installed, this package sits in share/hil-arm/python; in the source tree, in client/web
+# (whose page/ folder holds the page's sources, so that alone does not tell them apart).
+if (os.path.basename(os.path.dirname(_HERE)) == "python"
+        and os.path.isdir(os.path.join(_INSTALLED_WEB, "page"))):
     # An install: <prefix>/share/hil-arm/python/hil_web, the web files in share/hil-arm/web
     # (hil_arm and the protocol modules are beside this package on the path).
     WEB_BUILD_DIR = _INSTALLED_WEB
