@@ -83,7 +83,7 @@ class ReplayDrive {
  public:
   ReplayDrive(zmq::context_t& ctx, const std::string& endpoint, const std::string& name)
       : socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits())) {
-    socket_.connect(endpoint);
+    net::connectOrThrow(socket_, endpoint, "drive");
     HelloInfo h;
     h.client_name = name;
     send(codec_.encodeHello(h));

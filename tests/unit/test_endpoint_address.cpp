@@ -98,5 +98,32 @@ TEST(EndpointAddress, ABindOffLoopbackWithoutCurveIsUndoneAndRefused) {
   EXPECT_NE(ok.get(zmq::sockopt::last_endpoint).find("127.0.0.1"), std::string::npos);
 }
 
+TEST(EndpointAddress, AMalformedEndpointIsNamedWithTheFormsThatWork) {
+  EXPECT_EQ(endpointFormProblem("ipc:///tmp/hil-drive", "drive", true), "");
+  EXPECT_EQ(endpointFormProblem("tcp://127.0.0.1:5555", "drive", true), "");
+  EXPECT_EQ(endpointFormProblem("tcp://[::1]:5555", "drive", true), "");
+  EXPECT_EQ(endpointFormProblem("tcp://*:*", "drive", true), "");
+  EXPECT_EQ(endpointFormProblem("shm://arm", "drive", true), "");
+  const std::string no_scheme = endpointFormProblem("/tmp/x", "drive", true);
+  EXPECT_NE(no_scheme.find("the drive endpoint '/tmp/x' has no transport"), std::string::npos)
+      << no_scheme;
+  EXPECT_NE(no_scheme.find("shm://NAME"), std::string::npos) << no_scheme;
+  EXPECT_NE(endpointFormProblem("shm://arm", "session", false).find("not one of ours"),
+            std::string::npos);
+  EXPECT_NE(endpointFormProblem("tcp://127.0.0.1", "drive", true).find("HOST:PORT"),
+            std::string::npos);
+  EXPECT_NE(endpointFormProblem("ipc://", "drive", true).find("no address"), std::string::npos);
+
+  zmq::context_t ctx(1);
+  zmq::socket_t s = makeSocket(ctx, zmq::socket_type::dealer, driveLimits());
+  try {
+    connectOrThrow(s, "/tmp/x", "session");
+    FAIL() << "a connect to a path without a transport was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'/tmp/x'"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("shm://"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace hil::net

@@ -179,6 +179,18 @@ TEST(Robot, RefusalsAreTypedErrorsWithTheirData) {
 
 // M(q) is symmetric and positive definite, and M qdd + bias is the inverse dynamics; the
 // Jacobian's linear rows are the flange's finite-difference velocity.
+TEST(Robot, AnEndpointWithoutATransportIsANetworkErrorThatSaysWhichFormsWork) {
+  try {
+    hil_arm::Robot robot("/tmp/hil-drive");
+    FAIL() << "a path without ipc:// was accepted";
+  } catch (const hil_arm::NetworkException& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'/tmp/hil-drive' has no transport"), std::string::npos) << what;
+    EXPECT_NE(what.find("ipc://PATH"), std::string::npos) << what;
+    EXPECT_NE(what.find("shm://NAME"), std::string::npos) << what;
+  }
+}
+
 TEST(Model, MassMatrixBiasGravityAndJacobianAgreeWithTheDynamics) {
   const hil_arm::Model m(std::string(HIL_SOURCE_DIR) + "/configs/robots/dobdpf_5dof.urdf");
   ASSERT_EQ(m.dof(), 5);

@@ -83,6 +83,29 @@ std::vector<std::string> resolveOnThisMachine(const std::string& name) {
   return lookUp(name, 0);
 }
 
+std::string endpointFormProblem(const std::string& endpoint, const std::string& what,
+                                bool shm_allowed) {
+  const std::string forms =
+      std::string("give ipc://PATH, tcp://HOST:PORT") + (shm_allowed ? " or shm://NAME" : "");
+  const std::string named =
+      (what.empty() ? "endpoint '" : "the " + what + " endpoint '") + endpoint + "'";
+  const size_t scheme_end = endpoint.find("://");
+  if (scheme_end == std::string::npos) return named + " has no transport: " + forms;
+  const std::string scheme = endpoint.substr(0, scheme_end);
+  const std::string address = endpoint.substr(scheme_end + 3);
+  const bool known =
+      scheme == "tcp" || scheme == "ipc" || scheme == "inproc" || (shm_allowed && scheme == "shm");
+  if (!known) return named + ": transport " + scheme + ":// is not one of ours: " + forms;
+  if (address.empty()) return named + " names no address after " + scheme + "://";
+  if (scheme != "tcp") return {};
+  const size_t colon = address.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
+  const bool numeric = !port.empty() && port.find_first_not_of("0123456789") == std::string::npos;
+  if (colon == 0 || (!numeric && port != "*"))
+    return named + ": tcp:// needs HOST:PORT (a port number, or * for any on a bind)";
+  return {};
+}
+
 EndpointReach classifyEndpoint(const std::string& endpoint, const AddressResolver& resolve) {
   if (startsWith(endpoint, "ipc://") || startsWith(endpoint, "inproc://") ||
       startsWith(endpoint, "shm://")) {

@@ -25,6 +25,13 @@ struct EndpointReach {
   std::string why;  // what it listens on, for a message: "0.0.0.0 (every interface)"
 };
 
+// What is wrong with the form of `endpoint` as an address to bind or connect, or empty:
+// a transport this project speaks (tcp, ipc, inproc; shm where `shm_allowed`) and, for
+// tcp, HOST:PORT. `what` names the endpoint in the text ("drive", "session"), may be "".
+// libzmq itself says only "Invalid argument" or "Protocol not supported".
+std::string endpointFormProblem(const std::string& endpoint, const std::string& what,
+                                bool shm_allowed);
+
 EndpointReach classifyEndpoint(const std::string& endpoint,
                                const AddressResolver& resolve = resolveOnThisMachine);
 inline bool isLoopback(const std::string& endpoint) {

@@ -15,6 +15,11 @@ void checkServerAccess(const ServerAccessOptions& opt, const std::vector<std::st
   if (opt.curve_key_path.empty() && !opt.allow_path.empty()) {
     throw std::runtime_error("--allow needs --curve-key (the server's own key pair)");
   }
+  for (const std::string& e : endpoints) {
+    if (e.empty()) continue;
+    if (const std::string problem = endpointFormProblem(e, "", true); !problem.empty())
+      throw std::runtime_error(problem);
+  }
   if (!opt.curve_key_path.empty()) return;
   for (const std::string& e : endpoints) {
     if (e.empty()) continue;

@@ -16,7 +16,7 @@ SessionClient::SessionClient(zmq::context_t& ctx, std::string endpoint,
 void SessionClient::connect() {
   socket_ = makeSocket(ctx_, zmq::socket_type::dealer, sessionLimits(), security_);
   handshake_ = HandshakeWatch(ctx_, socket_, security_.client.has_value());
-  socket_.connect(endpoint_);
+  connectOrThrow(socket_, endpoint_, "session");
 }
 
 std::string SessionClient::timeoutText() {

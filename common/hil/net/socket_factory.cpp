@@ -1,8 +1,8 @@
 #include "hil/net/socket_factory.h"
 
-#include "hil/net/endpoint_address.h"
-
 #include <stdexcept>
+
+#include "hil/net/endpoint_address.h"
 
 namespace hil::net {
 
@@ -62,6 +62,8 @@ zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const Socke
 
 void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what,
                  const Security& security) {
+  if (const std::string problem = endpointFormProblem(endpoint, what, false); !problem.empty())
+    throw std::invalid_argument(problem);
   try {
     socket.bind(endpoint);
   } catch (const zmq::error_t& e) {
@@ -77,6 +79,17 @@ void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char*
                              bound + ", " + reach.why +
                              ", not on loopback: refused without CURVE (give --curve-key and "
                              "--allow; hilctl keygen makes the keys)");
+  }
+}
+
+void connectOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what) {
+  if (const std::string problem = endpointFormProblem(endpoint, what, false); !problem.empty())
+    throw std::invalid_argument(problem);
+  try {
+    socket.connect(endpoint);
+  } catch (const zmq::error_t& e) {
+    throw std::invalid_argument(std::string("cannot connect to the ") + what + " endpoint '" +
+                                endpoint + "': " + e.what());
   }
 }
 

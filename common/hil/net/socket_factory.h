@@ -55,6 +55,11 @@ zmq::socket_t makeSocket(zmq::context_t& ctx, zmq::socket_type type, const Socke
 void bindOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what,
                  const Security& security);
 
+// A throwing connect with a message naming the endpoint and what is wrong with its form
+// (endpointFormProblem): std::invalid_argument. libzmq connects lazily: a well-formed
+// endpoint nobody serves is not an error here.
+void connectOrThrow(zmq::socket_t& socket, const std::string& endpoint, const char* what);
+
 // Path of an ipc:// endpoint, or empty.
 std::string ipcPath(const std::string& endpoint);
 

@@ -3,6 +3,7 @@
 #include "hil_arm/errors.h"
 
 #include "hil/drive/shm_endpoint.h"
+#include "hil/net/endpoint_address.h"
 #include "hil/sdk/shm_drive_link.h"
 #include "hil/sdk/zmq_drive_link.h"
 
@@ -10,6 +11,9 @@ namespace hil::sdk {
 
 std::unique_ptr<DriveLink> makeDriveLink(zmq::context_t& ctx, const std::string& endpoint,
                                          const net::Security& security) {
+  if (const std::string problem = net::endpointFormProblem(endpoint, "drive", true);
+      !problem.empty())
+    throw hil_arm::NetworkException(problem);
   if (!drive::isShmEndpoint(endpoint))
     return std::make_unique<ZmqDriveLink>(ctx, endpoint, security);
   if (security.client) {

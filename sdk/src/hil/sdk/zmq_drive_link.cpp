@@ -1,6 +1,9 @@
 #include "hil/sdk/zmq_drive_link.h"
 
 #include <algorithm>
+#include <stdexcept>
+
+#include "hil_arm/errors.h"
 
 #include "hil/net/dealer_frames.h"
 #include "hil/net/socket_factory.h"
@@ -13,7 +16,11 @@ ZmqDriveLink::ZmqDriveLink(zmq::context_t& ctx, const std::string& endpoint,
     : endpoint_(endpoint),
       socket_(net::makeSocket(ctx, zmq::socket_type::dealer, net::driveLimits(), security)),
       handshake_watch_(ctx, socket_, security.client.has_value()) {
-  socket_.connect(endpoint);
+  try {
+    net::connectOrThrow(socket_, endpoint, "drive");
+  } catch (const std::invalid_argument& e) {
+    throw hil_arm::NetworkException(e.what());
+  }
 }
 
 HandshakeInfo ZmqDriveLink::connect(const std::string& name, std::chrono::milliseconds timeout) {
