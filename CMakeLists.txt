@@ -10,6 +10,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(HIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# scripts/main.sh's build: the three programs an experiment runs and the library they
+# share, without the test tools, hil-bridge (libcomedi), the live view (node) and the
+# Python module (pybind11). scripts/setup.sh builds everything.
+option(HIL_MINIMAL "Only hil-emulator, hil-controller, hilctl and libhil_arm" OFF)
+# Unity builds of the libraries and programs (tests, benchmarks and generated protobuf
+# code are built file by file): most of a file's compile time is parsing the same
+# headers (CLI11, nlohmann::json, protobuf, Eigen, Bullet); batching cut the main job's
+# build from 3 min 50 s to 2 min 5 s on 2 cores. File-local names must then be unique
+# within a target, which every build (and so CI) checks.
+option(HIL_UNITY_BUILD "Compile each target's sources in batches" ON)
+set(CMAKE_UNITY_BUILD ${HIL_UNITY_BUILD})
 if(HIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -28,14 +39,19 @@ find_package(Protobuf REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(GTest REQUIRED)
+if(NOT HIL_MINIMAL)
+  find_package(GTest REQUIRED)
+endif()
 # Double precision Bullet: the plain BulletConfig finds the float libraries (BULLET-NOTES).
 find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
 
 # Warnings as errors on our own code only (generated protobuf code is compiled without them).
 add_library(hil_warnings INTERFACE)
+# -Wsubobject-linkage is off because a unity batch #includes the sources: GCC then takes
+# a class with a file-local member (drive_codec.cpp's arena, arm_plant.cpp's frames) for
+# one defined in a header.
 target_compile_options(hil_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                              -Wno-sign-conversion -Werror)
+                                              -Wno-sign-conversion -Werror -Wno-subobject-linkage)
 
 # The programs find their configs and Python files at run time (common/hil/util/data_dir.h)
 # in <bin>/../share/hil-arm: in the build tree that folder links to the source tree with
@@ -90,11 +106,13 @@ add_subdirectory(sdk)
 add_subdirectory(emulator)
 add_subdirectory(controller)
 add_subdirectory(client)
-add_subdirectory(bridge)
-add_subdirectory(tests)
-add_subdirectory(bench)
-
-install(TARGETS hil-emulator hil-controller hilctl hil-bridge RUNTIME DESTINATION bin)
+install(TARGETS hil-emulator hil-controller hilctl RUNTIME DESTINATION bin)
+if(NOT HIL_MINIMAL)
+  add_subdirectory(bridge)
+  add_subdirectory(tests)
+  add_subdirectory(bench)
+  install(TARGETS hil-bridge RUNTIME DESTINATION bin)
+endif()
 install(DIRECTORY configs/ DESTINATION share/hil-arm/configs)
 install(DIRECTORY client/python/ DESTINATION share/hil-arm/python
         PATTERN "__pycache__" EXCLUDE)

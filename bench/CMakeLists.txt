@@ -1,3 +1,5 @@
+# File by file: test and benchmark files share helper names in their anonymous namespaces.
+set(CMAKE_UNITY_BUILD OFF)
 add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(hil-bench hil_bench.cpp bench_support.cpp session_load.cpp soak.cpp proc_sample.cpp
                          shm_ping_pong.cpp zmq_baseline.cpp)

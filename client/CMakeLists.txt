@@ -28,4 +28,6 @@ target_link_libraries(hilctl PRIVATE hil_client_core hil_version CLI11::CLI11 hi
 # GCC 12 reports false maybe-uninitialized warnings inside nlohmann::json's iterators
 # when they are inlined into main (a known GCC 12 issue); not in our code.
 target_compile_options(hilctl PRIVATE -Wno-maybe-uninitialized)
-add_subdirectory(web)
+if(NOT HIL_MINIMAL)
+  add_subdirectory(web)
+endif()

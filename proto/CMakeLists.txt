@@ -6,7 +6,8 @@ protobuf_generate(TARGET hil_proto LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOUR
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(hil_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(hil_proto PUBLIC protobuf::libprotobuf)
-set_target_properties(hil_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Not in batches: each generated file defines the same file-local tables (schemas, ...).
+set_target_properties(hil_proto PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD OFF)
 # The descriptor set lets Python clients and recordings carry the schema.
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/hil_v3.desc
   COMMAND protobuf::protoc --include_imports -I ${CMAKE_CURRENT_SOURCE_DIR}

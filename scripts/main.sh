@@ -8,5 +8,5 @@
 # (e.g. --json, --out DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --main  # the three programs it runs; the tests build the rest
 exec build/bin/hilctl experiment table1 "$@"

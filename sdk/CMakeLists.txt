@@ -35,18 +35,6 @@ foreach(part drive model session)
   set_target_properties(hil_arm_${part} PROPERTIES EXPORT_NAME ${part})
 endforeach()
 
-# Python: _hil_arm (hil_arm.drive, hil_arm.model), for Debian's /usr/bin/python3, beside
-# the generated protocol modules in build/python (and in share/hil-arm/python installed).
-if(EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)
-endif()
-set(PYBIND11_FINDPYTHON ON)
-find_package(pybind11 2.10 REQUIRED CONFIG)
-pybind11_add_module(_hil_arm python/hil_arm_native.cpp)
-target_link_libraries(_hil_arm PRIVATE hil_arm hil_warnings)
-set_target_properties(_hil_arm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
-                                          INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
-
 # `cmake --install build --prefix P`: the library, the public headers, the CMake package
 # and the pkg-config file (relative to where it lands, so any prefix works), the module.
 install(TARGETS hil_arm hil_arm_drive hil_arm_model hil_arm_session EXPORT hil_armTargets
@@ -68,4 +56,18 @@ file(RELATIVE_PATH HIL_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
 configure_file(cmake/hil-arm-drive.pc.in ${CMAKE_CURRENT_BINARY_DIR}/hil-arm-drive.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hil-arm-drive.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
-install(TARGETS _hil_arm LIBRARY DESTINATION share/hil-arm/python)
+
+if(NOT HIL_MINIMAL)
+  # Python: _hil_arm (hil_arm.drive, hil_arm.model), for Debian's /usr/bin/python3, beside
+  # the generated protocol modules in build/python (and in share/hil-arm/python installed).
+  if(EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 REQUIRED CONFIG)
+  pybind11_add_module(_hil_arm python/hil_arm_native.cpp)
+  target_link_libraries(_hil_arm PRIVATE hil_arm hil_warnings)
+  set_target_properties(_hil_arm PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python
+                                            INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
+  install(TARGETS _hil_arm LIBRARY DESTINATION share/hil-arm/python)
+endif()

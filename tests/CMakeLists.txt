@@ -1,3 +1,5 @@
+# File by file: test and benchmark files share helper names in their anonymous namespaces.
+set(CMAKE_UNITY_BUILD OFF)
 add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
 

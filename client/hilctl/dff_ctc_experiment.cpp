@@ -17,14 +17,14 @@
 namespace hil::client {
 namespace {
 
-struct CaseSpec {
+struct DffCtcCaseSpec {
   std::string controller, period;
   double payload_kg;
 };
 
-struct Spec {
+struct DffCtcSpec {
   std::map<std::string, std::string> periods, controllers;  // name: emulator / controller file
-  std::vector<CaseSpec> cases;
+  std::vector<DffCtcCaseSpec> cases;
   std::vector<DffCtcPaperRow> paper;
   std::string tag, settle_tag = "settle";
 };
@@ -37,13 +37,14 @@ std::map<std::string, std::string> files(const YamlReader& exp, const std::strin
   return out;
 }
 
-Spec readSpec(const std::string& file) {
+DffCtcSpec readDffCtcSpec(const std::string& file) {
   const YamlReader exp = YamlReader::load(file);
   exp.onlyKeys({"description", "periods", "controllers", "cases", "paper", "evaluate", "program"});
-  Spec s{files(exp, "periods"), files(exp, "controllers"), {}, {}, exp.text("evaluate", "line")};
+  DffCtcSpec s{
+      files(exp, "periods"), files(exp, "controllers"), {}, {}, exp.text("evaluate", "line")};
   for (const YamlReader& c : exp.list("cases")) {
     c.onlyKeys({"controller", "payload_kg", "period"});
-    CaseSpec k{c.text("controller"), c.text("period"), c.number("payload_kg", 0.0, 50.0)};
+    DffCtcCaseSpec k{c.text("controller"), c.text("period"), c.number("payload_kg", 0.0, 50.0)};
     if (!s.controllers.count(k.controller)) c.fail("controller", "not listed under 'controllers'");
     if (!s.periods.count(k.period)) c.fail("period", "not listed under 'periods'");
     s.cases.push_back(k);
@@ -97,7 +98,7 @@ void writeErrors(const std::string& path, const std::vector<PathSample>& pts,
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
-DffCtcCase evaluate(const CaseSpec& c, const std::string& stem, const Spec& spec,
+DffCtcCase evaluate(const DffCtcCaseSpec& c, const std::string& stem, const DffCtcSpec& spec,
                     const std::vector<TruthPoint>& truth) {
   const ControllerLog log = readControllerLog(stem + ".csv");
   const std::vector<SummaryWindow> windows = readSummaryWindows(stem + ".json");
@@ -121,14 +122,14 @@ double PathErrorUm::maxAxis() const {
 }
 
 DffCtcResult runDffCtcExperiment(const ExperimentOptions& opt) {
-  const Spec spec = readSpec(opt.experiment_file);
+  const DffCtcSpec spec = readDffCtcSpec(opt.experiment_file);
   DffCtcResult result;
   result.paper = spec.paper;
   std::string period = spec.cases.front().period;
   ExperimentSession run(opt, spec.periods.at(period));
   result.out_dir = run.outDir();
   for (size_t i = 0; i < spec.cases.size(); ++i) {
-    const CaseSpec& c = spec.cases[i];
+    const DffCtcCaseSpec& c = spec.cases[i];
     if (c.period != period) run.session().loadScenario(spec.periods.at(period = c.period));
     run.session().setPayload(c.payload_kg);
     run.session().reset();
