@@ -4,7 +4,10 @@ protobuf schemas of hil-web's live stream (hil_web.channels), written by @mcap/c
 
 Message times: the recording's start (wall clock) plus one control period per period
 recorded, so that they increase through resets; events take the time of the period
-before them. /tf is written every TF_PERIOD_S of emulated periods.
+before them. /tf is written every TF_PERIOD_S of emulated periods. Each sensor also gets
+/hil/sensors/NAME (JSON), one message per new sample, its values named as in the CSV
+export (t1_valid, t1_time_ns, t1_x_m), so that Foxglove or PlotJuggler plots them by
+name rather than as feedback.sensors[i].values[j].
 Prints one JSON object on stdout; exit 1 with a line on stderr when it fails.
 """
 import argparse
@@ -61,6 +64,45 @@ def entries(data, path, state):
         yield entry
 
 
+def unit_suffix(unit):
+    """The CSV export's column suffix (common/hil/log/controller_log_columns.h):
+    "m/s^2" -> "_m_s2", "N m" -> "_nm", "1" -> ""."""
+    s = "".join("_" if c == "/" else c.lower() for c in unit if c == "/" or c.isalnum())
+    return "" if s in ("", "1") else "_" + s
+
+
+class SensorChannel:
+    """/hil/sensors/NAME: a sensor's samples as JSON with named fields."""
+
+    def __init__(self, cid, info):
+        self.id = cid
+        self.index = None
+        self.topic = f"/hil/sensors/{info.name}"
+        self.schema_name = f"hil.sensors.{info.name}"
+        units = list(info.units) + [""] * (len(info.channels) - len(info.units))
+        self.names = [f"{info.name}_{c}{unit_suffix(u)}" for c, u in zip(info.channels, units)]
+        self.valid, self.time = f"{info.name}_valid", f"{info.name}_time_ns"
+        props = {self.valid: {"type": "boolean"}, self.time: {"type": "integer"},
+                 **{n: {"type": "number"} for n in self.names}}
+        self.schema = json.dumps({"type": "object", "title": self.schema_name,
+                                  "properties": props}).encode()
+        self.last_time = None
+
+    def header(self):
+        return {"id": self.id, "topic": self.topic, "messageEncoding": "json",
+                "schemaName": self.schema_name, "schemaEncoding": "jsonschema",
+                "schema": base64.b64encode(self.schema).decode()}
+
+    def message(self, sample):
+        """The sample as JSON, or None when it is the one written last."""
+        if sample.sample_time_ns == self.last_time:
+            return None
+        self.last_time = sample.sample_time_ns
+        m = {self.valid: sample.valid, self.time: sample.sample_time_ns}
+        m.update(zip(self.names, sample.values))
+        return json.dumps(m).encode()
+
+
 class Writer:
     """The framed stream mcap-writer.mjs reads: a JSON line, then per message
     channel id (u16), log time (u64), size (u32) and the bytes."""
@@ -69,7 +111,8 @@ class Writer:
         script = os.path.join(hil_web.WEB_SCRIPT_DIR, "mcap-writer.mjs")
         self.proc = subprocess.Popen([NODE, script, out_path], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-        head = {"channels": [{"id": c.id, "topic": c.topic, "messageEncoding": "protobuf",
+        head = {"channels": [c.header() if isinstance(c, SensorChannel) else
+                             {"id": c.id, "topic": c.topic, "messageEncoding": "protobuf",
                               "schemaName": c.schema_name, "schemaEncoding": "protobuf",
                               "schema": base64.b64encode(c.schema).decode()} for c in chans],
                 "metadata": metadata, "attachments": attachments}
@@ -110,6 +153,9 @@ def export(recording, out_path):
     period_ns = h.control_period_ns or 1_000_000
     tf_every = max(1, round(TF_PERIOD_S * 1e9 / period_ns))
     chans = [c for c in channels.RECORDED if scenario or c not in (channels.TF, channels.ROBOT)]
+    first_id = max(c.id for c in channels.RECORDED) + 100
+    sensor_chans = [SensorChannel(first_id + i, info) for i, info in enumerate(h.sensors)]
+    chans += sensor_chans
     metadata = {"emulator_config_path": h.emulator_config_path,
                 "timing_mode": str(h.timing_mode), "control_period_ns": str(period_ns),
                 "started_unix_ns": str(h.started_unix_ns), "payload_kg": repr(h.payload_kg)}
@@ -126,6 +172,10 @@ def export(recording, out_path):
         if kind == "period":
             stamp = h.started_unix_ns + n * period_ns
             w.write(channels.PERIOD, stamp, e.period.SerializeToString())
+            for sc, sample in zip(sensor_chans, e.period.feedback.sensors):
+                m = sc.message(sample)
+                if m is not None:
+                    w.write(sc, stamp, m)
             if scenario and n % tf_every == 0:
                 w.write(channels.TF, stamp, channels.frame_transforms(scenario, e.period, stamp))
             n += 1

@@ -44,6 +44,13 @@ async function readMcap(path) {
   const types = new Map();
   for (const [id, ch] of reader.channelsById) {
     const schema = reader.schemasById.get(ch.schemaId);
+    if (ch.topic.startsWith("/hil/sensors/")) {  // JSON with a JSON schema: named values
+      assert.equal(schema.encoding, "jsonschema");
+      assert.equal(ch.messageEncoding, "json");
+      const fields = Object.keys(JSON.parse(new TextDecoder().decode(schema.data)).properties);
+      types.set(id, { topic: ch.topic, fields, json: true });
+      continue;
+    }
     assert.equal(schema.encoding, "protobuf");
     assert.equal(ch.messageEncoding, "protobuf");
     types.set(id, { topic: ch.topic, type: channelType({ topic: ch.topic, schemaName: schema.name, schema: schema.data, schemaEncoding: "protobuf" }) });
@@ -53,15 +60,35 @@ async function readMcap(path) {
   for await (const m of reader.readMessages()) {
     assert.ok(m.logTime >= lastTime, "messages out of time order");
     lastTime = m.logTime;
-    const { topic, type } = types.get(m.channelId);
-    (byTopic[topic] ||= []).push(decode(type, m.data));
+    const { topic, type, json } = types.get(m.channelId);
+    (byTopic[topic] ||= []).push(json ? JSON.parse(new TextDecoder().decode(m.data)) : decode(type, m.data));
   }
   const attachments = [];
   for await (const a of reader.readAttachments()) attachments.push(a);
   const metadata = [];
   for await (const md of reader.readMetadata()) metadata.push(md);
   await handle.close();
-  return { byTopic, attachments, metadata, statistics: reader.statistics };
+  const fields = Object.fromEntries([...types.values()].filter((t) => t.json).map((t) => [t.topic, t.fields]));
+  return { byTopic, fields, attachments, metadata, statistics: reader.statistics };
+}
+
+// What /hil/sensors/NAME should hold: each new sample of the sensor, named as in the CSV
+// export ("t1_x_m"), computed here from the recording's periods and its header.
+function expectedSamples(periods, info, index) {
+  const suffix = (u) => { const s = u.replace(/\//g, "_").replace(/[^A-Za-z0-9_]/g, "").toLowerCase();
+    return s === "" || s === "1" ? "" : "_" + s.replace(/_+/g, "_"); };
+  const names = info.channels.map((c, k) => `${info.name}_${c}${suffix(info.units[k] ?? "")}`);
+  const out = [];
+  let last = null;
+  for (const p of periods) {
+    const s = p.feedback.sensors[index];
+    if (s.sample_time_ns === last) continue;
+    last = s.sample_time_ns;
+    const m = { [`${info.name}_valid`]: s.valid, [`${info.name}_time_ns`]: s.sample_time_ns };
+    names.forEach((n, k) => (m[n] = s.values[k]));
+    out.push(m);
+  }
+  return { names, out };
 }
 
 test("a recording exported as MCAP reads back message for message", async () => {
@@ -103,6 +130,15 @@ test("a recording exported as MCAP reads back message for message", async () => 
   assert.equal(tf.length, Math.ceil(periods.length / 10));  // every 10 ms at 1 ms
   const joints = robot[0].urdf.match(/<joint /g).length;  // the 5 axes and the flange
   assert.equal(tf[0].transforms.length, 2 * joints + 1);  // true arm, encoder arm and its root
+  assert.ok(header.sensors.length >= 1, "the recording has no sensors");
+  header.sensors.forEach((info, i) => {
+    const topic = `/hil/sensors/${info.name}`;
+    const { names, out: expected } = expectedSamples(periods, info, i);
+    assert.ok(expected.length >= 2, `${topic}: ${expected.length} samples`);
+    assert.deepEqual(mcap.fields[topic], [`${info.name}_valid`, `${info.name}_time_ns`, ...names]);
+    assert.deepEqual(mcap.byTopic[topic], expected, `${topic} differs from the recording`);
+  });
+  assert.ok(mcap.fields["/hil/sensors/t1"].includes("t1_x_m"), "the tracker's x is not named t1_x_m");
   assert.equal(mcap.attachments.length, 1);
   assert.equal(new TextDecoder().decode(mcap.attachments[0].data), header.emulator_config_yaml);
   assert.equal(mcap.metadata[0].metadata.get("emulator_config_path"), header.emulator_config_path);
