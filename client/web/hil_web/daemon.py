@@ -36,6 +36,8 @@ class Daemon:
     def __init__(self, hub, session_endpoint, telemetry_endpoint, curve, path=None):
         self.hub = hub
         self.path = path  # hil_web.path.Path: the contour error's commanded path
+        self._arrived = False  # the arm has reached the path's start since the last reset
+        self._last_step = 0
         self.session_endpoint = session_endpoint
         # None: the endpoint the daemon announces in its status (followed when it changes)
         self.telemetry_override = telemetry_endpoint
@@ -137,7 +139,7 @@ class Daemon:
             self.periods += 1
             if hub.any_wants(channels.PERIOD.id, now):
                 hub.publish(channels.PERIOD, stamp, r.SerializeToString(), now)
-            if self.path and hub.any_wants(channels.CONTOUR.id, now):
+            if self.path and self._on_path(r) and hub.any_wants(channels.CONTOUR.id, now):
                 hub.publish(channels.CONTOUR, stamp, channels.contour_error(self.path, r), now)
         if not batch.records or self.scenario is None:
             return
@@ -145,6 +147,15 @@ class Daemon:
             self._last_tf = now
             tf = channels.frame_transforms(self.scenario, batch.records[-1], stamp)
             hub.publish(channels.TF, stamp, tf, now)
+
+    def _on_path(self, record):
+        """From the arm's arrival at the path's start until a reset (its step goes back)."""
+        if record.step < self._last_step:
+            self._arrived = False
+        self._last_step = record.step
+        f = record.flange_position_m
+        self._arrived = self._arrived or self.path.arrived((f.x, f.y, f.z))
+        return self._arrived
 
     # --- status and scenario ---
     def _load_scenario(self, status):

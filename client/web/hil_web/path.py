@@ -1,9 +1,16 @@
 """A program's commanded path as lines and circles (metres), for the contour error: the
 distance from the flange to the nearest point of it. The first segment's start is
-wherever the arm stood, so a path begins at the first segment's end."""
+wherever the arm stood, so a path begins at the first segment's end, and the approach
+to it is no contour error: the error counts from the arm's arrival (within ARRIVAL_M
+of the path's start) until the next reset."""
 import math
 
 import yaml
+
+
+# Arrived at the path's start: beyond an as-built unit's absolute error (about 3 mm on
+# the DOB-DPF unit) and far inside an approach move (tens to hundreds of mm).
+ARRIVAL_M = 0.010
 
 
 class PathError(RuntimeError):
@@ -43,6 +50,7 @@ class Path:
         if not segments:
             raise PathError(f"{program_file}: no program.segments")
         self.lines, self.circles = [], []
+        self.start = None  # the first segment's end: the path begins there
         here = None
         for seg in segments:
             kind = seg.get("type")
@@ -51,11 +59,16 @@ class Path:
                 if here is not None:
                     self.lines.append((here, to))
                 here = to
+                self.start = self.start or to
             elif kind == "circle":
                 center = _point(seg, "center_mm", program_file)
                 self.circles.append((center, float(seg["radius_mm"]) / 1000.0))
         if not self.lines and not self.circles:
             raise PathError(f"{program_file}: no lines or circles after the first segment")
+
+    def arrived(self, p):
+        """Whether the flange at p has reached the path's start."""
+        return self.start is None or math.dist(p, self.start) <= ARRIVAL_M
 
     def distance(self, p):
         d = [_segment_distance(p, a, b) for a, b in self.lines]

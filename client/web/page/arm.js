@@ -1,23 +1,25 @@
-// The arm in 3D from the URDF (three.js + urdf-loader): the true pose and, translucent,
-// the pose the motor encoders give. The URDFs have no meshes: each link is drawn as a
-// rod from its frame to the next joint, with a ball at each joint.
+// The arm in 3D from the URDF (three.js + urdf-loader): the true pose, thick and
+// see-through, and inside it, thin and solid, the pose the motor encoders give (the two
+// differ by milliradians, so one drawn beside the other would hide it). The URDFs have no
+// meshes: each link is drawn as a rod from its frame to the next joint, with a ball at
+// each joint.
 import * as THREE from "three";
 import URDFLoader from "urdf-loader";
 
-function decorate(robot, color, opacity) {
+function decorate(robot, color, jointColor, opacity, radius) {
   const rod = new THREE.MeshStandardMaterial({ color, transparent: opacity < 1, opacity });
-  const ball = new THREE.MeshStandardMaterial({ color: 0x37474f, transparent: opacity < 1, opacity });
+  const ball = new THREE.MeshStandardMaterial({ color: jointColor, transparent: opacity < 1, opacity });
   for (const joint of Object.values(robot.joints)) {
     const parent = joint.parent;
     const length = joint.position.length();
     if (length > 1e-6) {
-      const geometry = new THREE.CylinderGeometry(0.018, 0.018, length, 12);
+      const geometry = new THREE.CylinderGeometry(radius, radius, length, 12);
       const mesh = new THREE.Mesh(geometry, rod);
       mesh.position.copy(joint.position).multiplyScalar(0.5);
       mesh.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), joint.position.clone().normalize());
       parent.add(mesh);
     }
-    const sphere = new THREE.Mesh(new THREE.SphereGeometry(0.03, 16, 12), ball);
+    const sphere = new THREE.Mesh(new THREE.SphereGeometry(1.6 * radius, 16, 12), ball);
     joint.add(sphere);
   }
 }
@@ -53,8 +55,8 @@ export class ArmView {
     const loader = new URDFLoader();
     this.truth = loader.parse(description.urdf);
     this.encoder = loader.parse(description.urdf);
-    decorate(this.truth, 0x1565c0, 1.0);
-    decorate(this.encoder, 0xef6c00, 0.45);
+    decorate(this.truth, 0x1565c0, 0x0d47a1, 0.35, 0.018);  // blue, thick, see-through
+    decorate(this.encoder, 0xef6c00, 0xe65100, 1.0, 0.008);  // orange, thin, solid: inside
     this.world.add(this.truth, this.encoder);
     this.jointNames = description.joint_names;
     this.render();

@@ -66,7 +66,7 @@ function onPeriod(record) {
 function onContour(c) {
   if (!charts) return;
   if (!charts.contour) {
-    charts.contour = new Chart(chartsDiv, "contour error: flange to the commanded path (mm)", ["contour error"]);
+    charts.contour = new Chart(chartsDiv, "contour error: flange to the commanded path, from its arrival at the start (mm)", ["contour error"]);
     charts.all.push(charts.contour);
   }
   charts.contour.push(c.emulator_time_ns / 1e9, [c.error_m * 1e3]);

@@ -91,9 +91,13 @@ test("a Foxglove client decodes every channel with its advertised schema; period
       assert.ok(Math.abs(Math.hypot(q.x, q.y, q.z, q.w) - 1) < 1e-9, "a rotation that is no unit quaternion");
     }
 
+    // The path begins where the first move ends (320, 0, 100 mm): the approach to it is no
+    // contour error, so the channel starts at the first period within 10 mm of that point.
     const contour = byTopic.get("/hil/contour_error").messages.map((m) => m.value);
-    assert.equal(contour.length, periods.length);
-    assert.deepEqual(contour.map((c) => c.sequence), periods.map((r) => r.sequence));
+    const start = [0.32, 0, 0.1];
+    const arrival = periods.findIndex((r) => Math.hypot(...["x", "y", "z"].map((a, i) => r.flange_position_m[a] - start[i])) <= 0.010);
+    assert.ok(arrival > 0, `the arm was ${arrival === 0 ? "at the path's start from the first period" : "never at the path's start"}`);
+    assert.deepEqual(contour.map((c) => c.sequence), periods.slice(arrival).map((r) => r.sequence));
     // on the way out and back the flange keeps within a few mm of the commanded line
     assert.ok(Math.max(...contour.slice(-300).map((c) => c.error_m)) < 0.005);
 
