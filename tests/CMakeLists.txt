@@ -112,12 +112,18 @@ set_tests_properties(python.Plots PROPERTIES TIMEOUT 120)
 # leaves them out (they add no C++ path the integration tests do not run, at many times
 # the cost under ASan).
 foreach(case SequentialReference LocalClusterOfTwo SchedulerAndWorkersOnLoopback
-        ResumeAfterAnInterrupt RefusedCampaigns)
+        ResumeAfterAnInterrupt RefusedCampaigns ThroughHilctl)
   add_test(NAME python.Campaign.${case}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_campaign.py ${case})
   set_tests_properties(python.Campaign.${case} PROPERTIES TIMEOUT 900
     ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}" LABELS orchestration)
 endforeach()
+# The README's generated tables (scripts/readme_tables.py) against a fresh run: fails when
+# they are behind the code. Not under the sanitizers: an unoptimised build may round a
+# figure's last digit differently.
+add_test(NAME readme.Tables COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/readme_tables.py --check)
+set_tests_properties(readme.Tables PROPERTIES TIMEOUT 600
+  ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}" LABELS orchestration)
 
 # hil-bridge without a board: its drive interface, loop and config on the fake back end.
 add_executable(hil_bridge_tests

@@ -37,6 +37,9 @@ class CampaignVerb : public Verb {
     s.add_option("--run", runs_, "only this run (repeatable): repeats a run alone");
     s.add_flag("--list", list_, "print the runs and their parameters");
     s.add_flag("--no-plot", no_plot_, "no PNG plots");
+    s.add_flag("--keep", keep_,
+               "keep each run's logs (controller CSVs, ground truth: about 20 MB a run); "
+               "without it a run that ended well keeps its result.json and configs");
   }
   int run(const GlobalOptions& g) override {
     std::vector<std::string> args{kPython, "-m", "hil_arm.campaign", file_};
@@ -51,6 +54,7 @@ class CampaignVerb : public Verb {
                                    {resume_, "--resume"},
                                    {list_, "--list"},
                                    {no_plot_, "--no-plot"},
+                                   {keep_, "--keep"},
                                    {g.json, "--json"}}) {
       if (on) args.emplace_back(flag);
     }
@@ -74,7 +78,7 @@ class CampaignVerb : public Verb {
   std::string file_, out_, scheduler_;
   int workers_ = 0;
   std::vector<int> runs_;
-  bool sequential_ = false, resume_ = false, list_ = false, no_plot_ = false;
+  bool sequential_ = false, resume_ = false, list_ = false, no_plot_ = false, keep_ = false;
 };
 
 }  // namespace

@@ -228,6 +228,29 @@ class ResumeAfterAnInterrupt(unittest.TestCase):
         self.assertIn("--resume", p.stderr)
 
 
+class ThroughHilctl(unittest.TestCase):
+    """`hilctl campaign` (the C++ verb that hands over to hil_arm.campaign) passes on
+    --keep: a run keeps its logs with it and only its results without."""
+
+    def run_one(self, *extra):
+        out = tempfile.mkdtemp(prefix="hil-campaign-hilctl-")
+        hilctl = os.path.join(hil_arm.BUILD_DIR, "bin", "hilctl")
+        p = subprocess.run([hilctl, "campaign", CAMPAIGN, "--run", "0", "--no-plot", "--out", out,
+                            *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        files = [f for _, _, fs in os.walk(os.path.join(out, "runs")) for f in fs]
+        self.assertIn("result.json", files)
+        return p.stderr, [f for f in files if f.endswith(".csv")]
+
+    def test_logs_are_removed_unless_keep(self):
+        stderr, csvs = self.run_one()
+        self.assertEqual(csvs, [], "a run that ended well kept its logs without --keep")
+        self.assertIn("--keep keeps them", stderr)
+        stderr, csvs = self.run_one("--keep")
+        self.assertTrue(csvs, "--keep did not keep the controller's log")
+        self.assertNotIn("--keep keeps them", stderr)
+
+
 class RefusedCampaigns(unittest.TestCase):
     def write(self, text):
         fd, path = tempfile.mkstemp(suffix=".yaml")
