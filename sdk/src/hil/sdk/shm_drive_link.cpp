@@ -72,6 +72,14 @@ bool ShmDriveLink::serverGone() {
   return gone_;
 }
 
+// At most once per kSocketCheckNs (a wait never sleeps longer): asked before every wait,
+// the socket cost a recv system call in every cycle.
+bool ShmDriveLink::socketSaysGone(int64_t now) {
+  if (now - socket_checked_ns_ < kSocketCheckNs) return gone_;
+  socket_checked_ns_ = now;
+  return serverGone();
+}
+
 long ShmDriveLink::next(std::chrono::milliseconds timeout, bool newest) {
   drive::ShmRing& ring = mapping_.get()->to_client;
   const int64_t deadline = drive::monotonicNs() + timeout.count() * 1'000'000;
@@ -79,7 +87,7 @@ long ShmDriveLink::next(std::chrono::milliseconds timeout, bool newest) {
     const long n = drive::shmRead(ring, cursor_, rx_, newest);
     if (n >= 0) return n;
     const int64_t now = drive::monotonicNs();
-    if (now >= deadline || serverGone()) return -1;
+    if (now >= deadline || socketSaysGone(now)) return -1;
     // A millisecond asleep at most: the server's death wakes no futex, its socket says it.
     drive::shmWait(ring, cursor_, std::min(deadline, now + kSocketCheckNs), spinner_);
   }

@@ -40,12 +40,14 @@ class ShmDriveLink : public DriveLink {
   //! The next message into rx_ (its size), or -1 on timeout or when the server is gone.
   long next(std::chrono::milliseconds timeout, bool newest);
   bool serverGone();
+  bool socketSaysGone(int64_t now);
 
   std::string endpoint_;
   drive::ShmEndpoint parsed_;
   drive::ShmSpinner spinner_{parsed_.spin_ns, true};  // the server stays, the client moves
   int fd_ = -1;
   bool gone_ = false;
+  int64_t socket_checked_ns_ = 0;  // when serverGone() last asked the socket
   bool drain_backlog_ = false;
   drive::ShmMapping mapping_;
   drive::ShmCursor cursor_;
