@@ -2,7 +2,7 @@
 set(CMAKE_UNITY_BUILD OFF)
 add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(hil-bench hil_bench.cpp bench_support.cpp session_load.cpp soak.cpp proc_sample.cpp
-                         shm_ping_pong.cpp zmq_baseline.cpp)
+                         shm_ping_pong.cpp zmq_baseline.cpp shm_baseline.cpp)
 target_link_libraries(hil-bench PRIVATE hil_emulator_core hil_controller_core CLI11::CLI11 hil_warnings)
 # The pyzmq half of the bare ZeroMQ limit (zmq_baseline.py) reads build/python.
 add_dependencies(hil-bench hil_proto_python)

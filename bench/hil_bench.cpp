@@ -39,6 +39,7 @@
 #include "hil/util/child_process.h"
 #include "hil/v3/telemetry.pb.h"
 #include "session_load.h"
+#include "shm_baseline.h"
 #include "shm_ping_pong.h"
 #include "soak.h"
 #include "zmq_baseline.h"
@@ -580,11 +581,12 @@ double exampleRate(const std::vector<std::string>& argv, const std::string& what
 struct SdkRow {
   const char* name;
   std::string drive;
-  std::vector<double> cpp, py, bare;
+  std::vector<double> cpp, py, bare, rings;
 };
 
-// One round of one transport: the two examples against a fresh daemon, then the bare limit
-// (shm://: the rings alone plus one emulator period; ZeroMQ: the minimal clients).
+// One round of one transport: the two examples against a fresh daemon, then on it the
+// limit: the minimal clients (shm://: on the SDK's link alone; ZeroMQ: C++ and pyzmq), and
+// for shm:// also the rings alone plus one emulator period.
 void sdkRound(SdkRow& row, const std::string& session, int n) {
   const std::string config = kSrc + "/configs/emulator/dobdpf.yaml";
   Daemon d = startDaemon(row.drive, session, "lockstep", {"--telemetry", ""});
@@ -597,12 +599,13 @@ void sdkRound(SdkRow& row, const std::string& session, int n) {
                    kSrc + "/examples/python/joint_pd.py", "--drive", row.drive, "--cycles", cycles},
                   "the Python example"));
   if (row.drive.rfind("shm://", 0) == 0) {
+    row.bare.push_back(minimalShmLoop(row.drive, n).cycles_per_s);
     const ClosedLoop sizes = closedLoop(row.drive, 200, false);
     d.process.stop();
     const LoopFigures bare = shmPingPong(sizes.request_bytes, sizes.reply_bytes, n, 0);
     const double core_us =
         plantCost(hil::emu::loadEmulatorConfig(config), 2000, 0.0).core_period_us;
-    row.bare.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
+    row.rings.push_back(1.0 / (1.0 / bare.cycles_per_s + core_us * 1e-6));
     return;
   }
   row.bare.push_back(zmqBaseline(row.drive, n).limit());
@@ -612,8 +615,8 @@ void sdkRound(SdkRow& row, const std::string& session, int n) {
 std::string sdkExamples(int cycles) {
   const std::string pid = std::to_string(getpid());
   std::vector<SdkRow> rows{
-      {"shm", "shm://hil-bench-" + pid + "-sdk", {}, {}, {}},
-      {"ZeroMQ ipc", "ipc:///tmp/hil-bench-" + pid + "-sdk-drive", {}, {}, {}}};
+      {"shm", "shm://hil-bench-" + pid + "-sdk", {}, {}, {}, {}},
+      {"ZeroMQ ipc", "ipc:///tmp/hil-bench-" + pid + "-sdk-drive", {}, {}, {}, {}}};
   constexpr int kRounds = 5;
   for (int round = 0; round < kRounds; ++round) {
     for (SdkRow& r : rows)
@@ -624,17 +627,26 @@ std::string sdkExamples(int cycles) {
      << "`examples/cpp/joint_pd` and `examples/python/joint_pd.py` (a joint PD with gravity\n"
      << "compensation from hil_arm::Model, Robot::control) holding the DOB-DPF unit's home on a\n"
      << "lockstep daemon, " << cycles << " cycles each in " << kRounds
-     << " alternating rounds (medians), beside the transport's bare\n"
-     << "limit in the same round: shm://, its two rings alone plus one emulator period; ZeroMQ\n"
-     << "ipc, the better of the minimal lockstep clients (C++ and pyzmq) on the same daemon.\n\n"
-     << "| transport | C++ example cycles/s | of the bare limit | Python example cycles/s | "
-        "Python / C++ | bare limit cycles/s |\n|---|---|---|---|---|---|\n";
+     << " alternating rounds (medians), beside the transport's limit\n"
+     << "in the same round on the same daemon: a minimal lockstep client (shm://: the SDK's link\n"
+     << "alone, no Robot; ZeroMQ ipc: the better of C++ on libzmq and pyzmq); for shm:// also\n"
+     << "its two rings alone plus one emulator period, which leave out the daemon's side.\n\n"
+     << "| transport | C++ example cycles/s | of the limit | Python example cycles/s | "
+        "Python / C++ | limit cycles/s | rings + period cycles/s | of rings + period |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   char line[256];
   for (const SdkRow& r : rows) {
     const double cpp = medianOf(r.cpp), py = medianOf(r.py), bare = medianOf(r.bare);
-    std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %.0f | %.2f | %.0f |\n", r.name, cpp,
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %.0f | %.2f | %.0f |", r.name, cpp,
                   cpp / bare, py, py / cpp, bare);
     md << line;
+    if (r.rings.empty()) {
+      md << " - | - |\n";
+    } else {
+      std::snprintf(line, sizeof line, " %.0f | %.2f |\n", medianOf(r.rings),
+                    cpp / medianOf(r.rings));
+      md << line;
+    }
   }
   return md.str();
 }
