@@ -47,11 +47,12 @@ find_package(Bullet REQUIRED CONFIG CONFIGS BulletConfig-float64.cmake)
 
 # Warnings as errors on our own code only (generated protobuf code is compiled without them).
 add_library(hil_warnings INTERFACE)
-# -Wsubobject-linkage is off because a unity batch #includes the sources: GCC then takes
-# a class with a file-local member (drive_codec.cpp's arena, arm_plant.cpp's frames) for
-# one defined in a header.
+# GCC's -Wsubobject-linkage is off because a unity batch #includes the sources: GCC then
+# takes a class with a file-local member (drive_codec.cpp's arena, arm_plant.cpp's frames)
+# for one defined in a header. Clang (the fuzz build) has no such warning.
 target_compile_options(hil_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                              -Wno-sign-conversion -Werror -Wno-subobject-linkage)
+                                              -Wno-sign-conversion -Werror
+                                              $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
 
 # The programs find their configs and Python files at run time (common/hil/util/data_dir.h)
 # in <bin>/../share/hil-arm: in the build tree that folder links to the source tree with
