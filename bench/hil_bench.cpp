@@ -123,7 +123,7 @@ PlantFigures plantCost(hil::emu::EmulatorConfig cfg, int n, double payload_kg) {
   t0 = Clock::now();
   for (int i = 1; i <= n; ++i) {
     c.sequence = static_cast<uint64_t>(i);
-    core.latch(c);
+    core.accept(c);
     core.advance();
   }
   return {step_us, seconds(Clock::now() - t0) / n * 1e6};
@@ -225,7 +225,7 @@ std::string faultCost(int n) {
     const auto t0 = Clock::now();
     for (int i = 1; i <= n; ++i) {
       c.sequence = static_cast<uint64_t>(i);
-      core.latch(c);
+      core.accept(c);
       core.advance();
     }
     return seconds(Clock::now() - t0) / n * 1e6;

@@ -11,7 +11,10 @@ add_library(hil_emulator_core STATIC
   hil/emu/sensors/sensor_factory.cpp
   hil/emu/sensors/accelerometer.cpp
   hil/emu/faults/sensor_fault_stage.cpp
-  hil/emu/server/command_channel.cpp
+  hil/emu/drives/drive_network.cpp
+  hil/emu/drives/drive_path.cpp
+  hil/emu/sensors/instruments.cpp
+  hil/emu/server/session_scenario.cpp
   hil/emu/faults/fault_injector.cpp
   hil/emu/server/emulator_core.cpp
   hil/emu/server/emulator_core_snapshot.cpp

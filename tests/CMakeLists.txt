@@ -118,6 +118,15 @@ foreach(case SequentialReference LocalClusterOfTwo SchedulerAndWorkersOnLoopback
   set_tests_properties(python.Campaign.${case} PROPERTIES TIMEOUT 900
     ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}" LABELS orchestration)
 endforeach()
+# A recording made before snapshot format 2 (hil-emulator at 89db1ad: the 2-link arm
+# under ABDOB with configs/faults/lossy_network.yaml, its run ended by the watchdog)
+# replays bit for bit from its format-1 snapshot: old recordings stay readable.
+add_test(NAME replay.SnapshotFormat1
+  COMMAND $<TARGET_FILE:hilctl> replay tests/data/recording_format1_planar.hilrec --json
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(replay.SnapshotFormat1 PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "\"bit_identical\":true.*\"restored_from_snapshot\":true")
+
 # The README's generated tables (scripts/readme_tables.py) against a fresh run: fails when
 # they are behind the code. Not under the sanitizers: an unoptimised build may round a
 # figure's last digit differently.

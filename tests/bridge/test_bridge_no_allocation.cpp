@@ -44,7 +44,7 @@ TEST(BridgeNoAllocation, HardwareDrivesPeriodOnTheFakeBackEndAllocatesNothing) {
     if (k % 7 != 0) {  // some periods without a command: the watchdog counts them
       const DriveCommandFrame c = command(++seq, 5, true, 0.5);
       ASSERT_TRUE(drive.validate(c, e)) << e.message;
-      drive.latch(c);
+      drive.accept(c);
     }
     drive.advance();
   };

@@ -83,7 +83,7 @@ TEST_F(ComediBackendTest, APeriodReadsEveryCounterAndTheEstopThenWritesTheCalibr
   fakeComedi().estop_bit = 1;  // the chain closed: not pressed (active low)
   DriveCommandFrame c = command(1, 5, true, 1.0);
   c.voltage[3] = -2.0;
-  drive.latch(c);
+  drive.accept(c);
   const DriveFeedbackFrame& f = drive.advance();
   EXPECT_EQ(f.fault_word, 0u);
   const Calls& calls = fakeComedi().calls;
@@ -158,7 +158,7 @@ TEST_F(ComediBackendTest, AFailedWriteLatchesADriveFaultAndGoesToTheSafeStateInT
   HardwareDrive drive(config_, io);
   fakeComedi().fail_data_write_channel = 3;
   fakeComedi().clear();
-  drive.latch(command(1, 5, true, 1.0));
+  drive.accept(command(1, 5, true, 1.0));
   const DriveFeedbackFrame& f = drive.advance();
   EXPECT_TRUE(f.fault_word & fault_bit::kDriveFault);
   EXPECT_FALSE(drive.enabled());

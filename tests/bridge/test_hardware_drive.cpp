@@ -24,7 +24,7 @@ class HardwareDriveTest : public ::testing::Test {
     WireError e;
     const DriveCommandFrame c = command(++seq_, n_, enable, volts, reset);
     EXPECT_TRUE(drive_.validate(c, e)) << e.message;
-    drive_.latch(c);
+    drive_.accept(c);
     return drive_.advance();
   }
 };

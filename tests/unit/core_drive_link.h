@@ -45,7 +45,7 @@ class CoreDriveLink : public sdk::DriveLink {
       rejected_ = true;
       return true;
     }
-    core_.latch(decoded_);
+    core_.accept(decoded_);
     core_.advance();
     ++periods_;
     return true;

@@ -107,7 +107,7 @@ TEST(AccelerationObserver, FindsAConstantForceAtTheHandOfTheEmulatedArm) {
   w.shape = emu::WrenchProfile::Shape::kConstant;
   w.force_n = {15.0, 0.0, -10.0};  // in the arm's plane (base x-z)
   WireError error;
-  ASSERT_GE(core.setWrench(w, error), 0) << error.message;
+  ASSERT_TRUE(core.setWrench(w, error)) << error.message;
   (void)estimate(400);
   const Eigen::Vector2d after = estimate(100);
   FlangeJacobian jac;

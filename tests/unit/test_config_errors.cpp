@@ -9,6 +9,7 @@
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/emulator_core.h"
 #include "hil/util/config_error.h"
+#include "hil/util/yaml_reader.h"
 
 namespace hil {
 namespace {

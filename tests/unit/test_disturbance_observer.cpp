@@ -45,7 +45,8 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
   }
   for (auto& d : ecfg.drives) d.dac_bits = 0;
   emu::EmulatorCore core(ecfg);
-  core.setPayload(2.2);
+  WireError payload_error;
+  ASSERT_TRUE(core.setPayload(2.2, payload_error)) << payload_error.message;
   core.reset({});
   emu::ArmPlant plant(emu::applyAsBuilt(ecfg).plant);
 
@@ -86,7 +87,7 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
       torque(i) = cmd.voltage[static_cast<size_t>(i)] / 10.0 * rated * 100.0;
     }
     cmd.sequence = k;
-    core.latch(cmd);
+    core.accept(cmd);
     core.advance();
   }
   // The payload's torque at each joint: the plant's gravity torque with minus without, on

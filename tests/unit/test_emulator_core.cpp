@@ -48,7 +48,7 @@ TEST(EmulatorCore, RejectsBadCommandsWithTypedErrors) {
   EXPECT_FALSE(core.validate(big, e));
   EXPECT_EQ(e.code, ErrorCode::kOutOfRange);
 
-  core.latch(c);
+  core.accept(c);
   core.advance();
   EXPECT_FALSE(core.validate(c, e));  // the same sequence again
   EXPECT_EQ(e.code, ErrorCode::kStaleSequence);
@@ -58,14 +58,14 @@ TEST(EmulatorCore, LockstepIsBitReproducible) {
   auto run = [](EmulatorCore& core) {
     std::vector<DriveFeedbackFrame> out;
     for (uint64_t k = 1; k <= 1500; ++k) {
-      core.latch(command(k, 2.0));
+      core.accept(command(k, 2.0));
       out.push_back(core.advance());
     }
     return out;
   };
   EmulatorCore a(config()), b(config());
-  b.setPayload(2.2);
-  b.setPayload(0.0);
+  WireError e;
+  ASSERT_TRUE(b.setPayload(2.2, e) && b.setPayload(0.0, e)) << e.message;
   const auto fa = run(a), fb = run(b);
   a.reset({});
   const auto fa2 = run(a);  // the same world, reused after a reset
@@ -85,7 +85,7 @@ TEST(EmulatorCore, DisabledDrivesHoldTheBrakesAndIgnoreTheVoltage) {
   EmulatorCore core(config());
   const auto start = core.feedback().encoder_counts;
   for (uint64_t k = 1; k <= 200; ++k) {
-    core.latch(command(k, 9.0, /*enable=*/false));
+    core.accept(command(k, 9.0, /*enable=*/false));
     const auto& f = core.advance();
     for (int i = 0; i < 5; ++i) {
       EXPECT_EQ(f.status[static_cast<size_t>(i)] & status_bit::kEnabled, 0u);
@@ -99,35 +99,35 @@ TEST(EmulatorCore, WatchdogRemovesTorqueAfterTheConfiguredRejectedPeriods) {
   EmulatorConfig cfg = config();
   cfg.watchdog_periods = 5;
   EmulatorCore core(cfg);
-  core.latch(command(1, 0.0));
+  core.accept(command(1, 0.0));
   core.advance();
   ASSERT_TRUE(core.drivesEnabled());
   for (uint32_t i = 0; i < 4; ++i) core.countRejected();
-  core.latch(command(2, 0.0));
+  core.accept(command(2, 0.0));
   core.advance();
   EXPECT_TRUE(core.drivesEnabled()) << "4 rejected periods are below the limit of 5";
   for (uint32_t i = 0; i < 5; ++i) core.countRejected();
-  core.latch(command(3, 0.0));
+  core.accept(command(3, 0.0));
   const auto& f = core.advance();
   EXPECT_FALSE(core.drivesEnabled());
   EXPECT_NE(f.status[0] & status_bit::kWatchdog, 0u);
   EXPECT_EQ(core.counters().watchdog_trips, 1u);
   // Commands again: the fault stays latched.
-  core.latch(command(4, 0.0));
+  core.accept(command(4, 0.0));
   core.advance();
   EXPECT_FALSE(core.drivesEnabled());
   // A new controller session does not clear it either; its handshake says so.
   core.beginSession();
   EXPECT_EQ(core.handshake().fault_word, fault_bit::kWatchdog);
   for (uint64_t k = 1; k <= 3; ++k) {
-    core.latch(command(k, 0.0));
+    core.accept(command(k, 0.0));
     EXPECT_EQ(core.advance().fault_word, fault_bit::kWatchdog);
     EXPECT_FALSE(core.drivesEnabled()) << "enable without fault_reset after a trip";
   }
   // The fault-reset bit does.
   DriveCommandFrame reset = command(4, 0.0);
   reset.fault_reset = true;
-  core.latch(reset);
+  core.accept(reset);
   EXPECT_EQ(core.advance().fault_word, 0u);
   EXPECT_TRUE(core.drivesEnabled());
   EXPECT_EQ(core.handshake().fault_word, 0u);
@@ -136,7 +136,7 @@ TEST(EmulatorCore, WatchdogRemovesTorqueAfterTheConfiguredRejectedPeriods) {
 TEST(EmulatorCore, ResetReturnsToHomeAtRestAndChecksItsArgument) {
   EmulatorCore core(config());
   for (uint64_t k = 1; k <= 300; ++k) {
-    core.latch(command(k, 3.0));
+    core.accept(command(k, 3.0));
     core.advance();
   }
   WireError e;

@@ -1,13 +1,13 @@
-// The emulator core's parts on their own: the drive network (CommandChannel), the
+// The emulator core's parts on their own: the drive network (DriveNetwork), the
 // watchdog and the latched faults (DriveWatchdog, FaultLatch), the sensor faults
 // (SensorFaultStage) and the sensor latency (FeedbackDelayLine).
 #include <gtest/gtest.h>
 
 #include "hil/drive/drive_watchdog.h"
 #include "hil/drive/fault_latch.h"
+#include "hil/emu/drives/drive_network.h"
 #include "hil/emu/faults/sensor_fault_stage.h"
-#include "hil/emu/server/command_channel.h"
-#include "hil/emu/server/feedback_delay_line.h"
+#include "hil/emu/sensors/feedback_delay_line.h"
 
 namespace hil::emu {
 namespace {
@@ -25,10 +25,10 @@ DriveCommandFrame command(uint64_t sequence, bool reset = false) {
   return c;
 }
 
-TEST(CommandChannel, CommandsArriveInOrderLateHeldBackTwiceOrNever) {
-  CommandChannel ch;
+TEST(DriveNetwork, CommandsArriveInOrderLateHeldBackTwiceOrNever) {
+  DriveNetwork ch;
   ch.send(command(1), 0, {});
-  CommandChannel::Delivery d = ch.deliver(0);
+  DriveNetwork::Delivery d = ch.deliver(0);
   ASSERT_NE(d.newest, nullptr);
   EXPECT_EQ(d.newest->sequence, 1u);
   ch.send(command(2), 1, {false, 2, false, false});  // two periods late
@@ -49,7 +49,7 @@ TEST(CommandChannel, CommandsArriveInOrderLateHeldBackTwiceOrNever) {
   ch.send(command(6), 5, {true, 0, false, false});
   EXPECT_EQ(ch.deliver(5).newest, nullptr);
   EXPECT_EQ(ch.lost(), 1u);
-  for (uint64_t k = 0; k < CommandChannel::kDepth + 3; ++k) {
+  for (uint64_t k = 0; k < DriveNetwork::kDepth + 3; ++k) {
     ch.send(command(10 + k), 6, {false, 10, false, false});
   }
   EXPECT_EQ(ch.lost(), 4u) << "more in flight than the channel holds";

@@ -97,12 +97,13 @@ void setUp(EmulatorCore& core, const FaultScheduleText& faults) {
   WireError e;
   ASSERT_TRUE(core.setFaultSchedule(faults, e)) << e.message;
   core.reset({});
-  ASSERT_TRUE(core.setPayload(1.5));
+  WireError payload_error;
+  ASSERT_TRUE(core.setPayload(1.5, payload_error));
   WrenchProfile w;
   w.shape = WrenchProfile::Shape::kSinusoid;
   w.force_n = {4.0, 0.0, -3.0};
   w.frequency_hz = 3.0;
-  ASSERT_GE(core.setWrench(w, e), 0) << e.message;
+  ASSERT_TRUE(core.setWrench(w, e)) << e.message;
   ProbeSetting p;
   p.enabled = true;
   p.link = core.dof() - 1;
@@ -128,7 +129,7 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
   const uint64_t before = 1'500'000'000 / original.config().control_period_ns;
   uint64_t seq = 1;
   for (; seq <= before; ++seq) {
-    original.latch(command(original, seq));
+    original.accept(command(original, seq));
     (void)original.advance();
   }
   const std::vector<uint8_t> snap = original.snapshot();
@@ -153,8 +154,8 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
   std::set<int64_t> sample_times;
   int delayed = 0;
   for (uint64_t k = 0; k < window; ++k, ++seq) {
-    original.latch(command(original, seq));
-    restored.latch(command(restored, seq));
+    original.accept(command(original, seq));
+    restored.accept(command(restored, seq));
     const DriveFeedbackFrame& a = original.advance();
     const DriveFeedbackFrame& b = restored.advance();
     ASSERT_EQ(difference(a, b), "") << "period " << k + 1 << " after the snapshot";
@@ -187,7 +188,7 @@ TEST(Snapshot, ARestoreThatDoesNotFitIsRefusedAndChangesNothing) {
   const FaultScheduleText faults = schedule(true, false);
   setUp(core, faults);
   for (uint64_t s = 1; s <= 50; ++s) {
-    core.latch(command(core, s));
+    core.accept(command(core, s));
     (void)core.advance();
   }
   std::vector<uint8_t> snap = core.snapshot();

@@ -53,7 +53,7 @@ std::vector<DriveFeedbackFrame> run(EmulatorCore& core, int periods, double v = 
                                     uint64_t first = 1) {
   std::vector<DriveFeedbackFrame> out;
   for (int k = 0; k < periods; ++k) {
-    core.latch(command(first + static_cast<uint64_t>(k), v));
+    core.accept(command(first + static_cast<uint64_t>(k), v));
     out.push_back(core.advance());
   }
   return out;
@@ -150,7 +150,7 @@ TEST(FaultInjection, WatchdogReactsAtItsLimitWhenTheChannelLosesEveryCommand) {
   EXPECT_NE(fb.back().fault_word & fault_bit::kWatchdog, 0u);
   DriveCommandFrame reset = command(81);
   reset.fault_reset = true;
-  core.latch(reset);
+  core.accept(reset);
   const auto& after = core.advance();
   EXPECT_EQ(after.fault_word, 0u);
   EXPECT_TRUE(core.drivesEnabled());
@@ -207,12 +207,12 @@ TEST(FaultInjection, HoldLastHoldsTheOutputAtTheTripUntilAResetOrANewSession) {
   const double held = core.state().motor_torque[0];
   EXPECT_GT(held, 0.0) << "the +2 V of the trip, not the -3 V that followed";
   core.beginSession();  // a new Hello: drives off, the fault still latched
-  core.latch(command(1, -3.0));
+  core.accept(command(1, -3.0));
   EXPECT_NE(core.advance().fault_word & fault_bit::kWatchdog, 0u);
   EXPECT_FALSE(core.drivesEnabled());
   DriveCommandFrame reset = command(2, -3.0);
   reset.fault_reset = true;
-  core.latch(reset);
+  core.accept(reset);
   EXPECT_EQ(core.advance().fault_word, 0u);
   EXPECT_TRUE(core.drivesEnabled());
   EXPECT_LT(core.state().motor_torque[0], 0.0) << "after the reset the drives follow again";
@@ -361,9 +361,9 @@ TEST(FaultInjection, DriveFaultEstopOffsetAndStuckOutput) {
   std::vector<DriveFeedbackFrame> a, b;
   for (uint64_t k = 1; k <= 120; ++k) {
     const double v = 0.001 * static_cast<double>(k);
-    clean.latch(command(k, v));
+    clean.accept(command(k, v));
     a.push_back(clean.advance());
-    core.latch(command(k, v));
+    core.accept(command(k, v));
     b.push_back(core.advance());
     if (k == 10) {
       // Offset: 0.5 V more on joint 1; stuck: joint 2 keeps the output of the onset.
@@ -381,7 +381,7 @@ TEST(FaultInjection, DriveFaultEstopOffsetAndStuckOutput) {
   EXPECT_EQ(b[110].fault_word, fault_bit::kDriveFault);
   DriveCommandFrame reset = command(121, 0.0);
   reset.fault_reset = true;
-  core.latch(reset);
+  core.accept(reset);
   EXPECT_EQ(core.advance().fault_word, 0u);
 
   // E-stop: everything off and braked, latched; a reset while pressed does not clear it.
@@ -391,18 +391,19 @@ TEST(FaultInjection, DriveFaultEstopOffsetAndStuckOutput) {
   for (size_t j = 0; j < 5; ++j) EXPECT_NE(s[30].status[j] & status_bit::kEstop, 0u);
   EXPECT_NE(s[30].status[0] & status_bit::kBrake, 0u);
   reset.sequence = 41;
-  stop.latch(reset);
+  stop.accept(reset);
   EXPECT_EQ(stop.advance().fault_word, fault_bit::kEstop) << "still pressed";
   s = run(stop, 20, 0.0, 42);
   EXPECT_EQ(s.back().fault_word, fault_bit::kEstop) << "released, not reset";
   reset.sequence = 62;
-  stop.latch(reset);
+  stop.accept(reset);
   EXPECT_EQ(stop.advance().fault_word, 0u);
 }
 
 TEST(FaultInjection, PayloadDropAndRestart) {
   EmulatorCore core(config());
-  core.setPayload(2.2);
+  WireError payload_error;
+  ASSERT_TRUE(core.setPayload(2.2, payload_error)) << payload_error.message;
   FaultSpecText restart = fault("emulator.restart", 0, 0);
   restart.at_sequence = 30;
   arm(core, {fault("plant.payload_drop", 0.01, 0), restart});
@@ -416,7 +417,7 @@ TEST(FaultInjection, PayloadDropAndRestart) {
   EXPECT_EQ(core.counters().restarts, 1u);
   // A reset re-arms the schedule: the same faults again.
   core.reset({});
-  core.setPayload(2.2);
+  ASSERT_TRUE(core.setPayload(2.2, payload_error)) << payload_error.message;
   run(core, 20);
   EXPECT_EQ(core.payload(), 0.0);
 }

@@ -77,7 +77,8 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
                                  const std::string& controller_config) {
   const std::string src = HIL_SOURCE_DIR;
   emu::EmulatorCore core(emu::loadEmulatorConfig(src + emulator_config));
-  core.setPayload(2.2);
+  WireError payload_error;
+  ASSERT_TRUE(core.setPayload(2.2, payload_error)) << payload_error.message;
   core.reset({});
   armFaults(core);
   // The log streamed as hil-controller --log streams it: rows formatted in the cycle,
@@ -280,7 +281,8 @@ TEST(NoAllocation, RecordingPeriodsAllocatesNothing) {
 TEST(NoAllocation, ASnapshotIntoItsReservedBufferAllocatesNothing) {
   const std::string src = HIL_SOURCE_DIR;
   emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
-  core.setPayload(2.2);
+  WireError payload_error;
+  ASSERT_TRUE(core.setPayload(2.2, payload_error)) << payload_error.message;
   core.reset({});
   armFaults(core);
   test::ControllerOnCore run(core, src + "/configs/controller/dobdpf_conventional.yaml", 1050);

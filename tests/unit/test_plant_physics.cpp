@@ -15,6 +15,7 @@
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
 #include "hil/emu/plant/motor_side.h"
+#include "hil/emu/plant/plant_model_error.h"
 #include "hil/util/config_error.h"
 
 namespace hil::emu {
@@ -127,7 +128,7 @@ TEST(PlantPhysics, StaticDeflectionUnderAForceAtALinkPointIsTorqueOverStiffness)
   for (int i = 0; i < 5000; ++i) plant.step(in, s);
   EXPECT_NEAR(s.phi[0] - s.q[0], 20.0 * 0.3 * std::cos(s.q[0]) / k, 1e-6);
   // The point swung with the link: 0.3 m from the axis (1 m up), at the link's angle.
-  const Eigen::Vector3d at = plant.pointOnLink(0, Eigen::Vector3d(0.0, 0.0, -0.3));
+  const Eigen::Vector3d at = plant.pointOnLink(s, 0, Eigen::Vector3d(0.0, 0.0, -0.3));
   const Eigen::Vector3d arm = at - Eigen::Vector3d(0.0, 0.0, 1.0);
   EXPECT_NEAR(arm.norm(), 0.3, 1e-9);
   EXPECT_NEAR(std::atan2(-arm.x(), -arm.z()), s.q[0], 1e-9);
@@ -146,6 +147,30 @@ TEST(PlantPhysics, ArmAtEquilibriumStaysAtRest) {
     for (int i = 0; i < 5; ++i) {
       EXPECT_NEAR(s.q[static_cast<size_t>(i)], start.q[static_cast<size_t>(i)], 1e-9)
           << "joint " << i + 1;
+    }
+  }
+}
+
+// What a joint-torque sensor would read at rest: the torque that holds the arm, on the
+// elastic DOB-DPF arm (its springs) and the rigid RV-2AJ (motor through the gear, less
+// nothing: no motion), and with the holding motor torques applied on the rigid arm.
+TEST(JointTorque, AtRestEveryJointTransmitsTheGravityTorque) {
+  for (const char* arm : {"dobdpf", "rv2aj"}) {
+    EmulatorConfig cfg =
+        loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/" + arm + ".yaml");
+    ArmPlant plant(cfg.plant);
+    PlantState s = plant.equilibrium(cfg.home, 2.2);
+    const JointArray hold = plant.gravityTorque(s);
+    EXPECT_EQ(s.joint_torque, hold) << arm;
+    PlantInput in{};
+    in.motor_torque_target = s.motor_torque;
+    for (int i = 0; i < plant.dof(); ++i)
+      in.brake[static_cast<size_t>(i)] =
+          cfg.plant.joints[static_cast<size_t>(i)].kind == JointDriveTrain::Kind::kElastic;
+    for (int k = 0; k < 100; ++k) plant.step(in, s);
+    for (size_t i = 0; i < static_cast<size_t>(plant.dof()); ++i) {
+      EXPECT_NEAR(s.joint_torque[i], hold[i], 1e-6 * (1.0 + std::abs(hold[i])))
+          << arm << " joint " << i + 1;
     }
   }
 }
@@ -183,11 +208,12 @@ PlantModel dobdpfWithOneSubstep(double substep) {
   return m;
 }
 
+// The refusal's message, with the config key it names as data after a '|'.
 std::string refusal(const PlantModel& m) {
   try {
     ArmPlant plant(m);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
+  } catch (const PlantModelError& e) {
+    return std::string(e.what()) + "|" + e.configKey();
   }
   return "";
 }
@@ -203,12 +229,13 @@ TEST(StabilityGuard, AWristJointTooStiffForItsSubstepIsRefusedThoughItsRotorAlon
   EXPECT_EQ(what.rfind("joint 4: ", 0), 0u) << what;
   EXPECT_NE(what.find("stiffness 640 N m/rad"), std::string::npos) << what;
   EXPECT_NE(what.find("substep of 0.0039 s"), std::string::npos) << what;
+  EXPECT_EQ(what.substr(what.find('|')), "|joints[3].stiffness_nm_per_rad");
 }
 
 TEST(StabilityGuard, TheElasticArmIsRefusedAtOneLongSubstepAndAcceptedAtShortOnes) {
   EXPECT_EQ(refusal(dobdpfWithOneSubstep(3.9e-3)).rfind("joint ", 0), 0u);
   // Its link-side friction's band (0.01 rad/s) is stable up to about 0.13 ms (joint 3).
-  EXPECT_NE(refusal(dobdpfWithOneSubstep(5e-4)).find("output_friction_band_rad_s"),
+  EXPECT_NE(refusal(dobdpfWithOneSubstep(5e-4)).find("].output_friction_band_rad_s"),
             std::string::npos);
   EXPECT_EQ(refusal(dobdpfWithOneSubstep(1.25e-4)), "");
   EXPECT_EQ(refusal(dobdpfWithOneSubstep(1e-4)), "");
@@ -249,6 +276,7 @@ TEST(PlantClock, APeriodThatIsNotItsSubstepsIsRefused) {
   PlantModel m = pendulum(1e4, 0.01, 0.0);
   m.period_ns = 2'000'000;  // 10 substeps of 0.1 ms are 1 ms
   EXPECT_NE(refusal(m).find("period_ns"), std::string::npos);
+  EXPECT_NE(refusal(m).find("|timing"), std::string::npos);
 }
 
 // ---- End stops ---------------------------------------------------------------------
@@ -400,7 +428,7 @@ TEST(FullInertia, GravityTorqueFlangeAndLinkPointsStayInTheUrdfFrame) {
     EXPECT_LT((f.position - (kPivot + r * Eigen::Vector3d(0, 0, -0.8))).norm(), 1e-12);
     EXPECT_LT(f.orientation.angularDistance(Eigen::Quaterniond(r)), 1e-12);
     const Eigen::Vector3d x(0.2, -0.1, -0.3);
-    EXPECT_LT((plant.pointOnLink(0, x) - (kPivot + r * x)).norm(), 1e-12);
+    EXPECT_LT((plant.pointOnLink(s, 0, x) - (kPivot + r * x)).norm(), 1e-12);
   }
 }
 
@@ -505,7 +533,7 @@ TEST(FullInertia, ARotatedDescriptionMovesAsItsPrincipalAxesEquivalent) {
   EXPECT_LT((fa.position - fb.position).norm(), 1e-9);
   EXPECT_LT(fa.orientation.angularDistance(fb.orientation), 1e-9);
   const Eigen::Vector3d x(0.1, -0.05, 0.02);  // in link 2's frame of two_link_rotated
-  EXPECT_LT((a.pointOnLink(1, x) - b.pointOnLink(1, q2.transpose() * x)).norm(), 1e-9);
+  EXPECT_LT((a.pointOnLink(sa, 1, x) - b.pointOnLink(sb, 1, q2.transpose() * x)).norm(), 1e-9);
   for (int link : {0, 1}) {
     const Eigen::Matrix3d q = link == 0 ? q1 : q2;
     const ArmPlant::PointMotion ma = a.pointMotion(sa, link, x);

@@ -70,6 +70,24 @@ TEST(RigidJoints, ConstantTorqueAcceleratesAtTorqueOverInertiaPlusArmature) {
   EXPECT_NEAR(s.q[0], alpha * h * h * n * (n + 1) / 2, 1e-10);
 }
 
+// The link takes what the rotor does not: J_link qdd of the drive torque through the
+// gear, less Coulomb friction while it slides (a joint-torque sensor's reading).
+TEST(JointTorque, ARigidJointPassesTheLinkItsShareOfTheDriveTorque) {
+  for (const double coulomb : {0.0, 0.5}) {
+    PlantModel m = rigidPendulum(10.0, 1e-3);  // B = 0.1 kg m^2
+    m.gravity.setZero();
+    m.joints[0].coulomb_friction = coulomb;
+    ArmPlant plant(m);
+    PlantState s;
+    PlantInput in{};
+    in.motor_torque_target[0] = 0.2;  // 2 N m at the joint
+    for (int k = 0; k < 10; ++k) plant.step(in, s);
+    const double alpha = (2.0 - coulomb) / (kIpivot + 0.1);
+    EXPECT_NEAR(s.qdd[0], alpha, 1e-9 * alpha) << "coulomb " << coulomb;
+    EXPECT_NEAR(s.joint_torque[0], kIpivot * alpha, 1e-9) << "coulomb " << coulomb;
+  }
+}
+
 // The planar arm of two_link.urdf: mass matrix, potential energy.
 struct TwoLink {
   double m1 = 2.0, m2 = 1.0, l1 = 0.4, c1 = 0.2, c2 = 0.15, i1 = 0.03, i2 = 0.01;

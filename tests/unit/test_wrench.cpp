@@ -64,14 +64,14 @@ TEST(DisplacementProbe, ReadsTheGapChangeAlongItsAxisQuantizedAndWithinItsRange)
   s.axis = Eigen::Vector3d(0, 0, -1);
   s.range_m = 1e-3;
   s.noise_m = 0.0;
-  p.set(s, Eigen::Vector3d(0.3, 0.0, 0.25));
+  p.mount(s, Eigen::Vector3d(0.3, 0.0, 0.25));
   p.update(Eigen::Vector3d(0.3, 0.001, 0.25 - 4e-4));  // 0.4 mm down, sideways ignored
   ASSERT_TRUE(p.reading(0).valid);
   EXPECT_NEAR(p.reading(0).values[0], 4e-4, 2e-3 / 65536.0);
   p.update(Eigen::Vector3d(0.3, 0.0, 0.25 - 1.5e-3));  // beyond the range
   EXPECT_FALSE(p.reading(0).valid);
   EXPECT_DOUBLE_EQ(p.reading(0).values[0], 1e-3);
-  p.remove();
+  p.unmount();
   EXPECT_FALSE(p.reading(0).valid);
 }
 
@@ -83,12 +83,13 @@ TEST(WrenchProfile, AForceOnTheBrakedArmDeflectsItAndAResetRemovesIt) {
   w.shape = WrenchProfile::Shape::kConstant;
   w.force_n = {0.0, 0.0, -20.0};
   WireError error;
-  ASSERT_EQ(core.setWrench(w, error), 0) << error.message;
+  ASSERT_TRUE(core.setWrench(w, error)) << error.message;
+  ASSERT_EQ(core.wrench().start_ns, 0);
   DriveCommandFrame off;  // drives disabled: the brakes hold the motors, the springs give
   off.joint_count = 5;
   for (uint64_t k = 1; k <= 2000; ++k) {
     off.sequence = k;
-    core.latch(off);
+    core.accept(off);
     core.advance();
   }
   const double sag = z0 - core.flange().position.z();
@@ -106,7 +107,7 @@ TEST(WrenchProfile, TheCoreRefusesALinkTheRobotDoesNotHaveAndMovesAPastStartToNo
   w.shape = WrenchProfile::Shape::kConstant;
   w.link = core.dof();  // 0-based: one past the last link
   WireError error;
-  EXPECT_EQ(core.setWrench(w, error), -1);
+  EXPECT_FALSE(core.setWrench(w, error));
   EXPECT_EQ(error.code, ErrorCode::kOutOfRange);
   EXPECT_NE(error.message.find("link 6"), std::string::npos) << "what was asked: " << error.message;
   EXPECT_EQ(core.wrench().shape, WrenchProfile::Shape::kNone) << "nothing was set";
@@ -114,12 +115,13 @@ TEST(WrenchProfile, TheCoreRefusesALinkTheRobotDoesNotHaveAndMovesAPastStartToNo
   off.joint_count = 5;
   for (uint64_t k = 1; k <= 10; ++k) {
     off.sequence = k;
-    core.latch(off);
+    core.accept(off);
     core.advance();
   }
   w.link = core.dof() - 1;
   w.start_ns = 0;  // in the past by now
-  EXPECT_EQ(core.setWrench(w, error), core.state().time_ns);
+  EXPECT_TRUE(core.setWrench(w, error));
+  EXPECT_EQ(core.wrench().start_ns, core.state().time_ns);
   EXPECT_GT(core.wrench().start_ns, 0);
 }
 
@@ -141,7 +143,7 @@ TEST(EmulatorCoreErrors, ARefusedResetOrPayloadNamesTheValueAskedAndTheLimitWith
   EXPECT_NE(error.message.find("joint 2"), std::string::npos) << error.message;
   EXPECT_NE(error.message.find("7.5"), std::string::npos) << error.message;
   EXPECT_NE(error.message.find("] rad"), std::string::npos) << error.message;
-  EXPECT_FALSE(core.setPayload(60.0, &error));
+  EXPECT_FALSE(core.setPayload(60.0, error));
   EXPECT_NE(error.message.find("payload 60"), std::string::npos) << error.message;
   EXPECT_NE(error.message.find("50.000000] kg"), std::string::npos) << error.message;
 }

@@ -45,7 +45,7 @@ bool HardwareDrive::validate(const DriveCommandFrame& c, WireError& error) const
                       last_sequence_, error);
 }
 
-void HardwareDrive::latch(const DriveCommandFrame& c) {
+void HardwareDrive::accept(const DriveCommandFrame& c) {
   last_sequence_ = c.sequence;
   command_ = c;
   fresh_ = true;

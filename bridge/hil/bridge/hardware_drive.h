@@ -40,7 +40,7 @@ class HardwareDrive : public drive::DriveBackend {
   TimingMode timingMode() const override { return config_.timing_mode; }
   uint64_t periodCount() const override { return counters_.periods; }
   bool validate(const DriveCommandFrame& command, WireError& error) const override;
-  void latch(const DriveCommandFrame& command) override;
+  void accept(const DriveCommandFrame& command) override;
   void countRejected() override;
   //! Reads the inputs, decides, writes the outputs, fills the feedback.
   const DriveFeedbackFrame& advance() override;

@@ -29,7 +29,7 @@ class DriveBackend {
   //! setpoints within range, a sequence number newer than the last one.
   virtual bool validate(const DriveCommandFrame& command, WireError& error) const = 0;
   //! Takes a validated command for the coming period.
-  virtual void latch(const DriveCommandFrame& command) = 0;
+  virtual void accept(const DriveCommandFrame& command) = 0;
   //! A rejected command in lockstep: a period without a valid command, for the watchdog.
   virtual void countRejected() = 0;
   //! One control period; returns its feedback.

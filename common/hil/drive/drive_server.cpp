@@ -163,7 +163,7 @@ void DriveServer::handleCommand(const Incoming& m) {
     endLeaseIfTripped();  // lockstep: rejected commands are what the watchdog counts
     return;
   }
-  backend_.latch(command_);
+  backend_.accept(command_);
   if (backend_.timingMode() != TimingMode::kLockstep) return;
   const DriveFeedbackFrame& fb = backend_.advance();
   if (!endLeaseIfRestarted(m.peer)) reply(m.peer, codec_.encodeFeedback(fb));

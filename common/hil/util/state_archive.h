@@ -60,6 +60,15 @@ class StateArchive {
     if (bounding_) count = N;
     for (uint64_t i = 0; i < count && i < N; ++i) (*this)(r[(head + i) % N]);
   }
+  // Loading: passes over `size` bytes of a field an older format had; else nothing.
+  void skip(size_t size) {
+    if (!isLoading()) return;
+    if (!ok_ || in_.size() - at_ < size) {
+      ok_ = false;
+      return;
+    }
+    at_ += size;
+  }
   void bytes(void* data, size_t size) {
     if (size == 0) return;  // an empty container's data() may be null: nothing to copy
     if (bounding_) {

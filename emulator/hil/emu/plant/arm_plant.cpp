@@ -13,6 +13,7 @@
 
 #include "hil/emu/plant/bristle_friction.h"
 #include "hil/emu/plant/motor_side.h"
+#include "hil/emu/plant/plant_model_error.h"
 #include "hil/emu/plant/reducer.h"
 #include "hil/emu/plant/rigid_joints.h"
 
@@ -77,8 +78,9 @@ std::string fmt(double x) {
   return buf;
 }
 
-[[noreturn]] void refuse(int joint, const std::string& what) {
-  throw std::invalid_argument("joint " + std::to_string(joint + 1) + ": " + what);
+// The message begins "joint N:" (1-based) for a person; the key is the config's.
+[[noreturn]] void refuse(int joint, const char* key, const std::string& what) {
+  throw PlantModelError(joint, key, "joint " + std::to_string(joint + 1) + ": " + what);
 }
 
 // The rotor on its stuck bristles and the spring, stepped explicitly: omega h <= 0.5.
@@ -86,10 +88,10 @@ void checkBristles(int joint, const JointDriveTrain& j, double h) {
   if (j.errors.presliding <= 0.0) return;
   const double omega_h = std::sqrt((bristleStiffness(j) + j.stiffness) / j.reflectedInertia()) * h;
   if (omega_h > kMaxOmegaH) {
-    refuse(joint, "presliding_rad " + fmt(j.errors.presliding) +
-                      " is too small for the substep of " + fmt(h) +
-                      " s (the rotor on its bristles: omega h = " + fmt(omega_h) +
-                      " > 0.5): use more substeps");
+    refuse(joint, "presliding_rad",
+           "presliding_rad " + fmt(j.errors.presliding) + " is too small for the substep of " +
+               fmt(h) + " s (the rotor on its bristles: omega h = " + fmt(omega_h) +
+               " > 0.5): use more substeps");
   }
 }
 
@@ -100,10 +102,11 @@ double outputFrictionBand(int joint, const JointDriveTrain& j, double h, double 
   const double band = j.errors.output_friction_band;
   if (band <= 0.0) return narrowest;
   if (band < narrowest) {
-    refuse(joint, "output_friction_band_rad_s " + fmt(band) + " is too narrow for the substep of " +
-                      fmt(h) + " s (output_friction_nm " + fmt(j.errors.output_friction) +
-                      " on a link of " + fmt(j_link) + " kg m^2 needs >= " + fmt(narrowest) +
-                      "): use more substeps or a wider band");
+    refuse(joint, "output_friction_band_rad_s",
+           "output_friction_band_rad_s " + fmt(band) + " is too narrow for the substep of " +
+               fmt(h) + " s (output_friction_nm " + fmt(j.errors.output_friction) +
+               " on a link of " + fmt(j_link) + " kg m^2 needs >= " + fmt(narrowest) +
+               "): use more substeps or a wider band");
   }
   return band;
 }
@@ -131,6 +134,9 @@ struct ArmPlant::Engine {
   // The elastic arm's leapfrog: link and motor-side velocities at the half step, the
   // smooth motor-side acceleration (drive less spring), its predicted velocity.
   JointArray v_half{}, phid_half{}, phidd{}, phid_guess{};
+  // A rigid joint's motor torque through the gear in the last substep (the shaft's).
+  JointArray rigid_drive{};
+  double payload_kg = -1.0;  // the payload link's mass as set in the body
 
   // Column `joint` of M^-1 at the configuration of the last articulated-body pass.
   void inverseMassColumn(int joint) {
@@ -145,13 +151,14 @@ struct ArmPlant::Engine {
 ArmPlant::ArmPlant(PlantModel model)
     : model_(std::move(model)), engine_(std::make_unique<Engine>()) {
   const int n = model_.dof();
-  if (n < 1 || n > kMaxJoints) throw std::invalid_argument("plant: unsupported joint count");
+  if (n < 1 || n > kMaxJoints) throw PlantModelError(-1, "robot", "plant: unsupported joint count");
   if (model_.joints.size() != model_.robot.dof())
-    throw std::invalid_argument("plant: drive trains != joints");
+    throw PlantModelError(-1, "joints", "plant: drive trains != joints");
   const double period_s = model_.substep * model_.substeps_per_period;
   if (std::abs(period_s * 1e9 - static_cast<double>(model_.period_ns)) > 1.0) {
-    throw std::invalid_argument("plant: period_ns " + std::to_string(model_.period_ns) +
-                                " != substep x substeps_per_period (" + fmt(period_s) + " s)");
+    throw PlantModelError(-1, "timing",
+                          "plant: period_ns " + std::to_string(model_.period_ns) +
+                              " != substep x substeps_per_period (" + fmt(period_s) + " s)");
   }
   buildBody();
   btMultiBody& mb = *engine_->body;
@@ -206,8 +213,8 @@ void ArmPlant::buildBody() {
     const auto& l = robot.links[static_cast<size_t>(i)];
     PrincipalAxes& f = engine_->frames[static_cast<size_t>(i)] = principalAxes(l.inertia);
     if (f.moments.minCoeff() < 0.0) {
-      throw std::invalid_argument("link " + j.child_link +
-                                  ": inertia is not positive semi-definite");
+      throw PlantModelError(-1, "robot",
+                            "link " + j.child_link + ": inertia is not positive semi-definite");
     }
     Eigen::Matrix3d parent_to_this = j.origin.linear().transpose();
     if (f.rotated || parent->rotated)
@@ -235,7 +242,7 @@ Eigen::Vector3d ArmPlant::inBody(int link, const Eigen::Vector3d& v_in_link) con
 
 // 1 / (M^-1)_ii at link angles q without payload: what joint i's link side weighs with
 // the other joints free, the lightest it can look.
-JointArray ArmPlant::linkSideInertia(const JointArray& q) {
+JointArray ArmPlant::linkSideInertia(const JointArray& q) const {
   PlantState s;
   s.q = q;
   load(s);
@@ -265,15 +272,19 @@ void ArmPlant::setUpEndStopsAndCheckStability() {
       const double omega_h =
           std::sqrt(j.stiffness * (1.0 / j.reflectedInertia() + 1.0 / j_link)) * h;
       if (omega_h > kMaxOmegaH) {
-        refuse(i, "stiffness " + fmt(j.stiffness) + " N m/rad is too stiff for the substep of " +
-                      fmt(h) + " s (rotor-link mode omega h = " + fmt(omega_h) +
-                      " > 0.5): use more substeps");
+        refuse(i, "stiffness_nm_per_rad",
+               "stiffness " + fmt(j.stiffness) + " N m/rad is too stiff for the substep of " +
+                   fmt(h) + " s (rotor-link mode omega h = " + fmt(omega_h) +
+                   " > 0.5): use more substeps");
       }
       checkBristles(i, j, h);
       output_friction_band_[k] = outputFrictionBand(i, j, h, j_link);
     }
     if (j.end_stop_stiffness < 0.0 || j.end_stop_damping < 0.0)
-      refuse(i, "end_stop_stiffness and end_stop_damping must be >= 0");
+      refuse(i,
+             j.end_stop_stiffness < 0.0 ? "end_stop_stiffness_nm_per_rad"
+                                        : "end_stop_damping_nms_per_rad",
+             "end_stop_stiffness and end_stop_damping must be >= 0");
     // The stop moves the link, and the rotor with it where the joint is rigid.
     const double j_stop = j_link + (rigid ? j.reflectedInertia() : 0.0);
     EndStop& e = end_stops_[k];
@@ -284,26 +295,28 @@ void ArmPlant::setUpEndStopsAndCheckStability() {
     e.damping =
         j.end_stop_damping > 0.0 ? j.end_stop_damping : 2.0 * std::sqrt(e.stiffness * j_stop);
     if (std::sqrt(e.stiffness / j_stop) * h > kMaxOmegaH) {
-      refuse(i, "end_stop_stiffness " + fmt(e.stiffness) +
-                    " N m/rad is too stiff for the substep of " + fmt(h) + " s");
+      refuse(i, "end_stop_stiffness_nm_per_rad",
+             "end_stop_stiffness " + fmt(e.stiffness) +
+                 " N m/rad is too stiff for the substep of " + fmt(h) + " s");
     }
     if (e.damping * h / j_stop > 1.0) {
-      refuse(i, "end_stop_damping " + fmt(e.damping) +
-                    " N m s/rad is too high for the substep of " + fmt(h) + " s");
+      refuse(i, "end_stop_damping_nms_per_rad",
+             "end_stop_damping " + fmt(e.damping) + " N m s/rad is too high for the substep of " +
+                 fmt(h) + " s");
     }
   }
 }
 
-void ArmPlant::setPayload(double mass_kg) {
-  if (mass_kg == payload_in_engine_) return;
+void ArmPlant::setPayload(double mass_kg) const {
+  if (mass_kg == engine_->payload_kg) return;
   const auto& p = model_.payload;
   btMultiBody& mb = *engine_->body;
   mb.getLink(engine_->payload_link).m_mass = mass_kg;
   mb.getLink(engine_->payload_link).m_inertiaLocal = cylinderInertia(mass_kg, p.radius, p.length);
-  payload_in_engine_ = mass_kg;
+  engine_->payload_kg = mass_kg;
 }
 
-void ArmPlant::load(const PlantState& s) {
+void ArmPlant::load(const PlantState& s) const {
   setPayload(s.payload_kg);
   btMultiBody& mb = *engine_->body;
   for (int i = 0; i < dof(); ++i) {
@@ -312,7 +325,7 @@ void ArmPlant::load(const PlantState& s) {
   }
 }
 
-FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) {
+FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) const {
   load(s);
   if (engine_->rigid.rigid == 0 && model_.integrator == PlantModel::Integrator::kVerlet) {
     stepElastic(in, s);
@@ -330,12 +343,28 @@ FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) {
       s.phid[k] = s.qd[k];
     }
   }
+  transmittedTorque(s);
   s.step += 1;
   s.time_ns += model_.period_ns;
   return flangeOfLoaded();
 }
 
-void ArmPlant::substep(const PlantInput& in, PlantState& s) {
+void ArmPlant::transmittedTorque(PlantState& s) const {
+  const Engine& e = *engine_;
+  for (int i = 0; i < dof(); ++i) {
+    const auto k = static_cast<size_t>(i);
+    const JointDriveTrain& j = model_.joints[k];
+    if (j.kind != JointDriveTrain::Kind::kRigid)
+      s.joint_torque[k] = springTorque(j, s.phi[k], s.phid[k], s.q[k], s.qd[k]);
+  }
+  // An arm stepped without a rigid pass has no rigid joint.
+  for (int c = 0; c < e.rigid.rigid; ++c) {
+    const auto k = static_cast<size_t>(e.rigid.index[static_cast<size_t>(c)]);
+    s.joint_torque[k] = e.rigid_drive[k] + e.solver.impulse(c) / model_.substep;
+  }
+}
+
+void ArmPlant::substep(const PlantInput& in, PlantState& s) const {
   btMultiBody& mb = *engine_->body;
   const double h = model_.substep;
   const int n = dof();
@@ -362,7 +391,7 @@ void ArmPlant::substep(const PlantInput& in, PlantState& s) {
 // damping, Coriolis, friction, end stops) are evaluated at the Euler-predicted velocity,
 // which keeps the order; viscous motor friction is trapezoidal, Coulomb friction an
 // impulse per half kick (first order where the motor sticks or slips: a discontinuity).
-void ArmPlant::stepElastic(const PlantInput& in, PlantState& s) {
+void ArmPlant::stepElastic(const PlantInput& in, PlantState& s) const {
   Engine& e = *engine_;
   btMultiBody& mb = *e.body;
   const int n = dof();
@@ -401,7 +430,8 @@ void ArmPlant::stepElastic(const PlantInput& in, PlantState& s) {
 
 // The link accelerations (into qdd) and the motor sides' smooth accelerations (phidd) at
 // the engine's link state, the state's motor angles and currents, motor velocities phid.
-void ArmPlant::evaluateElastic(const PlantInput& in, const PlantState& s, const JointArray& phid) {
+void ArmPlant::evaluateElastic(const PlantInput& in, const PlantState& s,
+                               const JointArray& phid) const {
   Engine& e = *engine_;
   btMultiBody& mb = *e.body;
   const int n = dof();
@@ -432,7 +462,7 @@ void ArmPlant::evaluateElastic(const PlantInput& in, const PlantState& s, const 
 
 // One joint's torque on the link side for this substep; an elastic joint's motor side
 // is stepped here too, on the spring torque at the substep's start.
-void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) {
+void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) const {
   btMultiBody& mb = *engine_->body;
   const auto k = static_cast<size_t>(i);
   const JointDriveTrain& j = model_.joints[k];
@@ -441,7 +471,8 @@ void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) {
   const double q = mb.getJointPos(i), qd = mb.getJointVel(i);
   const double shaft = shaftTorque(j, s.motor_torque[k], s.phi[k]);
   if (j.kind == JointDriveTrain::Kind::kRigid) {
-    mb.addJointTorque(i, j.gear_ratio * shaft);  // friction: integrateRigid
+    engine_->rigid_drive[k] = j.gear_ratio * shaft;
+    mb.addJointTorque(i, engine_->rigid_drive[k]);  // friction: integrateRigid
   } else {
     const double spring = springTorque(j, s.phi[k], s.phid[k], q, qd);
     mb.addJointTorque(i, spring + outputFriction(j, qd, output_friction_band_[k]));
@@ -456,7 +487,7 @@ void ArmPlant::driveJoint(int i, const PlantInput& in, PlantState& s) {
   if (end_stops_[k].active(q)) mb.addJointTorque(i, end_stops_[k].torque(q, qd));
 }
 
-void ArmPlant::applyExternalForce(const PlantInput& in) {
+void ArmPlant::applyExternalForce(const PlantInput& in) const {
   const btVector3 flange_force(in.flange_force[0], in.flange_force[1], in.flange_force[2]);
   if (!(flange_force.length2() > 0.0)) return;
   btMultiBody& mb = *engine_->body;
@@ -475,7 +506,7 @@ void ArmPlant::applyExternalForce(const PlantInput& in) {
 
 // Bullet's articulated-body step without armature, then the rigid joints' correction
 // (rigid_joints.h) with the columns of M^-1 at the rigid joints.
-void ArmPlant::integrateRigid(const PlantInput& in) {
+void ArmPlant::integrateRigid(const PlantInput& in) const {
   btMultiBody& mb = *engine_->body;
   Engine& e = *engine_;
   RigidJointStep& r = e.rigid;
@@ -495,7 +526,7 @@ void ArmPlant::integrateRigid(const PlantInput& in) {
   for (int i = 0; i < r.joints; ++i) mb.setJointVel(i, e.v_new[static_cast<size_t>(i)]);
 }
 
-JointArray ArmPlant::gravityTorque(const PlantState& s) {
+JointArray ArmPlant::gravityTorque(const PlantState& s) const {
   load(s);
   btMultiBody& mb = *engine_->body;
   const int n = dof();
@@ -519,7 +550,7 @@ JointArray ArmPlant::gravityTorque(const PlantState& s) {
   return tau;
 }
 
-PlantState ArmPlant::equilibrium(const JointArray& q, double payload_kg) {
+PlantState ArmPlant::equilibrium(const JointArray& q, double payload_kg) const {
   PlantState s;
   s.q = q;
   s.payload_kg = payload_kg;
@@ -536,20 +567,23 @@ PlantState ArmPlant::equilibrium(const JointArray& q, double payload_kg) {
       s.phi[k] = phiCarrying(j, q[k], g[k]);
     }
   }
+  s.joint_torque = g;
   return s;
 }
 
-FlangeTruth ArmPlant::flange(const PlantState& s) {
+FlangeTruth ArmPlant::flange(const PlantState& s) const {
   load(s);
   return flangeOfLoaded();
 }
 
-Eigen::Vector3d ArmPlant::pointOnLink(int link, const Eigen::Vector3d& point_in_link) const {
+Eigen::Vector3d ArmPlant::pointOnLink(const PlantState& s, int link,
+                                      const Eigen::Vector3d& point_in_link) const {
+  load(s);
   return eig(engine_->body->localPosToWorld(
       link, bt(inBody(link, point_in_link - model_.robot.links[static_cast<size_t>(link)].com))));
 }
 
-FlangeTruth ArmPlant::flangeOfLoaded() {
+FlangeTruth ArmPlant::flangeOfLoaded() const {
   btMultiBody& mb = *engine_->body;
   const int last = dof() - 1;
   const auto& robot = model_.robot;
@@ -567,7 +601,7 @@ FlangeTruth ArmPlant::flangeOfLoaded() {
 // From the base outwards in Bullet's link frames (origin at the COM): each pivot is a
 // point of the parent, each link turns about its axis relative to the parent.
 ArmPlant::PointMotion ArmPlant::pointMotion(const PlantState& s, int link,
-                                            const Eigen::Vector3d& point_in_link) {
+                                            const Eigen::Vector3d& point_in_link) const {
   if (link < 0 || link >= dof()) throw std::invalid_argument("pointMotion: no such link");
   load(s);
   const btMultiBody& mb = *engine_->body;

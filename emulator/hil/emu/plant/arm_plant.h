@@ -3,7 +3,8 @@
 // fixed substeps), motor sides and springs of elastic joints integrated beside it, the
 // rotors of rigid joints as armature (rigid_joints.h), end stops beyond the URDF limits.
 // A PlantModel plus engine scratch; each step reads a PlantState and writes the next
-// one, so the state is separate and a run is reproducible bit for bit.
+// one, and every query takes the state it answers for, so the state is separate and a
+// run is reproducible bit for bit.
 #include <Eigen/Geometry>
 #include <memory>
 
@@ -29,11 +30,12 @@ class ArmPlant {
     Eigen::Matrix3d rotation;                          // the link's URDF frame -> base
   };
 
-  // Throws std::invalid_argument for a model it cannot step stably: a message beginning
-  // "joint N:" (1-based) for an elastic joint too stiff for the substep (its coupled
-  // rotor-link mode omega = sqrt(k (1/B + 1/J_link)) at q = 0 and at home, omega h > 0.5)
-  // or an end stop too stiff or too damped for it; "plant: ..." for a period_ns that is
-  // not substep x substeps_per_period; "link ...:" for a negative principal moment.
+  // Throws PlantModelError (plant_model_error.h: the config key as data) for a model it
+  // cannot step stably: "joint N: ..." (1-based) for an elastic joint too stiff for the
+  // substep (its coupled rotor-link mode omega = sqrt(k (1/B + 1/J_link)) at q = 0 and at
+  // home, omega h > 0.5) or an end stop too stiff or too damped for it; "plant: ..." for
+  // a period_ns that is not substep x substeps_per_period; "link ...:" for a negative
+  // principal moment.
   explicit ArmPlant(PlantModel model);
   ~ArmPlant();
   ArmPlant(const ArmPlant&) = delete;
@@ -44,24 +46,29 @@ class ArmPlant {
 
   // Advances `state` by one control period (substeps_per_period substeps) and returns
   // the flange pose at its end.
-  FlangeTruth step(const PlantInput& input, PlantState& state);
+  FlangeTruth step(const PlantInput& input, PlantState& state) const;
+
+  // The queries answer for the state they are given; none depends on an earlier call
+  // (the engine is scratch they load the state into, as MuJoCo's mjData is).
 
   // A state at rest in static equilibrium at link angles q: each elastic motor side is
   // wound up so that its spring holds the arm (and the payload) against gravity; each
   // rigid joint has phi = q and the motor torque that holds it.
-  PlantState equilibrium(const JointArray& q, double payload_kg);
+  PlantState equilibrium(const JointArray& q, double payload_kg) const;
 
   // Torque each joint must carry to hold the arm still at the state's link angles.
-  JointArray gravityTorque(const PlantState& state);
+  JointArray gravityTorque(const PlantState& state) const;
 
-  FlangeTruth flange(const PlantState& state);
-  // A point given in link `link`'s URDF frame, in the robot base frame, for the state the
-  // last step() or flange() left in the engine.
-  Eigen::Vector3d pointOnLink(int link, const Eigen::Vector3d& point_in_link) const;
+  FlangeTruth flange(const PlantState& state) const;
+  // A point given in link `link`'s URDF frame, in the robot base frame, at the state's
+  // link angles.
+  Eigen::Vector3d pointOnLink(const PlantState& state, int link,
+                              const Eigen::Vector3d& point_in_link) const;
   // Position, velocity, acceleration and orientation of a point given in link `link`'s
   // URDF frame (0-based, the link moved by joint `link`), from the state's q, qd, qdd by
   // the plant's own kinematics (an accelerometer subtracts gravity from it).
-  PointMotion pointMotion(const PlantState& state, int link, const Eigen::Vector3d& point_in_link);
+  PointMotion pointMotion(const PlantState& state, int link,
+                          const Eigen::Vector3d& point_in_link) const;
 
   // The end stop in use at a joint (N m/rad, N m s/rad): the model's, or derived.
   double endStopStiffness(int joint) const {
@@ -72,26 +79,27 @@ class ArmPlant {
  private:
   void buildBody();
   void setUpEndStopsAndCheckStability();
-  JointArray linkSideInertia(const JointArray& q);
-  void substep(const PlantInput& in, PlantState& s);
-  void stepElastic(const PlantInput& in, PlantState& s);
-  void evaluateElastic(const PlantInput& in, const PlantState& s, const JointArray& phid);
-  void driveJoint(int i, const PlantInput& in, PlantState& s);
-  void applyExternalForce(const PlantInput& in);
-  void integrateRigid(const PlantInput& in);
+  JointArray linkSideInertia(const JointArray& q) const;
+  void substep(const PlantInput& in, PlantState& s) const;
+  void stepElastic(const PlantInput& in, PlantState& s) const;
+  void evaluateElastic(const PlantInput& in, const PlantState& s, const JointArray& phid) const;
+  void driveJoint(int i, const PlantInput& in, PlantState& s) const;
+  void applyExternalForce(const PlantInput& in) const;
+  void integrateRigid(const PlantInput& in) const;
+  void transmittedTorque(PlantState& s) const;
   // A vector of link `link`'s URDF frame in its Bullet frame (the principal axes).
   Eigen::Vector3d inBody(int link, const Eigen::Vector3d& v_in_link) const;
-  void load(const PlantState& state);
-  FlangeTruth flangeOfLoaded();
-  void setPayload(double mass_kg);
+  void load(const PlantState& state) const;
+  FlangeTruth flangeOfLoaded() const;
+  void setPayload(double mass_kg) const;
 
   PlantModel model_;
   JointArray current_loop_gain_{};     // per substep: 1 - exp(-h / tau), 1 without a lag
   JointArray output_friction_band_{};  // rad/s: where the output friction is linear
   std::array<EndStop, kMaxJoints> end_stops_{};
+  // Scratch only: every call loads the state it works on (const calls too).
   struct Engine;
   std::unique_ptr<Engine> engine_;
-  double payload_in_engine_ = -1.0;
 };
 
 }  // namespace hil::emu

@@ -21,6 +21,12 @@ struct PlantState {
   double payload_kg = 0.0;
   int64_t time_ns = 0;
   uint64_t step = 0;
+  // What the drive train applies to the link, N m (a joint-torque sensor's reading): the
+  // spring's torque at the period's end on an elastic joint; on a rigid joint the motor's
+  // through the gear less what its rotor, friction and brake take, over the last substep.
+  // An output of the step (nothing reads it back): last, so that a snapshot of an older
+  // format is this state without it.
+  JointArray joint_torque{};
 
   bool operator==(const PlantState&) const = default;
 };

@@ -44,6 +44,10 @@ class RigidJointSolver {
   // Every joint's velocity at the substep's end and the acceleration that took it there;
   // allocates nothing.
   void solve(const RigidJointStep& step, JointArray& v_new, JointArray& qdd);
+  // The impulse rigid joint c (in the order of `index`) took from its rotor, friction and
+  // brake in the last solve, N m s: its drive train's torque on the link is the motor's
+  // through the gear plus this over h.
+  double impulse(int c) const { return scratch_(c); }
 
  private:
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;

@@ -38,6 +38,7 @@ class Accelerometer : public Sensor {
  public:
   explicit Accelerometer(const AccelerometerParams& p);
   void describe(std::vector<SensorInfo>& out) const override;
+  SampleFaults sampleFaults() const override { return SampleFaults::kAccelerometer; }
   void reset() override;
   void measure(const SensorContext& c, std::span<SensorSample> out) override;
   void visitState(StateArchive& a) override {

@@ -9,48 +9,55 @@
 #include <cstdint>
 #include <string>
 
+#include "hil/emu/sensors/mounted_sensor.h"
 #include "hil/emu/sensors/sensor.h"
 #include "hil/util/rng.h"
 #include "hil/util/yaml_reader.h"
 
 namespace hil::emu {
 
-struct ProbeSetting {
-  bool enabled = false;
-  int link = 0;                                             // 0-based
-  Eigen::Vector3d point_in_link = Eigen::Vector3d::Zero();  // m, the link's URDF frame
-  Eigen::Vector3d axis = -Eigen::Vector3d::UnitZ();         // world, unit: the gap grows along it
-  double range_m = 1.25e-3;
-  double noise_m = 2e-8;  // RMS, at the 1 kHz sampling
-  uint64_t seed = 1;
-};
-
-class DisplacementProbe : public Sensor {
+class DisplacementProbe : public Sensor, public MountedSensor {
  public:
   explicit DisplacementProbe(std::string name = "probe") : name_(std::move(name)) {}
   void describe(std::vector<SensorInfo>& out) const override {
     out.push_back({"probe", name_, "world", "axis", 0.0, 0.0, {"gap"}, {"m"}});
   }
-  void reset() override { remove(); }
+  MountedSensor* mounted() override { return this; }
+  void reset() override { unmount(); }
   // The mounting too: a probe is set over the session, not by the config.
   void visitState(StateArchive& a) override {
     a(s_.enabled), a(s_.link), a.eigen(s_.point_in_link), a.eigen(s_.axis), a(s_.range_m);
     a(s_.noise_m), a(s_.seed), a.eigen(zero_), a(rng_), a(valid_), a(gap_m_);
   }
   void measure(const SensorContext& c, std::span<SensorSample> out) override {
-    if (s_.enabled) update(c.plant.pointOnLink(s_.link, s_.point_in_link));
+    if (s_.enabled) update(c.plant.pointOnLink(c.state, s_.link, s_.point_in_link));
     out[0] = reading(c.time_ns);
   }
 
-  // Mounts the probe; `target_now` is where the link point is now (the zero).
-  void set(const ProbeSetting& s, const Eigen::Vector3d& target_now) {
+  // A link of the arm, a finite point within 3 m, a non-zero axis, range (0, 0.1] m,
+  // noise [0, 1e-3] m.
+  bool check(const ProbeSetting& s, int dof, WireError& error) const override {
+    const bool ok = s.link >= 0 && s.link < dof && s.point_in_link.allFinite() &&
+                    s.point_in_link.cwiseAbs().maxCoeff() <= 3.0 && s.axis.allFinite() &&
+                    s.axis.cwiseAbs().maxCoeff() <= 10.0 && s.axis.norm() >= 0.5 &&
+                    std::isfinite(s.range_m) && s.range_m > 0.0 && s.range_m <= 0.1 &&
+                    std::isfinite(s.noise_m) && s.noise_m >= 0.0 && s.noise_m <= 1e-3;
+    if (!ok) {
+      error = {ErrorCode::kOutOfRange,
+               "probe needs link 1-" + std::to_string(dof) +
+                   ", a finite point within 3 m, a non-zero axis, range (0, 0.1] m and noise "
+                   "[0, 1e-3] m"};
+    }
+    return ok;
+  }
+  void mount(const ProbeSetting& s, const Eigen::Vector3d& target_now) override {
     s_ = s;
     zero_ = target_now;
     rng_.reseed(s.seed);
     valid_ = false;
     gap_m_ = 0.0;
   }
-  void remove() { s_.enabled = false, valid_ = false, gap_m_ = 0.0; }
+  void unmount() override { s_.enabled = false, valid_ = false, gap_m_ = 0.0; }
   const ProbeSetting& setting() const { return s_; }
   void update(const Eigen::Vector3d& target) {
     if (!s_.enabled) return;
@@ -61,7 +68,7 @@ class DisplacementProbe : public Sensor {
     gap_m_ = std::fmax(-s_.range_m, std::fmin(s_.range_m, gap));
   }
   // The reading as a sample taken at `time_ns`: the gap's change since it was set.
-  SensorSample reading(int64_t time_ns) const {
+  SensorSample reading(int64_t time_ns) const override {
     SensorSample r;
     r.valid = valid_;
     r.sample_time_ns = time_ns;

@@ -21,13 +21,23 @@ namespace hil::emu {
 struct SensorContext {
   int64_t time_ns;
   const PlantState& state;
-  ArmPlant& plant;  // the engine holds `state` (pointOnLink, pointMotion)
+  const ArmPlant& plant;  // its queries take `state` (pointOnLink, pointMotion)
   const FlangeTruth& flange;
 };
+
+// A sensor the session mounts on the arm while the scenario runs (a probe on its stand).
+class MountedSensor;
+
+// Which of the catalogue's sample faults act on a sensor's samples: tracker.N and
+// accel.N count the samples of the sensors that take them, in the scenario's order.
+enum class SampleFaults { kNone, kTracker, kAccelerometer };
 
 class Sensor {
  public:
   virtual ~Sensor() = default;
+  virtual SampleFaults sampleFaults() const { return SampleFaults::kNone; }
+  // The sensor as the session mounts it, if it is one that is mounted (else null).
+  virtual MountedSensor* mounted() { return nullptr; }
   // How many samples it puts into each feedback frame (a tracking system: one per
   // tracker), and what each of them is.
   virtual int samples() const { return 1; }

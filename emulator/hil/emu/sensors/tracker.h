@@ -49,6 +49,7 @@ class Tracker : public Sensor {
  public:
   explicit Tracker(const TrackerParams& p);
   int samples() const override { return static_cast<int>(p_.bodies.size()); }
+  SampleFaults sampleFaults() const override { return SampleFaults::kTracker; }
   void describe(std::vector<SensorInfo>& out) const override;
   void reset() override;
   void measure(const SensorContext& c, std::span<SensorSample> out) override;

@@ -188,7 +188,7 @@ class Daemon {
     EmulatorConfig next;
     try {
       next = applyOverrides(loadEmulatorConfig(path), opt_);
-      EmulatorCore probe(next);  // the plant builds from it
+      EmulatorCore trial(next);  // a trial build: throws for what the plant cannot step
     } catch (const std::exception& e) {
       throw ScenarioRefused(ErrorCode::kInvalidArgument, e.what());
     }

@@ -1,5 +1,6 @@
 // EmulatorCore's snapshot: a header that says what it fits, then every piece of mutable
 // state in one fixed order (visitState, the only list of it).
+#include <cstddef>
 #include <cstring>
 
 #include "hil/emu/server/emulator_core.h"
@@ -38,7 +39,8 @@ std::vector<uint8_t> EmulatorCore::snapshot() const {
 // With the rings at their fullest: the delay line, the drive channel, the sensors' queues.
 size_t EmulatorCore::snapshotCapacity() const {
   StateArchive a = StateArchive::bounding();
-  const_cast<EmulatorCore*>(this)->visitState(a);  // bounding reads nothing, writes nothing
+  // Bounding reads nothing, writes nothing.
+  const_cast<EmulatorCore*>(this)->visitState(a, kSnapshotVersion);
   return sizeof(SnapshotHeader) + a.offset();
 }
 
@@ -47,7 +49,7 @@ void EmulatorCore::snapshotInto(std::vector<uint8_t>& out) const {
   std::memcpy(h.magic, kSnapshotMagic, sizeof h.magic);
   h.version = kSnapshotVersion;
   h.joints = dof();
-  h.sensor_samples = static_cast<int32_t>(sensor_infos_.size());
+  h.sensor_samples = static_cast<int32_t>(instruments_.sensorInfos().size());
   h.faults = static_cast<uint32_t>(faults_.size());
   h.period_ns = config_.control_period_ns;
   h.step = state_.step;
@@ -55,7 +57,7 @@ void EmulatorCore::snapshotInto(std::vector<uint8_t>& out) const {
   out.assign(sizeof h, 0);
   StateArchive a = StateArchive::saving(out);
   // Saving reads the fields only; one visit function serves both directions.
-  const_cast<EmulatorCore*>(this)->visitState(a);
+  const_cast<EmulatorCore*>(this)->visitState(a, kSnapshotVersion);
   h.checksum = fnv1a(std::span<const uint8_t>(out).subspan(sizeof h));
   std::memcpy(out.data(), &h, sizeof h);
 }
@@ -72,15 +74,17 @@ bool EmulatorCore::restore(std::span<const uint8_t> bytes, WireError& error) {
   std::string why;
   if (std::memcmp(h.magic, kSnapshotMagic, sizeof h.magic) != 0) {
     why = "not an emulator snapshot";
-  } else if (h.version != kSnapshotVersion) {
-    why = "snapshot format " + std::to_string(h.version) + ", this emulator reads format " +
+  } else if (h.version < 1 || h.version > kSnapshotVersion) {
+    why = "snapshot format " + std::to_string(h.version) + ", this emulator reads formats 1 to " +
           std::to_string(kSnapshotVersion);
-  } else if (h.joints != dof() || h.sensor_samples != static_cast<int32_t>(sensor_infos_.size()) ||
+  } else if (h.joints != dof() ||
+             h.sensor_samples != static_cast<int32_t>(instruments_.sensorInfos().size()) ||
              h.period_ns != config_.control_period_ns) {
     why = "snapshot of an arm with " + std::to_string(h.joints) + " joints, " +
           std::to_string(h.sensor_samples) + " sensor samples, a " + std::to_string(h.period_ns) +
           " ns period: this scenario has " + std::to_string(dof()) + ", " +
-          std::to_string(sensor_infos_.size()) + ", " + std::to_string(config_.control_period_ns);
+          std::to_string(instruments_.sensorInfos().size()) + ", " +
+          std::to_string(config_.control_period_ns);
   } else if (h.faults != faults_.size()) {
     why = "snapshot taken with " + std::to_string(h.faults) + " scheduled faults, " +
           std::to_string(faults_.size()) + " are set (set the same fault schedule first)";
@@ -94,10 +98,10 @@ bool EmulatorCore::restore(std::span<const uint8_t> bytes, WireError& error) {
   if (why.empty()) {
     const std::vector<uint8_t> before = snapshot();
     StateArchive a = StateArchive::loading(body);
-    visitState(a);
+    visitState(a, h.version);
     if (a.ok() && a.atEnd()) return true;
     StateArchive back = StateArchive::loading(std::span<const uint8_t>(before).subspan(sizeof h));
-    visitState(back);  // a layout this build does not have: back to where it was
+    visitState(back, kSnapshotVersion);  // a layout this build does not have: back to where it was
     why =
         "snapshot's state does not fit this emulator's (" + std::to_string(body.size()) + " bytes)";
   }
@@ -106,43 +110,32 @@ bool EmulatorCore::restore(std::span<const uint8_t> bytes, WireError& error) {
 }
 
 // Transient signals (a restart or a watchdog trip not yet taken) are not state: the
-// server takes them in the request that raised them.
-void EmulatorCore::visitState(StateArchive& a) {
-  a(state_), a(input_), a(command_), a(fresh_command_), a(enabled_), a(last_sequence_);
-  a(drive_status_), a(received_), a(received_valid_), a(received_for_step_);
-  a(stuck_setpoint_), a(feedback_), a(counters_), a(latch_), a(success_);
-  watchdog_.visitState(a);
-  channel_.visitState(a);
+// server takes them in the request that raised them. Format 1 had the plant's state
+// without its joint torques (an output of the step: the next step writes them), and the
+// last period's plant input and whether its command was fresh, neither read back.
+void EmulatorCore::visitState(StateArchive& a, uint32_t format) {
+  if (format == 1) {
+    a.bytes(&state_, offsetof(PlantState, joint_torque));
+    state_.joint_torque = {};
+    a.skip(sizeof(PlantInput));
+  } else {
+    a(state_);
+  }
+  drives_.visitCommandState(a, format);
+  instruments_.visitFeedback(a);
+  drives_.visitSupervisionState(a);
   faults_.visitState(a);
-  sensor_faults_->visitState(a);
-  delay_line_.visitState(a);
-  for (const auto& s : sensors_) s->visitState(a);
-  visitWrench(a);
-  bool measured_delivered = delivered_ == &feedback_;
-  a(measured_delivered);
+  instruments_.visitState(a);
+  scenario_.visitState(a);
+  instruments_.visitDelivered(a);
   // The newest ground truth (what telemetry reports for the snapshot's period); the
   // history restarts from it.
   TruthSample newest = history_.at(history_.newest());
   a(newest);
   if (!a.isLoading() || !a.ok()) return;
-  delivered_ = measured_delivered ? &feedback_ : &delay_line_.delivered();
   history_.clear();
   history_.push(newest);
   restart_pending_ = false;
-}
-
-void EmulatorCore::visitWrench(StateArchive& a) {
-  WrenchProfile& w = wrench_;
-  a(w.shape), a(w.force_n), a(w.frequency_hz), a(w.steps), a(w.step_ns), a(w.link);
-  a(w.point_in_link), a(w.start_ns), a(w.duration_ns);
-  uint64_t samples = w.table.size();
-  a(samples);
-  if (a.isLoading()) {
-    // A count larger than the bytes left cannot be right: refused before resizing.
-    if (!a.ok() || samples > a.remaining() / sizeof(WrenchProfile::Sample)) return a.fail();
-    w.table.resize(static_cast<size_t>(samples));
-  }
-  a.bytes(w.table.data(), w.table.size() * sizeof(WrenchProfile::Sample));
 }
 
 }  // namespace hil::emu

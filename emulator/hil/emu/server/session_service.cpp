@@ -45,7 +45,7 @@ void SessionService::serve(SessionExchange& x) {
       return serveReset(req.reset(), rep);
     case v3::SessionRequest::kSetPayload: {
       WireError e;
-      if (!core_->setPayload(req.set_payload().mass_kg(), &e))
+      if (!core_->setPayload(req.set_payload().mass_kg(), e))
         return setError(rep, e.code, e.message);
       rep.mutable_payload()->set_mass_kg(core_->payload());
       return;
@@ -162,12 +162,11 @@ void SessionService::serveWrench(SessionExchange& x) {
   if (!job_.wrench_ok) return setError(x.reply, job_.wrench_error.code, job_.wrench_error.message);
   const auto samples = static_cast<uint32_t>(job_.wrench.table.size());
   WireError e;
-  const int64_t start = core_->setWrench(std::move(job_.wrench), e);
-  if (start < 0) return setError(x.reply, e.code, e.message);
+  if (!core_->setWrench(std::move(job_.wrench), e)) return setError(x.reply, e.code, e.message);
   auto* out = x.reply.mutable_wrench()->mutable_profile();
   *out = p;
   out->clear_table();  // the client has it; the reply says how many were taken
-  out->set_start_time_ns(start);
+  out->set_start_time_ns(core_->wrench().start_ns);
   x.reply.mutable_wrench()->set_table_samples(samples);
 }
 

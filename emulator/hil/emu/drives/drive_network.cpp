@@ -1,8 +1,8 @@
-#include "hil/emu/server/command_channel.h"
+#include "hil/emu/drives/drive_network.h"
 
 namespace hil::emu {
 
-void CommandChannel::send(const DriveCommandFrame& c, uint64_t step, const CommandFate& fate) {
+void DriveNetwork::send(const DriveCommandFrame& c, uint64_t step, const CommandFate& fate) {
   if (fate.lost) {
     ++lost_;
     return;
@@ -25,7 +25,7 @@ void CommandChannel::send(const DriveCommandFrame& c, uint64_t step, const Comma
   }
 }
 
-CommandChannel::Delivery CommandChannel::deliver(uint64_t step) {
+DriveNetwork::Delivery DriveNetwork::deliver(uint64_t step) {
   const uint64_t now = 2 * step + 1;
   Delivery d;
   for (;;) {
@@ -50,7 +50,7 @@ CommandChannel::Delivery CommandChannel::deliver(uint64_t step) {
   }
 }
 
-void CommandChannel::clear() {
+void DriveNetwork::clear() {
   for (auto& f : in_flight_) f.used = false;
   last_delivered_sequence_ = 0;
 }

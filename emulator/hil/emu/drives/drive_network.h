@@ -1,9 +1,10 @@
 #pragma once
-// The drive network between the controller and the drives: a command taken in for a
-// period reaches the drives then, later (latency, jitter, a held-back command), twice
-// (duplication) or never (loss), as the channel's faults decide. The drives take the
-// due commands in order and ignore one older than the newest they have (a reordered or
-// duplicated copy), as a drive ignores a repeated sequence number. Fixed-size.
+// The emulated drive network between the controller and the drives (its fault model,
+// not a socket): a command taken in for a period reaches the drives then, later
+// (latency, jitter, a held-back command), twice (duplication) or never (loss), as the
+// network's faults decide. The drives take the due commands in order and ignore one
+// older than the newest they have (a reordered or duplicated copy), as a drive ignores a
+// repeated sequence number. Fixed-size.
 #include <array>
 #include <cstdint>
 
@@ -13,7 +14,7 @@
 
 namespace hil::emu {
 
-class CommandChannel {
+class DriveNetwork {
  public:
   static constexpr int kDepth = 64;  // commands in flight at most
 
