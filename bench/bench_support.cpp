@@ -115,7 +115,7 @@ ClosedLoop closedLoop(const std::string& drive_endpoint, int n, bool realtime) {
   DriveFeedbackFrame fb;
   fb.joint_count = hs.dof();
   fb.sequence = last.sequence;
-  fb.emulator_time_ns = last.time_ns;
+  fb.drive_time_ns = last.time_ns;
   fb.encoder_counts = last.encoder_counts;
   fb.status = last.status;
   fb.sensor_count = last.sensor_count;

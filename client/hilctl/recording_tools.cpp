@@ -29,7 +29,7 @@ bool sameSample(const SensorSample& a, const SensorSample& b) {
 // Bit for bit, field by field (padding bytes are not compared).
 std::string difference(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b) {
   if (a.sequence != b.sequence) return "sequence";
-  if (a.emulator_time_ns != b.emulator_time_ns) return "emulator time";
+  if (a.drive_time_ns != b.drive_time_ns) return "drive time";
   if (a.joint_count != b.joint_count) return "joint count";
   for (int i = 0; i < a.joint_count; ++i) {
     const auto k = static_cast<size_t>(i);

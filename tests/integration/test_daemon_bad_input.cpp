@@ -83,7 +83,7 @@ TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   peer.send(peer.codec_.encodeCommand(cmd(1)));
   ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
   EXPECT_EQ(f.sequence, 1u);
-  EXPECT_EQ(f.emulator_time_ns, 1'000'000);
+  EXPECT_EQ(f.drive_time_ns, 1'000'000);
   peer.send(peer.codec_.encodeCommand(cmd(1)));
   EXPECT_EQ(peer.expectError(), ErrorCode::kStaleSequence);
 

@@ -164,7 +164,7 @@ TEST_P(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
     uint64_t applied_step = 0, tripped_step = 0;
     for (int k = 0; k < 200 && tripped_step == 0; ++k) {
       ASSERT_EQ(next(), EmulatorMessageKind::kFeedback);
-      const uint64_t step = static_cast<uint64_t>(f.emulator_time_ns / 1'000'000);
+      const uint64_t step = static_cast<uint64_t>(f.drive_time_ns / 1'000'000);
       // The period that latched the last command is the first to report its sequence.
       if (f.sequence == last && applied_step == 0) applied_step = step;
       if (f.status[0] & status_bit::kWatchdog) {

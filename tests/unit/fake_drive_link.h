@@ -43,7 +43,7 @@ class FakeDriveLink : public sdk::DriveLink {
     DriveFeedbackFrame f;
     f.joint_count = hs_.dof();
     for (int i = 0; i < hs_.dof(); ++i) f.encoder_counts[static_cast<size_t>(i)] = counts;
-    f.emulator_time_ns = time_ns;
+    f.drive_time_ns = time_ns;
     f.sequence = sent.size() + script.size();
     f.fault_word = fault_word;
     script.push_back({f, {}});

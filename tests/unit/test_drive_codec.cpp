@@ -28,7 +28,7 @@ TEST(DriveCodec, CommandAndFeedbackRoundTrip) {
 
   DriveFeedbackFrame f;
   f.sequence = 42;
-  f.emulator_time_ns = 5'000'000;
+  f.drive_time_ns = 5'000'000;
   f.joint_count = 5;
   f.encoder_counts = {1, -2, 1LL << 40, 0, -7};
   f.status = {1, 3, 16, 0, 4};

@@ -76,7 +76,7 @@ DriveCommandFrame command(const EmulatorCore& core, uint64_t seq) {
 
 // Bit for bit, field by field (padding bytes are not compared).
 std::string difference(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b) {
-  if (a.sequence != b.sequence || a.emulator_time_ns != b.emulator_time_ns) return "header";
+  if (a.sequence != b.sequence || a.drive_time_ns != b.drive_time_ns) return "header";
   if (a.joint_count != b.joint_count || a.encoder_counts != b.encoder_counts) return "encoders";
   if (a.status != b.status || a.fault_word != b.fault_word) return "status";
   if (a.sensor_count != b.sensor_count) return "sensor count";
@@ -164,7 +164,7 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
     ASSERT_EQ(buffer.data(), reserved) << "period " << k + 1 << ": the buffer grew";
     largest = std::max(largest, buffer.size());
     sample_times.insert(a.sensors[0].sample_time_ns);
-    delayed += a.emulator_time_ns < original.state().time_ns ? 1 : 0;
+    delayed += a.drive_time_ns < original.state().time_ns ? 1 : 0;
   }
   // Each part was at work in the window (else the comparison would prove nothing of it).
   EXPECT_GT(original.commandsLost(), lost_before) << "burst losses after the snapshot";

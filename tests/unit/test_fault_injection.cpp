@@ -60,7 +60,7 @@ std::vector<DriveFeedbackFrame> run(EmulatorCore& core, int periods, double v = 
 }
 
 bool same(const DriveFeedbackFrame& a, const DriveFeedbackFrame& b) {
-  return a.sequence == b.sequence && a.emulator_time_ns == b.emulator_time_ns &&
+  return a.sequence == b.sequence && a.drive_time_ns == b.drive_time_ns &&
          a.encoder_counts == b.encoder_counts && a.status == b.status &&
          a.fault_word == b.fault_word && a.sensors[0].valid == b.sensors[0].valid &&
          a.sensors[0].sample_time_ns == b.sensors[0].sample_time_ns &&
@@ -270,8 +270,8 @@ TEST(FaultInjection, DelayJitterReorderDuplicationAndFeedbackLatency) {
   // Reordered and duplicated commands reach the drives, which ignore the older copies.
   EXPECT_GT(core.staleDeliveries(), 40u);
   // Feedback latency: the frame of 5 periods ago (sensor data and status alike).
-  EXPECT_EQ(fb[850].emulator_time_ns, (851 - 5) * kPeriodNs);
-  EXPECT_EQ(fb[950].emulator_time_ns, 951 * kPeriodNs) << "latency ends with the window";
+  EXPECT_EQ(fb[850].drive_time_ns, (851 - 5) * kPeriodNs);
+  EXPECT_EQ(fb[950].drive_time_ns, 951 * kPeriodNs) << "latency ends with the window";
 }
 
 TEST(FaultInjection, SameSeedSameFaultsBitForBitAnotherSeedOthers) {

@@ -39,7 +39,7 @@ void BridgeSession::serveStatus(v3::StatusReply& out) const {
   s.emulator_config_path = config_.file;
   s.drive_interface = drive_.handshake().drive_interface;
   s.step = drive_.periodCount();
-  s.emulator_time_ns = drive_.feedback().emulator_time_ns;
+  s.emulator_time_ns = drive_.feedback().drive_time_ns;
   session::fillServerStatus(server_, counters_, s);
   s.drives_enabled = drive_.enabled();
   s.commands_applied = c.commands_applied;

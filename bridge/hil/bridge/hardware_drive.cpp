@@ -117,7 +117,7 @@ void HardwareDrive::takeCommand(bool estop_pressed) {
 void HardwareDrive::missPeriod() {
   if (enabled_) ++counters_.missed_periods;  // idle periods without a controller are not missed
   const bool tripped = latch_.watchdog();
-  watchdog_.missed(enabled_, feedback_.emulator_time_ns, command_, latch_);
+  watchdog_.missed(enabled_, feedback_.drive_time_ns, command_, latch_);
   if (!tripped && latch_.watchdog()) ++counters_.watchdog_trips;
 }
 
@@ -152,7 +152,7 @@ void HardwareDrive::writeOutputs() {
 void HardwareDrive::measure(const IoInputs& in) {
   const auto n = static_cast<int>(config_.joints.size());
   feedback_.sequence = command_.sequence;
-  feedback_.emulator_time_ns = static_cast<int64_t>(counters_.periods) * config_.control_period_ns;
+  feedback_.drive_time_ns = static_cast<int64_t>(counters_.periods) * config_.control_period_ns;
   feedback_.joint_count = n;
   const uint32_t common = (latch_.watchdog() ? status_bit::kWatchdog : 0u) |
                           (latch_.estop() ? status_bit::kEstop : 0u) |

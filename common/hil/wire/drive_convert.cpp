@@ -22,7 +22,7 @@ void toProto(const DriveCommandFrame& c, v3::DriveCommand* cmd) {
 
 void toProto(const DriveFeedbackFrame& f, v3::DriveFeedback* fb) {
   fb->set_sequence(f.sequence);
-  fb->set_emulator_time_ns(f.emulator_time_ns);
+  fb->set_emulator_time_ns(f.drive_time_ns);
   fb->mutable_encoder_counts()->Reserve(f.joint_count);
   fb->mutable_status()->Reserve(f.joint_count);
   for (int i = 0; i < f.joint_count; ++i) {
@@ -110,7 +110,7 @@ bool fromProto(const v3::DriveFeedback& fb, DriveFeedbackFrame& f, WireError& er
     }
   }
   f.sequence = fb.sequence();
-  f.emulator_time_ns = fb.emulator_time_ns();
+  f.drive_time_ns = fb.emulator_time_ns();
   f.joint_count = fb.encoder_counts_size();
   for (int i = 0; i < f.joint_count; ++i) {
     f.encoder_counts[static_cast<size_t>(i)] = fb.encoder_counts(i);

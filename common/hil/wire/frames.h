@@ -49,7 +49,9 @@ struct DriveCommandFrame {
 
 struct DriveFeedbackFrame {
   uint64_t sequence = 0;
-  int64_t emulator_time_ns = 0;
+  // The drive interface's clock at the period's end: the plant's time on the emulator,
+  // periods x period on a bridge (the wire's DriveFeedback.emulator_time_ns).
+  int64_t drive_time_ns = 0;
   int joint_count = 0;
   std::array<int64_t, kMaxJoints> encoder_counts{};
   std::array<uint32_t, kMaxJoints> status{};

@@ -49,7 +49,7 @@ void Instruments::buildSensors(const std::vector<SensorBuilder>& sensors,
 const DriveFeedbackFrame& Instruments::measure(const SensorContext& c, const DriveReport& drives,
                                                FaultInjector& faults) {
   feedback_.sequence = drives.sequence;
-  feedback_.emulator_time_ns = c.time_ns;
+  feedback_.drive_time_ns = c.time_ns;
   feedback_.joint_count = static_cast<int>(encoders_.size());
   for (size_t k = 0; k < encoders_.size(); ++k) {
     feedback_.encoder_counts[k] = encoders_[k].counts(c.state.phi[k]);

@@ -34,7 +34,7 @@ void Robot::Impl::connect(std::unique_ptr<hil::sdk::DriveLink> drive, const std:
 
 void Robot::Impl::fill() {
   state.cycle = states++;
-  state.time_ns = frame.emulator_time_ns;
+  state.time_ns = frame.drive_time_ns;
   state.sequence = frame.sequence;
   state.q = hil::sdk::jointAngles(frame, info);
   state.encoder_counts = frame.encoder_counts;
