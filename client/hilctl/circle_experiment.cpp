@@ -140,18 +140,18 @@ void addRemarks(ExperimentResult& r) {
   }
 }
 
-}  // namespace
-
-ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
-  const YamlReader exp = YamlReader::load(opt.experiment_file);
-  exp.onlyKeys({"emulator_config", "controllers", "cases", "paper", "program", "description",
-                "tracker_calibration"});
+std::map<std::string, std::string> readControllers(const YamlReader& exp) {
   std::map<std::string, std::string> controllers;
   const YamlReader ctl = exp.child("controllers");
   for (const auto& kv : ctl.node()) {
     const std::string name = kv.first.as<std::string>();
     controllers[name] = ctl.path(name);
   }
+  return controllers;
+}
+
+std::vector<CaseSpec> readCases(const YamlReader& exp,
+                                const std::map<std::string, std::string>& controllers) {
   std::vector<CaseSpec> cases;
   for (const YamlReader& c : exp.list("cases")) {
     c.onlyKeys({"controller", "payload_kg"});
@@ -159,85 +159,87 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
     if (!controllers.count(s.controller)) c.fail("controller", "not listed under 'controllers'");
     cases.push_back(s);
   }
-  ExperimentResult result;
-  if (exp.has("paper")) {
-    for (const YamlReader& p : exp.list("paper")) {
-      p.onlyKeys({"controller", "payload_kg", "peak", "rms", "std", "tolerance", "remark"});
-      PaperRow row;
-      row.controller = p.text("controller");
-      row.payload_kg = p.number("payload_kg", 0.0, 50.0);
-      row.stats.peak = p.number("peak", 0.0, 1e3);
-      row.stats.rms = p.number("rms", 0.0, 1e3);
-      row.stats.std = p.number("std", 0.0, 1e3);
-      if (p.has("tolerance")) {
-        const YamlReader t = p.child("tolerance");
-        t.onlyKeys({"peak", "rms", "std"});
-        row.tolerance = {t.number("peak", 0.0, 1e3, 0.0), t.number("rms", 0.0, 1e3, 0.0),
-                         t.number("std", 0.0, 1e3, 0.0), 0};
-      }
-      row.remark = p.text("remark", "");
-      result.paper.push_back(row);
-    }
-  }
-
-  ExperimentSession run(opt, exp.path("emulator_config"));
-  result.out_dir = run.outDir();
-  // With the tracker: its HTMs first, from the calibration moves on this same emulator.
-  std::optional<CalibrationSpec> cal_spec;
-  std::optional<CalibrationResult> cal;
-  if (exp.has("tracker_calibration")) {
-    cal_spec = loadCalibrationSpec(exp.path("tracker_calibration"));
-    cal = calibrateTracker(run, *cal_spec, result.out_dir + "/tracker-calibration");
-    result.calibration_rest_error_mm = cal->rest_error_rms_mm;
-    result.calibration_arm_error_mm = cal->arm_error_rms_mm;
-    if (!opt.quiet) {
-      std::fprintf(stderr,
-                   "hilctl: tracker calibrated (%.3f mm RMS at rest against truth; the arm "
-                   "%.3f mm from its commanded rests)\n",
-                   cal->rest_error_rms_mm, cal->arm_error_rms_mm);
-    }
-  }
-  int index = 0;
-  for (const CaseSpec& c : cases) {
-    ++index;
-    const std::string stem = result.out_dir + "/case" + std::to_string(index) + "-" + c.controller;
-    run.session().setPayload(c.payload_kg);
-    run.session().reset();
-    std::vector<std::string> args{"--config",  controllers.at(c.controller),
-                                  "--program", opt.experiment_file,
-                                  "--log",     stem + ".csv",
-                                  "--summary", stem + ".json",
-                                  "--name",    "hilctl-" + c.controller};
-    if (cal) args.insert(args.end(), {"--tracker-calibration", cal->file});
-    run.setCase({index, static_cast<int>(cases.size()), c.controller});
-    const std::vector<TruthPoint> truth = run.runController(stem, args);
-    const Window w = readContourWindow(stem + ".json");
-    const std::vector<ContourPoint> from_truth = truthContour(truth, w);
-    writeContour(stem + "-contour.csv", from_truth);
-    CaseResult cr{c.controller, c.payload_kg, stats(from_truth), {}, stem, {}};
-    if (cal) {
-      const std::vector<ContourPoint> from_tracker =
-          trackerContour(readControllerLog(stem + ".csv"), w, cal->calibration,
-                         cal_spec->flange_tracker, cal_spec->t1_in_flange);
-      writeContour(stem + "-tracker-contour.csv", from_tracker);
-      cr.tracker_mm = stats(from_tracker);
-    }
-    result.cases.push_back(cr);
-    if (!opt.quiet) {
-      std::fprintf(stderr, "hilctl: case %d (%s, %.1f kg): RMS %.3f mm over %zu samples\n", index,
-                   c.controller.c_str(), c.payload_kg, result.cases.back().contour_mm.rms,
-                   result.cases.back().contour_mm.samples);
-    }
-  }
-  run.session().setPayload(0.0);
-  addRemarks(result);
-  return result;
+  return cases;
 }
 
-std::string formatTable(const ExperimentResult& r) {
-  std::ostringstream s;
+std::vector<PaperRow> readPaperRows(const YamlReader& exp) {
+  std::vector<PaperRow> rows;
+  if (!exp.has("paper")) return rows;
+  for (const YamlReader& p : exp.list("paper")) {
+    p.onlyKeys({"controller", "payload_kg", "peak", "rms", "std", "tolerance", "remark"});
+    PaperRow row;
+    row.controller = p.text("controller");
+    row.payload_kg = p.number("payload_kg", 0.0, 50.0);
+    row.stats.peak = p.number("peak", 0.0, 1e3);
+    row.stats.rms = p.number("rms", 0.0, 1e3);
+    row.stats.std = p.number("std", 0.0, 1e3);
+    if (p.has("tolerance")) {
+      const YamlReader t = p.child("tolerance");
+      t.onlyKeys({"peak", "rms", "std"});
+      row.tolerance = {t.number("peak", 0.0, 1e3, 0.0), t.number("rms", 0.0, 1e3, 0.0),
+                       t.number("std", 0.0, 1e3, 0.0), 0};
+    }
+    row.remark = p.text("remark", "");
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The tracker's calibration, when the experiment has one: its spec and what it found.
+struct TrackerCalibrationRun {
+  CalibrationSpec spec;
+  CalibrationResult cal;
+};
+
+// With the tracker: its HTMs first, from the calibration moves on this same emulator.
+std::optional<TrackerCalibrationRun> calibrateIfAsked(const YamlReader& exp, ExperimentSession& run,
+                                                      ExperimentResult& result, bool quiet) {
+  if (!exp.has("tracker_calibration")) return std::nullopt;
+  TrackerCalibrationRun t;
+  t.spec = loadCalibrationSpec(exp.path("tracker_calibration"));
+  t.cal = calibrateTracker(run, t.spec, result.out_dir + "/tracker-calibration");
+  result.calibration_rest_error_mm = t.cal.rest_error_rms_mm;
+  result.calibration_arm_error_mm = t.cal.arm_error_rms_mm;
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "hilctl: tracker calibrated (%.3f mm RMS at rest against truth; the arm "
+                 "%.3f mm from its commanded rests)\n",
+                 t.cal.rest_error_rms_mm, t.cal.arm_error_rms_mm);
+  }
+  return t;
+}
+
+// Case `index` of `count`: the controller's run, its contour from ground truth and (with a
+// calibration) from the tracker.
+CaseResult runCase(ExperimentSession& run, const ExperimentOptions& opt, const CaseSpec& c,
+                   int index, int count, const std::string& controller_config,
+                   const std::optional<TrackerCalibrationRun>& cal, const std::string& out_dir) {
+  const std::string stem = out_dir + "/case" + std::to_string(index) + "-" + c.controller;
+  run.session().setPayload(c.payload_kg);
+  run.session().reset();
+  std::vector<std::string> args{
+      "--config",  controller_config, "--program", opt.experiment_file,     "--log", stem + ".csv",
+      "--summary", stem + ".json",    "--name",    "hilctl-" + c.controller};
+  if (cal) args.insert(args.end(), {"--tracker-calibration", cal->cal.file});
+  run.setCase({index, count, c.controller});
+  const std::vector<TruthPoint> truth = run.runController(stem, args);
+  const Window w = readContourWindow(stem + ".json");
+  const std::vector<ContourPoint> from_truth = truthContour(truth, w);
+  writeContour(stem + "-contour.csv", from_truth);
+  CaseResult cr{c.controller, c.payload_kg, stats(from_truth), {}, stem, {}};
+  if (cal) {
+    const std::vector<ContourPoint> from_tracker =
+        trackerContour(readControllerLog(stem + ".csv"), w, cal->cal.calibration,
+                       cal->spec.flange_tracker, cal->spec.t1_in_flange);
+    writeContour(stem + "-tracker-contour.csv", from_tracker);
+    cr.tracker_mm = stats(from_tracker);
+  }
+  return cr;
+}
+
+// The table's head and a row per case: measured like the paper, the paper's, ground truth.
+void formatCaseRows(std::ostringstream& s, const ExperimentResult& r, bool tracker) {
   char line[400];
-  const bool tracker = r.calibration_rest_error_mm >= 0.0;
   s << "Circle r = 100 mm in the xy plane: contour error (mm), "
     << (tracker ? "measured as the paper did (the calibrated tracker), beside the paper's; "
                   "ground truth, which also holds the arm's absolute error, apart\n"
@@ -265,7 +267,11 @@ std::string formatTable(const ExperimentResult& r) {
                   c.controller.c_str(), c.payload_kg, m.peak, m.rms, m.std, paper.c_str(), truth);
     s << line;
   }
-  // RMS increase under payload, per controller, against its own unloaded case.
+}
+
+// RMS increase under payload, per controller, against its own unloaded case.
+void formatPayloadIncreases(std::ostringstream& s, const ExperimentResult& r, bool tracker) {
+  char line[400];
   for (const CaseResult& loaded : r.cases) {
     if (loaded.payload_kg == 0.0) continue;
     for (const CaseResult& base : r.cases) {
@@ -295,6 +301,44 @@ std::string formatTable(const ExperimentResult& r) {
       s << "\n";
     }
   }
+}
+
+}  // namespace
+
+ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
+  const YamlReader exp = YamlReader::load(opt.experiment_file);
+  exp.onlyKeys({"emulator_config", "controllers", "cases", "paper", "program", "description",
+                "tracker_calibration"});
+  const std::map<std::string, std::string> controllers = readControllers(exp);
+  const std::vector<CaseSpec> cases = readCases(exp, controllers);
+  ExperimentResult result;
+  result.paper = readPaperRows(exp);
+
+  ExperimentSession run(opt, exp.path("emulator_config"));
+  result.out_dir = run.outDir();
+  const std::optional<TrackerCalibrationRun> cal = calibrateIfAsked(exp, run, result, opt.quiet);
+  int index = 0;
+  for (const CaseSpec& c : cases) {
+    ++index;
+    result.cases.push_back(runCase(run, opt, c, index, static_cast<int>(cases.size()),
+                                   controllers.at(c.controller), cal, result.out_dir));
+    if (!opt.quiet) {
+      std::fprintf(stderr, "hilctl: case %d (%s, %.1f kg): RMS %.3f mm over %zu samples\n", index,
+                   c.controller.c_str(), c.payload_kg, result.cases.back().contour_mm.rms,
+                   result.cases.back().contour_mm.samples);
+    }
+  }
+  run.session().setPayload(0.0);
+  addRemarks(result);
+  return result;
+}
+
+std::string formatTable(const ExperimentResult& r) {
+  std::ostringstream s;
+  char line[400];
+  const bool tracker = r.calibration_rest_error_mm >= 0.0;
+  formatCaseRows(s, r, tracker);
+  formatPayloadIncreases(s, r, tracker);
   if (tracker) {
     std::snprintf(line, sizeof line,
                   "tracker calibrated from T1-T4 (section 4.2): %.3f mm RMS from ground truth at "

@@ -66,17 +66,7 @@ TauPoint measure(const std::vector<TruthPoint>& truth, int64_t start_ns, double 
   return p;
 }
 
-}  // namespace
-
-TauSweepResult runTauSweep(const ExperimentOptions& opt) {
-  const YamlReader exp = YamlReader::load(opt.experiment_file);
-  exp.onlyKeys({"description", "emulator_config", "controller", "reference_controller", "taus_s",
-                "disturbances", "settle_s", "program", "tracker_calibration"});
-  const YAML::Node tau_nodes = exp.node()["taus_s"];
-  if (!tau_nodes.IsSequence() || tau_nodes.size() == 0)
-    exp.fail("taus_s", "expected a list of time constants");
-  const std::vector<double> taus = exp.numbers("taus_s", tau_nodes.size(), 1e-4, 1e3);
-  const double settle = exp.number("settle_s", 0.0, 60.0, 0.5);
+std::vector<Disturbance> readDisturbances(const YamlReader& exp, double settle) {
   std::vector<Disturbance> disturbances;
   for (const YamlReader& d : exp.list("disturbances")) {
     d.onlyKeys({"name", "shape", "force_n", "frequency_hz"});
@@ -100,6 +90,43 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
     dist.profile.set_start_time_ns(std::llround(settle * 1e9));
     disturbances.push_back(dist);
   }
+  return disturbances;
+}
+
+// One run: the arm at rest, the disturbance on, `config` with DPF time constant `tau`
+// (0: the config's own, the reference controller's run).
+TauPoint runOne(ExperimentSession& run, const ExperimentOptions& opt, const Disturbance& d,
+                const std::string& config, double tau, const std::string& calibration) {
+  run.session().setPayload(0.0);
+  run.session().reset();  // at rest, time 0, no force
+  run.session().setWrench(d.profile);
+  const std::string stem =
+      run.outDir() + "/" + d.name + "-tau" + (tau > 0 ? std::to_string(tau) : "ref");
+  std::vector<std::string> args{"--config",          config,  "--program",
+                                opt.experiment_file, "--log", stem + ".csv"};
+  if (tau > 0) args.insert(args.end(), {"--dpf-tau", std::to_string(tau)});
+  if (!calibration.empty()) args.insert(args.end(), {"--tracker-calibration", calibration});
+  const TauPoint p = measure(run.runController(stem, args), d.profile.start_time_ns(), tau);
+  if (!opt.quiet) {
+    std::fprintf(stderr, "hilctl: %s, tau %s: peak error %.3f mm, peak acceleration %.3f m/s^2\n",
+                 d.name.c_str(), tau > 0 ? std::to_string(tau).c_str() : "-", p.peak_error_mm,
+                 p.peak_accel_m_s2);
+  }
+  return p;
+}
+
+}  // namespace
+
+TauSweepResult runTauSweep(const ExperimentOptions& opt) {
+  const YamlReader exp = YamlReader::load(opt.experiment_file);
+  exp.onlyKeys({"description", "emulator_config", "controller", "reference_controller", "taus_s",
+                "disturbances", "settle_s", "program", "tracker_calibration"});
+  const YAML::Node tau_nodes = exp.node()["taus_s"];
+  if (!tau_nodes.IsSequence() || tau_nodes.size() == 0)
+    exp.fail("taus_s", "expected a list of time constants");
+  const std::vector<double> taus = exp.numbers("taus_s", tau_nodes.size(), 1e-4, 1e3);
+  const double settle = exp.number("settle_s", 0.0, 60.0, 0.5);
+  const std::vector<Disturbance> disturbances = readDisturbances(exp, settle);
 
   ExperimentSession run(opt, exp.path("emulator_config"));
   TauSweepResult result;
@@ -110,30 +137,13 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
                                    result.out_dir + "/tracker-calibration")
                       .file;
   }
-  auto one = [&](const Disturbance& d, const std::string& config, double tau) {
-    run.session().setPayload(0.0);
-    run.session().reset();  // at rest, time 0, no force
-    run.session().setWrench(d.profile);
-    const std::string stem =
-        result.out_dir + "/" + d.name + "-tau" + (tau > 0 ? std::to_string(tau) : "ref");
-    std::vector<std::string> args{"--config",          config,  "--program",
-                                  opt.experiment_file, "--log", stem + ".csv"};
-    if (tau > 0) args.insert(args.end(), {"--dpf-tau", std::to_string(tau)});
-    if (!calibration.empty()) args.insert(args.end(), {"--tracker-calibration", calibration});
-    const TauPoint p = measure(run.runController(stem, args), d.profile.start_time_ns(), tau);
-    if (!opt.quiet) {
-      std::fprintf(stderr, "hilctl: %s, tau %s: peak error %.3f mm, peak acceleration %.3f m/s^2\n",
-                   d.name.c_str(), tau > 0 ? std::to_string(tau).c_str() : "-", p.peak_error_mm,
-                   p.peak_accel_m_s2);
-    }
-    return p;
-  };
   for (const Disturbance& d : disturbances) {
     TauSeries s;
     s.disturbance = d.name;
-    for (double tau : taus) s.points.push_back(one(d, exp.path("controller"), tau));
+    for (double tau : taus)
+      s.points.push_back(runOne(run, opt, d, exp.path("controller"), tau, calibration));
     if (exp.has("reference_controller"))
-      s.reference = one(d, exp.path("reference_controller"), 0.0);
+      s.reference = runOne(run, opt, d, exp.path("reference_controller"), 0.0, calibration);
     result.series.push_back(s);
   }
   run.session().setWrench([] {

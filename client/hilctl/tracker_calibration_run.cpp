@@ -21,6 +21,103 @@ void forTail(const SummaryWindow& w, double keep, F&& f, int64_t t) {
   if (t >= start && t <= w.t_end_ns) f();
 }
 
+// Worktable: the mean of each fixed tracker over the whole run.
+std::array<Eigen::Vector3d, 3> worktableMeans(const ControllerLog& log,
+                                              const CalibrationSpec& spec) {
+  std::array<Eigen::Vector3d, 3> table{};
+  for (size_t i = 0; i < table.size(); ++i) {
+    const std::vector<TrackerPoint>& samples = log.pose(spec.worktable_trackers[i]);
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    for (const TrackerPoint& p : samples) s += p.position;
+    table[i] = s / static_cast<double>(samples.size());
+  }
+  return table;
+}
+
+// The directions the flange moved along in the windows "x", "y" and "z".
+std::array<Eigen::Vector3d, 3> axisDirections(const std::vector<TrackerPoint>& t1,
+                                              const std::vector<SummaryWindow>& windows,
+                                              const CalibrationSpec& spec) {
+  std::array<Eigen::Vector3d, 3> axes;
+  const char* names[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const SummaryWindow w = findWindow(windows, names[a], spec.file);
+    std::vector<Eigen::Vector3d> pts;
+    for (const TrackerPoint& p : t1) {
+      if (p.time_ns >= w.t_start_ns && p.time_ns <= w.t_end_ns)
+        pts.push_back(flangeInStation(p, spec.t1_in_flange));
+    }
+    axes[static_cast<size_t>(a)] = lineDirection(pts);
+  }
+  return axes;
+}
+
+// Rest points: the settled second half of every window tagged "rest", and ground truth
+// there (evaluation only).
+struct Rests {
+  std::vector<RestPoint> points;
+  std::vector<std::pair<const SummaryWindow*, Eigen::Vector3d>> truth;
+};
+
+Rests restPoints(const std::vector<SummaryWindow>& windows, const std::vector<TrackerPoint>& t1,
+                 const ControllerLog& log, const std::vector<TruthPoint>& truth,
+                 const CalibrationSpec& spec) {
+  Rests r;
+  for (const SummaryWindow& w : windows) {
+    if (w.tag != "rest") continue;
+    RestPoint rp{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    int ns = 0, nr = 0;
+    for (const TrackerPoint& p : t1) {
+      forTail(
+          w, 0.5, [&] { rp.station += flangeInStation(p, spec.t1_in_flange), ++ns; }, p.time_ns);
+    }
+    for (size_t k = 0; k < log.time_ns.size(); ++k) {
+      forTail(
+          w, 0.5, [&] { rp.robot += log.cartesian_ref[k], ++nr; }, log.time_ns[k]);
+    }
+    if (ns == 0 || nr == 0) throw std::runtime_error(spec.file + ": a rest window has no samples");
+    rp.station /= ns;
+    rp.robot /= nr;
+    r.points.push_back(rp);
+    Eigen::Vector3d tr = Eigen::Vector3d::Zero();
+    int nt = 0;
+    for (const TruthPoint& p : truth)
+      forTail(
+          w, 0.5, [&] { tr += p.flange, ++nt; }, p.time_ns);
+    r.truth.emplace_back(&w, nt ? Eigen::Vector3d(tr / nt) : Eigen::Vector3d::Constant(NAN));
+  }
+  return r;
+}
+
+// The largest |angle - 90 deg| between the fitted axes.
+double nonorthogonalityDeg(const std::array<Eigen::Vector3d, 3>& axes) {
+  double worst = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      const double deg =
+          std::acos(std::clamp(axes[static_cast<size_t>(i)].dot(axes[static_cast<size_t>(j)]), -1.0,
+                               1.0)) *
+          180.0 / M_PI;
+      worst = std::max(worst, std::abs(deg - 90));
+    }
+  }
+  return worst;
+}
+
+// The calibrated tracker, and the arm's commanded rests, against ground truth at rest.
+void restErrors(const Rests& rests, CalibrationResult& out) {
+  double sum2 = 0.0, arm2 = 0.0;
+  for (size_t i = 0; i < rests.points.size(); ++i) {
+    const Eigen::Vector3d mapped =
+        out.calibration.robot_in_station.inverse() * rests.points[i].station;
+    sum2 += (mapped - rests.truth[i].second).squaredNorm();
+    arm2 += (rests.points[i].robot - rests.truth[i].second).squaredNorm();
+  }
+  const double count = static_cast<double>(rests.points.size());
+  out.rest_error_rms_mm = std::sqrt(sum2 / count) * 1e3;
+  out.arm_error_rms_mm = std::sqrt(arm2 / count) * 1e3;
+}
+
 }  // namespace
 
 CalibrationSpec loadCalibrationSpec(const std::string& path) {
@@ -52,75 +149,16 @@ CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec
   const ControllerLog log = readControllerLog(stem + ".csv");
   const std::vector<SummaryWindow> windows = readSummaryWindows(stem + ".json");
 
-  // Worktable: the mean of each fixed tracker over the whole run.
-  std::array<Eigen::Vector3d, 3> table{};
-  for (size_t i = 0; i < table.size(); ++i) {
-    const std::vector<TrackerPoint>& samples = log.pose(spec.worktable_trackers[i]);
-    Eigen::Vector3d s = Eigen::Vector3d::Zero();
-    for (const TrackerPoint& p : samples) s += p.position;
-    table[i] = s / static_cast<double>(samples.size());
-  }
+  const std::array<Eigen::Vector3d, 3> table = worktableMeans(log, spec);
   const std::vector<TrackerPoint>& t1 = log.pose(spec.flange_tracker);
-
-  std::array<Eigen::Vector3d, 3> axes;
-  const char* names[3] = {"x", "y", "z"};
-  for (int a = 0; a < 3; ++a) {
-    const SummaryWindow w = findWindow(windows, names[a], spec.file);
-    std::vector<Eigen::Vector3d> pts;
-    for (const TrackerPoint& p : t1) {
-      if (p.time_ns >= w.t_start_ns && p.time_ns <= w.t_end_ns)
-        pts.push_back(flangeInStation(p, spec.t1_in_flange));
-    }
-    axes[static_cast<size_t>(a)] = lineDirection(pts);
-  }
-  // Rest points: the settled second half of every window tagged "rest".
-  std::vector<RestPoint> rests;
-  std::vector<std::pair<const SummaryWindow*, Eigen::Vector3d>> rest_truth;
-  for (const SummaryWindow& w : windows) {
-    if (w.tag != "rest") continue;
-    RestPoint rp{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-    int ns = 0, nr = 0;
-    for (const TrackerPoint& p : t1) {
-      forTail(
-          w, 0.5, [&] { rp.station += flangeInStation(p, spec.t1_in_flange), ++ns; }, p.time_ns);
-    }
-    for (size_t k = 0; k < log.time_ns.size(); ++k) {
-      forTail(
-          w, 0.5, [&] { rp.robot += log.cartesian_ref[k], ++nr; }, log.time_ns[k]);
-    }
-    if (ns == 0 || nr == 0) throw std::runtime_error(spec.file + ": a rest window has no samples");
-    rp.station /= ns;
-    rp.robot /= nr;
-    rests.push_back(rp);
-    Eigen::Vector3d tr = Eigen::Vector3d::Zero();
-    int nt = 0;
-    for (const TruthPoint& p : truth)
-      forTail(
-          w, 0.5, [&] { tr += p.flange, ++nt; }, p.time_ns);
-    rest_truth.emplace_back(&w, nt ? Eigen::Vector3d(tr / nt) : Eigen::Vector3d::Constant(NAN));
-  }
+  const std::array<Eigen::Vector3d, 3> axes = axisDirections(t1, windows, spec);
+  const Rests rests = restPoints(windows, t1, log, truth, spec);
 
   CalibrationResult out;
   out.calibration.worktable_in_station = worktableFrame(table[0], table[1], table[2]);
-  out.calibration.robot_in_station = robotFrame(axes, rests);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i + 1; j < 3; ++j) {
-      const double deg =
-          std::acos(std::clamp(axes[static_cast<size_t>(i)].dot(axes[static_cast<size_t>(j)]), -1.0,
-                               1.0)) *
-          180.0 / M_PI;
-      out.axes_nonorthogonality_deg = std::max(out.axes_nonorthogonality_deg, std::abs(deg - 90));
-    }
-  }
-  double sum2 = 0.0, arm2 = 0.0;
-  for (size_t i = 0; i < rests.size(); ++i) {
-    const Eigen::Vector3d mapped = out.calibration.robot_in_station.inverse() * rests[i].station;
-    sum2 += (mapped - rest_truth[i].second).squaredNorm();
-    arm2 += (rests[i].robot - rest_truth[i].second).squaredNorm();
-  }
-  const double count = static_cast<double>(rests.size());
-  out.rest_error_rms_mm = std::sqrt(sum2 / count) * 1e3;
-  out.arm_error_rms_mm = std::sqrt(arm2 / count) * 1e3;
+  out.calibration.robot_in_station = robotFrame(axes, rests.points);
+  out.axes_nonorthogonality_deg = nonorthogonalityDeg(axes);
+  restErrors(rests, out);
   out.file = stem + ".yaml";
   saveTrackerCalibration(out.file, out.calibration,
                          "written by hilctl experiment calibrate from " + spec.file);
