@@ -651,19 +651,12 @@ std::string sdkExamples(int cycles) {
   return md.str();
 }
 
-int runAll(int cycles, int realtime_s, const std::string& out_path) {
+// The closed loop over ipc and tcp against the bare limit and a ping-pong, in rounds; the
+// daemon's peak RSS goes into `rss_kb`.
+std::string lockstepClosedLoop(int cycles, long& rss_kb) {
   std::ostringstream md;
   char line[512];
   const std::string pid = std::to_string(getpid());
-  md << "# Benchmark results\n\n"
-     << "Machine: " << machine() << "  \nDate: " << today()
-     << "  \nCommand: `bash bench/run.sh` (build/bin/hil-bench all). Release build "
-        "(RelWithDebInfo, -O2).\n\n";
-
-  const PlantFigures plant = plantCost(20000);
-  std::fprintf(stderr, "plant: %.1f us per period, core %.1f us\n", plant.plant_step_us,
-               plant.core_period_us);
-
   md << "## Lockstep closed loop\n\n"
      << "Daemon (`hil-emulator`) and controller (the real drive client and semi-closed loop,\n"
      << "holding the home pose) in separate processes, " << cycles
@@ -677,7 +670,6 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
         "cycles/s | minimal C++ cycles/s | minimal pyzmq cycles/s | bare limit cycles/s | ratio "
         "|\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  long rss_kb = 0;
   // The machines are shared: closed loop and ping-pong alternate over several rounds and
   // the medians are compared, so that a burst of load hits both alike.
   constexpr int kRounds = 5;
@@ -715,22 +707,15 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
     std::fprintf(stderr, "%s: closed loop %.0f/s, ping-pong %.0f/s (%zu B / %zu B), bare %.0f/s\n",
                  transport.c_str(), rate, pp, loop.request_bytes, loop.reply_bytes, bare);
   }
-  md << lockstepTransports(cycles, kSrc + "/configs/emulator/dobdpf.yaml");
-  md << realtimeTransports(realtime_s / 3);
-  const OutputFigures outputs = outputCost(cycles);
-  md << formatOutputs(outputs);
-  md << faultCost(4000);
-  md << sessionIsolation(cycles / 5, realtime_s / 3);
-  md << plantKinds(5000);
-  std::snprintf(
-      line, sizeof line,
-      "\n## Plant\n\n| figure | value |\n|---|---|\n| plant step, one 1 ms period (10 substeps, "
-      "5-DOF elastic arm, 2.2 kg) | %.1f us |\n"
-      "| whole emulator period (drives, plant, encoders, tracker, truth history) | %.1f us |\n",
-      plant.plant_step_us, plant.core_period_us);
-  md << line;
+  return md.str();
+}
 
-  // Realtime: the bare sleep loop first, then the daemon at 1 kHz.
+// Realtime: the bare sleep loop first, then the daemon at 1 kHz; its peak RSS goes into
+// `rss_kb`.
+std::string realtimeSection(int realtime_s, long& rss_kb) {
+  std::ostringstream md;
+  char line[512];
+  const std::string pid = std::to_string(getpid());
   const int periods = realtime_s * 1000;
   const SleepFigures bare = bareSleepLoop(periods);
   const std::string drive = "ipc:///tmp/hil-bench-" + pid + "-rt-drive";
@@ -750,6 +735,38 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   md << "| wake-up after deadline p50 / p90 / p99 / max (us) | " << fmtP(bare.wake_us)
      << " | - |\n";
   md << "| command-to-feedback p50 / p90 / p99 / max (us) | - | " << fmtP(rt.latency_us) << " |\n";
+  return md.str();
+}
+
+int runAll(int cycles, int realtime_s, const std::string& out_path) {
+  std::ostringstream md;
+  char line[512];
+  md << "# Benchmark results\n\n"
+     << "Machine: " << machine() << "  \nDate: " << today()
+     << "  \nCommand: `bash bench/run.sh` (build/bin/hil-bench all). Release build "
+        "(RelWithDebInfo, -O2).\n\n";
+
+  const PlantFigures plant = plantCost(20000);
+  std::fprintf(stderr, "plant: %.1f us per period, core %.1f us\n", plant.plant_step_us,
+               plant.core_period_us);
+
+  long rss_kb = 0;
+  md << lockstepClosedLoop(cycles, rss_kb);
+  md << lockstepTransports(cycles, kSrc + "/configs/emulator/dobdpf.yaml");
+  md << realtimeTransports(realtime_s / 3);
+  const OutputFigures outputs = outputCost(cycles);
+  md << formatOutputs(outputs);
+  md << faultCost(4000);
+  md << sessionIsolation(cycles / 5, realtime_s / 3);
+  md << plantKinds(5000);
+  std::snprintf(
+      line, sizeof line,
+      "\n## Plant\n\n| figure | value |\n|---|---|\n| plant step, one 1 ms period (10 substeps, "
+      "5-DOF elastic arm, 2.2 kg) | %.1f us |\n"
+      "| whole emulator period (drives, plant, encoders, tracker, truth history) | %.1f us |\n",
+      plant.plant_step_us, plant.core_period_us);
+  md << line;
+  md << realtimeSection(realtime_s, rss_kb);
   std::snprintf(
       line, sizeof line,
       "\n## Memory\n\n| figure | value |\n|---|---|\n| daemon peak RSS (VmHWM) | %.1f MB |\n",
@@ -760,110 +777,136 @@ int runAll(int cycles, int realtime_s, const std::string& out_path) {
   return 0;
 }
 
+// The command line: every subcommand's options, and which subcommand was given.
+struct BenchArgs {
+  int cycles = 50000, realtime_s = 30;
+  std::string out = kSrc + "/bench/RESULTS.md";
+  std::string endpoint;
+  std::string transport_config = kSrc + "/configs/emulator/dobdpf.yaml";
+  int depth = 4, requests = 100;
+  bool silent = false;
+  hil::bench::SoakOptions soak_opt;
+  double hz = 5;
+  std::string observe_ep;
+  size_t reply_bytes = 150;
+  CLI::App *plant = nullptr, *outputs = nullptr, *faults = nullptr, *transports = nullptr,
+           *isolation = nullptr, *client = nullptr, *soak = nullptr, *soak_observer = nullptr,
+           *poller = nullptr, *observe = nullptr, *sdk = nullptr, *pong = nullptr;
+};
+
+// The subcommands that measure.
+void addMeasurements(CLI::App& app, BenchArgs& a) {
+  auto* all = app.add_subcommand("all", "run every benchmark and write the results");
+  all->add_option("--cycles", a.cycles, "lockstep cycles per transport")->capture_default_str();
+  all->add_option("--realtime-s", a.realtime_s, "realtime run length")->capture_default_str();
+  all->add_option("--out", a.out, "results file")->capture_default_str();
+  a.plant = app.add_subcommand("plant", "the plant's cost by drive train (elastic, rigid)");
+  a.outputs = app.add_subcommand("outputs", "telemetry and recording cost only");
+  a.outputs->add_option("--cycles", a.cycles, "lockstep cycles in all")->capture_default_str();
+  a.faults = app.add_subcommand("faults", "the cost of fault injection only");
+  a.transports = app.add_subcommand(
+      "transports", "the drive channel over ZeroMQ ipc and shm:// (with and without spin)");
+  a.transports->add_option("--cycles", a.cycles, "lockstep cycles per transport")
+      ->capture_default_str();
+  a.transports->add_option("--realtime-s", a.realtime_s, "realtime seconds per transport")
+      ->capture_default_str();
+  a.transports
+      ->add_option("--config", a.transport_config, "the emulator's config (lockstep rounds)")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  a.isolation = app.add_subcommand(
+      "session", "the lease holder's feedback delay under session load, and memory");
+  a.isolation->add_option("--cycles", a.cycles, "lockstep cycles in all")->capture_default_str();
+  a.isolation->add_option("--realtime-s", a.realtime_s, "realtime seconds in all")
+      ->capture_default_str();
+}
+
+// The soak and the sdk examples, and the helper processes the benchmarks start.
+void addSoakAndHelpers(CLI::App& app, BenchArgs& a) {
+  a.client = app.add_subcommand("session-client", "a session client (used by 'session')");
+  a.client->add_option("--endpoint", a.endpoint)->required();
+  a.client->add_option("--depth", a.depth, "requests in flight");
+  a.client->add_flag("--silent", a.silent, "send --requests and never read");
+  a.client->add_option("--requests", a.requests);
+  a.soak = app.add_subcommand(
+      "soak", "hours of lockstep and minutes of realtime with every client; memory over time");
+  a.soak->add_option("--hours", a.soak_opt.lockstep_hours, "lockstep: emulated hours (0: skip)")
+      ->capture_default_str();
+  a.soak
+      ->add_option("--realtime-min", a.soak_opt.realtime_min,
+                   "realtime at 1 kHz: minutes (0: skip)")
+      ->capture_default_str();
+  a.soak->add_option("--program-s", a.soak_opt.program_s, "the hold of one controller run")
+      ->capture_default_str();
+  a.soak->add_option("--sample-s", a.soak_opt.sample_s, "wall seconds between samples")
+      ->capture_default_str();
+  a.soak->add_option("--part-mb", a.soak_opt.max_part_mb, "the recording's part size")
+      ->capture_default_str();
+  a.soak_observer = app.add_subcommand("soak-observer", "observer until SIGTERM (soak)");
+  a.soak_observer->add_option("--endpoint", a.endpoint)->required();
+  a.poller = app.add_subcommand("soak-poller", "status poller until SIGTERM (soak)");
+  a.poller->add_option("--endpoint", a.endpoint)->required();
+  a.poller->add_option("--hz", a.hz);
+  a.observe = app.add_subcommand("observe", "telemetry observer (used by 'all')");
+  a.observe->add_option("--endpoint", a.observe_ep)->required();
+  a.sdk = app.add_subcommand("sdk", "the drive SDK's C++ and Python examples, lockstep");
+  a.sdk->add_option("--cycles", a.cycles, "cycles in all, per example and transport")
+      ->capture_default_str();
+  a.pong = app.add_subcommand("pong", "ping-pong echo server (used by 'all')");
+  a.pong->add_option("--endpoint", a.endpoint)->required();
+  a.pong->add_option("--reply-bytes", a.reply_bytes);
+}
+
+// Runs the subcommand given (`all` when none of the others).
+int dispatch(const BenchArgs& a) {
+  if (*a.pong) return runPong(a.endpoint, a.reply_bytes);
+  if (*a.observe) return runObserver(a.observe_ep);
+  if (*a.soak_observer) return hil::bench::runSoakObserver(a.endpoint);
+  if (*a.poller) return hil::bench::runStatusPoller(a.endpoint, a.hz);
+  if (*a.soak) {
+    std::printf("%s", hil::bench::soak(a.soak_opt).c_str());
+    return 0;
+  }
+  if (*a.client) return runSessionClient(a.endpoint, a.depth, a.silent, a.requests);
+  if (*a.isolation) {
+    std::fprintf(stderr, "%s", sessionIsolation(a.cycles, a.realtime_s).c_str());
+    return 0;
+  }
+  if (*a.plant) {
+    std::fprintf(stderr, "%s", plantKinds(5000).c_str());
+    return 0;
+  }
+  if (*a.transports) {
+    std::fprintf(stderr, "%s%s", lockstepTransports(a.cycles, a.transport_config).c_str(),
+                 realtimeTransports(a.realtime_s).c_str());
+    return 0;
+  }
+  if (*a.sdk) {
+    std::fprintf(stderr, "%s", sdkExamples(a.cycles).c_str());
+    return 0;
+  }
+  if (*a.faults) {
+    std::fprintf(stderr, "%s", faultCost(4000).c_str());
+    return 0;
+  }
+  if (*a.outputs) {
+    std::fprintf(stderr, "%s", formatOutputs(outputCost(a.cycles)).c_str());
+    return 0;
+  }
+  return runAll(a.cycles, a.realtime_s, a.out);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"hil-bench: speed and memory figures of the vertical slice"};
   app.require_subcommand(1);
-  auto* all = app.add_subcommand("all", "run every benchmark and write the results");
-  int cycles = 50000, realtime_s = 30;
-  std::string out = kSrc + "/bench/RESULTS.md";
-  std::string endpoint;
-  all->add_option("--cycles", cycles, "lockstep cycles per transport")->capture_default_str();
-  all->add_option("--realtime-s", realtime_s, "realtime run length")->capture_default_str();
-  all->add_option("--out", out, "results file")->capture_default_str();
-  auto* plant = app.add_subcommand("plant", "the plant's cost by drive train (elastic, rigid)");
-  auto* outputs = app.add_subcommand("outputs", "telemetry and recording cost only");
-  outputs->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
-  auto* faults = app.add_subcommand("faults", "the cost of fault injection only");
-  auto* transports = app.add_subcommand(
-      "transports", "the drive channel over ZeroMQ ipc and shm:// (with and without spin)");
-  transports->add_option("--cycles", cycles, "lockstep cycles per transport")
-      ->capture_default_str();
-  transports->add_option("--realtime-s", realtime_s, "realtime seconds per transport")
-      ->capture_default_str();
-  std::string transport_config = kSrc + "/configs/emulator/dobdpf.yaml";
-  transports->add_option("--config", transport_config, "the emulator's config (lockstep rounds)")
-      ->check(CLI::ExistingFile)
-      ->capture_default_str();
-  auto* isolation = app.add_subcommand(
-      "session", "the lease holder's feedback delay under session load, and memory");
-  isolation->add_option("--cycles", cycles, "lockstep cycles in all")->capture_default_str();
-  isolation->add_option("--realtime-s", realtime_s, "realtime seconds in all")
-      ->capture_default_str();
-  auto* client = app.add_subcommand("session-client", "a session client (used by 'session')");
-  int depth = 4, requests = 100;
-  bool silent = false;
-  client->add_option("--endpoint", endpoint)->required();
-  client->add_option("--depth", depth, "requests in flight");
-  client->add_flag("--silent", silent, "send --requests and never read");
-  client->add_option("--requests", requests);
-  hil::bench::SoakOptions soak_opt;
-  auto* soak = app.add_subcommand(
-      "soak", "hours of lockstep and minutes of realtime with every client; memory over time");
-  soak->add_option("--hours", soak_opt.lockstep_hours, "lockstep: emulated hours (0: skip)")
-      ->capture_default_str();
-  soak->add_option("--realtime-min", soak_opt.realtime_min, "realtime at 1 kHz: minutes (0: skip)")
-      ->capture_default_str();
-  soak->add_option("--program-s", soak_opt.program_s, "the hold of one controller run")
-      ->capture_default_str();
-  soak->add_option("--sample-s", soak_opt.sample_s, "wall seconds between samples")
-      ->capture_default_str();
-  soak->add_option("--part-mb", soak_opt.max_part_mb, "the recording's part size")
-      ->capture_default_str();
-  auto* soak_observer = app.add_subcommand("soak-observer", "observer until SIGTERM (soak)");
-  soak_observer->add_option("--endpoint", endpoint)->required();
-  auto* poller = app.add_subcommand("soak-poller", "status poller until SIGTERM (soak)");
-  double hz = 5;
-  poller->add_option("--endpoint", endpoint)->required();
-  poller->add_option("--hz", hz);
-  auto* observe = app.add_subcommand("observe", "telemetry observer (used by 'all')");
-  std::string observe_ep;
-  observe->add_option("--endpoint", observe_ep)->required();
-  auto* sdk = app.add_subcommand("sdk", "the drive SDK's C++ and Python examples, lockstep");
-  sdk->add_option("--cycles", cycles, "cycles in all, per example and transport")
-      ->capture_default_str();
-  auto* pong = app.add_subcommand("pong", "ping-pong echo server (used by 'all')");
-  size_t reply_bytes = 150;
-  pong->add_option("--endpoint", endpoint)->required();
-  pong->add_option("--reply-bytes", reply_bytes);
+  BenchArgs args;
+  addMeasurements(app, args);
+  addSoakAndHelpers(app, args);
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*pong) return runPong(endpoint, reply_bytes);
-    if (*observe) return runObserver(observe_ep);
-    if (*soak_observer) return hil::bench::runSoakObserver(endpoint);
-    if (*poller) return hil::bench::runStatusPoller(endpoint, hz);
-    if (*soak) {
-      std::printf("%s", hil::bench::soak(soak_opt).c_str());
-      return 0;
-    }
-    if (*client) return runSessionClient(endpoint, depth, silent, requests);
-    if (*isolation) {
-      std::fprintf(stderr, "%s", sessionIsolation(cycles, realtime_s).c_str());
-      return 0;
-    }
-    if (*plant) {
-      std::fprintf(stderr, "%s", plantKinds(5000).c_str());
-      return 0;
-    }
-    if (*transports) {
-      std::fprintf(stderr, "%s%s", lockstepTransports(cycles, transport_config).c_str(),
-                   realtimeTransports(realtime_s).c_str());
-      return 0;
-    }
-    if (*sdk) {
-      std::fprintf(stderr, "%s", sdkExamples(cycles).c_str());
-      return 0;
-    }
-    if (*faults) {
-      std::fprintf(stderr, "%s", faultCost(4000).c_str());
-      return 0;
-    }
-    if (*outputs) {
-      std::fprintf(stderr, "%s", formatOutputs(outputCost(cycles)).c_str());
-      return 0;
-    }
-    return runAll(cycles, realtime_s, out);
+    return dispatch(args);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hil-bench: %s\n", e.what());
     return 1;

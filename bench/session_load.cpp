@@ -128,81 +128,103 @@ int runSessionClient(const std::string& endpoint, int depth, bool silent, int re
   return 0;
 }
 
+namespace {
+
+constexpr int kClients = 10;
+
+// Lockstep: rounds without and with the pipelining clients, alternating.
+std::string lockstepIsolation(Daemon& d, int cycles) {
+  std::string md;
+  char line[512];
+  std::vector<Phase> quiet, loaded;
+  for (int round = 0; round < 3; ++round) {
+    quiet.push_back(lockstepPhase(d, cycles / 3, 0));
+    loaded.push_back(lockstepPhase(d, cycles / 3, kClients));
+  }
+  double worst_quiet = 0, worst_loaded = 0;
+  for (const Phase& p : quiet) worst_quiet = std::max(worst_quiet, p.rtt_us.max);
+  for (const Phase& p : loaded) worst_loaded = std::max(worst_loaded, p.rtt_us.max);
+  md += "Lockstep (ipc), 3 rounds of " + std::to_string(cycles / 3) +
+        " cycles each, alternating; the last round's percentiles:\n\n"
+        "| clients | round trip (us) |\n|---|---|\n";
+  md += row("none", quiet.back(), false);
+  md += row("10 pipelining", loaded.back(), false);
+  std::snprintf(line, sizeof line,
+                "\nWorst round trip over the rounds: %.2f ms without, %.2f ms with the clients: "
+                "%.2f ms added (target: below 5 ms).\n",
+                worst_quiet / 1e3, worst_loaded / 1e3, (worst_loaded - worst_quiet) / 1e3);
+  md += line;
+  std::fprintf(stderr, "session isolation, lockstep: worst %.0f us quiet, %.0f us loaded\n",
+               worst_quiet, worst_loaded);
+  return md;
+}
+
+// Memory: three clients that never read, 100 heavy requests each.
+std::string silentClientsMemory(Daemon& d, const std::string& session) {
+  char line[512];
+  zmq::context_t ctx(1);
+  net::SessionClient s(ctx, session);
+  const long idle = residentKb(d.process.pid());
+  std::vector<ChildProcess> silent = startClients(session, 3, true);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  const long held = residentKb(d.process.pid());
+  const uint64_t dropped = s.status().session_replies_dropped;
+  stopAll(silent);
+  std::snprintf(line, sizeof line,
+                "\nMemory: the daemon's resident set %.1f MB idle, %.1f MB with 3 clients that "
+                "sent 100 whole-page requests each and never read (+%.1f MB); %llu requests "
+                "were dropped unbuilt. The bound: 4 replies of at most 0.35 MB queued per "
+                "client, 4 requests of at most 5 MB taken in.\n",
+                static_cast<double>(idle) / 1024, static_cast<double>(held) / 1024,
+                static_cast<double>(held - idle) / 1024, static_cast<unsigned long long>(dropped));
+  return line;
+}
+
+// Realtime at 1 kHz: half the time without the clients, half with.
+std::string realtimeIsolation(const std::string& drive, const std::string& session,
+                              int realtime_s) {
+  std::string md;
+  char line[512];
+  Daemon d =
+      startDaemon(drive, session, "realtime", {"--telemetry", "", "--watchdog-periods", "2000"});
+  fillHistory(drive);
+  const int periods = realtime_s * 1000 / 2;
+  const Phase quiet = realtimePhase(d, periods, 0);
+  const Phase loaded = realtimePhase(d, periods, kClients);
+  d.process.stop();
+  std::snprintf(line, sizeof line,
+                "\nRealtime, 1 kHz, %d s without and %d s with the clients; a period is late "
+                "when it starts after the next one's deadline:\n\n"
+                "| clients | command to feedback (us) | late periods |\n|---|---|---|\n",
+                realtime_s / 2, realtime_s / 2);
+  md += line;
+  md += row("none", quiet, true);
+  md += row("10 pipelining", loaded, true);
+  std::fprintf(stderr, "session isolation, realtime: late %.3f %% quiet, %.3f %% loaded\n",
+               quiet.late_share * 100, loaded.late_share * 100);
+  return md;
+}
+
+}  // namespace
+
 std::string sessionIsolation(int cycles, int realtime_s) {
   const std::string pid = std::to_string(getpid());
   const std::string drive = "ipc:///tmp/hil-bench-" + pid + "-iso-drive";
   const std::string session = "ipc:///tmp/hil-bench-" + pid + "-iso-session";
-  constexpr int kClients = 10;
   std::string md =
       "\n## Session isolation\n\n"
       "The lease holder (the bench's controller loop) runs while 10 `hil-bench "
       "session-client` processes each keep 4 ground-truth history requests in flight (a "
       "whole page each, the heaviest read a client may send), in the same run as without "
       "them. Round trip: command to its feedback (us, p50 / p90 / p99 / max).\n\n";
-  char line[512];
   {
     Daemon d = startDaemon(drive, session, "lockstep", {"--telemetry", ""});
     fillHistory(drive);
-    std::vector<Phase> quiet, loaded;
-    for (int round = 0; round < 3; ++round) {
-      quiet.push_back(lockstepPhase(d, cycles / 3, 0));
-      loaded.push_back(lockstepPhase(d, cycles / 3, kClients));
-    }
-    double worst_quiet = 0, worst_loaded = 0;
-    for (const Phase& p : quiet) worst_quiet = std::max(worst_quiet, p.rtt_us.max);
-    for (const Phase& p : loaded) worst_loaded = std::max(worst_loaded, p.rtt_us.max);
-    md += "Lockstep (ipc), 3 rounds of " + std::to_string(cycles / 3) +
-          " cycles each, alternating; the last round's percentiles:\n\n"
-          "| clients | round trip (us) |\n|---|---|\n";
-    md += row("none", quiet.back(), false);
-    md += row("10 pipelining", loaded.back(), false);
-    std::snprintf(line, sizeof line,
-                  "\nWorst round trip over the rounds: %.2f ms without, %.2f ms with the clients: "
-                  "%.2f ms added (target: below 5 ms).\n",
-                  worst_quiet / 1e3, worst_loaded / 1e3, (worst_loaded - worst_quiet) / 1e3);
-    md += line;
-    std::fprintf(stderr, "session isolation, lockstep: worst %.0f us quiet, %.0f us loaded\n",
-                 worst_quiet, worst_loaded);
-
-    // Memory: three clients that never read, 100 heavy requests each.
-    zmq::context_t ctx(1);
-    net::SessionClient s(ctx, session);
-    const long idle = residentKb(d.process.pid());
-    std::vector<ChildProcess> silent = startClients(session, 3, true);
-    std::this_thread::sleep_for(std::chrono::seconds(3));
-    const long held = residentKb(d.process.pid());
-    const uint64_t dropped = s.status().session_replies_dropped;
-    stopAll(silent);
-    std::snprintf(line, sizeof line,
-                  "\nMemory: the daemon's resident set %.1f MB idle, %.1f MB with 3 clients that "
-                  "sent 100 whole-page requests each and never read (+%.1f MB); %llu requests "
-                  "were dropped unbuilt. The bound: 4 replies of at most 0.35 MB queued per "
-                  "client, 4 requests of at most 5 MB taken in.\n",
-                  static_cast<double>(idle) / 1024, static_cast<double>(held) / 1024,
-                  static_cast<double>(held - idle) / 1024,
-                  static_cast<unsigned long long>(dropped));
-    md += line;
+    md += lockstepIsolation(d, cycles);
+    md += silentClientsMemory(d, session);
     d.process.stop();
   }
-  {
-    Daemon d =
-        startDaemon(drive, session, "realtime", {"--telemetry", "", "--watchdog-periods", "2000"});
-    fillHistory(drive);
-    const int periods = realtime_s * 1000 / 2;
-    const Phase quiet = realtimePhase(d, periods, 0);
-    const Phase loaded = realtimePhase(d, periods, kClients);
-    d.process.stop();
-    std::snprintf(line, sizeof line,
-                  "\nRealtime, 1 kHz, %d s without and %d s with the clients; a period is late "
-                  "when it starts after the next one's deadline:\n\n"
-                  "| clients | command to feedback (us) | late periods |\n|---|---|---|\n",
-                  realtime_s / 2, realtime_s / 2);
-    md += line;
-    md += row("none", quiet, true);
-    md += row("10 pipelining", loaded, true);
-    std::fprintf(stderr, "session isolation, realtime: late %.3f %% quiet, %.3f %% loaded\n",
-                 quiet.late_share * 100, loaded.late_share * 100);
-  }
+  md += realtimeIsolation(drive, session, realtime_s);
   return md;
 }
 
