@@ -20,15 +20,9 @@ void write(const std::string& dir, char path, const void* data, size_t size) {
   out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: hil-fuzz-seeds DIR\n");
-    return 2;
-  }
-  const std::string dir = argv[1];
-  hil::DriveCodec codec;
+// Path 0: the controller's messages (a hello, commands in volts and in digital torque, a
+// NaN, a goodbye).
+void writeControllerSeeds(const std::string& dir, hil::DriveCodec& codec) {
   hil::HelloInfo hello;
   hello.client_name = "seed";
   auto b = codec.encodeHello(hello);
@@ -50,7 +44,10 @@ int main(int argc, char** argv) {
   write(dir, 0, b.data(), b.size());
   b = codec.encodeGoodbye();
   write(dir, 0, b.data(), b.size());
+}
 
+// Path 1: the emulator's messages (feedback with sensors, a handshake, an error).
+void writeEmulatorSeeds(const std::string& dir, hil::DriveCodec& codec) {
   hil::DriveFeedbackFrame f;
   f.sequence = 3;
   f.joint_count = 5;
@@ -58,7 +55,7 @@ int main(int argc, char** argv) {
   f.sensors[0] = {true, 4'000'000, 7, {0.1, 0.2, 0.3, 1.0, 0.0, 0.0, 0.0}};
   f.sensors[1] = {true, 5'000'000, 1, {-2e-5}};
   f.fault_word = 1;
-  b = codec.encodeFeedback(f);
+  auto b = codec.encodeFeedback(f);
   write(dir, 1, b.data(), b.size());
   hil::HandshakeInfo h;
   h.robot_name = "seed";
@@ -75,7 +72,10 @@ int main(int argc, char** argv) {
   write(dir, 1, b.data(), b.size());
   b = codec.encodeError({hil::ErrorCode::kOutOfRange, "seed"});
   write(dir, 1, b.data(), b.size());
+}
 
+// Path 2: a fault schedule with every kind of the catalogue at its fallback parameters.
+void writeFaultScheduleSeed(const std::string& dir) {
   hil::FaultScheduleText s;
   s.seed = 9;
   for (const auto& k : hil::faultCatalogue()) {
@@ -94,6 +94,20 @@ int main(int argc, char** argv) {
   hil::toProto(s, req.mutable_set_fault_schedule());
   const std::string bytes = req.SerializeAsString();
   write(dir, 2, bytes.data(), bytes.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: hil-fuzz-seeds DIR\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  hil::DriveCodec codec;
+  writeControllerSeeds(dir, codec);
+  writeEmulatorSeeds(dir, codec);
+  writeFaultScheduleSeed(dir);
   std::printf("%d seeds in %s\n", written, dir.c_str());
   return 0;
 }

@@ -43,6 +43,42 @@ class AccessControl : public ::testing::Test {
   net::Security as(const std::string& who) {
     return net::curveClient(dir_ + "/" + who + ".key", dir_ + "/server.pub");
   }
+  // hilctl with the keys: alice's served, mallory's refused.
+  void expectHilctlServedByKey() {
+    const auto hilctl = [&](const std::string& who) {
+      return ChildProcess::start(
+                 {kBin + "/hilctl", "--emulator", session_, "--timeout-ms", "1000", "--curve-key",
+                  dir_ + "/" + who + ".key", "--server-key", dir_ + "/server.pub", "status"},
+                 dir_ + "/hilctl-" + who + ".log")
+          .wait(std::chrono::seconds(20))
+          .value_or(-1);
+    };
+    EXPECT_EQ(hilctl("alice"), 0) << slurp(dir_ + "/hilctl-alice.log");
+    EXPECT_EQ(hilctl("mallory"), 1);
+    EXPECT_NE(slurp(dir_ + "/hilctl-mallory.log").find("refused your CURVE key"), std::string::npos)
+        << slurp(dir_ + "/hilctl-mallory.log");
+  }
+  // Without keys the client learns from the failed handshake that CURVE is required.
+  void expectKeylessClientsTold() {
+    const std::string open_log = dir_ + "/hilctl-without-keys.log";
+    EXPECT_EQ(
+        ChildProcess::start(
+            {kBin + "/hilctl", "--emulator", session_, "--timeout-ms", "1000", "status"}, open_log)
+            .wait(std::chrono::seconds(20))
+            .value_or(-1),
+        1);
+    EXPECT_NE(slurp(open_log).find("requires CURVE: give --curve-key"), std::string::npos)
+        << slurp(open_log);
+    const std::string open_controller = dir_ + "/controller-without-keys.log";
+    EXPECT_EQ(ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
+                                   kSrc + "/tests/data/short_move.yaml"},
+                                  open_controller)
+                  .wait(std::chrono::minutes(1))
+                  .value_or(-1),
+              1);
+    EXPECT_NE(slurp(open_controller).find("requires CURVE"), std::string::npos)
+        << slurp(open_controller);
+  }
   zmq::context_t ctx_{1};
   std::string dir_, session_, drive_;
 };
@@ -108,38 +144,8 @@ TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
                                 dir_ + "/alice.key", "--server-key", dir_ + "/server.pub"},
                                clog);
   EXPECT_EQ(c.wait(std::chrono::minutes(1)).value_or(-1), 0) << slurp(clog);
-  // hilctl with the keys.
-  const auto hilctl = [&](const std::string& who) {
-    return ChildProcess::start(
-               {kBin + "/hilctl", "--emulator", session_, "--timeout-ms", "1000", "--curve-key",
-                dir_ + "/" + who + ".key", "--server-key", dir_ + "/server.pub", "status"},
-               dir_ + "/hilctl-" + who + ".log")
-        .wait(std::chrono::seconds(20))
-        .value_or(-1);
-  };
-  EXPECT_EQ(hilctl("alice"), 0) << slurp(dir_ + "/hilctl-alice.log");
-  EXPECT_EQ(hilctl("mallory"), 1);
-  EXPECT_NE(slurp(dir_ + "/hilctl-mallory.log").find("refused your CURVE key"), std::string::npos)
-      << slurp(dir_ + "/hilctl-mallory.log");
-  // Without keys the client learns from the failed handshake that CURVE is required.
-  const std::string open_log = dir_ + "/hilctl-without-keys.log";
-  EXPECT_EQ(
-      ChildProcess::start(
-          {kBin + "/hilctl", "--emulator", session_, "--timeout-ms", "1000", "status"}, open_log)
-          .wait(std::chrono::seconds(20))
-          .value_or(-1),
-      1);
-  EXPECT_NE(slurp(open_log).find("requires CURVE: give --curve-key"), std::string::npos)
-      << slurp(open_log);
-  const std::string open_controller = dir_ + "/controller-without-keys.log";
-  EXPECT_EQ(ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
-                                 kSrc + "/tests/data/short_move.yaml"},
-                                open_controller)
-                .wait(std::chrono::minutes(1))
-                .value_or(-1),
-            1);
-  EXPECT_NE(slurp(open_controller).find("requires CURVE"), std::string::npos)
-      << slurp(open_controller);
+  expectHilctlServedByKey();
+  expectKeylessClientsTold();
   const auto s = alice.status();
   EXPECT_GT(s.commands_applied, 500u);
   EXPECT_GE(s.auth_refused, 1u);

@@ -85,6 +85,49 @@ class ChannelConfusion : public ::testing::TestWithParam<const char*> {
     return {h.to_string(), b.to_string()};
   }
 
+  // Every controller message on the session endpoint, with the drive channel's header
+  // and without one; `tried` counts the exchanges.
+  void expectControllerMessagesRefusedOnSession(int& tried) {
+    const std::string drive_header(kDriveHeader), session_header(kSessionHeader);
+    for (const auto& [name, bytes] : everyMessage<v3::ControllerMessage>()) {
+      // With the drive channel's header: refused WRONG_CHANNEL, in the session's words.
+      Reply r = exchange(session_, drive_header, bytes);
+      EXPECT_EQ(r.header, session_header) << name;
+      v3::SessionReply rep;
+      ASSERT_TRUE(rep.ParseFromString(r.body)) << name;
+      EXPECT_EQ(rep.error().code(), v3::ERROR_CODE_WRONG_CHANNEL) << name;
+      EXPECT_NE(rep.error().message().find("session endpoint"), std::string::npos)
+          << rep.error().message();
+      // Without a header (protocol 2's Goodbye, 1a00, decoded as a reset): refused, and the
+      // reply comes without one, so that such a client can read it.
+      r = exchange(session_, "", bytes);
+      EXPECT_EQ(r.header, "") << name;
+      ASSERT_TRUE(rep.ParseFromString(r.body)) << name;
+      EXPECT_EQ(rep.error().code(), v3::ERROR_CODE_PROTOCOL_VERSION) << name;
+      tried += 2;
+    }
+  }
+  // Every session request on the drive endpoint, with the session channel's header and
+  // without one.
+  void expectSessionRequestsRefusedOnDrive(int& tried) {
+    const std::string drive_header(kDriveHeader), session_header(kSessionHeader);
+    for (const auto& [name, bytes] : everyMessage<v3::SessionRequest>()) {
+      for (const std::string& header : {session_header, std::string()}) {
+        const Reply r = exchange(drive_, header, bytes);
+        EXPECT_EQ(r.header, header.empty() ? "" : drive_header) << name;
+        v3::EmulatorMessage rep;
+        ASSERT_TRUE(rep.ParseFromString(r.body)) << name << ": " << r.header;
+        ASSERT_TRUE(rep.has_error()) << name;
+        EXPECT_EQ(rep.error().code(),
+                  header.empty() ? v3::ERROR_CODE_PROTOCOL_VERSION : v3::ERROR_CODE_WRONG_CHANNEL)
+            << name << ": " << rep.error().message();
+        EXPECT_NE(rep.error().message().find("drive endpoint"), std::string::npos)
+            << rep.error().message();
+        ++tried;
+      }
+    }
+  }
+
   zmq::context_t ctx_{1};
   std::string dir_, drive_, session_, log_;
   ChildProcess daemon_;
@@ -129,40 +172,9 @@ TEST_P(ChannelConfusion, NoMessageOfOneChannelIsValidOnTheOtherAndNothingChanges
   ASSERT_TRUE(pollUntil([&] { return session.status().commands_applied >= 200; })) << slurp(out);
   const DaemonStatus before = session.status();
 
-  const std::string drive_header(kDriveHeader), session_header(kSessionHeader);
   int tried = 0;
-  for (const auto& [name, bytes] : everyMessage<v3::ControllerMessage>()) {
-    // With the drive channel's header: refused WRONG_CHANNEL, in the session's words.
-    Reply r = exchange(session_, drive_header, bytes);
-    EXPECT_EQ(r.header, session_header) << name;
-    v3::SessionReply rep;
-    ASSERT_TRUE(rep.ParseFromString(r.body)) << name;
-    EXPECT_EQ(rep.error().code(), v3::ERROR_CODE_WRONG_CHANNEL) << name;
-    EXPECT_NE(rep.error().message().find("session endpoint"), std::string::npos)
-        << rep.error().message();
-    // Without a header (protocol 2's Goodbye, 1a00, decoded as a reset): refused, and the
-    // reply comes without one, so that such a client can read it.
-    r = exchange(session_, "", bytes);
-    EXPECT_EQ(r.header, "") << name;
-    ASSERT_TRUE(rep.ParseFromString(r.body)) << name;
-    EXPECT_EQ(rep.error().code(), v3::ERROR_CODE_PROTOCOL_VERSION) << name;
-    tried += 2;
-  }
-  for (const auto& [name, bytes] : everyMessage<v3::SessionRequest>()) {
-    for (const std::string& header : {session_header, std::string()}) {
-      const Reply r = exchange(drive_, header, bytes);
-      EXPECT_EQ(r.header, header.empty() ? "" : drive_header) << name;
-      v3::EmulatorMessage rep;
-      ASSERT_TRUE(rep.ParseFromString(r.body)) << name << ": " << r.header;
-      ASSERT_TRUE(rep.has_error()) << name;
-      EXPECT_EQ(rep.error().code(),
-                header.empty() ? v3::ERROR_CODE_PROTOCOL_VERSION : v3::ERROR_CODE_WRONG_CHANNEL)
-          << name << ": " << rep.error().message();
-      EXPECT_NE(rep.error().message().find("drive endpoint"), std::string::npos)
-          << rep.error().message();
-      ++tried;
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(expectControllerMessagesRefusedOnSession(tried));
+  ASSERT_NO_FATAL_FAILURE(expectSessionRequestsRefusedOnDrive(tried));
   EXPECT_EQ(tried, 2 * 3 + 2 * 13);
 
   // Nothing changed: the same controller holds the lease, no payload, no recording, no

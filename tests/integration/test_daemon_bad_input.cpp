@@ -30,73 +30,114 @@ DriveCommandFrame cmd(uint64_t seq, int joints = 5) {
   return c;
 }
 
-class DriveInput : public OverDriveTransports<> {};
-
-TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
-  DriveFeedbackFrame f;
-  WireError e;
-  HandshakeInfo h;
+class DriveInput : public OverDriveTransports<> {
+ protected:
   // Before a Hello, each from a peer of its own: over shm:// a first message that is not an
   // accepted Hello is answered and the connection closed.
-  {
-    RawDrivePeer bad(ctx_, drive_);
-    bad.sendRaw(std::string("\xff\xff\xff\xff garbage", 13));
-    EXPECT_EQ(bad.expectError(), ErrorCode::kMalformed);
-  }
-  {
-    RawDrivePeer bad(ctx_, drive_);
-    bad.sendRaw("");   // parses as an empty ControllerMessage: nothing set
-    if (shmDrive()) {  // where it is a connect packet without a Hello, refused by the transport
-      EXPECT_NE(bad.refusal().find("a connect packet without a Hello"), std::string::npos);
-    } else {
-      EXPECT_EQ(bad.expectError(), ErrorCode::kUnknownMessage);
+  void expectRefusedBeforeHello() {
+    {
+      RawDrivePeer bad(ctx_, drive_);
+      bad.sendRaw(std::string("\xff\xff\xff\xff garbage", 13));
+      EXPECT_EQ(bad.expectError(), ErrorCode::kMalformed);
+    }
+    {
+      RawDrivePeer bad(ctx_, drive_);
+      bad.sendRaw("");   // parses as an empty ControllerMessage: nothing set
+      if (shmDrive()) {  // where it is a connect packet without a Hello, refused by the transport
+        EXPECT_NE(bad.refusal().find("a connect packet without a Hello"), std::string::npos);
+      } else {
+        EXPECT_EQ(bad.expectError(), ErrorCode::kUnknownMessage);
+      }
+    }
+    {
+      RawDrivePeer bad(ctx_, drive_);
+      bad.send(bad.codec_.encodeCommand(cmd(1)));
+      EXPECT_EQ(bad.expectError(), ErrorCode::kNotConnected);
     }
   }
-  {
-    RawDrivePeer bad(ctx_, drive_);
-    bad.send(bad.codec_.encodeCommand(cmd(1)));
-    EXPECT_EQ(bad.expectError(), ErrorCode::kNotConnected);
+
+  void connectAs(RawDrivePeer& peer, const std::string& name) {
+    DriveFeedbackFrame f;
+    WireError e;
+    HandshakeInfo h;
+    HelloInfo hello;
+    hello.client_name = name;
+    peer.send(peer.codec_.encodeHello(hello));
+    ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kHandshake);
+    EXPECT_EQ(h.joints.size(), 5u);
+    EXPECT_EQ(h.joints[0].encoder_counts_per_rev, 1u << 20);
+    EXPECT_EQ(h.joints[0].gear_ratio, 100.0);
+    ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
+    EXPECT_EQ(f.sequence, 0u);
   }
-  RawDrivePeer peer(ctx_, drive_);
 
-  HelloInfo hello;
-  hello.client_name = "first";
-  peer.send(peer.codec_.encodeHello(hello));
-  ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kHandshake);
-  EXPECT_EQ(h.joints.size(), 5u);
-  EXPECT_EQ(h.joints[0].encoder_counts_per_rev, 1u << 20);
-  EXPECT_EQ(h.joints[0].gear_ratio, 100.0);
-  ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
-  EXPECT_EQ(f.sequence, 0u);
+  // Wrong joint count, NaN, out of range: refused; a good command applied, then stale.
+  void expectBadCommandsRefused(RawDrivePeer& peer) {
+    DriveFeedbackFrame f;
+    WireError e;
+    HandshakeInfo h;
+    peer.send(peer.codec_.encodeCommand(cmd(1, 4)));
+    EXPECT_EQ(peer.expectError(), ErrorCode::kWrongJointCount);
+    DriveCommandFrame nan = cmd(1);
+    nan.voltage[3] = std::nan("");
+    peer.send(peer.codec_.encodeCommand(nan));
+    EXPECT_EQ(peer.expectError(), ErrorCode::kNotFinite);
+    DriveCommandFrame big = cmd(1);
+    big.voltage[0] = 1e6;
+    peer.send(peer.codec_.encodeCommand(big));
+    EXPECT_EQ(peer.expectError(), ErrorCode::kOutOfRange);
 
-  peer.send(peer.codec_.encodeCommand(cmd(1, 4)));
-  EXPECT_EQ(peer.expectError(), ErrorCode::kWrongJointCount);
-  DriveCommandFrame nan = cmd(1);
-  nan.voltage[3] = std::nan("");
-  peer.send(peer.codec_.encodeCommand(nan));
-  EXPECT_EQ(peer.expectError(), ErrorCode::kNotFinite);
-  DriveCommandFrame big = cmd(1);
-  big.voltage[0] = 1e6;
-  peer.send(peer.codec_.encodeCommand(big));
-  EXPECT_EQ(peer.expectError(), ErrorCode::kOutOfRange);
-
-  peer.send(peer.codec_.encodeCommand(cmd(1)));
-  ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
-  EXPECT_EQ(f.sequence, 1u);
-  EXPECT_EQ(f.emulator_time_ns, 1'000'000);
-  peer.send(peer.codec_.encodeCommand(cmd(1)));
-  EXPECT_EQ(peer.expectError(), ErrorCode::kStaleSequence);
+    peer.send(peer.codec_.encodeCommand(cmd(1)));
+    ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
+    EXPECT_EQ(f.sequence, 1u);
+    EXPECT_EQ(f.emulator_time_ns, 1'000'000);
+    peer.send(peer.codec_.encodeCommand(cmd(1)));
+    EXPECT_EQ(peer.expectError(), ErrorCode::kStaleSequence);
+  }
 
   // A second controller is refused, and told who holds the lease.
+  void expectSecondControllerRefused(RawDrivePeer& second) {
+    HelloInfo hello;
+    hello.client_name = "second";
+    second.send(second.codec_.encodeHello(hello));
+    DriveFeedbackFrame f2;
+    WireError e2;
+    HandshakeInfo h2;
+    ASSERT_EQ(second.receive(f2, e2, h2), EmulatorMessageKind::kError);
+    EXPECT_EQ(e2.code, ErrorCode::kLeaseHeld);
+    EXPECT_NE(e2.message.find("first"), std::string::npos) << e2.message;
+  }
+
+  // The status after the test's inputs: what was applied, and every typed error sent,
+  // counted by its code.
+  void expectCounted() {
+    net::SessionClient session(ctx_, session_);
+    const auto s = session.status();
+    EXPECT_EQ(s.commands_applied, 2u);
+    EXPECT_EQ(s.commands_rejected, 4u);
+    EXPECT_EQ(s.malformed_messages, shmDrive() ? 1u : 2u);
+    const auto& errors = s.errors;
+    EXPECT_EQ(errors[v3::ERROR_CODE_MALFORMED], 1u);
+    EXPECT_EQ(errors[v3::ERROR_CODE_UNKNOWN_MESSAGE], shmDrive() ? 0u : 1u);
+    EXPECT_EQ(errors[v3::ERROR_CODE_NOT_CONNECTED], 1u);
+    EXPECT_EQ(errors[v3::ERROR_CODE_WRONG_JOINT_COUNT], 1u);
+    EXPECT_EQ(errors[v3::ERROR_CODE_NOT_FINITE], 1u);
+    EXPECT_EQ(errors[v3::ERROR_CODE_OUT_OF_RANGE], 1u);
+    EXPECT_EQ(errors[v3::ERROR_CODE_STALE_SEQUENCE], 1u);
+    EXPECT_EQ(errors[v3::ERROR_CODE_LEASE_HELD], 1u);
+    EXPECT_TRUE(s.controller_connected);
+    EXPECT_EQ(s.controller_name, "first");
+    EXPECT_EQ(s.step, 2u);
+  }
+};
+
+TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
+  expectRefusedBeforeHello();
+  RawDrivePeer peer(ctx_, drive_);
+  ASSERT_NO_FATAL_FAILURE(connectAs(peer, "first"));
+  ASSERT_NO_FATAL_FAILURE(expectBadCommandsRefused(peer));
   RawDrivePeer second(ctx_, drive_);
-  hello.client_name = "second";
-  second.send(second.codec_.encodeHello(hello));
-  DriveFeedbackFrame f2;
-  WireError e2;
-  HandshakeInfo h2;
-  ASSERT_EQ(second.receive(f2, e2, h2), EmulatorMessageKind::kError);
-  EXPECT_EQ(e2.code, ErrorCode::kLeaseHeld);
-  EXPECT_NE(e2.message.find("first"), std::string::npos) << e2.message;
+  ASSERT_NO_FATAL_FAILURE(expectSecondControllerRefused(second));
 
   // An oversized frame is dropped by ZeroMQ (ZMQ_MAXMSGSIZE) with the connection; over
   // shm:// no message can outgrow a ring slot, but a connect packet can: it is refused...
@@ -108,34 +149,19 @@ TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   }
 
   // ...and the first controller is still served.
+  DriveFeedbackFrame f;
+  WireError e;
+  HandshakeInfo h;
   peer.send(peer.codec_.encodeCommand(cmd(2)));
   ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
   EXPECT_EQ(f.sequence, 2u);
-
-  net::SessionClient session(ctx_, session_);
-  const auto s = session.status();
-  EXPECT_EQ(s.commands_applied, 2u);
-  EXPECT_EQ(s.commands_rejected, 4u);
-  EXPECT_EQ(s.malformed_messages, shmDrive() ? 1u : 2u);
-  // Every typed error sent is counted by its code.
-  const auto& errors = s.errors;
-  EXPECT_EQ(errors[v3::ERROR_CODE_MALFORMED], 1u);
-  EXPECT_EQ(errors[v3::ERROR_CODE_UNKNOWN_MESSAGE], shmDrive() ? 0u : 1u);
-  EXPECT_EQ(errors[v3::ERROR_CODE_NOT_CONNECTED], 1u);
-  EXPECT_EQ(errors[v3::ERROR_CODE_WRONG_JOINT_COUNT], 1u);
-  EXPECT_EQ(errors[v3::ERROR_CODE_NOT_FINITE], 1u);
-  EXPECT_EQ(errors[v3::ERROR_CODE_OUT_OF_RANGE], 1u);
-  EXPECT_EQ(errors[v3::ERROR_CODE_STALE_SEQUENCE], 1u);
-  EXPECT_EQ(errors[v3::ERROR_CODE_LEASE_HELD], 1u);
-  EXPECT_TRUE(s.controller_connected);
-  EXPECT_EQ(s.controller_name, "first");
-  EXPECT_EQ(s.step, 2u);
+  expectCounted();
 }
 
 INSTANTIATE_TEST_SUITE_P(Transports, DriveInput, ::testing::ValuesIn(kDriveTransports));
 
-TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
-  net::SessionClient session(ctx_, session_);
+// An empty request, a NaN or negative payload, a reset of the wrong joint count.
+void expectBadValuesRefused(net::SessionClient& session) {
   v3::SessionRequest empty;
   try {
     session.call(empty);
@@ -148,9 +174,12 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   v3::SessionRequest bad_reset;
   bad_reset.mutable_reset()->add_joint_position_rad(0.0);
   EXPECT_THROW(session.call(bad_reset), net::SessionRefused);
-  // Raw garbage on the session socket.
-  zmq::socket_t raw = net::makeSocket(ctx_, zmq::socket_type::dealer, net::sessionLimits());
-  raw.connect(session_);
+}
+
+// Raw garbage on the session socket.
+void expectGarbageMalformed(zmq::context_t& ctx, const std::string& endpoint) {
+  zmq::socket_t raw = net::makeSocket(ctx, zmq::socket_type::dealer, net::sessionLimits());
+  raw.connect(endpoint);
   ASSERT_TRUE(net::sendOnChannel(raw, Channel::kSession, std::string("\x0a\xff\xff\xff\xff", 5)));
   zmq::pollitem_t item{raw.handle(), 0, ZMQ_POLLIN, 0};
   ASSERT_EQ(zmq::poll(&item, 1, std::chrono::milliseconds(3000)), 1);
@@ -159,6 +188,9 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   v3::SessionReply r;
   ASSERT_TRUE(r.ParseFromArray(m.data(), static_cast<int>(m.size())));
   EXPECT_EQ(r.error().code(), v3::ERROR_CODE_MALFORMED);
+}
+
+void expectBadWrenchesRefused(net::SessionClient& session) {
   v3::WrenchProfile w;
   w.set_shape(v3::WrenchProfile::SHAPE_SINUSOID);
   w.mutable_force_n()->set_z(-20.0);
@@ -179,6 +211,9 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   w.set_step_count(5);
   w.set_step_duration_s(1.5);
   EXPECT_GE(session.setWrench(w), 0);
+}
+
+void expectBadProbesRefused(net::SessionClient& session) {
   v3::SetProbeRequest probe;
   probe.set_enabled(true);
   probe.set_link(2);
@@ -189,6 +224,10 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
   probe.set_link(2);
   EXPECT_TRUE(session.setProbe(probe).allFinite()) << "its zero: the link point now";
+}
+
+// A fault without a catalogue, and a restore of bytes that are no snapshot.
+void expectBadFaultsAndRestoreRefused(net::SessionClient& session) {
   v3::SessionRequest faults;
   faults.mutable_set_fault_schedule()->add_faults()->set_kind("drive.command_loss");
   try {
@@ -209,6 +248,15 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("not an emulator snapshot"), std::string::npos);
   }
+}
+
+TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
+  net::SessionClient session(ctx_, session_);
+  ASSERT_NO_FATAL_FAILURE(expectBadValuesRefused(session));
+  ASSERT_NO_FATAL_FAILURE(expectGarbageMalformed(ctx_, session_));
+  expectBadWrenchesRefused(session);
+  expectBadProbesRefused(session);
+  ASSERT_NO_FATAL_FAILURE(expectBadFaultsAndRestoreRefused(session));
   // Still serving, with the payload unchanged.
   EXPECT_EQ(session.status().payload_kg, 0.0);
   EXPECT_EQ(session.setPayload(2.2), 2.2);

@@ -23,6 +23,28 @@ const std::string kData = HIL_TEST_DATA;
 class RealtimeDaemon : public OverDriveTransports<> {
  protected:
   std::vector<std::string> extraArgs() const override { return {"--timing", "realtime"}; }
+
+  // Feedback without commands until the watchdog bit shows (at most 200 periods): the step
+  // that first reported sequence `last` and the step of the trip, torque off and brakes on.
+  static void awaitTrip(RawDrivePeer& peer, uint64_t last, uint64_t& applied_step,
+                        uint64_t& tripped_step) {
+    DriveFeedbackFrame f;
+    HandshakeInfo h;
+    WireError e;
+    for (int k = 0; k < 200 && tripped_step == 0; ++k) {
+      ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
+      const uint64_t step = static_cast<uint64_t>(f.emulator_time_ns / 1'000'000);
+      // The period that latched the last command is the first to report its sequence.
+      if (f.sequence == last && applied_step == 0) applied_step = step;
+      if (f.status[0] & status_bit::kWatchdog) {
+        tripped_step = step;
+        for (int j = 0; j < 5; ++j) {
+          EXPECT_EQ(f.status[static_cast<size_t>(j)] & status_bit::kEnabled, 0u);
+          EXPECT_NE(f.status[static_cast<size_t>(j)] & status_bit::kBrake, 0u);
+        }
+      }
+    }
+  }
 };
 
 // This machine stalls a process for 20 ms now and then (no RT kernel); the controller
@@ -162,19 +184,7 @@ TEST_P(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
     // Stop commanding; count the feedback periods until the watchdog bit shows.
     const uint64_t skipped = peer.skipped();
     uint64_t applied_step = 0, tripped_step = 0;
-    for (int k = 0; k < 200 && tripped_step == 0; ++k) {
-      ASSERT_EQ(next(), EmulatorMessageKind::kFeedback);
-      const uint64_t step = static_cast<uint64_t>(f.emulator_time_ns / 1'000'000);
-      // The period that latched the last command is the first to report its sequence.
-      if (f.sequence == last && applied_step == 0) applied_step = step;
-      if (f.status[0] & status_bit::kWatchdog) {
-        tripped_step = step;
-        for (int j = 0; j < 5; ++j) {
-          EXPECT_EQ(f.status[static_cast<size_t>(j)] & status_bit::kEnabled, 0u);
-          EXPECT_NE(f.status[static_cast<size_t>(j)] & status_bit::kBrake, 0u);
-        }
-      }
-    }
+    ASSERT_NO_FATAL_FAILURE(awaitTrip(peer, last, applied_step, tripped_step));
     ASSERT_GT(tripped_step, 0u) << "the watchdog never tripped";
     // Over shm:// a stalled reader misses feedback (the ring keeps the newest): a stall too.
     if (peer.skipped() != skipped) continue;

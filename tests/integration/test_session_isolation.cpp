@@ -70,7 +70,34 @@ void pipeline(zmq::context_t& ctx, const std::string& endpoint, std::atomic<bool
 
 // Over both drive transports: the loop that the session load must not stall waits on the
 // drive channel differently over shm:// (its rings and socket) than over ZeroMQ.
-class SessionLoad : public OverDriveTransports<> {};
+class SessionLoad : public OverDriveTransports<> {
+ protected:
+  // Three clients that will queue heavy requests and never read (with queues of their
+  // own as deep as they like).
+  std::vector<zmq::socket_t> silentClients() {
+    net::SocketLimits deep;
+    deep.high_water_mark = 1000;
+    deep.max_message_bytes = 16 << 20;
+    std::vector<zmq::socket_t> silent;
+    for (int c = 0; c < 3; ++c) {
+      silent.push_back(net::makeSocket(ctx_, zmq::socket_type::dealer, deep));
+      silent.back().set(zmq::sockopt::sndtimeo, 1000);
+      silent.back().set(zmq::sockopt::rcvhwm, 1);  // replies back up into the daemon
+      silent.back().connect(session_);
+    }
+    return silent;
+  }
+};
+
+// 100 heavy requests from each of the silent clients.
+void queueHeavyRequests(std::vector<zmq::socket_t>& silent) {
+  for (int k = 0; k < 100; ++k) {
+    for (auto& s : silent) {
+      (void)net::sendOnChannel(s, Channel::kSession, groundTruthRequest(static_cast<uint64_t>(k)),
+                               zmq::send_flags::none);
+    }
+  }
+}
 
 TEST_P(SessionLoad, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverRead) {
   net::SessionClient session(ctx_, session_);
@@ -87,30 +114,15 @@ TEST_P(SessionLoad, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverR
   ASSERT_EQ(run(), 0) << slurp(log);
   const long rss_before = residentKb(daemon_.pid());
 
-  // Three clients that queue 100 heavy requests each and never read (with queues of
-  // their own as deep as they like).
-  net::SocketLimits deep;
-  deep.high_water_mark = 1000;
-  deep.max_message_bytes = 16 << 20;
-  std::vector<zmq::socket_t> silent;
-  for (int c = 0; c < 3; ++c) {
-    silent.push_back(net::makeSocket(ctx_, zmq::socket_type::dealer, deep));
-    silent.back().set(zmq::sockopt::sndtimeo, 1000);
-    silent.back().set(zmq::sockopt::rcvhwm, 1);  // replies back up into the daemon
-    silent.back().connect(session_);
-  }
+  // Three clients that queue 100 heavy requests each and never read.
+  std::vector<zmq::socket_t> silent = silentClients();
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> replies{0}, max_samples{0};
   std::vector<std::thread> readers;
   for (int c = 0; c < 10; ++c) {
     readers.emplace_back([&] { pipeline(ctx_, session_, stop, replies, max_samples); });
   }
-  for (int k = 0; k < 100; ++k) {
-    for (auto& s : silent) {
-      (void)net::sendOnChannel(s, Channel::kSession, groundTruthRequest(static_cast<uint64_t>(k)),
-                               zmq::send_flags::none);
-    }
-  }
+  queueHeavyRequests(silent);
   // With the first run's history whole every reply is a full page, and the silent
   // clients' queues fill at once (after the reset below pages are short for a while: a
   // slow daemon, under ASan, had answered all 300 into the sockets' buffers then).

@@ -162,20 +162,80 @@ class ShmHostilePeers : public DaemonFixture {
     std::filesystem::create_directories(d);
     return d;
   }
+
+  // Eight silent peers take every slot.
+  void takeEverySlot(std::vector<int>& silent) {
+    const drive::ShmEndpoint parsed = drive::parseShmEndpoint(drive_);
+    std::vector<uint8_t> rx(sizeof(drive::ShmConnectHeader) + drive::kShmMaxMessage);
+    for (int i = 0; i < 8; ++i) {
+      silent.push_back(drive::shmConnectSocket(parsed, drive_));
+      long size = 0;
+      ASSERT_NO_THROW(drive::shmAwaitServerPacket(silent.back(), rx, size, std::chrono::seconds(5),
+                                                  false, drive_));
+    }
+  }
+
+  // Ten peers of each kind at once, three rounds: each answered in its own words and
+  // closed, unless every slot was taken at that moment (then refused for a newer one, or
+  // as one too many, or reset while it was being refused); never given a segment, never
+  // left open.
+  void expectHostileRoundsAnswered() {
+    std::mutex m;
+    std::map<std::string, int> verdicts;
+    std::map<Kind, int> expected;
+    for (int round = 0; round < 3; ++round) {
+      for (const Kind kind : kKinds) {
+        std::vector<std::thread> peers;
+        for (int p = 0; p < 10; ++p) {
+          peers.emplace_back([&, kind] {
+            const std::string v = hostile(drive_, kind);
+            std::lock_guard<std::mutex> lock(m);
+            ++verdicts[std::string(nameOf(kind)) + ": " + v];
+            EXPECT_EQ(v.find("segment"), std::string::npos) << nameOf(kind) << ": " << v;
+            EXPECT_EQ(v.find("left open"), std::string::npos) << nameOf(kind) << ": " << v;
+            if (v.find(expectedVerdict(kind)) != std::string::npos) ++expected[kind];
+          });
+        }
+        for (auto& t : peers) t.join();
+      }
+    }
+    std::string table;
+    for (const auto& [v, n] : verdicts) table += "  " + std::to_string(n) + " x " + v + "\n";
+    for (const Kind kind : kKinds) {
+      EXPECT_GE(expected[kind], 10) << nameOf(kind) << ": most get their own answer\n" << table;
+    }
+  }
+
+  // A burst of 24 non-blocking connects: each taken (no EAGAIN) and answered.
+  void expectBurstTaken() {
+    const drive::ShmEndpoint parsed = drive::parseShmEndpoint(drive_);
+    std::vector<int> burst;
+    int eagain = 0;
+    for (int i = 0; i < 24; ++i) {
+      const int fd = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+      socklen_t length = 0;
+      const sockaddr_un addr = drive::shmSocketAddress(parsed.name, length);
+      if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), length) != 0) {
+        eagain += errno == EAGAIN ? 1 : 0;
+        ::close(fd);
+        continue;
+      }
+      burst.push_back(fd);
+    }
+    EXPECT_EQ(eagain, 0);
+    EXPECT_EQ(burst.size(), 24u);
+    for (const int fd : burst) {
+      EXPECT_TRUE(closedByServer(fd, 10)) << "a silent peer of the burst kept its slot";
+      ::close(fd);
+    }
+  }
 };
 
 TEST_F(ShmHostilePeers, StrangersOfEveryKindHoldNoSlotWhileAControllerConnectsAndRuns) {
   const std::string d = dir();
   // Eight silent peers take every slot before the controller comes.
-  const drive::ShmEndpoint parsed = drive::parseShmEndpoint(drive_);
-  std::vector<uint8_t> rx(sizeof(drive::ShmConnectHeader) + drive::kShmMaxMessage);
   std::vector<int> silent;
-  for (int i = 0; i < 8; ++i) {
-    silent.push_back(drive::shmConnectSocket(parsed, drive_));
-    long size = 0;
-    ASSERT_NO_THROW(drive::shmAwaitServerPacket(silent.back(), rx, size, std::chrono::seconds(5),
-                                                false, drive_));
-  }
+  ASSERT_NO_FATAL_FAILURE(takeEverySlot(silent));
   const std::string program = d + "/hold.yaml", out = d + "/holder.out";
   std::ofstream(program) << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
                             "    - {type: dwell, duration_s: 100000}\n";
@@ -187,56 +247,8 @@ TEST_F(ShmHostilePeers, StrangersOfEveryKindHoldNoSlotWhileAControllerConnectsAn
     EXPECT_TRUE(closedByServer(fd, 5)) << "a silent peer kept its slot";
     ::close(fd);
   }
-
-  // Ten peers of each kind at once, three rounds: each answered in its own words and
-  // closed, unless every slot was taken at that moment (then refused for a newer one, or
-  // as one too many, or reset while it was being refused); never given a segment, never
-  // left open.
-  std::mutex m;
-  std::map<std::string, int> verdicts;
-  std::map<Kind, int> expected;
-  for (int round = 0; round < 3; ++round) {
-    for (const Kind kind : kKinds) {
-      std::vector<std::thread> peers;
-      for (int p = 0; p < 10; ++p) {
-        peers.emplace_back([&, kind] {
-          const std::string v = hostile(drive_, kind);
-          std::lock_guard<std::mutex> lock(m);
-          ++verdicts[std::string(nameOf(kind)) + ": " + v];
-          EXPECT_EQ(v.find("segment"), std::string::npos) << nameOf(kind) << ": " << v;
-          EXPECT_EQ(v.find("left open"), std::string::npos) << nameOf(kind) << ": " << v;
-          if (v.find(expectedVerdict(kind)) != std::string::npos) ++expected[kind];
-        });
-      }
-      for (auto& t : peers) t.join();
-    }
-  }
-  std::string table;
-  for (const auto& [v, n] : verdicts) table += "  " + std::to_string(n) + " x " + v + "\n";
-  for (const Kind kind : kKinds) {
-    EXPECT_GE(expected[kind], 10) << nameOf(kind) << ": most get their own answer\n" << table;
-  }
-
-  // A burst of 24 non-blocking connects: each taken (no EAGAIN) and answered.
-  std::vector<int> burst;
-  int eagain = 0;
-  for (int i = 0; i < 24; ++i) {
-    const int fd = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    socklen_t length = 0;
-    const sockaddr_un addr = drive::shmSocketAddress(parsed.name, length);
-    if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), length) != 0) {
-      eagain += errno == EAGAIN ? 1 : 0;
-      ::close(fd);
-      continue;
-    }
-    burst.push_back(fd);
-  }
-  EXPECT_EQ(eagain, 0);
-  EXPECT_EQ(burst.size(), 24u);
-  for (const int fd : burst) {
-    EXPECT_TRUE(closedByServer(fd, 10)) << "a silent peer of the burst kept its slot";
-    ::close(fd);
-  }
+  expectHostileRoundsAnswered();
+  expectBurstTaken();
 
   // The holder was never disturbed: still connected and running, nothing refused; it ends
   // only on its SIGINT (a lost lease or a stray message would have stopped it with exit 1).

@@ -32,10 +32,9 @@ TEST(DualPositionFeedback, LargeTauIsTheSemiClosedLoopSmallTauTheFullyClosedLoop
   EXPECT_NEAR(p(0), 1e-3 * (1 - std::exp(-1.0 / 0.05)), 1e-9);
 }
 
-// The conventional loop holds the arm at home on the emulated plant (no friction, no
-// as-built deviations, so that the only unknown torque is the payload's); the DOB must
-// find the 2.2 kg payload's gravity torque, which the emulator's plant computes.
-TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
+// The DOB-DPF unit without friction, as-built deviations or DAC quantization, so that
+// the only unknown torque is the payload's.
+emu::EmulatorConfig idealDobdpf() {
   emu::EmulatorConfig ecfg = emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
   ecfg.as_built = emu::AsBuiltSpread{};
   for (auto& j : ecfg.plant.joints) {
@@ -44,6 +43,50 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
     j.errors = {};  // the reducers' and motors' imperfections are disturbances too
   }
   for (auto& d : ecfg.drives) d.dac_bits = 0;
+  return ecfg;
+}
+
+// The joint angles the motor encoders give (2^20 counts, gear 100).
+JointVector encoderAngles(const emu::EmulatorCore& core) {
+  JointVector q(5);
+  for (int i = 0; i < 5; ++i) {
+    q(i) = static_cast<double>(core.feedback().encoder_counts[static_cast<size_t>(i)]) / 1048576.0 *
+           2 * M_PI / 100.0;
+  }
+  return q;
+}
+
+// `cycles` periods of `law` holding home on `core`, the DOB fed the torque applied.
+void holdHome(emu::EmulatorCore& core, const emu::EmulatorConfig& ecfg, ctl::SemiClosedLoop& law,
+              ctl::DisturbanceObserver& dob, uint64_t cycles) {
+  JointVector q_ref(5), zero = JointVector::Zero(5), torque = zero;
+  for (int i = 0; i < 5; ++i) q_ref(i) = ecfg.home[static_cast<size_t>(i)];
+  law.reset(encoderAngles(core));
+  dob.reset(encoderAngles(core));
+  DriveCommandFrame cmd;
+  cmd.joint_count = 5;
+  cmd.enable = true;
+  for (uint64_t k = 1; k <= cycles; ++k) {
+    const JointVector q = encoderAngles(core);
+    dob.update(torque, q);
+    const JointVector& tau = law.update({&q_ref, &zero, &zero}, q);
+    for (int i = 0; i < 5; ++i) {
+      const double rated = ecfg.drives[static_cast<size_t>(i)].rated_torque;
+      cmd.voltage[static_cast<size_t>(i)] =
+          std::clamp(tau(i) / (100.0 * rated) * 10.0, -10.0, 10.0);
+      torque(i) = cmd.voltage[static_cast<size_t>(i)] / 10.0 * rated * 100.0;
+    }
+    cmd.sequence = k;
+    core.latch(cmd);
+    core.advance();
+  }
+}
+
+// The conventional loop holds the arm at home on the emulated plant (no friction, no
+// as-built deviations, so that the only unknown torque is the payload's); the DOB must
+// find the 2.2 kg payload's gravity torque, which the emulator's plant computes.
+TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
+  const emu::EmulatorConfig ecfg = idealDobdpf();
   emu::EmulatorCore core(ecfg);
   core.setPayload(2.2);
   core.reset({});
@@ -60,35 +103,7 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
   for (const auto& g : loop.gains) rotor.push_back(g.rotor_inertia * 1e4);
   ctl::DisturbanceObserver dob(model, rotor, cutoff_hz, 1e-3);
   ctl::SemiClosedLoop law(model, loop.gains, {100, 100, 100, 100, 100}, loop.options, 1e-3);
-  auto encoders = [&] {
-    JointVector q(5);
-    for (int i = 0; i < 5; ++i) {
-      q(i) = static_cast<double>(core.feedback().encoder_counts[static_cast<size_t>(i)]) /
-             1048576.0 * 2 * M_PI / 100.0;
-    }
-    return q;
-  };
-  JointVector q_ref(5), zero = JointVector::Zero(5), torque = zero;
-  for (int i = 0; i < 5; ++i) q_ref(i) = ecfg.home[static_cast<size_t>(i)];
-  law.reset(encoders());
-  dob.reset(encoders());
-  DriveCommandFrame cmd;
-  cmd.joint_count = 5;
-  cmd.enable = true;
-  for (uint64_t k = 1; k <= 3000; ++k) {
-    const JointVector q = encoders();
-    dob.update(torque, q);
-    const JointVector& tau = law.update({&q_ref, &zero, &zero}, q);
-    for (int i = 0; i < 5; ++i) {
-      const double rated = ecfg.drives[static_cast<size_t>(i)].rated_torque;
-      cmd.voltage[static_cast<size_t>(i)] =
-          std::clamp(tau(i) / (100.0 * rated) * 10.0, -10.0, 10.0);
-      torque(i) = cmd.voltage[static_cast<size_t>(i)] / 10.0 * rated * 100.0;
-    }
-    cmd.sequence = k;
-    core.latch(cmd);
-    core.advance();
-  }
+  holdHome(core, ecfg, law, dob, 3000);
   // The payload's torque at each joint: the plant's gravity torque with minus without, on
   // the unit as built (its geometry moves the payload's lever) where the link sags to.
   emu::PlantState at = core.state();
