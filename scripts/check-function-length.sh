@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Fails if a function in emulator/, controller/, common/, sdk/ or examples/ is longer than 60 lines
-# (DESIGN.md Style 1: a cycle or a handler fits on a screen). Lengths from universal-ctags
-# (Debian's universal-ctags, which setup.sh installs): from the line of the name to the
-# closing brace.
+# Fails if a function in any folder with C++ (emulator/, controller/, common/, sdk/, examples/,
+# client/, bridge/, bench/, tests/) is longer than 60 lines (DESIGN.md Style 1: a cycle or a
+# handler fits on a screen). Only files git tracks are read (not build trees or node_modules).
+# Lengths from universal-ctags (Debian's universal-ctags, which setup.sh installs): from the
+# line of the name to the closing brace.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 limit=${1:-60}
-ctags -R --languages=C++ --kinds-C++=f --fields=+ne --output-format=json -o - \
-  emulator controller common sdk examples |
+git ls-files -- emulator controller common sdk examples client bridge bench tests |
+  ctags -L - --languages=C++ --kinds-C++=f --fields=+ne --output-format=json -o - |
   /usr/bin/python3 -c '
 import json, sys
 limit = int(sys.argv[1])
