@@ -8,7 +8,7 @@ robot_urdf: ../robots/planar_2link.urdf
 gravity_mps2: [0.0, 0.0, -9.81]     # the controller's model: the vertical plane
 
 kinematics:
-  solver: numeric                   # only for the start pose and its reach check (E16)
+  solver: numeric                   # only for the start pose and its reach check (our choice)
   task: position
 
 law: cartesian-pd
@@ -21,7 +21,7 @@ law: cartesian-pd
 cartesian_pd:
   kp_n_per_m: [3600, 0, 6000]
   kd_ns_per_m: [152, 0, 222]
-  velocity_filter_hz: 0             # eq. 9 on the raw backward difference (E11)
+  velocity_filter_hz: 0             # eq. 9 on the raw backward difference (our choice)
 profiler_samples: 20
 feedback_timeout_s: 1.0
 limits:

@@ -2,7 +2,7 @@
 # and 4 of a service manipulator's arm, flat motors behind harmonic drives (rigid: no
 # reducer compliance), CAN-commanded torque drives, encoders on the motors and an
 # accelerometer at the end effector, a 10 ms control period. Numbers the paper does not
-# give are the proposals of SEEDS-001-002.md part B.1, with their reasons below.
+# give are our own proposals, with their reasons below.
 robot:
   urdf: ../robots/planar_2link.urdf
 
@@ -31,7 +31,7 @@ payload:
 # The paper's actuators take their torque over CAN from the DSP (section 3.2): a digital
 # torque drive, the command in per mille of the rated torque as CiA 402's target torque
 # (an integer: 1 per mille of 8 N m = 8 mN m at the joint is its resolution), limited at
-# 250 % (the flat motor's peak, 20 N m at the joint; B.1).
+# 250 % (the flat motor's peak, 20 N m at the joint; our proposal).
 drive:
   interface: digital_torque
   max_torque_permille: 2500
@@ -39,10 +39,11 @@ drive:
 
 # Per joint: rigid drive trains (motor and link one body through the harmonic drive).
 # rated_torque_nm is the motor's rated (continuous) torque, 1000 per mille: 0.08 N m x
-# 100 = 8 N m at the joint (B.1: about 8 N m continuous, 20 N m peak). Rotor 1.0e-5
+# 100 = 8 N m at the joint (our proposal: about 8 N m continuous, 20 N m peak). Rotor 1.0e-5
 # kg m^2 (a 50 W flat BLDC) gives an armature of N^2 J_m = 0.1 kg m^2, larger than the
 # links themselves. Friction: a
-# harmonic drive's no-load torque, 2-4 % of the rated output (B.1).
+# harmonic drive's no-load torque, 2-4 % of the rated output (our proposal; seed 002,
+# section 3.1, names the harmonic drives only).
 # Encoders: 2048 lines x 4 on the motor (8192 counts per motor turn, 819,200 per joint turn).
 joints:
   - drive_train: rigid
@@ -63,7 +64,7 @@ joints:
     brake: true
 
 sensors:
-  # A 2-axis MEMS accelerometer in the arm plane at the hand (B.1: +-2 g, 12 bit,
+  # A 2-axis MEMS accelerometer in the arm plane at the hand (our proposal, a typical MEMS part: +-2 g, 12 bit,
   # 0.02 m/s^2 RMS per 100 Hz sample, a bias of a few hundredths of a m/s^2), sampled
   # with the control period. Its x axis along the forearm, z across it, in the plane.
   - kind: accelerometer

@@ -1,6 +1,7 @@
 # The RV-2AJ of rv2aj.yaml at a paper-like 0.2 ms control period, lockstep, no added
-# delay (SEEDS-001-002.md A.5-4, D5): the tens of micrometres the paper reports need a
-# servo of 300-400 rad/s, which a 1 ms period cannot carry.
+# delay (our choice: seed 001 gives no sampling period; by our own simulations the tens
+# of micrometres the paper reports need a servo of 300-400 rad/s, which a 1 ms period
+# cannot carry).
 based_on: rv2aj.yaml
 timing:
   control_period_s: 0.0002

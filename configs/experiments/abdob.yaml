@@ -18,7 +18,7 @@ cases:
   - {controller: abdob, plane: vertical}
   - {controller: pd, plane: horizontal}
   - {controller: abdob, plane: horizontal}
-paper:   # Table 1, RMS, its unit read as cm (E3), in mm; the plane is not stated
+paper:   # Table 1, RMS, its unit read as cm (our reading: seed 002, section 4.3, prints none), in mm; the plane is not stated
   # tolerance_mm: the PD's is the calibration's (its gains were set on this row), the
   # ABDOB's a prediction's (a quarter of the figure); beyond it, the remark is printed.
   - {controller: pd, rms_x: 1.537, rms_y: 2.912, tolerance_mm: 0.15}

@@ -1,7 +1,7 @@
 description: >
-  DFF-vs-CTC paper (seeds/001), Results: a straight line timed by eq. 21's quintic from
+  DFF-vs-CTC paper (seed 001, section Results and Discussion): a straight line timed by eq. 21's quintic from
   P0 (0.30, -0.10, 0.30) m to P1 (0.25, 0.15, 0.20) m in 2 s, the flange pointing down
-  (SEEDS-001-002.md A.4, D8), under computed torque and dynamic feedforward, without and
+  (our choice: the paper gives no endpoints, duration or orientation), under computed torque and dynamic feedforward, without and
   with the 2 kg load the controllers do not know, at 1 ms and at a paper-like 0.2 ms.
   The CTC row without load at 0.2 ms is the baseline omega was calibrated on; the DFF
   rows and every loaded row are predictions.
@@ -20,7 +20,7 @@ cases:
   - {controller: dff, payload_kg: 0.0, period: 1ms}
   - {controller: ctc, payload_kg: 2.0, period: 1ms}
   - {controller: dff, payload_kg: 2.0, period: 1ms}
-paper:   # Results: the maximum path error; no load stated (D7: read as without)
+paper:   # Results: the maximum path error; no load stated (our reading: without)
   # tolerance_um: CTC's is the calibration's (omega was set on this row), DFF's a
   # prediction's (a quarter of the figure); a case beyond it is printed with its remark.
   - {controller: ctc, payload_kg: 0.0, max_um: 78, tolerance_um: 8}

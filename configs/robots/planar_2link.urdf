@@ -2,8 +2,7 @@
 <!--
   The 2-link rigid arm of the acceleration-based DOB paper (seeds/002): joints 1 and 4 of
   a service manipulator's 5-DOF arm used as "a two link structure" (section 4.1), the
-  other joints held. The paper gives no link data; the numbers are the proposals of
-  SEEDS-001-002.md part B.1:
+  other joints held. The paper gives no link data; the numbers are our own proposals:
     l1 = l2 = 0.25 m   humanoid upper arm and forearm; the paper's path (x0 = 0.32 m,
                        y0 = 0.196 m, 0.2 m strokes) then stays well inside the 0.5 m reach
     link 1: 2.0 kg, COM 0.12 m from joint 1, 0.012 kg m^2 about the COM (the upper arm

@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <!--
   Mitsubishi RV-2AJ, the 5-DOF arm of the DFF-vs-CTC paper (seeds/001). The paper gives
-  only the name and the DOF; geometry, ranges and speeds are the data sheet's, inertials
-  the proposals of SEEDS-001-002.md A.1 (D1), which fit the robot's 17 kg:
+  only the name and the DOF (seed 001, section Experimental Setup); geometry, ranges and
+  speeds are the data sheet's, inertials our own proposals, which fit the robot's 17 kg:
     J2 axis 0.300 m above the mounting face, upper arm (J2 -> J3) 0.250 m, forearm
     (J3 -> J5) 0.160 m, wrist (J5 axis -> flange face) 0.072 m, no shoulder or elbow shift.
   The RV-2AJ has no J4: the paper's th1..th5 are J1 (waist yaw about z), J2 shoulder,
@@ -14,8 +14,9 @@
   the proximal motor; inertias of slender rods m L^2 / 12 plus a cross-section term.
   Check: 2 kg at 0.1 m from J5 gives 2.0 N m, the data sheet's allowable 2.16 N m.
   Ranges: J1 +-150, J2 -60..+120, J3 -110..+120, J5 +-90, J6 +-200 deg; speeds 180, 90,
-  135, 180, 210 deg/s. Efforts: the joint torque limits of A.1 (20, 40, 20, 5, 2.5 N m).
-  The paper's plant was a SimMechanics model from CAD (A.6 D12): this description is the
+  135, 180, 210 deg/s. Efforts: our proposed joint torque limits (20, 40, 20, 5, 2.5 N m).
+  The paper's plant was a SimMechanics model from CAD (seed 001, section
+  Mathematical Model; that its results are from that model is our reading): this description is the
   nominal "CAD" model; the emulator adds what CAD leaves out (rotor inertia, friction,
   as-built deviations: configs/emulator/rv2aj.yaml).
 -->

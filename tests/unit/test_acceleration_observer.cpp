@@ -1,6 +1,6 @@
 // The ABDOB paper's observer (eqs. 10-13, 15-16): the filter's coefficients and gain, the
-// inner loop's stability in both forms where the analysis puts its limits (SEEDS-001-002.md
-// B.2), and the estimate of a known force at the hand of the emulated 2-link arm.
+// inner loop's stability in both forms where our own analysis (not the paper's) puts its
+// limits, and the estimate of a known force at the hand of the emulated 2-link arm.
 #include <gtest/gtest.h>
 
 #include <complex>

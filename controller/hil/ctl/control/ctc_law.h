@@ -1,6 +1,7 @@
 #pragma once
-// `law: ctc` - the DFF paper's computed-torque control (eqs. 10-17, eqs. 11-15
-// reconstructed in SEEDS-001-002.md A.3): tau = M(q) (qdd_d + Kv E' + Kp E) + V(q, q') + G(q),
+// `law: ctc` - the DFF paper's computed-torque control (seed 001, section Computed Torque
+// Controller, eqs. 10-17; eqs. 11-15 are missing from the text, reconstructed by us from it
+// and its Fig. 6): tau = M(q) (qdd_d + Kv E' + Kp E) + V(q, q') + G(q),
 // the nominal model at the measured state, E = q_d - q; one Newton-Euler pass with the
 // commanded acceleration does it all (RNEA(q, q', a) = M a + V + G). The model is the
 // URDF's, without the motors' rotor inertia or the reducers' friction.

@@ -1,12 +1,13 @@
 #pragma once
-// `law: dff` - the DFF paper's dynamic feedforward (eqs. 18-20, reconstructed in
-// SEEDS-001-002.md A.3 as Craig's section 10.8 form): the nominal model on the desired
+// `law: dff` - the DFF paper's dynamic feedforward (seed 001, section Dynamic Feed Forward
+// (DFF) Controller, eqs. 18-20; they are missing from the text, our reconstruction is Craig's
+// section 10.8 form): the nominal model on the desired
 // path only, tau_ff(k) = M(q_d) qdd_d + V(q_d, qd_d) + G(q_d), computed in the cycle from
 // the desired sample (as the table the paper computes before the motion would give it,
 // without a table that grows with the program), plus a joint PD in torque units,
 // tau = tau_ff(k) + Kp~ E + Kv~ E'. Its gains are the servo's critically damped at each
 // joint's largest nominal inertia along the path: Kp~_j = D_j omega^2, Kv~_j = 2 zeta
-// omega D_j, D_j = max over the path of M_jj(q_d) (A.6 D3, per joint).
+// omega D_j, D_j = max over the path of M_jj(q_d) (our choice, per joint).
 #include "hil/ctl/control/control_law.h"
 #include "hil/ctl/control/joint_servo.h"
 

@@ -1,9 +1,9 @@
 #pragma once
 // What the DFF paper's two laws share: per-joint error dynamics e'' + Kv e' + Kp e = 0
-// with Kp = omega^2, Kv = 2 zeta omega (eqs. 16-17; the paper prints no gains, so one
-// knob, omega, calibrated on its CTC baseline: SEEDS-001-002.md A.6 D3), and the joint
-// velocity the encoders give: the backward difference of their angles, optionally
-// low-passed (D6).
+// with Kp = omega^2, Kv = 2 zeta omega (seed 001, section Computed Torque Controller,
+// eqs. 16-17; the paper prints no gains, so one knob, omega, calibrated on its CTC
+// baseline: our choice), and the joint velocity the encoders give: the backward difference
+// of their angles, optionally low-passed (our choice; the paper says only "measured").
 #include "hil/ctl/control/filtered_difference.h"
 #include "hil/model/joint_vector.h"
 #include "hil/util/yaml_reader.h"
