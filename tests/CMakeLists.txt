@@ -5,28 +5,28 @@ include(GoogleTest)
 
 # Unit tests: components without sockets.
 add_executable(hil_unit_tests
-  unit/test_kinematics.cpp
+  unit/test_paper_ik.cpp
   unit/test_rigid_body_model.cpp
   unit/test_numeric_ik.cpp
   unit/test_velocity_profiler.cpp
   unit/test_path_program.cpp
-  unit/test_streamed_plan.cpp
+  unit/test_reference_stream.cpp
   unit/test_drive_and_encoder.cpp
   unit/test_tracker.cpp
-  unit/test_plant_physics.cpp
+  unit/test_arm_plant.cpp
   unit/test_drive_train_errors.cpp
   unit/test_rigid_joints.cpp
   unit/test_acceleration_observer.cpp
   unit/test_computed_torque.cpp
   unit/test_emulator_core.cpp
-  unit/test_emulator_snapshot.cpp
+  unit/test_emulator_core_snapshot.cpp
   unit/test_config_errors.cpp
   unit/test_contour_error.cpp
   unit/test_drive_codec.cpp
   unit/test_disturbance_observer.cpp
   unit/test_wrench.cpp
   unit/test_tracker_sensing.cpp
-  unit/test_fault_injection.cpp
+  unit/test_fault_injector.cpp
   unit/test_endpoint_address.cpp
   unit/test_socket_factory.cpp
   unit/test_handshake_refusal.cpp
