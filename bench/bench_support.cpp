@@ -9,7 +9,7 @@
 #include "hil/ctl/config/controller_config.h"
 #include "hil/ctl/run/control_cycle.h"
 #include "hil/model/rigid_body_model.h"
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 #include "hil/wire/drive_codec.h"
 #include "hil_arm/robot.h"
 
@@ -42,12 +42,12 @@ Daemon startDaemon(const std::string& drive, const std::string& session, const s
   argv.insert(argv.end(), extra.begin(), extra.end());
   Daemon d{ChildProcess::start(argv, "/tmp/hil-bench-emulator.log"), drive, session};
   zmq::context_t ctx(1);
-  net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
+  session::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
   for (int i = 0; i < 50; ++i) {
     try {
       probe.status();
       return d;
-    } catch (const net::SessionTimeout&) {
+    } catch (const session::SessionTimeout&) {
     }
   }
   throw std::runtime_error("hil-emulator did not start");

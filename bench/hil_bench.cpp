@@ -32,10 +32,10 @@
 #include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
 #include "hil/model/rigid_body_model.h"
-#include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
 #include "hil/sdk/joint_angles.h"
 #include "hil/sdk/zmq_drive_link.h"
+#include "hil/session/session_client.h"
 #include "hil/util/child_process.h"
 #include "hil/v3/telemetry.pb.h"
 #include "session_load.h"
@@ -524,7 +524,7 @@ RealtimeFigures realtimeOver(const std::string& drive, const std::string& sessio
                          {"--telemetry", session + "-telemetry", "--watchdog-periods", "2000"});
   const ClosedLoop rt = closedLoop(drive, periods, true);
   zmq::context_t ctx(1);
-  hil::net::SessionClient sc(ctx, session);
+  hil::session::SessionClient sc(ctx, session);
   const auto st = sc.status();
   const long rss_kb = peakRssKb(d.process.pid());
   d.process.stop();

@@ -10,8 +10,8 @@
 
 #include "bench_support.h"
 #include "hil/net/dealer_frames.h"
-#include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
+#include "hil/session/session_client.h"
 #include "hil/v3/session.pb.h"
 
 namespace hil::bench {
@@ -65,7 +65,7 @@ Phase lockstepPhase(const Daemon& d, int cycles, int clients) {
 
 Phase realtimePhase(const Daemon& d, int periods, int clients) {
   zmq::context_t ctx(1);
-  net::SessionClient s(ctx, d.session);
+  session::SessionClient s(ctx, d.session);
   std::vector<ChildProcess> load = startClients(d.session, clients, false);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto before = s.status();
@@ -166,7 +166,7 @@ std::string sessionIsolation(int cycles, int realtime_s) {
 
     // Memory: three clients that never read, 100 heavy requests each.
     zmq::context_t ctx(1);
-    net::SessionClient s(ctx, session);
+    session::SessionClient s(ctx, session);
     const long idle = residentKb(d.process.pid());
     std::vector<ChildProcess> silent = startClients(session, 3, true);
     std::this_thread::sleep_for(std::chrono::seconds(3));

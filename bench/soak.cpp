@@ -16,8 +16,8 @@
 #include <zmq.hpp>
 
 #include "bench_support.h"
-#include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
+#include "hil/session/session_client.h"
 #include "hil/v3/session.pb.h"
 #include "hil/v3/telemetry.pb.h"
 #include "proc_sample.h"
@@ -76,7 +76,7 @@ ChildProcess startController(const std::string& dir, const std::string& drive, i
 }
 
 // A sample of every process and of the daemon's clock.
-Sample takeSample(net::SessionClient& s, Daemon& d, ChildProcess& ctl,
+Sample takeSample(session::SessionClient& s, Daemon& d, ChildProcess& ctl,
                   std::vector<ChildProcess>& clients, double wall_s) {
   Sample x;
   const DaemonStatus st = s.status();
@@ -116,7 +116,7 @@ std::string slurp(const std::string& path) {
 void driveThePhase(Phase& p, Daemon& d, std::vector<ChildProcess>& clients, double limit_s,
                    const SoakOptions& o) {
   zmq::context_t ctx(1);
-  net::SessionClient s(ctx, d.session, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx, d.session, std::chrono::milliseconds(5000));
   (void)s.reset();
   const auto t0 = Clock::now();
   ChildProcess ctl = startController(p.dir, d.drive, ++p.controller_runs);
@@ -336,7 +336,7 @@ int runSoakObserver(const std::string& endpoint) {
 int runStatusPoller(const std::string& endpoint, double hz) {
   std::signal(SIGTERM, onStop);
   zmq::context_t ctx(1);
-  net::SessionClient s(ctx, endpoint, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx, endpoint, std::chrono::milliseconds(5000));
   uint64_t polls = 0, failed = 0;
   const auto period = std::chrono::duration<double>(1.0 / hz);
   while (!g_stop) {

@@ -9,13 +9,11 @@ add_library(hil_common_objects OBJECT
   hil/wire/drive_convert.cpp
   hil/wire/error_code.cpp
   hil/wire/channel_header.cpp
-  hil/wire/fault_convert.cpp
   hil/faults/fault_catalogue.cpp
   hil/faults/fault_schedule_file.cpp
   hil/net/socket_factory.cpp
   hil/net/curve_keys.cpp
   hil/net/endpoint_address.cpp
-  hil/net/session_client.cpp
   hil/net/router_peer.cpp
   hil/net/dealer_frames.cpp
   hil/net/ipc_socket_files.cpp
@@ -33,8 +31,10 @@ add_library(hil_common_objects OBJECT
   hil/drive/shm_drive_transport.cpp
   hil/drive/loop_clock.cpp
   hil/session/session_convert.cpp
+  hil/session/fault_convert.cpp
   hil/session/session_channel.cpp
   hil/session/server_status.cpp
+  hil/session/session_client.cpp
   hil/robot/robot_description.cpp
   hil/model/rigid_body_model.cpp
   hil/robot/tracker_calibration.cpp

@@ -8,7 +8,7 @@
 
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/server/daemon.h"
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 #include "hil/util/data_dir.h"
 #include "hil/version.h"
 
@@ -28,7 +28,7 @@ void onSignal(int) {
 bool sessionEndpointAnswers(const std::string& endpoint) {
   try {
     zmq::context_t ctx(1);
-    hil::net::SessionClient c(ctx, endpoint, std::chrono::milliseconds(300));
+    hil::session::SessionClient c(ctx, endpoint, std::chrono::milliseconds(300));
     c.status();
     return true;
   } catch (const std::exception&) {

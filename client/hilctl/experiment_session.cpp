@@ -35,7 +35,7 @@ ExperimentSession::ExperimentSession(const ExperimentOptions& opt,
     endpoint = daemon_->sessionEndpoint();
   }
   // A private daemon is on ipc: open; a named one may need the keys.
-  session_ = std::make_unique<net::SessionClient>(
+  session_ = std::make_unique<session::SessionClient>(
       ctx_, endpoint, std::chrono::milliseconds(5000),
       daemon_ ? net::Security{} : net::curveClient(opt.curve_key, opt.server_key));
   if (daemon_) curve_args_.clear();

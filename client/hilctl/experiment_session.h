@@ -8,7 +8,7 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 #include "hilctl/private_daemon.h"
 #include "hilctl/run_progress.h"
 #include "hilctl/truth_recorder.h"
@@ -32,7 +32,7 @@ class ExperimentSession {
   // `opt.emulator_endpoint` empty: start a private daemon with `emulator_config`.
   ExperimentSession(const ExperimentOptions& opt, const std::string& emulator_config);
 
-  net::SessionClient& session() { return *session_; }
+  session::SessionClient& session() { return *session_; }
   const std::string& outDir() const { return out_dir_; }
   bool quiet() const { return quiet_; }
 
@@ -49,7 +49,7 @@ class ExperimentSession {
   bool quiet_;
   std::unique_ptr<PrivateDaemon> daemon_;
   zmq::context_t ctx_{1};
-  std::unique_ptr<net::SessionClient> session_;
+  std::unique_ptr<session::SessionClient> session_;
   std::string drive_endpoint_;
   std::vector<std::string> curve_args_;  // passed on to every hil-controller
   std::optional<RunLabel> label_;        // taken by the next run

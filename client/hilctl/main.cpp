@@ -3,7 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 #include "hil/util/child_process.h"
 #include "hil/version.h"
 #include "hilctl/session_verbs.h"
@@ -30,7 +30,7 @@ int failed(const hil::client::GlobalOptions& g, const std::exception& e) {
                    (just_eintr ? std::string() : " (" + what + ")"));
     return 128 + sig;
   }
-  if (const auto* refused = dynamic_cast<const hil::net::SessionRefused*>(&e)) {
+  if (const auto* refused = dynamic_cast<const hil::session::SessionRefused*>(&e)) {
     printError(g, "refused",
                std::string("refused (") + hil::toString(refused->code()) + "): " + e.what());
   } else {

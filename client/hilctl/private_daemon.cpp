@@ -7,7 +7,7 @@
 #include <thread>
 #include <zmq.hpp>
 
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 
 namespace hil::client {
 
@@ -35,7 +35,7 @@ PrivateDaemon::PrivateDaemon(const std::string& binary, const std::string& confi
   argv.insert(argv.end(), extra_args.begin(), extra_args.end());
   process_ = ChildProcess::start(argv, log_path);
   zmq::context_t ctx(1);
-  net::SessionClient probe(ctx, session_, std::chrono::milliseconds(200));
+  session::SessionClient probe(ctx, session_, std::chrono::milliseconds(200));
   for (int attempt = 0; attempt < 50; ++attempt) {
     if (auto code = process_.wait(std::chrono::milliseconds(0))) {
       throw std::runtime_error("the private hil-emulator exited at start-up with code " +
@@ -44,7 +44,7 @@ PrivateDaemon::PrivateDaemon(const std::string& binary, const std::string& confi
     try {
       probe.status();
       return;
-    } catch (const net::SessionTimeout&) {
+    } catch (const session::SessionTimeout&) {
     }
   }
   throw std::runtime_error("the private hil-emulator did not answer within 10 s (see " + log_path +

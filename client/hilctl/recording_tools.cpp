@@ -9,8 +9,8 @@
 
 #include "hil/log/controller_log_columns.h"
 #include "hil/net/dealer_frames.h"
-#include "hil/net/session_client.h"
 #include "hil/net/socket_factory.h"
+#include "hil/session/session_client.h"
 #include "hil/wire/drive_codec.h"
 #include "hil/wire/drive_convert.h"
 #include "hilctl/private_daemon.h"
@@ -208,7 +208,7 @@ namespace {
 class Replayer {
  public:
   Replayer(const std::string& recording, PrivateDaemon& daemon, zmq::context_t& ctx,
-           net::SessionClient& session)
+           session::SessionClient& session)
       : recording_(recording), daemon_(daemon), ctx_(ctx), session_(session) {}
 
   void entry(const v3::RecordingEntry& e) {
@@ -314,7 +314,7 @@ class Replayer {
   const std::string& recording_;
   PrivateDaemon& daemon_;
   zmq::context_t& ctx_;
-  net::SessionClient& session_;
+  session::SessionClient& session_;
   ReplayResult res_;
   bool started_ = false;    // from the first reset or snapshot on, the state is known
   bool skip_next_ = false;  // the entry the snapshot already holds
@@ -344,7 +344,7 @@ ReplayResult replay(const std::string& recording, const std::string& bin_dir,
   PrivateDaemon daemon(bin_dir + "/hil-emulator", config.path(), work_dir + "/replay-emulator.log",
                        extra, PrivateDrive::kIpc);
   zmq::context_t ctx(1);
-  net::SessionClient session(ctx, daemon.sessionEndpoint(), std::chrono::milliseconds(5000));
+  session::SessionClient session(ctx, daemon.sessionEndpoint(), std::chrono::milliseconds(5000));
   session.setPayload(h.payload_kg());
 
   Replayer replayer(recording, daemon, ctx, session);

@@ -10,7 +10,7 @@
 
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/net/curve_keys.h"
-#include "hil/wire/fault_convert.h"
+#include "hil/session/fault_convert.h"
 #include "hilctl/session_verbs.h"
 
 namespace hil::client {

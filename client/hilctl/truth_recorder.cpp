@@ -4,7 +4,7 @@
 
 namespace hil::client {
 
-TruthRecorder::TruthRecorder(net::SessionClient& session, const std::string& csv_path,
+TruthRecorder::TruthRecorder(session::SessionClient& session, const std::string& csv_path,
                              uint64_t from_step)
     : session_(session), next_(from_step), csv_path_(csv_path), csv_(csv_path) {
   csv_ << "step,time_ns,flange_x_m,flange_y_m,flange_z_m\n";

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 
 namespace hil::client {
 
@@ -22,7 +22,8 @@ struct TruthPoint {
 class TruthRecorder {
  public:
   //! Writes the CSV's header to `csv_path` (throws naming it if it cannot).
-  TruthRecorder(net::SessionClient& session, const std::string& csv_path, uint64_t from_step = 0);
+  TruthRecorder(session::SessionClient& session, const std::string& csv_path,
+                uint64_t from_step = 0);
   // Fetches everything stored since the last call and appends it to the CSV. Throws
   // SessionRefused(kHistoryLost) if samples were overwritten before they were read, and
   // std::runtime_error naming the CSV if a write failed.
@@ -32,7 +33,7 @@ class TruthRecorder {
  private:
   void write(const TruthPoint& p);
 
-  net::SessionClient& session_;
+  session::SessionClient& session_;
   uint64_t next_;
   std::string csv_path_;
   std::ofstream csv_;

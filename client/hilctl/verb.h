@@ -8,7 +8,7 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 
 namespace hil::client {
 
@@ -46,12 +46,12 @@ std::string keyValueLines(const nlohmann::json& j);
 class DaemonLink {
  public:
   explicit DaemonLink(const GlobalOptions& g);
-  net::SessionClient& operator*() { return session_; }
-  net::SessionClient* operator->() { return &session_; }
+  session::SessionClient& operator*() { return session_; }
+  session::SessionClient* operator->() { return &session_; }
 
  private:
   zmq::context_t ctx_{1};
-  net::SessionClient session_;
+  session::SessionClient session_;
 };
 
 }  // namespace hil::client

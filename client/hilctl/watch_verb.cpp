@@ -19,7 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // One frame; `last_event` carries the newest event seen from frame to frame.
-WatchFrame poll(net::SessionClient& session, std::optional<ServerEvent>& last_event) {
+WatchFrame poll(session::SessionClient& session, std::optional<ServerEvent>& last_event) {
   WatchFrame f;
   f.status = session.status();
   if (f.status.server_kind != ServerKind::kBridge) {
@@ -75,7 +75,7 @@ class WatchVerb : public Verb {
         f = poll(*d, last_event_);
       } catch (const std::exception& e) {
         if (stopSignal() != 0) return 0;  // Ctrl-C within a request
-        if (dynamic_cast<const net::SessionTimeout*>(&e) == nullptr) throw;
+        if (dynamic_cast<const session::SessionTimeout*>(&e) == nullptr) throw;
         throw std::runtime_error("watch: no daemon answers on " + g.endpoint + ": " + e.what());
       }
       show(f, tty);

@@ -12,10 +12,10 @@
 #include <cstring>
 
 #include "hil/faults/fault_catalogue.h"
+#include "hil/session/fault_convert.h"
 #include "hil/v3/session.pb.h"
 #include "hil/wire/command_check.h"
 #include "hil/wire/drive_codec.h"
-#include "hil/wire/fault_convert.h"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 #include "hil/util/child_process.h"
 
 namespace hil::test {
@@ -28,12 +28,12 @@ inline std::string uniqueShmDriveEndpoint() {
 //! True once a server at `session` answers a status request (`tries` x 200 ms at most): it
 //! is up, its drive channel bound before its session channel.
 inline bool sessionAnswers(zmq::context_t& ctx, const std::string& session, int tries = 50) {
-  net::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
+  session::SessionClient probe(ctx, session, std::chrono::milliseconds(200));
   for (int i = 0; i < tries; ++i) {
     try {
       probe.status();
       return true;
-    } catch (const net::SessionTimeout&) {
+    } catch (const session::SessionTimeout&) {
     }
   }
   return false;

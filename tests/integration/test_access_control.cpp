@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "hil/net/curve_keys.h"
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 #include "hil/util/child_process.h"
 #include "slurp.h"
 
@@ -85,20 +85,20 @@ TEST_F(AccessControl, AnAllowedKeyIsServedAnUnknownOneRefusedAndLogged) {
                            "--telemetry", "ipc://" + dir_ + "/telemetry", "--curve-key",
                            dir_ + "/server.key", "--allow", dir_ + "/allow.txt"},
                           log);
-  net::SessionClient alice(ctx_, session_, std::chrono::milliseconds(500), as("alice"));
+  session::SessionClient alice(ctx_, session_, std::chrono::milliseconds(500), as("alice"));
   bool up = false;
   for (int i = 0; i < 20 && !up; ++i) {
     try {
       up = alice.status().joint_count == 5;
-    } catch (const net::SessionTimeout&) {
+    } catch (const session::SessionTimeout&) {
     }
   }
   ASSERT_TRUE(up) << slurp(log);
 
-  net::SessionClient mallory(ctx_, session_, std::chrono::milliseconds(500), as("mallory"));
-  EXPECT_THROW(mallory.status(), net::SessionTimeout);
-  net::SessionClient stranger(ctx_, session_, std::chrono::milliseconds(500));
-  EXPECT_THROW(stranger.status(), net::SessionTimeout);
+  session::SessionClient mallory(ctx_, session_, std::chrono::milliseconds(500), as("mallory"));
+  EXPECT_THROW(mallory.status(), session::SessionTimeout);
+  session::SessionClient stranger(ctx_, session_, std::chrono::milliseconds(500));
+  EXPECT_THROW(stranger.status(), session::SessionTimeout);
 
   // The allowed client still gets everything, a whole controller run included.
   alice.reset();

@@ -125,7 +125,7 @@ TEST_P(ChannelConfusion, NoMessageOfOneChannelIsValidOnTheOtherAndNothingChanges
       ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program", program,
                            "--log", csv, "--name", "holder"},
                           out);
-  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient session(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] { return session.status().commands_applied >= 200; })) << slurp(out);
   const DaemonStatus before = session.status();
 
@@ -201,7 +201,7 @@ TEST_P(ChannelConfusion, TheProgramsPointedAtTheOtherEndpointSaySoAndChangeNothi
   EXPECT_NE(slurp(ctl).find(drive_ + " is a drive endpoint, not a session endpoint"),
             std::string::npos)
       << slurp(ctl);
-  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient session(ctx_, session_, std::chrono::milliseconds(5000));
   const DaemonStatus st = session.status();
   EXPECT_EQ(st.step, 0u);  // nothing ran, nothing was reset
   EXPECT_FALSE(st.controller_connected);

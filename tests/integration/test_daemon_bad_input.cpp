@@ -112,7 +112,7 @@ TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
   ASSERT_EQ(peer.receive(f, e, h), EmulatorMessageKind::kFeedback);
   EXPECT_EQ(f.sequence, 2u);
 
-  net::SessionClient session(ctx_, session_);
+  session::SessionClient session(ctx_, session_);
   const auto s = session.status();
   EXPECT_EQ(s.commands_applied, 2u);
   EXPECT_EQ(s.commands_rejected, 4u);
@@ -135,19 +135,19 @@ TEST_P(DriveInput, BadDriveInputGetsTypedErrorsAndTheDaemonKeepsServing) {
 INSTANTIATE_TEST_SUITE_P(Transports, DriveInput, ::testing::ValuesIn(kDriveTransports));
 
 TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
-  net::SessionClient session(ctx_, session_);
+  session::SessionClient session(ctx_, session_);
   v3::SessionRequest empty;
   try {
     session.call(empty);
     FAIL() << "an empty request was answered as if valid";
-  } catch (const net::SessionRefused& e) {
+  } catch (const session::SessionRefused& e) {
     EXPECT_EQ(e.code(), ErrorCode::kUnknownMessage);
   }
-  EXPECT_THROW(session.setPayload(std::nan("")), net::SessionRefused);
-  EXPECT_THROW(session.setPayload(-1.0), net::SessionRefused);
+  EXPECT_THROW(session.setPayload(std::nan("")), session::SessionRefused);
+  EXPECT_THROW(session.setPayload(-1.0), session::SessionRefused);
   v3::SessionRequest bad_reset;
   bad_reset.mutable_reset()->add_joint_position_rad(0.0);
-  EXPECT_THROW(session.call(bad_reset), net::SessionRefused);
+  EXPECT_THROW(session.call(bad_reset), session::SessionRefused);
   // Raw garbage on the session socket.
   zmq::socket_t raw = net::makeSocket(ctx_, zmq::socket_type::dealer, net::sessionLimits());
   raw.connect(session_);
@@ -162,20 +162,20 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   v3::WrenchProfile w;
   w.set_shape(v3::WrenchProfile::SHAPE_SINUSOID);
   w.mutable_force_n()->set_z(-20.0);
-  EXPECT_THROW(session.setWrench(w), net::SessionRefused);  // a sinusoid of 0 Hz
+  EXPECT_THROW(session.setWrench(w), session::SessionRefused);  // a sinusoid of 0 Hz
   w.set_frequency_hz(2.0);
   w.mutable_force_n()->set_x(std::nan(""));
-  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  EXPECT_THROW(session.setWrench(w), session::SessionRefused);
   w.mutable_force_n()->set_x(0.0);
   EXPECT_GE(session.setWrench(w), 0) << "accepted, from now on";
   w.set_link(6);  // the arm has 5 links
-  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  EXPECT_THROW(session.setWrench(w), session::SessionRefused);
   w.set_link(2);
   w.mutable_point_in_link_m()->set_y(std::numeric_limits<double>::infinity());
-  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  EXPECT_THROW(session.setWrench(w), session::SessionRefused);
   w.mutable_point_in_link_m()->set_y(0.0);
   w.set_shape(v3::WrenchProfile::SHAPE_STEPS);  // no step count, no step duration
-  EXPECT_THROW(session.setWrench(w), net::SessionRefused);
+  EXPECT_THROW(session.setWrench(w), session::SessionRefused);
   w.set_step_count(5);
   w.set_step_duration_s(1.5);
   EXPECT_GE(session.setWrench(w), 0);
@@ -183,10 +183,10 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   probe.set_enabled(true);
   probe.set_link(2);
   probe.mutable_axis()->set_z(std::nan(""));
-  EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
+  EXPECT_THROW(session.setProbe(probe), session::SessionRefused);
   probe.mutable_axis()->set_z(-1.0);
   probe.set_link(0);
-  EXPECT_THROW(session.setProbe(probe), net::SessionRefused);
+  EXPECT_THROW(session.setProbe(probe), session::SessionRefused);
   probe.set_link(2);
   EXPECT_TRUE(session.setProbe(probe).allFinite()) << "its zero: the link point now";
   v3::SessionRequest faults;
@@ -194,7 +194,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   try {
     session.call(faults);
     FAIL() << "a fault was scheduled without a catalogue";
-  } catch (const net::SessionRefused& e) {
+  } catch (const session::SessionRefused& e) {
     EXPECT_EQ(e.code(), ErrorCode::kUnimplemented);
     EXPECT_NE(std::string(e.what()).find("drive.command_loss"), std::string::npos);
   }
@@ -205,7 +205,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
   try {
     session.call(restore);
     FAIL() << "a restore of bytes that are no snapshot";
-  } catch (const net::SessionRefused& e) {
+  } catch (const session::SessionRefused& e) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("not an emulator snapshot"), std::string::npos);
   }
@@ -218,7 +218,7 @@ TEST_F(DaemonFixture, BadSessionRequestsGetTypedErrors) {
 // A broken scenario is refused with the file and the key, and the daemon goes on
 // serving the old one; a good one replaces it.
 TEST_P(DriveInput, ABrokenScenarioIsRefusedAndTheOldOneServed) {
-  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
+  session::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
   const std::string before = session.status().emulator_config_path;
   EXPECT_NE(before.find("dobdpf.yaml"), std::string::npos) << before;
   const std::string src = HIL_SOURCE_DIR;
@@ -239,7 +239,7 @@ TEST_P(DriveInput, ABrokenScenarioIsRefusedAndTheOldOneServed) {
   try {
     session.call(load);
     FAIL() << "a broken scenario was loaded";
-  } catch (const net::SessionRefused& e) {
+  } catch (const session::SessionRefused& e) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find(broken), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("watchdgo"), std::string::npos) << e.what();

@@ -45,7 +45,7 @@ TEST_P(EventLog, AControllersRunLeavesALeaseGrantedAndALeaseReleasedLineInTheDae
   EXPECT_EQ(occurrences(text, "lease released: controller 'event-log-test'"), 1u) << text;
   EXPECT_LT(text.find("lease granted"), text.find("lease released")) << text;
 
-  net::SessionClient client(ctx_, session_, std::chrono::seconds(5));
+  session::SessionClient client(ctx_, session_, std::chrono::seconds(5));
   client.reset({});
   EXPECT_TRUE(logShows(log_, "hil-emulator: scenario reset")) << slurp(log_);
 }

@@ -64,7 +64,7 @@ class Faults : public OverDriveTransports<> {
     return nlohmann::json::parse(slurp(dir() + "/" + name() + ".json"));
   }
   // Every period the daemon ran is in the recording, in order, none twice.
-  void expectRecordingComplete(net::SessionClient& s, uint64_t at_least = 500) {
+  void expectRecordingComplete(session::SessionClient& s, uint64_t at_least = 500) {
     v3::SessionRequest snap;
     snap.mutable_telemetry_snapshot();
     const uint64_t periods = s.call(snap).telemetry_snapshot().latest().sequence();
@@ -89,7 +89,7 @@ class Faults : public OverDriveTransports<> {
 };
 
 TEST_P(Faults, DriveChannelFaultsTheControllerRidesThroughAndTheRunReplaysBitIdentical) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(seed: 42
 faults:
@@ -127,7 +127,7 @@ class FaultsFromTheCommandLine : public Faults {
 };
 
 TEST_P(FaultsFromTheCommandLine, AScheduleFromStartReplaysBitIdentical) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   EXPECT_EQ(s.status().faults_scheduled, 2u);
   s.reset();
   const std::string log = dir() + "/" + name() + "-controller.log";
@@ -140,7 +140,7 @@ TEST_P(FaultsFromTheCommandLine, AScheduleFromStartReplaysBitIdentical) {
 }
 
 TEST_P(Faults, AnEncoderJumpStopsTheControllerWithItsDrivesDisabled) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   s.reset();
   // 5e6 counts: 0.3 rad at joint 2 in one period, far beyond any motion of the arm.
   schedule(R"(seed: 1
@@ -160,7 +160,7 @@ faults:
 }
 
 TEST_P(Faults, TrackerOcclusionAndStaleSamplesSendTheDpfToTheSemiClosedLoop) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
   - {kind: tracker.occlusion, at_s: 0.3, duration_s: 0.15, tracker: 1}
@@ -181,7 +181,7 @@ TEST_P(Faults, TrackerOcclusionAndStaleSamplesSendTheDpfToTheSemiClosedLoop) {
 }
 
 TEST_P(Faults, ADriveFaultStopsTheControllerAndStaysLatchedUntilAnExplicitReset) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
   - {kind: drive.voltage_offset, at_s: 0.1, duration_s: 0.2, joint: 1, volts: 0.2}
@@ -212,7 +212,7 @@ TEST_P(Faults, ADriveFaultStopsTheControllerAndStaysLatchedUntilAnExplicitReset)
 }
 
 TEST_P(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   s.setPayload(2.2);
   s.reset();
   schedule(R"(faults:
@@ -238,7 +238,7 @@ TEST_P(Faults, PayloadDropAndAnEmulatorRestartEndTheLeaseWithATypedError) {
 }
 
 TEST_P(Faults, WatchdogReactsWithinItsLimitInLockstep) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
   - {kind: channel.loss, at_sequence: 100, duration_s: 0.05, probability: 1.0}
@@ -272,7 +272,7 @@ TEST_P(Faults, WatchdogReactsWithinItsLimitInLockstep) {
 // The latched watchdog survives a new session: the next controller is told in the
 // handshake, its enable commands leave the drives off, and only fault_reset clears it.
 TEST_P(Faults, ANewControllerAfterAWatchdogTripMustResetTheFault) {
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   s.reset();
   schedule(R"(faults:
   - {kind: channel.loss, at_sequence: 50, duration_s: 0.03, probability: 1.0}

@@ -57,7 +57,7 @@ TEST_P(Interruption, SigintMidRunDisablesTheDrivesEndsTheLeaseAndKeepsTheStreame
   const std::string stem = dir() + "/sigint";
   ChildProcess c =
       controller(longHold(), stem, {"--log", stem + ".csv", "--summary", stem + ".json"});
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   // Under way, and its log on disk while it runs (streamed, not kept to the end).
   ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 3000; })) << slurp(log_);
   ASSERT_TRUE(pollUntil([&] { return lineCount(stem + ".csv") > 1000; }))
@@ -86,7 +86,7 @@ TEST_P(Interruption, SigintMidRunDisablesTheDrivesEndsTheLeaseAndKeepsTheStreame
 TEST_P(Interruption, SigtermMidRunExits143WithTheDrivesOff) {
   const std::string stem = dir() + "/sigterm";
   ChildProcess c = controller(longHold(), stem, {"--log", stem + ".csv"});
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 1000; })) << slurp(log_);
   c.signal(SIGTERM);
   ASSERT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 143) << slurp(stem + ".log");
@@ -99,7 +99,7 @@ TEST_P(Interruption, SigtermMidRunExits143WithTheDrivesOff) {
 TEST_P(Interruption, ALeaseHeldRefusalSaysWhenTheLeaseFreesAndNamesTheHolder) {
   const std::string stem = dir() + "/lease";
   ChildProcess holder = controller(longHold(), stem + "-holder");
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 100; })) << slurp(log_);
   const std::string name = s.status().controller_name;
   // The default name tells controllers apart: program, host and pid.
@@ -126,7 +126,7 @@ TEST_P(Interruption, ATargetOutOfReachIsRefusedBeforeTheHello) {
   EXPECT_NE(err.find("(5000.0, 0.0, 100.0) mm"), std::string::npos) << "the point asked: " << err;
   EXPECT_NE(err.find("reaches"), std::string::npos) << "the limit: " << err;
   EXPECT_NE(err.find("pre-flight"), std::string::npos) << err;
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   EXPECT_FALSE(s.status().controller_connected);
   ChildProcess next = controller(kData + "/short_move.yaml", stem + "-next");
   EXPECT_EQ(next.wait(std::chrono::minutes(2)).value_or(-1), 0) << slurp(stem + "-next.log");
@@ -144,7 +144,7 @@ TEST_P(Interruption, AProgramRefusedAfterTheHandshakeEndsTheLeaseAtOnce) {
   EXPECT_EQ(bad.wait(std::chrono::minutes(2)).value_or(-1), 1);
   EXPECT_NE(slurp(stem + ".log").find("must start on it"), std::string::npos)
       << slurp(stem + ".log");
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   EXPECT_FALSE(s.status().controller_connected) << "the Goodbye ended the lease";
   ChildProcess next = controller(kData + "/short_move.yaml", stem + "-next");
   EXPECT_EQ(next.wait(std::chrono::minutes(2)).value_or(-1), 0) << slurp(stem + "-next.log");

@@ -39,7 +39,7 @@ TEST_P(LeaseHandover, AHelloThatOvertakesTheHoldersGoodbyeIsServedOnceTheGoodbye
   ASSERT_TRUE(holder.hello("previous")) << holder.refusal();
   ChildProcess next = controller(out_);
   // The next controller's Hello meets the lease held; the Goodbye comes 150 ms later.
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] {
     return s.status().errors[static_cast<size_t>(ErrorCode::kLeaseHeld)] > 0;
   })) << slurp(out_);

@@ -52,7 +52,7 @@ class LogOnAFullDisk : public DaemonFixture {
   }
   // The daemon's view after the controller: no lease, drives off.
   void expectDrivesOffAndLeaseFree() {
-    net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+    session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
     EXPECT_TRUE(pollUntil([&] { return !s.status().controller_connected; }));
     EXPECT_FALSE(s.status().drives_enabled);
   }
@@ -101,7 +101,7 @@ TEST_F(LogOnAFullDisk, ASummaryTheDiskRefusesAfterSigtermIsGivenOnStderr) {
   }
   const std::string summary = dir_ + "/run.json", out = work_ + "/sigterm.out";
   ChildProcess c = controller({"--log", work_ + "/run.csv", "--summary", summary}, out);
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 500; })) << slurp(out);
   c.signal(SIGTERM);
   EXPECT_EQ(c.wait(std::chrono::minutes(1)).value_or(-1), 3) << slurp(out);

@@ -41,7 +41,7 @@ TEST_P(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtime
                                 kData + "/short_move.yaml", "--name", "rt-test"},
                                log);
   EXPECT_EQ(c.wait(std::chrono::seconds(30)).value_or(-1), 0) << slurp(log);
-  net::SessionClient session(ctx_, session_);
+  session::SessionClient session(ctx_, session_);
   const auto s = session.status();
   EXPECT_EQ(s.timing_mode, TimingMode::kRealtime);
   // About 1 s of program at 1 kHz: one command per feedback it read. Realtime periods run
@@ -65,7 +65,7 @@ TEST_P(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFi
     EXPECT_EQ(c.wait(std::chrono::seconds(30)).value_or(-1), 0) << slurp(base + tag + ".log");
     return nlohmann::json::parse(slurp(base + tag + ".json"))["feedback_lag_periods"];
   };
-  net::SessionClient session(ctx_, session_);
+  session::SessionClient session(ctx_, session_);
   const auto clean = lag("-clean");
   v3::SessionRequest req;
   auto* s = req.mutable_set_fault_schedule();
@@ -109,7 +109,7 @@ TEST_P(RealtimeDaemonSlowWatchdog, SigintTurnsTheDrivesOffBeforeTheWatchdogWould
   auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 base + ".yaml", "--log", base + ".csv"},
                                base + ".log");
-  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient session(ctx_, session_, std::chrono::milliseconds(5000));
   bool running = false;
   for (int i = 0; i < 6000 && !running; ++i) {
     running = session.status().commands_applied > 1500;  // more than a second: rows on disk
@@ -183,7 +183,7 @@ TEST_P(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
     ASSERT_GT(applied_step, 0u);
     EXPECT_GE(tripped_step - applied_step, 19u);
     EXPECT_LE(tripped_step - applied_step, 21u);
-    net::SessionClient session(ctx_, session_);
+    session::SessionClient session(ctx_, session_);
     EXPECT_GE(session.status().watchdog_trips, 1u);
     EXPECT_FALSE(session.status().controller_connected) << "a tripped watchdog ends the lease";
     return;
@@ -199,7 +199,7 @@ TEST_P(LostDaemon, ControllerDisablesAndExitsWhenItsFeedbackStops) {
                                 std::string(HIL_SOURCE_DIR) + "/configs/experiments/circle.yaml"},
                                log);
   // Let it run, then kill the daemon outright.
-  net::SessionClient session(ctx_, session_);
+  session::SessionClient session(ctx_, session_);
   for (int i = 0; i < 100 && session.status().commands_applied < 500; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -158,7 +158,7 @@ TEST_P(Recording, SurvivesSigtermInTheMiddleOfARun) {
   ASSERT_EQ(hilctl({"reset"}, out), 0);
   ChildProcess c = controller(d + "/controller-sigterm.log");
   // Stop the daemon as soon as the run is under way.
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
   for (int i = 0; i < 500 && s.status().commands_applied < 100; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -189,7 +189,7 @@ TEST_P(Recording, AfterSigkillTheRecordingReadsUpToItsLastFlush) {
   ChildProcess c = controller(d + "/controller-sigkill.log");
   ASSERT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));  // > one flush interval
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
   const uint64_t periods_run = s.status().commands_applied;
   daemon_.signal(SIGKILL);
   (void)daemon_.wait(std::chrono::seconds(5));
@@ -240,7 +240,7 @@ TEST_P(Recording, TwoTelemetryObserversFollowAControllerRun) {
   done = true;
   a.join();
   b.join();
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
   v3::SessionRequest req;
   req.mutable_telemetry_snapshot();
   const auto snap = s.call(req).telemetry_snapshot();

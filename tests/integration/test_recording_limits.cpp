@@ -75,7 +75,7 @@ class RecordingLimits : public OverDriveTransports<> {
     // takes after the 29 kB header and a 256 kB buffer).
     ASSERT_EQ(runController(dir + "/controller.log"), 0) << slurp(dir + "/controller.log");
     ASSERT_EQ(runController(dir + "/controller1.log"), 0) << slurp(dir + "/controller1.log");
-    net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+    session::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
     const DaemonStatus st = s.status();
     EXPECT_FALSE(st.recording);
     EXPECT_TRUE(st.recording_failed);
@@ -163,7 +163,7 @@ TEST_P(RecordingLimits, RotationMakesPartsThatEachReplayAloneBitForBit) {
   ASSERT_EQ(hilctl({"record", "stop"}, out), 0);
   const uint32_t parts = lastJson(out).at("part").get<uint32_t>() + 1;
   ASSERT_GE(parts, 4u) << slurp(out);
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(3000));
   const uint64_t periods_run = s.status().commands_applied;
 
   uint64_t periods = 0, next = 0;

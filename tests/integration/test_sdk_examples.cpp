@@ -121,7 +121,7 @@ class SdkExamples : public OverDriveTransports<> {
     return "/tmp/hil-test-" + std::to_string(getpid()) + "-sdk-" + what;
   }
   void expectDrivesOffAndNoLease() {
-    net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+    session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
     EXPECT_TRUE(pollUntil([&] { return !s.status().controller_connected; }));
     EXPECT_FALSE(s.status().drives_enabled);
   }

@@ -85,7 +85,7 @@ TEST_P(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGr
           .value_or(-1);
   ASSERT_EQ(code, 0) << slurp(dir + "/run.log");
   // Back at its start point (the PD leaves the friction's share of error).
-  net::SessionClient s(ctx_, session_);
+  session::SessionClient s(ctx_, session_);
   const auto truth = s.groundTruth(false, 0, 1);
   ASSERT_EQ(truth.samples.size(), 1u);
   const Eigen::Vector3d& p = truth.samples[0].flange_position_m;

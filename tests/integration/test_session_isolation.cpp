@@ -73,7 +73,7 @@ void pipeline(zmq::context_t& ctx, const std::string& endpoint, std::atomic<bool
 class SessionLoad : public OverDriveTransports<> {};
 
 TEST_P(SessionLoad, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverRead) {
-  net::SessionClient session(ctx_, session_);
+  session::SessionClient session(ctx_, session_);
   session.reset();
   // Ground truth to page: a first run fills the history.
   const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-isolation.log";
@@ -180,7 +180,7 @@ TEST_P(Flood, AClientThatFloodsAChannelAndDisconnectsLeavesTheDaemonServing) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
+  session::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
   EXPECT_EQ(session.status().joint_count, 5u) << slurp(log_);
 }
 
@@ -191,7 +191,7 @@ INSTANTIATE_TEST_SUITE_P(Transports, Flood, ::testing::ValuesIn(kDriveTransports
 // happens); beyond that limit ZeroMQ ends the connection: no reply, and the daemon goes
 // on serving.
 TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndRefusesBiggerOnesInWords) {
-  net::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
+  session::SessionClient session(ctx_, session_, std::chrono::milliseconds(10000));
   v3::WrenchProfile p;
   p.set_shape(v3::WrenchProfile::SHAPE_TABLE);
   for (int i = 0; i < 100000; ++i) {
@@ -210,7 +210,7 @@ TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndRefusesBiggerOne
   try {
     session.call(r);
     FAIL() << "a 6 MB request was carried out";
-  } catch (const net::SessionRefused& e) {
+  } catch (const session::SessionRefused& e) {
     EXPECT_EQ(e.code(), ErrorCode::kResourceExhausted) << e.what();
     EXPECT_NE(std::string(e.what()).find("at most 5242880"), std::string::npos) << e.what();
   }

@@ -51,7 +51,7 @@ class ShmDrive : public DaemonFixture {
 TEST_F(ShmDrive, AKilledControllerFreesTheLeaseAtOnce) {
   const std::string d = dir();
   ChildProcess c = controller(drive_, longHold(), d + "/killed.log");
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 1000; })) << slurp(log_);
   ASSERT_TRUE(s.status().controller_connected);
   c.signal(SIGKILL);
@@ -68,7 +68,7 @@ TEST_F(ShmDrive, AKilledControllerFreesTheLeaseAtOnce) {
 TEST_F(ShmDrive, AKilledEmulatorStopsTheControllerAtOnceWithItsDrivesOff) {
   const std::string d = dir();
   ChildProcess c = controller(drive_, longHold(), d + "/orphan.log");
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 1000; })) << slurp(log_);
   daemon_.signal(SIGKILL);
   (void)daemon_.wait(std::chrono::minutes(1));
@@ -90,7 +90,7 @@ TEST_F(ShmDrive, ASecondDaemonOnTheEndpointIsRefusedWithTheHolder) {
   EXPECT_NE(err.find(drive_ + " is in use by pid " + std::to_string(daemon_.pid())),
             std::string::npos)
       << err;
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   EXPECT_NO_THROW(s.status()) << "the first daemon keeps serving";
 }
 

@@ -181,7 +181,7 @@ TEST_F(ShmHostilePeers, StrangersOfEveryKindHoldNoSlotWhileAControllerConnectsAn
                             "    - {type: dwell, duration_s: 100000}\n";
   ChildProcess holder =
       ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program", program}, out);
-  net::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
   ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 100; })) << slurp(out);
   for (const int fd : silent) {
     EXPECT_TRUE(closedByServer(fd, 5)) << "a silent peer kept its slot";

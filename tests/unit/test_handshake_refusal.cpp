@@ -17,8 +17,8 @@
 #include <thread>
 #include <zmq.hpp>
 
-#include "hil/net/session_client.h"
 #include "hil/sdk/zmq_drive_link.h"
+#include "hil/session/session_client.h"
 
 namespace hil::net {
 namespace {
@@ -88,12 +88,12 @@ TEST_F(HandshakeRefusal, TheDriveClientSaysCurveIsRequiredAtEveryAttempt) {
 }
 
 TEST_F(HandshakeRefusal, TheSessionClientSaysCurveIsRequired) {
-  SessionClient client(ctx_, endpoint_, std::chrono::milliseconds(300));
+  session::SessionClient client(ctx_, endpoint_, std::chrono::milliseconds(300));
   letTheHandshakeFail();
   try {
     (void)client.status();
     FAIL() << "a reply from a CURVE server without keys";
-  } catch (const SessionTimeout& e) {
+  } catch (const session::SessionTimeout& e) {
     EXPECT_NE(std::string(e.what()).find("requires CURVE"), std::string::npos) << e.what();
   }
 }

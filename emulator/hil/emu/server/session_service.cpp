@@ -4,7 +4,7 @@
 
 #include "hil/session/server_status.h"
 #include "hil/session/session_convert.h"
-#include "hil/wire/fault_convert.h"
+#include "hil/session/fault_convert.h"
 
 namespace hil::emu {
 namespace {

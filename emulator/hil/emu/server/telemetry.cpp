@@ -13,11 +13,11 @@
 #include <stdexcept>
 
 #include "hil/net/socket_factory.h"
+#include "hil/session/fault_convert.h"
 #include "hil/util/yaml_reader.h"
 #include "hil/v3/session.pb.h"
 #include "hil/v3/telemetry.pb.h"
 #include "hil/wire/drive_convert.h"
-#include "hil/wire/fault_convert.h"
 
 namespace hil::emu {
 namespace {

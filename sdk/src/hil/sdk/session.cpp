@@ -2,9 +2,9 @@
 
 #include "hil/faults/fault_schedule_file.h"
 #include "hil/net/curve_keys.h"
-#include "hil/net/session_client.h"
+#include "hil/session/fault_convert.h"
+#include "hil/session/session_client.h"
 #include "hil/session/session_convert.h"
-#include "hil/wire/fault_convert.h"
 
 namespace hil_arm {
 
@@ -12,18 +12,18 @@ struct Session::Impl {
   Impl(const std::string& endpoint, std::chrono::milliseconds timeout, hil::net::Security security)
       : client(ctx, endpoint, timeout, std::move(security)) {}
   zmq::context_t ctx{1};
-  hil::net::SessionClient client;
+  hil::session::SessionClient client;
 
   // The client's exceptions as the SDK's.
   template <typename F>
   auto typed(F call) -> decltype(call()) {
     try {
       return call();
-    } catch (const hil::net::SessionRefused& e) {
+    } catch (const hil::session::SessionRefused& e) {
       if (e.code() == hil::ErrorCode::kWrongChannel) throw WrongChannel(e.what());
       if (e.code() == hil::ErrorCode::kProtocolMismatch) throw IncompatibleVersion(e.what());
       throw CommandRefused(e.what(), static_cast<int>(e.code()), hil::toString(e.code()));
-    } catch (const hil::net::SessionTimeout& e) {
+    } catch (const hil::session::SessionTimeout& e) {
       throw NetworkException(e.what());
     }
   }

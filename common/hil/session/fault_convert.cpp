@@ -1,4 +1,4 @@
-#include "hil/wire/fault_convert.h"
+#include "hil/session/fault_convert.h"
 
 namespace hil {
 

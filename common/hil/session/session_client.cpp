@@ -1,22 +1,22 @@
-#include "hil/net/session_client.h"
+#include "hil/session/session_client.h"
 
 #include "hil/net/dealer_frames.h"
 #include "hil/net/endpoint_address.h"
 #include "hil/net/socket_factory.h"
 #include "hil/session/session_convert.h"
 
-namespace hil::net {
+namespace hil::session {
 
 SessionClient::SessionClient(zmq::context_t& ctx, std::string endpoint,
-                             std::chrono::milliseconds timeout, Security security)
+                             std::chrono::milliseconds timeout, net::Security security)
     : ctx_(ctx), endpoint_(std::move(endpoint)), timeout_(timeout), security_(std::move(security)) {
   connect();
 }
 
 void SessionClient::connect() {
-  socket_ = makeSocket(ctx_, zmq::socket_type::dealer, sessionLimits(), security_);
-  handshake_ = HandshakeWatch(ctx_, socket_, security_.client.has_value());
-  connectOrThrow(socket_, endpoint_, "session");
+  socket_ = net::makeSocket(ctx_, zmq::socket_type::dealer, net::sessionLimits(), security_);
+  handshake_ = net::HandshakeWatch(ctx_, socket_, security_.client.has_value());
+  net::connectOrThrow(socket_, endpoint_, "session");
 }
 
 std::string SessionClient::timeoutText() {
@@ -24,8 +24,8 @@ std::string SessionClient::timeoutText() {
                      std::to_string(timeout_.count()) + " ms";
   if (const std::string why = handshake_.explain(); !why.empty()) return text + ": " + why;
   return text + " (is hil-emulator or hil-bridge running" +
-         (isLoopback(endpoint_) && !security_.client ? std::string("?)")
-                                                     : ", and does it allow your CURVE key?)");
+         (net::isLoopback(endpoint_) && !security_.client ? std::string("?)")
+                                                          : ", and does it allow your CURVE key?)");
 }
 
 v3::SessionReply SessionClient::call(v3::SessionRequest request) {
@@ -37,7 +37,8 @@ v3::SessionReply SessionClient::call(v3::SessionRequest request) {
   // (libzmq does not retry a protocol error): wait for room within the request's timeout,
   // so that the timeout can say why.
   zmq::pollitem_t writable{socket_.handle(), 0, ZMQ_POLLOUT, 0};
-  if (zmq::poll(&writable, 1, timeout_) == 0 || !sendOnChannel(socket_, Channel::kSession, bytes)) {
+  if (zmq::poll(&writable, 1, timeout_) == 0 ||
+      !net::sendOnChannel(socket_, Channel::kSession, bytes)) {
     const std::string text = timeoutText();
     connect();
     throw SessionTimeout(text);
@@ -52,8 +53,9 @@ v3::SessionReply SessionClient::call(v3::SessionRequest request) {
       throw SessionTimeout(text);
     }
     zmq::message_t header, msg;
-    if (!receiveOnChannel(socket_, header, msg, zmq::recv_flags::dontwait)) continue;
-    if (const HeaderCheck h = checkReplyHeader(Channel::kSession, header); h != HeaderCheck::kOk) {
+    if (!net::receiveOnChannel(socket_, header, msg, zmq::recv_flags::dontwait)) continue;
+    if (const HeaderCheck h = net::checkReplyHeader(Channel::kSession, header);
+        h != HeaderCheck::kOk) {
       throw SessionRefused(
           h == HeaderCheck::kOtherChannel ? ErrorCode::kWrongChannel : ErrorCode::kProtocolMismatch,
           replyHeaderProblem(Channel::kSession, h, endpoint_));
@@ -125,4 +127,4 @@ EventPage SessionClient::events(uint64_t after_sequence) {
   return fromProto(call(r).events());
 }
 
-}  // namespace hil::net
+}  // namespace hil::session

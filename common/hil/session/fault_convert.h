@@ -1,5 +1,6 @@
 #pragma once
-// Fault schedules between their plain form and hil.v3.SetFaultScheduleRequest.
+// Fault schedules between their plain form and hil.v3.SetFaultScheduleRequest (a session
+// request: session/ converts it, so that wire/ stays below faults/).
 #include "hil/faults/fault_catalogue.h"
 #include "hil/v3/session.pb.h"
 

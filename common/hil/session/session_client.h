@@ -13,7 +13,7 @@
 #include "hil/v3/session.pb.h"
 #include "hil/wire/error_code.h"
 
-namespace hil::net {
+namespace hil::session {
 
 class SessionTimeout : public std::runtime_error {
  public:
@@ -35,7 +35,7 @@ class SessionClient {
  public:
   SessionClient(zmq::context_t& ctx, std::string endpoint,
                 std::chrono::milliseconds timeout = std::chrono::milliseconds(3000),
-                Security security = {});
+                net::Security security = {});
 
   // Sends the request (request_id is filled in) and returns the reply as it came; throws
   // SessionTimeout or SessionRefused. For requests the typed calls below do not cover.
@@ -67,10 +67,10 @@ class SessionClient {
   zmq::context_t& ctx_;
   std::string endpoint_;
   std::chrono::milliseconds timeout_;
-  Security security_;
+  net::Security security_;
   zmq::socket_t socket_;
-  HandshakeWatch handshake_;  // after socket_: closed before it
+  net::HandshakeWatch handshake_;  // after socket_: closed before it
   uint64_t next_id_ = 1;
 };
 
-}  // namespace hil::net
+}  // namespace hil::session
