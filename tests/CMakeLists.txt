@@ -118,6 +118,10 @@ foreach(case SequentialReference LocalClusterOfTwo SchedulerAndWorkersOnLoopback
   set_tests_properties(python.Campaign.${case} PROPERTIES TIMEOUT 900
     ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}" LABELS orchestration)
 endforeach()
+# The folders of common/hil/ as layers: no include arrow runs back up (scripts/check-layers.py).
+add_test(NAME layers.Common
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-layers.py ${CMAKE_SOURCE_DIR}/common/hil)
+set_tests_properties(layers.Common PROPERTIES TIMEOUT 60)
 # The README's generated tables (scripts/readme_tables.py) against a fresh run: fails when
 # they are behind the code. Not under the sanitizers: an unoptimised build may round a
 # figure's last digit differently.
