@@ -23,6 +23,7 @@ add_executable(hil_unit_tests
   unit/test_config_errors.cpp
   unit/test_contour_error.cpp
   unit/test_drive_codec.cpp
+  unit/test_session_convert.cpp
   unit/test_disturbance_observer.cpp
   unit/test_wrench.cpp
   unit/test_tracker_sensing.cpp
