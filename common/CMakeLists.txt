@@ -14,6 +14,7 @@ add_library(hil_common_objects OBJECT
   hil/net/socket_factory.cpp
   hil/net/curve_keys.cpp
   hil/net/endpoint_address.cpp
+  hil/session/session_client.cpp
   hil/net/router_peer.cpp
   hil/net/dealer_frames.cpp
   hil/net/ipc_socket_files.cpp
@@ -31,6 +32,7 @@ add_library(hil_common_objects OBJECT
   hil/drive/shm_drive_transport.cpp
   hil/drive/loop_clock.cpp
   hil/session/session_convert.cpp
+  hil/session/request_convert.cpp
   hil/session/fault_convert.cpp
   hil/session/session_channel.cpp
   hil/session/server_status.cpp

@@ -7,6 +7,7 @@
 #include "hil/bridge/bridge_session.h"
 #include "hil/bridge/hardware_drive.h"
 #include "hil/drive/drive_server.h"
+#include "hil/session/request_convert.h"
 
 namespace hil::bridge::test {
 namespace {
@@ -21,11 +22,14 @@ class NoTransport : public drive::DriveTransport {
 
 class BridgeSessionTest : public ::testing::Test {
  protected:
+  // Through the session channel's conversions, as a client's request would come.
   v3::SessionReply execute(const v3::SessionRequest& request) {
     session::SessionExchange x;
-    x.request = request;
+    x.request = session::fromProto(request);
     service_.execute(x);
-    return x.reply;
+    v3::SessionReply reply;
+    session::toProto(x.reply, &reply);
+    return reply;
   }
   BridgeConfig config_ = fakeConfig("fake.yaml");
   FakeBackend io_{config_};

@@ -1,32 +1,26 @@
 #include "hil/bridge/bridge_session.h"
 
 #include "hil/session/server_status.h"
-#include "hil/session/session_convert.h"
 
 namespace hil::bridge {
 
 void BridgeSession::execute(session::SessionExchange& x) {
-  switch (x.request.request_case()) {
-    case v3::SessionRequest::kStatus:
-      return serveStatus(*x.reply.mutable_status());
-    case v3::SessionRequest::kEvents:
-      return session::serveEvents(events_, x.request.events(), *x.reply.mutable_events());
-    case v3::SessionRequest::REQUEST_NOT_SET:
-      return session::setError(x.reply, ErrorCode::kUnknownMessage,
-                               "session request carries no known request");
-    default:
-      break;
+  if (std::holds_alternative<session::StatusQuery>(x.request)) {
+    x.reply = status();
+  } else if (const auto* q = std::get_if<session::EventsQuery>(&x.request)) {
+    x.reply = session::serveEvents(events_, q->after_sequence);
+  } else if (std::holds_alternative<std::monostate>(x.request)) {
+    session::setError(x.reply, ErrorCode::kUnknownMessage,
+                      "session request carries no known request");
+  } else {
+    session::setError(x.reply, ErrorCode::kUnimplemented,
+                      std::string(session::requestName(x.request)) +
+                          " is not served by a bridge: hil-bridge drives real hardware and "
+                          "serves status and events only");
   }
-  // The oneof's field name: "reset", "set_payload", "ground_truth", ...
-  const auto* field = v3::SessionRequest::descriptor()->FindFieldByNumber(
-      static_cast<int>(x.request.request_case()));
-  session::setError(x.reply, ErrorCode::kUnimplemented,
-                    (field ? field->name() : std::string("this request")) +
-                        " is not served by a bridge: hil-bridge drives real hardware and "
-                        "serves status and events only");
 }
 
-void BridgeSession::serveStatus(v3::StatusReply& out) const {
+DaemonStatus BridgeSession::status() const {
   const HardwareCounters& c = drive_.counters();
   DaemonStatus s;
   s.server_kind = ServerKind::kBridge;
@@ -51,7 +45,7 @@ void BridgeSession::serveStatus(v3::StatusReply& out) const {
   s.fault_word = drive_.faultWord();
   s.auth_refused = stats_.auth_refused.load(std::memory_order_relaxed);
   s.command_success_rate = drive_.commandSuccessRate();
-  toProto(s, &out);
+  return s;
 }
 
 }  // namespace hil::bridge

@@ -38,7 +38,7 @@ class BridgeSession : public session::SessionHandler {
   void execute(session::SessionExchange& x) override;
 
  private:
-  void serveStatus(v3::StatusReply& out) const;
+  DaemonStatus status() const;
 
   const BridgeConfig& config_;
   const HardwareDrive& drive_;

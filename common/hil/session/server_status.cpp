@@ -17,19 +17,18 @@ void fillServerStatus(const drive::DriveServer& server, const SessionCounters& s
   s.session_replies_dropped = session.replies_dropped.load(std::memory_order_relaxed);
 }
 
-void serveEvents(const drive::EventLog& log, const v3::EventsRequest& request,
-                 v3::EventsReply& out) {
+EventPage serveEvents(const drive::EventLog& log, uint64_t after_sequence) {
   std::array<drive::NumberedEvent, drive::EventLog::kHistory> held;
-  const size_t n = log.since(request.after_sequence(), held);
+  const size_t n = log.since(after_sequence, held);
   std::array<char, 192> text{};
+  EventPage page;
+  page.events.reserve(n);
   for (size_t i = 0; i < n; ++i) {
     drive::formatEvent(held[i].record, text);
-    auto* e = out.add_events();
-    e->set_sequence(held[i].sequence);
-    e->set_step(held[i].record.step);
-    e->set_text(text.data());
+    page.events.push_back({held[i].sequence, held[i].record.step, text.data()});
   }
-  out.set_last_sequence(log.lastSequence());
+  page.last_sequence = log.lastSequence();
+  return page;
 }
 
 }  // namespace hil::session

@@ -6,7 +6,6 @@
 #include "hil/drive/event_log.h"
 #include "hil/session/session_channel.h"
 #include "hil/session/session_types.h"
-#include "hil/v3/session.pb.h"
 
 namespace hil::session {
 
@@ -14,8 +13,7 @@ namespace hil::session {
 // and session), the requests dropped; leaves the rest of `status` as it is.
 void fillServerStatus(const drive::DriveServer& server, const SessionCounters& session,
                       DaemonStatus& status);
-// The events after the request's sequence number, with the newest number.
-void serveEvents(const drive::EventLog& log, const v3::EventsRequest& request,
-                 v3::EventsReply& out);
+// The events after `after_sequence`, with the newest number.
+EventPage serveEvents(const drive::EventLog& log, uint64_t after_sequence);
 
 }  // namespace hil::session

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "hil/session/request_convert.h"
 #include "hil/wire/channel_header.h"
 
 namespace hil::session {
@@ -27,11 +28,6 @@ uint64_t leadingRequestId(const zmq::message_t& body) {
 }
 
 }  // namespace
-
-void setError(v3::SessionReply& r, ErrorCode code, const std::string& message) {
-  r.mutable_error()->set_code(static_cast<v3::ErrorCode>(code));
-  r.mutable_error()->set_message(message);
-}
 
 SessionChannel::SessionChannel(zmq::context_t& ctx, const std::string& endpoint,
                                const net::Security& security, std::string server)
@@ -110,35 +106,40 @@ bool SessionChannel::refuseUnchecked(const net::PeerMessage& m) {
     return false;
   }
   counters_.malformed.fetch_add(1, std::memory_order_relaxed);
-  job_.reply.set_request_id(leadingRequestId(m.body));
   return true;
 }
 
 // The peer's reply has begun (its identity is sent): exactly one body must follow.
 void SessionChannel::handle(const net::PeerMessage& m) {
-  job_.request.Clear();
-  job_.reply.Clear();
+  job_.request = std::monostate{};
+  job_.reply = std::monostate{};
   const zmq::message_t& body = m.body;
   job_.body = {static_cast<const uint8_t*>(body.data()), body.size()};
+  uint64_t request_id = 0;
   if (refuseUnchecked(m)) {
     // Refused before parsing; the reply carries the request id the body leads with.
-  } else if (!job_.request.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
+    request_id = leadingRequestId(m.body);
+  } else if (!wire_request_.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
     counters_.malformed.fetch_add(1, std::memory_order_relaxed);
     setError(job_.reply, ErrorCode::kMalformed, "session message is not a hil.v3.SessionRequest");
   } else {
-    job_.reply.set_request_id(job_.request.request_id());
-    if (job_.request.request_case() == v3::SessionRequest::REQUEST_NOT_SET) {
+    request_id = wire_request_.request_id();
+    job_.request = fromProto(wire_request_);
+    if (std::holds_alternative<std::monostate>(job_.request)) {
       counters_.malformed.fetch_add(1, std::memory_order_relaxed);
     }
     handler_->prepare(job_);
     if (!waitForLoop()) setError(job_.reply, ErrorCode::kInternal, "the server is stopping");
     handler_->finish(job_);
   }
-  if (job_.reply.has_error()) {
-    const auto code = static_cast<size_t>(job_.reply.error().code());
+  wire_reply_.Clear();
+  wire_reply_.set_request_id(request_id);
+  toProto(job_.reply, &wire_reply_);
+  if (wire_reply_.has_error()) {
+    const auto code = static_cast<size_t>(wire_reply_.error().code());
     counters_.errors[code < kErrorCodeCount ? code : 0].fetch_add(1, std::memory_order_relaxed);
   }
-  const std::string out = job_.reply.SerializeAsString();
+  const std::string out = wire_reply_.SerializeAsString();
   net::endReply(socket_, out.data(), out.size());
 }
 

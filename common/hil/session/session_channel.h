@@ -22,6 +22,7 @@
 
 #include "hil/net/router_peer.h"
 #include "hil/net/socket_factory.h"
+#include "hil/session/session_requests.h"
 #include "hil/v3/session.pb.h"
 #include "hil/wire/error_code.h"
 
@@ -41,8 +42,8 @@ struct SessionCounters {
 
 // The request in hand and its reply.
 struct SessionExchange {
-  v3::SessionRequest request;
-  v3::SessionReply reply;
+  Request request;
+  Reply reply;
   std::span<const uint8_t> body;  // the request as received (for a recording)
 };
 
@@ -58,7 +59,9 @@ class SessionHandler {
 };
 
 // Sets the reply's typed error.
-void setError(v3::SessionReply& reply, ErrorCode code, const std::string& message);
+inline void setError(Reply& reply, ErrorCode code, const std::string& message) {
+  reply = WireError{code, message};
+}
 
 class SessionChannel {
  public:
@@ -90,6 +93,8 @@ class SessionChannel {
   int wake_fd_ = -1;
   SessionHandler* handler_ = nullptr;
   SessionExchange job_;
+  v3::SessionRequest wire_request_;  // the request in hand as received, and its reply
+  v3::SessionReply wire_reply_;
   std::mutex mutex_;
   std::condition_variable done_cv_;
   bool posted_ = false, done_ = false, stop_ = false;

@@ -1,7 +1,8 @@
 #pragma once
 // What the session channel's replies say, as plain types: the daemon fills them in its
 // domain, the session client returns them; hil.v3 (session.proto) stays behind
-// session_convert.h, as the drive frames stay behind the drive codec.
+// session_convert.h and request_convert.h, as the drive frames stay behind the drive codec.
+// The requests, and the replies as one type, are in session_requests.h.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>

@@ -2,14 +2,14 @@
 // The emulator's share of one session request (the shared session channel carries the
 // request and its reply): prepared (translated to plain types) on the session thread,
 // used on the loop thread between periods, its reply finished on the session thread.
-// The expensive parts (parsing a 4 MB table, building and serializing a page of ground
-// truth) stay off the loop.
+// The expensive parts (checking a 4 MB table, building a page of ground truth) stay off
+// the loop.
 #include <cstdint>
 #include <vector>
 
 #include "hil/emu/disturbances/wrench_profile.h"
 #include "hil/emu/server/truth_history.h"
-#include "hil/v3/session.pb.h"
+#include "hil/session/session_requests.h"
 #include "hil/wire/error_code.h"
 
 namespace hil::emu {
@@ -23,15 +23,15 @@ struct SessionJob {
   WrenchProfile wrench;
   WireError wrench_error;
   bool wrench_ok = false;
-  // Filled on the loop thread: the ground-truth page, turned into protobuf afterwards.
+  // Filled on the loop thread: the ground-truth page, copied into the reply afterwards.
   std::vector<TruthSample> truth;
   int truth_joints = 0;
 
   SessionJob() { truth.reserve(kMaxTruthSamplesPerReply); }
   // Session thread, before the loop: clears the last request's share, translates a wrench.
-  void prepare(const v3::SessionRequest& request);
-  // Session thread, after the loop: the ground-truth page in protobuf, from the plain copy.
-  void finish(v3::SessionReply& reply) const;
+  void prepare(const session::Request& request);
+  // Session thread, after the loop: the ground-truth page's samples, from the loop's copy.
+  void finish(session::Reply& reply) const;
 };
 
 }  // namespace hil::emu

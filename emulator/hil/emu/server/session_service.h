@@ -1,8 +1,8 @@
 #pragma once
 // What the session requests do to the emulator, on the loop thread, one function per
 // request: the emulator's handler of the shared session channel (hil/session). It sees
-// the request already parsed and prepared (SessionJob); the socket, the parsing and the
-// serialization are the channel's.
+// the request already parsed into plain types (hil/session/session_requests.h) and
+// prepared (SessionJob); the socket, the protobuf and the serialization are the channel's.
 #include <array>
 #include <atomic>
 #include <functional>
@@ -59,18 +59,23 @@ class SessionService : public session::SessionHandler {
   void finish(SessionExchange& x) override { job_.finish(x.reply); }
 
  private:
-  void serve(SessionExchange& x);
-  void serveStatus(v3::StatusReply& out) const;
-  void serveReset(const v3::ResetRequest& req, v3::SessionReply& rep);
-  void serveGroundTruth(const v3::GroundTruthRequest& req, v3::SessionReply& rep);
-  void serveWrench(SessionExchange& x);
-  void serveProbe(const v3::SetProbeRequest& req, v3::SessionReply& rep);
-  void serveStartRecording(const v3::StartRecordingRequest& req, v3::SessionReply& rep);
-  void serveFaultSchedule(const v3::SetFaultScheduleRequest& req, v3::SessionReply& rep);
-  void serveLoadScenario(const v3::LoadScenarioRequest& req, v3::SessionReply& rep);
-  void serveRestoreSnapshot(const v3::RestoreSnapshotRequest& req, v3::SessionReply& rep);
-  void serveTelemetrySnapshot(v3::SessionReply& rep) const;
-  void fillRecording(v3::RecordingReply& r) const;
+  // One overload per request (session_requests.h); std::monostate: none known.
+  void serve(std::monostate, session::Reply& rep);
+  void serve(const session::StatusQuery&, session::Reply& rep) { rep = status(); }
+  void serve(const session::ResetRequest& req, session::Reply& rep);
+  void serve(const session::PayloadRequest& req, session::Reply& rep);
+  void serve(const session::TruthQuery& req, session::Reply& rep);
+  void serve(const session::WrenchRequest& req, session::Reply& rep);
+  void serve(const session::ProbeRequest& req, session::Reply& rep);
+  void serve(const session::StartRecordingRequest& req, session::Reply& rep);
+  void serve(const session::StopRecordingRequest&, session::Reply& rep);
+  void serve(const session::TelemetrySnapshotQuery&, session::Reply& rep);
+  void serve(const session::LoadScenarioRequest& req, session::Reply& rep);
+  void serve(const session::FaultScheduleRequest& req, session::Reply& rep);
+  void serve(const session::EventsQuery& req, session::Reply& rep);
+  void serve(const session::RestoreSnapshotRequest& req, session::Reply& rep);
+  DaemonStatus status() const;
+  RecordingState recordingState() const;
 
   EmulatorCore* core_;
   const drive::DriveChannel* drive_;
