@@ -23,6 +23,7 @@ add_executable(hil_unit_tests
   unit/test_config_errors.cpp
   unit/test_contour_error.cpp
   unit/test_drive_codec.cpp
+  unit/test_session_convert.cpp
   unit/test_disturbance_observer.cpp
   unit/test_wrench.cpp
   unit/test_tracker_sensing.cpp
@@ -127,6 +128,10 @@ add_test(NAME replay.SnapshotFormat1
 set_tests_properties(replay.SnapshotFormat1 PROPERTIES TIMEOUT 120
   PASS_REGULAR_EXPRESSION "\"bit_identical\":true.*\"restored_from_snapshot\":true")
 
+# The folders of common/hil/ as layers: no include arrow runs back up (scripts/check-layers.py).
+add_test(NAME layers.Common
+  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-layers.py ${CMAKE_SOURCE_DIR}/common/hil)
+set_tests_properties(layers.Common PROPERTIES TIMEOUT 60)
 # The README's generated tables (scripts/readme_tables.py) against a fresh run: fails when
 # they are behind the code. Not under the sanitizers: an unoptimised build may round a
 # figure's last digit differently.

@@ -132,7 +132,7 @@ void writeDitherProgram(const std::string& program, const Staircase& c, int n) {
 }
 
 // The probe against the test's point and the load staircase there, for repeat r.
-void armProbeAndLoad(net::SessionClient& session, const Test& t, int r, const Staircase& c) {
+void armProbeAndLoad(session::SessionClient& session, const Test& t, int r, const Staircase& c) {
   v3::SetProbeRequest pr;
   pr.set_enabled(true);
   pr.set_link(static_cast<uint32_t>(t.link));
