@@ -17,11 +17,8 @@ namespace hil::ctl {
 class SupervisorLimit : public hil_arm::ControlException {
  public:
   SupervisorLimit(const std::string& message, int joint)
-      : hil_arm::ControlException(message), joint_(joint) {}
-  int joint() const { return joint_; }  //!< 1-based
-
- private:
-  int joint_;
+      : hil_arm::ControlException(message, {.kind = hil_arm::StopKind::kLimit, .joint = joint}) {}
+  int joint() const { return reason().joint; }  //!< 1-based
 };
 
 // Sequence sent - sequence the feedback follows: 0 in lockstep on a clean channel, the
