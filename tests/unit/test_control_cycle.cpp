@@ -144,7 +144,7 @@ TEST(ControlCycle, LatchedFaultsAreResetOnlyWhenAskedAndALawThatNeverGetsReadyGi
   r.law.wait = 1000;
   r.law.readies = 0;
   for (int k = 0; k < 300; ++k) r.link->push(0, (10 + k) * 1'000'000);
-  EXPECT_THROW(waitUntilReady(*r.robot, r.law), std::runtime_error);
+  EXPECT_THROW(waitUntilReady(*r.robot, r.law), LawNotReady);
   EXPECT_EQ(r.law.readies, 201);
 }
 
@@ -198,6 +198,77 @@ TEST(ControlCycle, ALogThatCannotBeWrittenStopsTheCycleAtItsRow) {
   EXPECT_EQ(k, 1000u);
   EXPECT_EQ(r.link->sent.size(), k + 1);
   std::filesystem::remove(path);
+}
+
+// The stop of one cycle on `r`: the reason the cycle's caller branches on.
+hil_arm::StopReason stopOf(Rig& r, const CycleParts& parts) {
+  try {
+    for (size_t k = 0; k < 5000; ++k) runCycle(parts, r.ref, k, r.s);
+  } catch (const hil_arm::Exception& e) {
+    return e.reason();
+  }
+  ADD_FAILURE() << "no stop";
+  return {};
+}
+hil_arm::StopReason stopOf(Rig& r) {
+  return stopOf(r, r.parts);
+}
+
+// Every stop reaches the caller as a hil_arm::Exception whose reason() has the kind and
+// that kind's data: one place (controller_run.cpp) decides on them, not the messages.
+TEST(ControlCycle, EachStopIsReportedByItsKindWithItsData) {
+  HandshakeInfo two = oneJoint();
+  two.joints.push_back(two.joints[0]);
+  {
+    Rig r(two);
+    r.ref.q = r.ref.qd = r.ref.qdd = JointVector::Zero(2);
+    r.ref.q(1) = 0.6;  // joint 2 beyond the 0.5 rad following error
+    r.link->push(0, 1'000'000);
+    const hil_arm::StopReason stop = stopOf(r);
+    EXPECT_EQ(stop.kind, hil_arm::StopKind::kLimit);
+    EXPECT_EQ(stop.joint, 2);
+  }
+  {
+    Rig r;
+    r.link->push(0, 1'000'000, fault_bit::kDriveFault | fault_bit::kWatchdog);
+    const hil_arm::StopReason stop = stopOf(r);
+    EXPECT_EQ(stop.kind, hil_arm::StopKind::kDriveFault);
+    EXPECT_EQ(stop.fault_word, fault_bit::kDriveFault | fault_bit::kWatchdog);
+  }
+  {
+    Rig r;  // nothing scripted: the feedback never comes
+    EXPECT_EQ(stopOf(r).kind, hil_arm::StopKind::kFeedbackLost);
+  }
+  {
+    Rig r;
+    r.link->script.push_back({{}, {ErrorCode::kOutOfRange, "12 V"}});
+    const hil_arm::StopReason stop = stopOf(r);
+    EXPECT_EQ(stop.kind, hil_arm::StopKind::kCommandRefused);
+    EXPECT_EQ(stop.code, static_cast<int>(ErrorCode::kOutOfRange));
+  }
+  {
+    Rig r;
+    r.link->script.push_back({{}, {ErrorCode::kNotConnected, "restarted"}});
+    EXPECT_EQ(stopOf(r).kind, hil_arm::StopKind::kConnectionClosed);
+  }
+  {
+    Rig r;
+    const std::string path = testing::TempDir() + "/kinds-" + std::to_string(::getpid()) + ".csv";
+    CycleLog log(r.robot->info(), 0, nullptr, path);
+    log.setWriteFn(fullDisk);
+    for (int k = 0; k < 1001; ++k) r.link->push(0, static_cast<int64_t>(k + 1) * 1'000'000);
+    EXPECT_EQ(stopOf(r, {*r.robot, r.law, r.supervisor, log}).kind, hil_arm::StopKind::kOutputLost);
+    std::filesystem::remove(path);
+  }
+  Rig r;
+  r.law.wait = 1000;
+  for (int k = 0; k < 300; ++k) r.link->push(0, (10 + k) * 1'000'000);
+  try {
+    waitUntilReady(*r.robot, r.law);
+    FAIL() << "a law that never got ready started";
+  } catch (const hil_arm::Exception& e) {
+    EXPECT_EQ(e.reason().kind, hil_arm::StopKind::kNotReady);
+  }
 }
 
 }  // namespace

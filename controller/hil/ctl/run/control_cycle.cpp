@@ -47,8 +47,8 @@ void waitUntilReady(hil_arm::Robot& robot, ControlLaw& law) {
   for (int waited = 0;; ++waited) {
     if (law.ready(measurementOf(robot.read()))) return;
     if (waited == kMaxWait) {
-      throw std::runtime_error("the law is not ready within " + std::to_string(kMaxWait) +
-                               " periods (is its tracker tracked, and the calibration right?)");
+      throw LawNotReady("the law is not ready within " + std::to_string(kMaxWait) +
+                        " periods (is its tracker tracked, and the calibration right?)");
     }
     (void)robot.stepDisabled();
   }

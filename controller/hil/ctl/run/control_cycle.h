@@ -1,8 +1,10 @@
 #pragma once
 // The cyclic part of a run, on the drive SDK (hil_arm::Robot): for every planned sample,
 // read the state, supervise, ask the law, write the torques, log (libfranka's ControlLoop
-// with the law as a callback). Any stop throws; the Robot has disabled the drives by then
-// when the stop was its own (lost feedback, a fault), the caller does it otherwise.
+// with the law as a callback). Any stop throws a hil_arm::Exception whose reason() says
+// which (lost feedback, a fault word, a refused command, a supervisor limit, a log that
+// cannot be written); the Robot has disabled the drives by then when the stop was its
+// own (lost feedback, a fault), the caller does it otherwise.
 #include <cstdint>
 
 #include "hil/ctl/control/control_law.h"
@@ -35,8 +37,16 @@ void finishCycle(const CycleParts& parts, CycleState& state);
 // after their cause is gone; with `reset` it is done (drives disabled), else the run stops
 // with the reason (hil_arm::DriveFault).
 void clearLatchedFaults(hil_arm::Robot& robot, bool reset);
+//! The law was not ready within the wait before the program.
+class LawNotReady : public hil_arm::ControlException {
+ public:
+  explicit LawNotReady(const std::string& message)
+      : hil_arm::ControlException(message, {.kind = hil_arm::StopKind::kNotReady}) {}
+};
+
 // Before the program: drives disabled until the law is ready (a tracker-fed law's first
-// sample comes after its latency plus one sample period, normally); at most 200 periods.
+// sample comes after its latency plus one sample period, normally); at most 200 periods,
+// else LawNotReady.
 void waitUntilReady(hil_arm::Robot& robot, ControlLaw& law);
 
 // The measurement a law sees of `state`.

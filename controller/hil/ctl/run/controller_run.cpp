@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -94,31 +95,55 @@ int runController(const RunOptions& opt) {
 
 namespace {
 
+// How the cycles ended: no stop when the last one ran.
+using RunEnd = std::optional<hil_arm::StopReason>;
+
+hil_arm::StopReason interrupted(int signal) {
+  return {.kind = hil_arm::StopKind::kInterrupted, .signal = signal};
+}
+
 // The program's cycles, the log streamed as they go, and the plan's samples: each the
 // cycle before it is needed, while the drive interface works on the command just sent
-// (the IK is off the path from feedback to command). Returns false when a stop signal
-// came before the last one.
-bool runCycles(const CycleParts& parts, const Plan& plan, WindowClock& clock, CycleState& s) {
+// (the IK is off the path from feedback to command). Stopped (kInterrupted) when a stop
+// signal came before the last one; any other stop throws.
+RunEnd runCycles(const CycleParts& parts, const Plan& plan, WindowClock& clock, CycleState& s) {
   ReferenceStream stream(plan);
   std::array<ReferenceSample, 2> refs;
   bool more = stream.next(refs[0]);
   for (size_t k = 0; more; ++k) {
-    if (hil_arm::StopSignals::received() != 0) return false;
+    if (const int sig = hil_arm::StopSignals::received(); sig != 0) return interrupted(sig);
     clock.passed(k, parts.robot.read().time_ns);
     sendCycle(parts, refs[k % 2], k, s);
     more = stream.next(refs[(k + 1) % 2]);
     finishCycle(parts, s);
   }
-  return true;
+  return std::nullopt;
 }
 
-// After a stop or a failure in the cycles: drives off first, then the reason and the
-// last states, the log so far (a log that cannot be written is said, not thrown).
-// Returns normally only when a stop signal was the cause (a wait it interrupted fails):
-// the run then ends as a complete one does.
-void stopCycles(const std::exception& e, hil_arm::Robot& robot, CycleLog& log) {
+// The stop an exception out of the cycles is: a log that could not be written; else a
+// stop signal's when one came (a wait it interrupted fails); else its own kind (the
+// SDK's, the supervisor's), kOther for one that is no hil_arm::Exception.
+hil_arm::StopReason reasonOf(const std::exception& e) {
+  const auto* typed = dynamic_cast<const hil_arm::Exception*>(&e);
+  if (typed != nullptr && typed->reason().kind == hil_arm::StopKind::kOutputLost) {
+    return typed->reason();
+  }
+  if (const int sig = hil_arm::StopSignals::received(); sig != 0) return interrupted(sig);
+  return typed != nullptr ? typed->reason() : hil_arm::StopReason{};
+}
+
+// After an exception in the cycles: drives off first, then by its kind. A stop signal
+// and a log that cannot be written (said) end the run as a complete one does: their stop
+// is returned. Any other prints the reason and the last states, writes the log so far
+// and propagates.
+hil_arm::StopReason stopCycles(const std::exception& e, hil_arm::Robot& robot, CycleLog& log) {
   robot.stop();  // drives off before anything else
-  if (hil_arm::StopSignals::received() != 0) return;
+  const hil_arm::StopReason stop = reasonOf(e);
+  if (stop.kind == hil_arm::StopKind::kInterrupted) return stop;
+  if (stop.kind == hil_arm::StopKind::kOutputLost) {
+    std::fprintf(stderr, "hil-controller: drives disabled: %s\n", e.what());
+    return stop;
+  }
   std::fprintf(stderr, "hil-controller: drives disabled: %s\n%s", e.what(),
                lastStates(robot.read(), robot.lastCommand()).c_str());
   try {
@@ -136,16 +161,17 @@ void printStart(const Plan& plan, double period_s) {
                static_cast<double>(plan.cycles) * period_s);
 }
 
-void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures, bool complete) {
-  if (!complete) {
-    const int sig = hil_arm::StopSignals::received();
+void printEnd(const CycleLog& log, const Plan& plan, const RunFigures& figures,
+              const RunEnd& stop) {
+  if (stop) {
+    const int sig = stop->signal;
     std::fprintf(stderr,
                  "hil-controller: stopped by %s after %zu of %zu cycles: drives disabled, lease "
                  "released%s%s\n",
-                 log.failed()     ? "a log that could not be written"
-                 : sig == SIGINT  ? "SIGINT"
-                 : sig == SIGTERM ? "SIGTERM"
-                                  : "a signal",
+                 stop->kind == hil_arm::StopKind::kOutputLost ? "a log that could not be written"
+                 : sig == SIGINT                              ? "SIGINT"
+                 : sig == SIGTERM                             ? "SIGTERM"
+                                                              : "a signal",
                  log.size(), plan.cycles, log.path().empty() ? "" : ", log ", log.path().c_str());
     return;
   }
@@ -177,17 +203,22 @@ bool writeOutputs(CycleLog& log, const RunOptions& opt, const std::string& summa
   return written;
 }
 
+// The exit code of a run that ended: 0 complete, 128 + a stop signal, kExitOutputLost.
+int exitCodeOf(const RunEnd& stop) {
+  if (!stop) return 0;
+  if (stop->kind == hil_arm::StopKind::kOutputLost) return kExitOutputLost;
+  return hil_arm::StopSignals::exitCode(stop->signal);
+}
+
 // After the cycles, complete or stopped: drives off, the lease ended, the outputs written.
-// The exit code: 0, 128 + a stop signal, or kExitOutputLost.
-int endRun(const Run& r, const Plan& plan, bool complete, CycleLog& log, const WindowClock& clock,
-           const RunFigures& figures) {
-  if (complete) (void)r.robot.stepDisabled();  // drives off, and the period that says so
-  r.robot.stop();                              // then the lease ends
-  const bool log_failed = log.failed();
+// The exit code: exitCodeOf, or kExitOutputLost when an output could not be written.
+int endRun(const Run& r, const Plan& plan, const RunEnd& stop, CycleLog& log,
+           const WindowClock& clock, const RunFigures& figures) {
+  if (!stop) (void)r.robot.stepDisabled();  // drives off, and the period that says so
+  r.robot.stop();                           // then the lease ends
   const bool written = writeOutputs(log, r.opt, summaryJson(plan, log, clock, figures));
-  printEnd(log, plan, figures, complete);
-  if (log_failed || !written) return kExitOutputLost;
-  return complete ? 0 : hil_arm::StopSignals::exitCode(hil_arm::StopSignals::received());
+  printEnd(log, plan, figures, stop);
+  return written ? exitCodeOf(stop) : kExitOutputLost;
 }
 
 // The program planned from where the arm is, once the law is ready.
@@ -221,20 +252,17 @@ int runConnected(const Run& r) {
   WindowClock clock(plan.windows);
   CycleState s;
   const CycleParts parts{r.robot, *law, supervisor, log};
-  bool complete = false;
+  RunEnd stop;
   try {
-    complete = runCycles(parts, plan, clock, s);
-  } catch (const LogWriteFailed& e) {
-    r.robot.stop();  // drives off before anything else
-    std::fprintf(stderr, "hil-controller: drives disabled: %s\n", e.what());
+    stop = runCycles(parts, plan, clock, s);
   } catch (const std::exception& e) {
-    stopCycles(e, r.robot, log);
+    stop = stopCycles(e, r.robot, log);
   } catch (...) {
     r.robot.stop();  // whatever it was: drives off first
     throw;
   }
   const RunFigures figures{s.saturated, law->report(), supervisor.lag()};
-  return endRun(r, plan, complete, log, clock, figures);
+  return endRun(r, plan, stop, log, clock, figures);
 }
 
 }  // namespace

@@ -18,14 +18,16 @@
 #include "hil/ctl/trajectory/path_program.h"
 #include "hil/model/joint_vector.h"
 #include "hil/wire/frames.h"
+#include "hil_arm/errors.h"
 #include "hil_arm/robot_state.h"
 
 namespace hil::ctl {
 
 //! The cycle's stop when the log could not be written (CycleLog::failure()).
-class LogWriteFailed : public std::runtime_error {
+class LogWriteFailed : public hil_arm::ControlException {
  public:
-  using std::runtime_error::runtime_error;
+  explicit LogWriteFailed(const std::string& message)
+      : hil_arm::ControlException(message, {.kind = hil_arm::StopKind::kOutputLost}) {}
 };
 
 struct CycleRow {
