@@ -42,12 +42,13 @@ int main(int argc, char** argv) {
   app.add_option("--summary", opt.summary_json, "write a JSON summary (tagged windows) here");
   app.add_option("--name", opt.name,
                  "name shown to the drive interface (default: hil-controller@HOST:PID)");
-  app.add_option("--dpf-tau", opt.dpf_tau_s,
-                 "override the DPF time constant (s) of a dob-dpf or tracker-dpf config")
-      ->check(CLI::Range(1e-4, 1e3));
-  app.add_option("--tracker-calibration", opt.tracker_calibration,
-                 "tracker HTMs (from `hilctl experiment calibrate`) for the tracker-fed laws")
-      ->check(CLI::ExistingFile);
+  app.add_option("--set", opt.config_settings,
+                 "KEY=VALUE over the controller config's KEY, repeatable: a law's options in its "
+                 "own block (dob.dpf_tau_s=0.02, tracker.calibration=FILE from `hilctl "
+                 "experiment calibrate`), a list's item by its index (joints.1.kp=30); VALUE is "
+                 "YAML as in the file, a relative path found as the file's; a block another law "
+                 "reads is ignored with a warning")
+      ->allow_extra_args(false);
   app.add_option("--curve-key", opt.curve_key, "this controller's CURVE key pair (hilctl keygen)")
       ->check(CLI::ExistingFile);
   app.add_option("--server-key", opt.server_key, "the drive interface's public key (NAME.pub)")

@@ -208,7 +208,7 @@ ExperimentResult runCircleExperiment(const ExperimentOptions& opt) {
                                   "--log",     stem + ".csv",
                                   "--summary", stem + ".json",
                                   "--name",    "hilctl-" + c.controller};
-    if (cal) args.insert(args.end(), {"--tracker-calibration", cal->file});
+    if (cal) addCalibrationArgs(args, cal->file);
     run.setCase({index, static_cast<int>(cases.size()), c.controller});
     const std::vector<TruthPoint> truth = run.runController(stem, args);
     const Window w = readContourWindow(stem + ".json");

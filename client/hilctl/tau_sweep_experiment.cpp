@@ -118,8 +118,8 @@ TauSweepResult runTauSweep(const ExperimentOptions& opt) {
         result.out_dir + "/" + d.name + "-tau" + (tau > 0 ? std::to_string(tau) : "ref");
     std::vector<std::string> args{"--config",          config,  "--program",
                                   opt.experiment_file, "--log", stem + ".csv"};
-    if (tau > 0) args.insert(args.end(), {"--dpf-tau", std::to_string(tau)});
-    if (!calibration.empty()) args.insert(args.end(), {"--tracker-calibration", calibration});
+    if (tau > 0) args.insert(args.end(), {"--set", "dob.dpf_tau_s=" + std::to_string(tau)});
+    if (!calibration.empty()) addCalibrationArgs(args, calibration);
     const TauPoint p = measure(run.runController(stem, args), d.profile.start_time_ns(), tau);
     if (!opt.quiet) {
       std::fprintf(stderr, "hilctl: %s, tau %s: peak error %.3f mm, peak acceleration %.3f m/s^2\n",

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -155,6 +156,15 @@ std::string formatCalibration(const CalibrationResult& r) {
                 r.axes_nonorthogonality_deg, r.rest_error_rms_mm, r.arm_error_rms_mm);
   s << line << "written: " << r.file << "\n";
   return s.str();
+}
+
+void addCalibrationArgs(std::vector<std::string>& args, const std::string& file) {
+  // Absolute (a --set path is found as the config's own are), single-quoted YAML.
+  std::string quoted = "'";
+  for (const char ch : std::filesystem::absolute(file).string()) {
+    quoted += ch == '\'' ? std::string("''") : std::string(1, ch);
+  }
+  args.insert(args.end(), {"--set", "tracker.calibration=" + quoted + "'"});
 }
 
 std::string formatCalibrationJson(const CalibrationResult& r) {

@@ -4,6 +4,7 @@
 // the tracker samples back from the controller's log and fit the paper's HTMs.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "hil/robot/tracker_calibration.h"
 #include "hilctl/experiment_session.h"
@@ -36,6 +37,10 @@ struct CalibrationResult {
 // Resets the arm (no payload), runs the program, writes `stem`.yaml.
 CalibrationResult calibrateTracker(ExperimentSession& run, const CalibrationSpec& spec,
                                    const std::string& stem);
+
+// Adds hil-controller's arguments that give a tracker-fed law the calibration `file` (in
+// its config's tracker: block; a law without one ignores them, with a warning).
+void addCalibrationArgs(std::vector<std::string>& args, const std::string& file);
 
 CalibrationResult runCalibrateExperiment(const ExperimentOptions& options);
 std::string formatCalibration(const CalibrationResult& r);

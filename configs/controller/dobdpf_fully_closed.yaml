@@ -21,7 +21,7 @@ feedforward:
   deflection_compensation: false  # the tracker sees the self-weight deflection itself
   velocity: true
 # T1's mounting (the drawing of its clamp) and the HTMs `hilctl experiment calibrate`
-# found; experiments pass their own fresh calibration with --tracker-calibration.
+# found; experiments pass their own fresh calibration (--set tracker.calibration=FILE).
 tracker:
   calibration: ../calibration/tracker.yaml
   t1_in_flange_m: [0.0, 0.05, 0.0]

@@ -294,6 +294,36 @@ TEST(ConfigErrors, RelativePathsAreFoundBesideTheFileItsBasesAndAlongTheSearchPa
   std::filesystem::remove_all(dir);
 }
 
+// --set KEY=VALUE reaches a law through its own block, as the file's key would: its
+// range checked by the law's reader, an error named by the key; a block another law reads
+// is ignored (an experiment's calibration for every controller), a typo is not.
+TEST(ConfigErrors, SettingsFromTheCommandLineGoThroughTheLawsOwnBlock) {
+  const std::string dob_dpf = kSrc + "/configs/controller/dobdpf_dob_dpf.yaml";
+  const std::string conventional = kSrc + "/configs/controller/dobdpf_conventional.yaml";
+  auto refusedKey = [](const std::string& file, const std::vector<std::string>& settings) {
+    try {
+      ctl::loadControllerConfig(file, settings);
+    } catch (const ConfigError& e) {
+      return e.key();
+    }
+    return std::string("(taken)");
+  };
+  EXPECT_EQ(refusedKey(dob_dpf, {"dob.dpf_tau_s=0.02"}), "(taken)");
+  EXPECT_EQ(refusedKey(dob_dpf, {"dob.dpf_tau_s=5000"}), "dob.dpf_tau_s");  // 1e-4 .. 1e3
+  EXPECT_EQ(refusedKey(dob_dpf, {"dob.dpf_tau=0.02"}), "dob.dpf_tau");      // not a key of dob
+  EXPECT_EQ(refusedKey(dob_dpf, {"joints.1.kp=-1"}), "joints[1].kp");
+  EXPECT_EQ(refusedKey(dob_dpf, {"joints.9.kp=1"}), "--set joints.9.kp=1");  // 5 joints
+  EXPECT_EQ(refusedKey(dob_dpf, {"dob.dpf_tau_s"}), "--set dob.dpf_tau_s");  // no VALUE
+  EXPECT_EQ(refusedKey(conventional, {"tracker.calibration=/nonexistent.yaml"}), "(taken)");
+  EXPECT_EQ(refusedKey(conventional, {"dbo.dpf_tau_s=0.02"}), "dbo");  // a typo: no law's
+  // `law` first: the tracker's block then is the law's, and read (without T1's position).
+  EXPECT_EQ(refusedKey(conventional, {"tracker.calibration=/nonexistent.yaml", "law=fully-closed",
+                                      "feedforward.deflection_compensation=false"}),
+            "tracker.t1_in_flange_m");
+  EXPECT_EQ(ctl::loadControllerConfig(conventional, {"feedback_timeout_s=0.25"}).feedback_timeout_s,
+            0.25);
+}
+
 // The horizontal 2-link arm is the vertical one with another gravity.
 TEST(ConfigErrors, TheHorizontalArmIsTheVerticalOneTurned) {
   const auto v = emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link.yaml");

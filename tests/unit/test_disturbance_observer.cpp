@@ -54,8 +54,7 @@ TEST(DisturbanceObserver, ConvergesToAPayloadsTorqueOnTheEmulatedPlant) {
   const RigidBodyModel model(ctl::loadControllerConfig(file).robot);
   const ctl::SemiClosedLoopConfig loop = ctl::readSemiClosedLoop(root, 5);
   double cutoff_hz = 0.0, tau_s = 0.0;
-  ctl::LawOverrides none;
-  ctl::readDob(root, cutoff_hz, tau_s, none);
+  ctl::readDob(root, cutoff_hz, tau_s);
   std::vector<double> rotor;
   for (const auto& g : loop.gains) rotor.push_back(g.rotor_inertia * 1e4);
   ctl::DisturbanceObserver dob(model, rotor, cutoff_hz, 1e-3);

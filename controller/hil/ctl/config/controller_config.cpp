@@ -1,8 +1,10 @@
 #include "hil/ctl/config/controller_config.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "hil/ctl/control/law_factory.h"
 #include "hil/ctl/kinematics/numeric_ik.h"
@@ -60,31 +62,103 @@ void readLimits(const YamlReader& l, ControllerConfig& c) {
   c.max_following_error_rad = l.number("max_following_error_rad", 1e-5, 10.0, 0.2);
 }
 
-// A setting for another law is not an error (an experiment passes its calibration to
-// every controller it runs), but it is said.
-void reportUnusedOverrides(const LawOverrides& o, const std::string& law) {
-  if (o.dpf_tau_s > 0.0 && !o.dpf_tau_taken) {
-    std::fprintf(stderr, "hil-controller: --dpf-tau ignored: law '%s' has no DPF filter\n",
-                 law.c_str());
+// One --set KEY=VALUE: KEY at its dots, VALUE parsed.
+struct Setting {
+  std::string text;  // KEY=VALUE, for the messages
+  std::vector<std::string> key;
+  YAML::Node value;
+};
+
+Setting parseSetting(const std::string& file, const std::string& text) {
+  Setting s{text, {}, {}};
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError(file, "--set " + text, "expected KEY=VALUE (e.g. dob.dpf_tau_s=0.02)");
   }
-  if (!o.tracker_calibration.empty() && !o.tracker_calibration_taken) {
-    std::fprintf(stderr,
-                 "hil-controller: --tracker-calibration ignored: law '%s' uses no tracker\n",
-                 law.c_str());
+  std::stringstream key(text.substr(0, eq));
+  for (std::string part; std::getline(key, part, '.');) {
+    if (part.empty()) throw ConfigError(file, "--set " + text, "an empty key between dots");
+    s.key.push_back(part);
+  }
+  try {
+    s.value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file, "--set " + text, std::string("the value is no YAML: ") + e.what());
+  }
+  return s;
+}
+
+// Sets `s` in the document `node` belongs to (a YAML::Node refers to it): the mappings
+// on its way made where missing, a list's item by its index.
+void applySetting(YAML::Node node, const Setting& s, const std::string& file) {
+  for (size_t i = 0; i < s.key.size(); ++i) {
+    const std::string& part = s.key[i];
+    const bool last = i + 1 == s.key.size();
+    if (node.IsSequence()) {
+      size_t index = 0;
+      const char* end = part.data() + part.size();
+      const auto parsed = std::from_chars(part.data(), end, index);
+      if (parsed.ec != std::errc() || parsed.ptr != end || index >= node.size()) {
+        throw ConfigError(
+            file, "--set " + s.text,
+            "'" + part + "' is no index of its list of " + std::to_string(node.size()));
+      }
+      if (last) {
+        node[index] = s.value;
+        return;
+      }
+      node.reset(node[index]);
+    } else if (node.IsScalar()) {
+      throw ConfigError(file, "--set " + s.text, "'" + part + "' is in no mapping");
+    } else if (last) {
+      node[part] = s.value;
+      return;
+    } else {
+      if (!node[part]) node[part] = YAML::Node(YAML::NodeType::Map);
+      node.reset(node[part]);
+    }
   }
 }
 
+// The settings over the file: `law` first (it decides which blocks are read), then the
+// others, but one for a block of another law's (not in `keys`) is said and left out.
+void applySettings(const YamlReader& root, const std::vector<std::string>& texts,
+                   std::vector<std::string> keys) {
+  std::vector<Setting> settings;
+  for (const std::string& t : texts) settings.push_back(parseSetting(root.file(), t));
+  for (const Setting& s : settings) {
+    if (s.key.front() == "law") applySetting(root.node(), s, root.file());
+  }
+  const std::string law = root.text("law", "conventional");
+  const std::vector<std::string>& own = findLaw(root, law).keys;
+  keys.insert(keys.end(), own.begin(), own.end());
+  for (const Setting& s : settings) {
+    const std::string& block = s.key.front();
+    if (block == "law") continue;
+    if (std::find(keys.begin(), keys.end(), block) == keys.end() && someLawReads(block)) {
+      std::fprintf(stderr, "hil-controller: --set %s ignored: law '%s' reads no %s: block\n",
+                   s.text.c_str(), law.c_str(), block.c_str());
+      continue;
+    }
+    applySetting(root.node(), s, root.file());
+  }
+}
+
+const std::vector<std::string> kCommonKeys{"robot_urdf",       "kinematics",         "law",
+                                           "profiler_samples", "feedback_timeout_s", "limits",
+                                           "gravity_mps2"};
+
 }  // namespace
 
-ControllerConfig loadControllerConfig(const std::string& path, LawOverrides overrides) {
+ControllerConfig loadControllerConfig(const std::string& path,
+                                      const std::vector<std::string>& settings) {
   const YamlReader root = YamlReader::load(path);
+  applySettings(root, settings, kCommonKeys);
   ControllerConfig c;
   c.file = path;
   c.law_name = root.text("law", "conventional");
   const LawKind& law = findLaw(root, c.law_name);
-  std::vector<std::string> keys{"robot_urdf",       "kinematics",         "law",
-                                "profiler_samples", "feedback_timeout_s", "limits",
-                                "gravity_mps2"};
+  std::vector<std::string> keys = kCommonKeys;
   keys.insert(keys.end(), law.keys.begin(), law.keys.end());
   root.onlyKeys(keys);
   c.robot = loadRobotDescription(root.path("robot_urdf"));
@@ -93,8 +167,7 @@ ControllerConfig loadControllerConfig(const std::string& path, LawOverrides over
   c.profiler_samples = static_cast<int>(root.integer("profiler_samples", 1, 10000, 100));
   c.feedback_timeout_s = root.number("feedback_timeout_s", 0.001, 60.0, 1.0);
   if (root.has("limits")) readLimits(root.child("limits"), c);
-  c.law = law.read(root, c.robot, overrides);
-  reportUnusedOverrides(overrides, c.law_name);
+  c.law = law.read(root, c.robot);
   return c;
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hil/ctl/control/control_law.h"
 #include "hil/ctl/kinematics/inverse_kinematics.h"
@@ -33,8 +34,14 @@ struct ControllerConfig {
   double max_following_error_rad = 0.2;  // gross: it includes the self-weight wind-up G/k
 };
 
-// `overrides` are the command line's law settings; one that the law does not take is an error.
-ControllerConfig loadControllerConfig(const std::string& path, LawOverrides overrides = {});
+// `settings` (hil-controller --set) are KEY=VALUE, each set over the file's KEY before it
+// is read: KEY dotted, a list's item by its index (dob.dpf_tau_s, joints.1.kp), VALUE YAML
+// as the file would have it (a relative path is found as the file's own are). So a law's
+// option is set through the law's own block. One in a block another law reads but this
+// config's does not is ignored with a warning (an experiment sets its calibration for
+// every controller it runs); a key no law reads is an error, as in the file.
+ControllerConfig loadControllerConfig(const std::string& path,
+                                      const std::vector<std::string>& settings = {});
 
 // A program file: `program: {tool_direction: [x, y, z], segments: [...]}`.
 PathProgram loadProgram(const std::string& path);

@@ -101,7 +101,7 @@ void AbdobLaw::publish() {
   for (int i = 0; i < 3; ++i) signals_.values[k++] = acceleration_(i);
 }
 
-LawBuilder readAbdobLaw(const YamlReader& root, const RobotDescription& robot, LawOverrides&) {
+LawBuilder readAbdobLaw(const YamlReader& root, const RobotDescription& robot) {
   AbdobConfig c;
   c.pd = readCartesianPd(root.child("cartesian_pd"));
   const YamlReader a = root.child("abdob");

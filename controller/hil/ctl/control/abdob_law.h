@@ -51,7 +51,6 @@ class AbdobLaw : public ControlLaw {
   LawSignals signals_;  // x_fk, y_fk, z_fk, d_hat1..n, acc_x, acc_y, acc_z
 };
 
-LawBuilder readAbdobLaw(const YamlReader& root, const RobotDescription& robot,
-                        LawOverrides& overrides);
+LawBuilder readAbdobLaw(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

@@ -20,7 +20,7 @@ const JointVector& CartesianPdLaw::update(const CycleInput& in) {
   return torque_;
 }
 
-LawBuilder readCartesianPdLaw(const YamlReader& root, const RobotDescription&, LawOverrides&) {
+LawBuilder readCartesianPdLaw(const YamlReader& root, const RobotDescription&) {
   const CartesianPdConfig c = readCartesianPd(root.child("cartesian_pd"));
   return [c](const LawSetup& s) { return std::make_unique<CartesianPdLaw>(c, s); };
 }

@@ -19,7 +19,6 @@ class CartesianPdLaw : public ControlLaw {
   LawSignals signals_;  // x_fk, y_fk, z_fk: where the encoders put the flange
 };
 
-LawBuilder readCartesianPdLaw(const YamlReader& root, const RobotDescription& robot,
-                              LawOverrides& overrides);
+LawBuilder readCartesianPdLaw(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

@@ -78,12 +78,4 @@ struct LawSetup {
 // A law as its config describes it; built when the drive interface is known.
 using LawBuilder = std::function<std::unique_ptr<ControlLaw>(const LawSetup&)>;
 
-// Command-line settings that belong to particular laws; a law takes what it knows, and
-// the loader says so of one the law did not take.
-struct LawOverrides {
-  double dpf_tau_s = 0.0;           // > 0: the DPF time constant
-  std::string tracker_calibration;  // non-empty: the tracker HTMs file
-  bool dpf_tau_taken = false, tracker_calibration_taken = false;
-};
-
 }  // namespace hil::ctl

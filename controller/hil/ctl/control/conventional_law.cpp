@@ -15,8 +15,7 @@ const JointVector& ConventionalLaw::update(const CycleInput& in) {
   return loop_.update({&in.ref.q, &in.ref.qd, &in.ref.qdd}, in.measured.q_motor);
 }
 
-LawBuilder readConventionalLaw(const YamlReader& root, const RobotDescription& robot,
-                               LawOverrides&) {
+LawBuilder readConventionalLaw(const YamlReader& root, const RobotDescription& robot) {
   const SemiClosedLoopConfig c = readSemiClosedLoop(root, robot.dof());
   return [c](const LawSetup& s) { return std::make_unique<ConventionalLaw>(c, s); };
 }

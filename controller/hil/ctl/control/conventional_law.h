@@ -19,7 +19,6 @@ class ConventionalLaw : public ControlLaw {
   SemiClosedLoop loop_;
 };
 
-LawBuilder readConventionalLaw(const YamlReader& root, const RobotDescription& robot,
-                               LawOverrides& overrides);
+LawBuilder readConventionalLaw(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

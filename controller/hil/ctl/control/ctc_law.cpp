@@ -20,7 +20,7 @@ const JointVector& CtcLaw::update(const CycleInput& in) {
   return torque_;
 }
 
-LawBuilder readCtcLaw(const YamlReader& root, const RobotDescription&, LawOverrides&) {
+LawBuilder readCtcLaw(const YamlReader& root, const RobotDescription&) {
   const JointServoConfig c = readJointServo(root.child("servo"));
   return [c](const LawSetup& s) { return std::make_unique<CtcLaw>(c, s); };
 }

@@ -22,7 +22,6 @@ class CtcLaw : public ControlLaw {
   JointVector a_, torque_;
 };
 
-LawBuilder readCtcLaw(const YamlReader& root, const RobotDescription& robot,
-                      LawOverrides& overrides);
+LawBuilder readCtcLaw(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

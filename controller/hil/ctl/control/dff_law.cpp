@@ -55,7 +55,7 @@ LawReport DffLaw::report() const {
   return out;
 }
 
-LawBuilder readDffLaw(const YamlReader& root, const RobotDescription&, LawOverrides&) {
+LawBuilder readDffLaw(const YamlReader& root, const RobotDescription&) {
   const JointServoConfig c = readJointServo(root.child("servo"));
   return [c](const LawSetup& s) { return std::make_unique<DffLaw>(c, s); };
 }

@@ -30,7 +30,6 @@ class DffLaw : public ControlLaw {
   JointVector d_max_, torque_;
 };
 
-LawBuilder readDffLaw(const YamlReader& root, const RobotDescription& robot,
-                      LawOverrides& overrides);
+LawBuilder readDffLaw(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

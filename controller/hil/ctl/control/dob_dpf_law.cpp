@@ -43,23 +43,19 @@ const JointVector& DobDpfLaw::update(const CycleInput& in) {
   return loop_.update({&in.ref.q, &in.ref.qd, &in.ref.qdd}, q_m, &correction);
 }
 
-void readDob(const YamlReader& root, double& cutoff_hz, double& tau_s, LawOverrides& o) {
+void readDob(const YamlReader& root, double& cutoff_hz, double& tau_s) {
   if (root.has("dob")) {
     const YamlReader dob = root.child("dob");
     dob.onlyKeys({"q_cutoff_hz", "dpf_tau_s"});
     cutoff_hz = dob.number("q_cutoff_hz", 0.1, 400.0, cutoff_hz);
     tau_s = dob.number("dpf_tau_s", 1e-4, 1e3, tau_s);
   }
-  if (o.dpf_tau_s > 0.0) {
-    tau_s = o.dpf_tau_s;
-    o.dpf_tau_taken = true;
-  }
 }
 
-LawBuilder readDobDpfLaw(const YamlReader& root, const RobotDescription& robot, LawOverrides& o) {
+LawBuilder readDobDpfLaw(const YamlReader& root, const RobotDescription& robot) {
   DobDpfConfig c;
   c.loop = readSemiClosedLoop(root, robot.dof());
-  readDob(root, c.dob_cutoff_hz, c.dpf_tau_s, o);
+  readDob(root, c.dob_cutoff_hz, c.dpf_tau_s);
   return [c](const LawSetup& s) { return std::make_unique<DobDpfLaw>(c, s); };
 }
 

@@ -32,10 +32,9 @@ class DobDpfLaw : public ControlLaw {
   JointVector deflection_;
 };
 
-// The `dob:` section: q_cutoff_hz, dpf_tau_s (--dpf-tau overrides it).
-void readDob(const YamlReader& root, double& cutoff_hz, double& tau_s, LawOverrides& overrides);
+// The `dob:` section: q_cutoff_hz, dpf_tau_s (a tau sweep sets it: --set dob.dpf_tau_s=TAU).
+void readDob(const YamlReader& root, double& cutoff_hz, double& tau_s);
 
-LawBuilder readDobDpfLaw(const YamlReader& root, const RobotDescription& robot,
-                         LawOverrides& overrides);
+LawBuilder readDobDpfLaw(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

@@ -15,9 +15,8 @@ class FullyClosedLaw : public TrackerFedLaw {
   void resetCorrection(const JointVector&) override {}
 };
 
-inline LawBuilder readFullyClosedLaw(const YamlReader& root, const RobotDescription& robot,
-                                     LawOverrides& o) {
-  const TrackerFedConfig c = readTrackerFed(root, robot, o);
+inline LawBuilder readFullyClosedLaw(const YamlReader& root, const RobotDescription& robot) {
+  const TrackerFedConfig c = readTrackerFed(root, robot);
   return [c](const LawSetup& s) { return std::make_unique<FullyClosedLaw>(c, s); };
 }
 

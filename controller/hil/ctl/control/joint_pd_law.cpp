@@ -35,7 +35,7 @@ const JointVector& JointPdLaw::update(const CycleInput& in) {
   return torque_;
 }
 
-LawBuilder readJointPdLaw(const YamlReader& root, const RobotDescription& robot, LawOverrides&) {
+LawBuilder readJointPdLaw(const YamlReader& root, const RobotDescription& robot) {
   const YamlReader pd = root.child("pd");
   pd.onlyKeys({"kp_nm_per_rad", "kd_nms_per_rad", "rotor_inertia_kgm2", "feedforward",
                "velocity_filter_hz"});

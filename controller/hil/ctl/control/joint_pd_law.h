@@ -33,7 +33,6 @@ class JointPdLaw : public ControlLaw {
   JointVector torque_;
 };
 
-LawBuilder readJointPdLaw(const YamlReader& root, const RobotDescription& robot,
-                          LawOverrides& overrides);
+LawBuilder readJointPdLaw(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

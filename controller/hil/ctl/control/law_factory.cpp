@@ -1,5 +1,7 @@
 #include "hil/ctl/control/law_factory.h"
 
+#include <algorithm>
+
 #include "hil/ctl/control/abdob_law.h"
 #include "hil/ctl/control/cartesian_pd_law.h"
 #include "hil/ctl/control/conventional_law.h"
@@ -41,6 +43,12 @@ std::string lawNames() {
   std::string out;
   for (const LawKind& k : laws()) out += (out.empty() ? "" : ", ") + std::string(k.name);
   return out;
+}
+
+bool someLawReads(const std::string& key) {
+  return std::any_of(laws().begin(), laws().end(), [&](const LawKind& k) {
+    return std::find(k.keys.begin(), k.keys.end(), key) != k.keys.end();
+  });
 }
 
 const LawKind& findLaw(const YamlReader& root, const std::string& name) {

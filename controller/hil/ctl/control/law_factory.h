@@ -13,11 +13,13 @@ namespace hil::ctl {
 struct LawKind {
   const char* name;
   std::vector<std::string> keys;
-  LawBuilder (*read)(const YamlReader& root, const RobotDescription& robot, LawOverrides& o);
+  LawBuilder (*read)(const YamlReader& root, const RobotDescription& robot);
 };
 
 // The law named `name` (ConfigError on `law` naming the known ones if there is none).
 const LawKind& findLaw(const YamlReader& root, const std::string& name);
+// Whether some law reads top-level key `key` (a block of its own: dob, tracker, ...).
+bool someLawReads(const std::string& key);
 std::string lawNames();
 
 }  // namespace hil::ctl

@@ -17,11 +17,10 @@ class TrackerDpfLaw : public TrackerFedLaw {
   DualPositionFeedback dpf_;
 };
 
-inline LawBuilder readTrackerDpfLaw(const YamlReader& root, const RobotDescription& robot,
-                                    LawOverrides& o) {
-  const TrackerFedConfig c = readTrackerFed(root, robot, o);
+inline LawBuilder readTrackerDpfLaw(const YamlReader& root, const RobotDescription& robot) {
+  const TrackerFedConfig c = readTrackerFed(root, robot);
   double cutoff_unused = 20.0, tau = 0.05;
-  readDob(root, cutoff_unused, tau, o);
+  readDob(root, cutoff_unused, tau);
   return [c, tau](const LawSetup& s) { return std::make_unique<TrackerDpfLaw>(c, tau, s); };
 }
 

@@ -63,8 +63,7 @@ const JointVector& TrackerFedLaw::update(const CycleInput& in) {
   return loop_.update({&in.ref.q, &in.ref.qd, &in.ref.qdd}, m.q_motor, &held_);
 }
 
-TrackerFedConfig readTrackerFed(const YamlReader& root, const RobotDescription& robot,
-                                LawOverrides& o) {
+TrackerFedConfig readTrackerFed(const YamlReader& root, const RobotDescription& robot) {
   TrackerFedConfig c;
   c.loop = readSemiClosedLoop(root, robot.dof());
   if (c.loop.options.deflection_compensation) {
@@ -78,10 +77,7 @@ TrackerFedConfig readTrackerFed(const YamlReader& root, const RobotDescription& 
   c.stale_after_s = t.number("stale_after_s", 0.001, 10.0, c.stale_after_s);
   const auto at = t.numbers("t1_in_flange_m", 3, -1.0, 1.0);
   c.t1_in_flange = Eigen::Vector3d(at[0], at[1], at[2]);
-  const std::string file =
-      o.tracker_calibration.empty() ? t.path("calibration") : o.tracker_calibration;
-  o.tracker_calibration_taken = true;
-  c.calibration = loadTrackerCalibration(file);
+  c.calibration = loadTrackerCalibration(t.path("calibration"));
   return c;
 }
 

@@ -50,9 +50,8 @@ class TrackerFedLaw : public ControlLaw {
   uint64_t stale_cycles_ = 0;
 };
 
-// The `tracker:` section and the loops; the tracker calibration may come from
-// --tracker-calibration.
-TrackerFedConfig readTrackerFed(const YamlReader& root, const RobotDescription& robot,
-                                LawOverrides& overrides);
+// The `tracker:` section and the loops (an experiment sets its fresh calibration:
+// --set tracker.calibration=FILE).
+TrackerFedConfig readTrackerFed(const YamlReader& root, const RobotDescription& robot);
 
 }  // namespace hil::ctl

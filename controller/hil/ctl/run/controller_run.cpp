@@ -73,10 +73,7 @@ std::string defaultControllerName() {
 }
 
 int runController(const RunOptions& opt) {
-  LawOverrides overrides;
-  overrides.dpf_tau_s = opt.dpf_tau_s;
-  overrides.tracker_calibration = opt.tracker_calibration;
-  const ControllerConfig cfg = loadControllerConfig(opt.config_path, overrides);
+  const ControllerConfig cfg = loadControllerConfig(opt.config_path, opt.config_settings);
   const PathProgram program = loadProgram(opt.program_path);
   preflightProgram(program, cfg.robot);  // before the Hello: a refusal holds no lease
   // A realtime drive interface's watchdog counts this side's late commands: a loaded

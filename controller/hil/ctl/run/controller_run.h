@@ -5,6 +5,7 @@
 // exception after the connection disables the drives and ends the lease before it
 // propagates (libfranka's ControlLoop).
 #include <string>
+#include <vector>
 
 #include "hil/ctl/run/cycle_log.h"
 
@@ -14,16 +15,15 @@ struct RunOptions {
   std::string drive_endpoint;
   std::string config_path;
   std::string program_path;
-  std::string log_csv;              // per-cycle log, streamed (at most the last second unwritten)
-  LogLimits log_limits;             // --max-size, --rotate: the log in parts
-  std::string summary_json;         // windows of tagged segments, cycle counts
-  std::string name;                 // shown to the drive interface; empty: hil-controller@HOST:PID
-  double dpf_tau_s = 0.0;           // > 0: overrides the law's DPF time constant (tau sweeps)
-  std::string tracker_calibration;  // non-empty: overrides the config's tracker: calibration
-  std::string curve_key;            // CURVE: this controller's key pair and
-  std::string server_key;           // the drive interface's public key (off loopback)
-  bool fault_reset = false;         // clear latched faults (after their cause) before starting
-  bool realtime_priority = false;   // SCHED_FIFO and mlockall, as the daemons take them
+  std::string log_csv;       // per-cycle log, streamed (at most the last second unwritten)
+  LogLimits log_limits;      // --max-size, --rotate: the log in parts
+  std::string summary_json;  // windows of tagged segments, cycle counts
+  std::string name;          // shown to the drive interface; empty: hil-controller@HOST:PID
+  std::vector<std::string> config_settings;  // --set KEY=VALUE over the config's keys
+  std::string curve_key;                     // CURVE: this controller's key pair and
+  std::string server_key;                    // the drive interface's public key (off loopback)
+  bool fault_reset = false;        // clear latched faults (after their cause) before starting
+  bool realtime_priority = false;  // SCHED_FIFO and mlockall, as the daemons take them
 };
 
 //! The exit code of a run whose log or summary could not be written (a full disk, an I/O
