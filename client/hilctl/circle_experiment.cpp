@@ -220,7 +220,7 @@ CaseResult runCase(ExperimentSession& run, const ExperimentOptions& opt, const C
   std::vector<std::string> args{
       "--config",  controller_config, "--program", opt.experiment_file,     "--log", stem + ".csv",
       "--summary", stem + ".json",    "--name",    "hilctl-" + c.controller};
-  if (cal) args.insert(args.end(), {"--tracker-calibration", cal->cal.file});
+  if (cal) addCalibrationArgs(args, cal->cal.file);
   run.setCase({index, count, c.controller});
   const std::vector<TruthPoint> truth = run.runController(stem, args);
   const Window w = readContourWindow(stem + ".json");
