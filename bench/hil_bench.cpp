@@ -106,7 +106,7 @@ struct PlantFigures {
 // One control period of `cfg`'s plant alone, then of its whole emulator core.
 PlantFigures plantCost(hil::emu::EmulatorConfig cfg, int n, double payload_kg) {
   hil::emu::ArmPlant plant(cfg.plant);
-  hil::emu::PlantState s = plant.equilibrium(cfg.home, payload_kg);
+  hil::emu::PlantState s = plant.equilibrium(cfg.plant.home, payload_kg);
   hil::emu::PlantInput in{};
   for (int i = 0; i < plant.dof(); ++i) {
     in.motor_torque_target[static_cast<size_t>(i)] = 0.01 * (i + 1);

@@ -1,21 +1,25 @@
 #!/usr/bin/python3
-"""The folders of common/hil/ as layers: prints each folder-to-folder include arrow
+"""The folders of a room (common/hil/, emulator/hil/emu/, controller/hil/ctl/, ...) as layers: prints each folder-to-folder include arrow
 (`session -> net (3)`: three includes of hil/net/ in hil/session/) and the order they
 allow, lowest first; exits 1 if the arrows run in a cycle (a folder that includes, through
 others, itself), naming the folders in it.
 
-  /usr/bin/python3 scripts/check-layers.py [common/hil]
+  /usr/bin/python3 scripts/check-layers.py [common/hil | emulator/hil/emu | ...]
 """
 import pathlib
 import re
 import sys
 
-INCLUDE = re.compile(r'^\s*#\s*include\s+"hil/([a-z_0-9]+)/', re.MULTILINE)
+def include_pattern(root):
+    """Includes of root's folders: "hil/X/" for common/hil, "hil/emu/X/" for emulator/hil/emu."""
+    prefix = "hil/" if root.name == "hil" else "hil/" + root.name + "/"
+    return re.compile(r'^\s*#\s*include\s+"' + re.escape(prefix) + r'([a-z_0-9]+)/', re.MULTILINE)
 
 
 def arrows(root):
     """{(from, to): count} over the folders of root, own-folder includes left out."""
     found = {}
+    INCLUDE = include_pattern(root)
     for folder in sorted(p for p in root.iterdir() if p.is_dir()):
         for source in sorted(folder.rglob("*")):
             if source.suffix not in (".h", ".cpp") or not source.is_file():

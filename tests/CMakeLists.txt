@@ -35,7 +35,12 @@ add_executable(hil_unit_tests
   unit/test_control_cycle.cpp
   unit/test_cycle_log.cpp
   unit/test_robot.cpp
-  unit/test_emulator_parts.cpp
+  unit/test_drive_network.cpp
+  unit/test_drive_path.cpp
+  unit/test_drive_watchdog.cpp
+  unit/test_feedback_delay_line.cpp
+  unit/test_sensor_fault_stage.cpp
+  unit/test_session_scenario.cpp
   unit/test_event_log.cpp
   unit/test_watch_frame.cpp
   unit/test_run_progress.cpp
@@ -128,10 +133,16 @@ add_test(NAME replay.SnapshotFormat1
 set_tests_properties(replay.SnapshotFormat1 PROPERTIES TIMEOUT 120
   PASS_REGULAR_EXPRESSION "\"bit_identical\":true.*\"restored_from_snapshot\":true")
 
-# The folders of common/hil/ as layers: no include arrow runs back up (scripts/check-layers.py).
-add_test(NAME layers.Common
-  COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-layers.py ${CMAKE_SOURCE_DIR}/common/hil)
-set_tests_properties(layers.Common PROPERTIES TIMEOUT 60)
+# The folders of each room as layers: no include arrow runs back up (scripts/check-layers.py).
+foreach(room Common:common/hil Emulator:emulator/hil/emu Controller:controller/hil/ctl
+        Bridge:bridge/hil/bridge)
+  string(REPLACE ":" ";" parts ${room})
+  list(GET parts 0 name)
+  list(GET parts 1 folder)
+  add_test(NAME layers.${name}
+    COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check-layers.py ${CMAKE_SOURCE_DIR}/${folder})
+  set_tests_properties(layers.${name} PROPERTIES TIMEOUT 60)
+endforeach()
 # The README's generated tables (scripts/readme_tables.py) against a fresh run: fails when
 # they are behind the code. Not under the sanitizers: an unoptimised build may round a
 # figure's last digit differently.

@@ -113,7 +113,7 @@ TEST(Accelerometer, TheHandOfTheFallingTwoLinkArmReadsItsSpecificForce) {
       loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/planar_2link.yaml");
   for (auto& j : cfg.plant.joints) j.coulomb_friction = j.viscous_friction = 0.0;
   ArmPlant plant(cfg.plant);
-  PlantState s = plant.equilibrium(cfg.home, 0.0);
+  PlantState s = plant.equilibrium(cfg.plant.home, 0.0);
   AccelerometerParams p;
   p.mounted_on = "link2";
   p.link = 1;

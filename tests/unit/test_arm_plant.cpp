@@ -139,7 +139,7 @@ TEST(PlantPhysics, ArmAtEquilibriumStaysAtRest) {
       loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml");
   ArmPlant plant(cfg.plant);
   for (double payload : {0.0, 2.2}) {
-    PlantState s = plant.equilibrium(cfg.home, payload);
+    PlantState s = plant.equilibrium(cfg.plant.home, payload);
     const PlantState start = s;
     PlantInput in{};
     for (int i = 0; i < 5; ++i) in.brake[static_cast<size_t>(i)] = true;
@@ -159,7 +159,7 @@ TEST(JointTorque, AtRestEveryJointTransmitsTheGravityTorque) {
     EmulatorConfig cfg =
         loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/" + arm + ".yaml");
     ArmPlant plant(cfg.plant);
-    PlantState s = plant.equilibrium(cfg.home, 2.2);
+    PlantState s = plant.equilibrium(cfg.plant.home, 2.2);
     const JointArray hold = plant.gravityTorque(s);
     EXPECT_EQ(s.joint_torque, hold) << arm;
     PlantInput in{};
@@ -201,7 +201,6 @@ PlantModel dobdpfWithOneSubstep(double substep) {
   const EmulatorConfig cfg =
       loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml");
   PlantModel m = cfg.plant;
-  m.home = cfg.home;
   m.substep = substep;
   m.substeps_per_period = 1;
   m.period_ns = std::llround(substep * 1e9);

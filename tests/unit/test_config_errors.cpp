@@ -331,7 +331,7 @@ TEST(ConfigErrors, TheHorizontalArmIsTheVerticalOneTurned) {
   const auto h = emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link_horizontal.yaml");
   EXPECT_EQ(h.plant.gravity, Eigen::Vector3d(0.0, 9.81, 0.0));
   EXPECT_EQ(v.plant.gravity, Eigen::Vector3d(0.0, 0.0, -9.81));
-  EXPECT_EQ(h.home, v.home);
+  EXPECT_EQ(h.plant.home, v.plant.home);
   EXPECT_EQ(h.plant.joints[0].coulomb_friction, v.plant.joints[0].coulomb_friction);
 }
 

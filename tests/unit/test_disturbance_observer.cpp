@@ -60,7 +60,7 @@ JointVector encoderAngles(const emu::EmulatorCore& core) {
 void holdHome(emu::EmulatorCore& core, const emu::EmulatorConfig& ecfg, ctl::SemiClosedLoop& law,
               ctl::DisturbanceObserver& dob, uint64_t cycles) {
   JointVector q_ref(5), zero = JointVector::Zero(5), torque = zero;
-  for (int i = 0; i < 5; ++i) q_ref(i) = ecfg.home[static_cast<size_t>(i)];
+  for (int i = 0; i < 5; ++i) q_ref(i) = ecfg.plant.home[static_cast<size_t>(i)];
   law.reset(encoderAngles(core));
   dob.reset(encoderAngles(core));
   DriveCommandFrame cmd;

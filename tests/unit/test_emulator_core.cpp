@@ -148,7 +148,7 @@ TEST(EmulatorCore, ResetReturnsToHomeAtRestAndChecksItsArgument) {
   EXPECT_EQ(core.state().step, 0u);
   for (int i = 0; i < 5; ++i) {
     EXPECT_DOUBLE_EQ(core.state().q[static_cast<size_t>(i)],
-                     core.config().home[static_cast<size_t>(i)]);
+                     core.config().plant.home[static_cast<size_t>(i)]);
     EXPECT_EQ(core.state().qd[static_cast<size_t>(i)], 0.0);
   }
 }

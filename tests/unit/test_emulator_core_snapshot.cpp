@@ -126,7 +126,7 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
   const FaultScheduleText faults = schedule(sc.trackers, sc.accelerometers);
   EmulatorCore original(config(sc.file));
   setUp(original, faults);
-  const uint64_t before = 1'500'000'000 / original.config().control_period_ns;
+  const uint64_t before = 1'500'000'000 / original.config().plant.period_ns;
   uint64_t seq = 1;
   for (; seq <= before; ++seq) {
     original.accept(command(original, seq));
@@ -150,7 +150,7 @@ TEST_P(SnapshotTest, ARestoredCoreGoesOnBitForBitWithFaultsNoiseTrackerAndPayloa
   const uint8_t* const reserved = buffer.data();
   size_t largest = 0;
 
-  const uint64_t window = 600 * 1'000'000 / original.config().control_period_ns;
+  const uint64_t window = 600 * 1'000'000 / original.config().plant.period_ns;
   std::set<int64_t> sample_times;
   int delayed = 0;
   for (uint64_t k = 0; k < window; ++k, ++seq) {

@@ -232,7 +232,7 @@ TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
   const ctl::NumericIk ik_planar(planar, ctl::IkTask::kPosition);
   const auto emu_cfg = emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml");
   JointVector home(5), q(5), q2(2), stretched(2);
-  for (int i = 0; i < 5; ++i) home(i) = emu_cfg.home[static_cast<size_t>(i)];
+  for (int i = 0; i < 5; ++i) home(i) = emu_cfg.plant.home[static_cast<size_t>(i)];
   stretched << std::atan2(0.1, 0.3), 0.0;
   int solved = 0, refused = 0;
   auto count = [&](ctl::IkStatus s) { s == ctl::IkStatus::kOk ? ++solved : ++refused; };
@@ -334,7 +334,7 @@ class StreamedPlanHeap : public ::testing::Test {
   JointVector home = [this] {
     const auto cfg = emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml");
     JointVector q(5);
-    for (int i = 0; i < 5; ++i) q(i) = cfg.home[static_cast<size_t>(i)];
+    for (int i = 0; i < 5; ++i) q(i) = cfg.plant.home[static_cast<size_t>(i)];
     return q;
   }();
   // A dwell of `seconds`, then `times` out-and-back strokes of 0.4 s.

@@ -55,7 +55,7 @@ class DobDpfArm : public ::testing::Test {
   JointVector homePose() const {
     const auto cfg_emu = emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
     JointVector q(model.dof());
-    for (int i = 0; i < model.dof(); ++i) q(i) = cfg_emu.home[static_cast<size_t>(i)];
+    for (int i = 0; i < model.dof(); ++i) q(i) = cfg_emu.plant.home[static_cast<size_t>(i)];
     return q;
   }
 

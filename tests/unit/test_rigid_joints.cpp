@@ -267,7 +267,7 @@ PlantModel rigidDobDpf(JointArray& home) {
   EmulatorConfig cfg =
       loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/dobdpf.yaml");
   for (auto& j : cfg.plant.joints) j.kind = JointDriveTrain::Kind::kRigid;
-  cfg.plant.home = home = cfg.home;
+  home = cfg.plant.home;
   return cfg.plant;
 }
 
@@ -314,9 +314,8 @@ TEST(RigidJoints, ARigidArmAtEquilibriumHoldsAgainstGravity) {
     j.coulomb_friction = 0.0;  // nothing but the motors holds it
     j.errors = {};             // no cogging detents either
   }
-  cfg.plant.home = cfg.home;
   ArmPlant plant(cfg.plant);
-  const PlantState start = plant.equilibrium(cfg.home, 2.2);
+  const PlantState start = plant.equilibrium(cfg.plant.home, 2.2);
   PlantState s = start;
   PlantInput in{};
   in.motor_torque_target = start.motor_torque;

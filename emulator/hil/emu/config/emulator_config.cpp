@@ -22,8 +22,7 @@ void readTiming(const YamlReader& timing, EmulatorConfig& c) {
     timing.fail("mode", "must be 'lockstep' or 'realtime', not '" + mode + "'");
   }
   const double period = timing.number("control_period_s", 1e-4, 0.1, 1e-3);
-  c.control_period_ns = std::llround(period * 1e9);
-  c.plant.period_ns = c.control_period_ns;
+  c.plant.period_ns = std::llround(period * 1e9);  // the control period: the plant's
   c.plant.substeps_per_period = static_cast<int>(timing.integer("substeps", 1, 1000, 10));
   c.plant.substep = period / c.plant.substeps_per_period;
   const std::string integrator = timing.text("integrator", "verlet");
@@ -70,9 +69,8 @@ void readHome(const YamlReader& root, EmulatorConfig& c) {
     if (home[i] < j.lower || home[i] > j.upper) {
       root.fail("home_rad[" + std::to_string(i) + "]", "outside the limits of " + j.name);
     }
-    c.home[i] = home[i];
+    c.plant.home[i] = home[i];
   }
-  c.plant.home = c.home;
 }
 
 void readPayload(const YamlReader& p, PayloadGeometry& g) {

@@ -46,7 +46,6 @@ struct EmulatorConfig {
   std::vector<SensorBuilder> sensors;  // besides the encoders, in the handshake's order
   AsBuiltSpread as_built;
   TimingMode timing_mode = TimingMode::kLockstep;
-  int64_t control_period_ns = 1'000'000;
   uint32_t watchdog_periods = 20;
   WatchdogReaction watchdog_reaction = WatchdogReaction::kTorqueOff;
   double quick_stop_s = 0.2;
@@ -54,7 +53,6 @@ struct EmulatorConfig {
   FaultScheduleText faults;  // armed at start and at every reset
   double command_range_v = 12.0;
   size_t history_samples = 65536;
-  JointArray home{};
 };
 
 EmulatorConfig loadEmulatorConfig(const std::string& path);

@@ -220,7 +220,7 @@ class Daemon {
 
   void runRealtime() {
     if (opt_.realtime_priority) raisePriority();
-    const int64_t period = scenario_.core->config().control_period_ns;
+    const int64_t period = scenario_.core->config().plant.period_ns;
     int64_t deadline = monotonicNs() + period;
     while (!stop_.load(std::memory_order_relaxed) && !reloaded_) {
       sleepUntil(deadline);

@@ -96,7 +96,7 @@ HandshakeInfo EmulatorCore::handshake() const {
                         static_cast<uint32_t>(d.max_torque_permille)});
   }
   h.command_interface = commandInterface();
-  h.control_period_ns = config_.control_period_ns;
+  h.control_period_ns = config_.plant.period_ns;
   h.timing_mode = config_.timing_mode;
   h.watchdog_periods = config_.watchdog_periods;
   h.fault_word = drives_.faultWord();  // a new controller must see what it has to reset
@@ -117,7 +117,7 @@ void EmulatorCore::beginSession() {
 }
 
 const DriveFeedbackFrame& EmulatorCore::advance() {
-  const FaultEffects& fx = faults_.beginPeriod(state_.time_ns, config_.control_period_ns);
+  const FaultEffects& fx = faults_.beginPeriod(state_.time_ns, config_.plant.period_ns);
   if (fx.restart) {
     // The drive interface comes back up; the server ends the lease (takeRestart).
     drives_.restart();
@@ -145,7 +145,7 @@ const DriveFeedbackFrame& EmulatorCore::measure(const FlangeTruth& f) {
 }
 
 std::vector<double> EmulatorCore::reset(const std::vector<double>& q) {
-  JointArray target = config_.home;
+  JointArray target = config_.plant.home;
   if (!q.empty()) {
     for (size_t i = 0; i < q.size() && i < static_cast<size_t>(kMaxJoints); ++i) target[i] = q[i];
   }

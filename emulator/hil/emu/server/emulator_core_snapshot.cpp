@@ -51,7 +51,7 @@ void EmulatorCore::snapshotInto(std::vector<uint8_t>& out) const {
   h.joints = dof();
   h.sensor_samples = static_cast<int32_t>(instruments_.sensorInfos().size());
   h.faults = static_cast<uint32_t>(faults_.size());
-  h.period_ns = config_.control_period_ns;
+  h.period_ns = config_.plant.period_ns;
   h.step = state_.step;
   h.faults_fingerprint = faults_.fingerprint();
   out.assign(sizeof h, 0);
@@ -79,12 +79,12 @@ bool EmulatorCore::restore(std::span<const uint8_t> bytes, WireError& error) {
           std::to_string(kSnapshotVersion);
   } else if (h.joints != dof() ||
              h.sensor_samples != static_cast<int32_t>(instruments_.sensorInfos().size()) ||
-             h.period_ns != config_.control_period_ns) {
+             h.period_ns != config_.plant.period_ns) {
     why = "snapshot of an arm with " + std::to_string(h.joints) + " joints, " +
           std::to_string(h.sensor_samples) + " sensor samples, a " + std::to_string(h.period_ns) +
           " ns period: this scenario has " + std::to_string(dof()) + ", " +
           std::to_string(instruments_.sensorInfos().size()) + ", " +
-          std::to_string(config_.control_period_ns);
+          std::to_string(config_.plant.period_ns);
   } else if (h.faults != faults_.size()) {
     why = "snapshot taken with " + std::to_string(h.faults) + " scheduled faults, " +
           std::to_string(faults_.size()) + " are set (set the same fault schedule first)";

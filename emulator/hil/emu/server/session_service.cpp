@@ -55,7 +55,7 @@ DaemonStatus SessionService::status() const {
   s.robot_name = cfg.plant.robot.name;
   s.joint_count = static_cast<uint32_t>(core_->dof());
   s.timing_mode = cfg.timing_mode;
-  s.control_period_ns = cfg.control_period_ns;
+  s.control_period_ns = cfg.plant.period_ns;
   s.drive_endpoint = drive_->endpoint();
   s.telemetry_endpoint = telemetry_->endpoint();
   s.emulator_config_path = telemetry_->configPath();

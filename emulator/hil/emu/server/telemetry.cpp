@@ -169,7 +169,7 @@ std::string Telemetry::recordingHeader(uint32_t part) const {
   h->set_timing_mode(core_.config().timing_mode == TimingMode::kRealtime
                          ? v3::TIMING_MODE_REALTIME
                          : v3::TIMING_MODE_LOCKSTEP);
-  h->set_control_period_ns(core_.config().control_period_ns);
+  h->set_control_period_ns(core_.config().plant.period_ns);
   h->set_started_unix_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
                              std::chrono::system_clock::now().time_since_epoch())
                              .count());
