@@ -1,6 +1,7 @@
 #include "hil/emu/sensors/instruments.h"
 
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "hil/util/config_error.h"
@@ -20,7 +21,11 @@ void Instruments::buildSensors(const std::vector<SensorBuilder>& sensors,
                                const std::string& config_file) {
   std::vector<int> trackers, accels;
   for (const SensorBuilder& build : sensors) {
-    sensors_.push_back(build());
+    try {
+      sensors_.push_back(build());
+    } catch (const std::invalid_argument& e) {  // the sensor's own check of its parameters
+      throw ConfigError(config_file, "sensors", e.what());
+    }
     Sensor& s = *sensors_.back();
     const auto first = static_cast<int>(infos_.size());
     s.describe(infos_);

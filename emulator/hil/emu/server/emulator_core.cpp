@@ -35,8 +35,6 @@ EmulatorCore::EmulatorCore(const EmulatorConfig& config) try
     : EmulatorCore(config, applyAsBuilt(config)) {
 } catch (const PlantModelError& e) {
   throw ConfigError(config.file, e.configKey(), e.what());
-} catch (const std::invalid_argument& e) {  // a sensor's own check of its parameters
-  throw ConfigError(config.file, "sensors", e.what());
 }
 
 EmulatorCore::EmulatorCore(const EmulatorConfig& config, const AsBuilt& as_built)

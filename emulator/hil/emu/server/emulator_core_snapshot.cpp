@@ -23,6 +23,8 @@ struct SnapshotHeader {
   uint64_t checksum = 0;            // FNV-1a over the state after the header
 };
 static_assert(sizeof(SnapshotHeader) == 56);
+// Format 1's plant state is PlantState without its joint torques: they must stay last.
+static_assert(offsetof(PlantState, joint_torque) + sizeof(JointArray) == sizeof(PlantState));
 
 uint64_t fnv1a(std::span<const uint8_t> bytes) {
   return hil::fnv1a(bytes.data(), bytes.size());
