@@ -2,7 +2,6 @@
 // from the fake back end's simple plant, so that the controller binary that ran against
 // hil-emulator runs the arm unchanged.
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -11,6 +10,7 @@
 #include "hil/bridge/config/bridge_config.h"
 #include "hil/bridge/io/comedi_backend.h"
 #include "hil/bridge/io/fake_backend.h"
+#include "hil/util/stop_signal_thread.h"
 #include "hil/version.h"
 
 namespace {
@@ -21,9 +21,6 @@ const char* const kExitCodes =
     "loopback without CURVE)";
 
 std::atomic<bool> g_stop{false};
-void onSignal(int) {
-  g_stop.store(true);
-}
 
 std::unique_ptr<hil::bridge::IoBackend> openBackend(const hil::bridge::BridgeConfig& config) {
   if (config.backend == hil::bridge::BackendKind::kFake) {
@@ -66,8 +63,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   opt.realtime_priority = !no_rt;
 
-  std::signal(SIGTERM, onSignal);
-  std::signal(SIGINT, onSignal);
+  hil::stopOnSignalsInOneThread(g_stop);
   try {
     const hil::bridge::BridgeConfig config = hil::bridge::loadBridgeConfig(config_path);
     const std::unique_ptr<hil::bridge::IoBackend> io = openBackend(config);

@@ -42,6 +42,7 @@ add_library(hil_common_objects OBJECT
   hil/robot/tracker_calibration.cpp
   hil/util/config_error.cpp
   hil/util/child_process.cpp
+  hil/util/stop_signal_thread.cpp
   hil/util/data_dir.cpp
   hil/util/yaml_reader.cpp
   hil/util/yaml_shapes.cpp)

@@ -1,7 +1,6 @@
 // hil-emulator: the plant emulator daemon. It poses as the drive interface of a robot
 // arm and serves a drive channel and a session channel until SIGTERM.
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <zmq.hpp>
@@ -10,6 +9,7 @@
 #include "hil/emu/server/daemon.h"
 #include "hil/session/session_client.h"
 #include "hil/util/data_dir.h"
+#include "hil/util/stop_signal_thread.h"
 #include "hil/version.h"
 
 namespace {
@@ -20,9 +20,6 @@ const char* const kExitCodes =
     "already answers on the session endpoint";
 
 std::atomic<bool> g_stop{false};
-void onSignal(int) {
-  g_stop.store(true);
-}
 
 // Refuses to start over a daemon that is already serving the same session endpoint.
 bool sessionEndpointAnswers(const std::string& endpoint) {
@@ -94,8 +91,7 @@ int main(int argc, char** argv) {
   app.footer(kExitCodes);
   CLI11_PARSE(app, argc, argv);
 
-  std::signal(SIGTERM, onSignal);
-  std::signal(SIGINT, onSignal);
+  hil::stopOnSignalsInOneThread(g_stop);
   try {
     if (opt.config_path.empty()) opt.config_path = hil::dataPath(kDefaultConfig);
     if (const char* v = std::getenv("HIL_TEST_RECORDING_FAIL_AFTER_BYTES")) {

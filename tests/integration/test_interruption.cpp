@@ -7,11 +7,13 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "await_output.h"
 #include "daemon_fixture.h"
 #include "hil/net/ipc_socket_files.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -31,7 +33,7 @@ size_t lineCount(const std::string& path) {
 class Interruption : public OverDriveTransports<> {
  protected:
   std::string dir() {
-    const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-interruption";
+    const std::string d = scratchPath("interruption");
     std::filesystem::create_directories(d);
     return d;
   }
@@ -152,10 +154,48 @@ TEST_P(Interruption, AProgramRefusedAfterTheHandshakeEndsTheLeaseAtOnce) {
 
 // `kill -INT` of hilctl alone (not its process group): it passes the signal on to its
 // private daemon and its controller and waits for them; nothing is left listening.
+// Each of a process's threads by id, with its blocked signals (SigBlk in /proc: bit n-1
+// is signal n).
+std::map<std::string, uint64_t> blockedSignals(pid_t pid) {
+  std::map<std::string, uint64_t> out;
+  const std::string tasks = "/proc/" + std::to_string(pid) + "/task";
+  for (const auto& t : std::filesystem::directory_iterator(tasks)) {
+    std::ifstream in(t.path() / "status");
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("SigBlk:", 0) == 0) {
+        out[t.path().filename().string()] = std::stoull(line.substr(7), nullptr, 16);
+      }
+    }
+  }
+  return out;
+}
+
+// A stop signal delivered to a serving thread ends its poll or epoll wait with EINTR,
+// which libzmq reports as an error of the call: the daemon then exited 2 ("Interrupted
+// system call") instead of stopping. All threads block them but the one in sigwait
+// (which the kernel shows unblocked while it waits), and that one is not the loop.
+TEST_P(Interruption, NoThreadOfTheDaemonIsInterruptedByAStopSignal) {
+  ChildProcess c = controller(longHold(), dir() + "/mask");
+  session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
+  ASSERT_TRUE(pollUntil([&] { return s.status().commands_applied >= 100; })) << slurp(log_);
+  const uint64_t stops = (1ull << (SIGINT - 1)) | (1ull << (SIGTERM - 1));
+  const auto masks = blockedSignals(daemon_.pid());
+  EXPECT_GE(masks.size(), 4u) << "the loop, the signals', the session's and libzmq's threads";
+  std::vector<std::string> open;
+  for (const auto& [tid, mask] : masks) {
+    if ((mask & stops) != stops) open.push_back(tid);
+  }
+  ASSERT_EQ(open.size(), 1u) << "threads a stop signal can interrupt: "
+                             << ::testing::PrintToString(open);
+  EXPECT_NE(open[0], std::to_string(daemon_.pid())) << "the loop's thread takes the signals";
+  c.signal(SIGINT);
+  EXPECT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 130);
+}
+
 INSTANTIATE_TEST_SUITE_P(Transports, Interruption, ::testing::ValuesIn(kDriveTransports));
 
 TEST(HilctlInterruption, SigintToAnExperimentStopsItsPrivateDaemonAndController) {
-  const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-hilctl-sigint";
+  const std::string d = scratchPath("hilctl-sigint");
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   // The circle experiment with a long dwell after the circle: still running when signalled.
@@ -185,7 +225,9 @@ TEST(HilctlInterruption, SigintToAnExperimentStopsItsPrivateDaemonAndController)
   ASSERT_TRUE(pollUntil(aControllerLogHasRows)) << slurp(d + "/hilctl.out");
   h.signal(SIGINT);
   ASSERT_EQ(h.wait(std::chrono::minutes(2)).value_or(-1), 130) << slurp(d + "/hilctl.out");
-  const std::string base = "/tmp/hilctl-" + std::to_string(h.pid()) + "-1-";
+  const std::string base =
+      (std::filesystem::temp_directory_path() / ("hilctl-" + std::to_string(h.pid()) + "-1-"))
+          .string();
   for (const char* e : {"drive", "session", "telemetry"}) {
     EXPECT_EQ(net::unixSocketListener(base + e), -1) << base << e << " still answers";
     EXPECT_FALSE(std::filesystem::exists(base + e)) << base << e << " left behind";
