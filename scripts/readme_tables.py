@@ -15,6 +15,7 @@ import difflib
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -37,7 +38,9 @@ def hilctl(verb, *args):
     print(f"readme_tables: {' '.join(argv[1:])}", file=sys.stderr)
     p = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if p.returncode != 0:
-        sys.exit(f"readme_tables: hilctl failed ({p.returncode}):\n{p.stderr[-2000:]}")
+        sys.exit(f"readme_tables: hilctl failed ({p.returncode}); its files are in {out}:\n"
+                 f"{p.stderr[-2000:]}")
+    shutil.rmtree(out, ignore_errors=True)  # the figures are in the JSON
     return json.loads(p.stdout)
 
 

@@ -3,6 +3,11 @@ set(CMAKE_UNITY_BUILD OFF)
 add_compile_definitions(HIL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
 
+# Every test binary writes its files through scratchPath() and cleans them up after a pass.
+add_library(hil_test_scratch OBJECT support/scratch.cpp)
+target_include_directories(hil_test_scratch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(hil_test_scratch PUBLIC GTest::gtest hil_warnings)
+
 # Unit tests: components without sockets.
 add_executable(hil_unit_tests
   unit/test_paper_ik.cpp
@@ -47,7 +52,7 @@ add_executable(hil_unit_tests
   unit/test_recorder.cpp
   unit/test_shm_transport.cpp)
 target_link_libraries(hil_unit_tests PRIVATE hil_emulator_core hil_controller_core hil_client_core
-                                             GTest::gtest_main hil_warnings)
+                                             GTest::gtest_main hil_test_scratch hil_warnings)
 target_compile_definitions(hil_unit_tests PRIVATE HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(hil_unit_tests DISCOVERY_TIMEOUT 60)
 
@@ -55,7 +60,7 @@ gtest_discover_tests(hil_unit_tests DISCOVERY_TIMEOUT 60)
 add_executable(hil_allocation_tests unit/test_no_allocation.cpp unit/allocation_counter.cpp)
 target_include_directories(hil_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 target_link_libraries(hil_allocation_tests PRIVATE hil_emulator_core hil_controller_core
-                                                   GTest::gtest_main hil_warnings)
+                                                   GTest::gtest_main hil_test_scratch hil_warnings)
 gtest_discover_tests(hil_allocation_tests DISCOVERY_TIMEOUT 60)
 
 # Integration tests: the real daemon, controller and hilctl as processes over sockets.
@@ -84,7 +89,7 @@ add_executable(hil_integration_tests
   integration/test_lease_handover.cpp
   integration/test_sdk_examples.cpp)
 target_include_directories(hil_integration_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
+target_link_libraries(hil_integration_tests PRIVATE hil_client_core GTest::gtest_main hil_test_scratch hil_warnings)
 target_compile_definitions(hil_integration_tests PRIVATE
   HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HIL_BUILD_DIR="${CMAKE_BINARY_DIR}" HIL_CMAKE="${CMAKE_COMMAND}")
@@ -93,7 +98,7 @@ gtest_discover_tests(hil_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEO
 
 # Realtime runs on the wall clock: alone, so that other tests do not starve them.
 add_executable(hil_realtime_tests integration/test_realtime_and_failures.cpp)
-target_link_libraries(hil_realtime_tests PRIVATE hil_client_core GTest::gtest_main hil_warnings)
+target_link_libraries(hil_realtime_tests PRIVATE hil_client_core GTest::gtest_main hil_test_scratch hil_warnings)
 target_include_directories(hil_realtime_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
 target_compile_definitions(hil_realtime_tests PRIVATE
   HIL_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" HIL_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -158,19 +163,19 @@ add_executable(hil_bridge_tests
   bridge/test_drive_server.cpp
   bridge/test_bridge_session.cpp)
 target_include_directories(hil_bridge_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-target_link_libraries(hil_bridge_tests PRIVATE hil_bridge_core GTest::gtest_main hil_warnings)
+target_link_libraries(hil_bridge_tests PRIVATE hil_bridge_core GTest::gtest_main hil_test_scratch hil_warnings)
 gtest_discover_tests(hil_bridge_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The bridge's cyclic path must not allocate either: its own binary (operator new replaced).
 add_executable(hil_bridge_allocation_tests bridge/test_bridge_no_allocation.cpp
                                            unit/allocation_counter.cpp)
 target_include_directories(hil_bridge_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-target_link_libraries(hil_bridge_allocation_tests PRIVATE hil_bridge_core GTest::gtest_main
+target_link_libraries(hil_bridge_allocation_tests PRIVATE hil_bridge_core GTest::gtest_main hil_test_scratch
                                                           hil_warnings)
 gtest_discover_tests(hil_bridge_allocation_tests DISCOVERY_TIMEOUT 60)
 
 # The Comedi back end against the fake of comedilib's C API (the link seam: this binary
 # links bridge/fake_comedi.cpp where hil-bridge links libcomedi).
 add_executable(hil_comedi_tests bridge/test_comedi_backend.cpp bridge/fake_comedi.cpp)
-target_link_libraries(hil_comedi_tests PRIVATE hil_bridge_comedi GTest::gtest_main hil_warnings)
+target_link_libraries(hil_comedi_tests PRIVATE hil_bridge_comedi GTest::gtest_main hil_test_scratch hil_warnings)
 gtest_discover_tests(hil_comedi_tests DISCOVERY_TIMEOUT 60)

@@ -8,6 +8,7 @@
 
 #include "bridge_test_support.h"
 #include "hil/util/config_error.h"
+#include "scratch.h"
 
 namespace hil::bridge::test {
 namespace {
@@ -39,8 +40,7 @@ class BridgeConfigRefusal : public ::testing::Test {
     const size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
-    path_ = std::filesystem::temp_directory_path() /
-            ("hil-bridge-config-" + std::to_string(getpid()) + ".yaml");
+    path_ = std::filesystem::path(hil::test::scratchPath("bridge-config.yaml"));
     std::ofstream(path_) << text;
     try {
       loadBridgeConfig(path_.string());
@@ -68,7 +68,7 @@ TEST_F(BridgeConfigRefusal, ZeroCountsAndTheSessionEndpointAreReadWhenGivenAndDe
 }
 
 TEST_F(BridgeConfigRefusal, EachMistakeNamesTheFileAndTheKey) {
-  const std::string file = "hil-bridge-config-";
+  const std::string file = "-bridge-config.yaml";
   const struct {
     std::string from, to, key;
   } cases[] = {

@@ -10,6 +10,7 @@
 #include "bridge_test_support.h"
 #include "hil/bridge/bridge_loop.h"
 #include "raw_drive_peer.h"
+#include "scratch.h"
 
 namespace hil::bridge::test {
 namespace {
@@ -25,7 +26,7 @@ TEST(BridgeLoop, ASigtermPutsEnabledOutputsInTheSafeStateWithinOnePeriod) {
   config.watchdog_periods = 250;
   FakeBackend io(config);
   BridgeOptions opt;
-  opt.drive_endpoint = "ipc:///tmp/hil-test-bridge-" + std::to_string(getpid());
+  opt.drive_endpoint = "ipc://" + hil::test::scratchPath("bridge-drive");
   opt.realtime_priority = false;
   g_stop = false;
   std::thread loop([&] { runBridge(config, io, opt, g_stop); });

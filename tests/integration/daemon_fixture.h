@@ -11,13 +11,14 @@
 
 #include "hil/session/session_client.h"
 #include "hil/util/child_process.h"
+#include "scratch.h"
 
 namespace hil::test {
 
+// In the test's scratch space: a daemon killed on purpose leaves its socket files there.
 inline std::string uniqueEndpoint(const std::string& what) {
   static int counter = 0;
-  return "ipc:///tmp/hil-test-" + std::to_string(getpid()) + "-" + std::to_string(++counter) + "-" +
-         what;
+  return "ipc://" + scratchPath(std::to_string(++counter) + "-" + what);
 }
 
 inline std::string uniqueShmDriveEndpoint() {
@@ -48,7 +49,7 @@ class DaemonFixture : public ::testing::Test {
     drive_ = shmDrive() ? uniqueShmDriveEndpoint() : uniqueEndpoint("drive");
     session_ = uniqueEndpoint("session");
     telemetry_ = uniqueEndpoint("telemetry");
-    log_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-emulator.log";
+    log_ = scratchPath("emulator.log");
     std::vector<std::string> argv{std::string(HIL_BIN_DIR) + "/hil-emulator",
                                   "--drive",
                                   drive_,

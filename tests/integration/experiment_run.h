@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hil/util/child_process.h"
+#include "scratch.h"
 
 namespace hil::test {
 
@@ -20,7 +21,7 @@ struct ExperimentRun {
 };
 
 inline ExperimentRun runExperiment(const std::string& name, const std::string& file = {}) {
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + name;
+  const std::string dir = scratchPath(name);
   std::filesystem::create_directories(dir);
   std::vector<std::string> argv{
       std::string(HIL_BIN_DIR) + "/hilctl", "--json", "experiment", name, "--out", dir, "--keep"};

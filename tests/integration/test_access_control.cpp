@@ -13,6 +13,7 @@
 #include "hil/net/curve_keys.h"
 #include "hil/session/session_client.h"
 #include "hil/util/child_process.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -26,7 +27,7 @@ const std::string kSrc = HIL_SOURCE_DIR;
 class AccessControl : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-curve";
+    dir_ = scratchPath("curve");
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     for (const char* who : {"server", "alice", "mallory"}) {

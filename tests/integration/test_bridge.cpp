@@ -13,6 +13,7 @@
 
 #include "daemon_fixture.h"
 #include "hil/util/child_process.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -25,7 +26,7 @@ const std::string kSrc = HIL_SOURCE_DIR;
 class BridgeRun : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
-    dir_ = "/tmp/hil-test-bridge-" + std::to_string(getpid());
+    dir_ = scratchPath("bridge");
     std::filesystem::create_directories(dir_);
     drive_ = std::string(GetParam()) == "shm" ? uniqueShmDriveEndpoint()
                                               : uniqueEndpoint("bridge-drive");
@@ -142,7 +143,7 @@ class EmulatorForBridgeComparison : public OverDriveTransports<> {
 };
 
 TEST_P(EmulatorForBridgeComparison, TheSameControllerBinaryRunsTheDwellOnTheEmulatorAndSaysSo) {
-  const std::string dir = "/tmp/hil-test-bridge-emu-" + std::to_string(getpid());
+  const std::string dir = scratchPath("bridge-emu");
   std::filesystem::create_directories(dir);
   const int code = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--config",
                                         kSrc + "/configs/controller/dobdpf_conventional.yaml",
@@ -159,7 +160,7 @@ INSTANTIATE_TEST_SUITE_P(Transports, EmulatorForBridgeComparison,
                          ::testing::ValuesIn(kDriveTransports));
 
 TEST(BridgeCommandLine, CheckReportsEveryJointAtZeroVoltsAndHelpListsTheExitCodes) {
-  const std::string out = "/tmp/hil-test-bridge-check-" + std::to_string(getpid()) + ".log";
+  const std::string out = scratchPath("bridge-check.log");
   const int code = ChildProcess::start({kBin + "/hil-bridge", kSrc + "/configs/bridge/fake.yaml",
                                         "--check", "--check-periods", "20"},
                                        out)
@@ -189,7 +190,7 @@ TEST(BridgeCommandLine, CheckReportsEveryJointAtZeroVoltsAndHelpListsTheExitCode
 // (setpriv), and for anyone with RLIMIT_RTPRIO and RLIMIT_MEMLOCK at 0 (prlimit). The
 // bridge warns once each, in one line that says what it costs, and serves on.
 TEST(BridgeRealtimePriority, RefusedPriorityAndLockingAreOneWarningEachAndTheBridgeServesOn) {
-  const std::string dir = "/tmp/hil-test-bridge-nort-" + std::to_string(getpid());
+  const std::string dir = scratchPath("bridge-nort");
   std::filesystem::create_directories(dir);
   const std::string session = uniqueEndpoint("bridge-nort-session");
   std::vector<std::string> argv;

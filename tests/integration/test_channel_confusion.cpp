@@ -21,6 +21,7 @@
 #include "hil/net/socket_factory.h"
 #include "hil/v3/drive.pb.h"
 #include "hil/v3/session.pb.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -52,7 +53,7 @@ struct Reply {
 class ChannelConfusion : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
-    dir_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-channels";
+    dir_ = scratchPath("channels");
     std::filesystem::create_directories(dir_);
     if (std::string(GetParam()) == "tcp") {
       const int port = 20000 + static_cast<int>(getpid() % 5000) * 2;

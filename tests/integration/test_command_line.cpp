@@ -11,6 +11,7 @@
 
 #include "daemon_fixture.h"
 #include "hil/util/child_process.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -20,7 +21,7 @@ const std::string kBin = HIL_BIN_DIR;
 
 // The exit code of `argv`, its stdout and stderr together in `text`.
 int runProgram(const std::vector<std::string>& argv, std::string& text) {
-  const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-command-line.txt";
+  const std::string out = scratchPath("command-line.txt");
   const int code = ChildProcess::start(argv, out).wait(std::chrono::seconds(10)).value_or(-1);
   text = slurp(out);
   return code;
@@ -73,7 +74,7 @@ TEST(CommandLine, WithJsonAFailureIsOneErrorObject) {
 
 // A typo in an experiment's reference rows is refused with the key, before any run.
 TEST(CommandLine, AnUnknownKeyInAnExperimentsPaperRowsIsNamed) {
-  const std::string file = "/tmp/hil-test-" + std::to_string(getpid()) + "-paper-typo.yaml";
+  const std::string file = scratchPath("paper-typo.yaml");
   std::ofstream(file)
       << "emulator_config: " << HIL_SOURCE_DIR << "/configs/emulator/dobdpf.yaml\n"
       << "controllers: {conventional: " << HIL_SOURCE_DIR
@@ -99,7 +100,7 @@ namespace {
 // CAP_SYS_NICE and CAP_IPC_LOCK, and with RLIMIT_RTPRIO and RLIMIT_MEMLOCK at 0): one
 // warning each, as the daemons give it, and the run goes on to its end.
 TEST_F(DaemonFixture, ControllerRealtimePriorityRefusedIsOneWarningEachAndTheRunGoesOn) {
-  const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-ctl-rt.out";
+  const std::string out = scratchPath("ctl-rt.out");
   std::vector<std::string> argv;
   if (geteuid() == 0) argv = {"/usr/bin/setpriv", "--bounding-set", "-sys_nice,-ipc_lock", "--"};
   const std::vector<std::string> controller = {

@@ -18,6 +18,7 @@
 #include "hil/net/socket_factory.h"
 #include "hil/wire/drive_codec.h"
 #include "raw_drive_peer.h"
+#include "scratch.h"
 
 namespace hil::test {
 namespace {
@@ -275,7 +276,7 @@ TEST_P(DriveInput, ABrokenScenarioIsRefusedAndTheOldOneServed) {
   text << in.rdbuf();
   const std::string good_text = std::regex_replace(text.str(), std::regex("urdf: \\.\\./robots/"),
                                                    "urdf: " + src + "/configs/robots/");
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-scenario";
+  const std::string dir = scratchPath("scenario");
   std::filesystem::create_directories(dir);
   const std::string broken = dir + "/broken.yaml", good = dir + "/reloaded.yaml";
   std::ofstream(broken) << std::regex_replace(good_text, std::regex("watchdog_periods: 20"),
@@ -306,7 +307,7 @@ TEST_P(DriveInput, ABrokenScenarioIsRefusedAndTheOldOneServed) {
 
 TEST_F(DaemonFixture, HilctlAnswersAgainstADaemonItDidNotStart) {
   const std::string hilctl = std::string(HIL_BIN_DIR) + "/hilctl";
-  const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-hilctl.txt";
+  const std::string out = scratchPath("hilctl.txt");
   auto run = [&](const std::vector<std::string>& args) {
     std::vector<std::string> argv{hilctl, "--emulator", session_, "--json"};
     argv.insert(argv.end(), args.begin(), args.end());

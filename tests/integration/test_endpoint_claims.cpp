@@ -10,6 +10,7 @@
 
 #include "daemon_fixture.h"
 #include "hil/net/ipc_socket_files.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -38,7 +39,7 @@ void makeStaleSocketFile(const std::string& path) {
 using EndpointClaims = DaemonFixture;
 
 TEST_F(EndpointClaims, ASecondDaemonOnTheFirstsDriveEndpointIsRefusedWithTheHolder) {
-  const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-second-daemon.log";
+  const std::string log = scratchPath("second-daemon.log");
   // Only --session changed: drive and telemetry are the first daemon's.
   ChildProcess second = ChildProcess::start({kBin + "/hil-emulator", "--drive", drive_, "--session",
                                              uniqueEndpoint("session2"), "--telemetry", telemetry_},
@@ -50,14 +51,14 @@ TEST_F(EndpointClaims, ASecondDaemonOnTheFirstsDriveEndpointIsRefusedWithTheHold
   for (const auto* e : {&drive_, &session_, &telemetry_}) {
     EXPECT_EQ(net::unixSocketListener(pathOf(*e)), daemon_.pid()) << *e;
   }
-  const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-after-second.log";
+  const std::string out = scratchPath("after-second.log");
   ChildProcess c = ChildProcess::start(
       {kBin + "/hil-controller", "--drive", drive_, "--program", kData + "/short_move.yaml"}, out);
   EXPECT_EQ(c.wait(std::chrono::minutes(2)).value_or(-1), 0) << slurp(out);
 }
 
 TEST_F(EndpointClaims, ADaemonGivenTheSameEndpointTwiceIsRefused) {
-  const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-twice.log";
+  const std::string log = scratchPath("twice.log");
   const std::string e = uniqueEndpoint("twice");
   ChildProcess d = ChildProcess::start(
       {kBin + "/hil-emulator", "--drive", e, "--session", e, "--telemetry", ""}, log);
@@ -70,7 +71,7 @@ TEST(EndpointClaimsAlone, AStaleSocketFileIsReplacedAndOnlyOwnFilesAreRemovedAtE
   const std::string drive = uniqueEndpoint("stale-drive"), session = uniqueEndpoint("stale-s"),
                     telemetry = uniqueEndpoint("stale-t");
   makeStaleSocketFile(pathOf(drive));
-  const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-stale.log";
+  const std::string log = scratchPath("stale.log");
   ChildProcess d = ChildProcess::start(
       {kBin + "/hil-emulator", "--drive", drive, "--session", session, "--telemetry", telemetry},
       log);

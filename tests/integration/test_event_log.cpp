@@ -8,6 +8,7 @@
 
 #include "await_output.h"
 #include "daemon_fixture.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -29,7 +30,7 @@ bool logShows(const std::string& log, const std::string& what) {
 class EventLog : public OverDriveTransports<> {};
 
 TEST_P(EventLog, AControllersRunLeavesALeaseGrantedAndALeaseReleasedLineInTheDaemonLog) {
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-event-log";
+  const std::string dir = scratchPath("event-log");
   std::filesystem::create_directories(dir);
   const std::string program = dir + "/short_hold.yaml";
   std::ofstream(program) << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"

@@ -16,6 +16,7 @@
 #include "hil/v3/session.pb.h"
 #include "hilctl/recording_reader.h"
 #include "raw_drive_peer.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -27,7 +28,7 @@ const std::string kSrc = HIL_SOURCE_DIR;
 class Faults : public OverDriveTransports<> {
  protected:
   std::string dir() const {
-    const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-faults";
+    const std::string d = scratchPath("faults");
     std::filesystem::create_directories(d);
     return d;
   }

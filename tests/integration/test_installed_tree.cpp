@@ -14,6 +14,7 @@
 #include "await_output.h"
 #include "daemon_fixture.h"
 #include "hil/util/child_process.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -24,7 +25,7 @@ const std::string kBin = HIL_BIN_DIR;
 const std::string kData = HIL_TEST_DATA;
 
 std::string scratch(const std::string& what) {
-  const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + what;
+  const std::string d = scratchPath(what);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -10,6 +10,7 @@
 #include "await_output.h"
 #include "daemon_fixture.h"
 #include "raw_drive_peer.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -31,7 +32,7 @@ class LeaseHandover : public OverDriveTransports<> {
     c.joint_count = 5;
     return c;
   }
-  const std::string out_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-handover.out";
+  const std::string out_ = scratchPath("handover.out");
 };
 
 TEST_P(LeaseHandover, AHelloThatOvertakesTheHoldersGoodbyeIsServedOnceTheGoodbyeArrives) {

@@ -16,6 +16,7 @@
 
 #include "await_output.h"
 #include "daemon_fixture.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -27,7 +28,7 @@ class LogOnAFullDisk : public DaemonFixture {
  protected:
   void SetUp() override {
     DaemonFixture::SetUp();
-    dir_ = "/tmp/hil-test-" + std::to_string(getpid()) + "-full-disk";
+    dir_ = scratchPath("full-disk");
     work_ = dir_ + "-work";
     std::filesystem::create_directories(dir_);
     std::filesystem::create_directories(work_);

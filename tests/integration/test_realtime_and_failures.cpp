@@ -12,6 +12,7 @@
 #include "hil/v3/session.pb.h"
 #include "hil/wire/drive_codec.h"
 #include "raw_drive_peer.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -58,7 +59,7 @@ class RealtimeDaemonLenientWatchdog : public OverDriveTransports<> {
 };
 
 TEST_P(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtimeDaemon) {
-  const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-controller.log";
+  const std::string log = scratchPath("rt-controller.log");
   auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 kData + "/short_move.yaml", "--name", "rt-test"},
                                log);
@@ -79,7 +80,7 @@ TEST_P(RealtimeDaemonLenientWatchdog, TheControllerRunsUnchangedAgainstARealtime
 // (7.5 periods made the conventional loop's 15 Hz velocity loop ring into saturation on
 // a loaded CI machine: 40 degrees of phase. The latency is real; the gains are not for it.)
 TEST_P(RealtimeDaemonLenientWatchdog, EmulatedLatencyShowsInTheControllersLoopFigures) {
-  const std::string base = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-latency";
+  const std::string base = scratchPath("rt-latency");
   auto lag = [&](const std::string& tag) {
     auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                   kData + "/short_move.yaml", "--summary", base + tag + ".json"},
@@ -125,7 +126,7 @@ class RealtimeDaemonSlowWatchdog : public OverDriveTransports<> {
 };
 
 TEST_P(RealtimeDaemonSlowWatchdog, SigintTurnsTheDrivesOffBeforeTheWatchdogWould) {
-  const std::string base = "/tmp/hil-test-" + std::to_string(getpid()) + "-rt-sigint";
+  const std::string base = scratchPath("rt-sigint");
   std::ofstream(base + ".yaml") << "program:\n  tool_direction: [0, 0, -1]\n  segments:\n"
                                    "    - {type: dwell, duration_s: 60}\n";
   auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
@@ -204,7 +205,7 @@ TEST_P(RealtimeDaemon, WatchdogRemovesTorqueWhenCommandsStop) {
 class LostDaemon : public OverDriveTransports<> {};
 
 TEST_P(LostDaemon, ControllerDisablesAndExitsWhenItsFeedbackStops) {
-  const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-lost-controller.log";
+  const std::string log = scratchPath("lost-controller.log");
   auto c = ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 std::string(HIL_SOURCE_DIR) + "/configs/experiments/circle.yaml"},
                                log);

@@ -16,6 +16,7 @@
 #include "hil/net/socket_factory.h"
 #include "hil/v3/telemetry.pb.h"
 #include "hilctl/recording_reader.h"
+#include "scratch.h"
 
 namespace hil::test {
 namespace {
@@ -27,7 +28,7 @@ const std::string kSrc = HIL_SOURCE_DIR;
 class Recording : public OverDriveTransports<> {
  protected:
   std::string dir() const {
-    const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-recording";
+    const std::string d = scratchPath("recording");
     std::filesystem::create_directories(d);
     return d;
   }

@@ -14,6 +14,7 @@
 #include "await_output.h"
 #include "daemon_fixture.h"
 #include "hilctl/recording_reader.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -23,7 +24,7 @@ const std::string kBin = HIL_BIN_DIR;
 const std::string kSrc = HIL_SOURCE_DIR;
 
 std::string testDir(const std::string& what) {
-  const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-" + what;
+  const std::string d = scratchPath(what);
   std::filesystem::create_directories(d);
   return d;
 }

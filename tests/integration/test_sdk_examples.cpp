@@ -15,6 +15,7 @@
 
 #include "await_output.h"
 #include "daemon_fixture.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -46,7 +47,7 @@ struct Installed {
 Installed& installed() {
   static Installed i = [] {
     Installed r;
-    const std::string root = "/tmp/hil-test-" + std::to_string(getpid()) + "-sdk";
+    const std::string root = scratchPath("sdk");
     fs::remove_all(root);
     fs::create_directories(root);
     r.prefix = root + "/prefix";
@@ -111,15 +112,13 @@ class SdkExamples : public OverDriveTransports<> {
   }
   // The sanitizer runtime `name` of the compiler, for LD_PRELOAD.
   static std::string runtime(const std::string& name) {
-    const std::string out = "/tmp/hil-test-" + std::to_string(getpid()) + "-runtime";
+    const std::string out = scratchPath("runtime");
     (void)run({"/usr/bin/g++", "-print-file-name=" + name}, out);
     std::string path = slurp(out);
     while (!path.empty() && std::isspace(static_cast<unsigned char>(path.back()))) path.pop_back();
     return path;
   }
-  std::string out(const std::string& what) const {
-    return "/tmp/hil-test-" + std::to_string(getpid()) + "-sdk-" + what;
-  }
+  std::string out(const std::string& what) const { return scratchPath("sdk-" + what); }
   void expectDrivesOffAndNoLease() {
     session::SessionClient s(ctx_, session_, std::chrono::milliseconds(5000));
     EXPECT_TRUE(pollUntil([&] { return !s.status().controller_connected; }));
@@ -164,7 +163,7 @@ INSTANTIATE_TEST_SUITE_P(Transports, SdkExamples, ::testing::ValuesIn(kDriveTran
 // Without CMake: pkg-config's flags build the same example, and it runs.
 TEST_F(DaemonFixture, PkgConfigGivesTheFlagsThatBuildAController) {
   if (!installed().ok) FAIL() << installed().why;
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-sdk-pc";
+  const std::string dir = scratchPath("sdk-pc");
   fs::create_directories(dir);
   const std::string flags = dir + "/flags", bin = dir + "/joint_pd";
   ASSERT_EQ(run({"/usr/bin/env", "PKG_CONFIG_PATH=" + installed().prefix + "/lib/pkgconfig",
@@ -195,7 +194,7 @@ TEST_F(DaemonFixture, PkgConfigGivesTheFlagsThatBuildAController) {
 // Against the bridge's fake drives (realtime, as a real arm): the same binary, unchanged.
 TEST(SdkExamplesOnTheBridge, TheCppExampleDrivesTheFakeBackEnd) {
   if (!installed().ok) FAIL() << installed().why;
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-sdk-bridge";
+  const std::string dir = scratchPath("sdk-bridge");
   fs::create_directories(dir);
   const std::string drive = uniqueEndpoint("bridge-drive"),
                     session = uniqueEndpoint("bridge-session");

@@ -11,6 +11,7 @@
 #include "daemon_fixture.h"
 #include "hilctl/controller_log.h"
 #include "raw_drive_peer.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -73,7 +74,7 @@ TEST_P(SecondArm, TheHandshakeDescribesItsJointsAndItsAccelerometer) {
 }
 
 TEST_P(SecondArm, APdProgramRunsThroughTheSameBinariesAndTheAccelerometerReadsGravity) {
-  const std::string dir = "/tmp/hil-test-" + std::to_string(getpid()) + "-planar";
+  const std::string dir = scratchPath("planar");
   std::filesystem::create_directories(dir);
   const int code =
       ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--config",

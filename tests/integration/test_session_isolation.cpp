@@ -14,6 +14,7 @@
 #include "hil/net/socket_factory.h"
 #include "hil/v3/session.pb.h"
 #include "raw_drive_peer.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -103,7 +104,7 @@ TEST_P(SessionLoad, AControllerRunsWhileClientsPipelineHeavyReadsAndOthersNeverR
   session::SessionClient session(ctx_, session_);
   session.reset();
   // Ground truth to page: a first run fills the history.
-  const std::string log = "/tmp/hil-test-" + std::to_string(getpid()) + "-isolation.log";
+  const std::string log = scratchPath("isolation.log");
   auto run = [&] {
     return ChildProcess::start({kBin + "/hil-controller", "--drive", drive_, "--program",
                                 kSrc + "/configs/experiments/circle.yaml"},
@@ -216,7 +217,7 @@ TEST_F(DaemonFixture, TheSessionChannelTakesItsLargestRequestAndRefusesBiggerOne
   v3::SessionRequest r0;
   *r0.mutable_set_wrench()->mutable_profile() = p;
   EXPECT_EQ(session.call(r0).wrench().table_samples(), 100000u);
-  const std::string rec = "/tmp/hil-test-" + std::to_string(getpid()) + "-toobig.hilrec";
+  const std::string rec = scratchPath("toobig.hilrec");
   v3::SessionRequest r;
   r.mutable_start_recording()->set_path(rec + std::string(6 << 20, 'x'));  // 6 MB
   try {

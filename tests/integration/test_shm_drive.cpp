@@ -18,6 +18,7 @@
 #include "hil/drive/shm_connect.h"
 #include "hil/drive/shm_segment.h"
 #include "raw_shm_peer.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -30,7 +31,7 @@ class ShmDrive : public DaemonFixture {
  protected:
   bool shmDrive() const override { return true; }
   std::string dir() const {
-    const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-shm-drive";
+    const std::string d = scratchPath("shm-drive");
     std::filesystem::create_directories(d);
     return d;
   }

@@ -28,6 +28,7 @@
 #include "hil/drive/shm_segment.h"
 #include "hil/wire/drive_codec.h"
 #include "raw_shm_peer.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -158,7 +159,7 @@ class ShmHostilePeers : public DaemonFixture {
  protected:
   bool shmDrive() const override { return true; }
   std::string dir() const {
-    const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-shm-hostile";
+    const std::string d = scratchPath("shm-hostile");
     std::filesystem::create_directories(d);
     return d;
   }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "daemon_fixture.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -22,9 +23,7 @@ std::vector<std::string> linesOf(const std::string& text) {
 
 class Watch : public DaemonFixture {
  protected:
-  std::string out(const std::string& what) {
-    return "/tmp/hil-test-" + std::to_string(getpid()) + "-watch-" + what;
-  }
+  std::string out(const std::string& what) { return scratchPath("watch-" + what); }
   int run(const std::vector<std::string>& argv, const std::string& log) {
     return ChildProcess::start(argv, log).wait(std::chrono::minutes(2)).value_or(-1);
   }

@@ -24,6 +24,8 @@ PYTHON_DIR = os.path.join(SRC, "client", "python")
 sys.path.insert(0, PYTHON_DIR)
 from hil_arm import campaign  # noqa: E402
 import hil_arm  # noqa: E402
+import scratch  # noqa: E402
+from scratch import scratch_dir  # noqa: E402
 
 CAMPAIGN = os.path.join(SRC, "tests", "data", "campaign_small.yaml")
 FIGURES = ("contour_rms_mm", "contour_peak_mm")
@@ -41,7 +43,7 @@ def figures_of(csv_path):
 def reference():
     """The campaign's runs one after another in this process (computed once)."""
     if not _reference:
-        out = tempfile.mkdtemp(prefix="hil-campaign-seq-")
+        out = scratch_dir("hil-campaign-seq-")
         store = campaign.run(campaign.load(CAMPAIGN), out, sequential=True)
         _reference.update(figures_of(store.csv_path))
     return _reference
@@ -87,7 +89,7 @@ class SequentialReference(unittest.TestCase):
 
     def test_a_run_repeated_alone_from_its_recorded_command_gives_the_same_figures(self):
         ref = reference()
-        out = tempfile.mkdtemp(prefix="hil-campaign-one-")
+        out = scratch_dir("hil-campaign-one-")
         p = cli("--run", "2", "--out", out, "--json", "--no-plot")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertEqual(figures_of(os.path.join(out, "results.csv"))[2], ref[2])
@@ -103,7 +105,7 @@ class SequentialReference(unittest.TestCase):
 class LocalClusterOfTwo(unittest.TestCase):
     def test_two_workers_give_the_sequential_figures_bit_for_bit(self):
         ref = reference()
-        out = tempfile.mkdtemp(prefix="hil-campaign-local-")
+        out = scratch_dir("hil-campaign-local-")
         p = cli("--workers", "2", "--out", out)
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertIn("4/4 runs", p.stderr)
@@ -119,7 +121,7 @@ class LocalClusterOfTwo(unittest.TestCase):
 
 class SchedulerAndWorkersOnLoopback(unittest.TestCase):
     def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="hil-campaign-dask-")
+        self.tmp = scratch_dir("hil-campaign-dask-")
         sched_file = os.path.join(self.tmp, "scheduler.json")
         self.procs = []
         self.scheduler = self._start(["dask-scheduler", "--host", "127.0.0.1", "--port", "0",
@@ -198,7 +200,7 @@ class SchedulerAndWorkersOnLoopback(unittest.TestCase):
 class ResumeAfterAnInterrupt(unittest.TestCase):
     def test_resume_does_only_the_runs_that_had_not_finished(self):
         ref = reference()
-        out = tempfile.mkdtemp(prefix="hil-campaign-resume-")
+        out = scratch_dir("hil-campaign-resume-")
         csv_path = os.path.join(out, "results.csv")
         run = subprocess.Popen([sys.executable, "-m", "hil_arm.campaign", CAMPAIGN, "--sequential",
                                 "--out", out, "--no-plot"], env=ENV, stdout=subprocess.PIPE,
@@ -233,7 +235,7 @@ class ThroughHilctl(unittest.TestCase):
     --keep: a run keeps its logs with it and only its results without."""
 
     def run_one(self, *extra):
-        out = tempfile.mkdtemp(prefix="hil-campaign-hilctl-")
+        out = scratch_dir("hil-campaign-hilctl-")
         hilctl = os.path.join(hil_arm.BUILD_DIR, "bin", "hilctl")
         p = subprocess.run([hilctl, "campaign", CAMPAIGN, "--run", "0", "--no-plot", "--out", out,
                             *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -300,7 +302,7 @@ class RefusedCampaigns(unittest.TestCase):
     def test_a_run_that_fails_is_retried_once_then_reported_with_its_stderr(self):
         with open(CAMPAIGN) as f:
             text = f.read().replace("values: [0.0, 2.2]", "values: [99.0]")  # above 50 kg
-        out = tempfile.mkdtemp(prefix="hil-campaign-fail-")
+        out = scratch_dir("hil-campaign-fail-")
         p = subprocess.run([sys.executable, "-m", "hil_arm.campaign", self.write(text), "--out",
                             out, "--sequential", "--json", "--no-plot"], env=ENV,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -315,4 +317,4 @@ class RefusedCampaigns(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main()
+    scratch.main()

@@ -6,7 +6,6 @@ run on a real daemon has every period, in order. Run by ctest with HIL_BUILD_DIR
 import os
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 import tracemalloc
@@ -19,6 +18,8 @@ import hil_arm  # noqa: E402
 import zmq  # noqa: E402
 from hil.v3 import telemetry_pb2  # noqa: E402
 from test_client import Daemon, BIN  # noqa: E402
+import scratch  # noqa: E402
+from scratch import scratch_dir  # noqa: E402
 
 
 def publish(endpoint, count, batch=50):
@@ -64,7 +65,7 @@ def capture(tmp, name, count, keep_last):
 class CaptureTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp(prefix="hil-py-capture-")
+        cls.tmp = scratch_dir("hil-py-capture-")
 
     def test_a_long_capture_holds_the_ring_not_the_run(self):
         short, _, short_peak, _ = capture(self.tmp, "short", 2000, keep_last=100)
@@ -118,4 +119,4 @@ class CaptureTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main()
+    scratch.main()

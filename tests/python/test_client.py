@@ -6,13 +6,14 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 import time
 import unittest
 
 SRC = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.join(SRC, "client", "python"))
 import hil_arm  # noqa: E402
+import scratch  # noqa: E402
+from scratch import scratch_dir  # noqa: E402
 
 BIN = os.path.join(hil_arm.BUILD_DIR, "bin")
 
@@ -45,7 +46,7 @@ class Daemon:
 class ClientTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp(prefix="hil-py-")
+        cls.tmp = scratch_dir("hil-py-")
         cls.daemon = Daemon(cls.tmp)
         cls.session = hil_arm.SessionClient(cls.daemon.session)
 
@@ -127,4 +128,4 @@ class ClientTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main()
+    scratch.main()

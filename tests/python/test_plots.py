@@ -6,13 +6,14 @@ take their series' colours. No daemon; Debian's python3 with python3-matplotlib.
 import csv
 import os
 import sys
-import tempfile
 import unittest
 
 SRC = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 sys.path.insert(0, os.path.join(SRC, "client", "python"))
 import plot_experiment  # noqa: E402
 from plot_experiment import plt  # noqa: E402
+import scratch  # noqa: E402
+from scratch import scratch_dir  # noqa: E402
 
 
 def write_csv(path, columns):
@@ -43,7 +44,7 @@ def contour_axes():
 
 class Plots(unittest.TestCase):
     def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix="hil-test-plots-")
+        self.tmp = scratch_dir("hil-test-plots-")
         plt.close("all")
 
     def test_the_tracker_is_drawn_solid_and_labelled_ground_truth_dotted_in_its_colour(self):
@@ -91,4 +92,4 @@ class Plots(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main()
+    scratch.main()

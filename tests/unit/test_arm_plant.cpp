@@ -17,6 +17,7 @@
 #include "hil/emu/plant/motor_side.h"
 #include "hil/emu/plant/plant_model_error.h"
 #include "hil/util/config_error.h"
+#include "scratch.h"
 
 namespace hil::emu {
 namespace {
@@ -459,8 +460,7 @@ std::string pendulumWithInertia(const std::string& name, const std::string& iner
       R"(<inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/>)";
   std::string urdf = text.str();
   urdf.replace(urdf.find(old), old.size(), inertia);
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("hil-inertia-" + std::to_string(::getpid()) + "-" + name + ".urdf");
+  const auto path = std::filesystem::path(hil::test::scratchPath("inertia-" + name + ".urdf"));
   std::ofstream(path) << urdf;
   return path.string();
 }

@@ -10,6 +10,7 @@
 #include "hil/emu/server/emulator_core.h"
 #include "hil/util/config_error.h"
 #include "hil/util/yaml_reader.h"
+#include "scratch.h"
 
 namespace hil {
 namespace {
@@ -19,8 +20,7 @@ const std::string kSrc = HIL_SOURCE_DIR;
 // Writes the shipped emulator config with one line replaced, into a temp folder that
 // also holds the URDF (the config names it relatively).
 std::string brokenEmulatorConfig(const std::string& pattern, const std::string& replacement) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hil-config-test-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::path(hil::test::scratchPath("config-test"));
   std::filesystem::create_directories(dir / "emulator");
   std::filesystem::create_directories(dir / "robots");
   std::filesystem::copy_file(kSrc + "/configs/robots/dobdpf_5dof.urdf",
@@ -148,8 +148,7 @@ TEST(ConfigErrors, AMissingFileIsNamed) {
 // The tracker-fed laws: without the tracker's calibration, or with the self-weight
 // compensation that the tracker would count twice, the config is refused by key.
 TEST(ConfigErrors, TrackerLawsNeedTheTrackerAndNoDeflectionCompensation) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("hil-config-test-ctl-" + std::to_string(::getpid())) / "controller";
+  const auto dir = std::filesystem::path(hil::test::scratchPath("config-ctl")) / "controller";
   std::filesystem::create_directories(dir);
   std::ifstream in(kSrc + "/configs/controller/dobdpf_tracker_dpf.yaml");
   std::stringstream ss;
@@ -204,8 +203,7 @@ TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
 // based_on: the base's mappings merged key by key, lists and scalars replaced whole, the
 // derived file's values winning; a base from any folder; no cycles.
 TEST(ConfigErrors, ABasedOnFileMergesKeyByKey) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hil-based-on-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::path(hil::test::scratchPath("based-on"));
   std::filesystem::create_directories(dir / "sub");
   auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream((dir / name).string()) << text;
@@ -250,8 +248,7 @@ TEST(ConfigErrors, ABasedOnFileMergesKeyByKey) {
 // $HIL_ARM_CONFIG_PATH and the data folder's configs/; what is not found names every
 // place it was looked for.
 TEST(ConfigErrors, RelativePathsAreFoundBesideTheFileItsBasesAndAlongTheSearchPath) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hil-search-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::path(hil::test::scratchPath("search"));
   std::filesystem::create_directories(dir / "mine");
   auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream((dir / name).string()) << text;

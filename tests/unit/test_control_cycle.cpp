@@ -17,6 +17,7 @@
 #include "fake_drive_link.h"
 #include "hil/ctl/run/control_cycle.h"
 #include "one_joint.h"
+#include "scratch.h"
 
 namespace hil::ctl {
 namespace {
@@ -178,7 +179,7 @@ ssize_t fullDisk(int, const void*, size_t) {
 // disables the drives at once), and the stop names the file and the error.
 TEST(ControlCycle, ALogThatCannotBeWrittenStopsTheCycleAtItsRow) {
   Rig r;
-  const std::string path = testing::TempDir() + "/full-disk-" + std::to_string(::getpid()) + ".csv";
+  const std::string path = hil::test::scratchPath("full-disk.csv");
   CycleLog log(r.robot->info(), 0, nullptr, path);
   log.setWriteFn(fullDisk);
   const CycleParts parts{*r.robot, r.law, r.supervisor, log};
@@ -253,7 +254,7 @@ TEST(ControlCycle, EachStopIsReportedByItsKindWithItsData) {
   }
   {
     Rig r;
-    const std::string path = testing::TempDir() + "/kinds-" + std::to_string(::getpid()) + ".csv";
+    const std::string path = hil::test::scratchPath("kinds.csv");
     CycleLog log(r.robot->info(), 0, nullptr, path);
     log.setWriteFn(fullDisk);
     for (int k = 0; k < 1001; ++k) r.link->push(0, static_cast<int64_t>(k + 1) * 1'000'000);

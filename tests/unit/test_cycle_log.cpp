@@ -1,6 +1,7 @@
 // The controller's CSV log (CycleLog): parts of a size limit that together are the whole
 // log, and a disk that fills up, which ends the log at its last whole row and says so.
 #include "hil/ctl/run/cycle_log.h"
+#include "scratch.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -50,7 +51,7 @@ std::vector<std::string> linesOf(const std::string& path) {
 // together are the log written whole; with rotate, only the newest parts are left.
 TEST(CycleLogParts, EachPartHasTheHeaderAndTogetherTheyAreTheWholeLog) {
   const HandshakeInfo hs = oneJoint();
-  const std::string dir = testing::TempDir() + "/cycle-log-parts-" + std::to_string(::getpid());
+  const std::string dir = hil::test::scratchPath("cycle-log-parts");
   std::filesystem::create_directories(dir);
   writeLog(hs, dir + "/whole.csv", {}, 500);
   const std::vector<std::string> whole = linesOf(dir + "/whole.csv");
@@ -99,7 +100,7 @@ ssize_t fullDisk(int fd, const void* data, size_t size) {
 
 TEST(CycleLog, AFullDiskEndsTheLogAtItsLastWholeRowAndSaysSo) {
   const HandshakeInfo hs = oneJoint();
-  const std::string dir = testing::TempDir() + "/cycle-log-full-" + std::to_string(::getpid());
+  const std::string dir = hil::test::scratchPath("cycle-log-full");
   std::filesystem::create_directories(dir);
   writeLog(hs, dir + "/whole.csv", {}, 3000);
   const std::vector<std::string> whole = linesOf(dir + "/whole.csv");

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include "hil/emu/config/emulator_config.h"
+#include "scratch.h"
 
 #include "hil/emu/server/emulator_core.h"
 #include "hil/faults/fault_catalogue.h"
@@ -112,7 +113,7 @@ TEST(FaultCatalogue, TheExampleSchedulesLoadAndABrokenOneNamesFileAndKey) {
     EXPECT_TRUE(makeFaultSchedule(t, s, e)) << f.path() << ": " << e.message;
     EXPECT_FALSE(s.faults.empty());
   }
-  const std::string broken = "/tmp/hil-unit-broken-faults.yaml";
+  const std::string broken = hil::test::scratchPath("broken-faults.yaml");
   std::ofstream(broken) << "faults:\n  - {kind: channel.delay, at_s: 1, periods: 500}\n";
   try {
     (void)loadFaultSchedule(broken);

@@ -29,6 +29,7 @@
 #include "hil/sdk/shm_drive_link.h"
 #include "hil/wire/drive_codec.h"
 #include "hil_arm/model.h"
+#include "scratch.h"
 #include "shm_pair.h"
 
 namespace hil {
@@ -83,7 +84,7 @@ void expectCyclesAllocateNothing(const std::string& emulator_config,
   armFaults(core);
   // The log streamed as hil-controller --log streams it: rows formatted in the cycle,
   // written once per emulated second (2000 cycles: at least two writes at 1 ms).
-  const std::string csv = "/tmp/hil-test-" + std::to_string(getpid()) + "-no-allocation.csv";
+  const std::string csv = hil::test::scratchPath("no-allocation.csv");
   test::ControllerOnCore run(core, src + controller_config, 2050, csv);
   for (size_t k = 0; k < 50; ++k) run.runCycle();  // warm-up
   startCounting();
@@ -130,7 +131,7 @@ TEST(NoAllocation, ALogInRotatedPartsAllocatesNothing) {
   const std::string src = HIL_SOURCE_DIR;
   emu::EmulatorCore core(emu::loadEmulatorConfig(src + "/configs/emulator/dobdpf.yaml"));
   core.reset({});
-  const std::string csv = "/tmp/hil-test-" + std::to_string(getpid()) + "-parts.csv";
+  const std::string csv = hil::test::scratchPath("parts.csv");
   test::ControllerOnCore run(core, src + "/configs/controller/dobdpf_conventional.yaml", 2050, csv,
                              {100'000, 2});
   for (size_t k = 0; k < 50; ++k) run.runCycle();
@@ -260,7 +261,7 @@ TEST(NoAllocation, NumericIkSolvesWithoutAllocatingOnBothArms) {
 // buffer, which is written out when full (1.4 MB here: five write-outs).
 TEST(NoAllocation, RecordingPeriodsAllocatesNothing) {
   emu::Recorder r;
-  const std::string path = "/tmp/hil-test-" + std::to_string(getpid()) + "-alloc.hilrec";
+  const std::string path = hil::test::scratchPath("alloc.hilrec");
   r.open(path, [](uint32_t) { return std::vector<std::string>{std::string(100, 'h')}; });
   const std::vector<uint8_t> entry(700, 0x12);
   startCounting();

@@ -12,12 +12,13 @@
 
 #include "hil/emu/server/recorder.h"
 #include "hilctl/recording_reader.h"
+#include "scratch.h"
 
 namespace hil::emu {
 namespace {
 
 std::string dir() {
-  const std::string d = "/tmp/hil-test-" + std::to_string(getpid()) + "-recorder";
+  const std::string d = hil::test::scratchPath("recorder");
   std::filesystem::create_directories(d);
   return d;
 }

@@ -16,6 +16,7 @@
 #include "hil/ctl/trajectory/reference_stream.h"
 #include "hil/util/config_error.h"
 #include "plan_samples.h"
+#include "scratch.h"
 
 namespace hil::ctl {
 namespace {
@@ -188,8 +189,7 @@ TEST_F(StreamedPlan, AMillionRepetitionsAreCheckedAsTwo) {
 }
 
 std::string programFile(const std::string& segments) {
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("hil-repeat-" + std::to_string(::getpid()) + ".yaml");
+  const auto path = std::filesystem::path(hil::test::scratchPath("repeat.yaml"));
   std::ofstream(path) << "program:\n  segments:\n" << segments;
   return path.string();
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hilctl/run_progress.h"
+#include "scratch.h"
 
 namespace hil::client {
 namespace {
@@ -46,7 +47,7 @@ TEST(RunProgress, IntoAPipeEachQuarterIsOneLineWithTheTimeLeftAtTheRateSoFar) {
 }
 
 TEST(RunProgress, TheProgramsCyclesAreReadFromTheControllersLog) {
-  const std::string path = testing::TempDir() + "/run_progress_controller.log";
+  const std::string path = hil::test::scratchPath("run-progress-controller.log");
   std::ofstream(path) << "hil-controller: something first\n"
                          "hil-controller: program of 4500 cycles (4.500 s)\n";
   EXPECT_EQ(programCycles(path), 4500u);

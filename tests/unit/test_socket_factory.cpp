@@ -6,6 +6,7 @@
 #include <zmq.hpp>
 
 #include "hil/net/socket_factory.h"
+#include "scratch.h"
 
 namespace hil::net {
 namespace {
@@ -13,7 +14,7 @@ namespace {
 TEST(SocketFactory, APeerThatFloodsAFullQueueAndDisconnectsDoesNotAbortTheProcess) {
   zmq::context_t ctx(1);
   zmq::socket_t server = makeSocket(ctx, zmq::socket_type::router, sessionLimits());
-  const std::string ep = "ipc:///tmp/hil-unit-flood-" + std::to_string(::getpid());
+  const std::string ep = "ipc://" + hil::test::scratchPath("flood");
   bindOrThrow(server, ep, "test", Security{});
   {
     SocketLimits deep;

@@ -1,7 +1,7 @@
 // Real processes for the web tests: a hil-emulator on private ipc endpoints, hil-web on
 // a free loopback port, and hil-controller runs against the daemon.
 import { spawn } from "node:child_process";
-import { mkdtempSync, openSync } from "node:fs";
+import { mkdtempSync, openSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join } from "node:path";
 import { createInterface } from "node:readline";
@@ -11,8 +11,18 @@ export const BUILD = process.env.HIL_BUILD_DIR;
 if (!SOURCE || !BUILD) throw new Error("HIL_SOURCE_DIR and HIL_BUILD_DIR must be set (ctest does)");
 export const BIN = join(BUILD, "bin");
 
+// Removed when the file's tests all passed, kept for reading when one failed or
+// HIL_KEEP_TEST_FILES is set (scripts/test.sh fails a green suite that leaves files).
+const made = [];
+process.on("exit", (code) => {
+  if (code !== 0 || process.env.HIL_KEEP_TEST_FILES) return;
+  for (const d of made) rmSync(d, { recursive: true, force: true });
+});
+
 export function tempDir(prefix) {
-  return mkdtempSync(join(tmpdir(), prefix));
+  const d = mkdtempSync(join(tmpdir(), prefix));
+  made.push(d);
+  return d;
 }
 
 function exited(child) {
