@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "experiment_run.h"
+#include "scratch.h"
 #include "slurp.h"
 
 namespace hil::test {
@@ -57,5 +59,43 @@ TEST(AbdobExperiment, PdAsCalibratedInBothPlanesAndTheObserverBetterThanPd) {
       << out;
 }
 
+// The abdob experiment on the vertical arm over a 2 s path, its accelerometer's samples
+// `latency` late; the one case's JSON.
+nlohmann::json abdobWithAccelerometerLatency(const std::string& name, const std::string& latency) {
+  const std::string src = HIL_SOURCE_DIR, dir = scratchPath(name);
+  std::filesystem::create_directories(dir);
+  std::string emu = slurp(src + "/configs/emulator/planar_2link.yaml");
+  const std::string seed = "    seed: 7\n";
+  emu.replace(emu.find(seed), seed.size(), seed + "    latency_s: " + latency + "\n");
+  emu.replace(emu.find("../robots/"), 10, src + "/configs/robots/");
+  std::ofstream(dir + "/emulator.yaml") << emu;
+  const std::string ctl = src + "/configs/controller/planar_2link_";
+  std::ofstream(dir + "/experiment.yaml")
+      << "planes: {vertical: " << dir << "/emulator.yaml}\n"
+      << "controllers:\n  pd: {vertical: " << ctl << "cartesian_pd.yaml}\n"
+      << "  abdob: {vertical: " << ctl << "abdob.yaml}\n"
+      << "cases: [{controller: abdob, plane: vertical}]\nevaluate: path\n"
+      << "program:\n  tool_direction: [1, 0, 0]\n  segments:\n"
+      << "    - {type: dwell, duration_s: 0.5}\n"
+      << "    - {type: cosine, stroke_mm: [0, 0, -20], period_s: 2, cycles: 1, tag: path}\n";
+  const ExperimentRun run = runExperiment("abdob", dir + "/experiment.yaml");
+  EXPECT_EQ(run.result.at("cases").size(), 1u) << run.result.dump();
+  return run.result.at("cases").at(0);
+}
+
+// An accelerometer whose samples arrive 2.5 periods late: the observer is not ready for
+// the first periods, and the controller steps the drives disabled until it is. Those
+// frames once went out without the drives' interface (these take a digital torque), and
+// every such run stopped after its first command (issue 32).
+TEST(AbdobExperiment, RunsWithALateAccelerometerAsWithAPromptOne) {
+  const nlohmann::json prompt = abdobWithAccelerometerLatency("prompt-accelerometer", "0");
+  const nlohmann::json late = abdobWithAccelerometerLatency("late-accelerometer", "0.025");
+  EXPECT_EQ(late.at("samples"), prompt.at("samples")) << late.dump();
+  for (const nlohmann::json* c : {&prompt, &late}) {
+    EXPECT_LT(axis(*c, "rms_error_mm", "y"), 1.0) << c->dump();  // a slow 20 mm path
+  }
+  // The observer acts on what it measured: a late measurement is a different run.
+  EXPECT_NE(axis(late, "rms_error_mm", "y"), axis(prompt, "rms_error_mm", "y"));
+}
 }  // namespace
 }  // namespace hil::test
