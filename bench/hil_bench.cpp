@@ -133,42 +133,10 @@ PlantFigures plantCost(int n) {
   return plantCost(hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml"), n, 2.2);
 }
 
-// What a rigid drive train costs against an elastic one, in alternating rounds: the
-// DOB-DPF arm as configured (elastic), without its drive-train errors, also stepped by the
-// semi-implicit Euler it had before, the same arm with every joint rigid (the armature
-// solve and friction impulses each substep), the 2-link arm (rigid, 20 substeps of
-// 0.5 ms per 10 ms period) and the RV-2AJ (rigid, 2 substeps of 0.1 ms per 0.2 ms). Per period and
-// per substep, medians of 5 rounds.
-std::string plantKinds(int n) {
-  using hil::emu::EmulatorConfig;
-  const EmulatorConfig elastic =
-      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
-  EmulatorConfig rigid = elastic;
-  for (auto& j : rigid.plant.joints) {
-    j.kind = hil::emu::JointDriveTrain::Kind::kRigid;
-    j.errors = {};
-  }
-  // Issue 13's changes one at a time: the motor sides' bristle friction (in place of the
-  // stick/slip impulse), the drive trains' error sources, and velocity Verlet in place of
-  // semi-implicit Euler.
-  EmulatorConfig impulse = elastic;
-  for (auto& j : impulse.plant.joints) j.errors.presliding = 0.0;
-  EmulatorConfig ideal = elastic;
-  for (auto& j : ideal.plant.joints) j.errors = {};
-  EmulatorConfig euler = ideal;
-  euler.plant.integrator = hil::emu::PlantModel::Integrator::kSemiImplicitEuler;
-  const EmulatorConfig two =
-      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link.yaml");
-  const EmulatorConfig rv2aj =
-      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/rv2aj_fast.yaml");
-  const std::vector<std::pair<const char*, const EmulatorConfig*>> cases = {
-      {"DOB-DPF 5-DOF, elastic (as configured: Verlet, error sources, bristles)", &elastic},
-      {"DOB-DPF 5-DOF, elastic, stick/slip impulse in place of the bristles", &impulse},
-      {"DOB-DPF 5-DOF, elastic, Verlet, no drive-train errors", &ideal},
-      {"DOB-DPF 5-DOF, elastic, semi-implicit Euler, no errors (before)", &euler},
-      {"DOB-DPF 5-DOF, every joint rigid", &rigid},
-      {"2-link, rigid (as configured)", &two},
-      {"RV-2AJ, rigid, 0.2 ms period (as configured)", &rv2aj}};
+// Each case's plant period in alternating rounds (medians of 5), as a table with the
+// ratio per substep to the first case.
+std::string plantTable(
+    const std::vector<std::pair<const char*, const hil::emu::EmulatorConfig*>>& cases, int n) {
   std::vector<std::vector<double>> us(cases.size());
   for (int round = 0; round < 5; ++round) {
     for (size_t k = 0; k < cases.size(); ++k) {
@@ -194,6 +162,51 @@ std::string plantKinds(int n) {
     out += line;
   }
   return out;
+}
+
+// What a rigid drive train costs against an elastic one, in alternating rounds: the
+// DOB-DPF arm as configured (elastic), without its drive-train errors, also stepped by the
+// semi-implicit Euler it had before, the same arm with every joint rigid (the armature
+// solve and friction impulses each substep), the 2-link arm (rigid, 20 substeps of
+// 0.5 ms per 10 ms period) and the RV-2AJ (rigid, 2 substeps of 0.1 ms per 0.2 ms), each
+// also by Euler. Per period and per substep, medians of 5 rounds.
+std::string plantKinds(int n) {
+  using hil::emu::EmulatorConfig;
+  const EmulatorConfig elastic =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/dobdpf.yaml");
+  EmulatorConfig rigid = elastic;
+  for (auto& j : rigid.plant.joints) {
+    j.kind = hil::emu::JointDriveTrain::Kind::kRigid;
+    j.errors = {};
+  }
+  // Issue 13's changes one at a time: the motor sides' bristle friction (in place of the
+  // stick/slip impulse), the drive trains' error sources, and velocity Verlet in place of
+  // semi-implicit Euler.
+  EmulatorConfig impulse = elastic;
+  for (auto& j : impulse.plant.joints) j.errors.presliding = 0.0;
+  EmulatorConfig ideal = elastic;
+  for (auto& j : ideal.plant.joints) j.errors = {};
+  EmulatorConfig euler = ideal;
+  euler.plant.integrator = hil::emu::PlantModel::Integrator::kSemiImplicitEuler;
+  const EmulatorConfig two =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/planar_2link.yaml");
+  const EmulatorConfig rv2aj =
+      hil::emu::loadEmulatorConfig(kSrc + "/configs/emulator/rv2aj_fast.yaml");
+  // Rigid arms by Euler: what they were stepped by before Verlet reached them.
+  EmulatorConfig two_euler = two, rv2aj_euler = rv2aj;
+  two_euler.plant.integrator = rv2aj_euler.plant.integrator =
+      hil::emu::PlantModel::Integrator::kSemiImplicitEuler;
+  const std::vector<std::pair<const char*, const EmulatorConfig*>> cases = {
+      {"DOB-DPF 5-DOF, elastic (as configured: Verlet, error sources, bristles)", &elastic},
+      {"DOB-DPF 5-DOF, elastic, stick/slip impulse in place of the bristles", &impulse},
+      {"DOB-DPF 5-DOF, elastic, Verlet, no drive-train errors", &ideal},
+      {"DOB-DPF 5-DOF, elastic, semi-implicit Euler, no errors (before)", &euler},
+      {"DOB-DPF 5-DOF, every joint rigid", &rigid},
+      {"2-link, rigid (as configured: Verlet)", &two},
+      {"2-link, rigid, semi-implicit Euler (before)", &two_euler},
+      {"RV-2AJ, rigid, 0.2 ms period (as configured: Verlet)", &rv2aj},
+      {"RV-2AJ, rigid, 0.2 ms period, semi-implicit Euler (before)", &rv2aj_euler}};
+  return plantTable(cases, n);
 }
 
 // The emulator period with eleven faults active in every period (the channel's draws and

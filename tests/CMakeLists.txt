@@ -129,11 +129,12 @@ foreach(case SequentialReference LocalClusterOfTwo SchedulerAndWorkersOnLoopback
   set_tests_properties(python.Campaign.${case} PROPERTIES TIMEOUT 900
     ENVIRONMENT "HIL_BUILD_DIR=${CMAKE_BINARY_DIR}" LABELS orchestration)
 endforeach()
-# A recording made before snapshot format 2 (hil-emulator at 89db1ad: the 2-link arm
-# under ABDOB with configs/faults/lossy_network.yaml, its run ended by the watchdog)
-# replays bit for bit from its format-1 snapshot: old recordings stay readable.
+# A recording made before snapshot format 2 (hil-emulator at 89db1ad: the DOB-DPF arm
+# under the conventional law for 0.2 s, commands lost and feedback delayed by a fault
+# schedule from 10 ms on) replays bit for bit from its format-1 snapshot: old recordings
+# stay readable. (An elastic arm: rigid arms have stepped by Verlet since, not Euler.)
 add_test(NAME replay.SnapshotFormat1
-  COMMAND $<TARGET_FILE:hilctl> replay tests/data/recording_format1_planar.hilrec --json
+  COMMAND $<TARGET_FILE:hilctl> replay tests/data/recording_format1_dobdpf.hilrec --json
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(replay.SnapshotFormat1 PROPERTIES TIMEOUT 120
   PASS_REGULAR_EXPRESSION "\"bit_identical\":true.*\"restored_from_snapshot\":true")

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
@@ -47,8 +48,13 @@ Eigen::Vector3d analytic(double theta, double omega, double alpha, const Eigen::
   return rot.transpose() * (a.cross(r) + w.cross(w.cross(r)) - g);
 }
 
-TEST(Accelerometer, ASwingingPendulumsPointReadsItsSpecificForce) {
-  ArmPlant plant(pendulum());
+// Over 4 s of swinging from 0.6 rad: the largest difference between the reading and the
+// specific force of the pendulum's own equation at the state the plant returns, and the
+// largest reading.
+std::pair<double, double> swingingReadingError(PlantModel::Integrator integrator) {
+  PlantModel m = pendulum();
+  m.integrator = integrator;
+  ArmPlant plant(m);
   PlantState s = plant.equilibrium({0.6}, 0.0);
   s.motor_torque[0] = 0.0;
   Accelerometer acc(atTheFlange());
@@ -57,8 +63,8 @@ TEST(Accelerometer, ASwingingPendulumsPointReadsItsSpecificForce) {
   for (int k = 0; k < 2000; ++k) {
     const FlangeTruth f = plant.step(PlantInput{}, s);
     acc.measure({s.time_ns, s, plant, f}, out);
-    ASSERT_TRUE(out[0].valid);
-    ASSERT_EQ(out[0].value_count, 3);
+    EXPECT_TRUE(out[0].valid);
+    EXPECT_EQ(out[0].value_count, 3);
     // The pendulum's own equation at this state: I theta'' = -m g l_c sin theta.
     const double alpha = -kM * kG * kLc * std::sin(s.q[0]) / kIpivot;
     const Eigen::Vector3d want = analytic(s.q[0], s.qd[0], alpha, plant.model().gravity);
@@ -66,14 +72,24 @@ TEST(Accelerometer, ASwingingPendulumsPointReadsItsSpecificForce) {
     worst = std::max(worst, (got - want).norm());
     largest = std::max(largest, got.norm());
   }
-  // The plant's acceleration is that of the last substep's start, h = 0.1 ms before the
+  return {worst, largest};
+}
+
+TEST(Accelerometer, ASwingingPendulumsPointReadsItsSpecificForce) {
+  // Euler's acceleration is that of the last substep's start, h = 0.1 ms before the
   // state it is compared at: the difference is at most the jerk times h times r,
   // (m g l_c / I) omega_max h r with omega_max = sqrt(2 (m g l_c / I) (1 - cos 0.6)).
   const double k = kM * kG * kLc / kIpivot;
   const double bound = k * std::sqrt(2 * k * (1 - std::cos(0.6))) * 1e-4 * kR;
-  EXPECT_LT(worst, bound);
-  EXPECT_GT(worst, 0.1 * bound) << "the bound is tight, not loose";
-  EXPECT_GT(largest, 12.0) << "it swung: the centripetal part shows";
+  const auto [euler, euler_largest] =
+      swingingReadingError(PlantModel::Integrator::kSemiImplicitEuler);
+  EXPECT_LT(euler, bound);
+  EXPECT_GT(euler, 0.1 * bound) << "the bound is tight, not loose";
+  EXPECT_GT(euler_largest, 12.0) << "it swung: the centripetal part shows";
+  // Verlet's is that of the step's end, its velocity Euler-predicted: O(h^2), not O(h).
+  const auto [verlet, verlet_largest] = swingingReadingError(PlantModel::Integrator::kVerlet);
+  EXPECT_LT(verlet, 1e-3 * bound);
+  EXPECT_GT(verlet_largest, 12.0);
 }
 
 TEST(Accelerometer, AConstantTorqueInAHorizontalPlaneReadsAlphaRAndOmegaSquaredR) {

@@ -223,6 +223,7 @@ TEST(StabilityGuard, AWristJointTooStiffForItsSubstepIsRefusedThoughItsRotorAlon
   // Only joint 4 elastic. On its rotor alone, sqrt(k/B) h = 0.44: the loader accepts it;
   // the coupled mode with the light wrist link is 0.57 / ms, omega h = 2.2: it diverges.
   for (int i : {0, 1, 2, 4}) m.joints[static_cast<size_t>(i)].kind = JointDriveTrain::Kind::kRigid;
+  m.integrator = PlantModel::Integrator::kSemiImplicitEuler;  // a mixed arm's only scheme
   const JointDriveTrain& j4 = m.joints[3];
   EXPECT_LT(std::sqrt(j4.stiffness / j4.reflectedInertia()) * 3.9e-3, 0.5);
   const std::string what = refusal(m);
@@ -560,9 +561,9 @@ TEST(PointMotion, APendulumPointAcceleratesByMinusOmegaSquaredRRadiallyAndAlphaR
   s.motor_torque[0] = 0.0;
   for (int k = 0; k < 300; ++k) plant.step(PlantInput{}, s);  // swinging through
   ASSERT_GT(std::abs(s.qd[0]), 1.0);
-  // The last substep's acceleration is the pendulum's at that substep's start.
-  const double h = 1e-4, q_start = s.q[0] - h * s.qd[0];
-  EXPECT_NEAR(s.qdd[0], -kM * kG * kL * std::sin(q_start) / (kM * kL * kL + kIcom + 0.01), 1e-12);
+  // Verlet's last half kick is on the forces at the step's end: the pendulum's own
+  // acceleration at the state it returns.
+  EXPECT_NEAR(s.qdd[0], -kM * kG * kL * std::sin(s.q[0]) / (kM * kL * kL + kIcom + 0.01), 1e-12);
   const double r = 0.8;
   const ArmPlant::PointMotion pm = plant.pointMotion(s, 0, Eigen::Vector3d(0.0, 0.0, -r));
   const Eigen::Matrix3d rot =

@@ -116,6 +116,8 @@ double worstInverseDynamicsError(const std::string& urdf, uint64_t seed) {
   }
   pm.substep = 1e-4;
   pm.substeps_per_period = 1;
+  // Euler's s.qdd is the acceleration at the step's start state (Verlet's, at its end).
+  pm.integrator = emu::PlantModel::Integrator::kSemiImplicitEuler;
   pm.period_ns = 100'000;
   emu::ArmPlant plant(pm);
   const RigidBodyModel m(pm.robot);

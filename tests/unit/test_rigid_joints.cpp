@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "hil/emu/config/emulator_config.h"
 #include "hil/emu/plant/arm_plant.h"
+#include "hil/emu/plant/plant_model_error.h"
 
 namespace hil::emu {
 namespace {
@@ -54,20 +56,27 @@ TEST(RigidJoints, PendulumPeriodIncludesTheArmature) {
 }
 
 TEST(RigidJoints, ConstantTorqueAcceleratesAtTorqueOverInertiaPlusArmature) {
-  PlantModel m = rigidPendulum(10.0, 1e-3);
-  m.gravity.setZero();
-  ArmPlant plant(m);
-  PlantState s;
-  PlantInput in{};
-  in.motor_torque_target[0] = 0.2;  // 2 N m at the joint
-  const double alpha = 2.0 / (kIpivot + 0.1);
-  plant.step(in, s);
-  EXPECT_NEAR(s.qdd[0], alpha, 1e-12 * alpha);
-  for (int k = 1; k < 1000; ++k) plant.step(in, s);
-  // Semi-implicit Euler from rest: v_N = alpha N h, q_N = alpha h^2 N (N + 1) / 2.
-  const double n = 10000, h = 1e-4;
-  EXPECT_NEAR(s.qd[0], alpha * n * h, 1e-10);
-  EXPECT_NEAR(s.q[0], alpha * h * h * n * (n + 1) / 2, 1e-10);
+  for (const auto integrator :
+       {PlantModel::Integrator::kVerlet, PlantModel::Integrator::kSemiImplicitEuler}) {
+    PlantModel m = rigidPendulum(10.0, 1e-3);
+    m.gravity.setZero();
+    m.integrator = integrator;
+    ArmPlant plant(m);
+    PlantState s;
+    PlantInput in{};
+    in.motor_torque_target[0] = 0.2;  // 2 N m at the joint
+    const double alpha = 2.0 / (kIpivot + 0.1);
+    plant.step(in, s);
+    EXPECT_NEAR(s.qdd[0], alpha, 1e-12 * alpha);
+    for (int k = 1; k < 1000; ++k) plant.step(in, s);
+    const double n = 10000, h = 1e-4;
+    EXPECT_NEAR(s.qd[0], alpha * n * h, 1e-10);
+    if (integrator == PlantModel::Integrator::kVerlet) {
+      EXPECT_NEAR(s.q[0], alpha * (n * h) * (n * h) / 2, 1e-10);  // exact for constant alpha
+    } else {
+      EXPECT_NEAR(s.q[0], alpha * h * h * n * (n + 1) / 2, 1e-10);  // Euler's q_N
+    }
+  }
 }
 
 // The link takes what the rotor does not: J_link qdd of the drive torque through the
@@ -122,9 +131,11 @@ PlantModel twoLink(double substep, JointDriveTrain j1, JointDriveTrain j2) {
 
 // Over 2 s from rest at (0.3, 0.5) rad: the largest |E - E0 - W|, W the work of the
 // constant joint torques, relative to the largest kinetic energy reached.
-double worstEnergyError(double substep, double joint_torque) {
+double worstEnergyError(double substep, double joint_torque, PlantModel::Integrator integrator) {
   const TwoLink arm{.b1 = 0.05, .b2 = 0.02};
-  ArmPlant plant(twoLink(substep, rigidJoint(10.0, 5e-4), rigidJoint(10.0, 2e-4)));
+  PlantModel m = twoLink(substep, rigidJoint(10.0, 5e-4), rigidJoint(10.0, 2e-4));
+  m.integrator = integrator;
+  ArmPlant plant(m);
   PlantState s;
   s.q[0] = 0.3;
   s.q[1] = 0.5;
@@ -141,21 +152,44 @@ double worstEnergyError(double substep, double joint_torque) {
   return worst / kinetic;
 }
 
-// The integrator is first order (semi-implicit Euler): the energy error is O(h), of the
-// order of omega h relative to the energy in motion (omega up to ~15 rad/s here, so
-// ~1.5e-3 at h = 0.1 ms), not zero. It must stay below that and halve with the substep,
-// as a first-order scheme with the right dynamics does; a wrong mass matrix or a missing
-// armature term would leave an error that does not shrink with h.
-TEST(RigidJoints, FrictionlessTwoLinkArmConservesEnergyToFirstOrderInTheSubstep) {
-  const double coarse = worstEnergyError(1e-4, 0.0), fine = worstEnergyError(5e-5, 0.0);
-  EXPECT_LT(coarse, 1.5e-3);
-  EXPECT_NEAR(coarse / fine, 2.0, 0.1) << coarse << " at 0.1 ms, " << fine << " at 0.05 ms";
+// Semi-implicit Euler is first order: the energy error is O(h), of the order of omega h
+// relative to the energy in motion (omega up to ~15 rad/s here, so ~1.5e-3 at h = 0.1 ms),
+// and halves with the substep. Velocity Verlet is second order: it quarters, from far
+// below. A wrong mass matrix or a missing armature term would leave an error that does
+// not shrink with h; a half kick on the wrong forces, one that shrinks at first order.
+void expectEnergyOrder(double joint_torque, PlantModel::Integrator integrator, double ratio,
+                       double below) {
+  const double coarse = worstEnergyError(1e-4, joint_torque, integrator),
+               fine = worstEnergyError(5e-5, joint_torque, integrator);
+  EXPECT_LT(coarse, below);
+  EXPECT_NEAR(coarse / fine, ratio, 0.1 * ratio)
+      << coarse << " at 0.1 ms, " << fine << " at 0.05 ms";
+}
+
+TEST(RigidJoints, FrictionlessTwoLinkArmConservesEnergyToTheOrderOfItsScheme) {
+  expectEnergyOrder(0.0, PlantModel::Integrator::kSemiImplicitEuler, 2.0, 1.5e-3);
+  expectEnergyOrder(0.0, PlantModel::Integrator::kVerlet, 4.0, 1e-6);
 }
 
 TEST(RigidJoints, WorkOfAConstantDriveTorqueEqualsTheEnergyGained) {
-  const double coarse = worstEnergyError(1e-4, 0.5), fine = worstEnergyError(5e-5, 0.5);
-  EXPECT_LT(coarse, 1.5e-3);
-  EXPECT_NEAR(coarse / fine, 2.0, 0.1) << coarse << " at 0.1 ms, " << fine << " at 0.05 ms";
+  expectEnergyOrder(0.5, PlantModel::Integrator::kSemiImplicitEuler, 2.0, 1.5e-3);
+  expectEnergyOrder(0.5, PlantModel::Integrator::kVerlet, 4.0, 1e-6);
+}
+
+TEST(RigidJoints, VerletOnAnArmMixingRigidAndElasticJointsIsRefusedNamingTheKey) {
+  JointDriveTrain elastic;
+  elastic.stiffness = 2000.0;
+  elastic.brake = false;
+  PlantModel m = twoLink(1e-4, rigidJoint(10.0, 5e-4), elastic);
+  try {
+    ArmPlant plant(m);
+    ADD_FAILURE() << "a mixed arm stepped by verlet";
+  } catch (const PlantModelError& e) {
+    EXPECT_EQ(e.key(), "timing.integrator");
+    EXPECT_NE(std::string(e.what()).find("use euler"), std::string::npos) << e.what();
+  }
+  m.integrator = PlantModel::Integrator::kSemiImplicitEuler;
+  EXPECT_NO_THROW(ArmPlant{m});
 }
 
 // Joint 1 rigid, joint 2 elastic: the energy counts the elastic rotor and the spring;
@@ -174,7 +208,8 @@ double worstMixedEnergyError(double substep, double coulomb = 0.0) {
   JointDriveTrain rigid = rigidJoint(10.0, 5e-4);
   rigid.coulomb_friction = coulomb;
   PlantModel m = twoLink(substep, rigid, elastic);
-  const double drive = coulomb > 0.0 ? 1.0 : 0.0;  // N m at joint 1
+  m.integrator = PlantModel::Integrator::kSemiImplicitEuler;  // verlet refuses a mixed arm
+  const double drive = coulomb > 0.0 ? 1.0 : 0.0;             // N m at joint 1
   if (coulomb > 0.0) m.gravity.setZero();
   const double g_scale = coulomb > 0.0 ? 0.0 : 1.0;
   ArmPlant plant(m);
@@ -261,6 +296,67 @@ TEST(RigidJoints, TheBrakeHoldsAgainstGravityAndStopsAMovingJoint) {
   s.qd[0] = 3.0;
   plant.step(in, s);
   EXPECT_EQ(s.qd[0], 0.0);
+}
+
+// A shipped rigid arm's config, frictionless (sticking and slipping are discontinuities
+// no scheme steps at its order), open loop for 2 s at `substeps` per period: pushed off
+// home at 0.3 rad/s per joint under home's holding torques, a motion through changing
+// gravity and inertia that stays clear of the end stops. Every joint's angle at the end.
+JointArray swungOpenLoop(const std::string& config, int substeps,
+                         PlantModel::Integrator integrator) {
+  EmulatorConfig cfg =
+      loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/" + config);
+  PlantModel m = cfg.plant;
+  for (auto& j : m.joints) j.coulomb_friction = j.viscous_friction = j.errors.static_friction = 0.0;
+  m.integrator = integrator;
+  m.substeps_per_period = substeps;
+  m.substep = static_cast<double>(m.period_ns) * 1e-9 / substeps;
+  ArmPlant plant(m);
+  PlantState s = plant.equilibrium(cfg.plant.home, 0.0);
+  PlantInput in{};
+  for (size_t k = 0; k < m.joints.size(); ++k) {
+    in.motor_torque_target[k] = s.motor_torque[k];  // home's holding torques, held
+    s.qd[k] = s.phid[k] = 0.1;                      // and pushed off
+  }
+  const auto periods = static_cast<int>(1e9 / static_cast<double>(m.period_ns));
+  for (int k = 0; k < periods; ++k) plant.step(in, s);
+  return s.q;
+}
+
+// The largest joint angle error after 2 s at the shipped substeps and at twice as many,
+// against 16 times as many: their ratio.
+double convergenceRatio(const std::string& config, PlantModel::Integrator integrator,
+                        double* shipped_error) {
+  const int n = loadEmulatorConfig(std::string(HIL_SOURCE_DIR) + "/configs/emulator/" + config)
+                    .plant.substeps_per_period;
+  const JointArray ref = swungOpenLoop(config, 16 * n, integrator);
+  const JointArray a = swungOpenLoop(config, n, integrator),
+                   b = swungOpenLoop(config, 2 * n, integrator);
+  double ea = 0.0, eb = 0.0;
+  for (size_t k = 0; k < kMaxJoints; ++k) {
+    ea = std::max(ea, std::abs(a[k] - ref[k]));
+    eb = std::max(eb, std::abs(b[k] - ref[k]));
+  }
+  *shipped_error = ea;
+  return ea / eb;
+}
+
+// The oracle's check (against MuJoCo on the same URDF the schemes agree to 1e-14 rad):
+// Verlet converges at second order on both shipped rigid arms, Euler at first.
+TEST(RigidJoints, TheShippedRigidArmsConvergeAtTheOrderOfTheirScheme) {
+  for (const std::string config : {"rv2aj.yaml", "planar_2link.yaml"}) {
+    double verlet_error = 0.0, euler_error = 0.0;
+    const double verlet = convergenceRatio(config, PlantModel::Integrator::kVerlet, &verlet_error);
+    const double euler =
+        convergenceRatio(config, PlantModel::Integrator::kSemiImplicitEuler, &euler_error);
+    std::fprintf(stderr, "%s: verlet %.3g rad (ratio %.2f), euler %.3g rad (ratio %.2f)\n",
+                 config.c_str(), verlet_error, verlet, euler_error, euler);
+    // Against a reference at h/16: 4 (1 - 16^-2) / (1 - 8^-2) = 4.05 for order 2,
+    // 2 (1 - 16^-1) / (1 - 8^-1) = 2.14 for order 1.
+    EXPECT_NEAR(verlet, 4.05, 0.6) << config;
+    EXPECT_NEAR(euler, 2.14, 0.3) << config;
+    EXPECT_LT(verlet_error, 0.05 * euler_error) << config;
+  }
 }
 
 PlantModel rigidDobDpf(JointArray& home) {

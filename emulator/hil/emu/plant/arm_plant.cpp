@@ -172,7 +172,9 @@ ArmPlant::ArmPlant(PlantModel model)
   mb.setHasSelfCollision(false);
   RigidJointStep& rigid = engine_->rigid;
   rigid.joints = n;
-  rigid.substep = model_.substep;
+  // Verlet's velocity updates are half kicks: the rigid joints' implicit update over h/2.
+  const bool verlet = model_.integrator == PlantModel::Integrator::kVerlet;
+  rigid.substep = verlet ? 0.5 * model_.substep : model_.substep;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<size_t>(i);
     const JointDriveTrain& j = model_.joints[k];
@@ -182,8 +184,13 @@ ArmPlant::ArmPlant(PlantModel model)
     const auto c = static_cast<size_t>(rigid.rigid++);
     rigid.index[c] = i;
     rigid.armature[c] = j.reflectedInertia();
-    rigid.viscous_h[c] = model_.substep * j.viscous_friction;
-    rigid.coulomb_h[c] = model_.substep * j.coulomb_friction;
+    rigid.viscous_h[c] = rigid.substep * j.viscous_friction;
+    rigid.coulomb_h[c] = rigid.substep * j.coulomb_friction;
+  }
+  if (verlet && rigid.rigid > 0 && rigid.rigid < n) {
+    throw PlantModelError(-1, "timing.integrator",
+                          "timing.integrator: verlet steps an arm whose joints are all elastic "
+                          "or all rigid; this one mixes them: use euler");
   }
   const int links = n + 1;
   engine_->scratch_r.resize(links + 1);
@@ -327,8 +334,11 @@ void ArmPlant::load(const PlantState& s) const {
 
 FlangeTruth ArmPlant::step(const PlantInput& in, PlantState& s) const {
   load(s);
-  if (engine_->rigid.rigid == 0 && model_.integrator == PlantModel::Integrator::kVerlet) {
+  const bool verlet = model_.integrator == PlantModel::Integrator::kVerlet;
+  if (verlet && engine_->rigid.rigid == 0) {
     stepElastic(in, s);
+  } else if (verlet) {
+    stepRigid(in, s);
   } else {
     for (int sub = 0; sub < model_.substeps_per_period; ++sub) substep(in, s);
   }
@@ -360,7 +370,7 @@ void ArmPlant::transmittedTorque(PlantState& s) const {
   // An arm stepped without a rigid pass has no rigid joint.
   for (int c = 0; c < e.rigid.rigid; ++c) {
     const auto k = static_cast<size_t>(e.rigid.index[static_cast<size_t>(c)]);
-    s.joint_torque[k] = e.rigid_drive[k] + e.solver.impulse(c) / model_.substep;
+    s.joint_torque[k] = e.rigid_drive[k] + e.solver.impulse(c) / e.rigid.substep;
   }
 }
 
@@ -385,6 +395,14 @@ void ArmPlant::substep(const PlantInput& in, PlantState& s) const {
   mb.clearForcesAndTorques();
 }
 
+// Verlet's step starts with the motor torques a current loop without lag has at once.
+void ArmPlant::unlaggedTorques(const PlantInput& in, PlantState& s) const {
+  for (int i = 0; i < dof(); ++i) {
+    const auto k = static_cast<size_t>(i);
+    if (current_loop_gain_[k] == 1.0) s.motor_torque[k] = in.motor_torque_target[k];
+  }
+}
+
 // An arm of elastic joints by velocity Verlet (kick, drift, kick): second order in the
 // substep where semi-implicit Euler is first order, for one articulated-body pass per
 // substep (and one at the period's start). Forces that depend on velocity (spring
@@ -396,10 +414,7 @@ void ArmPlant::stepElastic(const PlantInput& in, PlantState& s) const {
   btMultiBody& mb = *e.body;
   const int n = dof();
   const double h = model_.substep, half = 0.5 * h;
-  for (int i = 0; i < n; ++i) {  // a torque without a current-loop lag steps at once
-    const auto k = static_cast<size_t>(i);
-    if (current_loop_gain_[k] == 1.0) s.motor_torque[k] = in.motor_torque_target[k];
-  }
+  unlaggedTorques(in, s);
   evaluateElastic(in, s, s.phid);
   for (int sub = 0; sub < model_.substeps_per_period; ++sub) {
     for (int i = 0; i < n; ++i) {
@@ -507,23 +522,86 @@ void ArmPlant::applyExternalForce(const PlantInput& in) const {
 // Bullet's articulated-body step without armature, then the rigid joints' correction
 // (rigid_joints.h) with the columns of M^-1 at the rigid joints.
 void ArmPlant::integrateRigid(const PlantInput& in) const {
+  rigidColumns(in);
+  JointArray v{};
+  for (int i = 0; i < dof(); ++i) v[static_cast<size_t>(i)] = engine_->body->getJointVel(i);
+  kickRigid(v);
+}
+
+// Bullet's free accelerations a0 (of the forces added to the body) and the columns of
+// M^-1 at the rigid joints, at the engine's state: what a rigid joints' velocity update
+// solves on.
+void ArmPlant::rigidColumns(const PlantInput& in) const {
   btMultiBody& mb = *engine_->body;
   Engine& e = *engine_;
   RigidJointStep& r = e.rigid;
   mb.computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, e.scratch_r, e.scratch_v,
                                                           e.scratch_m, false, false, false);
-  for (int i = 0; i < r.joints; ++i) {
-    r.v[static_cast<size_t>(i)] = mb.getJointVel(i);
-    r.a0[static_cast<size_t>(i)] = e.abaAcceleration(i);
-  }
+  for (int i = 0; i < r.joints; ++i) r.a0[static_cast<size_t>(i)] = e.abaAcceleration(i);
   for (int c = 0; c < r.rigid; ++c) {
     const auto u = static_cast<size_t>(c);
     e.inverseMassColumn(r.index[u]);
     for (int i = 0; i < r.joints; ++i) r.minv_columns(i, c) = e.delta[static_cast<size_t>(6 + i)];
     r.brake[u] = in.brake[static_cast<size_t>(r.index[u])];
   }
-  e.solver.solve(r, e.v_new, e.qdd);
-  for (int i = 0; i < r.joints; ++i) mb.setJointVel(i, e.v_new[static_cast<size_t>(i)]);
+}
+
+// The rigid joints' velocity update over rigid.substep from the velocities `from`, on
+// the last rigidColumns: into the body, and its accelerations into qdd.
+void ArmPlant::kickRigid(const JointArray& from) const {
+  Engine& e = *engine_;
+  e.rigid.v = from;
+  e.solver.solve(e.rigid, e.v_new, e.qdd);
+  for (int i = 0; i < e.rigid.joints; ++i) e.body->setJointVel(i, e.v_new[static_cast<size_t>(i)]);
+}
+
+// An arm of rigid joints by velocity Verlet (kick, drift, kick), as stepElastic: each
+// half kick is the rigid joints' implicit update over h/2 (armature, friction, brakes),
+// on the forces at the substep's start or end, the end's evaluated at the Euler-predicted
+// velocity and reused for the next start's kick (one articulated-body pass and one set
+// of M^-1 columns per substep). Second order but where Coulomb friction sticks or slips.
+void ArmPlant::stepRigid(const PlantInput& in, PlantState& s) const {
+  Engine& e = *engine_;
+  btMultiBody& mb = *e.body;
+  const int n = dof();
+  const double h = model_.substep, half = 0.5 * h;
+  unlaggedTorques(in, s);
+  evaluateRigid(in, s);
+  for (int sub = 0; sub < model_.substeps_per_period; ++sub) {
+    for (int i = 0; i < n; ++i) e.v_half[static_cast<size_t>(i)] = mb.getJointVel(i);
+    kickRigid(e.v_half);
+    for (int i = 0; i < n; ++i) e.v_half[static_cast<size_t>(i)] = mb.getJointVel(i);
+    mb.stepPositionsMultiDof(h);
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<size_t>(i);
+      s.motor_torque[k] += (in.motor_torque_target[k] - s.motor_torque[k]) * current_loop_gain_[k];
+      mb.setJointVel(i, e.v_half[k] + half * e.qdd[k]);
+    }
+    evaluateRigid(in, s);
+    kickRigid(e.v_half);
+  }
+}
+
+// The forces on a rigid arm at the engine's state (drives through their gears, end
+// stops, gravity, the external force) and what the velocity update needs of them.
+void ArmPlant::evaluateRigid(const PlantInput& in, const PlantState& s) const {
+  Engine& e = *engine_;
+  btMultiBody& mb = *e.body;
+  const int n = dof();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<size_t>(i);
+    const JointDriveTrain& j = model_.joints[k];
+    e.rigid_drive[k] = j.gear_ratio * shaftTorque(j, s.motor_torque[k], s.phi[k]);
+    double link = e.rigid_drive[k];
+    const double q = mb.getJointPos(i);
+    if (end_stops_[k].active(q)) link += end_stops_[k].torque(q, mb.getJointVel(i));
+    mb.addJointTorque(i, link);
+  }
+  applyExternalForce(in);
+  const btVector3 g = bt(model_.gravity);
+  for (int l = 0; l <= n; ++l) mb.addLinkForce(l, g * mb.getLinkMass(l));
+  rigidColumns(in);
+  mb.clearForcesAndTorques();
 }
 
 JointArray ArmPlant::gravityTorque(const PlantState& s) const {

@@ -81,11 +81,16 @@ class ArmPlant {
   void setUpEndStopsAndCheckStability();
   JointArray linkSideInertia(const JointArray& q) const;
   void substep(const PlantInput& in, PlantState& s) const;
+  void unlaggedTorques(const PlantInput& in, PlantState& s) const;
   void stepElastic(const PlantInput& in, PlantState& s) const;
   void evaluateElastic(const PlantInput& in, const PlantState& s, const JointArray& phid) const;
   void driveJoint(int i, const PlantInput& in, PlantState& s) const;
   void applyExternalForce(const PlantInput& in) const;
   void integrateRigid(const PlantInput& in) const;
+  void stepRigid(const PlantInput& in, PlantState& s) const;
+  void evaluateRigid(const PlantInput& in, const PlantState& s) const;
+  void rigidColumns(const PlantInput& in) const;
+  void kickRigid(const JointArray& from) const;
   void transmittedTorque(PlantState& s) const;
   // A vector of link `link`'s URDF frame in its Bullet frame (the principal axes).
   Eigen::Vector3d inBody(int link, const Eigen::Vector3d& v_in_link) const;
