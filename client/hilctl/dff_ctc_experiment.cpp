@@ -18,12 +18,18 @@ namespace hil::client {
 namespace {
 
 struct DffCtcCaseSpec {
-  std::string controller, period;
+  std::string plant, controller, period;
   double payload_kg;
 };
 
-struct DffCtcSpec {
+// One reading of the arm: its emulator file per period, its controller files per law
+// (each calibrated on that plant's baseline row).
+struct DffCtcPlant {
   std::map<std::string, std::string> periods, controllers;  // name: emulator / controller file
+};
+
+struct DffCtcSpec {
+  std::map<std::string, DffCtcPlant> plants;
   std::vector<DffCtcCaseSpec> cases;
   std::vector<DffCtcPaperRow> paper;
   std::string tag, settle_tag = "settle";
@@ -37,23 +43,49 @@ std::map<std::string, std::string> files(const YamlReader& exp, const std::strin
   return out;
 }
 
+// `plants: {NAME: {periods: ..., controllers: ...}}`, or one plant, "real", from the
+// top-level `periods` and `controllers` of a file written before there were two.
+std::map<std::string, DffCtcPlant> readPlants(const YamlReader& exp) {
+  std::map<std::string, DffCtcPlant> out;
+  if (!exp.has("plants")) {
+    out["real"] = {files(exp, "periods"), files(exp, "controllers")};
+    return out;
+  }
+  if (exp.has("periods") || exp.has("controllers"))
+    exp.fail("plants", "give periods and controllers per plant, not beside 'plants' too");
+  const YamlReader plants = exp.child("plants");
+  for (const auto& kv : plants.node()) {
+    const YamlReader p = plants.child(kv.first.as<std::string>());
+    p.onlyKeys({"periods", "controllers"});
+    out[kv.first.as<std::string>()] = {files(p, "periods"), files(p, "controllers")};
+  }
+  return out;
+}
+
+DffCtcCaseSpec readCase(const YamlReader& c, const std::map<std::string, DffCtcPlant>& plants) {
+  c.onlyKeys({"plant", "controller", "payload_kg", "period"});
+  DffCtcCaseSpec k{c.text("plant", "real"), c.text("controller"), c.text("period"),
+                   c.number("payload_kg", 0.0, 50.0)};
+  const auto p = plants.find(k.plant);
+  if (p == plants.end()) c.fail("plant", "not listed under 'plants'");
+  if (!p->second.controllers.count(k.controller))
+    c.fail("controller", "not listed under the plant's 'controllers'");
+  if (!p->second.periods.count(k.period))
+    c.fail("period", "not listed under the plant's 'periods'");
+  return k;
+}
+
 DffCtcSpec readDffCtcSpec(const std::string& file) {
   const YamlReader exp = YamlReader::load(file);
-  exp.onlyKeys({"description", "periods", "controllers", "cases", "paper", "evaluate", "program"});
-  DffCtcSpec s{
-      files(exp, "periods"), files(exp, "controllers"), {}, {}, exp.text("evaluate", "line")};
-  for (const YamlReader& c : exp.list("cases")) {
-    c.onlyKeys({"controller", "payload_kg", "period"});
-    DffCtcCaseSpec k{c.text("controller"), c.text("period"), c.number("payload_kg", 0.0, 50.0)};
-    if (!s.controllers.count(k.controller)) c.fail("controller", "not listed under 'controllers'");
-    if (!s.periods.count(k.period)) c.fail("period", "not listed under 'periods'");
-    s.cases.push_back(k);
-  }
+  exp.onlyKeys(
+      {"description", "plants", "periods", "controllers", "cases", "paper", "evaluate", "program"});
+  DffCtcSpec s{readPlants(exp), {}, {}, exp.text("evaluate", "line")};
+  for (const YamlReader& c : exp.list("cases")) s.cases.push_back(readCase(c, s.plants));
   if (s.cases.empty()) exp.fail("cases", "no cases");
   if (exp.has("paper")) {
     for (const YamlReader& p : exp.list("paper")) {
-      p.onlyKeys({"controller", "payload_kg", "max_um", "tolerance_um", "remark"});
-      s.paper.push_back({p.text("controller"), p.number("payload_kg", 0, 50),
+      p.onlyKeys({"plant", "controller", "payload_kg", "max_um", "tolerance_um", "remark"});
+      s.paper.push_back({p.text("plant", ""), p.text("controller"), p.number("payload_kg", 0, 50),
                          p.number("max_um", 0, 1e6), p.number("tolerance_um", 0, 1e6, 0.0),
                          p.text("remark", "")});
     }
@@ -104,7 +136,7 @@ DffCtcCase evaluate(const DffCtcCaseSpec& c, const std::string& stem, const DffC
   const std::vector<SummaryWindow> windows = readSummaryWindows(stem + ".json");
   const SummaryWindow line = findWindow(windows, spec.tag, stem + ".json");
   std::vector<PathSample> pts = pathSamples(log, truth, line.segment);
-  DffCtcCase out{c.controller, c.period, c.payload_kg, pathError(pts), {}, stem, {}};
+  DffCtcCase out{c.plant, c.controller, c.period, c.payload_kg, pathError(pts), {}, stem, {}};
   for (const SummaryWindow& w : windows) {
     if (w.tag != spec.settle_tag) continue;
     const std::vector<PathSample> hold = pathSamples(log, truth, w.segment);
@@ -113,6 +145,28 @@ DffCtcCase evaluate(const DffCtcCaseSpec& c, const std::string& stem, const DffC
   }
   writeErrors(stem + "-errors.csv", pts, log);
   return out;
+}
+
+// The paper's row for a case: its law and load, and its plant unless the row names none.
+bool rowFor(const DffCtcPaperRow& p, const DffCtcCase& c) {
+  return p.controller == c.controller && std::abs(p.payload_kg - c.payload_kg) < 1e-9 &&
+         (p.plant.empty() || p.plant == c.plant);
+}
+
+// A remark on each case whose max axis is beyond its paper row's tolerance, with why.
+void markBeyondThePaper(DffCtcResult& result) {
+  for (DffCtcCase& c : result.cases) {
+    for (const DffCtcPaperRow& p : result.paper) {
+      if (!rowFor(p, c)) continue;
+      if (p.tolerance_um <= 0.0 || std::abs(c.line.maxAxis() - p.max_um) <= p.tolerance_um)
+        continue;
+      char buf[128];
+      std::snprintf(buf, sizeof buf,
+                    "max axis %.1f um against the paper's %.0f +- %.0f: ", c.line.maxAxis(),
+                    p.max_um, p.tolerance_um);
+      c.remark = buf + (p.remark.empty() ? "no reason given in the experiment file" : p.remark);
+    }
+  }
 }
 
 }  // namespace
@@ -125,45 +179,38 @@ DffCtcResult runDffCtcExperiment(const ExperimentOptions& opt) {
   const DffCtcSpec spec = readDffCtcSpec(opt.experiment_file);
   DffCtcResult result;
   result.paper = spec.paper;
-  std::string period = spec.cases.front().period;
-  ExperimentSession run(opt, spec.periods.at(period));
+  auto emulatorFile = [&](const DffCtcCaseSpec& c) {
+    return spec.plants.at(c.plant).periods.at(c.period);
+  };
+  std::string scenario = emulatorFile(spec.cases.front());
+  ExperimentSession run(opt, scenario);
   result.out_dir = run.outDir();
   for (size_t i = 0; i < spec.cases.size(); ++i) {
     const DffCtcCaseSpec& c = spec.cases[i];
-    if (c.period != period) run.session().loadScenario(spec.periods.at(period = c.period));
+    if (emulatorFile(c) != scenario) run.session().loadScenario(scenario = emulatorFile(c));
     run.session().setPayload(c.payload_kg);
     run.session().reset();
-    char name[64];
-    std::snprintf(name, sizeof name, "/case%zu-%s-%.1fkg-%s", i + 1, c.controller.c_str(),
-                  c.payload_kg, c.period.c_str());
+    char name[96];
+    std::snprintf(name, sizeof name, "/case%zu-%s-%s-%.1fkg-%s", i + 1, c.plant.c_str(),
+                  c.controller.c_str(), c.payload_kg, c.period.c_str());
     const std::string stem = result.out_dir + name;
     run.setCase(
         {static_cast<int>(i + 1), static_cast<int>(spec.cases.size()), std::strchr(name, '-') + 1});
     const std::vector<TruthPoint> truth =
-        run.runController(stem, {"--config", spec.controllers.at(c.controller), "--program",
-                                 opt.experiment_file, "--log", stem + ".csv", "--summary",
-                                 stem + ".json", "--name", "hilctl-" + c.controller});
+        run.runController(stem, {"--config", spec.plants.at(c.plant).controllers.at(c.controller),
+                                 "--program", opt.experiment_file, "--log", stem + ".csv",
+                                 "--summary", stem + ".json", "--name", "hilctl-" + c.controller});
     result.cases.push_back(evaluate(c, stem, spec, truth));
     if (!opt.quiet) {
       const PathErrorUm& e = result.cases.back().line;
-      std::fprintf(stderr, "hilctl: case %zu of %zu (%s, %.1f kg, %s): max %.1f um (axis %.1f)\n",
-                   i + 1, spec.cases.size(), c.controller.c_str(), c.payload_kg, c.period.c_str(),
-                   e.max, e.maxAxis());
+      std::fprintf(stderr,
+                   "hilctl: case %zu of %zu (%s plant, %s, %.1f kg, %s): max %.1f um (axis %.1f)\n",
+                   i + 1, spec.cases.size(), c.plant.c_str(), c.controller.c_str(), c.payload_kg,
+                   c.period.c_str(), e.max, e.maxAxis());
     }
   }
   run.session().setPayload(0.0);
-  for (DffCtcCase& c : result.cases) {
-    for (const DffCtcPaperRow& p : result.paper) {
-      if (p.controller != c.controller || std::abs(p.payload_kg - c.payload_kg) > 1e-9) continue;
-      if (p.tolerance_um <= 0.0 || std::abs(c.line.maxAxis() - p.max_um) <= p.tolerance_um)
-        continue;
-      char buf[128];
-      std::snprintf(buf, sizeof buf,
-                    "max axis %.1f um against the paper's %.0f +- %.0f: ", c.line.maxAxis(),
-                    p.max_um, p.tolerance_um);
-      c.remark = buf + (p.remark.empty() ? "no reason given in the experiment file" : p.remark);
-    }
-  }
+  markBeyondThePaper(result);
   return result;
 }
 
@@ -173,26 +220,26 @@ std::string formatDffCtcTable(const DffCtcResult& r) {
   s << "DFF vs CTC on the RV-2AJ: path error over the line (um, ground truth); max axis is\n"
        "the largest of max |x|, |y|, |z|, as the paper's maximum error is read; settle: the\n"
        "0.5 s hold after it\n";
-  std::snprintf(line, sizeof line, "%-4s %7s %6s %8s %8s %7s %7s %7s %7s | %8s | %s\n", "law",
-                "payload", "period", "max axis", "max norm", "RMS", "max x", "max y", "max z",
-                "settle", "paper max");
+  std::snprintf(line, sizeof line, "%-5s %-4s %7s %6s %8s %8s %7s %7s %7s %7s | %8s | %s\n",
+                "plant", "law", "payload", "period", "max axis", "max norm", "RMS", "max x",
+                "max y", "max z", "settle", "paper max");
   s << line;
   for (const DffCtcCase& c : r.cases) {
     std::string paper = "-";
     for (const DffCtcPaperRow& p : r.paper) {
-      if (p.controller == c.controller && std::abs(p.payload_kg - c.payload_kg) < 1e-9)
-        paper = std::to_string(static_cast<int>(std::lround(p.max_um)));
+      if (rowFor(p, c)) paper = std::to_string(static_cast<int>(std::lround(p.max_um)));
     }
-    std::snprintf(
-        line, sizeof line, "%-4s %4.1f kg %6s %8.1f %8.1f %7.1f %7.1f %7.1f %7.1f | %8.1f | %s\n",
-        c.controller.c_str(), c.payload_kg, c.period.c_str(), c.line.maxAxis(), c.line.max,
-        c.line.rms, c.line.max_x, c.line.max_y, c.line.max_z, c.settle.max, paper.c_str());
+    std::snprintf(line, sizeof line,
+                  "%-5s %-4s %4.1f kg %6s %8.1f %8.1f %7.1f %7.1f %7.1f %7.1f | %8.1f | %s\n",
+                  c.plant.c_str(), c.controller.c_str(), c.payload_kg, c.period.c_str(),
+                  c.line.maxAxis(), c.line.max, c.line.rms, c.line.max_x, c.line.max_y,
+                  c.line.max_z, c.settle.max, paper.c_str());
     s << line;
   }
   for (const DffCtcCase& c : r.cases) {
     if (c.remark.empty()) continue;
-    std::snprintf(line, sizeof line, "remark: %s %.1f kg %s: ", c.controller.c_str(), c.payload_kg,
-                  c.period.c_str());
+    std::snprintf(line, sizeof line, "remark: %s plant, %s %.1f kg %s: ", c.plant.c_str(),
+                  c.controller.c_str(), c.payload_kg, c.period.c_str());
     s << line << c.remark << "\n";
   }
   s << "logs: " << r.out_dir << "\n";
@@ -208,7 +255,8 @@ std::string formatDffCtcJson(const DffCtcResult& r) {
   nlohmann::json j;
   j["cases"] = nlohmann::json::array();
   for (const DffCtcCase& c : r.cases) {
-    j["cases"].push_back({{"controller", c.controller},
+    j["cases"].push_back({{"plant", c.plant},
+                          {"controller", c.controller},
                           {"payload_kg", c.payload_kg},
                           {"period", c.period},
                           {"path_error_um", errors(c.line)},
@@ -221,6 +269,7 @@ std::string formatDffCtcJson(const DffCtcResult& r) {
     j["paper"].push_back({{"controller", p.controller},
                           {"payload_kg", p.payload_kg},
                           {"path_error_um", {{"max", p.max_um}}}});
+    if (!p.plant.empty()) j["paper"].back()["plant"] = p.plant;
   }
   j["out_dir"] = r.out_dir;
   return j.dump();

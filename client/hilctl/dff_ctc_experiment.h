@@ -1,8 +1,9 @@
 #pragma once
-// `hilctl experiment dff-ctc`: the DFF-vs-CTC paper's path test. For each case (a law, a
-// payload the controllers do not know, a control period) it loads that period's emulated
-// RV-2AJ, runs hil-controller with the law's config, and takes the path error from
-// ground truth at micrometre resolution over the tagged line and over the hold after it.
+// `hilctl experiment dff-ctc`: the DFF-vs-CTC paper's path test. For each case (a plant
+// reading, a law, a payload the controllers do not know, a control period) it loads that
+// plant's emulated RV-2AJ at that period, runs hil-controller with the law's config for
+// that plant, and takes the path error from ground truth at micrometre resolution over
+// the tagged line and over the hold after it.
 #include <string>
 #include <vector>
 
@@ -18,7 +19,7 @@ struct PathErrorUm {
 };
 
 struct DffCtcCase {
-  std::string controller, period;
+  std::string plant, controller, period;  // plant: "real" or "cad" in the shipped file
   double payload_kg = 0.0;
   PathErrorUm line, settle;  // settle: the hold after the line (empty if untagged)
   std::string stem;
@@ -26,6 +27,7 @@ struct DffCtcCase {
 };
 
 struct DffCtcPaperRow {
+  std::string plant;  // the plant reading the row's tolerance and remark are for ("": all)
   std::string controller;
   double payload_kg = 0.0, max_um = 0.0;
   double tolerance_um = 0.0;  // how far the max axis may be from max_um (0: none stated)

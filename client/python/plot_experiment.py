@@ -176,10 +176,12 @@ def plot_abdob(result, out):
 
 
 def plot_dff_ctc(result, out):
-    """Like the DFF paper's Figs. 10-12, one column per load at the first case's period:
+    """Like the DFF paper's Figs. 10-12, one column per load at the first case's plant and period:
     the path error along x, y, z (CTC solid, DFF dashed), the joint errors, the torques."""
-    period = result["cases"][0]["period"]
-    cases = [c for c in result["cases"] if c["period"] == period]
+    first = result["cases"][0]
+    period, plant = first["period"], first.get("plant", "real")
+    cases = [c for c in result["cases"]
+             if c["period"] == period and c.get("plant", "real") == plant]
     loads = sorted({c["payload_kg"] for c in cases})
     fig, axes = plt.subplots(3, len(loads), figsize=(6.5 * len(loads), 10), squeeze=False)
     colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
@@ -198,7 +200,7 @@ def plot_dff_ctc(result, out):
                           label=f"{case['controller']} J{j}")
                 ax_t.plot(t, e[f"tau_cmd{j}_nm"], style, color=colours[j - 1], lw=1,
                           label=f"{case['controller']} J{j}")
-        ax_p.set_title(f"{load:.1f} kg, {period}: path error (ground truth)")
+        ax_p.set_title(f"{plant} plant, {load:.1f} kg, {period}: path error (ground truth)")
         ax_p.set_ylabel("path error (um)")
         ax_j.set_ylabel("joint error (urad)")
         ax_t.set_ylabel("torque command (N m)")

@@ -36,6 +36,25 @@ TEST(DffCtcExperiment, CtcAsCalibratedDffAsMeasuredAndTheLoadFelt) {
   EXPECT_EQ(ctc.at("path_error_um").at("samples"), 2000);
   EXPECT_GT(slurp(ctc.at("files").get<std::string>() + "-errors.csv").size(), 2500u * 80u);
   EXPECT_FALSE(slurp(run.dir + "/dff-ctc.png").empty());
+  // A file without `plants` is one plant, the real-arm reading.
+  for (const auto& c : cases) EXPECT_EQ(c.at("plant"), "real");
+}
+
+// On the paper's own plant (rigid, armature, no friction), omega calibrated there on the
+// CTC row: DFF comes within the paper's 45 um +- a quarter, below CTC as in the paper
+// (measured 2026-12-25: CTC 78.4, DFF 49.8 um). On the real-arm reading it is 96.
+TEST(DffCtcExperiment, OnTheCadPlantDffComesNearThePaperAndBelowCtc) {
+  const ExperimentRun run =
+      runExperiment("dff-ctc", std::string(HIL_TEST_DATA) + "/dff_ctc_cad.yaml");
+  const auto& cases = run.result.at("cases");
+  ASSERT_EQ(cases.size(), 2u);
+  const nlohmann::json &ctc = cases[0], &dff = cases[1];
+  EXPECT_EQ(ctc.at("plant"), "cad");
+  EXPECT_EQ(dff.at("plant"), "cad");
+  EXPECT_NEAR(err(ctc, "max_axis"), 78.0, 4.0);  // the calibration
+  EXPECT_NEAR(err(dff, "max_axis"), 45.0, 11.0) << dff.dump();
+  EXPECT_LT(err(dff, "max_axis"), 0.75 * err(ctc, "max_axis"));
+  EXPECT_FALSE(dff.contains("remark")) << dff.dump();
 }
 
 }  // namespace

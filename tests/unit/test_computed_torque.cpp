@@ -61,7 +61,7 @@ TEST(ComputedTorque, OnAPerfectModelTheErrorDecaysAsDesigned) {
   Rv2aj r;
   const double omega = 40.0, dt = 2e-5;
   const LawSetup setup{r.hs, r.model, *r.ik, dt};
-  CtcLaw law({omega, 1.0, 0.0}, setup);
+  CtcLaw law({omega, 1.0, 0.0}, 0, setup);
   JointVector q = r.home(), qd = JointVector::Zero(5);
   ReferenceSample ref;
   ref.q = r.home();
@@ -87,10 +87,37 @@ TEST(ComputedTorque, OnAPerfectModelTheErrorDecaysAsDesigned) {
   }
 }
 
+// One sample of compute time: each torque is the undelayed law's of the sample before
+// (the first, its own).
+TEST(ComputedTorque, WithAComputeDelayEachTorqueIsThePreviousSamplesOwn) {
+  Rv2aj r;
+  const LawSetup setup{r.hs, r.model, *r.ik, 1e-3};
+  CtcLaw prompt({300.0, 1.0, 0.0}, 0, setup), late({300.0, 1.0, 0.0}, 1, setup);
+  ReferenceSample ref;
+  ref.q = r.home();
+  ref.qd = ref.qdd = JointVector::Zero(5);
+  const hil_arm::RobotState fb{};
+  const JointVector zero = JointVector::Zero(5);
+  JointVector q = r.home() - JointVector::Constant(5, 1e-3);
+  prompt.reset({0, q, fb});
+  late.reset({0, q, fb});
+  JointVector before;
+  for (size_t k = 0; k < 4; ++k) {
+    q += JointVector::Constant(5, 2e-4);  // it moves: each sample's torque differs
+    const JointVector now = prompt.update({{0, q, fb}, ref, zero, k});
+    const JointVector sent = late.update({{0, q, fb}, ref, zero, k});
+    EXPECT_EQ(sent, k == 0 ? now : before) << "sample " << k;
+    if (k > 0) {
+      EXPECT_NE(sent, now) << "sample " << k;
+    }
+    before = now;
+  }
+}
+
 TEST(DynamicFeedforward, ItsTableIsTheModelOnTheDesiredPathAndItsGainsTheLargestInertia) {
   Rv2aj r;
   const Plan plan = r.quinticLine(0.5, 1e-3);
-  DffLaw law({300.0, 1.0, 0.0}, {r.hs, r.model, *r.ik, 1e-3});
+  DffLaw law({300.0, 1.0, 0.0}, DffServo::kPeakInertia, {r.hs, r.model, *r.ik, 1e-3});
   law.prepare(plan);
   const std::vector<ReferenceSample> samples = test::samplesOf(plan);
   ASSERT_EQ(samples.size(), plan.cycles);
@@ -118,6 +145,33 @@ TEST(DynamicFeedforward, ItsTableIsTheModelOnTheDesiredPathAndItsGainsTheLargest
   const JointVector want = law.feedforward(s0) + 600.0 * s0.qd.cwiseProduct(law.inertia());
   EXPECT_LT((tau - want).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_GT(s0.qd.cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The variant (seed 001's DFF read as M(q_d)-scaled PD on the desired state): off the
+// path by a joint error E, tau = M(q_d) (qdd_d + Kv E' + Kp E) + V(q_d, qd_d) + G(q_d),
+// which differs from the constant-gain form by M(q_d) against the diagonal peak inertia.
+TEST(DynamicFeedforward, TheMassMatrixVariantScalesThePdByMOnTheDesiredPath) {
+  Rv2aj r;
+  const Plan plan = r.quinticLine(0.5, 1e-3);
+  const LawSetup setup{r.hs, r.model, *r.ik, 1e-3};
+  DffLaw variant({300.0, 1.0, 0.0}, DffServo::kMassMatrix, setup);
+  DffLaw table({300.0, 1.0, 0.0}, DffServo::kPeakInertia, setup);
+  variant.prepare(plan);
+  table.prepare(plan);
+  const std::vector<ReferenceSample> samples = test::samplesOf(plan);
+  const ReferenceSample& s = samples[samples.size() / 2];  // mid-line: moving
+  const JointVector e = JointVector::Constant(5, 1e-3), zero = JointVector::Zero(5);
+  const JointVector q = s.q - e;
+  const hil_arm::RobotState fb{};
+  variant.reset({0, q, fb});
+  table.reset({0, q, fb});
+  // At rest by the first velocity estimate: E' = qd_d.
+  const JointVector tau = variant.update({{0, q, fb}, s, zero, 0});
+  const JointVector a = s.qdd + 300.0 * 300.0 * e + 600.0 * s.qd;
+  const JointVector want = r.model.inverseDynamics(s.q, s.qd, a);
+  EXPECT_LT((tau - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff());
+  const JointVector other = table.update({{0, q, fb}, s, zero, 0});
+  EXPECT_GT((tau - other).cwiseAbs().maxCoeff(), 1e-3 * want.cwiseAbs().maxCoeff());
 }
 
 TEST(QuinticLine, StartsAndEndsAtRestOnAStraightLine) {

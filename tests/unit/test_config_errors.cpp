@@ -200,6 +200,33 @@ TEST(ConfigErrors, TooStiffForTheSubstepIsRefused) {
       "joints[0].presliding_rad");
 }
 
+// The 2-link arm with its elbow elastic: a mix of drive trains, which Verlet cannot step
+// (its default) and Euler can.
+TEST(ConfigErrors, AnArmMixingDriveTrainsNeedsEuler) {
+  std::ifstream in(kSrc + "/configs/emulator/planar_2link.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text =
+      std::regex_replace(ss.str(), std::regex("\\.\\./robots/"), kSrc + "/configs/robots/");
+  const std::string rigid = "  - drive_train: rigid\n";
+  text.replace(text.rfind(rigid), rigid.size(),
+               "  - drive_train: elastic\n    stiffness_nm_per_rad: 5000\n");
+  const std::string path = hil::test::scratchPath("mixed.yaml");
+  std::ofstream(path) << text;
+  try {
+    emu::EmulatorCore core(emu::loadEmulatorConfig(path));
+    ADD_FAILURE() << "built a mixed arm for verlet";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.key(), "timing.integrator") << e.what();
+    EXPECT_NE(std::string(e.what()).find("use euler"), std::string::npos) << e.what();
+  }
+  const std::string timing = "timing:\n";
+  text.replace(text.find(timing), timing.size(), timing + "  integrator: euler\n");
+  std::ofstream(path) << text;
+  EXPECT_NO_THROW(emu::EmulatorCore{emu::loadEmulatorConfig(path)});
+}
+
 // based_on: the base's mappings merged key by key, lists and scalars replaced whole, the
 // derived file's values winning; a base from any folder; no cycles.
 TEST(ConfigErrors, ABasedOnFileMergesKeyByKey) {

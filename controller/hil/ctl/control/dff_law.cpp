@@ -7,8 +7,9 @@
 
 namespace hil::ctl {
 
-DffLaw::DffLaw(const JointServoConfig& c, const LawSetup& s)
+DffLaw::DffLaw(const JointServoConfig& c, DffServo servo, const LawSetup& s)
     : config_(c),
+      servo_(servo),
       model_(s.model),
       velocity_(c.velocity_filter_hz, s.period_s),
       d_max_(JointVector::Zero(s.model.dof())) {}
@@ -42,6 +43,11 @@ const JointVector& DffLaw::update(const CycleInput& in) {
   const JointVector& q = in.measured.q_motor;
   const JointVector& qd = velocity_.update(q);
   const ReferenceSample& r = in.ref;
+  if (servo_ == DffServo::kMassMatrix) {
+    a_ = r.qdd + config_.kp() * (r.q - q) + config_.kv() * (r.qd - qd);
+    torque_ = model_.inverseDynamics(r.q, r.qd, a_);  // M(q_d) a + V(q_d, qd_d) + G(q_d)
+    return torque_;
+  }
   torque_ =
       feedforward(r) +
       (config_.kp() * (r.q - q) + config_.kv() * (r.qd - qd)).cwiseProduct(d_max_);  // eqs. 18-20
@@ -57,7 +63,18 @@ LawReport DffLaw::report() const {
 
 LawBuilder readDffLaw(const YamlReader& root, const RobotDescription&) {
   const JointServoConfig c = readJointServo(root.child("servo"));
-  return [c](const LawSetup& s) { return std::make_unique<DffLaw>(c, s); };
+  DffServo servo = DffServo::kPeakInertia;
+  if (root.has("dff")) {
+    const YamlReader d = root.child("dff");
+    d.onlyKeys({"servo"});
+    const std::string how = d.text("servo", "peak_inertia");
+    if (how == "mass_matrix") {
+      servo = DffServo::kMassMatrix;
+    } else if (how != "peak_inertia") {
+      d.fail("servo", "must be 'peak_inertia' or 'mass_matrix', not '" + how + "'");
+    }
+  }
+  return [c, servo](const LawSetup& s) { return std::make_unique<DffLaw>(c, servo, s); };
 }
 
 }  // namespace hil::ctl

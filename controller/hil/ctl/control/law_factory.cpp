@@ -31,8 +31,8 @@ const std::vector<LawKind>& laws() {
       {"joint-pd", {"pd"}, readJointPdLaw},
       {"cartesian-pd", {"cartesian_pd"}, readCartesianPdLaw},
       {"abdob", {"cartesian_pd", "abdob"}, readAbdobLaw},
-      {"ctc", {"servo"}, readCtcLaw},
-      {"dff", {"servo"}, readDffLaw},
+      {"ctc", {"servo", "ctc"}, readCtcLaw},
+      {"dff", {"servo", "dff"}, readDffLaw},
   };
   return kLaws;
 }

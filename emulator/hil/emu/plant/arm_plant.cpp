@@ -189,7 +189,7 @@ ArmPlant::ArmPlant(PlantModel model)
   }
   if (verlet && rigid.rigid > 0 && rigid.rigid < n) {
     throw PlantModelError(-1, "timing.integrator",
-                          "timing.integrator: verlet steps an arm whose joints are all elastic "
+                          "verlet steps an arm whose joints are all elastic "
                           "or all rigid; this one mixes them: use euler");
   }
   const int links = n + 1;
