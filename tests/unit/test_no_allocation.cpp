@@ -151,10 +151,12 @@ TEST(NoAllocation, ALogInRotatedPartsAllocatesNothing) {
 }
 
 TEST(NoAllocation, TheDffPapersLawsOnTheRv2ajAllocateNothing) {
-  for (const char* law : {"ctc", "dff"}) {
+  for (const char* law : {"ctc", "dff", "ctc_compute_delay", "dff_mass_matrix"}) {
     expectCyclesAllocateNothing("/configs/emulator/rv2aj.yaml",
                                 std::string("/configs/controller/rv2aj_") + law + ".yaml");
   }
+  expectCyclesAllocateNothing("/configs/emulator/rv2aj_cad.yaml",
+                              "/configs/controller/rv2aj_cad_ctc.yaml");
 }
 
 TEST(NoAllocation, TheAbdobPapersLawsOnTheRigidArmAllocateNothing) {
