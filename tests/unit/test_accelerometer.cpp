@@ -221,5 +221,76 @@ TEST(Accelerometer, RateLatencyNoiseBiasRangeAndResolution) {
   EXPECT_NEAR(std::sqrt(sum2 / 4000.0), 0.02, 0.002);
 }
 
+// A real part's sensitivity: scale-factor errors on the diagonal, non-orthogonal axes
+// off it. Swinging, each reading is the ideal one through that matrix.
+TEST(Accelerometer, ScaleFactorAndCrossAxisErrorsActThroughTheSensitivityMatrix) {
+  ArmPlant plant(pendulum());
+  PlantState s = plant.equilibrium({0.6}, 0.0);
+  s.motor_torque[0] = 0.0;
+  AccelerometerParams p = atTheFlange();
+  Accelerometer ideal(p);
+  p.scale_factor_rel = Eigen::Vector3d(0.01, -0.02, 0.03);
+  p.cross_axis_rel = Eigen::Vector3d(0.004, -0.002, 0.001);  // x-y, y-z, z-x
+  Accelerometer real(p);
+  Eigen::Matrix3d sens;
+  sens << 1.01, 0.004, 0.001, 0.004, 0.98, -0.002, 0.001, -0.002, 1.03;
+  EXPECT_EQ(real.sensitivity(), sens);
+  std::array<SensorSample, 1> a{}, b{};
+  for (int k = 0; k < 500; ++k) {
+    const FlangeTruth f = plant.step(PlantInput{}, s);
+    ideal.measure({s.time_ns, s, plant, f}, a);
+    real.measure({s.time_ns, s, plant, f}, b);
+    const Eigen::Vector3d want =
+        sens * Eigen::Vector3d(a[0].values[0], a[0].values[1], a[0].values[2]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(b[0].values[i], want[i], 1e-12) << k;
+  }
+  EXPECT_GT(std::abs(b[0].values[1]), 0.01) << "the x-z swing leaks into y";
+}
+
+// The internal low-pass: each reading is the ideal one through a first-order filter of
+// bandwidth f_c, stepped exactly over each period (y += (1 - exp(-2 pi f_c dt)) (u - y)),
+// starting on its first input. Sampled at 100 Hz, it lags a swing the ideal part follows.
+TEST(Accelerometer, ABandwidthIsAFirstOrderLowPassOfTheSpecificForce) {
+  ArmPlant plant(pendulum());
+  PlantState s = plant.equilibrium({0.6}, 0.0);
+  s.motor_torque[0] = 0.0;
+  AccelerometerParams p = atTheFlange();
+  p.period_ns = 10'000'000;
+  Accelerometer ideal(p);
+  p.bandwidth_hz = 5.0;
+  Accelerometer slow(p);
+  std::array<SensorSample, 1> a{}, b{};
+  const double gain = 1.0 - std::exp(-2.0 * M_PI * 5.0 * 1e-3);  // per 1 ms period
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();
+  double lag = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const FlangeTruth f = plant.step(PlantInput{}, s);
+    const Eigen::Vector3d u = ideal.specificForce({s.time_ns, s, plant, f});
+    y = k == 0 ? u : Eigen::Vector3d(y + gain * (u - y));
+    ideal.measure({s.time_ns, s, plant, f}, a);
+    slow.measure({s.time_ns, s, plant, f}, b);
+    if (b[0].sample_time_ns != s.time_ns) continue;  // between its own samples
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(b[0].values[i], y[i], 1e-9) << k;
+    lag = std::max(lag, std::abs(b[0].values[0] - a[0].values[0]));
+  }
+  EXPECT_GT(lag, 0.5) << "m/s^2: a 5 Hz part lags a 0.7 Hz swing's harmonics";
+  // The filter's state is part of the sensor's snapshot: restored into a fresh part
+  // mid-swing, it reads on bit for bit.
+  std::vector<uint8_t> saved;
+  StateArchive out = StateArchive::saving(saved);
+  slow.visitState(out);
+  Accelerometer restored(p);
+  StateArchive in = StateArchive::loading(saved);
+  restored.visitState(in);
+  ASSERT_TRUE(in.ok() && in.atEnd());
+  std::array<SensorSample, 1> c{};
+  for (int k = 0; k < 300; ++k) {
+    const FlangeTruth f = plant.step(PlantInput{}, s);
+    slow.measure({s.time_ns, s, plant, f}, b);
+    restored.measure({s.time_ns, s, plant, f}, c);
+    ASSERT_EQ(b[0].values, c[0].values) << k;
+  }
+}
+
 }  // namespace
 }  // namespace hil::emu

@@ -7,7 +7,7 @@
 
 namespace hil::emu {
 
-Accelerometer::Accelerometer(const AccelerometerParams& p) : p_(p) {
+Accelerometer::Accelerometer(const AccelerometerParams& p) : p_(p), sensitivity_(sensitivity()) {
   if (p_.channels.empty() || p_.channels.size() > 3) {
     throw std::invalid_argument("an accelerometer reports 1 to 3 axes");
   }
@@ -38,6 +38,29 @@ void Accelerometer::reset() {
   next_sample_ns_ = 0;
   head_ = count_ = 0;
   latest_ = SensorSample{};
+  filtered_.setZero();
+  filtered_time_ns_ = -1;
+}
+
+Eigen::Matrix3d Accelerometer::sensitivity() const {
+  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
+  s.diagonal() += p_.scale_factor_rel;
+  for (int k = 0; k < 3; ++k) s(k, (k + 1) % 3) = s((k + 1) % 3, k) = p_.cross_axis_rel[k];
+  return s;
+}
+
+// A first-order low-pass, stepped exactly for the time since its last input (the input
+// held over it): it follows the plant at every period it is measured in, not only at
+// its own samples.
+const Eigen::Vector3d& Accelerometer::lowPass(int64_t t, const Eigen::Vector3d& f) {
+  if (filtered_time_ns_ < 0) {
+    filtered_ = f;  // switched on at rest on its input: no start-up transient
+  } else {
+    const double dt = static_cast<double>(t - filtered_time_ns_) * 1e-9;
+    filtered_ += (1.0 - std::exp(-2.0 * M_PI * p_.bandwidth_hz * dt)) * (f - filtered_);
+  }
+  filtered_time_ns_ = t;
+  return filtered_;
 }
 
 Eigen::Vector3d Accelerometer::specificForce(const SensorContext& c) const {
@@ -64,8 +87,11 @@ SensorSample Accelerometer::take(int64_t t, const Eigen::Vector3d& f) {
 }
 
 void Accelerometer::measure(const SensorContext& c, std::span<SensorSample> out) {
+  Eigen::Vector3d f = specificForce(c);
+  if (!sensitivity_.isIdentity(0.0)) f = sensitivity_ * f;  // an ideal part: bit for bit as before
+  if (p_.bandwidth_hz > 0.0) f = lowPass(c.time_ns, f);
   if (c.time_ns >= next_sample_ns_ && count_ < kQueue) {
-    pending_[static_cast<size_t>((head_ + count_) % kQueue)] = take(c.time_ns, specificForce(c));
+    pending_[static_cast<size_t>((head_ + count_) % kQueue)] = take(c.time_ns, f);
     ++count_;
     next_sample_ns_ =
         p_.period_ns > 0 ? std::max(next_sample_ns_ + p_.period_ns, c.time_ns + 1) : c.time_ns + 1;
@@ -82,7 +108,8 @@ void Accelerometer::measure(const SensorContext& c, std::span<SensorSample> out)
 
 SensorBuilder readAccelerometer(const YamlReader& a, const RobotDescription& robot) {
   a.onlyKeys({"kind", "name", "link", "at_m", "rpy_deg", "axes", "rate_hz", "latency_s",
-              "noise_mps2", "bias_mps2", "range_mps2", "resolution_bits", "seed"});
+              "noise_mps2", "bias_mps2", "scale_factor_rel", "cross_axis_rel", "bandwidth_hz",
+              "range_mps2", "resolution_bits", "seed"});
   AccelerometerParams p;
   p.name = a.text("name", p.name);
   p.mounted_on = a.text("link");
@@ -119,6 +146,9 @@ SensorBuilder readAccelerometer(const YamlReader& a, const RobotDescription& rob
   p.latency_ns = std::llround(a.number("latency_s", 0.0, 0.2, 0.0) * 1e9);
   p.noise_mps2 = a.number("noise_mps2", 0.0, 100.0, 0.0);
   if (a.has("bias_mps2")) p.bias_mps2 = readVector(a, "bias_mps2", 100.0);
+  if (a.has("scale_factor_rel")) p.scale_factor_rel = readVector(a, "scale_factor_rel", 0.2);
+  if (a.has("cross_axis_rel")) p.cross_axis_rel = readVector(a, "cross_axis_rel", 0.1);
+  p.bandwidth_hz = a.number("bandwidth_hz", 0.0, 1e5, 0.0);
   p.range_mps2 = a.number("range_mps2", 0.0, 1e4, 0.0);
   p.resolution_bits = static_cast<int>(a.integer("resolution_bits", 0, 32, 0));
   if (p.resolution_bits > 0 && p.range_mps2 == 0.0) {
