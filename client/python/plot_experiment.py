@@ -180,8 +180,10 @@ def plot_dff_ctc(result, out):
     the path error along x, y, z (CTC solid, DFF dashed), the joint errors, the torques."""
     first = result["cases"][0]
     period, plant = first["period"], first.get("plant", "real")
+    # The paper's two laws; the variants (dff-m, ctc-late) are in the table only.
     cases = [c for c in result["cases"]
-             if c["period"] == period and c.get("plant", "real") == plant]
+             if c["period"] == period and c.get("plant", "real") == plant
+             and c["controller"] in ("ctc", "dff")]
     loads = sorted({c["payload_kg"] for c in cases})
     fig, axes = plt.subplots(3, len(loads), figsize=(6.5 * len(loads), 10), squeeze=False)
     colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
